@@ -1,0 +1,64 @@
+#ifndef TAGFLEET_IO_DATASET_H_
+#define TAGFLEET_IO_DATASET_H_
+
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "common/status.h"
+#include "slam/core/epc.h"
+#include "slam/core/fingerprint.h"
+#include "slam/core/odometry.h"
+#include "slam/core/tag_dictionary.h"
+
+namespace tagfleet::io {
+
+// A true tag position (tags.csv).
+struct TagTruth {
+  slam::Epc epc;
+  double x_m = 0.0;
+  double y_m = 0.0;
+  bool operator==(const TagTruth&) const = default;
+};
+
+// An axis-aligned obstacle of the environment (layout.csv, optional): racks and shelves that carry
+// tags and block the path, walls. Used for pictures; the method never reads it.
+struct LayoutRect {
+  std::string kind;  // "rack", "shelf", "wall", ...
+  double x0_m = 0.0, y0_m = 0.0, x1_m = 0.0, y1_m = 0.0;
+  bool operator==(const LayoutRect&) const = default;
+};
+
+// A dataset folder in memory (docs/dataset-format.md). One dataset may hold several robots.
+struct Dataset {
+  // Antenna names shared by every robot and inquiry, sorted; Fingerprint::antennas[i] belongs to
+  // antenna_names[i].
+  std::vector<std::string> antenna_names;
+  // Every EPC of rfid.jsonl and tags.csv.
+  slam::TagDictionary tags;
+  // Per robot sorted by stamp; robots in order of first appearance in odometry.csv.
+  std::vector<slam::StampedPose> odometry;
+  std::vector<slam::Inquiry> inquiries;
+  std::vector<slam::StampedPose> ground_truth;  // Empty if ground_truth.csv is absent.
+  std::vector<TagTruth> tag_truth;              // Empty if tags.csv is absent.
+  std::vector<LayoutRect> layout;               // Empty if layout.csv is absent.
+
+  // Robot ids in order of first appearance in odometry.
+  std::vector<std::string> Robots() const;
+  // The robot's odometry / ground truth as a trajectory (empty if none).
+  slam::Trajectory OdometryOf(const std::string& robot) const;
+  slam::Trajectory GroundTruthOf(const std::string& robot) const;
+  // The robot's inquiries in stamp order.
+  std::vector<const slam::Inquiry*> InquiriesOf(const std::string& robot) const;
+  bool has_ground_truth() const { return !ground_truth.empty(); }
+};
+
+// Reads and validates a dataset folder. Errors name file, line and field.
+[[nodiscard]] StatusOr<Dataset> ReadDataset(const std::filesystem::path& dir);
+// Writes a dataset folder (created if missing); optional files only when non-empty.
+[[nodiscard]] Status WriteDataset(const Dataset& dataset, const std::filesystem::path& dir);
+
+}  // namespace tagfleet::io
+
+#endif  // TAGFLEET_IO_DATASET_H_

@@ -1,0 +1,9 @@
+#!/usr/bin/env bash
+# Installs dependencies, builds, and runs the full test suite (unit, multi-process).
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+build=${TAGFLEET_BUILD_DIR:-$root/build}
+export CYCLONEDDS_URI="file://$root/deploy/cyclonedds/loopback.xml"
+bash "$root/scripts/build.sh"
+cd "$build"
+ctest --output-on-failure -j "${TAGFLEET_JOBS:-$(nproc)}"

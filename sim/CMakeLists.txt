@@ -1,0 +1,1 @@
+tagfleet_library(tagfleet_sim ${CMAKE_CURRENT_SOURCE_DIR} DEPS tagfleet_slam_core tagfleet_io)

@@ -1,0 +1,1 @@
+# Populated as the folder gets code.
