@@ -1,1 +1,16 @@
-# Populated as the folder gets code.
+# Benchmarks: never part of the test suite. Each *_bench.cc becomes build/bin/<name>.
+if(NOT benchmark_FOUND)
+  message(STATUS "Google Benchmark not found: benchmarks are not built")
+  return()
+endif()
+file(GLOB _benches CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cc)
+foreach(_src ${_benches})
+  get_filename_component(_name ${_src} NAME_WE)
+  add_executable(${_name} ${_src})
+  target_link_libraries(${_name} PRIVATE tagfleet_slam tagfleet_io tagfleet_sim benchmark::benchmark)
+  foreach(_lib tagfleet_fingerprint_db tagfleet_proto)
+    if(TARGET ${_lib})
+      target_link_libraries(${_name} PRIVATE ${_lib})
+    endif()
+  endforeach()
+endforeach()
