@@ -25,7 +25,7 @@ inline Fingerprint RandomFingerprint(std::mt19937& rng, size_t num_antennas, Tag
                                      double p_empty = 0.1, int max_tags = 8, int max_count = 6) {
   std::bernoulli_distribution empty(p_empty);
   std::uniform_int_distribution<int> num_tags(1, max_tags);
-  std::uniform_int_distribution<uint32_t> count(1, max_count);
+  std::uniform_int_distribution<uint32_t> count(1, static_cast<uint32_t>(max_count));
   std::vector<TagIndex> tags(universe);
   std::iota(tags.begin(), tags.end(), TagIndex{0});
   Fingerprint f;
@@ -34,7 +34,7 @@ inline Fingerprint RandomFingerprint(std::mt19937& rng, size_t num_antennas, Tag
     if (empty(rng)) continue;
     std::shuffle(tags.begin(), tags.end(), rng);
     const int k = std::min<int>(num_tags(rng), static_cast<int>(universe));
-    for (int i = 0; i < k; ++i) counts.push_back({tags[i], count(rng)});
+    for (size_t i = 0; i < static_cast<size_t>(k); ++i) counts.push_back({tags[i], count(rng)});
     Canonicalize(counts);
   }
   return f;
