@@ -1,0 +1,196 @@
+#include "io/calibration_file.h"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "proto/calibration.pb.h"
+
+namespace tagfleet::io {
+namespace {
+
+// The file starts with these 8 bytes, then the serialized CalibrationFile message, so that a
+// stray file is told apart from a calibration before protobuf parses it.
+constexpr char kMagic[8] = {'T', 'F', 'C', 'A', 'L', 'I', 'B', '\n'};
+
+calib::Measure ToProto(slam::SimilarityMeasure m) {
+  switch (m) {
+    case slam::SimilarityMeasure::kSingle:
+      return calib::MEASURE_SINGLE;
+    case slam::SimilarityMeasure::kSeq:
+      return calib::MEASURE_SEQ;
+    case slam::SimilarityMeasure::kTerm:
+      return calib::MEASURE_TERM;
+  }
+  return calib::MEASURE_UNSPECIFIED;
+}
+
+void ToProto(const Eigen::Matrix3d& m, calib::Matrix3* out) {
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) out->add_values(m(r, c));
+}
+
+bool AllFinite(const google::protobuf::RepeatedField<double>& v) {
+  for (double x : v)
+    if (!std::isfinite(x)) return false;
+  return true;
+}
+
+}  // namespace
+
+const CalibrationModel* CalibrationSet::Find(slam::SimilarityMeasure measure,
+                                             double theta_d_m) const {
+  for (const auto& m : models) {
+    if (m.measure == measure && std::abs(m.theta_d_m - theta_d_m) < 1e-3) return &m;
+  }
+  return nullptr;
+}
+
+std::string CalibrationSet::Describe() const {
+  std::ostringstream out;
+  for (size_t i = 0; i < models.size(); ++i) {
+    if (i) out << ", ";
+    out << slam::SimilarityMeasureName(models[i].measure) << "@" << models[i].theta_d_m << "m";
+  }
+  return models.empty() ? "no models" : out.str();
+}
+
+Status WriteCalibrationFile(const CalibrationSet& set, const std::filesystem::path& path) {
+  calib::CalibrationFile file;
+  file.set_format_version(kCalibrationFormatVersion);
+  file.set_created_by("tagfleet calibrate");
+  file.set_training_dataset(set.training_dataset);
+  file.set_min_inquiries_per_m(set.min_inquiries_per_m);
+  auto* mn = file.mutable_motion_noise();
+  mn->set_forward_var_per_m(set.motion_noise.forward_var_per_m);
+  mn->set_lateral_var_per_m(set.motion_noise.lateral_var_per_m);
+  mn->set_heading_var_per_rad(set.motion_noise.heading_var_per_rad);
+  mn->set_heading_var_per_m(set.motion_noise.heading_var_per_m);
+  mn->set_min_sigma_m(set.motion_noise.min_sigma_m);
+  mn->set_min_sigma_rad(set.motion_noise.min_sigma_rad);
+  for (const auto& m : set.models) {
+    auto* pm = file.add_models();
+    pm->set_measure(ToProto(m.measure));
+    pm->set_theta_d_m(m.theta_d_m);
+    pm->set_bin_width(m.bin_width);
+    pm->set_min_pairs_per_bin(m.min_pairs_per_bin);
+    pm->set_min_sigma_m(m.calibration.min_sigma_m());
+    pm->set_min_sigma_rad(m.calibration.min_sigma_rad());
+    pm->set_num_fingerprints(m.num_fingerprints);
+    pm->set_num_pairs(m.num_pairs);
+    pm->set_exclusion_m(m.exclusion_m);
+    for (const auto& b : m.calibration.bins()) {
+      auto* pb = pm->add_bins();
+      pb->set_lo(b.lo);
+      pb->set_hi(b.hi);
+      pb->set_count(b.count);
+      pb->set_pooled_count(b.pooled_count);
+      pb->set_usable(b.usable);
+      pb->set_merged(b.merged);
+      pb->set_pooled_lo(b.pooled_lo);
+      pb->set_pooled_hi(b.pooled_hi);
+      for (int i = 0; i < 3; ++i) pb->add_mean(b.mean[i]);
+      ToProto(b.second_moment, pb->mutable_second_moment());
+    }
+  }
+  std::string bytes;
+  if (!file.SerializeToString(&bytes)) return InternalError("cannot serialize calibration");
+  // Written beside the target and renamed, so a crash never leaves a half-written file.
+  const std::filesystem::path tmp = path.string() + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) return UnavailableError("cannot create " + tmp.string());
+    out.write(kMagic, sizeof(kMagic));
+    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    out.flush();
+    if (!out) return UnavailableError("cannot write " + tmp.string());
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) return UnavailableError("cannot rename " + tmp.string() + ": " + ec.message());
+  return Status::Ok();
+}
+
+StatusOr<CalibrationSet> ReadCalibrationFile(const std::filesystem::path& path) {
+  const std::string where = path.string();
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return NotFoundError(where + ": cannot open calibration file");
+  std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (data.size() < sizeof(kMagic) || data.compare(0, sizeof(kMagic), kMagic, sizeof(kMagic)) != 0)
+    return InvalidArgumentError(where + ": not a tagfleet calibration file (bad magic)");
+  calib::CalibrationFile file;
+  if (!file.ParseFromArray(data.data() + sizeof(kMagic),
+                           static_cast<int>(data.size() - sizeof(kMagic))))
+    return DataLossError(where + ": calibration file is corrupt (protobuf parse failed)");
+  if (file.format_version() > kCalibrationFormatVersion)
+    return InvalidArgumentError(where + ": written by a newer tagfleet (format " +
+                                std::to_string(file.format_version()) + " > " +
+                                std::to_string(kCalibrationFormatVersion) + ")");
+  if (file.format_version() == 0) return DataLossError(where + ": format_version missing");
+
+  CalibrationSet set;
+  set.training_dataset = file.training_dataset();
+  set.min_inquiries_per_m = file.min_inquiries_per_m();
+  if (file.has_motion_noise()) {
+    const auto& mn = file.motion_noise();
+    set.motion_noise.forward_var_per_m = mn.forward_var_per_m();
+    set.motion_noise.lateral_var_per_m = mn.lateral_var_per_m();
+    set.motion_noise.heading_var_per_rad = mn.heading_var_per_rad();
+    set.motion_noise.heading_var_per_m = mn.heading_var_per_m();
+    set.motion_noise.min_sigma_m = mn.min_sigma_m();
+    set.motion_noise.min_sigma_rad = mn.min_sigma_rad();
+  }
+  for (int mi = 0; mi < file.models_size(); ++mi) {
+    const auto& pm = file.models(mi);
+    const std::string model_where = where + ": model " + std::to_string(mi);
+    CalibrationModel m;
+    switch (pm.measure()) {
+      case calib::MEASURE_SINGLE:
+        m.measure = slam::SimilarityMeasure::kSingle;
+        break;
+      case calib::MEASURE_SEQ:
+        m.measure = slam::SimilarityMeasure::kSeq;
+        break;
+      case calib::MEASURE_TERM:
+        m.measure = slam::SimilarityMeasure::kTerm;
+        break;
+      default:
+        return DataLossError(model_where + ": unknown measure " + std::to_string(pm.measure()));
+    }
+    m.theta_d_m = pm.theta_d_m();
+    m.bin_width = pm.bin_width();
+    m.min_pairs_per_bin = pm.min_pairs_per_bin();
+    m.num_fingerprints = pm.num_fingerprints();
+    m.num_pairs = pm.num_pairs();
+    m.exclusion_m = pm.exclusion_m();
+    if (!(m.theta_d_m > 0.0) || !(m.bin_width > 0.0 && m.bin_width <= 1.0))
+      return DataLossError(model_where + ": theta_d_m or bin_width out of range");
+    std::vector<slam::CalibrationBin> bins;
+    for (int bi = 0; bi < pm.bins_size(); ++bi) {
+      const auto& pb = pm.bins(bi);
+      if (pb.mean_size() != 3 || pb.second_moment().values_size() != 9 || !AllFinite(pb.mean()) ||
+          !AllFinite(pb.second_moment().values()))
+        return DataLossError(model_where + ": bin " + std::to_string(bi) +
+                             " has a malformed mean or second moment");
+      slam::CalibrationBin b;
+      b.lo = pb.lo();
+      b.hi = pb.hi();
+      b.count = pb.count();
+      b.pooled_count = pb.pooled_count();
+      b.usable = pb.usable();
+      b.merged = pb.merged();
+      b.pooled_lo = pb.pooled_lo();
+      b.pooled_hi = pb.pooled_hi();
+      for (int i = 0; i < 3; ++i) b.mean[i] = pb.mean(i);
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) b.second_moment(r, c) = pb.second_moment().values(3 * r + c);
+      bins.push_back(b);
+    }
+    m.calibration =
+        slam::SimilarityCalibration(std::move(bins), pm.min_sigma_m(), pm.min_sigma_rad());
+    set.models.push_back(std::move(m));
+  }
+  return set;
+}
+
+}  // namespace tagfleet::io

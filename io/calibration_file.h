@@ -1,0 +1,50 @@
+#ifndef TAGFLEET_IO_CALIBRATION_FILE_H_
+#define TAGFLEET_IO_CALIBRATION_FILE_H_
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "common/status.h"
+#include "slam/loop_closure/motion_model.h"
+#include "slam/loop_closure/similarity_calibration.h"
+#include "slam/similarity/similarity_measure.h"
+
+namespace tagfleet::io {
+
+// Format version written by this build; files with a newer one are refused.
+inline constexpr uint32_t kCalibrationFormatVersion = 1;
+
+// One calibrated loop-closure model: a measure at one window distance theta_D.
+struct CalibrationModel {
+  slam::SimilarityMeasure measure = slam::SimilarityMeasure::kSeq;
+  double theta_d_m = 1.0;
+  double bin_width = 0.1;
+  int64_t min_pairs_per_bin = 0;
+  int64_t num_fingerprints = 0;
+  int64_t num_pairs = 0;
+  double exclusion_m = 0.0;
+  slam::SimilarityCalibration calibration;
+};
+
+// Everything `tagfleet calibrate` learns from a training dataset.
+struct CalibrationSet {
+  std::string training_dataset;
+  double min_inquiries_per_m = 3.0;
+  slam::MotionNoiseModel motion_noise;  // `relaxation` is a run-time option, not stored.
+  std::vector<CalibrationModel> models;
+
+  // The model for (measure, theta_d_m), or nullptr; theta_D matches to 1 mm.
+  const CalibrationModel* Find(slam::SimilarityMeasure measure, double theta_d_m) const;
+  // "seq@1, seq@2, term@3"-style list of what the file holds, for error messages.
+  std::string Describe() const;
+};
+
+[[nodiscard]] Status WriteCalibrationFile(const CalibrationSet& set,
+                                          const std::filesystem::path& path);
+[[nodiscard]] StatusOr<CalibrationSet> ReadCalibrationFile(const std::filesystem::path& path);
+
+}  // namespace tagfleet::io
+
+#endif  // TAGFLEET_IO_CALIBRATION_FILE_H_

@@ -1,0 +1,89 @@
+#include "io/calibration_file.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+namespace tagfleet::io {
+namespace {
+
+std::filesystem::path TempPath(const std::string& name) {
+  auto dir = std::filesystem::temp_directory_path() /
+             ("tagfleet_calib_test_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  return dir / name;
+}
+
+CalibrationSet MakeSet() {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(0.0, 1.0), d(-1.0, 1.0);
+  slam::CalibrationAccumulator acc(0.1);
+  for (int i = 0; i < 500; ++i) acc.Add(u(rng), Eigen::Vector3d(d(rng), d(rng), d(rng)));
+  slam::CalibrationOptions opt;
+  CalibrationSet set;
+  set.training_dataset = "corridor";
+  set.min_inquiries_per_m = 3.0;
+  set.motion_noise.forward_var_per_m = 0.123;
+  CalibrationModel m;
+  m.measure = slam::SimilarityMeasure::kTerm;
+  m.theta_d_m = 2.0;
+  m.min_pairs_per_bin = opt.min_pairs_per_bin;
+  m.num_pairs = 500;
+  m.calibration = slam::SimilarityCalibration::Fit(acc, opt);
+  set.models.push_back(m);
+  return set;
+}
+
+TEST(CalibrationFileTest, RoundTrip) {
+  const auto path = TempPath("roundtrip.calib");
+  const CalibrationSet set = MakeSet();
+  ASSERT_TRUE(WriteCalibrationFile(set, path).ok());
+  auto read = ReadCalibrationFile(path);
+  ASSERT_TRUE(read.ok()) << read.status().ToString();
+  EXPECT_EQ(read->training_dataset, "corridor");
+  EXPECT_DOUBLE_EQ(read->motion_noise.forward_var_per_m, 0.123);
+  ASSERT_EQ(read->models.size(), 1u);
+  const CalibrationModel* m = read->Find(slam::SimilarityMeasure::kTerm, 2.0);
+  ASSERT_NE(m, nullptr);
+  EXPECT_EQ(read->Find(slam::SimilarityMeasure::kSeq, 2.0), nullptr);
+  ASSERT_EQ(m->calibration.bins().size(), set.models[0].calibration.bins().size());
+  for (size_t i = 0; i < m->calibration.bins().size(); ++i) {
+    const auto& a = m->calibration.bins()[i];
+    const auto& b = set.models[0].calibration.bins()[i];
+    EXPECT_EQ(a.count, b.count);
+    EXPECT_EQ(a.usable, b.usable);
+    EXPECT_EQ(a.second_moment, b.second_moment);
+  }
+  EXPECT_EQ(read->Describe(), "term@2m");
+}
+
+TEST(CalibrationFileTest, RejectsWrongMagicNewerVersionAndMissingFile) {
+  EXPECT_EQ(ReadCalibrationFile(TempPath("missing.calib")).status().code(), StatusCode::kNotFound);
+  const auto junk = TempPath("junk.calib");
+  std::ofstream(junk) << "robot,t,x,y,theta\n";
+  auto r = ReadCalibrationFile(junk);
+  EXPECT_EQ(r.status().code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(r.status().message().find("bad magic"), std::string::npos);
+
+  // A file whose version field says 99: built by hand with the same framing.
+  const auto path = TempPath("future.calib");
+  ASSERT_TRUE(WriteCalibrationFile(MakeSet(), path).ok());
+  std::string bytes;
+  {
+    std::ifstream in(path, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  // Field 1 (format_version, varint) is serialized first: tag 0x08 then the value.
+  ASSERT_EQ(static_cast<unsigned char>(bytes[8]), 0x08);
+  bytes[9] = 99;
+  std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+  r = ReadCalibrationFile(path);
+  EXPECT_EQ(r.status().code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(r.status().message().find("newer tagfleet (format 99 > 1)"), std::string::npos)
+      << r.status().message();
+}
+
+}  // namespace
+}  // namespace tagfleet::io

@@ -1,0 +1,203 @@
+#include "slam/pipeline/mapping_pipeline.h"
+
+#include <Eigen/LU>
+#include <chrono>
+#include <cmath>
+
+#include "slam/similarity/seq_similarity.h"
+#include "slam/similarity/single_similarity.h"
+
+namespace tagfleet::slam {
+
+Status PipelineOptions::Validate() const {
+  if (!(theta_s >= 0.0 && theta_s <= 1.0))
+    return InvalidArgumentError("theta_s must lie in [0, 1], got " + std::to_string(theta_s));
+  if (!(exclusion_m >= 0.0) || !std::isfinite(exclusion_m))
+    return InvalidArgumentError("exclusion_m must be finite and >= 0");
+  if (!(motion.relaxation > 0.0) || !std::isfinite(motion.relaxation))
+    return InvalidArgumentError("motion relaxation must be finite and > 0");
+  TAGFLEET_RETURN_IF_ERROR(combine.Validate());
+  return optimizer.Validate();
+}
+
+StatusOr<std::unique_ptr<MappingPipeline>> MappingPipeline::Create(
+    const PipelineOptions& options, SimilarityCalibration calibration, size_t num_antennas,
+    std::unique_ptr<CandidateIndex> index) {
+  TAGFLEET_RETURN_IF_ERROR(options.Validate());
+  if (calibration.bins().empty()) return InvalidArgumentError("calibration has no bins");
+  auto history = FingerprintHistory::Create(options.combine, num_antennas, std::move(index));
+  if (!history.ok()) return history.status();
+  return std::unique_ptr<MappingPipeline>(
+      new MappingPipeline(options, std::move(calibration), std::move(history).value()));
+}
+
+MappingPipeline::MappingPipeline(const PipelineOptions& options, SimilarityCalibration calibration,
+                                 FingerprintHistory history)
+    : options_(options), calibration_(std::move(calibration)), history_(std::move(history)) {}
+
+MappingPipeline::Robot& MappingPipeline::RobotState(uint32_t id) {
+  if (robots_.size() <= id) robots_.resize(id + 1);
+  return robots_[id];
+}
+
+Status MappingPipeline::AddOdometry(const std::string& robot_name, double stamp_s,
+                                    const Pose2& pose) {
+  if (!std::isfinite(stamp_s) || !std::isfinite(pose.x_m) || !std::isfinite(pose.y_m) ||
+      !std::isfinite(pose.theta_rad))
+    return InvalidArgumentError("odometry of " + robot_name + " is not finite");
+  const uint32_t id = history_.RobotId(robot_name);
+  Robot& robot = RobotState(id);
+  Trajectory& odo = robot.odometry;
+  if (!odo.empty() && stamp_s < odo.stamps_s.back())
+    return InvalidArgumentError("odometry of " + robot_name +
+                                " goes back in time at t=" + std::to_string(stamp_s));
+  if (!odo.empty() && stamp_s == odo.stamps_s.back()) {
+    odo.poses.back() = pose;  // A repeated stamp carries the newer reading.
+  } else {
+    odo.stamps_s.push_back(stamp_s);
+    odo.poses.push_back(pose);
+  }
+  while (!robot.pending.empty() && robot.pending.front().stamp_s <= stamp_s) {
+    Inquiry inquiry = std::move(robot.pending.front());
+    robot.pending.pop_front();
+    TAGFLEET_RETURN_IF_ERROR(ProcessInquiry(id, inquiry));
+  }
+  return Status::Ok();
+}
+
+Status MappingPipeline::AddInquiry(const Inquiry& inquiry) {
+  if (inquiry.fingerprint.num_antennas() != history_.num_antennas())
+    return InvalidArgumentError("inquiry of " + inquiry.robot +
+                                " at t=" + std::to_string(inquiry.stamp_s) + " has " +
+                                std::to_string(inquiry.fingerprint.num_antennas()) +
+                                " antennas, expected " + std::to_string(history_.num_antennas()));
+  if (!std::isfinite(inquiry.stamp_s))
+    return InvalidArgumentError("inquiry of " + inquiry.robot + " has a non-finite stamp");
+  const uint32_t id = history_.RobotId(inquiry.robot);
+  Robot& robot = RobotState(id);
+  const auto& nodes = history_.nodes(id);
+  const double last_stamp = !robot.pending.empty() ? robot.pending.back().stamp_s
+                            : !nodes.empty()       ? nodes.back().stamp_s
+                                                   : -INFINITY;
+  if (inquiry.stamp_s < last_stamp)
+    return InvalidArgumentError("inquiries of " + inquiry.robot +
+                                " go back in time at t=" + std::to_string(inquiry.stamp_s));
+  if (robot.pending.empty() && !robot.odometry.empty() &&
+      inquiry.stamp_s <= robot.odometry.stamps_s.back()) {
+    return ProcessInquiry(id, inquiry);
+  }
+  robot.pending.push_back(inquiry);
+  return Status::Ok();
+}
+
+Status MappingPipeline::Flush() {
+  for (uint32_t id = 0; id < robots_.size(); ++id) {
+    Robot& robot = robots_[id];
+    if (robot.odometry.empty()) {
+      if (!robot.pending.empty())
+        return FailedPreconditionError("robot " + history_.robots()[id] + " has " +
+                                       std::to_string(robot.pending.size()) +
+                                       " inquiries but no odometry");
+      continue;
+    }
+    while (!robot.pending.empty()) {
+      Inquiry inquiry = std::move(robot.pending.front());
+      robot.pending.pop_front();
+      TAGFLEET_RETURN_IF_ERROR(ProcessInquiry(id, inquiry));
+    }
+  }
+  return Status::Ok();
+}
+
+Status MappingPipeline::ProcessInquiry(uint32_t robot_id, const Inquiry& inquiry) {
+  Robot& robot = RobotState(robot_id);
+  const Pose2 odom = robot.odometry.At(inquiry.stamp_s);
+  auto key = history_.Add(robot_id, inquiry, odom);
+  if (!key.ok()) return key.status();
+  const auto& nodes = history_.nodes(robot_id);
+
+  Pose2 initial = odom;
+  Pose2 delta;
+  if (key->index > 0) {
+    delta = nodes[key->index - 1].odom.Between(odom);
+    // New nodes continue from the corrected estimate, so online solves start near the optimum.
+    initial = graph_.node(robot.graph_ids.back()).estimate * delta;
+  }
+  auto added = graph_.AddNode(*key, initial);
+  if (!added.ok()) return added.status();
+  robot.graph_ids.push_back(*added);
+  if (key->index > 0) {
+    const Eigen::Matrix3d cov = OdometryCovariance(delta, options_.motion);
+    TAGFLEET_RETURN_IF_ERROR(graph_.AddEdge(EdgeKind::kOdometry, NodeKey{robot_id, key->index - 1},
+                                            *key, delta, cov.inverse()));
+  }
+  ++stats_.inquiries;
+  if (nodes.back().combined) {
+    ++stats_.combined;
+    TAGFLEET_RETURN_IF_ERROR(DetectLoopClosure(*key));
+    history_.MakeCandidate(*key);
+  }
+  return Status::Ok();
+}
+
+Status MappingPipeline::DetectLoopClosure(const NodeKey& query_key) {
+  const auto start = std::chrono::steady_clock::now();
+  const auto best = history_.BestMatch(query_key, options_.measure, options_.exclusion_m,
+                                       &stats_.candidates_scored);
+  stats_.detection_seconds.push_back(
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  if (!best || best->similarity < options_.theta_s) {
+    ++stats_.below_threshold;
+    return Status::Ok();
+  }
+  const auto cov = calibration_.CovarianceFor(best->similarity);
+  if (!cov) {
+    ++stats_.unusable_bin;
+    return Status::Ok();
+  }
+  TAGFLEET_RETURN_IF_ERROR(graph_.AddEdge(EdgeKind::kLoopClosure, best->key, query_key,
+                                          Pose2::Identity(), cov->inverse()));
+  LoopClosureRecord rec;
+  rec.query = query_key;
+  rec.match = best->key;
+  rec.query_stamp_s = history_.node(query_key).stamp_s;
+  rec.match_stamp_s = history_.node(best->key).stamp_s;
+  rec.similarity = best->similarity;
+  rec.bin = calibration_.BinOf(best->similarity);
+  closures_.push_back(rec);
+  ++stats_.loop_closures;
+  return Status::Ok();
+}
+
+StatusOr<OptimizerSummary> MappingPipeline::Optimize() {
+  return slam::Optimize(graph_, options_.optimizer);
+}
+
+std::vector<StampedPose> MappingPipeline::Estimates(const std::string& robot) const {
+  std::vector<StampedPose> out;
+  auto id = RobotIndex(robot);
+  if (!id || *id >= robots_.size()) return out;
+  const auto& nodes = history_.nodes(*id);
+  for (size_t i = 0; i < nodes.size(); ++i)
+    out.push_back({robot, nodes[i].stamp_s, graph_.node(robots_[*id].graph_ids[i]).estimate});
+  return out;
+}
+
+std::vector<StampedPose> MappingPipeline::OdometryAtNodes(const std::string& robot) const {
+  std::vector<StampedPose> out;
+  auto id = RobotIndex(robot);
+  if (!id) return out;
+  for (const auto& n : history_.nodes(*id)) out.push_back({robot, n.stamp_s, n.odom});
+  return out;
+}
+
+bool MappingPipeline::SameFrame(const std::string& a, const std::string& b) const {
+  auto ia = RobotIndex(a), ib = RobotIndex(b);
+  if (!ia || !ib || *ia >= robots_.size() || *ib >= robots_.size() ||
+      robots_[*ia].graph_ids.empty() || robots_[*ib].graph_ids.empty())
+    return false;
+  return graph_.ComponentOf(robots_[*ia].graph_ids.front()) ==
+         graph_.ComponentOf(robots_[*ib].graph_ids.front());
+}
+
+}  // namespace tagfleet::slam

@@ -1,0 +1,131 @@
+#ifndef TAGFLEET_SLAM_PIPELINE_MAPPING_PIPELINE_H_
+#define TAGFLEET_SLAM_PIPELINE_MAPPING_PIPELINE_H_
+
+#include <cstdint>
+#include <deque>
+#include <memory>
+#include <optional>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "common/status.h"
+#include "slam/core/fingerprint.h"
+#include "slam/core/odometry.h"
+#include "slam/graph/optimizer.h"
+#include "slam/graph/pose_graph.h"
+#include "slam/loop_closure/motion_model.h"
+#include "slam/loop_closure/similarity_calibration.h"
+#include "slam/pipeline/candidate_index.h"
+#include "slam/pipeline/fingerprint_history.h"
+#include "slam/similarity/combined_fingerprint_builder.h"
+#include "slam/similarity/similarity_measure.h"
+#include "slam/similarity/term_similarity.h"
+
+namespace tagfleet::slam {
+
+struct PipelineOptions {
+  SimilarityMeasure measure = SimilarityMeasure::kSeq;
+  // ϑ_S: a loop closure is added when the best similarity reaches it (Sect. IV-B).
+  double theta_s = 0.5;
+  // combine.window_distance_m is ϑ_D.
+  CombinedFingerprintOptions combine;
+  // A robot's own fingerprints less than this far back along its odometry path are not
+  // candidates: their windows overlap the query's, or they were taken a moment ago.
+  double exclusion_m = 10.0;
+  MotionNoiseModel motion;
+  OptimizerOptions optimizer;
+
+  [[nodiscard]] Status Validate() const;
+};
+
+// One accepted loop closure: a zero-displacement constraint between two nodes.
+struct LoopClosureRecord {
+  NodeKey query;  // The newer node.
+  NodeKey match;  // The best-scoring earlier node.
+  double query_stamp_s = 0.0;
+  double match_stamp_s = 0.0;
+  double similarity = 0.0;
+  int bin = -1;  // Calibration bin whose covariance the constraint carries.
+};
+
+struct PipelineStats {
+  int64_t inquiries = 0;
+  int64_t combined = 0;  // Combined fingerprints formed (queries made).
+  int64_t candidates_scored = 0;
+  int64_t below_threshold = 0;  // Queries whose best similarity stayed under ϑ_S.
+  int64_t unusable_bin = 0;     // Matches dropped because their calibration bin is unusable.
+  int64_t loop_closures = 0;
+  std::vector<double> detection_seconds;  // Per query: candidates + scoring.
+};
+
+// The method of the paper as one object, used by the offline commands and by the mapper service:
+// nodes at inquiries, odometry edges between consecutive nodes of a robot (motion model, relaxed),
+// combined fingerprints per robot, loop-closure detection against every earlier fingerprint of
+// every robot except the same robot's recent past, zero-displacement constraints with the
+// calibrated covariance of the similarity's bin, and the pose-graph optimiser.
+//
+// Robots are registered by name. Each starts in its own frame (its own connected component) and
+// joins another robot's frame at their first loop closure (see PoseGraph).
+class MappingPipeline {
+ public:
+  // `num_antennas` is the antenna count every fingerprint must have. `index` may be null (an
+  // in-memory inverted index is used).
+  static StatusOr<std::unique_ptr<MappingPipeline>> Create(
+      const PipelineOptions& options, SimilarityCalibration calibration, size_t num_antennas,
+      std::unique_ptr<CandidateIndex> index = nullptr);
+
+  // Odometry of a robot in its own odom frame, in stamp order.
+  [[nodiscard]] Status AddOdometry(const std::string& robot, double stamp_s, const Pose2& pose);
+  // An inquiry in stamp order for its robot. It becomes a node as soon as the robot's odometry
+  // reaches its stamp; until then it waits.
+  [[nodiscard]] Status AddInquiry(const Inquiry& inquiry);
+  // Turns every waiting inquiry into a node, with odometry held at its last sample (end of data).
+  [[nodiscard]] Status Flush();
+
+  [[nodiscard]] StatusOr<OptimizerSummary> Optimize();
+
+  const PoseGraph& graph() const { return graph_; }
+  // Writes a solution computed on a copy of graph() (it may cover a prefix of today's nodes).
+  void ApplySolution(std::span<const Pose2> estimates) { graph_.SetEstimates(estimates); }
+
+  const std::vector<std::string>& robots() const { return history_.robots(); }
+  std::optional<uint32_t> RobotIndex(const std::string& robot) const {
+    return history_.FindRobot(robot);
+  }
+  const FingerprintHistory& history() const { return history_; }
+  // The robot's nodes: stamps and current estimates (map frame of its component).
+  std::vector<StampedPose> Estimates(const std::string& robot) const;
+  // The robot's nodes at their odometry poses (its own frame).
+  std::vector<StampedPose> OdometryAtNodes(const std::string& robot) const;
+  const std::vector<LoopClosureRecord>& loop_closures() const { return closures_; }
+  const PipelineStats& stats() const { return stats_; }
+  const PipelineOptions& options() const { return options_; }
+  // Whether robots a and b share a connected component (one frame).
+  bool SameFrame(const std::string& a, const std::string& b) const;
+
+ private:
+  struct Robot {
+    Trajectory odometry;
+    std::deque<Inquiry> pending;
+    std::vector<size_t> graph_ids;  // Per node of the robot in history_.
+  };
+
+  MappingPipeline(const PipelineOptions& options, SimilarityCalibration calibration,
+                  FingerprintHistory history);
+  Robot& RobotState(uint32_t id);
+  Status ProcessInquiry(uint32_t robot_id, const Inquiry& inquiry);
+  Status DetectLoopClosure(const NodeKey& query);
+
+  PipelineOptions options_;
+  SimilarityCalibration calibration_;
+  FingerprintHistory history_;
+  PoseGraph graph_;
+  std::vector<Robot> robots_;
+  std::vector<LoopClosureRecord> closures_;
+  PipelineStats stats_;
+};
+
+}  // namespace tagfleet::slam
+
+#endif  // TAGFLEET_SLAM_PIPELINE_MAPPING_PIPELINE_H_
