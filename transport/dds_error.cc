@@ -1,0 +1,28 @@
+#include "transport/dds_error.h"
+
+#include <string>
+
+namespace tagfleet::transport {
+
+Status DdsError(dds_return_t rc, std::string_view what) {
+  std::string message = std::string(what) + ": " + dds_strretcode(rc);
+  switch (rc) {
+    case DDS_RETCODE_TIMEOUT:
+    case DDS_RETCODE_OUT_OF_RESOURCES:
+    case DDS_RETCODE_TRY_AGAIN:
+      return UnavailableError(std::move(message));
+    case DDS_RETCODE_BAD_PARAMETER:
+    case DDS_RETCODE_INCONSISTENT_POLICY:
+    case DDS_RETCODE_IMMUTABLE_POLICY:
+      return InvalidArgumentError(std::move(message));
+    case DDS_RETCODE_ALREADY_DELETED:
+    case DDS_RETCODE_PRECONDITION_NOT_MET:
+    case DDS_RETCODE_NOT_ENABLED:
+    case DDS_RETCODE_ILLEGAL_OPERATION:
+      return FailedPreconditionError(std::move(message));
+    default:
+      return InternalError(std::move(message));
+  }
+}
+
+}  // namespace tagfleet::transport

@@ -1,0 +1,39 @@
+#ifndef TAGFLEET_TRANSPORT_ENDPOINT_OPTIONS_H_
+#define TAGFLEET_TRANSPORT_ENDPOINT_OPTIONS_H_
+
+#include <chrono>
+#include <string>
+#include <vector>
+
+#include "slam/core/tag_dictionary.h"
+#include "transport/rejection.h"
+
+namespace tagfleet::transport {
+
+struct PublisherOptions {
+  // DDS partition; publishers and subscribers see each other only within the same one.
+  std::string partition;
+  // InquiryMsg only (required there): turns tag indices into EPCs. Must outlive the publisher;
+  // read during Write.
+  const slam::TagDictionary* dictionary = nullptr;
+};
+
+struct SubscriberOptions {
+  std::string partition;
+  // InquiryMsg only (required there): the antennas this receiver accepts, in the order of the
+  // received fingerprints' count lists; any other antenna name is rejected.
+  std::vector<std::string> known_antennas;
+  // InquiryMsg only (required there): received EPCs are interned here. Must outlive the
+  // subscriber; written during Take.
+  slam::TagDictionary* dictionary = nullptr;
+  // Inventory requests and replies only: when set, samples of other clients are skipped
+  // (neither returned nor counted as rejects), e.g. replies meant for other clients.
+  std::string only_client_id;
+  ValidationLimits limits;
+  // At most one log line per reject reason per interval.
+  std::chrono::milliseconds log_interval{1000};
+};
+
+}  // namespace tagfleet::transport
+
+#endif  // TAGFLEET_TRANSPORT_ENDPOINT_OPTIONS_H_

@@ -1,0 +1,120 @@
+#ifndef TAGFLEET_TRANSPORT_MESSAGES_H_
+#define TAGFLEET_TRANSPORT_MESSAGES_H_
+
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "slam/core/epc.h"
+#include "slam/core/fingerprint.h"
+#include "slam/core/odometry.h"
+#include "slam/core/pose2.h"
+
+// The messages services and agents exchange, as plain C++ values. transport/ converts them to
+// and from the wire types; nothing outside transport/ sees a generated IDL type. Field meanings
+// and units are those of docs/wire-protocol.md.
+namespace tagfleet::transport {
+
+// tagfleet/inquiry. inquiry.fingerprint.antennas[i] holds the reads of antenna_names[i]. On
+// receipt antenna_names is the subscriber's known antenna list (antennas absent from the sample
+// have empty counts) and tag indices are those of the subscriber's dictionary.
+struct InquiryMsg {
+  uint64_t seq = 0;
+  std::vector<std::string> antenna_names;
+  slam::Inquiry inquiry;  // robot, stamp_s, fingerprint
+
+  const std::string& robot() const { return inquiry.robot; }
+  bool operator==(const InquiryMsg&) const = default;
+};
+
+// tagfleet/odometry
+struct OdometryMsg {
+  std::string robot;
+  uint64_t seq = 0;
+  double stamp_s = 0.0;
+  slam::Pose2 pose;  // odom frame
+};
+
+// tagfleet/ack
+struct AckMsg {
+  std::string robot;
+  uint64_t incarnation = 0;  // mapper start; never 0 on the wire
+  uint64_t inquiry_watermark = 0;
+  uint64_t odometry_watermark = 0;
+  bool operator==(const AckMsg&) const = default;
+};
+
+// tagfleet/trajectory: corrected poses in the map frame.
+struct TrajectoryMsg {
+  std::string robot;
+  uint64_t graph_version = 0;
+  double latest_stamp_s = 0.0;
+  slam::Pose2 latest_pose;
+  slam::Trajectory nodes;  // may be empty: latest pose only
+};
+
+// tagfleet/tag_map, and the results of an inventory reply.
+struct TagMapEntryMsg {
+  slam::Epc epc;
+  double x_m = 0.0;
+  double y_m = 0.0;
+  double cov_xx_m2 = 0.0;
+  double cov_xy_m2 = 0.0;
+  double cov_yy_m2 = 0.0;
+  uint32_t n_reads = 0;
+  double last_seen_s = 0.0;
+  std::string last_robot;
+  uint64_t map_version = 0;
+  bool operator==(const TagMapEntryMsg&) const = default;
+};
+
+enum class QueryKind { kWhere, kNear, kBox };
+
+// tagfleet/inventory/request. Only the fields of `kind` are meaningful.
+struct InventoryRequestMsg {
+  std::string client_id;
+  uint64_t request_id = 0;
+  QueryKind kind = QueryKind::kWhere;
+  slam::Epc epc;     // kWhere
+  double x_m = 0.0;  // kNear
+  double y_m = 0.0;
+  double radius_m = 0.0;
+  double x0_m = 0.0;  // kBox
+  double y0_m = 0.0;
+  double x1_m = 0.0;
+  double y1_m = 0.0;
+  uint32_t limit = 100;
+  bool operator==(const InventoryRequestMsg&) const = default;
+};
+
+enum class ReplyStatus { kOk, kNotFound, kInvalidArgument, kUnavailable, kInternal };
+
+// tagfleet/inventory/reply
+struct InventoryReplyMsg {
+  std::string client_id;
+  uint64_t request_id = 0;
+  ReplyStatus status = ReplyStatus::kOk;
+  std::string message;
+  uint64_t map_version = 0;
+  std::vector<TagMapEntryMsg> results;
+  bool operator==(const InventoryReplyMsg&) const = default;
+};
+
+enum class NodeKind { kAgent, kMapper, kInventory, kTool };
+enum class NodeState { kStarting, kRunning, kDegraded, kStopping };
+
+// tagfleet/status: heartbeat of one agent or service.
+struct StatusMsg {
+  std::string node;
+  NodeKind kind = NodeKind::kAgent;
+  NodeState state = NodeState::kStarting;
+  double stamp_s = 0.0;
+  std::string detail;
+  std::vector<std::pair<std::string, uint64_t>> counters;
+  bool operator==(const StatusMsg&) const = default;
+};
+
+}  // namespace tagfleet::transport
+
+#endif  // TAGFLEET_TRANSPORT_MESSAGES_H_

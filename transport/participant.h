@@ -1,0 +1,27 @@
+#ifndef TAGFLEET_TRANSPORT_PARTICIPANT_H_
+#define TAGFLEET_TRANSPORT_PARTICIPANT_H_
+
+#include <dds/dds.h>
+
+#include "common/status.h"
+#include "transport/dds_entity.h"
+
+namespace tagfleet::transport {
+
+// A DDS domain participant; every topic, reader, writer and waitset of a process hangs off one.
+// Cyclone reads its configuration from CYCLONEDDS_URI (deploy/cyclonedds/*.xml); without it
+// Cyclone multicasts on the first interface, so Create logs a warning when it is unset.
+class Participant {
+ public:
+  [[nodiscard]] static StatusOr<Participant> Create(dds_domainid_t domain_id = DDS_DOMAIN_DEFAULT);
+
+  dds_entity_t handle() const { return entity_.get(); }
+
+ private:
+  explicit Participant(DdsEntity entity) : entity_(std::move(entity)) {}
+  DdsEntity entity_;
+};
+
+}  // namespace tagfleet::transport
+
+#endif  // TAGFLEET_TRANSPORT_PARTICIPANT_H_

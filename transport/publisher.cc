@@ -1,0 +1,50 @@
+#include "transport/publisher.h"
+
+#include <fmt/format.h>
+
+#include "transport/codecs.h"
+
+namespace tagfleet::transport {
+
+template <typename Msg>
+StatusOr<Publisher<Msg>> Publisher<Msg>::Create(const Participant& participant,
+                                                PublisherOptions options) {
+  using C = Codec<Msg>;
+  if constexpr (std::is_same_v<Msg, InquiryMsg>) {
+    if (options.dictionary == nullptr) {
+      return InvalidArgumentError("an inquiry publisher needs PublisherOptions::dictionary");
+    }
+  }
+  StatusOr<WriterEndpoint> endpoint =
+      WriterEndpoint::Create(participant, C::Descriptor(), C::kTopic, C::Qos(), options.partition);
+  if (!endpoint.ok()) return endpoint.status();
+  return Publisher(std::move(*endpoint), std::move(options));
+}
+
+template <typename Msg>
+Status Publisher<Msg>::Write(const Msg& msg) {
+  using C = Codec<Msg>;
+  typename C::Holder holder;
+  TAGFLEET_RETURN_IF_ERROR(C::Encode(msg, options_, &holder).WithContext(endpoint_.topic_name()));
+  if (CheckResult rejection = C::Check(holder.sample, nullptr, ValidationLimits{})) {
+    return InvalidArgumentError(
+        fmt::format("{}: receivers would drop this message: {} ({})", endpoint_.topic_name(),
+                    RejectReasonName(rejection->reason), rejection->detail));
+  }
+  TAGFLEET_RETURN_IF_ERROR(endpoint_.WriteRaw(&holder.sample));
+  if constexpr (C::kUnregisterAfterWrite) {
+    TAGFLEET_RETURN_IF_ERROR(endpoint_.UnregisterRaw(&holder.sample));
+  }
+  return Status::Ok();
+}
+
+template class Publisher<InquiryMsg>;
+template class Publisher<OdometryMsg>;
+template class Publisher<AckMsg>;
+template class Publisher<TrajectoryMsg>;
+template class Publisher<TagMapEntryMsg>;
+template class Publisher<InventoryRequestMsg>;
+template class Publisher<InventoryReplyMsg>;
+template class Publisher<StatusMsg>;
+
+}  // namespace tagfleet::transport

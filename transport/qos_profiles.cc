@@ -1,0 +1,31 @@
+#include "transport/qos_profiles.h"
+
+#include <string>
+
+namespace tagfleet::transport {
+
+QosPtr MakeQos(const QosProfile& profile, std::string_view partition) {
+  QosPtr qos(dds_create_qos());
+  dds_qset_reliability(qos.get(), DDS_RELIABILITY_RELIABLE,
+                       DDS_MSECS(profile.max_blocking_time_ms));
+  dds_qset_durability(qos.get(), profile.durability == Durability::kTransientLocal
+                                     ? DDS_DURABILITY_TRANSIENT_LOCAL
+                                     : DDS_DURABILITY_VOLATILE);
+  if (profile.history == History::kKeepAll) {
+    dds_qset_history(qos.get(), DDS_HISTORY_KEEP_ALL, DDS_LENGTH_UNLIMITED);
+  } else {
+    dds_qset_history(qos.get(), DDS_HISTORY_KEEP_LAST, profile.depth);
+  }
+  dds_qset_resource_limits(qos.get(), profile.max_samples, profile.max_instances,
+                           profile.max_samples_per_instance);
+  // Stated although it is Cyclone's default: request/reply writers unregister each key after
+  // writing it, and the implied dispose lets readers free the instance once it is taken.
+  dds_qset_writer_data_lifecycle(qos.get(), true);
+  if (!partition.empty()) {
+    const std::string name(partition);
+    dds_qset_partition1(qos.get(), name.c_str());
+  }
+  return qos;
+}
+
+}  // namespace tagfleet::transport

@@ -1,0 +1,121 @@
+#include "transport/subscriber.h"
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <string>
+
+#include "transport/codecs.h"
+
+namespace tagfleet::transport {
+namespace {
+
+// A source id as it may be printed: ids that break the syntax are what bad samples carry.
+std::string Printable(std::string_view source) {
+  constexpr size_t kMaxShown = 64;
+  std::string out;
+  for (char c : source.substr(0, kMaxShown)) {
+    const auto u = static_cast<unsigned char>(c);
+    out.push_back(u >= 0x20 && u < 0x7f ? c : '?');
+  }
+  if (source.size() > kMaxShown) out += "...";
+  return out;
+}
+
+Status CheckInquiryOptions(const SubscriberOptions& options) {
+  if (options.dictionary == nullptr) {
+    return InvalidArgumentError("an inquiry subscriber needs SubscriberOptions::dictionary");
+  }
+  if (options.known_antennas.empty()) {
+    return InvalidArgumentError("an inquiry subscriber needs SubscriberOptions::known_antennas");
+  }
+  for (size_t i = 0; i < options.known_antennas.size(); ++i) {
+    const std::string& name = options.known_antennas[i];
+    if (!IsValidId(name, tagfleet_wire_ANTENNA_NAME_MAX_LENGTH)) {
+      return InvalidArgumentError(fmt::format("antenna name '{}' is not valid", name));
+    }
+    if (std::find(options.known_antennas.begin(), options.known_antennas.begin() + i, name) !=
+        options.known_antennas.begin() + i) {
+      return InvalidArgumentError(fmt::format("antenna name '{}' listed twice", name));
+    }
+  }
+  return Status::Ok();
+}
+
+}  // namespace
+
+template <typename Msg>
+StatusOr<Subscriber<Msg>> Subscriber<Msg>::Create(const Participant& participant,
+                                                  SubscriberOptions options) {
+  using C = Codec<Msg>;
+  if constexpr (std::is_same_v<Msg, InquiryMsg>) {
+    TAGFLEET_RETURN_IF_ERROR(CheckInquiryOptions(options));
+  }
+  StatusOr<ReaderEndpoint> endpoint =
+      ReaderEndpoint::Create(participant, C::Descriptor(), C::kTopic, C::Qos(), options.partition);
+  if (!endpoint.ok()) return endpoint.status();
+  return Subscriber(std::move(*endpoint), std::make_unique<ReceiveState>(std::move(options)));
+}
+
+template <typename Msg>
+StatusOr<std::vector<Msg>> Subscriber<Msg>::Take(size_t max_samples) {
+  using C = Codec<Msg>;
+  using Wire = typename C::Wire;
+  ReceiveState& state = *state_;
+  const std::string& topic = endpoint_.topic_name();
+  std::vector<Msg> out;
+
+  auto drop = [&](std::string_view source, const Rejection& rejection) {
+    state.rejects.Add(rejection.reason);
+    // A resend after a reconnect is expected traffic, not a fault of the sender.
+    const auto level =
+        rejection.reason == RejectReason::kStaleSeq ? spdlog::level::debug : spdlog::level::warn;
+    state.log.Log(static_cast<uint64_t>(rejection.reason), level,
+                  "{}: dropped a sample from '{}': {} ({})", topic, Printable(source),
+                  RejectReasonName(rejection.reason), rejection.detail);
+  };
+
+  StatusOr<size_t> taken =
+      endpoint_.TakeRaw(max_samples, [&](const void* raw, const dds_sample_info_t& info) {
+        if (!info.valid_data) return;
+        const Wire& wire = *static_cast<const Wire*>(raw);
+        if constexpr (kHasClientId<Msg>) {
+          if (!state.options.only_client_id.empty() &&
+              WireString(wire.client_id) != state.options.only_client_id) {
+            return;
+          }
+        }
+        const std::string_view source = C::Source(wire);
+        CheckResult rejection = C::Check(wire, &state.options.known_antennas, state.options.limits);
+        if (!rejection && C::kSequenced) {
+          rejection = state.sequences.Check(source, C::Seq(wire), C::Stamp(wire));
+        }
+        if (rejection) {
+          drop(source, *rejection);
+          return;
+        }
+        StatusOr<Msg> msg = C::Decode(wire, state.options);
+        if (!msg.ok()) {
+          // Check passed, so this is a gap between validation.cc and conversions.cc.
+          drop(source, Rejection{RejectReason::kOutOfRange, msg.status().message()});
+          return;
+        }
+        if (C::kSequenced) state.sequences.Accept(source, C::Seq(wire), C::Stamp(wire));
+        state.accepted.fetch_add(1, std::memory_order_relaxed);
+        out.push_back(std::move(*msg));
+      });
+  if (!taken.ok()) return taken.status();
+  return out;
+}
+
+template class Subscriber<InquiryMsg>;
+template class Subscriber<OdometryMsg>;
+template class Subscriber<AckMsg>;
+template class Subscriber<TrajectoryMsg>;
+template class Subscriber<TagMapEntryMsg>;
+template class Subscriber<InventoryRequestMsg>;
+template class Subscriber<InventoryReplyMsg>;
+template class Subscriber<StatusMsg>;
+
+}  // namespace tagfleet::transport

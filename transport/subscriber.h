@@ -1,0 +1,96 @@
+#ifndef TAGFLEET_TRANSPORT_SUBSCRIBER_H_
+#define TAGFLEET_TRANSPORT_SUBSCRIBER_H_
+
+#include <dds/dds.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <string_view>
+#include <vector>
+
+#include "common/status.h"
+#include "transport/endpoint_options.h"
+#include "transport/messages.h"
+#include "transport/participant.h"
+#include "transport/rate_limited_log.h"
+#include "transport/rejection.h"
+#include "transport/sequence_tracker.h"
+#include "transport/typed_reader.h"
+
+namespace tagfleet::transport {
+
+// What a subscriber remembers between takes. Behind a pointer so that the subscriber stays
+// movable while the counters stay put for threads that read them.
+struct ReceiveState {
+  explicit ReceiveState(SubscriberOptions o)
+      : options(std::move(o)),
+        sequences(options.limits.max_tracked_sources),
+        log(options.log_interval) {}
+
+  SubscriberOptions options;
+  SequenceTracker sequences;
+  RejectCounters rejects;
+  std::atomic<uint64_t> accepted{0};
+  RateLimitedLog log;
+};
+
+// Receives one message type of messages.h from its topic with the topic's QoS, and validates
+// every sample: a sample that breaks a rule of docs/wire-protocol.md is dropped, counted per
+// reason and logged at most once per reason per log_interval; it never reaches the caller.
+// Instantiated for the same types as Publisher. Take is for one thread; rejects() and
+// accepted() may be read from any.
+template <typename Msg>
+class Subscriber {
+ public:
+  // InquiryMsg needs options.known_antennas (valid, distinct names) and options.dictionary.
+  [[nodiscard]] static StatusOr<Subscriber> Create(const Participant& participant,
+                                                   SubscriberOptions options = {});
+
+  // Takes up to `max_samples` samples and returns the valid ones in reception order; does not
+  // block. Instance state changes without data (a writer went away) are skipped.
+  [[nodiscard]] StatusOr<std::vector<Msg>> Take(size_t max_samples = 256);
+
+  // Blocks until a sample is waiting or the timeout passes; true if one is waiting.
+  [[nodiscard]] StatusOr<bool> WaitForData(std::chrono::milliseconds timeout) const {
+    return endpoint_.WaitForData(timeout);
+  }
+  [[nodiscard]] StatusOr<uint32_t> MatchedPublishers() const { return endpoint_.MatchedWriters(); }
+  [[nodiscard]] Status WaitForPublishers(uint32_t count, std::chrono::milliseconds timeout) const {
+    return endpoint_.WaitForWriters(count, timeout);
+  }
+
+  // Inquiry and odometry: sets the last accepted seq and stamp of `robot`, e.g. from the
+  // mapper's log after a restart, so that resends at or below it come out as kStaleSeq drops
+  // instead of duplicates. Other topics ignore it.
+  void SeedSequence(std::string_view robot, uint64_t seq, double stamp_s) {
+    state_->sequences.Accept(robot, seq, stamp_s);
+  }
+
+  const RejectCounters& rejects() const { return state_->rejects; }
+  uint64_t accepted() const { return state_->accepted.load(std::memory_order_relaxed); }
+  // For WaitSet::Attach.
+  dds_entity_t read_condition() const { return endpoint_.read_condition(); }
+
+ private:
+  Subscriber(ReaderEndpoint endpoint, std::unique_ptr<ReceiveState> state)
+      : endpoint_(std::move(endpoint)), state_(std::move(state)) {}
+
+  ReaderEndpoint endpoint_;
+  std::unique_ptr<ReceiveState> state_;
+};
+
+extern template class Subscriber<InquiryMsg>;
+extern template class Subscriber<OdometryMsg>;
+extern template class Subscriber<AckMsg>;
+extern template class Subscriber<TrajectoryMsg>;
+extern template class Subscriber<TagMapEntryMsg>;
+extern template class Subscriber<InventoryRequestMsg>;
+extern template class Subscriber<InventoryReplyMsg>;
+extern template class Subscriber<StatusMsg>;
+
+}  // namespace tagfleet::transport
+
+#endif  // TAGFLEET_TRANSPORT_SUBSCRIBER_H_

@@ -1,0 +1,73 @@
+#include "transport/typed_reader.h"
+
+#include <fmt/format.h>
+
+#include <thread>
+
+namespace tagfleet::transport {
+
+StatusOr<ReaderEndpoint> ReaderEndpoint::Create(const Participant& participant,
+                                                const dds_topic_descriptor_t& descriptor,
+                                                std::string_view topic, const QosProfile& qos,
+                                                std::string_view partition) {
+  ReaderEndpoint endpoint;
+  endpoint.topic_name_ = std::string(topic);
+  const std::string& name = endpoint.topic_name_;
+  QosPtr dds_qos = MakeQos(qos, partition);
+
+  StatusOr<DdsEntity> topic_entity = DdsEntity::FromCreate(
+      dds_create_topic(participant.handle(), &descriptor, name.c_str(), dds_qos.get(), nullptr),
+      fmt::format("dds_create_topic({})", name));
+  if (!topic_entity.ok()) return topic_entity.status();
+  endpoint.topic_ = std::move(*topic_entity);
+
+  StatusOr<DdsEntity> reader = DdsEntity::FromCreate(
+      dds_create_reader(participant.handle(), endpoint.topic_.get(), dds_qos.get(), nullptr),
+      fmt::format("dds_create_reader({})", name));
+  if (!reader.ok()) return reader.status();
+  endpoint.reader_ = std::move(*reader);
+
+  StatusOr<DdsEntity> condition =
+      DdsEntity::FromCreate(dds_create_readcondition(endpoint.reader_.get(), DDS_ANY_STATE),
+                            fmt::format("dds_create_readcondition({})", name));
+  if (!condition.ok()) return condition.status();
+  endpoint.read_condition_ = std::move(*condition);
+
+  StatusOr<DdsEntity> waitset =
+      DdsEntity::FromCreate(dds_create_waitset(participant.handle()), "dds_create_waitset");
+  if (!waitset.ok()) return waitset.status();
+  endpoint.waitset_ = std::move(*waitset);
+  TAGFLEET_RETURN_IF_ERROR(
+      DdsCheck(dds_waitset_attach(endpoint.waitset_.get(), endpoint.read_condition_.get(), 0),
+               "dds_waitset_attach(" + name + ")"));
+  return endpoint;
+}
+
+StatusOr<bool> ReaderEndpoint::WaitForData(std::chrono::milliseconds timeout) const {
+  const dds_return_t rc = dds_waitset_wait(waitset_.get(), nullptr, 0, DDS_MSECS(timeout.count()));
+  if (rc < 0) return DdsError(rc, "dds_waitset_wait(" + topic_name_ + ")");
+  return rc > 0;
+}
+
+StatusOr<uint32_t> ReaderEndpoint::MatchedWriters() const {
+  dds_subscription_matched_status_t status{};
+  const dds_return_t rc = dds_get_subscription_matched_status(reader_.get(), &status);
+  if (rc < 0) return DdsError(rc, "dds_get_subscription_matched_status(" + topic_name_ + ")");
+  return status.current_count;
+}
+
+Status ReaderEndpoint::WaitForWriters(uint32_t count, std::chrono::milliseconds timeout) const {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (true) {
+    StatusOr<uint32_t> matched = MatchedWriters();
+    if (!matched.ok()) return matched.status();
+    if (*matched >= count) return Status::Ok();
+    if (std::chrono::steady_clock::now() >= deadline) {
+      return UnavailableError(fmt::format("{}: {} of {} writers matched after {} ms", topic_name_,
+                                          *matched, count, timeout.count()));
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+}
+
+}  // namespace tagfleet::transport
