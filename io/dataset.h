@@ -14,6 +14,14 @@
 
 namespace tagfleet::io {
 
+// The files of a dataset folder (docs/dataset-format.md). odometry.csv and rfid.jsonl are
+// required, the others optional.
+inline constexpr char kOdometryFile[] = "odometry.csv";
+inline constexpr char kRfidFile[] = "rfid.jsonl";
+inline constexpr char kGroundTruthFile[] = "ground_truth.csv";
+inline constexpr char kTagsFile[] = "tags.csv";
+inline constexpr char kLayoutFile[] = "layout.csv";
+
 // A true tag position (tags.csv).
 struct TagTruth {
   slam::Epc epc;
@@ -35,7 +43,8 @@ struct Dataset {
   // Antenna names shared by every robot and inquiry, sorted; Fingerprint::antennas[i] belongs to
   // antenna_names[i].
   std::vector<std::string> antenna_names;
-  // Every EPC of rfid.jsonl and tags.csv.
+  // Every EPC of rfid.jsonl and tags.csv. ReadDataset interns tags.csv first, so tag index i is
+  // tag_truth[i] for every listed tag; EPCs seen only in rfid.jsonl follow.
   slam::TagDictionary tags;
   // Per robot sorted by stamp; robots in order of first appearance in odometry.csv.
   std::vector<slam::StampedPose> odometry;
@@ -54,9 +63,14 @@ struct Dataset {
   bool has_ground_truth() const { return !ground_truth.empty(); }
 };
 
-// Reads and validates a dataset folder. Errors name file, line and field.
+// Reads and validates a dataset folder. Errors name file, line and field
+// ("<dir>/rfid.jsonl:17: field \"reads.left.<EPC>\": count -3 is negative"); a missing required
+// file or folder is kNotFound, bad content kInvalidArgument.
 [[nodiscard]] StatusOr<Dataset> ReadDataset(const std::filesystem::path& dir);
-// Writes a dataset folder (created if missing); optional files only when non-empty.
+// Writes a dataset folder (created if missing); optional files only when non-empty (a stale one
+// is removed). Rejects, before writing anything, data that ReadDataset would reject
+// (ValidateDataset). Records are written per robot by stamp, numbers in shortest round-trip form,
+// so ReadDataset gives back equal data (DatasetDifference is empty).
 [[nodiscard]] Status WriteDataset(const Dataset& dataset, const std::filesystem::path& dir);
 
 }  // namespace tagfleet::io
