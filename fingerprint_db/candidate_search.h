@@ -1,0 +1,107 @@
+#ifndef TAGFLEET_FINGERPRINT_DB_CANDIDATE_SEARCH_H_
+#define TAGFLEET_FINGERPRINT_DB_CANDIDATE_SEARCH_H_
+
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "common/status.h"
+#include "fingerprint_db/fingerprint_tables.h"
+#include "slam/core/fingerprint.h"
+#include "slam/similarity/combined_fingerprint.h"
+#include "slam/similarity/similarity_measure.h"
+#include "slam/similarity/term_similarity.h"
+
+namespace tagfleet::db {
+
+// Skip `robot`'s entries with seq > after_seq: the pipeline's "not the same robot's recent past",
+// translated from travelled distance into a seq bound.
+struct RecentExclusion {
+  std::string robot;
+  uint64_t after_seq = 0;
+};
+
+// "Which stored places look like this one?" The results are stored combined fingerprints, each
+// identified by (robot, newest_seq), scored against the query with one of the paper's measures:
+//   kSingle  SingleSimilarity(*inquiry, the candidate window's newest raw inquiry)    eqs. 3-4
+//   kSeq     SeqSimilarity(*combined, candidate)                                      eqs. 5-6
+//   kTerm    TermSimilarity(TermWeights(*combined), candidate window's raw inquiries) eqs. 7-12
+struct QueryRequest {
+  slam::SimilarityMeasure measure = slam::SimilarityMeasure::kSeq;
+  // kSingle: the query window's newest raw inquiry. Unused by the other measures.
+  const slam::Fingerprint* inquiry = nullptr;
+  // kSeq, kTerm: the query's combined fingerprint. Unused by kSingle.
+  const slam::CombinedFingerprint* combined = nullptr;
+  // At most this many results, best first.
+  size_t top_k = 10;
+  // Only results with similarity strictly above this; must be >= 0, because a similarity of 0
+  // needs no shared tag and the index finds only candidates that share one.
+  double min_similarity = 0.0;
+  std::vector<RecentExclusion> exclude_recent;
+  // Optional further filter, called only for candidates that passed everything else.
+  std::function<bool(std::string_view robot, uint64_t seq)> accept;
+};
+
+struct QueryMatch {
+  std::string robot;
+  uint64_t seq = 0;  // newest_seq of the matching combined fingerprint
+  double similarity = 0.0;
+  bool operator==(const QueryMatch&) const = default;
+};
+
+// Work done by the last query, for benchmarks and tests.
+struct QueryStats {
+  size_t postings_visited = 0;
+  size_t candidates = 0;  // Documents sharing a tag with the query on every antenna.
+  size_t rescored = 0;    // Candidates scored with the slam/ function itself.
+};
+
+// InvalidArgument unless the request names the input its measure needs, with the stored antenna
+// count, valid tags and min_similarity >= 0.
+[[nodiscard]] Status ValidateQuery(const FingerprintTables& tables, const QueryRequest& request);
+
+// Index-backed search (docs/fingerprint-db.md, "Index"). Holds per-document scratch arrays, so one
+// object serves query after query; not thread-safe.
+class CandidateSearch {
+ public:
+  [[nodiscard]] StatusOr<std::vector<QueryMatch>> Query(const FingerprintTables& tables,
+                                                        const QueryRequest& request);
+  const QueryStats& last_stats() const { return stats_; }
+  // Bytes of scratch held (two accumulators per document and antenna, plus marks).
+  size_t MemoryBytes() const;
+
+ private:
+  // Per-document accumulators: dot products per antenna, and a query stamp that says whether the
+  // slot belongs to the current query, so nothing is cleared between queries.
+  struct Accumulator {
+    std::vector<uint32_t> stamp;
+    std::vector<uint64_t> dots;  // [doc * num_antennas + antenna]
+    std::vector<uint32_t> touched;
+    uint32_t current = 0;
+    void Prepare(size_t num_docs, size_t num_antennas);
+  };
+
+  // Accumulates Σ q·c per (doc, antenna) over the postings of `index` for each antenna's counts
+  // of the query. Documents missing an antenna's tags are dropped as soon as that antenna is done.
+  void Accumulate(const InvertedIndex& index, size_t num_docs,
+                  const std::vector<const slam::SparseCounts*>& query, Accumulator& acc);
+
+  Accumulator combined_acc_;
+  Accumulator inquiry_acc_;
+  slam::TermWeights weights_;
+  std::vector<uint32_t> window_;
+  std::vector<double> inquiry_scores_;
+  QueryStats stats_;
+};
+
+// The reference: every stored combined fingerprint scored with the slam/ function, no index.
+// Same ordering and filters as CandidateSearch::Query.
+[[nodiscard]] StatusOr<std::vector<QueryMatch>> BruteForceQuery(const FingerprintTables& tables,
+                                                                const QueryRequest& request);
+
+}  // namespace tagfleet::db
+
+#endif  // TAGFLEET_FINGERPRINT_DB_CANDIDATE_SEARCH_H_

@@ -1,0 +1,698 @@
+#include "fingerprint_db/fingerprint_store.h"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+
+#include "fingerprint_db/db_files.h"
+#include "fingerprint_db/record_apply.h"
+#include "fingerprint_db/record_codec.h"
+#include "fingerprint_db/record_file_reader.h"
+#include "fingerprint_db/record_file_writer.h"
+#include "fingerprint_db/record_format.h"
+
+namespace tagfleet::db {
+namespace {
+
+std::string Str(uint64_t v) { return std::to_string(v); }
+
+Status CheckFinite(double v, const char* what) {
+  if (!std::isfinite(v)) return InvalidArgumentError(std::string(what) + " is not finite");
+  return Status::Ok();
+}
+
+}  // namespace
+
+Status StoreOptions::Validate() const {
+  if (sync_interval_ms < 0) return InvalidArgumentError("sync_interval_ms must be >= 0");
+  if (segment_bytes == 0) return InvalidArgumentError("segment_bytes must be > 0");
+  if (max_pending_bytes == 0) return InvalidArgumentError("max_pending_bytes must be > 0");
+  return Status::Ok();
+}
+
+FingerprintStore::FingerprintStore(std::string dir, StoreOptions options)
+    : dir_(std::move(dir)), options_(std::move(options)) {}
+
+StatusOr<std::unique_ptr<FingerprintStore>> FingerprintStore::Open(const std::string& dir,
+                                                                   StoreOptions options) {
+  TAGFLEET_RETURN_IF_ERROR(options.Validate());
+  TAGFLEET_RETURN_IF_ERROR(CreateDirectories(dir));
+  StatusOr<DirectoryLock> lock = DirectoryLock::Acquire(dir);
+  if (!lock.ok()) return lock.status();
+  std::unique_ptr<FingerprintStore> store(new FingerprintStore(dir, std::move(options)));
+  store->lock_ = std::move(lock).value();
+  const auto start = std::chrono::steady_clock::now();
+  TAGFLEET_RETURN_IF_ERROR(store->Recover());
+  store->report_.seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (store->options_.sync_interval_ms > 0) {
+    store->sync_thread_ = std::thread([s = store.get()] { s->SyncLoop(); });
+  }
+  return store;
+}
+
+FingerprintStore::~FingerprintStore() {
+  const Status s = Close();
+  if (!s.ok()) spdlog::error("fingerprint store {}: closing: {}", dir_, s.ToString());
+}
+
+Status FingerprintStore::Close() {
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    if (closed_) return Status::Ok();
+    stop_ = true;
+  }
+  wake_.notify_all();
+  if (sync_thread_.joinable()) sync_thread_.join();
+  Status s = SyncAndNotify();
+  std::lock_guard<std::mutex> sync_lock(sync_mu_);
+  std::lock_guard<std::mutex> lock(mu_);
+  closed_ = true;
+  if (wal_.is_open()) {
+    const Status c = wal_.Close();
+    if (s.ok()) s = c;
+  }
+  lock_ = DirectoryLock();  // Another store may open the directory from now on.
+  return s;
+}
+
+// --------------------------------------------------------------------------------------------
+// Recovery
+
+Status FingerprintStore::Recover() {
+  StatusOr<std::vector<std::string>> names = ListFiles(dir_);
+  if (!names.ok()) return names.status();
+  auto warn = [this](std::string message) {
+    spdlog::warn("fingerprint store {}: {}", dir_, message);
+    report_.warnings.push_back(std::move(message));
+  };
+
+  std::vector<uint64_t> segments;
+  std::vector<uint64_t> snapshots;
+  for (const std::string& name : *names) {
+    const DbFileName f = ParseDbFileName(name);
+    switch (f.type) {
+      case DbFileType::kWalSegment:
+        segments.push_back(f.number);
+        break;
+      case DbFileType::kSnapshot:
+        snapshots.push_back(f.number);
+        break;
+      case DbFileType::kTemporary:
+        // An unfinished snapshot: the previous one (or the log) still holds everything.
+        TAGFLEET_RETURN_IF_ERROR(RemoveFile(dir_ + "/" + name));
+        warn("removed unfinished snapshot " + name);
+        break;
+      case DbFileType::kLock:
+      case DbFileType::kOther:
+        break;
+    }
+  }
+  std::sort(segments.begin(), segments.end());
+  std::sort(snapshots.begin(), snapshots.end());
+
+  uint64_t first_live = 1;
+  if (!snapshots.empty()) {
+    const uint64_t number = snapshots.back();
+    StatusOr<SnapshotLoad> load = LoadSnapshot(dir_ + "/" + SnapshotFileName(number), tables_);
+    if (!load.ok()) return load.status();
+    report_.snapshot_number = number;
+    report_.snapshot_entries = load->entries;
+    first_live = number;
+  }
+
+  // Files a finished snapshot covers but that a crash kept from being deleted.
+  std::vector<uint64_t> live;
+  bool removed_covered = false;
+  for (uint64_t s : segments) {
+    if (s < first_live) {
+      TAGFLEET_RETURN_IF_ERROR(RemoveFile(dir_ + "/" + WalSegmentFileName(s)));
+      removed_covered = true;
+    } else {
+      live.push_back(s);
+    }
+  }
+  for (size_t i = 0; i + 1 < snapshots.size(); ++i) {
+    TAGFLEET_RETURN_IF_ERROR(RemoveFile(dir_ + "/" + SnapshotFileName(snapshots[i])));
+    removed_covered = true;
+  }
+  if (removed_covered) TAGFLEET_RETURN_IF_ERROR(SyncDirectory(dir_));
+
+  // The live segments must be first_live, first_live + 1, ... without a gap.
+  for (size_t i = 0; i < live.size(); ++i) {
+    const uint64_t expected = first_live + i;
+    if (live[i] != expected) {
+      return DataLossError(dir_ + "/" + WalSegmentFileName(expected) +
+                           ": missing write-ahead log segment (found " +
+                           WalSegmentFileName(live[i]) + " instead)");
+    }
+  }
+
+  // A newest segment shorter than its header is a crash inside segment creation: nothing was
+  // ever logged to it, so it is removed.
+  if (!live.empty()) {
+    const std::string path = dir_ + "/" + WalSegmentFileName(live.back());
+    StatusOr<MappedFile> file = MappedFile::Open(path);
+    if (!file.ok()) return file.status();
+    if (file->data().size() < kFileHeaderBytes) {
+      if (!IsPlausibleHeaderPrefix(file->data())) {
+        return DataLossError(path + ": truncated header (" + Str(file->data().size()) +
+                             " bytes) that is not the start of a tagfleet header");
+      }
+      TAGFLEET_RETURN_IF_ERROR(RemoveFile(path));
+      TAGFLEET_RETURN_IF_ERROR(SyncDirectory(dir_));
+      warn("removed " + WalSegmentFileName(live.back()) + ": " + Str(file->data().size()) +
+           "-byte header left by a crash during segment creation");
+      live.pop_back();
+    }
+  }
+
+  RecordApplier applier(tables_);
+  Record record;
+  for (size_t i = 0; i < live.size(); ++i) {
+    const bool newest = i + 1 == live.size();
+    const std::string path = dir_ + "/" + WalSegmentFileName(live[i]);
+    StatusOr<RecordFileScan> scan = ScanRecordFile(
+        path, FileKind::kWalSegment, newest, [&](std::string_view payload, uint64_t) -> Status {
+          if (!record.ParseFromArray(payload.data(), static_cast<int>(payload.size()))) {
+            return DataLossError("record does not parse as tagfleet.db.Record");
+          }
+          Status s = applier.ApplyWalRecord(record);
+          if (!s.ok()) return DataLossError(s.message());
+          return Status::Ok();
+        });
+    if (!scan.ok()) return scan.status();
+    if (scan->header.file_number != live[i]) {
+      return DataLossError(path + ": header names segment " + Str(scan->header.file_number));
+    }
+    if (scan->torn_tail) {
+      TAGFLEET_RETURN_IF_ERROR(TruncateFile(path, scan->valid_end));
+      report_.torn_tail_cut = true;
+      report_.torn_tail_file = path;
+      report_.torn_tail_offset = scan->valid_end;
+      warn("torn tail of " + path + " cut at offset " + Str(scan->valid_end) + " (" +
+           scan->torn_reason + ", " + Str(scan->file_bytes - scan->valid_end) + " bytes dropped)");
+    } else if (newest) {
+      // What a killed process wrote may still sit in the page cache only; everything recovered
+      // counts as durable, so make it so.
+      StatusOr<FileHandle> f = FileHandle::OpenForAppend(path);
+      if (!f.ok()) return f.status();
+      TAGFLEET_RETURN_IF_ERROR(f->Sync());
+    }
+    ++report_.segments_replayed;
+  }
+  report_.records_replayed = applier.records();
+  report_.duplicate_records = applier.duplicates();
+
+  // Each open writes a fresh segment, so a segment only ever grows within one process lifetime.
+  const uint64_t next = live.empty() ? first_live : live.back() + 1;
+  StatusOr<WalWriter> wal = WalWriter::Create(dir_, next, options_.segment_bytes);
+  if (!wal.ok()) return wal.status();
+  wal_ = std::move(wal).value();
+  current_segment_ = wal_.segment_number();
+
+  durable_.resize(tables_.num_robots());
+  for (uint32_t r = 0; r < tables_.num_robots(); ++r) durable_[r] = tables_.messages(r).prefix();
+  tables_.ShrinkToFit();
+  return Status::Ok();
+}
+
+// --------------------------------------------------------------------------------------------
+// Writes
+
+Status FingerprintStore::CheckWritable() const {
+  if (closed_) return FailedPreconditionError("fingerprint store " + dir_ + " is closed");
+  return failure_;
+}
+
+uint32_t FingerprintStore::RobotIndexLocked(std::string_view robot) {
+  if (std::optional<uint32_t> r = tables_.FindRobot(robot)) return *r;
+  const uint32_t index = tables_.AddRobot(robot);
+  durable_.push_back(0);
+  record_.Clear();
+  record_.mutable_robot_registered()->set_robot_index(index);
+  record_.mutable_robot_registered()->set_robot_id(std::string(robot));
+  AppendRecordLocked();
+  return index;
+}
+
+void FingerprintStore::AppendRecordLocked() {
+  payload_.clear();
+  record_.SerializeToString(&payload_);
+  AppendFrame(payload_, pending_);
+}
+
+StatusOr<PutOutcome> FingerprintStore::FinishPut(std::unique_lock<std::mutex>& lock) {
+  const bool backlog = pending_.size() >= options_.max_pending_bytes;
+  lock.unlock();
+  if (backlog) TAGFLEET_RETURN_IF_ERROR(SyncAndNotify());
+  return PutOutcome::kInserted;
+}
+
+StatusOr<slam::TagIndex> FingerprintStore::InternTag(const slam::Epc& epc) {
+  std::unique_lock<std::mutex> lock(mu_);
+  TAGFLEET_RETURN_IF_ERROR(CheckWritable());
+  if (std::optional<slam::TagIndex> t = tables_.tags().Find(epc)) return *t;
+  const slam::TagIndex index = tables_.tags().Intern(epc);
+  record_.Clear();
+  record_.mutable_tag_interned()->set_tag_index(index);
+  record_.mutable_tag_interned()->set_epc(
+      std::string(reinterpret_cast<const char*>(epc.bytes().data()), epc.bytes().size()));
+  AppendRecordLocked();
+  StatusOr<PutOutcome> put = FinishPut(lock);
+  if (!put.ok()) return put.status();
+  return index;
+}
+
+StatusOr<PutOutcome> FingerprintStore::PutInquiry(uint64_t seq, const slam::Inquiry& inquiry) {
+  if (inquiry.robot.empty()) return InvalidArgumentError("inquiry without robot id");
+  if (seq == 0) return InvalidArgumentError("seq 0: robot message seqs start at 1");
+  TAGFLEET_RETURN_IF_ERROR(CheckFinite(inquiry.stamp_s, "inquiry stamp"));
+  std::unique_lock<std::mutex> lock(mu_);
+  TAGFLEET_RETURN_IF_ERROR(CheckWritable());
+  if (std::optional<uint32_t> r = tables_.FindRobot(inquiry.robot);
+      r && tables_.HasMessage(*r, seq)) {
+    return PutOutcome::kDuplicate;
+  }
+  TAGFLEET_RETURN_IF_ERROR(
+      ValidateFingerprint(inquiry.fingerprint, tables_.num_antennas(), tables_.tags().size()));
+  const uint32_t robot = RobotIndexLocked(inquiry.robot);
+  record_.Clear();
+  InquiryRecord* r = record_.mutable_inquiry();
+  r->set_robot_index(robot);
+  r->set_seq(seq);
+  r->set_stamp_s(inquiry.stamp_s);
+  for (const slam::SparseCounts& counts : inquiry.fingerprint.antennas) {
+    CountsToProto(counts, r->add_antennas());
+  }
+  AppendRecordLocked();
+  tables_.AddInquiry(robot, seq, inquiry.stamp_s, inquiry.fingerprint);
+  return FinishPut(lock);
+}
+
+StatusOr<PutOutcome> FingerprintStore::PutOdometry(uint64_t seq,
+                                                   const slam::OdometrySample& sample) {
+  if (sample.robot.empty()) return InvalidArgumentError("odometry without robot id");
+  if (seq == 0) return InvalidArgumentError("seq 0: robot message seqs start at 1");
+  for (double v : {sample.stamp_s, sample.pose.x_m, sample.pose.y_m, sample.pose.theta_rad}) {
+    TAGFLEET_RETURN_IF_ERROR(CheckFinite(v, "odometry value"));
+  }
+  std::unique_lock<std::mutex> lock(mu_);
+  TAGFLEET_RETURN_IF_ERROR(CheckWritable());
+  if (std::optional<uint32_t> r = tables_.FindRobot(sample.robot);
+      r && tables_.HasMessage(*r, seq)) {
+    return PutOutcome::kDuplicate;
+  }
+  const uint32_t robot = RobotIndexLocked(sample.robot);
+  record_.Clear();
+  OdometryRecord* r = record_.mutable_odometry();
+  r->set_robot_index(robot);
+  r->set_seq(seq);
+  r->set_stamp_s(sample.stamp_s);
+  r->set_x_m(sample.pose.x_m);
+  r->set_y_m(sample.pose.y_m);
+  r->set_theta_rad(sample.pose.theta_rad);
+  AppendRecordLocked();
+  tables_.AddOdometry(robot, seq, sample.stamp_s, sample.pose);
+  return FinishPut(lock);
+}
+
+StatusOr<PutOutcome> FingerprintStore::PutCombined(std::string_view robot_id,
+                                                   const slam::CombinedFingerprint& combined,
+                                                   std::span<const uint64_t> window_seqs) {
+  std::unique_lock<std::mutex> lock(mu_);
+  TAGFLEET_RETURN_IF_ERROR(CheckWritable());
+  const std::optional<uint32_t> robot = tables_.FindRobot(robot_id);
+  if (!robot) {
+    return InvalidArgumentError("combined fingerprint of robot '" + std::string(robot_id) +
+                                "', which has no stored inquiries");
+  }
+  if (tables_.FindCombined(*robot, combined.newest_seq)) return PutOutcome::kDuplicate;
+  TAGFLEET_RETURN_IF_ERROR(
+      ValidateCombined(combined, tables_.num_antennas(), tables_.tags().size()));
+  if (window_seqs.empty()) {
+    // Every stored inquiry of the robot in [oldest_seq, newest_seq].
+    window_seqs_.clear();
+    const std::span<const uint32_t> by_seq = tables_.inquiries_of(*robot);
+    auto it = std::lower_bound(by_seq.begin(), by_seq.end(), combined.oldest_seq,
+                               [&](uint32_t a, uint64_t s) { return tables_.inquiry(a).seq < s; });
+    for (; it != by_seq.end() && tables_.inquiry(*it).seq <= combined.newest_seq; ++it) {
+      window_seqs_.push_back(tables_.inquiry(*it).seq);
+    }
+    window_seqs = window_seqs_;
+  }
+  if (window_seqs.size() != combined.n || window_seqs.front() != combined.oldest_seq ||
+      window_seqs.back() != combined.newest_seq) {
+    return InvalidArgumentError("combined fingerprint window of " + Str(window_seqs.size()) +
+                                " stored inquiries from " + Str(window_seqs.front()) + " to " +
+                                Str(window_seqs.back()) + " disagrees with n = " + Str(combined.n) +
+                                ", oldest_seq = " + Str(combined.oldest_seq) +
+                                ", newest_seq = " + Str(combined.newest_seq));
+  }
+  TAGFLEET_RETURN_IF_ERROR(ResolveWindow(tables_, *robot, window_seqs, window_ids_));
+  TAGFLEET_RETURN_IF_ERROR(CheckWindowTags(tables_, window_ids_, combined));
+  record_.Clear();
+  CombinedRecord* r = record_.mutable_combined();
+  r->set_robot_index(*robot);
+  r->set_oldest_seq(combined.oldest_seq);
+  r->set_newest_seq(combined.newest_seq);
+  r->set_n(combined.n);
+  r->set_path_length_m(combined.path_length_m);
+  r->set_term_self_score(combined.term_self_score);
+  for (const slam::CombinedAntenna& a : combined.antennas) CountsToProto(a.sums, r->add_sums());
+  WindowSeqsToDeltas(combined.oldest_seq, window_seqs, r->mutable_window_seq_deltas());
+  AppendRecordLocked();
+  tables_.AddCombined(*robot, combined, window_ids_);
+  return FinishPut(lock);
+}
+
+// --------------------------------------------------------------------------------------------
+// Group commit
+
+Status FingerprintStore::FlushLocked(bool rotate_after, uint64_t* new_segment,
+                                     std::vector<RobotWatermark>* advanced, SnapshotCut* cut) {
+  std::vector<uint64_t> prefixes;
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    TAGFLEET_RETURN_IF_ERROR(failure_);
+    if (pending_.empty() && !rotate_after) return Status::Ok();
+    writing_.swap(pending_);
+    // Everything accepted so far is in writing_, so these prefixes are durable once it is.
+    prefixes.resize(tables_.num_robots());
+    for (uint32_t r = 0; r < prefixes.size(); ++r) prefixes[r] = tables_.messages(r).prefix();
+    // Taken under the same lock as the swap: the tables now hold exactly what the segments up to
+    // and including the current one will hold once writing_ is in it.
+    if (cut) {
+      cut->extent = ExtentOf(tables_);
+      cut->num_antennas = static_cast<uint32_t>(tables_.num_antennas());
+    }
+  }
+  Status s = Status::Ok();
+  if (!writing_.empty()) {
+    s = wal_.Write(writing_);
+    if (s.ok()) s = wal_.Sync();
+  }
+  const uint64_t written = writing_.size();
+  writing_.clear();
+  Status rotated = Status::Ok();
+  if (s.ok() && (rotate_after || wal_.full())) {
+    rotated = wal_.Rotate();
+    if (rotated.ok() && new_segment) *new_segment = wal_.segment_number();
+  }
+  std::lock_guard<std::mutex> lock(mu_);
+  if (!s.ok()) {
+    failure_ = Status(s.code(), "write-ahead log failed; reopen the store: " + s.message());
+    return failure_;
+  }
+  ++syncs_;
+  wal_bytes_written_ += written;
+  current_segment_ = wal_.segment_number();
+  for (uint32_t r = 0; r < prefixes.size(); ++r) {
+    if (prefixes[r] > durable_[r]) {
+      durable_[r] = prefixes[r];
+      if (advanced) advanced->push_back({tables_.robot_id(r), prefixes[r]});
+    }
+  }
+  if (!rotated.ok()) {
+    failure_ = Status(rotated.code(), "starting the next WAL segment failed; reopen the store: " +
+                                          rotated.message());
+    return failure_;
+  }
+  return Status::Ok();
+}
+
+Status FingerprintStore::SyncAndNotify() {
+  std::lock_guard<std::mutex> sync_lock(sync_mu_);
+  std::vector<RobotWatermark> advanced;
+  const Status s = FlushLocked(/*rotate_after=*/false, nullptr, &advanced, nullptr);
+  if (!advanced.empty() && options_.on_durable) options_.on_durable(advanced);
+  return s;
+}
+
+Status FingerprintStore::Sync() {
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    TAGFLEET_RETURN_IF_ERROR(CheckWritable());
+  }
+  return SyncAndNotify();
+}
+
+void FingerprintStore::SyncLoop() {
+  const auto interval = std::chrono::milliseconds(options_.sync_interval_ms);
+  bool reported = false;
+  while (true) {
+    {
+      std::unique_lock<std::mutex> lock(mu_);
+      if (wake_.wait_for(lock, interval, [this] { return stop_; })) return;
+      if (pending_.empty() || !failure_.ok()) continue;
+    }
+    const Status s = SyncAndNotify();
+    if (!s.ok() && !reported) {
+      spdlog::error("fingerprint store {}: group commit failed: {}", dir_, s.ToString());
+      reported = true;
+    }
+  }
+}
+
+uint64_t FingerprintStore::DurableWatermark(std::string_view robot) const {
+  std::lock_guard<std::mutex> lock(mu_);
+  const std::optional<uint32_t> r = tables_.FindRobot(robot);
+  return r ? durable_[*r] : 0;
+}
+
+std::vector<RobotWatermark> FingerprintStore::DurableWatermarks() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  std::vector<RobotWatermark> out;
+  for (uint32_t r = 0; r < durable_.size(); ++r) out.push_back({tables_.robot_id(r), durable_[r]});
+  return out;
+}
+
+// --------------------------------------------------------------------------------------------
+// Snapshots
+
+Status FingerprintStore::Snapshot() {
+  std::lock_guard<std::mutex> snapshot_lock(snapshot_mu_);
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    TAGFLEET_RETURN_IF_ERROR(CheckWritable());
+  }
+  uint64_t number = 0;
+  SnapshotCut cut;
+  {
+    std::lock_guard<std::mutex> sync_lock(sync_mu_);
+    std::vector<RobotWatermark> advanced;
+    const Status s = FlushLocked(/*rotate_after=*/true, &number, &advanced, &cut);
+    if (!advanced.empty() && options_.on_durable) options_.on_durable(advanced);
+    TAGFLEET_RETURN_IF_ERROR(s);
+    record_marker_.Clear();
+    record_marker_.mutable_snapshot_marker()->set_snapshot_number(number);
+    std::string frame;
+    AppendFrame(record_marker_.SerializeAsString(), frame);
+    const Status m = wal_.Write(frame);
+    if (!m.ok()) {
+      std::lock_guard<std::mutex> lock(mu_);
+      failure_ = Status(m.code(), "write-ahead log failed; reopen the store: " + m.message());
+      return failure_;
+    }
+  }
+  const std::string final_path = dir_ + "/" + SnapshotFileName(number);
+  const std::string temp_path = dir_ + "/" + TemporaryFileName(SnapshotFileName(number));
+  Status s = WriteSnapshotFile(temp_path, number, cut);
+  if (s.ok()) s = RenameFile(temp_path, final_path);
+  if (s.ok()) s = SyncDirectory(dir_);
+  if (!s.ok()) {
+    // The log still holds everything; the store stays usable without this snapshot.
+    const Status removed = RemoveFile(temp_path);
+    (void)removed;
+    return s.WithContext("writing snapshot " + final_path);
+  }
+  return DeleteCoveredFiles(number);
+}
+
+Status FingerprintStore::WriteSnapshotFile(const std::string& path, uint64_t number,
+                                           const SnapshotCut& cut) {
+  StatusOr<RecordFileWriter> file = RecordFileWriter::Create(
+      path, FileHeader{kFormatVersion, FileKind::kSnapshot, number}, /*sync_now=*/false);
+  if (!file.ok()) return file.status();
+  RecordFileWriter& w = *file;
+  std::string payload;
+  EncodeSnapshotBegin(number, cut.num_antennas, &payload);
+  TAGFLEET_RETURN_IF_ERROR(w.AppendRecord(payload));
+  // The tables only grow, so the first `cut` entries of each stay as they were at the cut while
+  // writers append behind them; encoding takes the lock per chunk so puts wait at most one chunk.
+  auto chunks = [&](uint64_t count, auto encode) -> Status {
+    for (uint64_t begin = 0; begin < count; begin += kSnapshotChunkEntries) {
+      const uint64_t end = std::min<uint64_t>(count, begin + kSnapshotChunkEntries);
+      {
+        std::lock_guard<std::mutex> lock(mu_);
+        encode(tables_, begin, end, &payload);
+      }
+      TAGFLEET_RETURN_IF_ERROR(w.AppendRecord(payload));
+    }
+    return Status::Ok();
+  };
+  for (uint64_t r = 0; r < cut.extent.robots; ++r) {
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      EncodeRobot(tables_, static_cast<uint32_t>(r), &payload);
+    }
+    TAGFLEET_RETURN_IF_ERROR(w.AppendRecord(payload));
+  }
+  TAGFLEET_RETURN_IF_ERROR(chunks(cut.extent.tags, EncodeTagChunk));
+  TAGFLEET_RETURN_IF_ERROR(chunks(cut.extent.inquiries, EncodeInquiryChunk));
+  TAGFLEET_RETURN_IF_ERROR(chunks(cut.extent.odometry, EncodeOdometryChunk));
+  TAGFLEET_RETURN_IF_ERROR(chunks(cut.extent.combined, EncodeCombinedChunk));
+  EncodeSnapshotEnd(cut.extent, &payload);
+  TAGFLEET_RETURN_IF_ERROR(w.AppendRecord(payload));
+  TAGFLEET_RETURN_IF_ERROR(w.Sync());
+  return w.Close();
+}
+
+Status FingerprintStore::DeleteCoveredFiles(uint64_t snapshot_number) {
+  StatusOr<std::vector<std::string>> names = ListFiles(dir_);
+  if (!names.ok()) return names.status();
+  bool removed = false;
+  for (const std::string& name : *names) {
+    const DbFileName f = ParseDbFileName(name);
+    if ((f.type == DbFileType::kWalSegment || f.type == DbFileType::kSnapshot) &&
+        f.number < snapshot_number) {
+      TAGFLEET_RETURN_IF_ERROR(RemoveFile(dir_ + "/" + name));
+      removed = true;
+    }
+  }
+  if (removed) TAGFLEET_RETURN_IF_ERROR(SyncDirectory(dir_));
+  return Status::Ok();
+}
+
+// --------------------------------------------------------------------------------------------
+// Queries and reads
+
+StatusOr<std::vector<QueryMatch>> FingerprintStore::Query(const QueryRequest& request) {
+  std::lock_guard<std::mutex> lock(mu_);
+  return search_.Query(tables_, request);
+}
+
+StatusOr<std::vector<QueryMatch>> FingerprintStore::BruteForceQuery(
+    const QueryRequest& request) const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return db::BruteForceQuery(tables_, request);
+}
+
+QueryStats FingerprintStore::last_query_stats() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return search_.last_stats();
+}
+
+std::vector<std::string> FingerprintStore::Robots() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  std::vector<std::string> out;
+  for (uint32_t r = 0; r < tables_.num_robots(); ++r) out.push_back(tables_.robot_id(r));
+  return out;
+}
+
+slam::TagDictionary FingerprintStore::Tags() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return tables_.tags();
+}
+
+size_t FingerprintStore::num_antennas() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return tables_.num_antennas();
+}
+
+void FingerprintStore::VisitInquiries(
+    std::string_view robot,
+    const std::function<void(uint64_t seq, const slam::Inquiry&)>& fn) const {
+  std::lock_guard<std::mutex> lock(mu_);
+  const std::optional<uint32_t> r = tables_.FindRobot(robot);
+  if (!r) return;
+  slam::Inquiry inquiry;
+  inquiry.robot = std::string(robot);
+  for (uint32_t id : tables_.inquiries_of(*r)) {
+    inquiry.stamp_s = tables_.inquiry(id).stamp_s;
+    tables_.DecodeInquiry(id, inquiry.fingerprint);
+    fn(tables_.inquiry(id).seq, inquiry);
+  }
+}
+
+void FingerprintStore::VisitOdometry(
+    std::string_view robot,
+    const std::function<void(uint64_t seq, const slam::OdometrySample&)>& fn) const {
+  std::lock_guard<std::mutex> lock(mu_);
+  const std::optional<uint32_t> r = tables_.FindRobot(robot);
+  if (!r) return;
+  slam::OdometrySample sample;
+  sample.robot = std::string(robot);
+  for (uint32_t id : tables_.odometry_of(*r)) {
+    const OdometryEntry& e = tables_.odometry(id);
+    sample.stamp_s = e.stamp_s;
+    sample.pose = slam::Pose2(e.x_m, e.y_m, e.theta_rad);
+    fn(e.seq, sample);
+  }
+}
+
+void FingerprintStore::VisitCombined(
+    std::string_view robot,
+    const std::function<void(const slam::CombinedFingerprint&, std::span<const uint64_t>)>& fn)
+    const {
+  std::lock_guard<std::mutex> lock(mu_);
+  const std::optional<uint32_t> r = tables_.FindRobot(robot);
+  if (!r) return;
+  slam::CombinedFingerprint c;
+  std::vector<uint32_t> ids;
+  std::vector<uint64_t> seqs;
+  for (uint32_t id : tables_.combined_of(*r)) {
+    tables_.DecodeCombined(id, c);
+    tables_.DecodeWindow(id, ids);
+    seqs.resize(ids.size());
+    for (size_t i = 0; i < ids.size(); ++i) seqs[i] = tables_.inquiry(ids[i]).seq;
+    fn(c, seqs);
+  }
+}
+
+std::optional<slam::Inquiry> FingerprintStore::GetInquiry(std::string_view robot,
+                                                          uint64_t seq) const {
+  std::lock_guard<std::mutex> lock(mu_);
+  const std::optional<uint32_t> r = tables_.FindRobot(robot);
+  if (!r) return std::nullopt;
+  const std::optional<uint32_t> id = tables_.FindInquiry(*r, seq);
+  if (!id) return std::nullopt;
+  slam::Inquiry inquiry;
+  inquiry.robot = std::string(robot);
+  inquiry.stamp_s = tables_.inquiry(*id).stamp_s;
+  tables_.DecodeInquiry(*id, inquiry.fingerprint);
+  return inquiry;
+}
+
+std::optional<slam::CombinedFingerprint> FingerprintStore::GetCombined(std::string_view robot,
+                                                                       uint64_t newest_seq) const {
+  std::lock_guard<std::mutex> lock(mu_);
+  const std::optional<uint32_t> r = tables_.FindRobot(robot);
+  if (!r) return std::nullopt;
+  const std::optional<uint32_t> id = tables_.FindCombined(*r, newest_seq);
+  if (!id) return std::nullopt;
+  slam::CombinedFingerprint c;
+  tables_.DecodeCombined(*id, c);
+  return c;
+}
+
+StoreStats FingerprintStore::Stats() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  StoreStats s;
+  s.robots = tables_.num_robots();
+  s.tags = tables_.tags().size();
+  s.inquiries = tables_.num_inquiries();
+  s.odometry = tables_.num_odometry();
+  s.combined = tables_.num_combined();
+  s.memory = tables_.Memory();
+  s.query_scratch_bytes = search_.MemoryBytes();
+  s.syncs = syncs_;
+  s.wal_bytes_written = wal_bytes_written_;
+  s.current_segment = current_segment_;
+  return s;
+}
+
+}  // namespace tagfleet::db

@@ -1,0 +1,337 @@
+#include "fingerprint_db/fingerprint_store.h"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <map>
+#include <thread>
+
+#include "fingerprint_db/db_files.h"
+#include "fingerprint_db/posix_file.h"
+#include "fingerprint_db/testing/store_fixtures.h"
+#include "fingerprint_db/testing/temp_dir.h"
+
+namespace tagfleet::db {
+namespace {
+
+using testing::CombinedOf;
+using testing::FingerprintFor;
+using testing::InquiryFor;
+using testing::InternTags;
+using testing::OdometryFor;
+using testing::TempDir;
+
+constexpr uint32_t kTags = 30;
+
+StoreOptions ManualSync() {
+  StoreOptions o;
+  o.sync_interval_ms = 0;
+  return o;
+}
+
+std::unique_ptr<FingerprintStore> OpenOrDie(const std::string& dir, StoreOptions o = ManualSync()) {
+  StatusOr<std::unique_ptr<FingerprintStore>> s = FingerprintStore::Open(dir, std::move(o));
+  EXPECT_TRUE(s.ok()) << s.status().ToString();
+  return s.ok() ? std::move(s).value() : nullptr;
+}
+
+// Robot `robot` sends odometry on odd and inquiries on even seqs 1..n; every inquiry from the
+// second on closes a two-inquiry window.
+void WriteRobot(FingerprintStore& store, const std::string& robot, uint64_t n) {
+  for (uint64_t seq = 1; seq <= n; ++seq) {
+    StatusOr<PutOutcome> put = seq % 2 == 1 ? store.PutOdometry(seq, OdometryFor(robot, seq))
+                                            : store.PutInquiry(seq, InquiryFor(robot, seq, kTags));
+    ASSERT_TRUE(put.ok()) << put.status().ToString();
+    ASSERT_EQ(*put, PutOutcome::kInserted);
+    if (seq % 2 == 0 && seq >= 4) {
+      const slam::CombinedFingerprint c = CombinedOf(
+          {FingerprintFor(robot, seq - 2, kTags), FingerprintFor(robot, seq, kTags)}, seq - 2, seq);
+      StatusOr<PutOutcome> pc = store.PutCombined(robot, c);
+      ASSERT_TRUE(pc.ok()) << pc.status().ToString();
+      ASSERT_EQ(*pc, PutOutcome::kInserted);
+    }
+  }
+}
+
+// Everything WriteRobot stored, checked through the read API.
+void ExpectRobot(const FingerprintStore& store, const std::string& robot, uint64_t n) {
+  std::vector<uint64_t> inquiry_seqs;
+  store.VisitInquiries(robot, [&](uint64_t seq, const slam::Inquiry& q) {
+    inquiry_seqs.push_back(seq);
+    EXPECT_EQ(q, InquiryFor(robot, seq, kTags));
+  });
+  std::vector<uint64_t> odometry_seqs;
+  store.VisitOdometry(robot, [&](uint64_t seq, const slam::OdometrySample& o) {
+    odometry_seqs.push_back(seq);
+    const slam::OdometrySample want = OdometryFor(robot, seq);
+    EXPECT_EQ(o.stamp_s, want.stamp_s);
+    EXPECT_EQ(o.pose.x_m, want.pose.x_m);
+    EXPECT_EQ(o.pose.y_m, want.pose.y_m);
+    EXPECT_EQ(o.pose.theta_rad, want.pose.theta_rad);
+  });
+  size_t combined = 0;
+  store.VisitCombined(
+      robot, [&](const slam::CombinedFingerprint& c, std::span<const uint64_t> window) {
+        ++combined;
+        const uint64_t seq = c.newest_seq;
+        EXPECT_EQ(c, CombinedOf(
+                         {FingerprintFor(robot, seq - 2, kTags), FingerprintFor(robot, seq, kTags)},
+                         seq - 2, seq));
+        EXPECT_EQ(std::vector<uint64_t>(window.begin(), window.end()),
+                  (std::vector<uint64_t>{seq - 2, seq}));
+      });
+  std::vector<uint64_t> want_inquiries, want_odometry;
+  for (uint64_t s = 1; s <= n; ++s) (s % 2 ? want_odometry : want_inquiries).push_back(s);
+  EXPECT_EQ(inquiry_seqs, want_inquiries);
+  EXPECT_EQ(odometry_seqs, want_odometry);
+  EXPECT_EQ(combined, n >= 4 ? n / 2 - 1 : 0);
+}
+
+TEST(FingerprintStoreTest, StoresAndRecoversEverything) {
+  TempDir dir;
+  {
+    auto store = OpenOrDie(dir.path());
+    InternTags(*store, kTags);
+    WriteRobot(*store, "robot-a", 40);
+    WriteRobot(*store, "robot-b", 25);
+    ExpectRobot(*store, "robot-a", 40);
+    ASSERT_TRUE(store->Close().ok());
+  }
+  auto store = OpenOrDie(dir.path());
+  EXPECT_EQ(store->recovery_report().duplicate_records, 0u);
+  EXPECT_TRUE(store->recovery_report().warnings.empty());
+  EXPECT_EQ(store->Robots(), (std::vector<std::string>{"robot-a", "robot-b"}));
+  EXPECT_EQ(store->Tags().size(), kTags);
+  EXPECT_EQ(store->num_antennas(), 2u);
+  ExpectRobot(*store, "robot-a", 40);
+  ExpectRobot(*store, "robot-b", 25);
+  // Everything recovered is durable.
+  EXPECT_EQ(store->DurableWatermark("robot-a"), 40u);
+  EXPECT_EQ(store->DurableWatermark("robot-b"), 25u);
+  EXPECT_EQ(store->DurableWatermark("robot-c"), 0u);
+  // Interning again returns the stored index.
+  StatusOr<slam::TagIndex> again = store->InternTag(store->Tags().epc(7));
+  ASSERT_TRUE(again.ok());
+  EXPECT_EQ(*again, 7u);
+}
+
+TEST(FingerprintStoreTest, DuplicatesAreReportedAndNotStoredTwice) {
+  TempDir dir;
+  {
+    auto store = OpenOrDie(dir.path());
+    InternTags(*store, kTags);
+    WriteRobot(*store, "r", 10);
+    for (uint64_t seq = 1; seq <= 10; ++seq) {
+      StatusOr<PutOutcome> put = seq % 2 ? store->PutOdometry(seq, OdometryFor("r", seq))
+                                         : store->PutInquiry(seq, InquiryFor("r", seq, kTags));
+      ASSERT_TRUE(put.ok());
+      EXPECT_EQ(*put, PutOutcome::kDuplicate) << seq;
+    }
+    // A resend of a different message kind with a stored seq is a duplicate too: one seq space.
+    StatusOr<PutOutcome> cross = store->PutOdometry(4, OdometryFor("r", 4));
+    ASSERT_TRUE(cross.ok());
+    EXPECT_EQ(*cross, PutOutcome::kDuplicate);
+    const slam::CombinedFingerprint c =
+        CombinedOf({FingerprintFor("r", 6, kTags), FingerprintFor("r", 8, kTags)}, 6, 8);
+    StatusOr<PutOutcome> dc = store->PutCombined("r", c);
+    ASSERT_TRUE(dc.ok());
+    EXPECT_EQ(*dc, PutOutcome::kDuplicate);
+    ASSERT_TRUE(store->Close().ok());
+  }
+  auto store = OpenOrDie(dir.path());
+  EXPECT_EQ(store->recovery_report().duplicate_records, 0u);
+  ExpectRobot(*store, "r", 10);
+  StatusOr<PutOutcome> put = store->PutInquiry(2, InquiryFor("r", 2, kTags));
+  ASSERT_TRUE(put.ok());
+  EXPECT_EQ(*put, PutOutcome::kDuplicate);
+}
+
+TEST(FingerprintStoreTest, WatermarkIsTheDurableContiguousPrefix) {
+  TempDir dir;
+  auto store = OpenOrDie(dir.path());
+  InternTags(*store, kTags);
+  for (uint64_t seq : {1, 2, 4, 5})
+    ASSERT_TRUE(store->PutOdometry(seq, OdometryFor("r", seq)).ok());
+  EXPECT_EQ(store->DurableWatermark("r"), 0u) << "nothing is durable before a sync";
+  ASSERT_TRUE(store->Sync().ok());
+  EXPECT_EQ(store->DurableWatermark("r"), 2u) << "3 is missing, so 4 and 5 are not acknowledged";
+  ASSERT_TRUE(store->PutOdometry(3, OdometryFor("r", 3)).ok());
+  EXPECT_EQ(store->DurableWatermark("r"), 2u);
+  ASSERT_TRUE(store->Sync().ok());
+  EXPECT_EQ(store->DurableWatermark("r"), 5u);
+  EXPECT_EQ(store->DurableWatermarks(), (std::vector<RobotWatermark>{{"r", 5}}));
+}
+
+TEST(FingerprintStoreTest, BackgroundGroupCommitAdvancesWatermarksAndNotifies) {
+  TempDir dir;
+  std::mutex mu;
+  std::map<std::string, std::vector<uint64_t>> notified;
+  StoreOptions o;
+  o.sync_interval_ms = 2;
+  o.on_durable = [&](const std::vector<RobotWatermark>& w) {
+    std::lock_guard<std::mutex> lock(mu);
+    for (const RobotWatermark& r : w) notified[r.robot].push_back(r.seq);
+  };
+  auto store = OpenOrDie(dir.path(), o);
+  InternTags(*store, kTags);
+  for (uint64_t seq = 1; seq <= 300; ++seq) {
+    ASSERT_TRUE(store->PutInquiry(seq, InquiryFor("r", seq, kTags)).ok());
+    if (seq % 50 == 0) std::this_thread::sleep_for(std::chrono::milliseconds(3));
+  }
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while (store->DurableWatermark("r") < 300 && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  EXPECT_EQ(store->DurableWatermark("r"), 300u);
+  ASSERT_TRUE(store->Close().ok());
+  std::lock_guard<std::mutex> lock(mu);
+  const std::vector<uint64_t>& seen = notified["r"];
+  ASSERT_FALSE(seen.empty());
+  EXPECT_TRUE(std::is_sorted(seen.begin(), seen.end()));
+  EXPECT_EQ(seen.back(), 300u);
+  EXPECT_GT(store->Stats().syncs, 1u) << "records should arrive in several groups";
+}
+
+TEST(FingerprintStoreTest, SnapshotDeletesCoveredSegmentsAndRecovers) {
+  TempDir dir;
+  StoreOptions o = ManualSync();
+  o.segment_bytes = 512;  // Many small segments.
+  {
+    auto store = OpenOrDie(dir.path(), o);
+    InternTags(*store, kTags);
+    for (uint64_t n = 10; n <= 60; n += 10) {
+      for (uint64_t seq = n - 9; seq <= n; ++seq) {
+        ASSERT_TRUE(store->PutInquiry(seq, InquiryFor("a", seq, kTags)).ok());
+      }
+      ASSERT_TRUE(store->Sync().ok());
+    }
+    ASSERT_GT(store->Stats().current_segment, 2u) << "the log should have rotated";
+    ASSERT_TRUE(store->Snapshot().ok());
+    for (uint64_t seq = 61; seq <= 80; ++seq) {
+      ASSERT_TRUE(store->PutInquiry(seq, InquiryFor("a", seq, kTags)).ok());
+    }
+    ASSERT_TRUE(store->Close().ok());
+  }
+  StatusOr<std::vector<std::string>> names = ListFiles(dir.path());
+  ASSERT_TRUE(names.ok());
+  uint64_t snapshot = 0;
+  std::vector<uint64_t> segments;
+  for (const std::string& n : *names) {
+    const DbFileName f = ParseDbFileName(n);
+    if (f.type == DbFileType::kSnapshot) snapshot = f.number;
+    if (f.type == DbFileType::kWalSegment) segments.push_back(f.number);
+  }
+  ASSERT_GT(snapshot, 1u);
+  ASSERT_FALSE(segments.empty());
+  EXPECT_GE(segments.front(), snapshot) << "segments below the snapshot must be gone";
+  auto store = OpenOrDie(dir.path(), o);
+  EXPECT_EQ(store->recovery_report().snapshot_number, snapshot);
+  EXPECT_EQ(store->recovery_report().duplicate_records, 0u);
+  std::vector<uint64_t> seqs;
+  store->VisitInquiries("a", [&](uint64_t seq, const slam::Inquiry& q) {
+    seqs.push_back(seq);
+    EXPECT_EQ(q, InquiryFor("a", seq, kTags));
+  });
+  ASSERT_EQ(seqs.size(), 80u);
+  EXPECT_EQ(seqs.back(), 80u);
+  EXPECT_EQ(store->DurableWatermark("a"), 80u);
+  // A second snapshot on top of the first, then recovery from it alone.
+  ASSERT_TRUE(store->Snapshot().ok());
+  ASSERT_TRUE(store->Close().ok());
+  auto again = OpenOrDie(dir.path(), o);
+  EXPECT_GT(again->recovery_report().snapshot_number, snapshot);
+  EXPECT_EQ(again->recovery_report().records_replayed, 1u) << "only the snapshot marker";
+  EXPECT_EQ(again->Stats().inquiries, 80u);
+}
+
+TEST(FingerprintStoreTest, LeftoversOfAnInterruptedSnapshotAreCleanedUp) {
+  TempDir dir;
+  {
+    auto store = OpenOrDie(dir.path());
+    InternTags(*store, kTags);
+    WriteRobot(*store, "a", 12);
+    ASSERT_TRUE(store->Close().ok());
+  }
+  // A crash while writing snapshot 5 leaves its temporary file.
+  {
+    StatusOr<FileHandle> f = FileHandle::CreateNew(dir.Sub(TemporaryFileName(SnapshotFileName(5))));
+    ASSERT_TRUE(f.ok());
+    ASSERT_TRUE(f->Append("partial").ok());
+  }
+  auto store = OpenOrDie(dir.path());
+  ASSERT_EQ(store->recovery_report().warnings.size(), 1u);
+  EXPECT_NE(store->recovery_report().warnings[0].find("unfinished snapshot"), std::string::npos);
+  ExpectRobot(*store, "a", 12);
+}
+
+TEST(FingerprintStoreTest, RejectsInvalidInput) {
+  TempDir dir;
+  auto store = OpenOrDie(dir.path());
+  InternTags(*store, kTags);
+  ASSERT_TRUE(store->PutInquiry(2, InquiryFor("r", 2, kTags)).ok());
+  auto code = [](const StatusOr<PutOutcome>& s) { return s.status().code(); };
+  EXPECT_EQ(code(store->PutInquiry(0, InquiryFor("r", 0, kTags))), StatusCode::kInvalidArgument);
+  EXPECT_EQ(code(store->PutInquiry(3, InquiryFor("", 3, kTags))), StatusCode::kInvalidArgument);
+  slam::Inquiry unknown_tag = InquiryFor("r", 4, kTags);
+  unknown_tag.fingerprint.antennas[0].push_back({kTags + 5, 1});
+  EXPECT_EQ(code(store->PutInquiry(4, unknown_tag)), StatusCode::kInvalidArgument);
+  slam::Inquiry unsorted = InquiryFor("r", 4, kTags);
+  unsorted.fingerprint.antennas[1] = {{5, 1}, {3, 1}};
+  EXPECT_EQ(code(store->PutInquiry(4, unsorted)), StatusCode::kInvalidArgument);
+  slam::Inquiry three = InquiryFor("r", 4, kTags);
+  three.fingerprint.antennas.push_back({{1, 1}});
+  EXPECT_EQ(code(store->PutInquiry(4, three)), StatusCode::kInvalidArgument);
+  slam::Inquiry nan_stamp = InquiryFor("r", 4, kTags);
+  nan_stamp.stamp_s = std::nan("");
+  EXPECT_EQ(code(store->PutInquiry(4, nan_stamp)), StatusCode::kInvalidArgument);
+
+  ASSERT_TRUE(store->PutInquiry(4, InquiryFor("r", 4, kTags)).ok());
+  const slam::CombinedFingerprint good =
+      CombinedOf({FingerprintFor("r", 2, kTags), FingerprintFor("r", 4, kTags)}, 2, 4);
+  // A window member that is not stored.
+  const slam::CombinedFingerprint missing =
+      CombinedOf({FingerprintFor("r", 2, kTags), FingerprintFor("r", 6, kTags)}, 2, 6);
+  EXPECT_EQ(code(store->PutCombined("r", missing)), StatusCode::kInvalidArgument);
+  const uint64_t gap[] = {2, 6};
+  EXPECT_EQ(code(store->PutCombined("r", missing, gap)), StatusCode::kInvalidArgument);
+  // Sums that lack a tag one of the window's inquiries saw.
+  slam::CombinedFingerprint lacking = good;
+  lacking.antennas[0].sums.erase(lacking.antennas[0].sums.begin());
+  slam::UpdateSumScalars(lacking.antennas[0]);
+  EXPECT_EQ(code(store->PutCombined("r", lacking)), StatusCode::kInvalidArgument);
+  slam::CombinedFingerprint bad_norm = good;
+  bad_norm.antennas[1].squared_norm += 1.0;
+  EXPECT_EQ(code(store->PutCombined("r", bad_norm)), StatusCode::kInvalidArgument);
+  EXPECT_EQ(code(store->PutCombined("nobody", good)), StatusCode::kInvalidArgument);
+  StatusOr<PutOutcome> ok = store->PutCombined("r", good);
+  ASSERT_TRUE(ok.ok()) << ok.status().ToString();
+  EXPECT_EQ(*ok, PutOutcome::kInserted);
+  // Nothing invalid reached the log.
+  ASSERT_TRUE(store->Close().ok());
+  auto reopened = OpenOrDie(dir.path());
+  EXPECT_EQ(reopened->Stats().inquiries, 2u);
+  EXPECT_EQ(reopened->Stats().combined, 1u);
+  EXPECT_EQ(reopened->GetCombined("r", 4), good);
+}
+
+TEST(FingerprintStoreTest, ASecondOpenOfTheSameDirectoryFails) {
+  TempDir dir;
+  auto store = OpenOrDie(dir.path());
+  StatusOr<std::unique_ptr<FingerprintStore>> second = FingerprintStore::Open(dir.path());
+  ASSERT_FALSE(second.ok());
+  EXPECT_EQ(second.status().code(), StatusCode::kFailedPrecondition);
+}
+
+TEST(FingerprintStoreTest, RejectsBadOptions) {
+  TempDir dir;
+  StoreOptions o;
+  o.sync_interval_ms = -1;
+  EXPECT_EQ(FingerprintStore::Open(dir.path(), o).status().code(), StatusCode::kInvalidArgument);
+  o = StoreOptions{};
+  o.segment_bytes = 0;
+  EXPECT_EQ(FingerprintStore::Open(dir.path(), o).status().code(), StatusCode::kInvalidArgument);
+}
+
+}  // namespace
+}  // namespace tagfleet::db

@@ -1,0 +1,230 @@
+#include "fingerprint_db/fingerprint_tables.h"
+
+#include <algorithm>
+#include <cassert>
+
+#include "fingerprint_db/varint.h"
+#include "slam/similarity/sparse_dot.h"
+
+namespace tagfleet::db {
+namespace {
+
+// Counts of one antenna: size, then (tag gap, count) pairs. Tags are strictly increasing, so the
+// gaps are small and mostly one byte.
+void EncodeCounts(const slam::SparseCounts& counts, std::vector<uint8_t>& out) {
+  AppendVarint(counts.size(), out);
+  slam::TagIndex prev = 0;
+  for (const slam::TagCount& c : counts) {
+    AppendVarint(c.tag - prev, out);
+    AppendVarint(c.count, out);
+    prev = c.tag;
+  }
+}
+
+void DecodeCounts(const uint8_t*& p, slam::SparseCounts& out) {
+  const auto n = static_cast<size_t>(ReadVarint(p));
+  out.resize(n);
+  slam::TagIndex tag = 0;
+  for (size_t i = 0; i < n; ++i) {
+    tag += static_cast<slam::TagIndex>(ReadVarint(p));
+    out[i].tag = tag;
+    out[i].count = static_cast<uint32_t>(ReadVarint(p));
+  }
+}
+
+// Inserts `id` into a list kept sorted by key_of(id); messages arrive nearly in order, so this is
+// almost always a push_back.
+template <typename KeyOf>
+void InsertSorted(std::vector<uint32_t>& ids, uint32_t id, KeyOf key_of) {
+  const uint64_t key = key_of(id);
+  if (ids.empty() || key_of(ids.back()) < key) {
+    ids.push_back(id);
+    return;
+  }
+  auto it = std::lower_bound(ids.begin(), ids.end(), key,
+                             [&](uint32_t a, uint64_t k) { return key_of(a) < k; });
+  ids.insert(it, id);
+}
+
+template <typename KeyOf>
+std::optional<uint32_t> FindSorted(const std::vector<uint32_t>& ids, uint64_t key, KeyOf key_of) {
+  auto it = std::lower_bound(ids.begin(), ids.end(), key,
+                             [&](uint32_t a, uint64_t k) { return key_of(a) < k; });
+  if (it == ids.end() || key_of(*it) != key) return std::nullopt;
+  return *it;
+}
+
+template <typename T>
+size_t VectorBytes(const std::vector<T>& v) {
+  return v.capacity() * sizeof(T);
+}
+
+}  // namespace
+
+std::optional<uint32_t> FingerprintTables::FindRobot(std::string_view id) const {
+  auto it = robot_by_id_.find(std::string(id));
+  if (it == robot_by_id_.end()) return std::nullopt;
+  return it->second;
+}
+
+uint32_t FingerprintTables::AddRobot(std::string_view id) {
+  assert(!FindRobot(id));
+  const auto index = static_cast<uint32_t>(robots_.size());
+  Robot robot;
+  robot.id = std::string(id);
+  robots_.push_back(std::move(robot));
+  robot_by_id_.emplace(std::string(id), index);
+  std::vector<uint32_t> order(robots_.size());
+  for (uint32_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(),
+            [&](uint32_t a, uint32_t b) { return robots_[a].id < robots_[b].id; });
+  for (uint32_t rank = 0; rank < order.size(); ++rank) robots_[order[rank]].rank = rank;
+  return index;
+}
+
+void FingerprintTables::SetAntennas(size_t num_antennas) {
+  assert(num_antennas_ == 0 || num_antennas_ == num_antennas);
+  num_antennas_ = num_antennas;
+}
+
+uint32_t FingerprintTables::AddInquiry(uint32_t robot, uint64_t seq, double stamp_s,
+                                       const slam::Fingerprint& fp) {
+  SetAntennas(fp.num_antennas());
+  Robot& r = robots_[robot];
+  const bool inserted = r.messages.Insert(seq);
+  assert(inserted);
+  (void)inserted;
+  const auto id = static_cast<uint32_t>(inquiries_.size());
+  scratch_.clear();
+  for (const slam::SparseCounts& counts : fp.antennas) {
+    EncodeCounts(counts, scratch_);
+    inquiry_norms_.push_back(slam::SquaredNorm(counts));
+  }
+  inquiries_.push_back(InquiryEntry{seq, stamp_s, inquiry_arena_.Append(scratch_), robot, kNoId});
+  InsertSorted(r.inquiries, id, [this](uint32_t i) { return inquiries_[i].seq; });
+  inquiry_index_.Add(id, fp.antennas);
+  return id;
+}
+
+uint32_t FingerprintTables::AddOdometry(uint32_t robot, uint64_t seq, double stamp_s,
+                                        const slam::Pose2& pose) {
+  Robot& r = robots_[robot];
+  const bool inserted = r.messages.Insert(seq);
+  assert(inserted);
+  (void)inserted;
+  const auto id = static_cast<uint32_t>(odometry_.size());
+  odometry_.push_back(OdometryEntry{seq, stamp_s, pose.x_m, pose.y_m, pose.theta_rad, robot});
+  InsertSorted(r.odometry, id, [this](uint32_t i) { return odometry_[i].seq; });
+  return id;
+}
+
+std::optional<uint32_t> FingerprintTables::FindInquiry(uint32_t robot, uint64_t seq) const {
+  return FindSorted(robots_[robot].inquiries, seq,
+                    [this](uint32_t i) { return inquiries_[i].seq; });
+}
+
+std::optional<uint32_t> FingerprintTables::FindCombined(uint32_t robot, uint64_t newest_seq) const {
+  return FindSorted(robots_[robot].combined, newest_seq,
+                    [this](uint32_t i) { return combined_[i].newest_seq; });
+}
+
+uint32_t FingerprintTables::AddCombined(uint32_t robot, const slam::CombinedFingerprint& c,
+                                        std::span<const uint32_t> window) {
+  SetAntennas(c.num_antennas());
+  assert(!window.empty() && inquiries_[window.back()].seq == c.newest_seq);
+  const auto id = static_cast<uint32_t>(combined_.size());
+  scratch_.clear();
+  for (const slam::CombinedAntenna& a : c.antennas) {
+    EncodeCounts(a.sums, scratch_);
+    combined_norms_.push_back(a.squared_norm);
+  }
+  // Window ids as signed gaps (zigzag): a robot's inquiries are mostly, not strictly, in id order.
+  int64_t prev = 0;
+  for (uint32_t inquiry : window) {
+    const int64_t gap = static_cast<int64_t>(inquiry) - prev;
+    AppendVarint((static_cast<uint64_t>(gap) << 1) ^ static_cast<uint64_t>(gap >> 63), scratch_);
+    prev = inquiry;
+  }
+  combined_.push_back(CombinedEntry{c.oldest_seq, c.newest_seq, c.path_length_m, c.term_self_score,
+                                    combined_arena_.Append(scratch_), robot, c.n, window.back()});
+  inquiries_[window.back()].newest_of_combined = id;
+  InsertSorted(robots_[robot].combined, id, [this](uint32_t i) { return combined_[i].newest_seq; });
+  for (size_t a = 0; a < c.num_antennas(); ++a)
+    combined_index_.AddAntenna(id, a, c.antennas[a].sums);
+  return id;
+}
+
+void FingerprintTables::DecodeInquiry(uint32_t id, slam::Fingerprint& out) const {
+  const uint8_t* p = inquiry_arena_.At(inquiries_[id].counts);
+  out.antennas.resize(num_antennas_);
+  for (slam::SparseCounts& counts : out.antennas) DecodeCounts(p, counts);
+}
+
+void FingerprintTables::DecodeCombined(uint32_t id, slam::CombinedFingerprint& out) const {
+  const CombinedEntry& e = combined_[id];
+  const uint8_t* p = combined_arena_.At(e.data);
+  out.oldest_seq = e.oldest_seq;
+  out.newest_seq = e.newest_seq;
+  out.n = e.n;
+  out.path_length_m = e.path_length_m;
+  out.term_self_score = e.term_self_score;
+  out.antennas.resize(num_antennas_);
+  const double* norms = combined_squared_norms(id);
+  for (size_t a = 0; a < num_antennas_; ++a) {
+    DecodeCounts(p, out.antennas[a].sums);
+    out.antennas[a].total = slam::Total(out.antennas[a].sums);
+    out.antennas[a].squared_norm = norms[a];
+  }
+}
+
+void FingerprintTables::DecodeWindow(uint32_t id, std::vector<uint32_t>& inquiry_ids) const {
+  const CombinedEntry& e = combined_[id];
+  const uint8_t* p = combined_arena_.At(e.data);
+  for (size_t a = 0; a < num_antennas_; ++a) {
+    const auto n = static_cast<size_t>(ReadVarint(p));
+    for (size_t i = 0; i < 2 * n; ++i) ReadVarint(p);
+  }
+  inquiry_ids.resize(e.n);
+  int64_t prev = 0;
+  for (uint32_t i = 0; i < e.n; ++i) {
+    const uint64_t z = ReadVarint(p);
+    const int64_t gap = static_cast<int64_t>(z >> 1) ^ -static_cast<int64_t>(z & 1);
+    prev += gap;
+    inquiry_ids[i] = static_cast<uint32_t>(prev);
+  }
+}
+
+TableMemory FingerprintTables::Memory() const {
+  TableMemory m;
+  m.inquiry_entries = VectorBytes(inquiries_) + VectorBytes(inquiry_norms_);
+  m.inquiry_counts = inquiry_arena_.capacity_bytes();
+  m.inquiry_postings = inquiry_index_.MemoryBytes();
+  m.combined_entries = VectorBytes(combined_) + VectorBytes(combined_norms_);
+  m.combined_data = combined_arena_.capacity_bytes();
+  m.combined_postings = combined_index_.MemoryBytes();
+  m.odometry = VectorBytes(odometry_);
+  m.per_robot = VectorBytes(robots_);
+  for (const Robot& r : robots_) {
+    m.per_robot += r.id.capacity() + VectorBytes(r.inquiries) + VectorBytes(r.odometry) +
+                   VectorBytes(r.combined) + r.messages.num_intervals() * 48;
+  }
+  m.tags = tags_.size() * (sizeof(slam::Epc) * 2 + sizeof(slam::TagIndex) + 16);
+  return m;
+}
+
+void FingerprintTables::ShrinkToFit() {
+  inquiries_.shrink_to_fit();
+  inquiry_norms_.shrink_to_fit();
+  odometry_.shrink_to_fit();
+  combined_.shrink_to_fit();
+  combined_norms_.shrink_to_fit();
+  for (Robot& r : robots_) {
+    r.inquiries.shrink_to_fit();
+    r.odometry.shrink_to_fit();
+    r.combined.shrink_to_fit();
+  }
+  inquiry_index_.ShrinkToFit();
+  combined_index_.ShrinkToFit();
+}
+
+}  // namespace tagfleet::db

@@ -1,0 +1,174 @@
+#ifndef TAGFLEET_FINGERPRINT_DB_FINGERPRINT_TABLES_H_
+#define TAGFLEET_FINGERPRINT_DB_FINGERPRINT_TABLES_H_
+
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <unordered_map>
+#include <vector>
+
+#include "fingerprint_db/byte_arena.h"
+#include "fingerprint_db/inverted_index.h"
+#include "fingerprint_db/seq_set.h"
+#include "slam/core/fingerprint.h"
+#include "slam/core/pose2.h"
+#include "slam/core/tag_dictionary.h"
+#include "slam/similarity/combined_fingerprint.h"
+
+namespace tagfleet::db {
+
+inline constexpr uint32_t kNoId = 0xFFFFFFFFu;
+
+// Fixed-size part of a stored inquiry; its counts live varint-encoded in an arena.
+struct InquiryEntry {
+  uint64_t seq = 0;
+  double stamp_s = 0.0;
+  ByteArena::Ref counts = 0;
+  uint32_t robot = 0;
+  // The combined fingerprint whose newest inquiry this is (S_single scores those), or kNoId.
+  uint32_t newest_of_combined = kNoId;
+};
+
+struct OdometryEntry {
+  uint64_t seq = 0;
+  double stamp_s = 0.0;
+  double x_m = 0.0;
+  double y_m = 0.0;
+  double theta_rad = 0.0;
+  uint32_t robot = 0;
+};
+
+struct CombinedEntry {
+  uint64_t oldest_seq = 0;
+  uint64_t newest_seq = 0;
+  double path_length_m = 0.0;
+  double term_self_score = 0.0;
+  // Per antenna sums, then the window's inquiry ids (gaps), all varint-encoded.
+  ByteArena::Ref data = 0;
+  uint32_t robot = 0;
+  uint32_t n = 0;
+  uint32_t newest_inquiry = kNoId;
+};
+
+// Bytes held per structure (capacities, i.e. what the allocator was asked for).
+struct TableMemory {
+  size_t inquiry_entries = 0;    // InquiryEntry + squared norms
+  size_t inquiry_counts = 0;     // arena
+  size_t inquiry_postings = 0;   // inverted index over raw inquiries
+  size_t combined_entries = 0;   // CombinedEntry + squared norms
+  size_t combined_data = 0;      // arena: sums and window ids
+  size_t combined_postings = 0;  // inverted index over combined sums
+  size_t odometry = 0;
+  size_t per_robot = 0;  // seq-ordered id lists and seq sets
+  size_t tags = 0;
+  size_t total() const {
+    return inquiry_entries + inquiry_counts + inquiry_postings + combined_entries + combined_data +
+           combined_postings + odometry + per_robot + tags;
+  }
+};
+
+// The in-memory content of the database: robots, tag dictionary, inquiries, odometry and combined
+// fingerprints of every robot, with seq-ordered per-robot views and the two inverted indexes
+// (raw inquiries, combined sums). Append-only. No locking and no validation beyond assertions:
+// FingerprintStore validates before it logs and applies; recovery validates what it decodes.
+class FingerprintTables {
+ public:
+  // --- Robots ---
+  size_t num_robots() const { return robots_.size(); }
+  std::optional<uint32_t> FindRobot(std::string_view id) const;
+  // Requires !FindRobot(id).
+  uint32_t AddRobot(std::string_view id);
+  const std::string& robot_id(uint32_t robot) const { return robots_[robot].id; }
+  // Position of the robot's id in ascending order of all ids: ties between equal similarities
+  // break on (robot id, seq), which does not depend on registration order.
+  uint32_t robot_rank(uint32_t robot) const { return robots_[robot].rank; }
+
+  // --- Tags ---
+  slam::TagDictionary& tags() { return tags_; }
+  const slam::TagDictionary& tags() const { return tags_; }
+
+  // Antennas of every stored fingerprint; 0 until the first is stored.
+  size_t num_antennas() const { return num_antennas_; }
+
+  // --- Robot messages (inquiries and odometry share one seq space per robot) ---
+  bool HasMessage(uint32_t robot, uint64_t seq) const {
+    return robots_[robot].messages.Contains(seq);
+  }
+  const SeqSet& messages(uint32_t robot) const { return robots_[robot].messages; }
+  // Require !HasMessage(robot, seq), seq >= 1, canonical counts and the table's antenna count.
+  uint32_t AddInquiry(uint32_t robot, uint64_t seq, double stamp_s, const slam::Fingerprint& fp);
+  uint32_t AddOdometry(uint32_t robot, uint64_t seq, double stamp_s, const slam::Pose2& pose);
+  std::optional<uint32_t> FindInquiry(uint32_t robot, uint64_t seq) const;
+
+  // --- Combined fingerprints, keyed by (robot, newest_seq) ---
+  std::optional<uint32_t> FindCombined(uint32_t robot, uint64_t newest_seq) const;
+  // `window` holds the ids of the window's inquiries, oldest first; its last one must be the
+  // inquiry with seq newest_seq. Requires !FindCombined(robot, c.newest_seq).
+  uint32_t AddCombined(uint32_t robot, const slam::CombinedFingerprint& c,
+                       std::span<const uint32_t> window);
+
+  // --- Reading ---
+  size_t num_inquiries() const { return inquiries_.size(); }
+  size_t num_odometry() const { return odometry_.size(); }
+  size_t num_combined() const { return combined_.size(); }
+  const InquiryEntry& inquiry(uint32_t id) const { return inquiries_[id]; }
+  const OdometryEntry& odometry(uint32_t id) const { return odometry_[id]; }
+  const CombinedEntry& combined(uint32_t id) const { return combined_[id]; }
+  // Squared norm of each antenna's counts (num_antennas() values).
+  const double* inquiry_squared_norms(uint32_t id) const {
+    return &inquiry_norms_[static_cast<size_t>(id) * num_antennas_];
+  }
+  const double* combined_squared_norms(uint32_t id) const {
+    return &combined_norms_[static_cast<size_t>(id) * num_antennas_];
+  }
+  // Decode into `out`, reusing its storage.
+  void DecodeInquiry(uint32_t id, slam::Fingerprint& out) const;
+  void DecodeCombined(uint32_t id, slam::CombinedFingerprint& out) const;
+  void DecodeWindow(uint32_t id, std::vector<uint32_t>& inquiry_ids) const;
+  // Ids of one robot's entries in increasing seq order.
+  std::span<const uint32_t> inquiries_of(uint32_t robot) const { return robots_[robot].inquiries; }
+  std::span<const uint32_t> odometry_of(uint32_t robot) const { return robots_[robot].odometry; }
+  std::span<const uint32_t> combined_of(uint32_t robot) const { return robots_[robot].combined; }
+
+  const InvertedIndex& inquiry_index() const { return inquiry_index_; }
+  const InvertedIndex& combined_index() const { return combined_index_; }
+
+  TableMemory Memory() const;
+  // Releases growth slack of vectors and posting lists (after a bulk load).
+  void ShrinkToFit();
+
+ private:
+  struct Robot {
+    std::string id;
+    uint32_t rank = 0;
+    SeqSet messages;
+    std::vector<uint32_t> inquiries;  // ids sorted by seq
+    std::vector<uint32_t> odometry;
+    std::vector<uint32_t> combined;  // sorted by newest_seq
+  };
+
+  void SetAntennas(size_t num_antennas);
+
+  std::vector<Robot> robots_;
+  std::unordered_map<std::string, uint32_t> robot_by_id_;
+  slam::TagDictionary tags_;
+  size_t num_antennas_ = 0;
+
+  std::vector<InquiryEntry> inquiries_;
+  std::vector<double> inquiry_norms_;
+  ByteArena inquiry_arena_;
+  std::vector<OdometryEntry> odometry_;
+  std::vector<CombinedEntry> combined_;
+  std::vector<double> combined_norms_;
+  ByteArena combined_arena_;
+  InvertedIndex inquiry_index_;
+  InvertedIndex combined_index_;
+  std::vector<uint8_t> scratch_;
+};
+
+}  // namespace tagfleet::db
+
+#endif  // TAGFLEET_FINGERPRINT_DB_FINGERPRINT_TABLES_H_

@@ -1,0 +1,59 @@
+#ifndef TAGFLEET_FINGERPRINT_DB_INVERTED_INDEX_H_
+#define TAGFLEET_FINGERPRINT_DB_INVERTED_INDEX_H_
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "fingerprint_db/varint.h"
+#include "slam/core/fingerprint.h"
+
+namespace tagfleet::db {
+
+// Postings per (antenna, tag): the documents (dense ids, added in increasing order) whose counts
+// on that antenna include the tag, each with its count. A posting is two varints, the gap to the
+// previous document id and the count, usually two bytes in all.
+class InvertedIndex {
+ public:
+  // Adds document `doc` with per-antenna counts. Ids must increase from document to document.
+  void Add(uint32_t doc, std::span<const slam::SparseCounts> antennas) {
+    for (size_t a = 0; a < antennas.size(); ++a) AddAntenna(doc, a, antennas[a]);
+  }
+  void AddAntenna(uint32_t doc, size_t antenna, const slam::SparseCounts& counts);
+
+  // Calls fn(doc, count) for every posting of (antenna, tag), in increasing doc order.
+  template <typename Fn>
+  void ForEachPosting(size_t antenna, slam::TagIndex tag, Fn&& fn) const {
+    if (antenna >= lists_.size() || tag >= lists_[antenna].size()) return;
+    const PostingList& list = lists_[antenna][tag];
+    const uint8_t* p = list.bytes.data();
+    const uint8_t* end = p + list.bytes.size();
+    uint32_t doc = 0;
+    while (p < end) {
+      doc += static_cast<uint32_t>(ReadVarint(p));
+      const auto count = static_cast<uint32_t>(ReadVarint(p));
+      fn(doc, count);
+    }
+  }
+
+  // Number of postings of (antenna, tag).
+  size_t PostingCount(size_t antenna, slam::TagIndex tag) const;
+  size_t num_postings() const { return num_postings_; }
+  // Heap bytes held by the posting lists (capacity, not size).
+  size_t MemoryBytes() const;
+  // Releases growth slack, e.g. after a bulk load.
+  void ShrinkToFit();
+
+ private:
+  struct PostingList {
+    std::vector<uint8_t> bytes;
+    uint32_t last_doc = 0;
+  };
+  std::vector<std::vector<PostingList>> lists_;  // [antenna][tag]
+  size_t num_postings_ = 0;
+};
+
+}  // namespace tagfleet::db
+
+#endif  // TAGFLEET_FINGERPRINT_DB_INVERTED_INDEX_H_
