@@ -5,13 +5,19 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <limits>
 #include <thread>
+
+#if defined(__SANITIZE_ADDRESS__)
+#include <sanitizer/lsan_interface.h>
+#endif
 
 #include "transport/codecs.h"
 #include "transport/publisher.h"
 #include "transport/subscriber.h"
 #include "transport/test_support.h"
+#include "transport/typed_reader.h"
 #include "transport/typed_writer.h"
 #include "transport/waitset.h"
 
@@ -30,6 +36,14 @@ constexpr const char* kEpcA = "3034F87DE40000000000000A";
 constexpr const char* kEpcB = "3034F87DE40000000000000B";
 
 slam::Epc E(const char* hex) { return *slam::Epc::Parse(hex); }
+
+// Keeps allocations made in its scope out of LeakSanitizer's report (no-op without ASan).
+struct ScopedLeakCheckOff {
+#if defined(__SANITIZE_ADDRESS__)
+  ScopedLeakCheckOff() { __lsan_disable(); }
+  ~ScopedLeakCheckOff() { __lsan_enable(); }
+#endif
+};
 
 // Two participants, as two processes would have; the same partition, as one deployment would.
 class PubSubTest : public ::testing::Test {
@@ -416,6 +430,77 @@ TEST_F(PubSubTest, PartitionsIsolate) {
   StatusOr<uint32_t> matched = other->MatchedSubscribers();
   ASSERT_TRUE(matched.ok());
   EXPECT_EQ(*matched, 0u);
+}
+
+// Cyclone's serializer checks enum bounds, so validation never sees such a value from Cyclone.
+TEST_F(PubSubTest, EnumValueOutsideTheTypeNeverReachesTheReader) {
+  auto raw = MakeRawWriter<StatusMsg>();
+  Subscriber<StatusMsg> sub = MakeSubscriber<StatusMsg>();
+  ASSERT_TRUE(raw.WaitForReaders(1, kMatchTimeout).ok());
+  tagfleet_wire_NodeStatus s{};
+  std::snprintf(s.node, sizeof s.node, "%s", "agent-1");
+  const int raw_state = 17;  // planted bytewise: a static_cast would be undefined behaviour
+  std::memcpy(&s.state, &raw_state, sizeof raw_state);
+  {
+    // Cyclone 0.10.2 leaks its serialization buffer when dds_write refuses a sample.
+    ScopedLeakCheckOff leak_check_off;
+    EXPECT_EQ(raw.Write(s).code(), StatusCode::kInvalidArgument);
+  }
+  s.state = tagfleet_wire_STATE_RUNNING;
+  std::snprintf(s.node, sizeof s.node, "%s", "agent-2");
+  ASSERT_TRUE(raw.Write(s).ok());
+  std::vector<StatusMsg> got = TakeAtLeast(sub, 1);
+  ASSERT_EQ(got.size(), 1u);
+  EXPECT_EQ(got[0].node, "agent-2");
+}
+
+TEST_F(PubSubTest, SequenceBeyondItsWireBoundIsRefusedByCyclone) {
+  auto raw = MakeRawWriter<InquiryMsg>();
+  std::vector<tagfleet_wire_AntennaReads> antennas(tagfleet_wire_MAX_ANTENNAS + 1);
+  for (size_t i = 0; i < antennas.size(); ++i) {
+    std::snprintf(antennas[i].name, sizeof antennas[i].name, "a%zu", i);
+  }
+  tagfleet_wire_Inquiry s{};
+  std::snprintf(s.robot, sizeof s.robot, "%s", "robot-1");
+  s.seq = 1;
+  const auto n = static_cast<uint32_t>(antennas.size());
+  s.antennas = {n, n, antennas.data(), false};
+  EXPECT_EQ(raw.Write(s).code(), StatusCode::kInvalidArgument);
+  s.antennas._length = n - 1;
+  EXPECT_TRUE(raw.Write(s).ok());
+}
+
+TEST_F(PubSubTest, FullKeepAllReaderMakesWriteUnavailable) {
+  // The inquiry profile in miniature: keep-all, two unread samples at most.
+  QosProfile tiny = LosslessStreamProfile(2, 4, 8);
+  tiny.max_blocking_time_ms = 20;
+  using C = Codec<OdometryMsg>;
+  auto writer = TypedWriter<C::Wire>::Create(pub_participant_, C::Descriptor(), "tagfleet/flow",
+                                             tiny, TestPartition());
+  auto reader = TypedReader<C::Wire>::Create(sub_participant_, C::Descriptor(), "tagfleet/flow",
+                                             tiny, TestPartition());
+  ASSERT_TRUE(writer.ok() && reader.ok());
+  ASSERT_TRUE(writer->WaitForReaders(1, kMatchTimeout).ok());
+  tagfleet_wire_Odometry s{};
+  std::snprintf(s.robot, sizeof s.robot, "%s", "r1");
+  Status last;
+  int written = 0;
+  for (; written < 50; ++written) {
+    s.seq = static_cast<uint64_t>(written) + 1;
+    last = writer->Write(s);
+    if (!last.ok()) break;
+  }
+  EXPECT_EQ(last.code(), StatusCode::kUnavailable) << last.ToString();
+  EXPECT_LT(written, 50);
+  // Nothing was lost: the reader holds the oldest samples, in order.
+  std::vector<uint64_t> seqs;
+  StatusOr<size_t> taken = reader->Take(100, [&](const C::Wire& w, const dds_sample_info_t& info) {
+    if (info.valid_data) seqs.push_back(w.seq);
+  });
+  ASSERT_TRUE(taken.ok());
+  ASSERT_FALSE(seqs.empty());
+  EXPECT_EQ(seqs.front(), 1u);
+  for (size_t i = 1; i < seqs.size(); ++i) EXPECT_EQ(seqs[i], seqs[i - 1] + 1);
 }
 
 }  // namespace

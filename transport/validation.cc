@@ -4,7 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <initializer_list>
+#include <type_traits>
 
 #include "slam/core/epc.h"
 
@@ -83,6 +85,20 @@ CheckResult CheckPose(const tagfleet_wire_StampedPose2& p, const ValidationLimit
   if (auto r = CheckStamp(p.stamp_s, what)) return r;
   if (auto r = CheckPoint(p.x_m, p.y_m, limits, what)) return r;
   return CheckFinite({p.theta_rad}, what);
+}
+
+// The integer in a wire enum field, read without an enum-typed load: a C enum has no fixed
+// underlying type in C++, so loading a value outside its enumerators is undefined behaviour.
+template <typename E>
+int64_t RawEnum(const E& field) {
+  std::underlying_type_t<E> value;
+  static_assert(sizeof value == sizeof field);
+  std::memcpy(&value, &field, sizeof value);
+  return static_cast<int64_t>(value);
+}
+
+bool EnumInRange(int64_t value, int64_t first, int64_t last) {
+  return value >= first && value <= last;
 }
 
 CheckResult CheckListSize(uint32_t length, uint32_t limit, const char* what) {
@@ -201,6 +217,9 @@ CheckResult CheckInventoryRequest(const tagfleet_wire_InventoryRequest& s,
     return Reject(RejectReason::kOutOfRange,
                   fmt::format("limit {} not in 1..{}", s.limit, limits.max_query_results));
   }
+  if (!EnumInRange(RawEnum(s.kind), tagfleet_wire_QUERY_WHERE, tagfleet_wire_QUERY_BOX)) {
+    return Reject(RejectReason::kOutOfRange, "unknown query kind");
+  }
   switch (s.kind) {
     case tagfleet_wire_QUERY_WHERE:
       if (!ParseEpc(s.epc)) return Reject(RejectReason::kMalformedEpc, "epc");
@@ -225,7 +244,7 @@ CheckResult CheckInventoryRequest(const tagfleet_wire_InventoryRequest& s,
 CheckResult CheckInventoryReply(const tagfleet_wire_InventoryReply& s,
                                 const ValidationLimits& limits) {
   if (auto r = CheckId(s.client_id, "client_id")) return r;
-  if (s.status < tagfleet_wire_REPLY_OK || s.status > tagfleet_wire_REPLY_INTERNAL) {
+  if (!EnumInRange(RawEnum(s.status), tagfleet_wire_REPLY_OK, tagfleet_wire_REPLY_INTERNAL)) {
     return Reject(RejectReason::kOutOfRange, "unknown reply status");
   }
   if (auto r = CheckText(s.message, "message")) return r;
@@ -241,10 +260,10 @@ CheckResult CheckInventoryReply(const tagfleet_wire_InventoryReply& s,
 
 CheckResult CheckNodeStatus(const tagfleet_wire_NodeStatus& s, const ValidationLimits& limits) {
   if (auto r = CheckId(s.node, "node")) return r;
-  if (s.kind < tagfleet_wire_NODE_AGENT || s.kind > tagfleet_wire_NODE_TOOL) {
+  if (!EnumInRange(RawEnum(s.kind), tagfleet_wire_NODE_AGENT, tagfleet_wire_NODE_TOOL)) {
     return Reject(RejectReason::kOutOfRange, "unknown node kind");
   }
-  if (s.state < tagfleet_wire_STATE_STARTING || s.state > tagfleet_wire_STATE_STOPPING) {
+  if (!EnumInRange(RawEnum(s.state), tagfleet_wire_STATE_STARTING, tagfleet_wire_STATE_STOPPING)) {
     return Reject(RejectReason::kOutOfRange, "unknown node state");
   }
   if (auto r = CheckStamp(s.stamp_s, "stamp_s")) return r;

@@ -9,6 +9,7 @@
 #include <optional>
 #include <ostream>
 #include <set>
+#include <type_traits>
 #include <vector>
 
 #include "transport/sequence_tracker.h"
@@ -30,6 +31,13 @@ constexpr const char* kEpcB = "3034f87de40000000000000b";  // lower case is vali
 template <size_t N>
 void Set(char (&field)[N], const char* text) {
   std::snprintf(field, N, "%s", text);
+}
+
+// Plants an integer outside the enumerators the way a foreign sender's bytes would arrive; a
+// static_cast would itself be undefined behaviour.
+template <typename E>
+void SetRawEnum(E& field, std::underlying_type_t<E> value) {
+  std::memcpy(&field, &value, sizeof value);
 }
 
 std::optional<RejectReason> ReasonOf(const CheckResult& r) {
@@ -332,7 +340,7 @@ TEST(NodeStatusCheckTest, CountersAndEnums) {
   Set(counters[1].name, "accepted");
   EXPECT_EQ(ReasonOf(CheckNodeStatus(s, {})), RejectReason::kDuplicateEntry);
   Set(counters[1].name, "rejected");
-  s.state = static_cast<tagfleet_wire_NodeState>(17);
+  SetRawEnum(s.state, 17);
   EXPECT_EQ(ReasonOf(CheckNodeStatus(s, {})), RejectReason::kOutOfRange);
 }
 
