@@ -443,7 +443,7 @@ TEST_F(PubSubTest, EnumValueOutsideTheTypeNeverReachesTheReader) {
   std::memcpy(&s.state, &raw_state, sizeof raw_state);
   {
     // Cyclone 0.10.2 leaks its serialization buffer when dds_write refuses a sample.
-    ScopedLeakCheckOff leak_check_off;
+    [[maybe_unused]] ScopedLeakCheckOff leak_check_off;
     EXPECT_EQ(raw.Write(s).code(), StatusCode::kInvalidArgument);
   }
   s.state = tagfleet_wire_STATE_RUNNING;
