@@ -175,22 +175,26 @@ TEST(FingerprintStoreTest, BackgroundGroupCommitAdvancesWatermarksAndNotifies) {
   };
   auto store = OpenOrDie(dir.path(), o);
   InternTags(*store, kTags);
-  for (uint64_t seq = 1; seq <= 300; ++seq) {
-    ASSERT_TRUE(store->PutInquiry(seq, InquiryFor("r", seq, kTags)).ok());
-    if (seq % 50 == 0) std::this_thread::sleep_for(std::chrono::milliseconds(3));
+  // Six batches; no explicit Sync: only the background thread can make each batch durable.
+  for (uint64_t batch = 1; batch <= 6; ++batch) {
+    for (uint64_t seq = 50 * batch - 49; seq <= 50 * batch; ++seq) {
+      ASSERT_TRUE(store->PutInquiry(seq, InquiryFor("r", seq, kTags)).ok());
+    }
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+    while (store->DurableWatermark("r") < 50 * batch &&
+           std::chrono::steady_clock::now() < deadline) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    ASSERT_EQ(store->DurableWatermark("r"), 50 * batch);
   }
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
-  while (store->DurableWatermark("r") < 300 && std::chrono::steady_clock::now() < deadline) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  }
-  EXPECT_EQ(store->DurableWatermark("r"), 300u);
   ASSERT_TRUE(store->Close().ok());
   std::lock_guard<std::mutex> lock(mu);
   const std::vector<uint64_t>& seen = notified["r"];
   ASSERT_FALSE(seen.empty());
   EXPECT_TRUE(std::is_sorted(seen.begin(), seen.end()));
   EXPECT_EQ(seen.back(), 300u);
-  EXPECT_GT(store->Stats().syncs, 1u) << "records should arrive in several groups";
+  EXPECT_GE(seen.size(), 6u) << "one notification per batch at least";
+  EXPECT_GE(store->Stats().syncs, 6u);
 }
 
 TEST(FingerprintStoreTest, SnapshotDeletesCoveredSegmentsAndRecovers) {

@@ -9,12 +9,16 @@
 
 namespace tagfleet::db::testing {
 
-// A fresh directory under $TMPDIR (or /tmp), removed with everything in it on destruction.
+// A fresh directory under `base`, or $TMPDIR (or /tmp) if base is empty, removed with everything
+// in it on destruction.
 class TempDir {
  public:
-  TempDir() {
-    const char* base = std::getenv("TMPDIR");
-    std::string pattern = std::string(base && *base ? base : "/tmp") + "/tagfleet_db_XXXXXX";
+  explicit TempDir(std::string base = "") {
+    if (base.empty()) {
+      const char* env = std::getenv("TMPDIR");
+      base = env && *env ? env : "/tmp";
+    }
+    std::string pattern = base + "/tagfleet_db_XXXXXX";
     path_ = ::mkdtemp(pattern.data()) ? pattern : std::string();
   }
   ~TempDir() {
