@@ -1,0 +1,124 @@
+// tagfleet-agent: one robot's agent. Publishes the robot's odometry and inquiries from a source
+// (simulator or dataset replay) to the mapper over DDS, keeps everything the mapper has not made
+// durable and resends it when needed, and logs the corrections the mapper's optimisation implies.
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <string>
+
+#include "agents/robot/agent_loop.h"
+#include "agents/robot/source_spec.h"
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+
+extern "C" void OnSignal(int) { g_stop.store(true); }
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using tagfleet::agent::AgentExit;
+  CLI::App app{
+      "tagfleet-agent: publishes one robot's RFID inquiries and odometry to the mapper over DDS, "
+      "resends whatever the mapper has not acknowledged, and logs the corrections it gets back.\n"
+      "Exit status: 0 everything acknowledged, 1 failure or timeout, 2 bad usage, 3 stopped by a "
+      "signal before everything was acknowledged."};
+  tagfleet::agent::AgentOptions options;
+  std::string source_text;
+  double timeout_s = 0.0, linger_s = 0.0, resend_after_s = 2.0, status_period_s = 1.0;
+  std::string log_level = "info";
+  app.add_option("--robot", options.robot, "Robot id, e.g. r1 (1-64 of A-Z a-z 0-9 _ . -)")
+      ->required();
+  app.add_option("--source", source_text,
+                 "sim:SCENARIO[:SEED] (simulate in-process; robots are r1, r2, ...) or "
+                 "replay:DATASET_DIR (this robot's rows of a dataset folder)")
+      ->required();
+  app.add_option("--rate", options.rate,
+                 "Stream seconds per wall second: 1 real time, 20 twenty times faster, 0 as fast "
+                 "as flow control allows")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1.0e6));
+  app.add_option("--timeout-s", timeout_s,
+                 "Exit 1 if not everything is acknowledged this many seconds after the start "
+                 "(0: wait forever)")
+      ->check(CLI::Range(0.0, 1.0e7));
+  app.add_option("--linger-s", linger_s,
+                 "After everything is acknowledged keep running this long, logging corrections")
+      ->check(CLI::Range(0.0, 1.0e7));
+  app.add_option("--outbox-capacity", options.outbox.capacity,
+                 "Messages held above the ack watermark; the source pauses when full")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 10000000));
+  app.add_option("--window", options.outbox.max_in_flight,
+                 "Messages sent but not yet acknowledged (keep below the mapper's reader depth)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000000));
+  app.add_option("--resend-after-s", resend_after_s,
+                 "Resend from the watermark when it has not moved this long")
+      ->capture_default_str()
+      ->check(CLI::Range(0.05, 3600.0));
+  app.add_option("--status-period-s", status_period_s, "Heartbeat period on tagfleet/status")
+      ->capture_default_str()
+      ->check(CLI::Range(0.05, 3600.0));
+  app.add_option("--partition", options.partition, "DDS partition (default: none)");
+  int domain = -1;
+  app.add_option("--domain", domain, "DDS domain id (default: Cyclone's default domain)")
+      ->check(CLI::Range(0, 230));
+  app.add_option("--log-level", log_level, "trace|debug|info|warn|error|off")
+      ->capture_default_str();
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  spdlog::set_level(spdlog::level::from_str(log_level));
+  spdlog::set_pattern("[%H:%M:%S.%e] [agent " + options.robot + "] [%^%l%$] %v");
+
+  const auto spec = tagfleet::agent::ParseSourceSpec(source_text);
+  if (!spec.ok()) {
+    std::fprintf(stderr, "tagfleet-agent: %s\n", spec.status().message().c_str());
+    return 2;
+  }
+  auto seconds = [](double s) {
+    return std::chrono::milliseconds(static_cast<int64_t>(s * 1000.0 + 0.5));
+  };
+  options.timeout = seconds(timeout_s);
+  options.linger = seconds(linger_s);
+  options.outbox.stall_timeout = seconds(resend_after_s);
+  options.status_period = seconds(status_period_s);
+  if (domain >= 0) options.domain = static_cast<dds_domainid_t>(domain);
+
+  auto source = tagfleet::agent::OpenSource(*spec, options.robot);
+  if (!source.ok()) {
+    std::fprintf(stderr, "tagfleet-agent: %s\n", source.status().message().c_str());
+    return source.status().code() == tagfleet::StatusCode::kInvalidArgument ||
+                   source.status().code() == tagfleet::StatusCode::kNotFound
+               ? 2
+               : 1;
+  }
+  auto loop = tagfleet::agent::AgentLoop::Create(options, std::move(*source));
+  if (!loop.ok()) {
+    std::fprintf(stderr, "tagfleet-agent: %s\n", loop.status().ToString().c_str());
+    return loop.status().code() == tagfleet::StatusCode::kInvalidArgument ? 2 : 1;
+  }
+  std::signal(SIGINT, OnSignal);
+  std::signal(SIGTERM, OnSignal);
+  const tagfleet::agent::AgentReport report = (*loop)->Run(g_stop);
+  switch (report.exit) {
+    case AgentExit::kAllAcknowledged:
+      spdlog::info("{}", report.message);
+      return 0;
+    case AgentExit::kStopped:
+      spdlog::warn("{}", report.message);
+      return report.complete ? 0 : 3;
+    case AgentExit::kTimedOut:
+    case AgentExit::kFailed:
+      spdlog::error("{}", report.message);
+      return 1;
+  }
+  return 1;
+}
