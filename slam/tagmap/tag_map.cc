@@ -1,0 +1,141 @@
+#include "slam/tagmap/tag_map.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace tagfleet::slam {
+namespace {
+
+int64_t HashKey(int64_t cx, int64_t cy) { return (cx << 32) ^ (cy & 0xffffffff); }
+
+}  // namespace
+
+TagMap::TagMap(DetectionModel model, const TagMapOptions& options)
+    : model_(std::move(model)), options_(options), reach_m_(std::max(0.5, model_.ReachM())) {}
+
+void TagMap::AddInquiry(const NodeKey& key, double stamp_s, const Fingerprint& fingerprint,
+                        const Pose2& pose) {
+  if (node_ids_.count(key)) {
+    UpdatePose(key, pose);
+    return;
+  }
+  const size_t id = nodes_.size();
+  nodes_.push_back({key, stamp_s, fingerprint, pose, pose});
+  node_ids_.emplace(key, id);
+  std::unordered_set<TagIndex> tags;
+  for (const auto& antenna : fingerprint.antennas)
+    for (const TagCount& c : antenna) tags.insert(c.tag);
+  for (TagIndex t : tags) detections_[t].push_back(id);
+  changed_.push_back(id);
+}
+
+void TagMap::UpdatePose(const NodeKey& key, const Pose2& pose) {
+  auto it = node_ids_.find(key);
+  if (it == node_ids_.end()) return;
+  Node& n = nodes_[it->second];
+  n.pose = pose;
+  if (std::hypot(pose.x_m - n.computed_pose.x_m, pose.y_m - n.computed_pose.y_m) >
+          options_.moved_m ||
+      std::abs(WrapAngle(pose.theta_rad - n.computed_pose.theta_rad)) > options_.moved_rad) {
+    changed_.push_back(it->second);
+  }
+}
+
+uint32_t TagMap::CountOf(const Node& n, size_t antenna, TagIndex tag) const {
+  const SparseCounts& counts = n.fingerprint.antennas[antenna];
+  auto it = std::lower_bound(counts.begin(), counts.end(), tag,
+                             [](const TagCount& c, TagIndex t) { return c.tag < t; });
+  return it != counts.end() && it->tag == tag ? it->count : 0;
+}
+
+void TagMap::BuildHash() {
+  hash_.clear();
+  for (size_t i = 0; i < nodes_.size(); ++i) {
+    const auto cx = static_cast<int64_t>(std::floor(nodes_[i].pose.x_m / reach_m_));
+    const auto cy = static_cast<int64_t>(std::floor(nodes_[i].pose.y_m / reach_m_));
+    hash_[HashKey(cx, cy)].push_back(i);
+  }
+}
+
+template <typename F>
+void TagMap::ForNodesNear(double x, double y, double radius, F&& f) const {
+  const auto cx0 = static_cast<int64_t>(std::floor((x - radius) / reach_m_));
+  const auto cx1 = static_cast<int64_t>(std::floor((x + radius) / reach_m_));
+  const auto cy0 = static_cast<int64_t>(std::floor((y - radius) / reach_m_));
+  const auto cy1 = static_cast<int64_t>(std::floor((y + radius) / reach_m_));
+  for (int64_t cx = cx0; cx <= cx1; ++cx) {
+    for (int64_t cy = cy0; cy <= cy1; ++cy) {
+      auto it = hash_.find(HashKey(cx, cy));
+      if (it == hash_.end()) continue;
+      for (size_t id : it->second) {
+        const Node& n = nodes_[id];
+        if (std::hypot(n.pose.x_m - x, n.pose.y_m - y) <= radius) f(id);
+      }
+    }
+  }
+}
+
+std::vector<TagIndex> TagMap::Recompute() {
+  if (changed_.empty()) return {};
+  BuildHash();
+  // Stale tags: those seen by a changed node or by any node within reach of one (the changed
+  // node is a non-detection for them).
+  std::unordered_set<TagIndex> stale;
+  std::vector<char> visited(nodes_.size(), 0);
+  for (size_t id : changed_) {
+    const Node& c = nodes_[id];
+    ForNodesNear(c.pose.x_m, c.pose.y_m, reach_m_, [&](size_t nb) {
+      if (visited[nb]) return;
+      visited[nb] = 1;
+      for (const auto& antenna : nodes_[nb].fingerprint.antennas)
+        for (const TagCount& t : antenna) stale.insert(t.tag);
+    });
+  }
+  changed_.clear();
+
+  std::vector<TagIndex> recomputed(stale.begin(), stale.end());
+  std::sort(recomputed.begin(), recomputed.end());
+  std::vector<TagObservation> obs;
+  std::vector<char> used(nodes_.size(), 0);
+  for (TagIndex tag : recomputed) {
+    const auto& seen_by = detections_[tag];
+    obs.clear();
+    std::vector<size_t> members;
+    for (size_t d : seen_by) {
+      ForNodesNear(nodes_[d].pose.x_m, nodes_[d].pose.y_m, reach_m_, [&](size_t id) {
+        if (!used[id]) {
+          used[id] = 1;
+          members.push_back(id);
+        }
+      });
+    }
+    TagMapEntry entry;
+    entry.tag = tag;
+    for (size_t id : members) {
+      used[id] = 0;
+      const Node& n = nodes_[id];
+      TagObservation o;
+      o.pose = n.pose;
+      o.counts.resize(n.fingerprint.antennas.size());
+      bool hit = false;
+      for (size_t a = 0; a < o.counts.size(); ++a) {
+        o.counts[a] = CountOf(n, a, tag);
+        hit |= o.counts[a] > 0;
+      }
+      if (hit) {
+        ++entry.num_reads;
+        if (n.stamp_s >= entry.last_seen_s) {
+          entry.last_seen_s = n.stamp_s;
+          entry.last_robot = n.key.robot;
+        }
+      }
+      obs.push_back(std::move(o));
+    }
+    entry.estimate = EstimateTagPosition(obs, model_, options_.posterior);
+    entries_[tag] = std::move(entry);
+  }
+  for (Node& n : nodes_) n.computed_pose = n.pose;
+  return recomputed;
+}
+
+}  // namespace tagfleet::slam

@@ -1,0 +1,78 @@
+#ifndef TAGFLEET_SLAM_TAGMAP_TAG_MAP_H_
+#define TAGFLEET_SLAM_TAGMAP_TAG_MAP_H_
+
+#include <cstdint>
+#include <unordered_map>
+#include <unordered_set>
+#include <vector>
+
+#include "slam/core/fingerprint.h"
+#include "slam/core/pose2.h"
+#include "slam/graph/node_key.h"
+#include "slam/tagmap/detection_model.h"
+#include "slam/tagmap/tag_posterior.h"
+
+namespace tagfleet::slam {
+
+struct TagMapEntry {
+  TagIndex tag = 0;
+  TagEstimate estimate;
+  int64_t num_reads = 0;  // Inquiries that detected the tag (any antenna).
+  double last_seen_s = 0.0;
+  uint32_t last_robot = 0;
+};
+
+struct TagMapOptions {
+  TagPosteriorOptions posterior;
+  // A node whose estimate moved less than this since its tags were last computed does not make
+  // them stale.
+  double moved_m = 0.05;
+  double moved_rad = 0.02;
+};
+
+// The second mapping pass (Sect. VI: "a second pass over the sensor data"): every tag's position
+// posterior from all inquiries along the current trajectory estimates, detections and
+// non-detections both. Incremental: after new inquiries or a re-optimisation, only tags whose
+// evidence changed (a new or moved inquiry within the sensor's reach) are recomputed.
+class TagMap {
+ public:
+  TagMap(DetectionModel model, const TagMapOptions& options);
+
+  void AddInquiry(const NodeKey& node, double stamp_s, const Fingerprint& fingerprint,
+                  const Pose2& pose);
+  // The node's current estimate; only a move beyond the thresholds marks tags stale.
+  void UpdatePose(const NodeKey& node, const Pose2& pose);
+  // Recomputes stale tags; returns them (sorted).
+  std::vector<TagIndex> Recompute();
+
+  const std::unordered_map<TagIndex, TagMapEntry>& entries() const { return entries_; }
+  size_t num_inquiries() const { return nodes_.size(); }
+  const DetectionModel& model() const { return model_; }
+
+ private:
+  struct Node {
+    NodeKey key;
+    double stamp_s = 0.0;
+    Fingerprint fingerprint;
+    Pose2 pose;           // Current estimate.
+    Pose2 computed_pose;  // Estimate when its tags were last computed.
+  };
+  uint32_t CountOf(const Node& n, size_t antenna, TagIndex tag) const;
+  void BuildHash();
+  template <typename F>
+  void ForNodesNear(double x, double y, double radius, F&& f) const;
+
+  DetectionModel model_;
+  TagMapOptions options_;
+  double reach_m_;
+  std::vector<Node> nodes_;
+  std::unordered_map<NodeKey, size_t, NodeKeyHash> node_ids_;
+  std::unordered_map<TagIndex, std::vector<size_t>> detections_;  // tag -> nodes that saw it
+  std::vector<size_t> changed_;  // New or moved nodes since the last Recompute.
+  std::unordered_map<int64_t, std::vector<size_t>> hash_;
+  std::unordered_map<TagIndex, TagMapEntry> entries_;
+};
+
+}  // namespace tagfleet::slam
+
+#endif  // TAGFLEET_SLAM_TAGMAP_TAG_MAP_H_

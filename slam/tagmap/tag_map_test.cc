@@ -1,0 +1,176 @@
+#include "slam/tagmap/tag_map.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/LU>
+#include <cmath>
+#include <random>
+
+#include "slam/tagmap/detection_model.h"
+#include "slam/tagmap/tag_posterior.h"
+
+namespace tagfleet::slam {
+namespace {
+
+// Ground-truth sensor of the test world: antenna 0 looks left, antenna 1 right; per-round
+// detection falls off with distance and is zero behind the boresight side.
+double TrueRate(int antenna, const Eigen::Vector2d& local) {
+  const double side = antenna == 0 ? local.y() : -local.y();
+  if (side <= 0.0) return 0.0;
+  const double d = local.norm();
+  return 0.9 * std::exp(-d * d / (2.0 * 1.5 * 1.5));
+}
+
+Fingerprint Read(const Pose2& pose, const std::vector<Eigen::Vector2d>& tags, std::mt19937& rng) {
+  Fingerprint f;
+  f.antennas.resize(2);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const Pose2 inv = pose.Inverse();
+  for (size_t k = 0; k < tags.size(); ++k) {
+    const Eigen::Vector2d local = inv.TransformPoint(tags[k]);
+    for (int a = 0; a < 2; ++a) {
+      uint32_t count = 0;
+      for (int r = 0; r < 8; ++r) count += u(rng) < TrueRate(a, local);
+      if (count) f.antennas[a].push_back({static_cast<TagIndex>(k), count});
+    }
+  }
+  return f;
+}
+
+// Tags on both sides of a 30 m aisle at 1.2 m from its centre line.
+std::vector<Eigen::Vector2d> AisleTags(std::mt19937& rng) {
+  std::vector<Eigen::Vector2d> tags;
+  std::uniform_real_distribution<double> jitter(-0.2, 0.2);
+  for (double x = 1.0; x < 29.0; x += 1.0) {
+    tags.push_back({x + jitter(rng), 1.2 + jitter(rng)});
+    tags.push_back({x + jitter(rng), -1.2 + jitter(rng)});
+  }
+  return tags;
+}
+
+// Back and forth along the aisle, inquiries every 0.3 m.
+std::vector<Pose2> Passes(int passes) {
+  std::vector<Pose2> poses;
+  for (int p = 0; p < passes; ++p) {
+    const bool forward = p % 2 == 0;
+    for (double s = 0.0; s <= 30.0; s += 0.3)
+      poses.push_back(forward ? Pose2(s, 0.1 * p - 0.2, 0.0)
+                              : Pose2(30.0 - s, 0.1 * p - 0.2, M_PI));
+  }
+  return poses;
+}
+
+DetectionModel TrainModel() {
+  std::mt19937 rng(1);
+  const auto tags = AisleTags(rng);
+  DetectionModelTrainer trainer(2, DetectionModelOptions{});
+  for (const Pose2& pose : Passes(6)) trainer.Add(pose, Read(pose, tags, rng), tags);
+  return trainer.Fit();
+}
+
+TEST(DetectionModelTest, LearnsTheSideAndTheFalloff) {
+  const DetectionModel model = TrainModel();
+  EXPECT_EQ(model.max_count(), 8);
+  // Left antenna: high rate close on the left, low on the right and far away.
+  EXPECT_GT(model.Rate(0, {0.0, 1.2}), 0.5);
+  EXPECT_LT(model.Rate(0, {0.0, -1.2}), 0.05);
+  EXPECT_LT(model.Rate(0, {5.0, 1.2}), 0.05);
+  EXPECT_NEAR(model.Rate(1, {0.0, -1.2}), TrueRate(1, {0.0, -1.2}), 0.15);
+  EXPECT_LT(model.LogLikelihood(0, {0.0, -1.2}, 5), model.LogLikelihood(0, {0.0, 1.2}, 5));
+  EXPECT_GT(model.ReachM(), 2.0);
+  EXPECT_LT(model.ReachM(), 8.0);
+}
+
+TEST(TagMapTest, LocalisesTagsFromDetectionsAndNonDetections) {
+  const DetectionModel model = TrainModel();
+  std::mt19937 rng(2);
+  const auto tags = AisleTags(rng);
+  TagMap map(model, TagMapOptions{});
+  uint32_t i = 0;
+  for (const Pose2& pose : Passes(2))
+    map.AddInquiry({0, i++}, i * 0.5, Read(pose, tags, rng), pose);
+  const auto recomputed = map.Recompute();
+  EXPECT_EQ(recomputed.size(), tags.size());
+  double sum = 0.0;
+  int inside = 0;
+  for (const auto& [tag, e] : map.entries()) {
+    ASSERT_TRUE(e.estimate.valid);
+    const Eigen::Vector2d err = e.estimate.mean - tags[tag];
+    sum += err.norm();
+    // Inside the 95 % ellipse: Mahalanobis² below the chi-square(2) quantile 5.991.
+    inside += err.dot(e.estimate.covariance.inverse() * err) <= 5.991;
+    EXPECT_GT(e.num_reads, 0);
+  }
+  const double mean_error = sum / map.entries().size();
+  EXPECT_LT(mean_error, 0.5);
+  EXPECT_GE(inside, static_cast<int>(0.8 * map.entries().size()));
+}
+
+TEST(TagMapTest, RecomputesOnlyWhatMovedAndFollowsTheTrajectory) {
+  const DetectionModel model = TrainModel();
+  std::mt19937 rng(3);
+  const auto tags = AisleTags(rng);
+  TagMap map(model, TagMapOptions{});
+  const auto poses = Passes(1);
+  for (uint32_t i = 0; i < poses.size(); ++i)
+    map.AddInquiry({0, i}, i, Read(poses[i], tags, rng), poses[i]);
+  map.Recompute();
+  EXPECT_TRUE(map.Recompute().empty());  // Nothing changed.
+  // Shift the last 10 inquiries (the aisle's end) by 1 m: only tags near them are redone.
+  const auto before = map.entries();
+  for (uint32_t i = poses.size() - 10; i < poses.size(); ++i) {
+    Pose2 p = poses[i];
+    p.y_m += 1.0;
+    map.UpdatePose({0, i}, p);
+  }
+  const auto redone = map.Recompute();
+  EXPECT_FALSE(redone.empty());
+  EXPECT_LT(redone.size(), tags.size() / 2);
+  // Redone tags lie within the sensor reach of the moved inquiries (x >= 27.3 m).
+  for (TagIndex t : redone) EXPECT_GT(tags[t].x(), 27.3 - 2.0 * model.ReachM());
+  // A tag far from the moved part keeps its estimate.
+  EXPECT_EQ(map.entries().at(0).estimate.mean, before.at(0).estimate.mean);
+}
+
+TEST(TagPosteriorTest, AmbiguousSideGivesTwoModes) {
+  // One antenna that sees both sides alike, one straight pass: left and right of the path explain
+  // the reads equally well, and the estimate must say so.
+  std::vector<std::vector<float>> rate(1);
+  const double cell = 0.25, half = 8.0;
+  const int side = static_cast<int>(2 * half / cell);
+  rate[0].resize(side * side);
+  for (int r = 0; r < side; ++r) {
+    for (int c = 0; c < side; ++c) {
+      const double x = (c + 0.5) * cell - half, y = (r + 0.5) * cell - half;
+      const double d = std::hypot(x, std::abs(y) - 1.5);
+      rate[0][r * side + c] = static_cast<float>(0.9 * std::exp(-d * d / 0.5) + 1e-3);
+    }
+  }
+  const DetectionModel model(1, cell, half, 8, rate, 1e-4);
+  std::vector<TagObservation> obs;
+  const Eigen::Vector2d tag(5.0, 1.5);
+  for (double s = 0.0; s <= 10.0; s += 0.25) {
+    TagObservation o;
+    o.pose = Pose2(s, 0.0, 0.0);
+    const double q = model.Rate(0, o.pose.Inverse().TransformPoint(tag));
+    o.counts = {static_cast<uint32_t>(std::lround(8 * q))};
+    obs.push_back(o);
+  }
+  const TagEstimate e = EstimateTagPosition(obs, model, TagPosteriorOptions{});
+  ASSERT_TRUE(e.valid);
+  EXPECT_EQ(e.num_modes, 2);
+  EXPECT_NEAR(e.mean.x(), 5.0, 0.3);
+  EXPECT_NEAR(e.mean.y(), 0.0, 0.3);               // Between the modes...
+  EXPECT_GT(e.covariance(1, 1), 1.5 * 1.5 * 0.8);  // ...and the covariance spans both.
+  EXPECT_LT(e.peak_mass, 0.6);
+}
+
+TEST(TagPosteriorTest, NoDetectionNoEstimate) {
+  const DetectionModel model = TrainModel();
+  std::vector<TagObservation> obs(3);
+  for (auto& o : obs) o.counts = {0, 0};
+  EXPECT_FALSE(EstimateTagPosition(obs, model, TagPosteriorOptions{}).valid);
+}
+
+}  // namespace
+}  // namespace tagfleet::slam

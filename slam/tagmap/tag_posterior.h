@@ -1,0 +1,47 @@
+#ifndef TAGFLEET_SLAM_TAGMAP_TAG_POSTERIOR_H_
+#define TAGFLEET_SLAM_TAGMAP_TAG_POSTERIOR_H_
+
+#include <Eigen/Core>
+#include <span>
+#include <vector>
+
+#include "slam/core/pose2.h"
+#include "slam/tagmap/detection_model.h"
+
+namespace tagfleet::slam {
+
+// One inquiry as evidence about one tag: where the robot was and how often each antenna saw the
+// tag (0 = not detected, which is evidence too).
+struct TagObservation {
+  Pose2 pose;
+  std::vector<uint32_t> counts;  // Per antenna.
+};
+
+struct TagPosteriorOptions {
+  double cell_m = 0.2;
+  // The posterior grid covers the detecting poses plus this margin (defaults to the model's reach).
+  double margin_m = 0.0;
+  // A mode is a connected set of cells above `mode_floor` of the peak holding at least
+  // `min_mode_mass` of the posterior.
+  double mode_floor = 0.05;
+  double min_mode_mass = 0.1;
+};
+
+struct TagEstimate {
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  Eigen::Matrix2d covariance = Eigen::Matrix2d::Identity();
+  Eigen::Vector2d map_point = Eigen::Vector2d::Zero();  // The most probable cell.
+  int num_modes = 0;       // 1 = unimodal; more means the mean may sit between the modes.
+  double peak_mass = 0.0;  // Posterior mass of the mode holding the map point.
+  bool valid = false;      // False without any detection.
+};
+
+// The grid posterior of a tag's position (uniform prior over the grid) given all observations,
+// summarised by mean and covariance over the whole grid, with its modes counted so that a
+// bimodal case (e.g. a tag seen from both sides of a rack) is not hidden behind its mean.
+TagEstimate EstimateTagPosition(std::span<const TagObservation> observations,
+                                const DetectionModel& model, const TagPosteriorOptions& options);
+
+}  // namespace tagfleet::slam
+
+#endif  // TAGFLEET_SLAM_TAGMAP_TAG_POSTERIOR_H_
