@@ -93,6 +93,19 @@ Status WriteCalibrationFile(const CalibrationSet& set, const std::filesystem::pa
       ToProto(b.second_moment, pb->mutable_second_moment());
     }
   }
+  if (!set.detection_model.empty()) {
+    const slam::DetectionModel& dm = set.detection_model;
+    auto* pd = file.mutable_detection_model();
+    pd->set_cell_m(dm.cell_m());
+    pd->set_half_extent_m(dm.half_extent_m());
+    pd->set_max_count(dm.max_count());
+    pd->set_far_rate(dm.far_rate());
+    pd->set_num_inquiries(set.detection_model_inquiries);
+    for (int a = 0; a < dm.num_antennas(); ++a) {
+      auto* grid = pd->add_antennas();
+      grid->mutable_rate()->Add(dm.rate(a).begin(), dm.rate(a).end());
+    }
+  }
   std::string bytes;
   if (!file.SerializeToString(&bytes)) return InternalError("cannot serialize calibration");
   // Written beside the target and renamed, so a crash never leaves a half-written file.
@@ -189,6 +202,29 @@ StatusOr<CalibrationSet> ReadCalibrationFile(const std::filesystem::path& path) 
     m.calibration =
         slam::SimilarityCalibration(std::move(bins), pm.min_sigma_m(), pm.min_sigma_rad());
     set.models.push_back(std::move(m));
+  }
+  if (file.has_detection_model()) {
+    const auto& pd = file.detection_model();
+    const double side = pd.half_extent_m() > 0.0 && pd.cell_m() > 0.0
+                            ? std::round(2.0 * pd.half_extent_m() / pd.cell_m())
+                            : 0.0;
+    if (!(side >= 1.0 && side <= 4096.0) || pd.max_count() < 1 || pd.antennas_size() < 1)
+      return DataLossError(where + ": detection model has a malformed grid");
+    std::vector<std::vector<float>> rates;
+    for (int a = 0; a < pd.antennas_size(); ++a) {
+      const auto& r = pd.antennas(a).rate();
+      if (r.size() != static_cast<int>(side * side))
+        return DataLossError(where + ": detection model antenna " + std::to_string(a) + " has " +
+                             std::to_string(r.size()) + " cells, expected " +
+                             std::to_string(static_cast<int>(side * side)));
+      for (float q : r)
+        if (!(q >= 0.0f && q <= 1.0f))
+          return DataLossError(where + ": detection model rate outside [0, 1]");
+      rates.emplace_back(r.begin(), r.end());
+    }
+    set.detection_model = slam::DetectionModel(pd.antennas_size(), pd.cell_m(), pd.half_extent_m(),
+                                               pd.max_count(), std::move(rates), pd.far_rate());
+    set.detection_model_inquiries = pd.num_inquiries();
   }
   return set;
 }

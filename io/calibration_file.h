@@ -10,6 +10,7 @@
 #include "slam/loop_closure/motion_model.h"
 #include "slam/loop_closure/similarity_calibration.h"
 #include "slam/similarity/similarity_measure.h"
+#include "slam/tagmap/detection_model.h"
 
 namespace tagfleet::io {
 
@@ -34,6 +35,9 @@ struct CalibrationSet {
   double min_inquiries_per_m = 3.0;
   slam::MotionNoiseModel motion_noise;  // `relaxation` is a run-time option, not stored.
   std::vector<CalibrationModel> models;
+  // For tag mapping; empty() if the training set had no tags.csv.
+  slam::DetectionModel detection_model;
+  int64_t detection_model_inquiries = 0;
 
   // The model for (measure, theta_d_m), or nullptr; theta_D matches to 1 mm.
   const CalibrationModel* Find(slam::SimilarityMeasure measure, double theta_d_m) const;

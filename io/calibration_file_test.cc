@@ -87,3 +87,35 @@ TEST(CalibrationFileTest, RejectsWrongMagicNewerVersionAndMissingFile) {
 
 }  // namespace
 }  // namespace tagfleet::io
+
+namespace tagfleet::io {
+namespace {
+
+TEST(CalibrationFileTest, DetectionModelRoundTrip) {
+  const int side = 8;
+  std::vector<std::vector<float>> rates(2, std::vector<float>(side * side, 0.0f));
+  for (int i = 0; i < side * side; ++i) {
+    rates[0][i] = 0.01f * static_cast<float>(i % 50);
+    rates[1][i] = 0.5f;
+  }
+  CalibrationSet set = MakeSet();
+  set.detection_model = slam::DetectionModel(2, 0.5, 2.0, 8, rates, 1e-4);
+  set.detection_model_inquiries = 1234;
+  const auto path = TempPath("detection.calib");
+  ASSERT_TRUE(WriteCalibrationFile(set, path).ok());
+  auto read = ReadCalibrationFile(path);
+  ASSERT_TRUE(read.ok()) << read.status().ToString();
+  const slam::DetectionModel& m = read->detection_model;
+  ASSERT_FALSE(m.empty());
+  EXPECT_EQ(m.num_antennas(), 2);
+  EXPECT_EQ(m.max_count(), 8);
+  EXPECT_EQ(m.cells_per_side(), side);
+  EXPECT_EQ(m.rate(0), rates[0]);
+  EXPECT_EQ(read->detection_model_inquiries, 1234);
+  // A file without a model reads back an empty one.
+  ASSERT_TRUE(WriteCalibrationFile(MakeSet(), path).ok());
+  EXPECT_TRUE(ReadCalibrationFile(path)->detection_model.empty());
+}
+
+}  // namespace
+}  // namespace tagfleet::io
