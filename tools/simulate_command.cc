@@ -1,0 +1,86 @@
+// `tagfleet simulate`: writes a simulated dataset folder.
+#include <chrono>
+#include <cstdio>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "io/dataset.h"
+#include "sim/scenarios.h"
+#include "sim/simulator.h"
+#include "tools/command_registry.h"
+
+namespace tagfleet::tools {
+namespace {
+
+struct SimulateOptions {
+  std::string scenario;
+  uint64_t seed = 1;
+  std::string out;
+  int robots = 0;         // 0: the scenario's default
+  double length_m = 0.0;  // 0: drawn per robot
+  bool noise_free_odometry = false;
+};
+
+int RunSimulate(const SimulateOptions& o) {
+  sim::SimulationOptions options;
+  options.scenario = o.scenario;
+  options.seed = o.seed;
+  if (o.robots != 0) options.robots = o.robots;
+  if (o.length_m != 0.0) options.length_m = o.length_m;
+  options.noise_free_odometry = o.noise_free_odometry;
+  if (const Status s = sim::ValidateOptions(options); !s.ok()) {
+    std::fprintf(stderr, "simulate: %s\n", s.message().c_str());
+    return 2;
+  }
+  const auto start = std::chrono::steady_clock::now();
+  std::fprintf(stderr, "simulating %s (seed %llu)...\n", o.scenario.c_str(),
+               static_cast<unsigned long long>(o.seed));
+  StatusOr<sim::SimulationResult> result = sim::Simulate(options);
+  if (!result.ok()) {
+    std::fprintf(stderr, "simulate: %s\n", result.status().ToString().c_str());
+    return result.status().code() == StatusCode::kInvalidArgument ? 2 : 1;
+  }
+  const double sim_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (const Status s = io::WriteDataset(result->dataset, o.out); !s.ok()) {
+    std::fprintf(stderr, "simulate: writing %s: %s\n", o.out.c_str(), s.ToString().c_str());
+    return 1;
+  }
+  const double total_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::fputs(sim::FormatSummary(result->summary).c_str(), stdout);
+  std::printf("wrote %s (simulation %.2f s, total %.2f s)\n", o.out.c_str(), sim_s, total_s);
+  return 0;
+}
+
+std::string ScenarioList() {
+  std::string list;
+  for (const auto& n : sim::ScenarioNames()) list += (list.empty() ? "" : "|") + n;
+  return list;
+}
+
+const CommandRegistration kReg("simulate", [](CLI::App& app) {
+  app.description(
+      "Simulate robots with wheel odometry and a two-pair UHF RFID reader in a tagged "
+      "environment and write a dataset folder (see docs/simulator.md).");
+  auto opts = std::make_shared<SimulateOptions>();
+  app.add_option("--scenario", opts->scenario, "Environment: " + ScenarioList())
+      ->required()
+      ->check(CLI::IsMember(sim::ScenarioNames()));
+  app.add_option("--seed", opts->seed, "Master random seed; same seed, same dataset")
+      ->capture_default_str();
+  app.add_option("--out", opts->out, "Dataset folder to write (created if missing)")->required();
+  app.add_option("--robots", opts->robots, "Number of robots (default: 1, warehouse 3)")
+      ->check(CLI::Range(1, 100));
+  app.add_option("--length", opts->length_m,
+                 "Driving length per robot in metres (default: supermarket/sparse drawn in "
+                 "68-295, corridor 727, warehouse 250-400)")
+      ->check(CLI::Range(1.0, 100000.0));
+  app.add_flag("--noise-free-odometry", opts->noise_free_odometry,
+               "Odometry without noise or bias (equals ground truth in the odom frame)");
+  return [opts]() -> int { return RunSimulate(*opts); };
+});
+
+}  // namespace
+}  // namespace tagfleet::tools
