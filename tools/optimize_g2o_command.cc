@@ -27,6 +27,7 @@ struct OptimizeG2oOptions {
   double max_seconds = 0.0;
   std::string loop_closure_loss = "none";
   double loss_scale = 1.0;
+  double initial_trust_region_radius = slam::OptimizerOptions{}.initial_trust_region_radius;
   bool quiet = false;
 };
 
@@ -38,10 +39,29 @@ int Run(const OptimizeG2oOptions& opts) {
   // "file" is the CLI's name for the estimates as read.
   const std::optional<slam::InitMethod> init =
       opts.init == "file" ? slam::InitMethod::kAsGiven : slam::ParseInitMethod(opts.init);
+  if (!init || (*init == slam::InitMethod::kAsGiven && opts.init != "file")) {
+    fmt::print(stderr,
+               "optimize-g2o: --init must be file, odometry, spanning-tree or "
+               "orientation-first, not '{}'\n",
+               opts.init);
+    return 2;
+  }
+  const std::optional<slam::LossKind> loss = slam::ParseLossKind(opts.loop_closure_loss);
+  if (!loss) {
+    fmt::print(stderr,
+               "optimize-g2o: --loop-closure-loss must be none, huber or cauchy, not '{}'\n",
+               opts.loop_closure_loss);
+    return 2;
+  }
+  if (opts.max_seconds < 0.0) {
+    fmt::print(stderr, "optimize-g2o: --max-seconds must be >= 0\n");
+    return 2;
+  }
   slam::OptimizerOptions optimizer;
   optimizer.max_iterations = opts.max_iterations;
   if (opts.max_seconds > 0.0) optimizer.max_seconds = opts.max_seconds;
-  optimizer.loop_closure_loss = {*slam::ParseLossKind(opts.loop_closure_loss), opts.loss_scale};
+  optimizer.loop_closure_loss = {*loss, opts.loss_scale};
+  optimizer.initial_trust_region_radius = opts.initial_trust_region_radius;
   if (const Status valid = optimizer.Validate(); !valid.ok()) {
     fmt::print(stderr, "optimize-g2o: {}\n", valid.message());
     return 2;
@@ -146,26 +166,24 @@ const CommandRegistration kReg("optimize-g2o", [](CLI::App& app) {
       "report vertex and edge counts, initial and final chi2 (g2o's convention), iterations and "
       "optimisation seconds.");
   auto opts = std::make_shared<OptimizeG2oOptions>();
-  app.add_option("IN", opts->input, "pose-graph file")->required()->check(CLI::ExistingFile);
+  app.add_option("IN", opts->input, "pose-graph file")->required();
   app.add_option("--out", opts->output, "write the optimised graph here (g2o format)");
   app.add_option("--init", opts->init,
                  "initial guess: file (as read; edges-only files are odometry-composed), "
                  "odometry, spanning-tree, orientation-first")
-      ->check(CLI::IsMember({"file", "odometry", "spanning-tree", "orientation-first"}))
       ->capture_default_str();
   app.add_flag("--json", opts->json, "print one JSON object instead of text");
   app.add_option("--max-iterations", opts->max_iterations, "Levenberg-Marquardt iterations")
-      ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
-  app.add_option("--max-seconds", opts->max_seconds, "solver time budget (0: none)")
-      ->check(CLI::NonNegativeNumber);
+  app.add_option("--max-seconds", opts->max_seconds, "solver time budget (0: none)");
   app.add_option("--loop-closure-loss", opts->loop_closure_loss,
                  "robust loss on loop closures: none, huber, cauchy")
-      ->check(CLI::IsMember({"none", "huber", "cauchy"}))
       ->capture_default_str();
   app.add_option("--loss-scale", opts->loss_scale,
                  "robust loss scale in standard deviations (sqrt of chi2)")
-      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--initial-trust-region-radius", opts->initial_trust_region_radius,
+                 "Levenberg-Marquardt starts with damping 1/radius (Ceres' default is 1e4)")
       ->capture_default_str();
   app.add_flag("--quiet", opts->quiet, "no progress lines on stderr");
   return [opts]() -> int { return Run(*opts); };
