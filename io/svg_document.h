@@ -14,7 +14,7 @@ struct SvgStyle {
   std::string fill = "none";
   double stroke_width_px = 1.0;
   double opacity = 1.0;
-  std::string dash;  // stroke-dasharray, e.g. "6 3"; empty for a solid line.
+  std::string dash = {};  // stroke-dasharray, e.g. "6 3"; empty for a solid line.
 };
 
 struct SvgTextStyle {

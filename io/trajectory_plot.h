@@ -13,18 +13,18 @@ namespace tagfleet::io {
 enum class PathKind { kGroundTruth, kOdometry, kEstimate };
 
 struct PlotPath {
-  std::string robot;
+  std::string robot = {};
   PathKind kind = PathKind::kGroundTruth;
-  std::vector<Eigen::Vector2d> points_m;  // Already in the map frame (aligned if need be).
+  std::vector<Eigen::Vector2d> points_m = {};  // Already in the map frame (aligned if need be).
 };
 
 // A map picture of a dataset: layout rectangles, tags, and per-robot paths, each robot in its
 // own colour and each kind in its own line style.
 struct TrajectoryPlot {
-  std::string title;
-  std::vector<LayoutRect> layout;
-  std::vector<Eigen::Vector2d> tags_m;
-  std::vector<PlotPath> paths;
+  std::string title = {};
+  std::vector<LayoutRect> layout = {};
+  std::vector<Eigen::Vector2d> tags_m = {};
+  std::vector<PlotPath> paths = {};
   // Legend text after "ODO" / "EST", saying how the path was brought into the map frame.
   std::string odometry_note = "odometry";
   std::string estimate_note = "estimate";
