@@ -92,6 +92,9 @@ StatusOr<SimulationResult> SimulateScenario(const ScenarioConfig& config,
   std::vector<double> tag_sums(static_cast<size_t>(config.rfid.num_pairs), 0.0);
   uint64_t detection_entries = 0, detection_counts = 0;
   std::set<slam::TagIndex> seen;
+  // A pair's count is at most rounds x antennas of the pair; antennas.size() bounds the latter.
+  summary.count_histogram.assign(
+      static_cast<size_t>(config.rfid.rounds_per_antenna) * config.rfid.antennas.size() + 1, 0);
   for (int r = 0; r < robots; ++r) {
     const uint64_t index = static_cast<uint64_t>(r);
     const std::string robot = RobotId(r);
@@ -145,6 +148,7 @@ StatusOr<SimulationResult> SimulateScenario(const ScenarioConfig& config,
         detection_entries += counts.size();
         for (const auto& tc : counts) {
           detection_counts += tc.count;
+          ++summary.count_histogram[std::min<size_t>(tc.count, summary.count_histogram.size() - 1)];
           seen.insert(tc.tag);
         }
       }
@@ -207,6 +211,17 @@ std::string FormatSummary(const SimulationSummary& s) {
   std::snprintf(line, sizeof(line), " (mean count per detected tag %.2f)\n",
                 s.mean_count_per_detection);
   out += line;
+  uint64_t entries = 0;
+  for (const uint64_t n : s.count_histogram) entries += n;
+  out += "counts of detected tags:";
+  for (size_t c = 1; c < s.count_histogram.size(); ++c) {
+    if (s.count_histogram[c] == 0) continue;
+    std::snprintf(line, sizeof(line), " %zu:%.1f%%", c,
+                  100.0 * static_cast<double>(s.count_histogram[c]) /
+                      static_cast<double>(std::max<uint64_t>(entries, 1)));
+    out += line;
+  }
+  out += "\n";
   const uint64_t reads = s.reads.reads;
   const auto frac = [&](double n) {
     return reads > 0 ? 100.0 * n / static_cast<double>(reads) : 0.0;

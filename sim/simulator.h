@@ -42,6 +42,8 @@ struct SimulationSummary {
   std::vector<double> mean_tags_per_inquiry;
   // Mean count over the (inquiry, antenna pair, tag) entries with count > 0.
   double mean_count_per_detection = 0.0;
+  // count_histogram[c]: number of such entries with count c (index 0 unused).
+  std::vector<uint64_t> count_histogram;
   size_t tags_ever_detected = 0;
   ReadStats reads;
 };

@@ -193,6 +193,14 @@ TEST(SimulatorTest, SummaryNamesTheKeyNumbers) {
   EXPECT_NE(text.find("inquiries"), std::string::npos);
   EXPECT_NE(text.find("tags: 120"), std::string::npos);
   EXPECT_NE(text.find("left"), std::string::npos);
+  EXPECT_NE(text.find("counts of detected tags: 1:"), std::string::npos);
+  uint64_t entries = 0;
+  for (const uint64_t n : r.summary.count_histogram) entries += n;
+  uint64_t listed = 0;
+  for (const auto& q : r.dataset.inquiries) {
+    for (const auto& counts : q.fingerprint.antennas) listed += counts.size();
+  }
+  EXPECT_EQ(entries, listed);
 }
 
 }  // namespace
