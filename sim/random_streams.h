@@ -8,7 +8,7 @@
 namespace tagfleet::sim {
 
 // The one generator type of the simulator. Its output sequence is fixed by the C++ standard, so a
-// seed gives the same data on every platform as long as only the helpers below turn raw numbers
+// seed gives the same data on every platform as long as only the functions below turn raw numbers
 // into doubles (the standard distributions are implementation-defined).
 using Rng = std::mt19937_64;
 
