@@ -272,6 +272,11 @@ TEST_F(DatasetErrorTest, StampIsAString) {
   EXPECT_EQ(Error(), At("rfid.jsonl", 1) + " field \"t\": expected a number, got string");
 }
 
+TEST_F(DatasetErrorTest, StampOverflow) {
+  Write("rfid.jsonl", Inquiry("r1", "1e400", "", ""));
+  EXPECT_EQ(Error(), At("rfid.jsonl", 1) + " invalid JSON: number overflow parsing '1e400'");
+}
+
 TEST_F(DatasetErrorTest, MissingReadsKey) {
   Write("rfid.jsonl", Inquiry("r1", "1", "", "") + "{\"robot\":\"r1\",\"t\":1.5}\n");
   EXPECT_EQ(Error(), At("rfid.jsonl", 2) + " field \"reads\": missing");
