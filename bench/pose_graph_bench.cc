@@ -4,13 +4,15 @@
 //
 // For every *.g2o / *.graph file in the folder (default /work/shared/datasets/posegraph; none:
 // nothing runs) two timings with the CLI's defaults: "optimize" is the Ceres solve alone from the
-// orientation-first start, "init+optimize" adds computing that start.
+// orientation-first start, "init+optimize" adds computing that start. Counters: cpu_ms (process
+// CPU time, all threads), init_ms, final_chi2, iterations (Levenberg–Marquardt steps).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -26,6 +28,18 @@ constexpr slam::InitMethod kInit = slam::InitMethod::kOrientationFirst;
 
 double Seconds(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+
+// CPU time of the whole process (all threads), which on a shared machine is a steadier measure of
+// the work than wall time.
+double ProcessCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return t.tv_sec + 1e-9 * t.tv_nsec;
+}
+
+void SetCpuCounter(benchmark::State& state, double cpu_s) {
+  state.counters["cpu_ms"] = benchmark::Counter(1e3 * cpu_s, benchmark::Counter::kAvgIterations);
 }
 
 void Report(benchmark::State& state, const slam::OptimizerSummary& s, double init_s) {
@@ -44,10 +58,13 @@ void BM_Optimize(benchmark::State& state, const slam::PoseGraph& loaded) {
   }
   const double init_s = Seconds(t0);
   slam::OptimizerSummary last;
+  double cpu_s = 0.0;
   for (auto _ : state) {
     slam::PoseGraph graph = initialised;
     const auto start = std::chrono::steady_clock::now();
+    const double cpu_start = ProcessCpuSeconds();
     const StatusOr<slam::OptimizerSummary> s = slam::Optimize(graph, slam::OptimizerOptions{});
+    cpu_s += ProcessCpuSeconds() - cpu_start;
     state.SetIterationTime(Seconds(start));
     if (!s.ok()) {
       state.SkipWithError(s.status().message().c_str());
@@ -55,21 +72,24 @@ void BM_Optimize(benchmark::State& state, const slam::PoseGraph& loaded) {
     }
     last = *s;
   }
+  SetCpuCounter(state, cpu_s);
   Report(state, last, init_s);
 }
 
 void BM_InitAndOptimize(benchmark::State& state, const slam::PoseGraph& loaded) {
   slam::OptimizerSummary last;
-  double init_s = 0.0;
+  double init_s = 0.0, cpu_s = 0.0;
   for (auto _ : state) {
     slam::PoseGraph graph = loaded;
     const auto start = std::chrono::steady_clock::now();
+    const double cpu_start = ProcessCpuSeconds();
     if (!slam::Initialize(graph, kInit).ok()) {
       state.SkipWithError("initialisation failed");
       return;
     }
     init_s = Seconds(start);
     const StatusOr<slam::OptimizerSummary> s = slam::Optimize(graph, slam::OptimizerOptions{});
+    cpu_s += ProcessCpuSeconds() - cpu_start;
     state.SetIterationTime(Seconds(start));
     if (!s.ok()) {
       state.SkipWithError(s.status().message().c_str());
@@ -77,8 +97,13 @@ void BM_InitAndOptimize(benchmark::State& state, const slam::PoseGraph& loaded) 
     }
     last = *s;
   }
+  SetCpuCounter(state, cpu_s);
   Report(state, last, init_s);
 }
+
+// With --benchmark_repetitions: the fastest repetition, the one least disturbed by other load on
+// a shared machine.
+double MinOf(const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); }
 
 // Graphs live for the whole run; benchmarks hold references.
 std::vector<slam::PoseGraph>& LoadedGraphs() {
@@ -111,10 +136,12 @@ void RegisterDatasets() {
     const std::string name = path.stem().string();
     benchmark::RegisterBenchmark(("optimize/" + name).c_str(), BM_Optimize, graph)
         ->UseManualTime()
-        ->Unit(benchmark::kMillisecond);
+        ->Unit(benchmark::kMillisecond)
+        ->ComputeStatistics("min", MinOf);
     benchmark::RegisterBenchmark(("init+optimize/" + name).c_str(), BM_InitAndOptimize, graph)
         ->UseManualTime()
-        ->Unit(benchmark::kMillisecond);
+        ->Unit(benchmark::kMillisecond)
+        ->ComputeStatistics("min", MinOf);
   }
 }
 
