@@ -1,6 +1,7 @@
 #include "fingerprint_db/candidate_search.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <limits>
 
@@ -212,10 +213,10 @@ StatusOr<std::vector<QueryMatch>> CandidateSearch::Query(const FingerprintTables
         ++stats_.candidates;
         if (!Admitted(tables, request, bounds, doc)) continue;
         const uint64_t* dots = &inquiry_acc_.dots[static_cast<size_t>(inquiry) * na];
-        const double* norms = tables.inquiry_squared_norms(inquiry);
         double product = 1.0;
         for (size_t a = 0; a < na && product != 0.0; ++a) {
-          product *= slam::CosineFromParts(static_cast<double>(dots[a]), query_norms[a], norms[a]);
+          product *= slam::CosineFromParts(static_cast<double>(dots[a]), query_norms[a],
+                                           tables.inquiry_squared_norm(inquiry, a));
         }
         approx.push_back({product, doc});
       }
@@ -229,11 +230,11 @@ StatusOr<std::vector<QueryMatch>> CandidateSearch::Query(const FingerprintTables
         ++stats_.candidates;
         if (!Admitted(tables, request, bounds, doc)) continue;
         const uint64_t* dots = &combined_acc_.dots[static_cast<size_t>(doc) * na];
-        const double* norms = tables.combined_squared_norms(doc);
         double product = 1.0;
         for (size_t a = 0; a < na && product != 0.0; ++a) {
           product *= slam::CosineFromParts(static_cast<double>(dots[a]),
-                                           request.combined->antennas[a].squared_norm, norms[a]);
+                                           request.combined->antennas[a].squared_norm,
+                                           tables.combined_squared_norm(doc, a));
         }
         approx.push_back({product, doc});
       }
@@ -248,17 +249,15 @@ StatusOr<std::vector<QueryMatch>> CandidateSearch::Query(const FingerprintTables
       for (size_t a = 0; a < na; ++a) query[a] = &request.combined->antennas[a].sums;
       Accumulate(tables.combined_index(), tables.num_combined(), query, combined_acc_);
       Accumulate(tables.inquiry_index(), tables.num_inquiries(), query, inquiry_acc_);
-      if (inquiry_scores_.size() < tables.num_inquiries()) {
-        inquiry_scores_.resize(tables.num_inquiries());
-      }
       for (uint32_t inquiry : inquiry_acc_.touched) {
-        const uint64_t* dots = &inquiry_acc_.dots[static_cast<size_t>(inquiry) * na];
+        uint64_t* dots = &inquiry_acc_.dots[static_cast<size_t>(inquiry) * na];
         double product = 1.0;  // Eq. 10, with TermWeights::MeanScore's operation order.
         for (size_t a = 0; a < na && product > 0.0; ++a) {
           const double total = static_cast<double>(request.combined->antennas[a].total);
           product *= total > 0.0 ? static_cast<double>(dots[a]) / total : 0.0;
         }
-        inquiry_scores_[inquiry] = product;
+        // The dot products are used up: the slot keeps the inquiry's score instead.
+        dots[0] = std::bit_cast<uint64_t>(product);
       }
       const uint32_t cur = inquiry_acc_.current;
       for (uint32_t doc : combined_acc_.touched) {
@@ -267,7 +266,9 @@ StatusOr<std::vector<QueryMatch>> CandidateSearch::Query(const FingerprintTables
         tables.DecodeWindow(doc, window_);
         double sum = 0.0;  // Eq. 11.
         for (uint32_t inquiry : window_) {
-          if (inquiry_acc_.stamp[inquiry] == cur) sum += inquiry_scores_[inquiry];
+          if (inquiry_acc_.stamp[inquiry] == cur) {
+            sum += std::bit_cast<double>(inquiry_acc_.dots[static_cast<size_t>(inquiry) * na]);
+          }
         }
         const double mean = window_.empty() ? 0.0 : sum / static_cast<double>(window_.size());
         approx.push_back({slam::ScoreRatio(self, mean), doc});
@@ -300,8 +301,7 @@ size_t CandidateSearch::MemoryBytes() const {
     return a.stamp.capacity() * sizeof(uint32_t) + a.dots.capacity() * sizeof(uint64_t) +
            a.touched.capacity() * sizeof(uint32_t);
   };
-  return acc(combined_acc_) + acc(inquiry_acc_) + inquiry_scores_.capacity() * sizeof(double) +
-         window_.capacity() * sizeof(uint32_t);
+  return acc(combined_acc_) + acc(inquiry_acc_) + window_.capacity() * sizeof(uint32_t);
 }
 
 StatusOr<std::vector<QueryMatch>> BruteForceQuery(const FingerprintTables& tables,

@@ -93,7 +93,6 @@ class CandidateSearch {
   Accumulator inquiry_acc_;
   slam::TermWeights weights_;
   std::vector<uint32_t> window_;
-  std::vector<double> inquiry_scores_;
   QueryStats stats_;
 };
 

@@ -59,6 +59,7 @@ void Fill(FingerprintTables& tables, const std::vector<RobotData>& robots, std::
   std::vector<size_t> next_window(robots.size(), 0);
   for (const RobotData& r : robots) index.push_back(tables.AddRobot(r.id));
   std::vector<uint32_t> ids;
+  WindowTagChecker checker;
   while (true) {
     std::vector<size_t> open;
     for (size_t k = 0; k < robots.size(); ++k) {
@@ -75,7 +76,7 @@ void Fill(FingerprintTables& tables, const std::vector<RobotData>& robots, std::
       std::vector<uint64_t> seqs;
       for (size_t m : r.Members(w)) seqs.push_back(r.seqs[m]);
       ASSERT_TRUE(ResolveWindow(tables, index[k], seqs, ids).ok());
-      ASSERT_TRUE(CheckWindowTags(tables, ids, c).ok());
+      ASSERT_TRUE(checker.Check(tables, ids, c).ok());
       tables.AddCombined(index[k], c, ids);
     }
   }

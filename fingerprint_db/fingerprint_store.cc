@@ -114,6 +114,7 @@ Status FingerprintStore::Recover() {
   std::sort(segments.begin(), segments.end());
   std::sort(snapshots.begin(), snapshots.end());
 
+  tables_.BeginBulkLoad();
   uint64_t first_live = 1;
   if (!snapshots.empty()) {
     const uint64_t number = snapshots.back();
@@ -206,6 +207,12 @@ Status FingerprintStore::Recover() {
   }
   report_.records_replayed = applier.records();
   report_.duplicate_records = applier.duplicates();
+  const auto index_start = std::chrono::steady_clock::now();
+  if (Status s = tables_.FinishBulkLoad(); !s.ok()) {
+    return DataLossError(dir_ + ": " + s.message());
+  }
+  report_.index_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - index_start).count();
 
   // Each open writes a fresh segment, so a segment only ever grows within one process lifetime.
   const uint64_t next = live.empty() ? first_live : live.back() + 1;
@@ -216,7 +223,7 @@ Status FingerprintStore::Recover() {
 
   durable_.resize(tables_.num_robots());
   for (uint32_t r = 0; r < tables_.num_robots(); ++r) durable_[r] = tables_.messages(r).prefix();
-  tables_.ShrinkToFit();
+  tables_.ShrinkToFit();  // Growth slack of the entry vectors; posting lists are exact already.
   return Status::Ok();
 }
 
@@ -232,16 +239,16 @@ uint32_t FingerprintStore::RobotIndexLocked(std::string_view robot) {
   if (std::optional<uint32_t> r = tables_.FindRobot(robot)) return *r;
   const uint32_t index = tables_.AddRobot(robot);
   durable_.push_back(0);
-  record_.Clear();
-  record_.mutable_robot_registered()->set_robot_index(index);
-  record_.mutable_robot_registered()->set_robot_id(std::string(robot));
-  AppendRecordLocked();
+  RobotRegistered* r = robot_record_.mutable_robot_registered();
+  r->set_robot_index(index);
+  r->set_robot_id(std::string(robot));
+  AppendRecordLocked(robot_record_);
   return index;
 }
 
-void FingerprintStore::AppendRecordLocked() {
+void FingerprintStore::AppendRecordLocked(const Record& record) {
   payload_.clear();
-  record_.SerializeToString(&payload_);
+  record.SerializeToString(&payload_);
   AppendFrame(payload_, pending_);
 }
 
@@ -257,11 +264,10 @@ StatusOr<slam::TagIndex> FingerprintStore::InternTag(const slam::Epc& epc) {
   TAGFLEET_RETURN_IF_ERROR(CheckWritable());
   if (std::optional<slam::TagIndex> t = tables_.tags().Find(epc)) return *t;
   const slam::TagIndex index = tables_.tags().Intern(epc);
-  record_.Clear();
-  record_.mutable_tag_interned()->set_tag_index(index);
-  record_.mutable_tag_interned()->set_epc(
-      std::string(reinterpret_cast<const char*>(epc.bytes().data()), epc.bytes().size()));
-  AppendRecordLocked();
+  TagInterned* t = tag_record_.mutable_tag_interned();
+  t->set_tag_index(index);
+  t->set_epc(std::string(reinterpret_cast<const char*>(epc.bytes().data()), epc.bytes().size()));
+  AppendRecordLocked(tag_record_);
   StatusOr<PutOutcome> put = FinishPut(lock);
   if (!put.ok()) return put.status();
   return index;
@@ -280,15 +286,15 @@ StatusOr<PutOutcome> FingerprintStore::PutInquiry(uint64_t seq, const slam::Inqu
   TAGFLEET_RETURN_IF_ERROR(
       ValidateFingerprint(inquiry.fingerprint, tables_.num_antennas(), tables_.tags().size()));
   const uint32_t robot = RobotIndexLocked(inquiry.robot);
-  record_.Clear();
-  InquiryRecord* r = record_.mutable_inquiry();
+  InquiryRecord* r = inquiry_record_.mutable_inquiry();
+  r->Clear();
   r->set_robot_index(robot);
   r->set_seq(seq);
   r->set_stamp_s(inquiry.stamp_s);
   for (const slam::SparseCounts& counts : inquiry.fingerprint.antennas) {
     CountsToProto(counts, r->add_antennas());
   }
-  AppendRecordLocked();
+  AppendRecordLocked(inquiry_record_);
   tables_.AddInquiry(robot, seq, inquiry.stamp_s, inquiry.fingerprint);
   return FinishPut(lock);
 }
@@ -307,15 +313,14 @@ StatusOr<PutOutcome> FingerprintStore::PutOdometry(uint64_t seq,
     return PutOutcome::kDuplicate;
   }
   const uint32_t robot = RobotIndexLocked(sample.robot);
-  record_.Clear();
-  OdometryRecord* r = record_.mutable_odometry();
+  OdometryRecord* r = odometry_record_.mutable_odometry();
   r->set_robot_index(robot);
   r->set_seq(seq);
   r->set_stamp_s(sample.stamp_s);
   r->set_x_m(sample.pose.x_m);
   r->set_y_m(sample.pose.y_m);
   r->set_theta_rad(sample.pose.theta_rad);
-  AppendRecordLocked();
+  AppendRecordLocked(odometry_record_);
   tables_.AddOdometry(robot, seq, sample.stamp_s, sample.pose);
   return FinishPut(lock);
 }
@@ -353,9 +358,9 @@ StatusOr<PutOutcome> FingerprintStore::PutCombined(std::string_view robot_id,
                                 ", newest_seq = " + Str(combined.newest_seq));
   }
   TAGFLEET_RETURN_IF_ERROR(ResolveWindow(tables_, *robot, window_seqs, window_ids_));
-  TAGFLEET_RETURN_IF_ERROR(CheckWindowTags(tables_, window_ids_, combined));
-  record_.Clear();
-  CombinedRecord* r = record_.mutable_combined();
+  TAGFLEET_RETURN_IF_ERROR(window_checker_.Check(tables_, window_ids_, combined));
+  CombinedRecord* r = combined_record_.mutable_combined();
+  r->Clear();
   r->set_robot_index(*robot);
   r->set_oldest_seq(combined.oldest_seq);
   r->set_newest_seq(combined.newest_seq);
@@ -364,7 +369,7 @@ StatusOr<PutOutcome> FingerprintStore::PutCombined(std::string_view robot_id,
   r->set_term_self_score(combined.term_self_score);
   for (const slam::CombinedAntenna& a : combined.antennas) CountsToProto(a.sums, r->add_sums());
   WindowSeqsToDeltas(combined.oldest_seq, window_seqs, r->mutable_window_seq_deltas());
-  AppendRecordLocked();
+  AppendRecordLocked(combined_record_);
   tables_.AddCombined(*robot, combined, window_ids_);
   return FinishPut(lock);
 }

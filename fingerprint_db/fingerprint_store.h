@@ -17,6 +17,7 @@
 #include "fingerprint_db/candidate_search.h"
 #include "fingerprint_db/fingerprint_tables.h"
 #include "fingerprint_db/posix_file.h"
+#include "fingerprint_db/record_apply.h"
 #include "fingerprint_db/snapshot.h"
 #include "fingerprint_db/wal_writer.h"
 #include "proto/fingerprint_db.pb.h"
@@ -72,6 +73,7 @@ struct RecoveryReport {
   uint64_t torn_tail_offset = 0;      // The segment was truncated to this size.
   std::vector<std::string> warnings;  // Also logged with spdlog::warn.
   double seconds = 0.0;
+  double index_seconds = 0.0;  // Of `seconds`: building the inverted indexes.
 };
 
 struct StoreStats {
@@ -182,7 +184,7 @@ class FingerprintStore {
   Status CheckWritable() const;  // mu_ held.
   // The robot's index, registering (and logging) it if new. mu_ held.
   uint32_t RobotIndexLocked(std::string_view robot);
-  void AppendRecordLocked();  // Frames record_ into pending_. mu_ held.
+  void AppendRecordLocked(const Record& record);  // Frames it into pending_. mu_ held.
   // Moves pending records into the log and syncs. With `rotate_after`, also starts the next
   // segment and reports its number. sync_mu_ held.
   // What a snapshot covers: the table sizes when its segment was closed.
@@ -211,8 +213,11 @@ class FingerprintStore {
   bool closed_ = false;
   bool stop_ = false;
   std::condition_variable wake_;
-  Record record_;  // Reused encoding scratch.
+  // Encoding scratch, one record per kind: Record::Clear() would free the oneof's message (and
+  // its repeated fields' capacity) on every put, clearing only the inner message keeps it.
+  Record robot_record_, tag_record_, inquiry_record_, odometry_record_, combined_record_;
   std::string payload_;
+  WindowTagChecker window_checker_;
   std::vector<uint32_t> window_ids_;
   std::vector<uint64_t> window_seqs_;
   uint64_t syncs_ = 0;

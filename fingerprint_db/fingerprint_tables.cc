@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cassert>
+#include <thread>
 
+#include "fingerprint_db/gentle_growth.h"
 #include "fingerprint_db/varint.h"
 #include "slam/similarity/sparse_dot.h"
 
@@ -10,16 +12,19 @@ namespace tagfleet::db {
 namespace {
 
 // Counts of one antenna: size, then (tag gap, count) pairs. Tags are strictly increasing, so the
-// gaps are small and mostly one byte.
-void EncodeCounts(const slam::SparseCounts& counts, std::vector<uint8_t>& out) {
-  AppendVarint(counts.size(), out);
+// gaps are small and mostly one byte. Writes at p, which has room for MaxEncodedBytes(counts).
+uint8_t* EncodeCounts(const slam::SparseCounts& counts, uint8_t* p) {
+  p += EncodeVarint(counts.size(), p);
   slam::TagIndex prev = 0;
   for (const slam::TagCount& c : counts) {
-    AppendVarint(c.tag - prev, out);
-    AppendVarint(c.count, out);
+    p += EncodeVarint(c.tag - prev, p);
+    p += EncodeVarint(c.count, p);
     prev = c.tag;
   }
+  return p;
 }
+
+size_t MaxEncodedBytes(const slam::SparseCounts& counts) { return 10 + 10 * counts.size(); }
 
 void DecodeCounts(const uint8_t*& p, slam::SparseCounts& out) {
   const auto n = static_cast<size_t>(ReadVarint(p));
@@ -38,7 +43,7 @@ template <typename KeyOf>
 void InsertSorted(std::vector<uint32_t>& ids, uint32_t id, KeyOf key_of) {
   const uint64_t key = key_of(id);
   if (ids.empty() || key_of(ids.back()) < key) {
-    ids.push_back(id);
+    PushBackGently(ids, id);
     return;
   }
   auto it = std::lower_bound(ids.begin(), ids.end(), key,
@@ -91,29 +96,45 @@ uint32_t FingerprintTables::AddInquiry(uint32_t robot, uint64_t seq, double stam
                                        const slam::Fingerprint& fp) {
   SetAntennas(fp.num_antennas());
   Robot& r = robots_[robot];
-  const bool inserted = r.messages.Insert(seq);
-  assert(inserted);
-  (void)inserted;
-  const auto id = static_cast<uint32_t>(inquiries_.size());
-  scratch_.clear();
-  for (const slam::SparseCounts& counts : fp.antennas) {
-    EncodeCounts(counts, scratch_);
-    inquiry_norms_.push_back(slam::SquaredNorm(counts));
+  if (!bulk_) {
+    const bool inserted = r.messages.Insert(seq);
+    assert(inserted);
+    (void)inserted;
   }
-  inquiries_.push_back(InquiryEntry{seq, stamp_s, inquiry_arena_.Append(scratch_), robot, kNoId});
+  const auto id = static_cast<uint32_t>(inquiries_.size());
+  size_t bound = 0;
+  for (const slam::SparseCounts& counts : fp.antennas) bound += MaxEncodedBytes(counts);
+  if (scratch_.size() < bound) scratch_.resize(bound);
+  uint8_t* p = scratch_.data();
+  ReserveGently(inquiry_norms_, fp.num_antennas());
+  for (const slam::SparseCounts& counts : fp.antennas) {
+    p = EncodeCounts(counts, p);
+    inquiry_norms_.push_back(CompactNorm(slam::SquaredNorm(counts)));
+  }
+  const std::span<const uint8_t> encoded(scratch_.data(), static_cast<size_t>(p - scratch_.data()));
+  PushBackGently(inquiries_,
+                 InquiryEntry{seq, stamp_s, inquiry_arena_.Append(encoded), robot, kNoId});
   InsertSorted(r.inquiries, id, [this](uint32_t i) { return inquiries_[i].seq; });
-  inquiry_index_.Add(id, fp.antennas);
+  for (size_t a = 0; a < fp.num_antennas(); ++a) {
+    if (bulk_) {
+      inquiry_index_.CountAntenna(id, a, fp.antennas[a]);
+    } else {
+      inquiry_index_.AddAntenna(id, a, fp.antennas[a]);
+    }
+  }
   return id;
 }
 
 uint32_t FingerprintTables::AddOdometry(uint32_t robot, uint64_t seq, double stamp_s,
                                         const slam::Pose2& pose) {
   Robot& r = robots_[robot];
-  const bool inserted = r.messages.Insert(seq);
-  assert(inserted);
-  (void)inserted;
+  if (!bulk_) {
+    const bool inserted = r.messages.Insert(seq);
+    assert(inserted);
+    (void)inserted;
+  }
   const auto id = static_cast<uint32_t>(odometry_.size());
-  odometry_.push_back(OdometryEntry{seq, stamp_s, pose.x_m, pose.y_m, pose.theta_rad, robot});
+  PushBackGently(odometry_, OdometryEntry{seq, stamp_s, pose.x_m, pose.y_m, pose.theta_rad, robot});
   InsertSorted(r.odometry, id, [this](uint32_t i) { return odometry_[i].seq; });
   return id;
 }
@@ -121,6 +142,73 @@ uint32_t FingerprintTables::AddOdometry(uint32_t robot, uint64_t seq, double sta
 std::optional<uint32_t> FingerprintTables::FindInquiry(uint32_t robot, uint64_t seq) const {
   return FindSorted(robots_[robot].inquiries, seq,
                     [this](uint32_t i) { return inquiries_[i].seq; });
+}
+
+std::optional<uint32_t> FingerprintTables::FindOdometry(uint32_t robot, uint64_t seq) const {
+  return FindSorted(robots_[robot].odometry, seq, [this](uint32_t i) { return odometry_[i].seq; });
+}
+
+bool FingerprintTables::BulkHasMessage(uint32_t robot, uint64_t seq) const {
+  // Messages mostly come in seq order: a seq above both lists' last is new without a search.
+  const Robot& r = robots_[robot];
+  const bool above_inquiries = r.inquiries.empty() || inquiries_[r.inquiries.back()].seq < seq;
+  const bool above_odometry = r.odometry.empty() || odometry_[r.odometry.back()].seq < seq;
+  if (above_inquiries && above_odometry) return false;
+  return (!above_inquiries && FindInquiry(robot, seq)) ||
+         (!above_odometry && FindOdometry(robot, seq));
+}
+
+void FingerprintTables::BeginBulkLoad() {
+  assert(inquiries_.empty() && combined_.empty() && odometry_.empty());
+  bulk_ = true;
+}
+
+Status FingerprintTables::FinishBulkLoad() {
+  bulk_ = false;
+  for (Robot& r : robots_) {
+    // Both lists are sorted by seq: merge them into the seq set in increasing order.
+    size_t i = 0, o = 0;
+    while (i < r.inquiries.size() || o < r.odometry.size()) {
+      const uint64_t si = i < r.inquiries.size() ? inquiries_[r.inquiries[i]].seq : UINT64_MAX;
+      const uint64_t so = o < r.odometry.size() ? odometry_[r.odometry[o]].seq : UINT64_MAX;
+      const uint64_t seq = std::min(si, so);
+      if (si == so || !r.messages.Insert(seq)) {
+        return InvalidArgumentError("robot " + r.id + " has two messages with seq " +
+                                    std::to_string(seq));
+      }
+      (si < so ? i : o) += 1;
+    }
+  }
+  inquiry_index_.ReserveCounted();
+  combined_index_.ReserveCounted();
+  // Filling the posting lists is scattered writes, most of the recovery time: each antenna's
+  // lists are separate, so antennas are filled on separate threads. Counting above touched every
+  // (antenna, tag) that occurs, so no thread resizes a list table.
+  auto fill = [this](size_t antenna, size_t* inquiry_postings, size_t* combined_postings) {
+    slam::SparseCounts counts;
+    for (uint32_t id = 0; id < inquiries_.size(); ++id) {
+      const uint8_t* p = inquiry_arena_.At(inquiries_[id].counts);
+      for (size_t a = 0; a <= antenna; ++a) DecodeCounts(p, counts);
+      *inquiry_postings += inquiry_index_.AddAntennaBulk(id, antenna, counts);
+    }
+    for (uint32_t id = 0; id < combined_.size(); ++id) {
+      const uint8_t* p = combined_arena_.At(combined_[id].data);
+      for (size_t a = 0; a <= antenna; ++a) DecodeCounts(p, counts);
+      *combined_postings += combined_index_.AddAntennaBulk(id, antenna, counts);
+    }
+  };
+  std::vector<size_t> inquiry_postings(num_antennas_, 0), combined_postings(num_antennas_, 0);
+  std::vector<std::thread> threads;
+  for (size_t a = 1; a < num_antennas_; ++a) {
+    threads.emplace_back(fill, a, &inquiry_postings[a], &combined_postings[a]);
+  }
+  if (num_antennas_ > 0) fill(0, &inquiry_postings[0], &combined_postings[0]);
+  for (std::thread& t : threads) t.join();
+  for (size_t a = 0; a < num_antennas_; ++a) {
+    inquiry_index_.AddBulkPostingCount(inquiry_postings[a]);
+    combined_index_.AddBulkPostingCount(combined_postings[a]);
+  }
+  return Status::Ok();
 }
 
 std::optional<uint32_t> FingerprintTables::FindCombined(uint32_t robot, uint64_t newest_seq) const {
@@ -133,24 +221,36 @@ uint32_t FingerprintTables::AddCombined(uint32_t robot, const slam::CombinedFing
   SetAntennas(c.num_antennas());
   assert(!window.empty() && inquiries_[window.back()].seq == c.newest_seq);
   const auto id = static_cast<uint32_t>(combined_.size());
-  scratch_.clear();
+  size_t bound = 10 * window.size();
+  for (const slam::CombinedAntenna& a : c.antennas) bound += MaxEncodedBytes(a.sums);
+  if (scratch_.size() < bound) scratch_.resize(bound);
+  uint8_t* p = scratch_.data();
+  ReserveGently(combined_norms_, c.num_antennas());
   for (const slam::CombinedAntenna& a : c.antennas) {
-    EncodeCounts(a.sums, scratch_);
-    combined_norms_.push_back(a.squared_norm);
+    p = EncodeCounts(a.sums, p);
+    combined_norms_.push_back(CompactNorm(a.squared_norm));
   }
   // Window ids as signed gaps (zigzag): a robot's inquiries are mostly, not strictly, in id order.
   int64_t prev = 0;
   for (uint32_t inquiry : window) {
     const int64_t gap = static_cast<int64_t>(inquiry) - prev;
-    AppendVarint((static_cast<uint64_t>(gap) << 1) ^ static_cast<uint64_t>(gap >> 63), scratch_);
+    p += EncodeVarint((static_cast<uint64_t>(gap) << 1) ^ static_cast<uint64_t>(gap >> 63), p);
     prev = inquiry;
   }
-  combined_.push_back(CombinedEntry{c.oldest_seq, c.newest_seq, c.path_length_m, c.term_self_score,
-                                    combined_arena_.Append(scratch_), robot, c.n, window.back()});
+  const std::span<const uint8_t> encoded(scratch_.data(), static_cast<size_t>(p - scratch_.data()));
+  assert(inquiries_[window.front()].seq == c.oldest_seq);
+  PushBackGently(combined_,
+                 CombinedEntry{c.newest_seq, c.path_length_m, c.term_self_score,
+                               combined_arena_.Append(encoded), robot, c.n, window.back()});
   inquiries_[window.back()].newest_of_combined = id;
   InsertSorted(robots_[robot].combined, id, [this](uint32_t i) { return combined_[i].newest_seq; });
-  for (size_t a = 0; a < c.num_antennas(); ++a)
-    combined_index_.AddAntenna(id, a, c.antennas[a].sums);
+  for (size_t a = 0; a < c.num_antennas(); ++a) {
+    if (bulk_) {
+      combined_index_.CountAntenna(id, a, c.antennas[a].sums);
+    } else {
+      combined_index_.AddAntenna(id, a, c.antennas[a].sums);
+    }
+  }
   return id;
 }
 
@@ -160,21 +260,45 @@ void FingerprintTables::DecodeInquiry(uint32_t id, slam::Fingerprint& out) const
   for (slam::SparseCounts& counts : out.antennas) DecodeCounts(p, counts);
 }
 
+uint32_t FingerprintTables::CompactNorm(double squared_norm) {
+  return squared_norm < static_cast<double>(kNormTooLarge) ? static_cast<uint32_t>(squared_norm)
+                                                           : kNormTooLarge;
+}
+
+double FingerprintTables::inquiry_squared_norm(uint32_t id, size_t antenna) const {
+  const uint32_t n = inquiry_norms_[static_cast<size_t>(id) * num_antennas_ + antenna];
+  if (n != kNormTooLarge) return static_cast<double>(n);
+  slam::Fingerprint f;
+  DecodeInquiry(id, f);
+  return slam::SquaredNorm(f.antennas[antenna]);
+}
+
+double FingerprintTables::combined_squared_norm(uint32_t id, size_t antenna) const {
+  const uint32_t n = combined_norms_[static_cast<size_t>(id) * num_antennas_ + antenna];
+  if (n != kNormTooLarge) return static_cast<double>(n);
+  slam::CombinedFingerprint c;
+  DecodeCombined(id, c);
+  return c.antennas[antenna].squared_norm;
+}
+
 void FingerprintTables::DecodeCombined(uint32_t id, slam::CombinedFingerprint& out) const {
   const CombinedEntry& e = combined_[id];
   const uint8_t* p = combined_arena_.At(e.data);
-  out.oldest_seq = e.oldest_seq;
   out.newest_seq = e.newest_seq;
   out.n = e.n;
   out.path_length_m = e.path_length_m;
   out.term_self_score = e.term_self_score;
   out.antennas.resize(num_antennas_);
-  const double* norms = combined_squared_norms(id);
   for (size_t a = 0; a < num_antennas_; ++a) {
     DecodeCounts(p, out.antennas[a].sums);
+    // The same functions as slam::UpdateSumScalars, which the store checked at put time.
     out.antennas[a].total = slam::Total(out.antennas[a].sums);
-    out.antennas[a].squared_norm = norms[a];
+    out.antennas[a].squared_norm = slam::SquaredNorm(out.antennas[a].sums);
   }
+  // The window's ids follow the sums; the first one (a zigzag gap from 0) is the oldest inquiry.
+  const uint64_t z = ReadVarint(p);
+  const int64_t first = static_cast<int64_t>(z >> 1) ^ -static_cast<int64_t>(z & 1);
+  out.oldest_seq = inquiries_[static_cast<size_t>(first)].seq;
 }
 
 void FingerprintTables::DecodeWindow(uint32_t id, std::vector<uint32_t>& inquiry_ids) const {

@@ -10,9 +10,11 @@
 #include <unordered_map>
 #include <vector>
 
+#include "common/status.h"
 #include "fingerprint_db/byte_arena.h"
 #include "fingerprint_db/inverted_index.h"
 #include "fingerprint_db/seq_set.h"
+#include "fingerprint_db/varint.h"
 #include "slam/core/fingerprint.h"
 #include "slam/core/pose2.h"
 #include "slam/core/tag_dictionary.h"
@@ -41,8 +43,8 @@ struct OdometryEntry {
   uint32_t robot = 0;
 };
 
+// oldest_seq is not stored: it is the seq of the window's first inquiry.
 struct CombinedEntry {
-  uint64_t oldest_seq = 0;
   uint64_t newest_seq = 0;
   double path_length_m = 0.0;
   double term_self_score = 0.0;
@@ -93,9 +95,18 @@ class FingerprintTables {
   // Antennas of every stored fingerprint; 0 until the first is stored.
   size_t num_antennas() const { return num_antennas_; }
 
+  // --- Bulk loading (recovery) ---
+  // Between these calls, adding skips the per-robot seq sets and the inverted indexes, and
+  // FinishBulkLoad builds them in one pass each: seq sets from sorted seqs (a snapshot lists all
+  // inquiries before all odometry, which would leave a gap per message in between) and posting
+  // lists at their exact size (no growth copies). Requires empty tables.
+  void BeginBulkLoad();
+  // InvalidArgument if a robot has an inquiry and an odometry sample with the same seq.
+  [[nodiscard]] Status FinishBulkLoad();
+
   // --- Robot messages (inquiries and odometry share one seq space per robot) ---
   bool HasMessage(uint32_t robot, uint64_t seq) const {
-    return robots_[robot].messages.Contains(seq);
+    return bulk_ ? BulkHasMessage(robot, seq) : robots_[robot].messages.Contains(seq);
   }
   const SeqSet& messages(uint32_t robot) const { return robots_[robot].messages; }
   // Require !HasMessage(robot, seq), seq >= 1, canonical counts and the table's antenna count.
@@ -117,17 +128,29 @@ class FingerprintTables {
   const InquiryEntry& inquiry(uint32_t id) const { return inquiries_[id]; }
   const OdometryEntry& odometry(uint32_t id) const { return odometry_[id]; }
   const CombinedEntry& combined(uint32_t id) const { return combined_[id]; }
-  // Squared norm of each antenna's counts (num_antennas() values).
-  const double* inquiry_squared_norms(uint32_t id) const {
-    return &inquiry_norms_[static_cast<size_t>(id) * num_antennas_];
-  }
-  const double* combined_squared_norms(uint32_t id) const {
-    return &combined_norms_[static_cast<size_t>(id) * num_antennas_];
-  }
+  // Squared norm of one antenna's counts, exactly slam::SquaredNorm of them.
+  double inquiry_squared_norm(uint32_t id, size_t antenna) const;
+  double combined_squared_norm(uint32_t id, size_t antenna) const;
   // Decode into `out`, reusing its storage.
   void DecodeInquiry(uint32_t id, slam::Fingerprint& out) const;
   void DecodeCombined(uint32_t id, slam::CombinedFingerprint& out) const;
   void DecodeWindow(uint32_t id, std::vector<uint32_t>& inquiry_ids) const;
+  // Calls fn(antenna, tag) for each tag inquiry `id` saw, straight from the arena (no decoding
+  // into vectors); stops and returns false as soon as fn does.
+  template <typename Fn>
+  bool ForEachInquiryTag(uint32_t id, Fn&& fn) const {
+    const uint8_t* p = inquiry_arena_.At(inquiries_[id].counts);
+    for (size_t a = 0; a < num_antennas_; ++a) {
+      const auto n = static_cast<size_t>(ReadVarint(p));
+      slam::TagIndex tag = 0;
+      for (size_t i = 0; i < n; ++i) {
+        tag += static_cast<slam::TagIndex>(ReadVarint(p));
+        ReadVarint(p);  // The count.
+        if (!fn(a, tag)) return false;
+      }
+    }
+    return true;
+  }
   // Ids of one robot's entries in increasing seq order.
   std::span<const uint32_t> inquiries_of(uint32_t robot) const { return robots_[robot].inquiries; }
   std::span<const uint32_t> odometry_of(uint32_t robot) const { return robots_[robot].odometry; }
@@ -151,18 +174,26 @@ class FingerprintTables {
   };
 
   void SetAntennas(size_t num_antennas);
+  bool BulkHasMessage(uint32_t robot, uint64_t seq) const;
+  std::optional<uint32_t> FindOdometry(uint32_t robot, uint64_t seq) const;
 
   std::vector<Robot> robots_;
   std::unordered_map<std::string, uint32_t> robot_by_id_;
   slam::TagDictionary tags_;
   size_t num_antennas_ = 0;
+  bool bulk_ = false;
+
+  // Squared norms are sums of squared integer counts: they fit a uint32 except in absurd cases,
+  // which store kNormTooLarge and are recomputed from the counts when asked for.
+  static constexpr uint32_t kNormTooLarge = 0xFFFFFFFFu;
+  static uint32_t CompactNorm(double squared_norm);
 
   std::vector<InquiryEntry> inquiries_;
-  std::vector<double> inquiry_norms_;
+  std::vector<uint32_t> inquiry_norms_;
   ByteArena inquiry_arena_;
   std::vector<OdometryEntry> odometry_;
   std::vector<CombinedEntry> combined_;
-  std::vector<double> combined_norms_;
+  std::vector<uint32_t> combined_norms_;
   ByteArena combined_arena_;
   InvertedIndex inquiry_index_;
   InvertedIndex combined_index_;

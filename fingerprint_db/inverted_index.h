@@ -3,6 +3,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -27,8 +28,8 @@ class InvertedIndex {
   void ForEachPosting(size_t antenna, slam::TagIndex tag, Fn&& fn) const {
     if (antenna >= lists_.size() || tag >= lists_[antenna].size()) return;
     const PostingList& list = lists_[antenna][tag];
-    const uint8_t* p = list.bytes.data();
-    const uint8_t* end = p + list.bytes.size();
+    const uint8_t* p = list.data.get();
+    const uint8_t* end = p + list.size;
     uint32_t doc = 0;
     while (p < end) {
       doc += static_cast<uint32_t>(ReadVarint(p));
@@ -36,6 +37,17 @@ class InvertedIndex {
       fn(doc, count);
     }
   }
+
+  // Bulk building (recovery) of an empty index: Count every posting first, then ReserveCounted,
+  // then Add them all; the lists get exactly the capacity they need instead of growing by copies.
+  void CountAntenna(uint32_t doc, size_t antenna, const slam::SparseCounts& counts);
+  void ReserveCounted();
+  // AddAntenna for bulk building: different antennas may be filled from different threads
+  // concurrently (after ReserveCounted; nothing else may run meanwhile). Returns the postings
+  // added; pass their total to AddBulkPostingCount when all threads are done.
+  size_t AddAntennaBulk(uint32_t doc, size_t antenna, const slam::SparseCounts& counts);
+  void AddBulkPostingCount(size_t postings) { num_postings_ += postings; }
+  size_t num_antennas() const { return lists_.size(); }
 
   // Number of postings of (antenna, tag).
   size_t PostingCount(size_t antenna, slam::TagIndex tag) const;
@@ -46,10 +58,17 @@ class InvertedIndex {
   void ShrinkToFit();
 
  private:
+  // A growable byte buffer: postings are appended a few bytes at a time, which through
+  // std::vector::insert costs a memmove call each.
   struct PostingList {
-    std::vector<uint8_t> bytes;
+    std::unique_ptr<uint8_t[]> data;
+    uint32_t size = 0;
+    uint32_t capacity = 0;
     uint32_t last_doc = 0;
+    uint32_t counted_bytes = 0;  // Bulk building only.
+    void Reserve(uint32_t bytes);
   };
+  PostingList& List(size_t antenna, slam::TagIndex tag);
   std::vector<std::vector<PostingList>> lists_;  // [antenna][tag]
   size_t num_postings_ = 0;
 };

@@ -48,25 +48,34 @@ Status ResolveWindow(const FingerprintTables& tables, uint32_t robot,
   return Status::Ok();
 }
 
-Status CheckWindowTags(const FingerprintTables& tables, std::span<const uint32_t> window,
-                       const slam::CombinedFingerprint& c) {
-  slam::Fingerprint member;
+Status WindowTagChecker::Check(const FingerprintTables& tables, std::span<const uint32_t> window,
+                               const slam::CombinedFingerprint& c) {
+  if (c.num_antennas() != tables.num_antennas()) {
+    return InvalidArgumentError("window inquiries and combined fingerprint differ in antennas");
+  }
+  if (++stamp_ == 0) {  // Wrapped: old stamps could collide.
+    for (auto& m : marks_) std::fill(m.begin(), m.end(), 0u);
+    stamp_ = 1;
+  }
+  marks_.resize(c.num_antennas());
+  for (size_t a = 0; a < c.num_antennas(); ++a) {
+    std::vector<uint32_t>& marks = marks_[a];
+    if (marks.size() < tables.tags().size()) marks.resize(tables.tags().size(), 0u);
+    for (const slam::TagCount& t : c.antennas[a].sums) marks[t.tag] = stamp_;
+  }
   for (uint32_t id : window) {
-    tables.DecodeInquiry(id, member);
-    if (member.num_antennas() != c.num_antennas()) {
-      return InvalidArgumentError("window inquiry with a different number of antennas");
-    }
-    for (size_t a = 0; a < c.num_antennas(); ++a) {
-      const slam::SparseCounts& sums = c.antennas[a].sums;
-      auto s = sums.begin();
-      for (const slam::TagCount& t : member.antennas[a]) {
-        while (s != sums.end() && s->tag < t.tag) ++s;
-        if (s == sums.end() || s->tag != t.tag) {
-          return InvalidArgumentError("window inquiry seq " + Str(tables.inquiry(id).seq) +
-                                      " saw tag " + Str(t.tag) + " on antenna " + Str(a) +
-                                      ", which the combined sums lack");
-        }
-      }
+    slam::TagIndex tag = 0;
+    size_t antenna = 0;
+    const bool ok = tables.ForEachInquiryTag(id, [&](size_t a, slam::TagIndex t) {
+      if (marks_[a][t] == stamp_) return true;
+      tag = t;
+      antenna = a;
+      return false;
+    });
+    if (!ok) {
+      return InvalidArgumentError("window inquiry seq " + Str(tables.inquiry(id).seq) +
+                                  " saw tag " + Str(tag) + " on antenna " + Str(antenna) +
+                                  ", which the combined sums lack");
     }
   }
   return Status::Ok();

@@ -18,12 +18,19 @@ namespace tagfleet::db {
 [[nodiscard]] Status ResolveWindow(const FingerprintTables& tables, uint32_t robot,
                                    std::span<const uint64_t> seqs, std::vector<uint32_t>& ids);
 
-// Every tag that a window inquiry saw on antenna a is in the combined sums of antenna a. The index
-// relies on it: a candidate whose sums miss the query's tags cannot score above 0 under S_term
-// only if its window's inquiries miss them too.
-[[nodiscard]] Status CheckWindowTags(const FingerprintTables& tables,
-                                     std::span<const uint32_t> window,
-                                     const slam::CombinedFingerprint& c);
+// Checks that every tag a window inquiry saw on antenna a is in the combined sums of antenna a.
+// The index relies on it: a candidate whose sums miss the query's tags cannot score above 0 under
+// S_term only if its window's inquiries miss them too. Keeps per-antenna tag marks between calls,
+// so a check costs O(sums + window detections).
+class WindowTagChecker {
+ public:
+  [[nodiscard]] Status Check(const FingerprintTables& tables, std::span<const uint32_t> window,
+                             const slam::CombinedFingerprint& c);
+
+ private:
+  std::vector<std::vector<uint32_t>> marks_;  // [antenna][tag] = stamp of the last check using it
+  uint32_t stamp_ = 0;
+};
 
 // Applies decoded records to tables: WAL records during replay and snapshot chunks while loading.
 // Every structural check failure is InvalidArgument; the caller reports it as DataLoss with the

@@ -153,7 +153,6 @@ StatusOr<SnapshotLoad> LoadSnapshot(const std::string& path, FingerprintTables& 
                          std::to_string(applier.snapshot_number()) + ", header " +
                          std::to_string(scan->header.file_number));
   }
-  tables.ShrinkToFit();
   return SnapshotLoad{applier.snapshot_number(), applier.records(), scan->file_bytes};
 }
 

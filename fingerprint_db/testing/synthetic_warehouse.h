@@ -26,10 +26,11 @@ struct WarehouseOptions {
   int aisles = 10;
   double aisle_length_m = 40.0;
   double aisle_spacing_m = 3.0;  // Between aisle centre lines; shelves at ±1 m.
-  double tag_spacing_m = 0.3;    // Along each shelf face, two tag heights.
+  double tag_spacing_m = 0.4;    // Along each shelf face, two tag heights.
   double step_m = 0.1;           // Distance between inquiries.
-  double read_range_m = 3.0;     // Detection probability 1/e at this range on the axis.
+  double read_range_m = 2.0;     // Detection probability 1/e at this range on the axis.
   int read_attempts = 4;         // Count = successes out of this many per inquiry.
+  // With these values an antenna sees about 23 tags per inquiry, with a mean count of 1.7.
   double odometry_noise = 0.01;  // Relative noise on each step (odometry drifts).
 };
 
@@ -69,40 +70,59 @@ class SyntheticWarehouse {
     return *slam::Epc::Parse(hex);
   }
 
+  // One robot driving aisle after aisle: each Next() moves step_m and takes one odometry sample
+  // and one inquiry. Drivers share the warehouse's random stream.
+  class Driver {
+   public:
+    explicit Driver(SyntheticWarehouse& w) : w_(w) {
+      aisle_ = PickAisle();
+      forward_ = (w_.rng_() & 1) != 0;
+      x_ = forward_ ? 0.0 : w_.options_.aisle_length_m;
+    }
+
+    WarehouseStep Next() {
+      if (x_ < 0.0 || x_ > w_.options_.aisle_length_m) {
+        aisle_ = PickAisle();
+        forward_ = !forward_;
+        x_ = forward_ ? 0.0 : w_.options_.aisle_length_m;
+        odom_ = odom_ * slam::Pose2(0.0, 0.0, std::numbers::pi);  // The turn into the next aisle.
+      }
+      const double y = aisle_ * w_.options_.aisle_spacing_m;
+      const double heading = forward_ ? 0.0 : std::numbers::pi;
+      WarehouseStep s;
+      s.odometry_seq = seq_++;
+      s.inquiry_seq = seq_++;
+      stamp_s_ += w_.options_.step_m;  // 1 m/s.
+      s.stamp_s = stamp_s_;
+      const double noise = w_.options_.odometry_noise;
+      const double d = w_.options_.step_m * (1.0 + noise * w_.normal_(w_.rng_));
+      odom_ = odom_ * slam::Pose2(d, 0.0, noise * 0.1 * w_.normal_(w_.rng_));
+      s.odom_pose = odom_;
+      s.fingerprint = w_.Read(x_, y, heading);
+      x_ += forward_ ? w_.options_.step_m : -w_.options_.step_m;
+      return s;
+    }
+
+   private:
+    int PickAisle() {
+      return std::uniform_int_distribution<int>(0, w_.options_.aisles - 1)(w_.rng_);
+    }
+
+    SyntheticWarehouse& w_;
+    int aisle_ = 0;
+    bool forward_ = true;
+    double x_ = 0.0;
+    slam::Pose2 odom_;
+    double stamp_s_ = 0.0;
+    uint64_t seq_ = 1;
+  };
+
   // One robot's drive: `steps` inquiries, with one odometry sample before each.
-  std::vector<WarehouseStep> Drive(int steps, double stamp0_s = 0.0) {
+  std::vector<WarehouseStep> Drive(int steps) {
+    Driver driver(*this);
     std::vector<WarehouseStep> out;
     out.reserve(static_cast<size_t>(steps));
-    std::uniform_int_distribution<int> pick_aisle(0, options_.aisles - 1);
-    std::normal_distribution<double> noise(0.0, 1.0);
-    int aisle = pick_aisle(rng_);
-    bool forward = (rng_() & 1) != 0;
-    double x = forward ? 0.0 : options_.aisle_length_m;
-    slam::Pose2 odom(0.0, 0.0, 0.0);
-    double stamp = stamp0_s;
-    uint64_t seq = 1;
-    while (static_cast<int>(out.size()) < steps) {
-      // Drive the aisle, then move to another one.
-      const double y = aisle * options_.aisle_spacing_m;
-      const double heading = forward ? 0.0 : std::numbers::pi;
-      while (static_cast<int>(out.size()) < steps && x >= 0.0 && x <= options_.aisle_length_m) {
-        WarehouseStep s;
-        s.odometry_seq = seq++;
-        s.inquiry_seq = seq++;
-        stamp += options_.step_m;  // 1 m/s.
-        s.stamp_s = stamp;
-        const double d = options_.step_m * (1.0 + options_.odometry_noise * noise(rng_));
-        odom = odom * slam::Pose2(d, 0.0, options_.odometry_noise * 0.1 * noise(rng_));
-        s.odom_pose = odom;
-        s.fingerprint = Read(x, y, heading);
-        out.push_back(std::move(s));
-        x += forward ? options_.step_m : -options_.step_m;
-      }
-      aisle = pick_aisle(rng_);
-      forward = !forward;
-      x = forward ? 0.0 : options_.aisle_length_m;
-      odom = odom * slam::Pose2(0.0, 0.0, std::numbers::pi);  // The turn into the next aisle.
-    }
+    for (int i = 0; i < steps; ++i) out.push_back(driver.Next());
     return out;
   }
 
@@ -129,6 +149,7 @@ class SyntheticWarehouse {
             if (off <= 0.0) continue;
             const double p =
                 off * off * std::exp(-d2 / (options_.read_range_m * options_.read_range_m));
+            if (p < 0.01) continue;  // Rarely read; skipping it saves most random draws.
             uint32_t count = 0;
             for (int k = 0; k < options_.read_attempts; ++k) count += u(rng_) < p ? 1 : 0;
             if (count > 0) f.antennas[a].push_back({t, count});
@@ -152,6 +173,7 @@ class SyntheticWarehouse {
 
   WarehouseOptions options_;
   std::mt19937 rng_;
+  std::normal_distribution<double> normal_{0.0, 1.0};
   std::vector<Point> tags_;
   double cell_m_ = 1.0;
   int cols_ = 0;
