@@ -20,11 +20,23 @@ if(_tests)
     PROPERTIES ENVIRONMENT "TAGFLEET_SOURCE_DIR=${PROJECT_SOURCE_DIR};TAGFLEET_BIN_DIR=${CMAKE_BINARY_DIR}/bin;CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds/loopback.xml")
 endif()
 
-# Test helpers: a publisher of malformed samples (tests/fleet_bad_input_test.sh).
-file(GLOB _testing CONFIGURE_DEPENDS ${_d}/testing/*.cc)
-foreach(_t ${_testing})
-  get_filename_component(_name ${_t} NAME_WE)
+# Test helpers for tests/fleet_*_test.sh: tagfleet-bad-publisher (malformed samples),
+# tagfleet-status-probe (a node's heartbeat counters), tagfleet-fleet-check (judges a run from
+# its files; shares the demo's summary code).
+foreach(_name bad_publisher status_probe fleet_check)
   string(REPLACE "_" "-" _exe "tagfleet-${_name}")
-  add_executable(${_exe} ${_t})
+  add_executable(${_exe} ${_d}/testing/${_name}.cc)
   target_link_libraries(${_exe} PRIVATE tagfleet_agent CLI11::CLI11)
 endforeach()
+target_sources(tagfleet-fleet-check PRIVATE ${PROJECT_SOURCE_DIR}/tools/demo_report.cc
+  ${PROJECT_SOURCE_DIR}/tools/trajectory_inputs.cc)
+target_link_libraries(tagfleet-fleet-check PRIVATE tagfleet_slam_eval)
+
+# `tagfleet demo` (tools/demo_*.cc) watches the fleet's heartbeats over DDS: give the CLI the
+# agent library (and with it transport) when DDS is there. tools/ is configured before agents/,
+# so the target exists here.
+if(TARGET tagfleet)
+  target_link_libraries(tagfleet PRIVATE tagfleet_agent)
+  target_compile_definitions(tagfleet PRIVATE TAGFLEET_HAVE_AGENT=1
+    TAGFLEET_DEMO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()

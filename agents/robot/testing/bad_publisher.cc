@@ -1,0 +1,201 @@
+// tagfleet-bad-publisher: a test tool that writes malformed inquiry and odometry samples
+// straight onto the wire (generated IDL types, no Publisher-side checks), for
+// tests/fleet_bad_input_test.sh. Test-only; the one place outside transport/ that includes the
+// generated header, because its whole point is to send what Publisher<Msg> refuses to.
+//
+// Kinds (each sent --count times):
+//   nan_pose         odometry of --robot with x = NaN                    -> non_finite
+//   oversized_list   inquiry of --robot with --oversized-reads reads     -> oversized_list
+//                    on one antenna (above the receiver's limit, within the wire bound)
+//   bad_robot_id     odometry and inquiry of robot "bad robot!"          -> bad_id
+//   unknown_antenna  inquiry of --robot from antenna "roof"              -> unknown_antenna
+//   malformed_epc    inquiry of --robot with EPC "NOT-AN-EPC"            -> malformed_epc
+//   bad_count        inquiry of --robot with a detection count of 0      -> bad_count
+//   seq_backwards    valid odometry of --seq-robot: seqs 10, 11, ... (count of them), then
+//                    9, 8, ... going back (the mapper must hold or drop these without harm to
+//                    anyone else)
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <map>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "tagfleet.h"
+#include "transport/participant.h"
+#include "transport/topics.h"
+#include "transport/typed_writer.h"
+
+namespace {
+
+using tagfleet::Status;
+using tagfleet::transport::Participant;
+using tagfleet::transport::TypedWriter;
+
+template <size_t N>
+void SetString(char (&field)[N], const std::string& text) {
+  std::snprintf(field, N, "%s", text.c_str());
+}
+
+struct Sender {
+  TypedWriter<tagfleet_wire_Inquiry> inquiries;
+  TypedWriter<tagfleet_wire_Odometry> odometry;
+  std::map<std::string, int> sent;
+  std::map<std::string, int> refused;
+
+  void Count(const std::string& kind, const Status& s) {
+    if (s.ok()) {
+      ++sent[kind];
+    } else {
+      ++refused[kind];
+      spdlog::warn("{}: write refused: {}", kind, s.ToString());
+    }
+  }
+
+  void Odometry(const std::string& kind, const std::string& robot, uint64_t seq, double stamp,
+                double x) {
+    tagfleet_wire_Odometry s{};
+    SetString(s.robot, robot);
+    s.seq = seq;
+    s.stamp_s = stamp;
+    s.x_m = x;
+    Count(kind, odometry.Write(s));
+  }
+
+  // One inquiry with antennas `names`, each with `reads` (epc, count) entries.
+  void Inquiry(const std::string& kind, const std::string& robot, uint64_t seq, double stamp,
+               const std::vector<std::string>& names,
+               const std::vector<std::pair<std::string, uint32_t>>& reads) {
+    std::vector<tagfleet_wire_TagRead> wire_reads(reads.size());
+    for (size_t i = 0; i < reads.size(); ++i) {
+      SetString(wire_reads[i].epc, reads[i].first);
+      wire_reads[i].count = reads[i].second;
+    }
+    std::vector<tagfleet_wire_AntennaReads> antennas(names.size());
+    for (size_t a = 0; a < names.size(); ++a) {
+      SetString(antennas[a].name, names[a]);
+      const auto n = static_cast<uint32_t>(wire_reads.size());
+      antennas[a].reads = {n, n, wire_reads.data(), false};
+    }
+    tagfleet_wire_Inquiry s{};
+    SetString(s.robot, robot);
+    s.seq = seq;
+    s.stamp_s = stamp;
+    const auto n = static_cast<uint32_t>(antennas.size());
+    s.antennas = {n, n, antennas.data(), false};
+    Count(kind, inquiries.Write(s));
+  }
+};
+
+std::string Epc(uint32_t i) {
+  char text[25];
+  std::snprintf(text, sizeof text, "E2000000%016X", i);
+  return text;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Writes malformed inquiry/odometry samples for the bad-input test."};
+  std::string kinds_text =
+      "nan_pose,oversized_list,bad_robot_id,unknown_antenna,malformed_epc,bad_count,seq_backwards";
+  std::string robot = "r1", seq_robot = "backwards1", partition;
+  int count = 3, domain = -1;
+  uint32_t oversized_reads = tagfleet_wire_MAX_READS_PER_ANTENNA;
+  double wait_readers_s = 20.0;
+  app.add_option("--kinds", kinds_text, "Comma-separated kinds")->capture_default_str();
+  app.add_option("--robot", robot, "Robot id on the samples validation rejects")
+      ->capture_default_str();
+  app.add_option("--seq-robot", seq_robot, "Robot id of the seq_backwards stream")
+      ->capture_default_str();
+  app.add_option("--count", count, "Samples per kind")->capture_default_str();
+  app.add_option("--oversized-reads", oversized_reads, "Reads in the oversized_list inquiry")
+      ->capture_default_str()
+      ->check(CLI::Range(1u, static_cast<uint32_t>(tagfleet_wire_MAX_READS_PER_ANTENNA)));
+  app.add_option("--domain", domain, "DDS domain id (default: Cyclone's default)");
+  app.add_option("--partition", partition, "DDS partition");
+  app.add_option("--wait-readers-s", wait_readers_s, "Wait this long for the mapper's readers")
+      ->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+  spdlog::set_pattern("[%H:%M:%S.%e] [bad-publisher] [%^%l%$] %v");
+
+  auto participant =
+      Participant::Create(domain >= 0 ? static_cast<dds_domainid_t>(domain) : DDS_DOMAIN_DEFAULT);
+  if (!participant.ok()) {
+    std::fprintf(stderr, "bad-publisher: %s\n", participant.status().ToString().c_str());
+    return 1;
+  }
+  namespace tt = tagfleet::transport;
+  auto inquiries = TypedWriter<tagfleet_wire_Inquiry>::Create(
+      *participant, tagfleet_wire_Inquiry_desc, tt::kInquiryTopic, tt::InquiryQos(), partition);
+  auto odometry = TypedWriter<tagfleet_wire_Odometry>::Create(
+      *participant, tagfleet_wire_Odometry_desc, tt::kOdometryTopic, tt::OdometryQos(), partition);
+  if (!inquiries.ok() || !odometry.ok()) {
+    std::fprintf(stderr, "bad-publisher: cannot create writers\n");
+    return 1;
+  }
+  const auto wait = std::chrono::milliseconds(static_cast<int64_t>(wait_readers_s * 1000));
+  if (!inquiries->WaitForReaders(1, wait).ok() || !odometry->WaitForReaders(1, wait).ok()) {
+    std::fprintf(stderr, "bad-publisher: no reader of inquiries/odometry within %.0f s\n",
+                 wait_readers_s);
+    return 1;
+  }
+  Sender out{std::move(*inquiries), std::move(*odometry), {}, {}};
+
+  std::vector<std::string> kinds;
+  std::stringstream ss(kinds_text);
+  for (std::string k; std::getline(ss, k, ',');) kinds.push_back(k);
+  // Seqs far above anything the good robot sends, so that nothing here could be mistaken for
+  // one of its messages even if a check were missing.
+  uint64_t seq = 1000000;
+  for (const std::string& kind : kinds) {
+    if (kind == "seq_backwards") {
+      // count forwards from 10, then below the first: the receiver sees seq going backwards.
+      for (int k = 0; k < count; ++k) out.Odometry(kind, seq_robot, 10 + k, 1.0 + k, 0.0);
+      for (int k = 1; k <= count; ++k) out.Odometry(kind, seq_robot, 10 - k, 1.0 + count + k, 0.0);
+      continue;
+    }
+    for (int i = 0; i < count; ++i) {
+      const double stamp = 1.0 + i;
+      if (kind == "nan_pose") {
+        out.Odometry(kind, robot, ++seq, stamp, std::nan(""));
+      } else if (kind == "oversized_list") {
+        std::vector<std::pair<std::string, uint32_t>> reads;
+        for (uint32_t r = 0; r < oversized_reads; ++r) reads.push_back({Epc(r), 1});
+        out.Inquiry(kind, robot, ++seq, stamp, {"left"}, reads);
+      } else if (kind == "bad_robot_id") {
+        out.Odometry(kind, "bad robot!", ++seq, stamp, 0.0);
+        out.Inquiry(kind, "bad robot!", ++seq, stamp, {"left"}, {{Epc(1), 1}});
+      } else if (kind == "unknown_antenna") {
+        out.Inquiry(kind, robot, ++seq, stamp, {"roof"}, {{Epc(1), 1}});
+      } else if (kind == "malformed_epc") {
+        out.Inquiry(kind, robot, ++seq, stamp, {"left"}, {{"NOT-AN-EPC", 1}});
+      } else if (kind == "bad_count") {
+        out.Inquiry(kind, robot, ++seq, stamp, {"left"}, {{Epc(1), 0}});
+      } else {
+        std::fprintf(stderr, "bad-publisher: unknown kind \"%s\"\n", kind.c_str());
+        return 2;
+      }
+    }
+  }
+  // Give reliable delivery time to finish before the writers go.
+  std::this_thread::sleep_for(std::chrono::seconds(1));
+  std::printf("{");
+  bool first = true;
+  for (const auto& [kind, n] : out.sent) {
+    std::printf("%s\"%s\": %d", first ? "" : ", ", kind.c_str(), n);
+    first = false;
+  }
+  std::printf("}\n");
+  for (const auto& [kind, n] : out.refused) {
+    std::fprintf(stderr, "bad-publisher: %d %s sample(s) refused by the local writer\n", n,
+                 kind.c_str());
+  }
+  return out.refused.empty() ? 0 : 1;
+}

@@ -1,0 +1,448 @@
+// `tagfleet demo`: the fleet end to end on this machine. Starts the mapper and one agent per
+// simulated robot as child processes (build/bin), all on loopback DDS
+// (deploy/cyclonedds/loopback.xml), replays a simulated warehouse accelerated, shows live
+// progress per robot, then stops the mapper, scores its merged map against ground truth and
+// draws it.
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "io/dataset.h"
+#include "io/text_file.h"
+#include "sim/simulator.h"
+#include "tools/command_registry.h"
+#include "tools/demo_monitor.h"
+#include "tools/demo_process.h"
+#include "tools/demo_report.h"
+#include "tools/trajectory_inputs.h"
+
+namespace tagfleet::tools {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+using std::chrono::milliseconds;
+
+struct DemoOptions {
+  std::string out = "out/demo-fleet";
+  std::string scenario = "warehouse";
+  uint64_t seed = 1;
+  int robots = 3;
+  double rate = 20.0;
+  double length_m = 0.0;  // 0: the scenario's default
+  std::string calibration;
+  uint64_t calibration_seed = 7;
+  std::string source = "replay";  // replay | sim
+  double timeout_s = 600.0;
+  std::string bin;
+  int domain = -1;
+};
+
+volatile std::sig_atomic_t g_interrupted = 0;
+extern "C" void OnInterrupt(int) { g_interrupted = 1; }
+
+double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
+
+fs::path SelfDirectory() {
+  std::error_code ec;
+  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+  return ec ? fs::current_path() : self.parent_path();
+}
+
+// deploy/cyclonedds/loopback.xml of this source tree: compiled in, else found from build/bin.
+std::optional<fs::path> FindLoopbackConfig(const fs::path& bin) {
+  std::vector<fs::path> candidates;
+#ifdef TAGFLEET_DEMO_SOURCE_DIR
+  candidates.push_back(fs::path(TAGFLEET_DEMO_SOURCE_DIR) / "deploy/cyclonedds/loopback.xml");
+#endif
+  candidates.push_back(bin / "../../deploy/cyclonedds/loopback.xml");
+  candidates.push_back(fs::current_path() / "deploy/cyclonedds/loopback.xml");
+  for (const fs::path& c : candidates) {
+    std::error_code ec;
+    if (fs::exists(c, ec)) return fs::weakly_canonical(c);
+  }
+  return std::nullopt;
+}
+
+// Runs one of our own subcommands as a child and waits for it.
+Status RunStep(const fs::path& tagfleet, const std::string& name,
+               const std::vector<std::string>& args, const fs::path& log) {
+  std::vector<std::string> argv = {tagfleet.string()};
+  argv.insert(argv.end(), args.begin(), args.end());
+  StatusOr<ChildProcess> child = ChildProcess::Spawn(name, argv, {}, log);
+  if (!child.ok()) return child.status();
+  const std::optional<int> code = child->Wait(milliseconds(30 * 60 * 1000));
+  if (code.value_or(1) != 0) {
+    return InternalError(fmt::format("{} failed (exit {}); end of {}:\n{}", name, code.value_or(-1),
+                                     log.string(), TailOfFile(log, 15)));
+  }
+  return Status::Ok();
+}
+
+// The cached calibration: trained once on a simulated corridor run (tagfleet calibrate).
+StatusOr<fs::path> EnsureCalibration(const DemoOptions& o, const fs::path& tagfleet,
+                                     const fs::path& out, const fs::path& logs) {
+  if (!o.calibration.empty()) {
+    if (!fs::exists(o.calibration)) return NotFoundError("--calibration " + o.calibration + ": no such file");
+    return fs::path(o.calibration);
+  }
+  const fs::path cache = out / "cache";
+  const fs::path calibration =
+      cache / fmt::format("calibration-corridor-{}.tfcal", o.calibration_seed);
+  if (fs::exists(calibration)) {
+    fmt::print("calibration: {} (cached)\n", calibration.string());
+    return calibration;
+  }
+  fs::create_directories(cache);
+  const fs::path corridor = cache / fmt::format("corridor-{}", o.calibration_seed);
+  fmt::print("calibration: none cached; simulating a corridor run (seed {}) and calibrating on it"
+             " (first run only)...\n",
+             o.calibration_seed);
+  std::fflush(stdout);
+  TAGFLEET_RETURN_IF_ERROR(RunStep(tagfleet, "simulate corridor",
+                                   {"simulate", "--scenario", "corridor", "--seed",
+                                    std::to_string(o.calibration_seed), "--out", corridor.string()},
+                                   logs / "calibration.log"));
+  const fs::path partial = calibration.string() + ".partial";
+  TAGFLEET_RETURN_IF_ERROR(RunStep(tagfleet, "calibrate",
+                                   {"calibrate", "--dataset", corridor.string(), "--out",
+                                    partial.string()},
+                                   logs / "calibration.log"));
+  fs::rename(partial, calibration);
+  fmt::print("calibration: wrote {}\n", calibration.string());
+  return calibration;
+}
+
+std::string FormatCount(uint64_t n) {
+  return n >= 100000 ? fmt::format("{:.0f}k", n / 1000.0) : std::to_string(n);
+}
+
+#ifdef TAGFLEET_HAVE_AGENT
+// "dx=+0.123 m dy=-0.045 m dth=+1.20 deg" out of an agent heartbeat's detail.
+std::string CorrectionOf(const transport::StatusMsg* m) {
+  if (m == nullptr) return "";
+  const size_t at = m->detail.find("correction ");
+  return at == std::string::npos ? "-" : m->detail.substr(at + 11);
+}
+
+const char* StateName(transport::NodeState s) {
+  switch (s) {
+    case transport::NodeState::kStarting: return "starting";
+    case transport::NodeState::kRunning: return "running";
+    case transport::NodeState::kDegraded: return "no mapper";
+    case transport::NodeState::kStopping: return "done";
+  }
+  return "?";
+}
+#endif
+
+struct Table {
+  bool tty = isatty(STDOUT_FILENO) != 0;
+  size_t lines_drawn = 0;
+
+  void Draw(const std::vector<std::string>& lines) {
+    if (tty && lines_drawn > 0) fmt::print("\x1b[{}F", lines_drawn);
+    for (const std::string& l : lines) fmt::print("{}{}\n", tty ? "\x1b[2K" : "", l);
+    lines_drawn = lines.size();
+    std::fflush(stdout);
+  }
+};
+
+int Fail(const std::string& message) {
+  fmt::print(stderr, "demo: {}\n", message);
+  return 1;
+}
+
+int RunDemo(const DemoOptions& o) {
+#ifndef TAGFLEET_HAVE_AGENT
+  (void)o;
+  return Fail("this tagfleet was built without Cyclone DDS, so there is no agent or mapper");
+#else
+  const auto t_start = Clock::now();
+  const fs::path bin = o.bin.empty() ? SelfDirectory() : fs::path(o.bin);
+  const fs::path tagfleet = bin / "tagfleet", mapper_exe = bin / "tagfleet-mapper",
+                 agent_exe = bin / "tagfleet-agent";
+  for (const fs::path& p : {tagfleet, mapper_exe, agent_exe}) {
+    if (access(p.c_str(), X_OK) != 0) {
+      return Fail(p.string() + " is missing: build everything first (bash scripts/build.sh)");
+    }
+  }
+  // Every DDS process of the demo, this one included, talks over loopback only.
+  const std::optional<fs::path> loopback = FindLoopbackConfig(bin);
+  if (!loopback) return Fail("cannot find deploy/cyclonedds/loopback.xml");
+  const std::string uri = "file://" + loopback->string();
+  if (const char* old = std::getenv("CYCLONEDDS_URI"); old != nullptr && uri != old) {
+    fmt::print(stderr, "demo: CYCLONEDDS_URI={} replaced by {} (the demo runs on loopback)\n", old,
+               uri);
+  }
+  setenv("CYCLONEDDS_URI", uri.c_str(), 1);
+
+  const fs::path out = fs::absolute(o.out);
+  const fs::path logs = out / "logs", data = out / "data";
+  const fs::path dataset_dir = out / fmt::format("{}-{}", o.scenario, o.seed);
+  std::error_code ec;
+  fs::remove_all(data, ec);
+  fs::remove_all(logs, ec);
+  fs::create_directories(logs);
+
+  fmt::print("tagfleet demo: mapper + {} robot agents, {} (seed {}), {}x real time, loopback DDS\n",
+             o.robots, o.scenario, o.seed, o.rate);
+  fmt::print("output: {}\n", out.string());
+  StatusOr<fs::path> calibration = EnsureCalibration(o, tagfleet, out, logs);
+  if (!calibration.ok()) return Fail(calibration.status().message());
+
+  // The run itself, simulated here for its ground truth and written as a dataset folder that
+  // the agents replay (with --source sim each agent simulates its robot in-process instead).
+  sim::SimulationOptions sim_options;
+  sim_options.scenario = o.scenario;
+  sim_options.seed = o.seed;
+  sim_options.robots = o.robots;
+  if (o.length_m > 0.0) sim_options.length_m = o.length_m;
+  StatusOr<sim::SimulationResult> simulated = sim::Simulate(sim_options);
+  if (!simulated.ok()) return Fail("simulating: " + simulated.status().ToString());
+  if (const Status s = io::WriteDataset(simulated->dataset, dataset_dir); !s.ok()) {
+    return Fail("writing " + dataset_dir.string() + ": " + s.ToString());
+  }
+  const io::Dataset& dataset = simulated->dataset;
+  double duration_s = 0.0;
+  for (const auto& r : simulated->summary.robots) duration_s = std::max(duration_s, r.duration_s);
+  fmt::print("dataset: {} ({} robots, {} inquiries, {:.0f} s of driving: about {:.0f} s at {}x)\n",
+             dataset_dir.string(), simulated->summary.robots.size(), dataset.inquiries.size(),
+             duration_s, o.rate > 0 ? duration_s / o.rate : 0.0, o.rate);
+
+  const dds_domainid_t domain =
+      o.domain >= 0 ? static_cast<dds_domainid_t>(o.domain) : DDS_DOMAIN_DEFAULT;
+  StatusOr<std::unique_ptr<StatusMonitor>> monitor = StatusMonitor::Create(domain);
+  if (!monitor.ok()) return Fail("status monitor: " + monitor.status().ToString());
+
+  std::signal(SIGINT, OnInterrupt);
+  std::signal(SIGTERM, OnInterrupt);
+  const std::string domain_arg = std::to_string(o.domain);
+  std::vector<std::string> mapper_argv = {mapper_exe.string(), "--data", data.string(),
+                                          "--calibration", calibration->string()};
+  if (o.domain >= 0) mapper_argv.insert(mapper_argv.end(), {"--domain", domain_arg});
+  StatusOr<ChildProcess> mapper =
+      ChildProcess::Spawn("mapper", mapper_argv, {}, logs / "mapper.log");
+  if (!mapper.ok()) return Fail(mapper.status().message());
+
+  const auto t_stream = Clock::now();
+  std::vector<ChildProcess> agents;
+  std::vector<std::string> robots = dataset.Robots();
+  const std::string source = o.source == "sim" && o.length_m <= 0.0
+                                 ? fmt::format("sim:{}:{}", o.scenario, o.seed)
+                                 : "replay:" + dataset_dir.string();
+  for (const std::string& robot : robots) {
+    std::vector<std::string> argv = {agent_exe.string(), "--robot", robot, "--source", source,
+                                     "--rate", fmt::format("{}", o.rate), "--timeout-s",
+                                     fmt::format("{}", o.timeout_s)};
+    if (o.domain >= 0) argv.insert(argv.end(), {"--domain", domain_arg});
+    StatusOr<ChildProcess> agent =
+        ChildProcess::Spawn("agent " + robot, argv, {}, logs / ("agent-" + robot + ".log"));
+    if (!agent.ok()) return Fail(agent.status().message());
+    agents.push_back(std::move(*agent));
+  }
+  fmt::print("started mapper (pid {}) and agents {} ({}); logs in {}\n\n", mapper->pid(),
+             fmt::join(robots, ", "), source.substr(0, source.find(':')), logs.string());
+
+  // Live table until every agent has exited.
+  Table table;
+  const auto deadline = t_stream + milliseconds(static_cast<int64_t>(o.timeout_s * 1000 + 30000));
+  auto next_draw = Clock::now();
+  const milliseconds period = table.tty ? milliseconds(1000) : milliseconds(5000);
+  std::optional<Clock::time_point> t_all_acked;
+  while (true) {
+    (*monitor)->Poll();
+    const bool running = std::any_of(agents.begin(), agents.end(),
+                                     [](ChildProcess& a) { return a.Running(); });
+    if (!running && !t_all_acked) t_all_acked = Clock::now();
+    const auto now = Clock::now();
+    if (now >= next_draw || !running) {
+      const transport::StatusMsg* m = (*monitor)->Latest("mapper");
+      std::vector<std::string> lines;
+      lines.push_back(fmt::format(
+          "t={:5.1f}s  mapper: {} inquiries, {} nodes, {} loop closures, {} frame(s), graph v{}, "
+          "rejected {}",
+          Seconds(now - t_stream), FormatCount(StatusMonitor::CounterOr0(m, "inquiries_applied")),
+          FormatCount(StatusMonitor::CounterOr0(m, "nodes")),
+          StatusMonitor::CounterOr0(m, "loop_closures"), StatusMonitor::CounterOr0(m, "frames"),
+          StatusMonitor::CounterOr0(m, "graph_version"),
+          StatusMonitor::CounterOr0(m, "rejected_total")));
+      lines.push_back(fmt::format("  {:<6} {:>15} {:>8} {:>7}  {:<9}  {}", "robot", "sent/total",
+                                  "acked", "resent", "state", "correction (map - odometry)"));
+      for (const std::string& robot : robots) {
+        const transport::StatusMsg* a = (*monitor)->Latest("agent-" + robot);
+        lines.push_back(fmt::format(
+            "  {:<6} {:>15} {:>8} {:>7}  {:<9}  {}", robot,
+            fmt::format("{}/{}", StatusMonitor::CounterOr0(a, "sent_seq"),
+                        StatusMonitor::CounterOr0(a, "total_messages")),
+            StatusMonitor::CounterOr0(a, "acked_seq"), StatusMonitor::CounterOr0(a, "resends"),
+            a ? StateName(a->state) : "waiting", CorrectionOf(a)));
+      }
+      table.Draw(lines);
+      next_draw = now + period;
+    }
+    if (!running) break;
+    if (g_interrupted) {
+      fmt::print("\ninterrupted: stopping the agents and the mapper\n");
+      for (ChildProcess& a : agents) a.Stop(milliseconds(3000));
+      mapper->Stop(milliseconds(10000));
+      return 130;
+    }
+    if (now > deadline) {
+      fmt::print("\ntimeout: the agents did not finish in {:.0f} s\n", o.timeout_s);
+      break;
+    }
+    if (!mapper->Running()) {
+      return Fail(fmt::format("the mapper exited (code {}) while the agents ran; end of {}:\n{}",
+                              mapper->exit_code().value_or(-1), mapper->log().string(),
+                              TailOfFile(mapper->log(), 20)));
+    }
+    std::this_thread::sleep_for(milliseconds(100));
+  }
+  bool agents_ok = true;
+  for (ChildProcess& a : agents) {
+    const int code = a.Running() ? a.Stop(milliseconds(3000)) : a.exit_code().value_or(1);
+    if (code != 0) {
+      agents_ok = false;
+      fmt::print(stderr, "demo: {} exited with {}; end of {}:\n{}", a.name(), code,
+                 a.log().string(), TailOfFile(a.log(), 10));
+    }
+  }
+  const double stream_s = Seconds(t_all_acked.value_or(Clock::now()) - t_stream);
+  const transport::StatusMsg* final_status = (*monitor)->Latest("mapper");
+  const uint64_t closures = StatusMonitor::CounterOr0(final_status, "loop_closures");
+  const uint64_t frames = StatusMonitor::CounterOr0(final_status, "frames");
+
+  fmt::print("\nstopping the mapper (SIGTERM: final optimisation, {})...\n",
+             (data / "estimated.csv").string());
+  std::fflush(stdout);
+  const auto t_stop = Clock::now();
+  mapper->Signal(SIGTERM);
+  const std::optional<int> mapper_code = mapper->Wait(milliseconds(600000));
+  if (!mapper_code.has_value()) {
+    mapper->Stop(milliseconds(1000));
+    return Fail("the mapper did not stop within 600 s of SIGTERM");
+  }
+  if (*mapper_code != 0) {
+    return Fail(fmt::format("the mapper exited with {}; end of {}:\n{}", *mapper_code,
+                            mapper->log().string(), TailOfFile(mapper->log(), 20)));
+  }
+  const double final_s = Seconds(Clock::now() - t_stop);
+  StatusOr<std::vector<slam::RobotTrajectory>> estimates =
+      ReadEstimatedTrajectories(data / "estimated.csv");
+  if (!estimates.ok()) return Fail(estimates.status().message());
+
+  const FleetRunSummary summary = SummarizeFleetRun(dataset, *estimates);
+  const fs::path svg = out / "merged-map.svg";
+  if (const Status s = io::WriteTextFileAtomically(
+          svg, RenderMergedMap(dataset, *estimates, summary,
+                               fmt::format("tagfleet demo: {} robots, {} seed {}, merged map",
+                                           robots.size(), o.scenario, o.seed)));
+      !s.ok()) {
+    return Fail(s.ToString());
+  }
+
+  // Summary.
+  fmt::print("\n== summary ==\n");
+  fmt::print("{:<8} {:>9} {:>7} {:>10}  {:>13} {:>13} {:>13}\n", "robot", "inquiries", "nodes",
+             "exact-once", "odometry_m", "estimate_m", "in_joint_map_m");
+  for (size_t i = 0; i < summary.ingestion.size(); ++i) {
+    const IngestionCheck& c = summary.ingestion[i];
+    double odo = 0.0, est = 0.0, joint = 0.0;
+    for (const auto& r : summary.odometry.robots) {
+      if (r.robot == c.robot) odo = r.stats.mean_m;
+    }
+    for (const auto& r : summary.estimate.robots) {
+      if (r.robot == c.robot) {
+        est = r.stats.mean_m;
+        joint = r.joint_stats.mean_m;
+      }
+    }
+    fmt::print("{:<8} {:>9} {:>7} {:>10}  {:>13.3f} {:>13.3f} {:>13.3f}\n", c.robot, c.inquiries,
+               c.nodes, c.exact() ? "yes" : fmt::format("NO ({}-/{}+)", c.missing, c.unexpected),
+               odo, est, joint);
+  }
+  fmt::print("{:<8} {:>9} {:>7} {:>10}  {:>13.3f} {:>13.3f} {:>13.3f}\n", "fleet",
+             dataset.inquiries.size(), summary.estimate.joint.num_nodes,
+             summary.exactly_once() ? "yes" : "NO", summary.odometry.pooled.mean_m,
+             summary.estimate.pooled.mean_m, summary.estimate.joint.mean_m);
+  fmt::print(
+      "mean Cartesian error per node after rigid alignment to ground truth; odometry: each robot "
+      "aligned on its own (pooled); estimate_m: per robot; in_joint_map_m: one alignment for the "
+      "whole fleet.\n");
+  fmt::print("joint error of the merged map {:.3f} m vs odometry {:.3f} m ({:.1f}x better)\n",
+             summary.estimate.joint.mean_m, summary.odometry.pooled.mean_m,
+             summary.estimate.joint.mean_m > 0
+                 ? summary.odometry.pooled.mean_m / summary.estimate.joint.mean_m
+                 : 0.0);
+  fmt::print("loop closures {} ({}); robots in {} frame(s)\n", closures,
+             frames == 1 && robots.size() > 1
+                 ? fmt::format("cross-robot: all {} robots joined one map, so at least {}",
+                               robots.size(), robots.size() - 1)
+                 : std::string("some robots not joined"),
+             frames);
+  const double inquiries_per_s = stream_s > 0 ? dataset.inquiries.size() / stream_s : 0.0;
+  fmt::print(
+      "throughput: {} inquiries + {} odometry acknowledged in {:.1f} s ({:.0f} inquiries/s, "
+      "{:.0f} messages/s; {:.0f}x real time); final optimisation {:.1f} s\n",
+      dataset.inquiries.size(), dataset.odometry.size(), stream_s, inquiries_per_s,
+      stream_s > 0 ? (dataset.inquiries.size() + dataset.odometry.size()) / stream_s : 0.0,
+      stream_s > 0 ? duration_s / stream_s : 0.0, final_s);
+  fmt::print("wrote {} (merged map), {}, logs in {}; total {:.0f} s\n", svg.string(),
+             (data / "estimated.csv").string(), logs.string(), Seconds(Clock::now() - t_start));
+  if (!agents_ok) return Fail("an agent failed (see above)");
+  if (!summary.exactly_once()) return Fail("ingestion was not exactly once (see the table)");
+  return 0;
+#endif
+}
+
+const CommandRegistration kReg("demo", [](CLI::App& app) {
+  app.description(
+      "The fleet end to end on this machine: the mapper and one agent per robot as separate "
+      "processes over loopback DDS, a simulated warehouse replayed accelerated, live progress, "
+      "and a summary (errors per robot and of the merged map, closures, throughput) with an SVG "
+      "of the merged map.");
+  auto o = std::make_shared<DemoOptions>();
+  app.add_option("--out", o->out, "Output folder (data, logs, dataset, SVG; cache kept)")
+      ->capture_default_str();
+  app.add_option("--scenario", o->scenario, "Simulated environment")
+      ->capture_default_str()
+      ->check(CLI::IsMember(sim::ScenarioNames()));
+  app.add_option("--seed", o->seed, "Simulation seed")->capture_default_str();
+  app.add_option("--robots", o->robots, "Robots (one agent each)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 20));
+  app.add_option("--rate", o->rate, "Replay speed: stream seconds per wall second (0: unpaced)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 10000.0));
+  app.add_option("--length", o->length_m, "Driving length per robot in metres (default: scenario's)")
+      ->check(CLI::Range(10.0, 100000.0));
+  app.add_option("--calibration", o->calibration,
+                 "Calibration file (default: trained once on a simulated corridor, cached in "
+                 "OUT/cache)");
+  app.add_option("--source", o->source, "Agents replay the dataset (replay) or simulate (sim)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"replay", "sim"}));
+  app.add_option("--timeout-s", o->timeout_s, "Give the agents this long to finish")
+      ->capture_default_str();
+  app.add_option("--bin", o->bin, "Folder of tagfleet-mapper and tagfleet-agent (default: this "
+                                  "executable's)");
+  app.add_option("--domain", o->domain, "DDS domain id (default: Cyclone's default)")
+      ->check(CLI::Range(0, 230));
+  return [o]() -> int { return RunDemo(*o); };
+});
+
+}  // namespace
+}  // namespace tagfleet::tools

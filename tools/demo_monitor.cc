@@ -1,0 +1,44 @@
+#include "tools/demo_monitor.h"
+
+#ifdef TAGFLEET_HAVE_AGENT
+
+namespace tagfleet::tools {
+
+StatusOr<std::unique_ptr<StatusMonitor>> StatusMonitor::Create(dds_domainid_t domain) {
+  StatusOr<transport::Participant> p = transport::Participant::Create(domain);
+  if (!p.ok()) return p.status();
+  StatusOr<transport::Subscriber<transport::StatusMsg>> s =
+      transport::Subscriber<transport::StatusMsg>::Create(*p);
+  if (!s.ok()) return s.status();
+  return std::unique_ptr<StatusMonitor>(new StatusMonitor(std::move(*p), std::move(*s)));
+}
+
+void StatusMonitor::Poll() {
+  for (int round = 0; round < 16; ++round) {
+    StatusOr<std::vector<transport::StatusMsg>> batch = sub_.Take();
+    if (!batch.ok() || batch->empty()) return;
+    for (transport::StatusMsg& m : *batch) latest_[m.node] = std::move(m);
+  }
+}
+
+const transport::StatusMsg* StatusMonitor::Latest(const std::string& node) const {
+  const auto it = latest_.find(node);
+  return it == latest_.end() ? nullptr : &it->second;
+}
+
+std::optional<uint64_t> StatusMonitor::Counter(const transport::StatusMsg& msg,
+                                               const std::string& name) {
+  for (const auto& [n, v] : msg.counters) {
+    if (n == name) return v;
+  }
+  return std::nullopt;
+}
+
+uint64_t StatusMonitor::CounterOr0(const transport::StatusMsg* msg, const std::string& name) {
+  if (msg == nullptr) return 0;
+  return Counter(*msg, name).value_or(0);
+}
+
+}  // namespace tagfleet::tools
+
+#endif  // TAGFLEET_HAVE_AGENT
