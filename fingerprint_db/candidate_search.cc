@@ -9,26 +9,32 @@
 #include "slam/similarity/seq_similarity.h"
 #include "slam/similarity/single_similarity.h"
 #include "slam/similarity/sparse_dot.h"
+#include "slam/similarity/term_similarity.h"
 
 namespace tagfleet::db {
 namespace {
 
 using slam::SimilarityMeasure;
 
-// The index computes each candidate's similarity from integer dot products accumulated over the
-// postings, with the same formulas, in the same order, as slam/ (sums of integer products are
-// exact in double below 2^53). The two values are therefore equal; this margin only has to
-// exceed any rounding difference, and every candidate within it of the k-th best is rescored with
-// the slam/ function itself, so the returned values are slam/'s.
+// Candidates' similarities are computed from integer dot products with the same formulas, in
+// the same order, as slam/ (sums of integer products are exact in double below 2^53), so they
+// equal slam/'s. This margin only has to exceed any rounding difference: every candidate within
+// it of the k-th best is rescored with the slam/ function itself, and those values are returned.
 constexpr double kRescoreMargin = 1e-9;
+// Pruning tests compare bounds with θ·(1 − kPruneSlack), so that rounding in a bound can never
+// drop a document whose similarity is θ or more.
+constexpr double kPruneSlack = 1e-9;
+// Thresholds tried for a top-k query before the unpruned search; a revisited place usually has k
+// matches above the first.
+constexpr double kThresholds[] = {0.5, 0.3};
 
-struct Scored {
+// Similarity descending, then robot id and seq ascending: a total order, so results are unique.
+struct Ranked {
   double similarity;
   uint32_t doc;
 };
 
-// Similarity descending, then robot id and seq ascending: a total order, so results are unique.
-bool Better(const FingerprintTables& tables, const Scored& a, const Scored& b) {
+bool Better(const FingerprintTables& tables, const Ranked& a, const Ranked& b) {
   if (a.similarity != b.similarity) return a.similarity > b.similarity;
   const CombinedEntry& x = tables.combined(a.doc);
   const CombinedEntry& y = tables.combined(b.doc);
@@ -37,29 +43,29 @@ bool Better(const FingerprintTables& tables, const Scored& a, const Scored& b) {
 }
 
 // Per robot index: the highest newest_seq a result may have.
-std::vector<uint64_t> SeqBounds(const FingerprintTables& tables, const QueryRequest& request) {
-  std::vector<uint64_t> bound(tables.num_robots(), std::numeric_limits<uint64_t>::max());
+void SeqBounds(const FingerprintTables& tables, const QueryRequest& request,
+               std::vector<uint64_t>& bound) {
+  bound.assign(tables.num_robots(), std::numeric_limits<uint64_t>::max());
   for (const RecentExclusion& e : request.exclude_recent) {
     if (std::optional<uint32_t> r = tables.FindRobot(e.robot)) {
       bound[*r] = std::min(bound[*r], e.after_seq);
     }
   }
-  return bound;
 }
 
-bool Admitted(const FingerprintTables& tables, const QueryRequest& request,
-              const std::vector<uint64_t>& bounds, uint32_t doc) {
+bool AdmittedBy(const FingerprintTables& tables, const QueryRequest& request,
+                const std::vector<uint64_t>& bounds, uint32_t doc) {
   const CombinedEntry& e = tables.combined(doc);
   if (e.newest_seq > bounds[e.robot]) return false;
   return !request.accept || request.accept(tables.robot_id(e.robot), e.newest_seq);
 }
 
-std::vector<QueryMatch> ToMatches(const FingerprintTables& tables, std::vector<Scored>& scored,
+std::vector<QueryMatch> ToMatches(const FingerprintTables& tables, std::vector<Ranked>& scored,
                                   const QueryRequest& request) {
-  std::erase_if(scored, [&](const Scored& s) { return !(s.similarity > request.min_similarity); });
+  std::erase_if(scored, [&](const Ranked& s) { return !(s.similarity > request.min_similarity); });
   const size_t k = std::min(request.top_k, scored.size());
   std::partial_sort(scored.begin(), scored.begin() + static_cast<std::ptrdiff_t>(k), scored.end(),
-                    [&](const Scored& a, const Scored& b) { return Better(tables, a, b); });
+                    [&](const Ranked& a, const Ranked& b) { return Better(tables, a, b); });
   std::vector<QueryMatch> out;
   out.reserve(k);
   for (size_t i = 0; i < k; ++i) {
@@ -110,6 +116,40 @@ class ExactScorer {
   std::vector<const slam::Fingerprint*> pointers_;
 };
 
+// The query's counts per antenna: the newest inquiry for S_single, the window sums otherwise.
+const slam::SparseCounts& QueryCounts(const QueryRequest& request, size_t antenna) {
+  return request.measure == SimilarityMeasure::kSingle ? request.inquiry->antennas[antenna]
+                                                       : request.combined->antennas[antenna].sums;
+}
+
+// Squared norm of the query on `antenna` as slam/ uses it in eq. 3.
+double QuerySquaredNorm(const QueryRequest& request, size_t antenna) {
+  return request.measure == SimilarityMeasure::kSingle
+             ? slam::SquaredNorm(request.inquiry->antennas[antenna])
+             : request.combined->antennas[antenna].squared_norm;
+}
+
+// Eq. 10 for one inquiry from its per-antenna dot products with the query sums, in the operation
+// order of slam::TermWeights::MeanScore.
+template <typename DotOf>
+double TermProduct(const slam::CombinedFingerprint& query, size_t na, DotOf dot_of) {
+  double product = 1.0;
+  for (size_t a = 0; a < na && product > 0.0; ++a) {
+    const double total = static_cast<double>(query.antennas[a].total);
+    product *= total > 0.0 ? static_cast<double>(dot_of(a)) / total : 0.0;
+  }
+  return product;
+}
+
+// The query's entries of one antenna, heaviest first (ties by tag, for determinism).
+std::vector<slam::TagCount> HeaviestFirst(const slam::SparseCounts& counts) {
+  std::vector<slam::TagCount> sorted(counts.begin(), counts.end());
+  std::sort(sorted.begin(), sorted.end(), [](const slam::TagCount& a, const slam::TagCount& b) {
+    return a.count != b.count ? a.count > b.count : a.tag < b.tag;
+  });
+  return sorted;
+}
+
 }  // namespace
 
 Status ValidateQuery(const FingerprintTables& tables, const QueryRequest& request) {
@@ -131,8 +171,15 @@ Status ValidateQuery(const FingerprintTables& tables, const QueryRequest& reques
     return InvalidArgumentError("query has " + std::to_string(c.num_antennas()) +
                                 " antennas, the store holds " + std::to_string(antennas));
   }
+  // The pruning bounds are derived from the sums; the scores use total and squared norm.
   for (const slam::CombinedAntenna& a : c.antennas) {
     TAGFLEET_RETURN_IF_ERROR(ValidateCounts(a.sums, any_tag));
+    if (slam::Total(a.sums) != a.total || slam::SquaredNorm(a.sums) != a.squared_norm) {
+      return InvalidArgumentError("query total or squared norm disagrees with its sums");
+    }
+  }
+  if (!std::isfinite(c.term_self_score) || c.term_self_score < 0.0) {
+    return InvalidArgumentError("query with a negative or non-finite S_term self score");
   }
   return Status::Ok();
 }
@@ -186,83 +233,88 @@ void CandidateSearch::Accumulate(const InvertedIndex& index, size_t num_docs,
   stats_.postings_visited += visited;
 }
 
-StatusOr<std::vector<QueryMatch>> CandidateSearch::Query(const FingerprintTables& tables,
-                                                         const QueryRequest& request) {
-  TAGFLEET_RETURN_IF_ERROR(ValidateQuery(tables, request));
-  stats_ = QueryStats{};
-  std::vector<QueryMatch> none;
-  const size_t na = tables.num_antennas();
-  if (request.top_k == 0 || na == 0 || tables.num_combined() == 0) return none;
-  const std::vector<uint64_t> bounds = SeqBounds(tables, request);
+bool CandidateSearch::Admitted(const FingerprintTables& tables, const QueryRequest& request,
+                               uint32_t doc) const {
+  return AdmittedBy(tables, request, bounds_, doc);
+}
 
+double CandidateSearch::TermInquiryScore(const FingerprintTables& tables,
+                                         const slam::CombinedFingerprint& query, uint32_t inquiry) {
+  if (memo_.stamp[inquiry] == memo_.current) return std::bit_cast<double>(memo_.dots[inquiry]);
+  const double score = TermProduct(query, tables.num_antennas(), [&](size_t a) {
+    return tables.InquiryDot(inquiry, a, dense_[a].data());
+  });
+  memo_.stamp[inquiry] = memo_.current;
+  memo_.dots[inquiry] = std::bit_cast<uint64_t>(score);
+  return score;
+}
+
+void CandidateSearch::SearchAll(const FingerprintTables& tables, const QueryRequest& request,
+                                std::vector<Candidate>& out) {
+  stats_.exhaustive = true;
+  const size_t na = tables.num_antennas();
   std::vector<const slam::SparseCounts*> query(na);
-  std::vector<Scored> approx;
+  for (size_t a = 0; a < na; ++a) query[a] = &QueryCounts(request, a);
   switch (request.measure) {
     case SimilarityMeasure::kSingle: {
       // Eqs. 3-4 from dot products over the raw-inquiry postings; each candidate is the combined
       // fingerprint whose newest inquiry was reached.
       std::vector<double> query_norms(na);
-      for (size_t a = 0; a < na; ++a) {
-        query[a] = &request.inquiry->antennas[a];
-        query_norms[a] = slam::SquaredNorm(request.inquiry->antennas[a]);
-      }
+      for (size_t a = 0; a < na; ++a) query_norms[a] = QuerySquaredNorm(request, a);
       Accumulate(tables.inquiry_index(), tables.num_inquiries(), query, inquiry_acc_);
       for (uint32_t inquiry : inquiry_acc_.touched) {
         const uint32_t doc = tables.inquiry(inquiry).newest_of_combined;
         if (doc == kNoId) continue;
         ++stats_.candidates;
-        if (!Admitted(tables, request, bounds, doc)) continue;
+        if (!Admitted(tables, request, doc)) continue;
+        ++stats_.scored;
         const uint64_t* dots = &inquiry_acc_.dots[static_cast<size_t>(inquiry) * na];
         double product = 1.0;
         for (size_t a = 0; a < na && product != 0.0; ++a) {
           product *= slam::CosineFromParts(static_cast<double>(dots[a]), query_norms[a],
                                            tables.inquiry_squared_norm(inquiry, a));
         }
-        approx.push_back({product, doc});
+        out.push_back({product, doc});
       }
-      break;
+      return;
     }
     case SimilarityMeasure::kSeq: {
       // Eq. 6 from dot products over the combined-sum postings and the stored squared norms.
-      for (size_t a = 0; a < na; ++a) query[a] = &request.combined->antennas[a].sums;
       Accumulate(tables.combined_index(), tables.num_combined(), query, combined_acc_);
       for (uint32_t doc : combined_acc_.touched) {
         ++stats_.candidates;
-        if (!Admitted(tables, request, bounds, doc)) continue;
+        if (!Admitted(tables, request, doc)) continue;
+        ++stats_.scored;
         const uint64_t* dots = &combined_acc_.dots[static_cast<size_t>(doc) * na];
         double product = 1.0;
         for (size_t a = 0; a < na && product != 0.0; ++a) {
-          product *= slam::CosineFromParts(static_cast<double>(dots[a]),
-                                           request.combined->antennas[a].squared_norm,
-                                           tables.combined_squared_norm(doc, a));
+          product *=
+              slam::CosineFromParts(static_cast<double>(dots[a]), QuerySquaredNorm(request, a),
+                                    tables.combined_squared_norm(doc, a));
         }
-        approx.push_back({product, doc});
+        out.push_back({product, doc});
       }
-      break;
+      return;
     }
     case SimilarityMeasure::kTerm: {
       // Eq. 12 needs s̄_t' > 0, i.e. some window inquiry whose score (eq. 10) is positive on every
       // antenna; its tags are in the window's sums, so the combined postings find every such
       // window. Eq. 9 per inquiry is (Σ_k f^(k) d_t^(k)) / Σ_j d_t^(j), from the raw postings.
-      const double self = request.combined->term_self_score;
-      if (!(self > 0.0)) return none;  // ScoreRatio(0, x) is 0 for every candidate.
-      for (size_t a = 0; a < na; ++a) query[a] = &request.combined->antennas[a].sums;
+      const slam::CombinedFingerprint& q = *request.combined;
+      const double self = q.term_self_score;
       Accumulate(tables.combined_index(), tables.num_combined(), query, combined_acc_);
       Accumulate(tables.inquiry_index(), tables.num_inquiries(), query, inquiry_acc_);
       for (uint32_t inquiry : inquiry_acc_.touched) {
         uint64_t* dots = &inquiry_acc_.dots[static_cast<size_t>(inquiry) * na];
-        double product = 1.0;  // Eq. 10, with TermWeights::MeanScore's operation order.
-        for (size_t a = 0; a < na && product > 0.0; ++a) {
-          const double total = static_cast<double>(request.combined->antennas[a].total);
-          product *= total > 0.0 ? static_cast<double>(dots[a]) / total : 0.0;
-        }
+        const double product = TermProduct(q, na, [&](size_t a) { return dots[a]; });
         // The dot products are used up: the slot keeps the inquiry's score instead.
         dots[0] = std::bit_cast<uint64_t>(product);
       }
       const uint32_t cur = inquiry_acc_.current;
       for (uint32_t doc : combined_acc_.touched) {
         ++stats_.candidates;
-        if (!Admitted(tables, request, bounds, doc)) continue;
+        if (!Admitted(tables, request, doc)) continue;
+        ++stats_.scored;
         tables.DecodeWindow(doc, window_);
         double sum = 0.0;  // Eq. 11.
         for (uint32_t inquiry : window_) {
@@ -271,26 +323,211 @@ StatusOr<std::vector<QueryMatch>> CandidateSearch::Query(const FingerprintTables
           }
         }
         const double mean = window_.empty() ? 0.0 : sum / static_cast<double>(window_.size());
-        approx.push_back({slam::ScoreRatio(self, mean), doc});
+        out.push_back({slam::ScoreRatio(self, mean), doc});
       }
+      return;
+    }
+  }
+}
+
+void CandidateSearch::SearchAbove(const FingerprintTables& tables, const QueryRequest& request,
+                                  double theta, std::vector<Candidate>& out) {
+  ++stats_.threshold_rounds;
+  const size_t na = tables.num_antennas();
+  const double floor = theta * (1.0 - kPruneSlack);
+  prefix_.assign(na, {});
+  std::vector<const slam::SparseCounts*> prefix(na);
+  for (size_t a = 0; a < na; ++a) prefix[a] = &prefix_[a];
+
+  if (request.measure != SimilarityMeasure::kTerm) {
+    // Cosine measures. A document that shares no tag of the prefix P_a on antenna a has
+    // cos_a <= ‖q_rest‖/‖q‖ (Cauchy-Schwarz) < floor, so the product is below θ: only the
+    // postings of P_a, the heaviest tags, need reading. For a reached document,
+    // cos_a <= dot_P/(‖q‖‖c‖) + ‖q_rest‖/‖q‖ bounds each factor.
+    std::vector<double> norm(na), rest_ratio(na), query_norms(na);
+    for (size_t a = 0; a < na; ++a) {
+      const slam::SparseCounts& q = QueryCounts(request, a);
+      const double total_sq = slam::SquaredNorm(q);
+      if (!(total_sq > 0.0)) return;  // cos_a = 0 for every document.
+      double rest_sq = total_sq;
+      for (const slam::TagCount& t : HeaviestFirst(q)) {
+        if (rest_sq < floor * floor * total_sq) break;
+        prefix_[a].push_back(t);
+        rest_sq -= static_cast<double>(t.count) * static_cast<double>(t.count);
+      }
+      std::sort(prefix_[a].begin(), prefix_[a].end(),
+                [](const slam::TagCount& x, const slam::TagCount& y) { return x.tag < y.tag; });
+      norm[a] = std::sqrt(total_sq);
+      rest_ratio[a] = std::sqrt(std::max(0.0, rest_sq)) / norm[a];
+      query_norms[a] = QuerySquaredNorm(request, a);
+    }
+    const bool single = request.measure == SimilarityMeasure::kSingle;
+    Accumulator& acc = single ? inquiry_acc_ : combined_acc_;
+    Accumulate(single ? tables.inquiry_index() : tables.combined_index(),
+               single ? tables.num_inquiries() : tables.num_combined(), prefix, acc);
+    for (uint32_t id : acc.touched) {
+      const uint32_t doc = single ? tables.inquiry(id).newest_of_combined : id;
+      if (doc == kNoId) continue;
+      ++stats_.candidates;
+      if (!Admitted(tables, request, doc)) continue;
+      const uint64_t* dots = &acc.dots[static_cast<size_t>(id) * na];
+      double bound = 1.0;
+      for (size_t a = 0; a < na; ++a) {
+        const double c_sq =
+            single ? tables.inquiry_squared_norm(id, a) : tables.combined_squared_norm(doc, a);
+        bound *= std::min(
+            1.0, static_cast<double>(dots[a]) / (norm[a] * std::sqrt(c_sq)) + rest_ratio[a]);
+      }
+      if (bound < floor) continue;
+      ++stats_.scored;
+      // The exact dot products, from the document's own counts against the dense query.
+      double product = 1.0;
+      for (size_t a = 0; a < na && product != 0.0; ++a) {
+        const uint64_t dot = single ? tables.InquiryDot(id, a, dense_[a].data())
+                                    : tables.CombinedDot(doc, a, dense_[a].data());
+        const double c_sq =
+            single ? tables.inquiry_squared_norm(id, a) : tables.combined_squared_norm(doc, a);
+        product *= slam::CosineFromParts(static_cast<double>(dot), query_norms[a], c_sq);
+      }
+      out.push_back({product, doc});
+    }
+    return;
+  }
+
+  // S_term. With query sums d and D_a = Σ_k d_a^(k), an inquiry's eq. 9 score is
+  // s_a = Σ_k f^(k) d^(k) / D_a <= d_max,a · T_a / D_a, where T_a is its count total, at most the
+  // largest of any stored inquiry (T_max,a). A window none of whose inquiries saw a tag of the
+  // prefix P_a has, on antenna a, every s_a <= d_rest,a · T_max,a / D_a (d_rest,a: the heaviest
+  // sum outside P_a), so its mean of eq. 11 is below that times Π_{b≠a} d_max,b T_max,b / D_b.
+  // P_a is the shortest prefix that makes this fall below θ·s̄_t, so unreached windows are below
+  // θ. For a reached window of n inquiries with sums total W_a, Σ_i s_{i,a} =
+  // Σ_k W^(k) d^(k) / D_a <= (dot_P + d_rest,a · W_a) / D_a bounds the mean the same way.
+  const slam::CombinedFingerprint& q = *request.combined;
+  const double self = q.term_self_score;
+  if (!(self > 0.0)) return;  // ScoreRatio(0, x) is 0 for every candidate.
+  const double target = floor * self;
+  std::vector<double> big_d(na), s_max(na), d_rest(na);
+  for (size_t a = 0; a < na; ++a) {
+    big_d[a] = static_cast<double>(q.antennas[a].total);
+    if (!(big_d[a] > 0.0)) return;
+    uint32_t d_max = 0;
+    for (const slam::TagCount& t : q.antennas[a].sums) d_max = std::max(d_max, t.count);
+    s_max[a] =
+        static_cast<double>(d_max) * static_cast<double>(tables.max_inquiry_total(a)) / big_d[a];
+  }
+  for (size_t a = 0; a < na; ++a) {
+    double others = 1.0;
+    for (size_t b = 0; b < na; ++b) {
+      if (b != a) others *= s_max[b];
+    }
+    const double per_rest =
+        static_cast<double>(tables.max_inquiry_total(a)) / big_d[a] * others;  // per unit of d
+    const std::vector<slam::TagCount> sorted = HeaviestFirst(q.antennas[a].sums);
+    size_t m = 0;
+    while (m < sorted.size() && static_cast<double>(sorted[m].count) * per_rest >= target) ++m;
+    prefix_[a].assign(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(m));
+    d_rest[a] = m < sorted.size() ? static_cast<double>(sorted[m].count) : 0.0;
+    std::sort(prefix_[a].begin(), prefix_[a].end(),
+              [](const slam::TagCount& x, const slam::TagCount& y) { return x.tag < y.tag; });
+    if (prefix_[a].empty()) return;  // Even the heaviest tag cannot lift a window to θ.
+  }
+  Accumulate(tables.combined_index(), tables.num_combined(), prefix, combined_acc_);
+  for (uint32_t doc : combined_acc_.touched) {
+    ++stats_.candidates;
+    if (!Admitted(tables, request, doc)) continue;
+    const CombinedEntry& e = tables.combined(doc);
+    const uint64_t* dots = &combined_acc_.dots[static_cast<size_t>(doc) * na];
+    double bound = std::numeric_limits<double>::infinity();
+    for (size_t a = 0; a < na; ++a) {
+      const uint64_t w = tables.combined_total(doc, a);
+      // A sum clamped at 2^32 - 1 understates its inquiries' counts: no bound then.
+      if (w >= std::numeric_limits<uint32_t>::max()) {
+        bound = std::numeric_limits<double>::infinity();
+        break;
+      }
+      double b = (static_cast<double>(dots[a]) + d_rest[a] * static_cast<double>(w)) / big_d[a] /
+                 static_cast<double>(e.n);
+      for (size_t o = 0; o < na; ++o) {
+        if (o != a) b *= s_max[o];
+      }
+      bound = std::min(bound, b);
+    }
+    if (bound < target) continue;
+    ++stats_.scored;
+    tables.DecodeWindow(doc, window_);
+    double sum = 0.0;  // Eq. 11, in window order as slam::TermWeights::MeanScore adds.
+    for (uint32_t inquiry : window_) sum += TermInquiryScore(tables, q, inquiry);
+    const double mean = window_.empty() ? 0.0 : sum / static_cast<double>(window_.size());
+    out.push_back({slam::ScoreRatio(self, mean), doc});
+  }
+}
+
+StatusOr<std::vector<QueryMatch>> CandidateSearch::Query(const FingerprintTables& tables,
+                                                         const QueryRequest& request) {
+  TAGFLEET_RETURN_IF_ERROR(ValidateQuery(tables, request));
+  stats_ = QueryStats{};
+  std::vector<QueryMatch> none;
+  const size_t na = tables.num_antennas();
+  if (request.top_k == 0 || na == 0 || tables.num_combined() == 0) return none;
+  SeqBounds(tables, request, bounds_);
+
+  // The query's counts as dense arrays, for exact dot products against stored entries; tags
+  // beyond the dictionary occur in no stored entry and are left out. Cleared again at the end.
+  dense_.resize(na);
+  for (size_t a = 0; a < na; ++a) {
+    if (dense_[a].size() < tables.tags().size()) dense_[a].resize(tables.tags().size(), 0u);
+    for (const slam::TagCount& t : QueryCounts(request, a)) {
+      if (t.tag < dense_[a].size()) dense_[a][t.tag] = t.count;
+    }
+  }
+  if (request.measure == SimilarityMeasure::kTerm) memo_.Prepare(tables.num_inquiries(), 1);
+
+  std::vector<Candidate> candidates;
+  bool complete = false;
+  for (double guess : kThresholds) {
+    const double theta = std::max(guess, request.min_similarity);
+    candidates.clear();
+    SearchAbove(tables, request, theta, candidates);
+    const auto above = static_cast<size_t>(
+        std::count_if(candidates.begin(), candidates.end(),
+                      [&](const Candidate& c) { return c.similarity >= theta; }));
+    // Complete if the k best are all found (every skipped document is below θ), or if θ is the
+    // caller's own minimum (every document that may be returned was found).
+    if (above >= request.top_k || theta <= request.min_similarity) {
+      complete = true;
       break;
     }
   }
+  if (!complete && request.min_similarity > 0.0 && request.min_similarity < kThresholds[1]) {
+    candidates.clear();
+    SearchAbove(tables, request, request.min_similarity, candidates);
+    complete = true;
+  }
+  if (!complete) {
+    candidates.clear();
+    SearchAll(tables, request, candidates);
+  }
+  for (size_t a = 0; a < na; ++a) {
+    for (const slam::TagCount& t : QueryCounts(request, a)) {
+      if (t.tag < dense_[a].size()) dense_[a][t.tag] = 0;
+    }
+  }
 
-  // Threshold: the k-th best approximate score, or the caller's minimum if that is higher.
-  double threshold = request.min_similarity;
-  if (approx.size() > request.top_k) {
-    std::vector<double> values(approx.size());
-    for (size_t i = 0; i < approx.size(); ++i) values[i] = approx[i].similarity;
+  // The k-th best computed similarity (or the caller's minimum if higher) is the cut; everything
+  // within the margin of it is rescored by slam/.
+  double cut = request.min_similarity;
+  if (candidates.size() > request.top_k) {
+    std::vector<double> values(candidates.size());
+    for (size_t i = 0; i < candidates.size(); ++i) values[i] = candidates[i].similarity;
     auto kth = values.begin() + static_cast<std::ptrdiff_t>(request.top_k - 1);
     std::nth_element(values.begin(), kth, values.end(), std::greater<double>());
-    threshold = std::max(threshold, *kth);
+    cut = std::max(cut, *kth);
   }
   ExactScorer exact(tables, request);
-  std::vector<Scored> rescored;
-  for (const Scored& s : approx) {
-    if (s.similarity < threshold - kRescoreMargin) continue;
-    rescored.push_back({exact.Score(s.doc), s.doc});
+  std::vector<Ranked> rescored;
+  for (const Candidate& c : candidates) {
+    if (c.similarity < cut - kRescoreMargin) continue;
+    rescored.push_back({exact.Score(c.doc), c.doc});
   }
   stats_.rescored = rescored.size();
   return ToMatches(tables, rescored, request);
@@ -301,18 +538,22 @@ size_t CandidateSearch::MemoryBytes() const {
     return a.stamp.capacity() * sizeof(uint32_t) + a.dots.capacity() * sizeof(uint64_t) +
            a.touched.capacity() * sizeof(uint32_t);
   };
-  return acc(combined_acc_) + acc(inquiry_acc_) + window_.capacity() * sizeof(uint32_t);
+  size_t dense = 0;
+  for (const auto& d : dense_) dense += d.capacity() * sizeof(uint32_t);
+  return acc(combined_acc_) + acc(inquiry_acc_) + acc(memo_) + dense +
+         window_.capacity() * sizeof(uint32_t);
 }
 
 StatusOr<std::vector<QueryMatch>> BruteForceQuery(const FingerprintTables& tables,
                                                   const QueryRequest& request) {
   TAGFLEET_RETURN_IF_ERROR(ValidateQuery(tables, request));
   if (request.top_k == 0) return std::vector<QueryMatch>{};
-  const std::vector<uint64_t> bounds = SeqBounds(tables, request);
+  std::vector<uint64_t> bounds;
+  SeqBounds(tables, request, bounds);
   ExactScorer exact(tables, request);
-  std::vector<Scored> scored;
+  std::vector<Ranked> scored;
   for (uint32_t doc = 0; doc < tables.num_combined(); ++doc) {
-    if (!Admitted(tables, request, bounds, doc)) continue;
+    if (!AdmittedBy(tables, request, bounds, doc)) continue;
     scored.push_back({exact.Score(doc), doc});
   }
   return ToMatches(tables, scored, request);

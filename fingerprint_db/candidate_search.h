@@ -13,7 +13,6 @@
 #include "slam/core/fingerprint.h"
 #include "slam/similarity/combined_fingerprint.h"
 #include "slam/similarity/similarity_measure.h"
-#include "slam/similarity/term_similarity.h"
 
 namespace tagfleet::db {
 
@@ -55,8 +54,11 @@ struct QueryMatch {
 // Work done by the last query, for benchmarks and tests.
 struct QueryStats {
   size_t postings_visited = 0;
-  size_t candidates = 0;  // Documents sharing a tag with the query on every antenna.
-  size_t rescored = 0;    // Candidates scored with the slam/ function itself.
+  size_t candidates = 0;     // Documents reached through the postings (all rounds).
+  size_t scored = 0;         // Candidates whose similarity was computed (not pruned by a bound).
+  size_t rescored = 0;       // Candidates scored with the slam/ function itself.
+  int threshold_rounds = 0;  // Pruned searches run (see CandidateSearch).
+  bool exhaustive = false;   // Whether the unpruned search ran.
 };
 
 // InvalidArgument unless the request names the input its measure needs, with the stored antenna
@@ -65,12 +67,19 @@ struct QueryStats {
 
 // Index-backed search (docs/fingerprint-db.md, "Index"). Holds per-document scratch arrays, so one
 // object serves query after query; not thread-safe.
+//
+// A search at threshold θ finds every document with similarity >= θ and may skip the rest: it
+// reads only the postings of the query's heaviest tags (a prefix whose leftover cannot lift a
+// document that misses the prefix to θ) and drops candidates whose upper bound is below θ. A
+// top-k query tries thresholds from 0.5 down; once some θ yields k documents at or above it, no
+// skipped document can rank among them. Otherwise (or with top_k beyond what the thresholds find
+// and min_similarity 0) the unpruned search runs. Either way the results equal BruteForceQuery.
 class CandidateSearch {
  public:
   [[nodiscard]] StatusOr<std::vector<QueryMatch>> Query(const FingerprintTables& tables,
                                                         const QueryRequest& request);
   const QueryStats& last_stats() const { return stats_; }
-  // Bytes of scratch held (two accumulators per document and antenna, plus marks).
+  // Bytes of scratch held (accumulators per document and antenna, marks, dense query weights).
   size_t MemoryBytes() const;
 
  private:
@@ -83,16 +92,34 @@ class CandidateSearch {
     uint32_t current = 0;
     void Prepare(size_t num_docs, size_t num_antennas);
   };
+  struct Candidate {
+    double similarity;  // Computed like slam/ does; rescored by slam/ near the cut.
+    uint32_t doc;
+  };
 
   // Accumulates Σ q·c per (doc, antenna) over the postings of `index` for each antenna's counts
   // of the query. Documents missing an antenna's tags are dropped as soon as that antenna is done.
   void Accumulate(const InvertedIndex& index, size_t num_docs,
                   const std::vector<const slam::SparseCounts*>& query, Accumulator& acc);
+  // The unpruned search: every document sharing a tag on every antenna, scored.
+  void SearchAll(const FingerprintTables& tables, const QueryRequest& request,
+                 std::vector<Candidate>& out);
+  // The search at threshold theta > 0: every document with similarity >= theta (and perhaps
+  // some below), scored.
+  void SearchAbove(const FingerprintTables& tables, const QueryRequest& request, double theta,
+                   std::vector<Candidate>& out);
+  bool Admitted(const FingerprintTables& tables, const QueryRequest& request, uint32_t doc) const;
+  // S_term: eq. 10 for one stored inquiry under the query's sums, memoised per query.
+  double TermInquiryScore(const FingerprintTables& tables, const slam::CombinedFingerprint& query,
+                          uint32_t inquiry);
 
   Accumulator combined_acc_;
   Accumulator inquiry_acc_;
-  slam::TermWeights weights_;
+  Accumulator memo_;                          // S_term inquiry scores in the pruned search.
+  std::vector<std::vector<uint32_t>> dense_;  // [antenna][tag] = query count, 0 elsewhere
+  std::vector<uint64_t> bounds_;              // Per robot: highest seq admitted.
   std::vector<uint32_t> window_;
+  std::vector<slam::SparseCounts> prefix_;
   QueryStats stats_;
 };
 

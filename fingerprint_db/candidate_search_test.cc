@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <map>
 #include <random>
 #include <string>
 #include <vector>
@@ -82,8 +83,16 @@ void Fill(FingerprintTables& tables, const std::vector<RobotData>& robots, std::
   }
 }
 
+// How often each search path ran, so the tests can insist that all of them were exercised.
+struct PathCounts {
+  int threshold_only = 0;  // Answered by pruned searches alone.
+  int exhaustive = 0;
+  int pruned_by_bound = 0;  // Queries in which some reached candidate was dropped by its bound.
+};
+
 void ExpectSameAsBruteForce(CandidateSearch& search, const FingerprintTables& tables,
-                            const QueryRequest& request, const std::string& what) {
+                            const QueryRequest& request, const std::string& what,
+                            PathCounts* paths = nullptr) {
   StatusOr<std::vector<QueryMatch>> indexed = search.Query(tables, request);
   StatusOr<std::vector<QueryMatch>> brute = BruteForceQuery(tables, request);
   ASSERT_TRUE(indexed.ok()) << indexed.status().ToString();
@@ -96,6 +105,11 @@ void ExpectSameAsBruteForce(CandidateSearch& search, const FingerprintTables& ta
         << (*brute)[i].seq << " " << (*brute)[i].similarity;
   }
   for (const QueryMatch& m : *brute) EXPECT_GT(m.similarity, request.min_similarity);
+  if (paths) {
+    const QueryStats& st = search.last_stats();
+    (st.exhaustive ? paths->exhaustive : paths->threshold_only) += 1;
+    if (!st.exhaustive && st.scored < st.candidates) ++paths->pruned_by_bound;
+  }
 }
 
 std::vector<RobotData> RandomRobots(std::mt19937& rng, int num_robots, int inquiries,
@@ -122,6 +136,7 @@ std::vector<RobotData> RandomRobots(std::mt19937& rng, int num_robots, int inqui
 TEST(CandidateSearchTest, EqualsBruteForceOnRandomData) {
   std::mt19937 rng(2024);
   int queries = 0;
+  std::map<SimilarityMeasure, PathCounts> paths;
   for (int trial = 0; trial < 6; ++trial) {
     FingerprintTables tables;
     for (slam::TagIndex t = 0; t < 64; ++t) {
@@ -149,8 +164,9 @@ TEST(CandidateSearchTest, EqualsBruteForceOnRandomData) {
       request.combined = &combined;
       const size_t ks[] = {1, 3, 10, 100000};
       request.top_k = ks[rng() % 4];
-      const double mins[] = {0.0, 0.0, 0.1, 0.5};
-      request.min_similarity = mins[rng() % 4];
+      // Every branch of the threshold schedule: none, below 0.3, between 0.3 and 0.5, above.
+      const double mins[] = {0.0, 0.0, 0.05, 0.2, 0.35, 0.5, 0.7};
+      request.min_similarity = mins[rng() % 7];
       if (stored) request.exclude_recent.push_back({r.id, r.seqs[w.last] - 20});
       if (q % 7 == 3) {
         request.accept = [](std::string_view, uint64_t seq) { return seq % 3 != 0; };
@@ -159,12 +175,18 @@ TEST(CandidateSearchTest, EqualsBruteForceOnRandomData) {
         request.measure = m;
         ExpectSameAsBruteForce(search, tables, request,
                                "trial " + std::to_string(trial) + " query " + std::to_string(q) +
-                                   " " + std::string(slam::SimilarityMeasureName(m)));
+                                   " " + std::string(slam::SimilarityMeasureName(m)),
+                               &paths[m]);
         ++queries;
       }
     }
   }
   EXPECT_EQ(queries, 6 * 60 * 3);
+  for (const auto& [m, p] : paths) {
+    EXPECT_GT(p.threshold_only, 20) << slam::SimilarityMeasureName(m);
+    EXPECT_GT(p.exhaustive, 20) << slam::SimilarityMeasureName(m);
+    EXPECT_GT(p.pruned_by_bound, 5) << slam::SimilarityMeasureName(m);
+  }
 }
 
 TEST(CandidateSearchTest, EqualsBruteForceOnSimulatedWarehouseData) {
@@ -212,6 +234,7 @@ TEST(CandidateSearchTest, EqualsBruteForceOnSimulatedWarehouseData) {
   ASSERT_GT(tables.num_combined(), 1000u);
   CandidateSearch search;
   size_t nonempty = 0;
+  std::map<SimilarityMeasure, PathCounts> paths;
   for (const RobotData& r : robots) {
     for (size_t w = 0; w < r.windows.size(); w += 37) {
       const slam::CombinedFingerprint combined = CombinedOf(r, r.windows[w]);
@@ -227,7 +250,8 @@ TEST(CandidateSearchTest, EqualsBruteForceOnSimulatedWarehouseData) {
         request.measure = m;
         ExpectSameAsBruteForce(search, tables, request,
                                r.id + " window " + std::to_string(w) + " " +
-                                   std::string(slam::SimilarityMeasureName(m)));
+                                   std::string(slam::SimilarityMeasureName(m)),
+                               &paths[m]);
         StatusOr<std::vector<QueryMatch>> result = search.Query(tables, request);
         if (result.ok() && !result->empty()) ++nonempty;
         // Exact scoring is confined to the few candidates that can reach the top k.
@@ -236,6 +260,10 @@ TEST(CandidateSearchTest, EqualsBruteForceOnSimulatedWarehouseData) {
     }
   }
   EXPECT_GT(nonempty, 30u) << "revisits should produce matches";
+  for (const auto& [m, p] : paths) {
+    EXPECT_GT(p.threshold_only, 5) << slam::SimilarityMeasureName(m);
+    EXPECT_GT(p.pruned_by_bound, 5) << slam::SimilarityMeasureName(m);
+  }
 }
 
 // The lemma the index rests on: a candidate that shares no tag with the query on some antenna

@@ -107,9 +107,12 @@ uint32_t FingerprintTables::AddInquiry(uint32_t robot, uint64_t seq, double stam
   if (scratch_.size() < bound) scratch_.resize(bound);
   uint8_t* p = scratch_.data();
   ReserveGently(inquiry_norms_, fp.num_antennas());
-  for (const slam::SparseCounts& counts : fp.antennas) {
+  if (max_inquiry_total_.size() < fp.num_antennas()) max_inquiry_total_.resize(fp.num_antennas());
+  for (size_t a = 0; a < fp.num_antennas(); ++a) {
+    const slam::SparseCounts& counts = fp.antennas[a];
     p = EncodeCounts(counts, p);
     inquiry_norms_.push_back(CompactNorm(slam::SquaredNorm(counts)));
+    max_inquiry_total_[a] = std::max(max_inquiry_total_[a], slam::Total(counts));
   }
   const std::span<const uint8_t> encoded(scratch_.data(), static_cast<size_t>(p - scratch_.data()));
   PushBackGently(inquiries_,
@@ -226,9 +229,11 @@ uint32_t FingerprintTables::AddCombined(uint32_t robot, const slam::CombinedFing
   if (scratch_.size() < bound) scratch_.resize(bound);
   uint8_t* p = scratch_.data();
   ReserveGently(combined_norms_, c.num_antennas());
+  ReserveGently(combined_totals_, c.num_antennas());
   for (const slam::CombinedAntenna& a : c.antennas) {
     p = EncodeCounts(a.sums, p);
     combined_norms_.push_back(CompactNorm(a.squared_norm));
+    combined_totals_.push_back(CompactNorm(static_cast<double>(a.total)));
   }
   // Window ids as signed gaps (zigzag): a robot's inquiries are mostly, not strictly, in id order.
   int64_t prev = 0;
@@ -281,6 +286,44 @@ double FingerprintTables::combined_squared_norm(uint32_t id, size_t antenna) con
   return c.antennas[antenna].squared_norm;
 }
 
+uint64_t FingerprintTables::combined_total(uint32_t id, size_t antenna) const {
+  const uint32_t n = combined_totals_[static_cast<size_t>(id) * num_antennas_ + antenna];
+  if (n != kNormTooLarge) return n;
+  slam::CombinedFingerprint c;
+  DecodeCombined(id, c);
+  return c.antennas[antenna].total;
+}
+
+namespace {
+
+// Skips to `antenna` in an arena entry of per-antenna counts and returns its dot product with a
+// dense weight array.
+uint64_t DotAt(const uint8_t* p, size_t antenna, const uint32_t* weights) {
+  for (size_t a = 0; a < antenna; ++a) {
+    const auto n = static_cast<size_t>(ReadVarint(p));
+    for (size_t i = 0; i < 2 * n; ++i) ReadVarint(p);
+  }
+  const auto n = static_cast<size_t>(ReadVarint(p));
+  uint64_t dot = 0;
+  slam::TagIndex tag = 0;
+  for (size_t i = 0; i < n; ++i) {
+    tag += static_cast<slam::TagIndex>(ReadVarint(p));
+    dot += ReadVarint(p) * uint64_t{weights[tag]};
+  }
+  return dot;
+}
+
+}  // namespace
+
+uint64_t FingerprintTables::InquiryDot(uint32_t id, size_t antenna, const uint32_t* weights) const {
+  return DotAt(inquiry_arena_.At(inquiries_[id].counts), antenna, weights);
+}
+
+uint64_t FingerprintTables::CombinedDot(uint32_t id, size_t antenna,
+                                        const uint32_t* weights) const {
+  return DotAt(combined_arena_.At(combined_[id].data), antenna, weights);
+}
+
 void FingerprintTables::DecodeCombined(uint32_t id, slam::CombinedFingerprint& out) const {
   const CombinedEntry& e = combined_[id];
   const uint8_t* p = combined_arena_.At(e.data);
@@ -323,7 +366,8 @@ TableMemory FingerprintTables::Memory() const {
   m.inquiry_entries = VectorBytes(inquiries_) + VectorBytes(inquiry_norms_);
   m.inquiry_counts = inquiry_arena_.capacity_bytes();
   m.inquiry_postings = inquiry_index_.MemoryBytes();
-  m.combined_entries = VectorBytes(combined_) + VectorBytes(combined_norms_);
+  m.combined_entries =
+      VectorBytes(combined_) + VectorBytes(combined_norms_) + VectorBytes(combined_totals_);
   m.combined_data = combined_arena_.capacity_bytes();
   m.combined_postings = combined_index_.MemoryBytes();
   m.odometry = VectorBytes(odometry_);
@@ -342,6 +386,7 @@ void FingerprintTables::ShrinkToFit() {
   odometry_.shrink_to_fit();
   combined_.shrink_to_fit();
   combined_norms_.shrink_to_fit();
+  combined_totals_.shrink_to_fit();
   for (Robot& r : robots_) {
     r.inquiries.shrink_to_fit();
     r.odometry.shrink_to_fit();

@@ -131,6 +131,16 @@ class FingerprintTables {
   // Squared norm of one antenna's counts, exactly slam::SquaredNorm of them.
   double inquiry_squared_norm(uint32_t id, size_t antenna) const;
   double combined_squared_norm(uint32_t id, size_t antenna) const;
+  // Σ of one antenna's sums (CombinedAntenna::total).
+  uint64_t combined_total(uint32_t id, size_t antenna) const;
+  // The largest Σ of counts of any stored inquiry on `antenna`: bounds eq. 9 for S_term pruning.
+  uint64_t max_inquiry_total(size_t antenna) const {
+    return antenna < max_inquiry_total_.size() ? max_inquiry_total_[antenna] : 0;
+  }
+  // Adds Σ_k counts^(k) · weights[tag^(k)] over one antenna of a stored fingerprint, straight
+  // from the arena. Used to score candidates exactly against a dense query.
+  uint64_t InquiryDot(uint32_t id, size_t antenna, const uint32_t* weights) const;
+  uint64_t CombinedDot(uint32_t id, size_t antenna, const uint32_t* weights) const;
   // Decode into `out`, reusing its storage.
   void DecodeInquiry(uint32_t id, slam::Fingerprint& out) const;
   void DecodeCombined(uint32_t id, slam::CombinedFingerprint& out) const;
@@ -194,6 +204,8 @@ class FingerprintTables {
   std::vector<OdometryEntry> odometry_;
   std::vector<CombinedEntry> combined_;
   std::vector<uint32_t> combined_norms_;
+  std::vector<uint32_t> combined_totals_;    // Compact like the norms.
+  std::vector<uint64_t> max_inquiry_total_;  // Per antenna.
   ByteArena combined_arena_;
   InvertedIndex inquiry_index_;
   InvertedIndex combined_index_;
