@@ -11,3 +11,6 @@ foreach(_lib tagfleet_fingerprint_db tagfleet_proto)
     target_link_libraries(tagfleet PRIVATE ${_lib})
   endif()
 endforeach()
+# The second mapping pass (tag positions) on dataset folders.
+add_subdirectory(tagmap)
+target_link_libraries(tagfleet PRIVATE tagfleet_tagmap_tools)

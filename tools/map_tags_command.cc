@@ -1,0 +1,121 @@
+// `tagfleet map-tags`: the second mapping pass along a given trajectory.
+#include <cstdio>
+#include <map>
+#include <memory>
+#include <string>
+
+#include "io/calibration_file.h"
+#include "io/dataset.h"
+#include "io/pose_csv.h"
+#include "tools/command_registry.h"
+#include "tools/tagmap/tag_mapping_run.h"
+
+namespace tagfleet::tools {
+namespace {
+
+struct MapTagsOptions {
+  std::string dataset;
+  std::string calibration;
+  std::string estimated;
+  bool ground_truth = false;
+  std::string out;
+  bool json = false;
+};
+
+int RunMapTags(const MapTagsOptions& o) {
+  auto dataset = io::ReadDataset(o.dataset);
+  if (!dataset.ok()) {
+    std::fprintf(stderr, "map-tags: %s\n", dataset.status().message().c_str());
+    return 1;
+  }
+  auto calib = io::ReadCalibrationFile(o.calibration);
+  if (!calib.ok()) {
+    std::fprintf(stderr, "map-tags: %s\n", calib.status().message().c_str());
+    return 1;
+  }
+  if (calib->detection_model.empty()) {
+    std::fprintf(stderr,
+                 "map-tags: %s holds no detection model (calibrate on a dataset with tags.csv)\n",
+                 o.calibration.c_str());
+    return 1;
+  }
+  std::map<std::string, slam::Trajectory> trajectories;
+  if (o.ground_truth) {
+    if (!dataset->has_ground_truth()) {
+      std::fprintf(stderr, "map-tags: %s has no ground_truth.csv\n", o.dataset.c_str());
+      return 1;
+    }
+    for (const auto& r : dataset->Robots()) trajectories[r] = dataset->GroundTruthOf(r);
+  } else {
+    auto poses = io::ReadPoseCsvFile(o.estimated);
+    if (!poses.ok()) {
+      std::fprintf(stderr, "map-tags: %s\n", poses.status().message().c_str());
+      return 1;
+    }
+    for (const auto& p : *poses) {
+      auto& t = trajectories[p.robot];
+      t.stamps_s.push_back(p.stamp_s);
+      t.poses.push_back(p.pose);
+    }
+  }
+  std::fprintf(stderr, "mapping %zu tags along %zu robot trajectories...\n", dataset->tags.size(),
+               trajectories.size());
+  auto rows = MapTags(*dataset, trajectories, calib->detection_model);
+  if (!rows.ok()) {
+    std::fprintf(stderr, "map-tags: %s\n", rows.status().message().c_str());
+    return 1;
+  }
+  if (const Status s = WriteTagsCsv(o.out, *rows); !s.ok()) {
+    std::fprintf(stderr, "map-tags: %s\n", s.message().c_str());
+    return 1;
+  }
+  const slam::Pose2 align = o.ground_truth
+                                ? slam::Pose2()
+                                : JointAlignment(*dataset, trajectories).value_or(slam::Pose2());
+  const TagErrorMetrics m = EvaluateTags(*rows, *dataset, align);
+  if (o.json) {
+    std::printf(
+        "{\"tags_estimated\":%zu,\"tags_compared\":%zu,\"tags_true\":%zu,\"mean_m\":%.4f,"
+        "\"median_m\":%.4f,\"p90_m\":%.4f,\"max_m\":%.4f,\"inside_95\":%.4f,\"multimodal\":%zu}\n",
+        m.num_estimated, m.num_compared, m.num_true_tags, m.mean_m, m.median_m, m.p90_m, m.max_m,
+        m.inside_95, m.multimodal);
+  } else {
+    std::printf("tags estimated %zu (of %zu in tags.csv), written to %s\n", m.num_estimated,
+                m.num_true_tags, o.out.c_str());
+    if (m.num_compared > 0) {
+      std::printf(
+          "tag error: mean %.3f m, median %.3f m, p90 %.3f m, max %.3f m; inside 95%% ellipse "
+          "%.1f%%; multimodal %zu\n",
+          m.mean_m, m.median_m, m.p90_m, m.max_m, 100.0 * m.inside_95, m.multimodal);
+    }
+  }
+  return 0;
+}
+
+const CommandRegistration kRegistration("map-tags", [](CLI::App& app) {
+  app.description(
+      "Estimate every tag's position (mean, covariance) along a trajectory: the second mapping "
+      "pass. Writes epc,x,y,cov_xx,cov_xy,cov_yy,n_reads,last_seen,robot,modes and, with "
+      "tags.csv, reports the tag error after aligning the trajectory to ground truth.");
+  auto o = std::make_shared<MapTagsOptions>();
+  app.add_option("--dataset", o->dataset, "dataset folder")->required();
+  app.add_option("--calibration", o->calibration, "calibration file with a detection model")
+      ->required();
+  auto* est = app.add_option("--estimated", o->estimated,
+                             "trajectory to map along (odometry.csv columns, e.g. estimated.csv)");
+  auto* gt = app.add_flag("--ground-truth", o->ground_truth,
+                          "map along the dataset's ground truth (an upper bound on accuracy)");
+  est->excludes(gt);
+  app.add_option("--out", o->out, "output CSV")->required();
+  app.add_flag("--json", o->json, "print the metrics as one JSON object");
+  return [o]() -> int {
+    if (o->estimated.empty() && !o->ground_truth) {
+      std::fprintf(stderr, "map-tags: give --estimated FILE or --ground-truth\n");
+      return 2;
+    }
+    return RunMapTags(*o);
+  };
+});
+
+}  // namespace
+}  // namespace tagfleet::tools
