@@ -1,1 +1,55 @@
-# Populated as the folder gets code.
+# Services: each a small library (unit-tested) and a thin executable over it.
+
+# The method library of `tagfleet evaluate` (tools/method) holds the option -> PipelineOptions
+# mapping and the solve the mapper shares with the offline commands. tools/ normally adds it;
+# if it has not (yet), add it here.
+if(NOT TARGET tagfleet_method AND EXISTS ${PROJECT_SOURCE_DIR}/tools/method/CMakeLists.txt)
+  add_subdirectory(${PROJECT_SOURCE_DIR}/tools/method ${CMAKE_BINARY_DIR}/tools/method)
+endif()
+
+# --- mapper (docs/mapper.md) ---
+set(_mapper ${CMAKE_CURRENT_SOURCE_DIR}/mapper)
+file(GLOB _mapper_srcs CONFIGURE_DEPENDS ${_mapper}/*.cc)
+file(GLOB _mapper_tests CONFIGURE_DEPENDS ${_mapper}/*_test.cc)
+list(REMOVE_ITEM _mapper_srcs ${_mapper}/main.cc ${_mapper_tests})
+add_library(tagfleet_mapper STATIC ${_mapper_srcs})
+target_include_directories(tagfleet_mapper PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+target_link_libraries(tagfleet_mapper PUBLIC tagfleet_transport tagfleet_fingerprint_db
+  tagfleet_slam tagfleet_io tagfleet_method CLI11::CLI11 nlohmann_json::nlohmann_json
+  spdlog::spdlog Threads::Threads)
+
+add_executable(tagfleet-mapper ${_mapper}/main.cc)
+target_link_libraries(tagfleet-mapper PRIVATE tagfleet_mapper)
+
+# Synthetic fleets for the mapper's tests and benchmark.
+file(GLOB _mapper_testing CONFIGURE_DEPENDS ${_mapper}/testing/*.cc)
+add_library(tagfleet_mapper_testing STATIC ${_mapper_testing})
+target_link_libraries(tagfleet_mapper_testing PUBLIC tagfleet_mapper)
+
+if(_mapper_tests)
+  add_executable(tagfleet_mapper_test ${_mapper_tests})
+  target_link_libraries(tagfleet_mapper_test PRIVATE tagfleet_mapper tagfleet_mapper_testing
+    GTest::gmock GTest::gtest_main)
+  add_dependencies(tagfleet_mapper_test tagfleet-mapper)
+  gtest_discover_tests(tagfleet_mapper_test DISCOVERY_TIMEOUT 60
+    PROPERTIES ENVIRONMENT "TAGFLEET_SOURCE_DIR=${PROJECT_SOURCE_DIR};TAGFLEET_BIN_DIR=${CMAKE_BINARY_DIR}/bin;CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds/loopback.xml")
+endif()
+
+# `tagfleet export` (tools/export_command.cc) rebuilds the mapper's result from its store.
+if(TARGET tagfleet)
+  target_link_libraries(tagfleet PRIVATE tagfleet_mapper)
+  target_compile_definitions(tagfleet PRIVATE TAGFLEET_HAVE_MAPPER=1)
+endif()
+# The mapper benchmark (bench/mapper_bench.cc) drives the library in-process.
+if(TARGET mapper_bench)
+  target_link_libraries(mapper_bench PRIVATE tagfleet_mapper tagfleet_mapper_testing)
+endif()
+# The multi-process SIGKILL test (tests/mapper_kill/) drives the executable.
+if(TARGET mapper_kill_test)
+  target_link_libraries(mapper_kill_test PRIVATE tagfleet_mapper tagfleet_mapper_testing)
+  add_dependencies(mapper_kill_test tagfleet-mapper)
+endif()
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/inventory/CMakeLists.txt)
+  add_subdirectory(inventory)
+endif()

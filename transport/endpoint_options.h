@@ -30,6 +30,12 @@ struct SubscriberOptions {
   // (neither returned nor counted as rejects), e.g. replies meant for other clients.
   std::string only_client_id;
   ValidationLimits limits;
+  // Inquiry and odometry only: a sample whose seq is not above the last accepted one of its robot
+  // (a resend) is passed through instead of being dropped as kStaleSeq, and the stamp check is
+  // skipped for it; it is counted in Subscriber::passed_backwards(). For a receiver that orders
+  // and deduplicates by seq itself, such as the mapper, whose robots number odometry and
+  // inquiries in one seq space and resend what it has not acknowledged.
+  bool pass_backwards_seq = false;
   // At most one log line per reject reason per interval.
   std::chrono::milliseconds log_interval{1000};
 };

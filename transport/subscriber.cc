@@ -4,6 +4,7 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <optional>
 #include <string>
 
 #include "transport/codecs.h"
@@ -88,8 +89,13 @@ StatusOr<std::vector<Msg>> Subscriber<Msg>::Take(size_t max_samples) {
         }
         const std::string_view source = C::Source(wire);
         CheckResult rejection = C::Check(wire, &state.options.known_antennas, state.options.limits);
+        bool backwards = false;
         if (!rejection && C::kSequenced) {
-          rejection = state.sequences.Check(source, C::Seq(wire), C::Stamp(wire));
+          if (state.options.pass_backwards_seq) {
+            const std::optional<uint64_t> last = state.sequences.last_seq(source);
+            backwards = last && C::Seq(wire) <= *last;
+          }
+          if (!backwards) rejection = state.sequences.Check(source, C::Seq(wire), C::Stamp(wire));
         }
         if (rejection) {
           drop(source, *rejection);
@@ -101,7 +107,11 @@ StatusOr<std::vector<Msg>> Subscriber<Msg>::Take(size_t max_samples) {
           drop(source, Rejection{RejectReason::kOutOfRange, msg.status().message()});
           return;
         }
-        if (C::kSequenced) state.sequences.Accept(source, C::Seq(wire), C::Stamp(wire));
+        if (backwards) {
+          state.passed_backwards.fetch_add(1, std::memory_order_relaxed);
+        } else if (C::kSequenced) {
+          state.sequences.Accept(source, C::Seq(wire), C::Stamp(wire));
+        }
         state.accepted.fetch_add(1, std::memory_order_relaxed);
         out.push_back(std::move(*msg));
       });

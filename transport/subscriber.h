@@ -34,6 +34,7 @@ struct ReceiveState {
   SequenceTracker sequences;
   RejectCounters rejects;
   std::atomic<uint64_t> accepted{0};
+  std::atomic<uint64_t> passed_backwards{0};  // Also in `accepted`.
   RateLimitedLog log;
 };
 
@@ -71,6 +72,10 @@ class Subscriber {
 
   const RejectCounters& rejects() const { return state_->rejects; }
   uint64_t accepted() const { return state_->accepted.load(std::memory_order_relaxed); }
+  // Accepted samples that SubscriberOptions::pass_backwards_seq let through.
+  uint64_t passed_backwards() const {
+    return state_->passed_backwards.load(std::memory_order_relaxed);
+  }
   // For WaitSet::Attach.
   dds_entity_t read_condition() const { return endpoint_.read_condition(); }
 

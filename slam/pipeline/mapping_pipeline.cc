@@ -1,5 +1,6 @@
 #include "slam/pipeline/mapping_pipeline.h"
 
+#include <Eigen/Cholesky>
 #include <Eigen/LU>
 #include <chrono>
 #include <cmath>
@@ -118,6 +119,11 @@ Status MappingPipeline::ProcessInquiry(uint32_t robot_id, const Inquiry& inquiry
 
   Pose2 initial = odom;
   Pose2 delta;
+  std::optional<Pose2> start_prior;
+  if (key->index == 0 && robot.start_pose) {
+    start_prior = *robot.start_pose * robot.odometry.poses.front().Between(odom);
+    initial = *start_prior;
+  }
   if (key->index > 0) {
     delta = nodes[key->index - 1].odom.Between(odom);
     // New nodes continue from the corrected estimate, so online solves start near the optimum.
@@ -126,6 +132,8 @@ Status MappingPipeline::ProcessInquiry(uint32_t robot_id, const Inquiry& inquiry
   auto added = graph_.AddNode(*key, initial);
   if (!added.ok()) return added.status();
   robot.graph_ids.push_back(*added);
+  if (start_prior)
+    TAGFLEET_RETURN_IF_ERROR(graph_.AddPrior(*key, *start_prior, robot.start_information));
   if (key->index > 0) {
     const Eigen::Matrix3d cov = OdometryCovariance(delta, options_.motion);
     TAGFLEET_RETURN_IF_ERROR(graph_.AddEdge(EdgeKind::kOdometry, NodeKey{robot_id, key->index - 1},
@@ -167,6 +175,28 @@ Status MappingPipeline::DetectLoopClosure(const NodeKey& query_key) {
   closures_.push_back(rec);
   ++stats_.loop_closures;
   return Status::Ok();
+}
+
+Status MappingPipeline::SetStartPose(const std::string& robot_name, const Pose2& pose,
+                                     const Eigen::Matrix3d& information) {
+  if (!std::isfinite(pose.x_m) || !std::isfinite(pose.y_m) || !std::isfinite(pose.theta_rad))
+    return InvalidArgumentError("start pose of " + robot_name + " is not finite");
+  const uint32_t id = history_.RobotId(robot_name);
+  Robot& robot = RobotState(id);
+  if (robot.start_pose) return FailedPreconditionError("start pose of " + robot_name + " set twice");
+  if (robot.graph_ids.empty()) {
+    // Checked here rather than at the first node, so that a bad matrix fails the caller.
+    if (!information.isApprox(information.transpose()) || information.llt().info() != Eigen::Success)
+      return InvalidArgumentError("start pose information of " + robot_name +
+                                  " is not symmetric positive definite");
+    robot.start_pose = pose;
+    robot.start_information = information;
+    return Status::Ok();
+  }
+  robot.start_pose = pose;
+  robot.start_information = information;
+  const Pose2 prior = pose * robot.odometry.poses.front().Between(history_.nodes(id).front().odom);
+  return graph_.AddPrior(NodeKey{id, 0}, prior, information);
 }
 
 StatusOr<OptimizerSummary> MappingPipeline::Optimize() {

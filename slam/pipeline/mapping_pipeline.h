@@ -85,6 +85,13 @@ class MappingPipeline {
 
   [[nodiscard]] StatusOr<OptimizerSummary> Optimize();
 
+  // A known start in the map frame (a docking station): `pose` is the robot's map pose at its
+  // first odometry sample. Its first node gets a prior there (composed with the odometry up to
+  // the node's stamp) with `information`, when the node is created, or now if it exists; the
+  // robot's component is then in the map frame from its first node on. At most once per robot.
+  [[nodiscard]] Status SetStartPose(const std::string& robot, const Pose2& pose,
+                                    const Eigen::Matrix3d& information);
+
   const PoseGraph& graph() const { return graph_; }
   // Writes a solution computed on a copy of graph() (it may cover a prefix of today's nodes).
   void ApplySolution(std::span<const Pose2> estimates) { graph_.SetEstimates(estimates); }
@@ -109,6 +116,8 @@ class MappingPipeline {
     Trajectory odometry;
     std::deque<Inquiry> pending;
     std::vector<size_t> graph_ids;  // Per node of the robot in history_.
+    std::optional<Pose2> start_pose;  // SetStartPose: map pose at the first odometry sample.
+    Eigen::Matrix3d start_information = Eigen::Matrix3d::Identity();
   };
 
   MappingPipeline(const PipelineOptions& options, SimilarityCalibration calibration,

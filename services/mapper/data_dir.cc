@@ -1,0 +1,136 @@
+#include "services/mapper/data_dir.h"
+
+#include <fmt/format.h>
+
+#include <system_error>
+
+#include "io/text_file.h"
+
+namespace tagfleet::mapper {
+namespace {
+
+namespace fs = std::filesystem;
+
+// The recorded configuration with every field the command line gave replaced.
+MapperConfig Merge(const MapperConfig& stored, const MapperConfig& cli,
+                   const std::set<std::string>& given) {
+  MapperConfig c = stored;
+  auto has = [&](const char* key) { return given.count(key) != 0; };
+  if (has("measure")) c.method.measure = cli.method.measure;
+  if (has("theta_s")) c.method.theta_s = cli.method.theta_s;
+  if (has("theta_d_m")) c.method.theta_d_m = cli.method.theta_d_m;
+  if (has("relaxation")) c.method.relaxation = cli.method.relaxation;
+  if (has("exclusion_m")) c.method.exclusion_m = cli.method.exclusion_m;
+  if (has("loop_closure_loss")) c.method.loop_closure_loss.kind = cli.method.loop_closure_loss.kind;
+  if (has("loop_closure_loss_scale"))
+    c.method.loop_closure_loss.scale = cli.method.loop_closure_loss.scale;
+  if (has("init")) c.method.init = cli.method.init;
+  if (has("max_iterations")) c.method.max_iterations = cli.method.max_iterations;
+  if (has("antennas")) c.antennas = cli.antennas;
+  if (has("start_poses")) c.start_poses = cli.start_poses;
+  if (has("start_sigma_m")) c.start_sigma_m = cli.start_sigma_m;
+  if (has("start_sigma_rad")) c.start_sigma_rad = cli.start_sigma_rad;
+  return c;
+}
+
+StatusOr<io::CalibrationSet> ReadCalibration(const fs::path& path, const MapperConfig& config) {
+  StatusOr<io::CalibrationSet> set = io::ReadCalibrationFile(path);
+  if (!set.ok()) return set.status().WithContext("calibration " + path.string());
+  StatusOr<const io::CalibrationModel*> model = method::FindModel(*set, config.method);
+  if (!model.ok()) return model.status().WithContext("calibration " + path.string());
+  return set;
+}
+
+}  // namespace
+
+StatusOr<DataDirSetup> PrepareDataDir(const MapperOptions& options) {
+  DataDirSetup setup;
+  setup.dir = options.data_dir;
+  std::error_code ec;
+  fs::create_directories(setup.dir, ec);
+  if (ec) return UnavailableError(fmt::format("creating {}: {}", setup.dir.string(), ec.message()));
+  const fs::path json_path = setup.dir / kConfigFile;
+  const fs::path calib_copy = setup.dir / kCalibrationCopy;
+
+  if (!fs::exists(json_path)) {
+    setup.first_start = true;
+    if (options.calibration_path.empty())
+      return InvalidArgumentError(fmt::format(
+          "{} is a new data directory: --calibration is required at the first start",
+          setup.dir.string()));
+    StatusOr<std::string> bytes = io::ReadTextFile(options.calibration_path);
+    if (!bytes.ok()) return bytes.status().WithContext("--calibration");
+    StatusOr<io::CalibrationSet> set = ReadCalibration(options.calibration_path, options.config);
+    if (!set.ok()) return set.status();
+    TAGFLEET_RETURN_IF_ERROR(io::WriteTextFileAtomically(calib_copy, *bytes));
+    TAGFLEET_RETURN_IF_ERROR(
+        io::WriteTextFileAtomically(json_path, MapperConfigToJson(options.config)));
+    setup.config = options.config;
+    setup.calibration = std::move(set).value();
+    return setup;
+  }
+
+  StatusOr<std::string> json = io::ReadTextFile(json_path);
+  if (!json.ok()) return json.status();
+  StatusOr<MapperConfig> stored = MapperConfigFromJson(*json, json_path.string());
+  if (!stored.ok()) return stored.status();
+  const MapperConfig effective = Merge(*stored, options.config, options.given);
+  std::vector<std::string> diffs = ConfigDifferences(*stored, effective);
+
+  bool replace_calibration = false;
+  if (!options.calibration_path.empty()) {
+    StatusOr<std::string> given = io::ReadTextFile(options.calibration_path);
+    if (!given.ok()) return given.status().WithContext("--calibration");
+    StatusOr<std::string> copy = io::ReadTextFile(calib_copy);
+    if (!copy.ok()) return copy.status().WithContext("the data directory's calibration copy");
+    if (*given != *copy) {
+      diffs.push_back(fmt::format("calibration: {} differs from the copy in {}",
+                                  options.calibration_path, calib_copy.string()));
+      replace_calibration = true;
+    }
+  }
+  if (!diffs.empty() && !options.force) {
+    std::string message = fmt::format(
+        "{} was started with a different configuration; restart with the recorded one (omit the "
+        "options) or pass --force to change it:",
+        setup.dir.string());
+    for (const std::string& d : diffs) message += "\n  " + d;
+    return FailedPreconditionError(message);
+  }
+  const fs::path calib_path = replace_calibration ? fs::path(options.calibration_path) : calib_copy;
+  StatusOr<io::CalibrationSet> set = ReadCalibration(calib_path, effective);
+  if (!set.ok()) return set.status();
+  if (!diffs.empty()) {
+    if (replace_calibration) {
+      StatusOr<std::string> bytes = io::ReadTextFile(options.calibration_path);
+      if (!bytes.ok()) return bytes.status();
+      TAGFLEET_RETURN_IF_ERROR(io::WriteTextFileAtomically(calib_copy, *bytes));
+    }
+    TAGFLEET_RETURN_IF_ERROR(io::WriteTextFileAtomically(json_path, MapperConfigToJson(effective)));
+    for (const std::string& d : diffs) setup.notes.push_back("--force: changed " + d);
+  }
+  setup.config = effective;
+  setup.calibration = std::move(set).value();
+  return setup;
+}
+
+StatusOr<DataDirSetup> LoadDataDir(const fs::path& dir) {
+  DataDirSetup setup;
+  setup.dir = dir;
+  const fs::path json_path = dir / kConfigFile;
+  if (!fs::exists(json_path))
+    return NotFoundError(fmt::format(
+        "{} is not a mapper data directory (no {}): start tagfleet-mapper on it first",
+        dir.string(), kConfigFile));
+  StatusOr<std::string> json = io::ReadTextFile(json_path);
+  if (!json.ok()) return json.status();
+  StatusOr<MapperConfig> config = MapperConfigFromJson(*json, json_path.string());
+  if (!config.ok()) return config.status();
+  StatusOr<io::CalibrationSet> set = ReadCalibration(dir / kCalibrationCopy, *config);
+  if (!set.ok()) return set.status();
+  setup.config = std::move(config).value();
+  setup.calibration = std::move(set).value();
+  return setup;
+}
+
+}  // namespace tagfleet::mapper

@@ -1,0 +1,59 @@
+#ifndef TAGFLEET_SERVICES_MAPPER_MAPPER_CONFIG_H_
+#define TAGFLEET_SERVICES_MAPPER_MAPPER_CONFIG_H_
+
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "common/status.h"
+#include "io/calibration_file.h"
+#include "slam/core/pose2.h"
+#include "slam/pipeline/mapping_pipeline.h"
+#include "tools/method/method_config.h"
+
+// What determines the mapper's results, as recorded in DATA/mapper.json at the first start so that
+// restarts and `tagfleet export` rebuild the same pipeline (docs/mapper.md, "Data directory").
+namespace tagfleet::mapper {
+
+// A robot's known map pose at its first odometry sample (e.g. its docking station).
+struct StartPose {
+  std::string robot;
+  slam::Pose2 pose;
+  bool operator==(const StartPose&) const = default;
+};
+
+// "r1=x,y,theta" (metres, metres, radians).
+[[nodiscard]] StatusOr<StartPose> ParseStartPose(std::string_view text);
+std::string FormatStartPose(const StartPose& start);
+
+struct MapperConfig {
+  // measure, ϑ_S, ϑ_D, relaxation, exclusion, loss, init, iterations: the same choices and the
+  // same mapping onto PipelineOptions as `tagfleet evaluate` (tools/method/method_config.h).
+  method::MethodConfig method = method::RecommendedConfig();
+  // The antennas inquiries may carry, in the order of the fingerprints' count lists.
+  std::vector<std::string> antennas = {"left", "right"};
+  std::vector<StartPose> start_poses;
+  double start_sigma_m = 0.05;  // Standard deviation of a start-pose prior, position.
+  double start_sigma_rad = 0.02;  // ... and heading.
+
+  [[nodiscard]] Status Validate() const;
+  // One line: the method's description, antennas and start poses.
+  std::string Describe() const;
+};
+
+// JSON of DATA/mapper.json (format version 1).
+std::string MapperConfigToJson(const MapperConfig& config);
+[[nodiscard]] StatusOr<MapperConfig> MapperConfigFromJson(std::string_view json,
+                                                          const std::string& file_name);
+// Human-readable differences ("theta_s: 0.5 (stored) vs 0.3 (given)"); empty if equal.
+std::vector<std::string> ConfigDifferences(const MapperConfig& stored, const MapperConfig& given);
+
+// The method pipeline for `config` with the calibration's model for its measure and ϑ_D (NotFound
+// naming what the file holds otherwise), with every start pose set.
+[[nodiscard]] StatusOr<std::unique_ptr<slam::MappingPipeline>> MakePipeline(
+    const MapperConfig& config, const io::CalibrationSet& calibration);
+
+}  // namespace tagfleet::mapper
+
+#endif  // TAGFLEET_SERVICES_MAPPER_MAPPER_CONFIG_H_

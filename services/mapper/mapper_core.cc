@@ -1,0 +1,382 @@
+#include "services/mapper/mapper_core.h"
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <chrono>
+#include <queue>
+#include <set>
+#include <unordered_set>
+
+#include "io/pose_csv.h"
+#include "tools/method/evaluation.h"
+#include "transport/rate_limited_log.h"
+
+namespace tagfleet::mapper {
+namespace {
+
+double SecondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// Wire bound of a trajectory sample (docs/wire-protocol.md).
+constexpr size_t kMaxTrajectoryNodes = 100000;
+
+transport::RateLimitedLog& ErrorLog() {
+  static transport::RateLimitedLog log(std::chrono::seconds(1));
+  return log;
+}
+
+}  // namespace
+
+std::string RecoverySummary::ToString() const {
+  std::string s = fmt::format(
+      "recovered {} robots, {} inquiries, {} odometry samples in {:.2f} s (store {:.2f} s: "
+      "snapshot {} with {} entries, {} WAL segments, {} records{}); rebuilt {} nodes, {} loop "
+      "closures",
+      robots, inquiries, odometry, replay_seconds + store.seconds, store.seconds,
+      store.snapshot_number, store.snapshot_entries, store.segments_replayed,
+      store.records_replayed,
+      store.torn_tail_cut
+          ? fmt::format(", torn tail of {} cut at {}", store.torn_tail_file, store.torn_tail_offset)
+          : std::string(),
+      nodes, loop_closures);
+  if (pipeline_errors > 0) s += fmt::format(", {} stored messages refused by the pipeline", pipeline_errors);
+  return s;
+}
+
+MapperCore::MapperCore(DataDirSetup setup, CoreOptions options)
+    : setup_(std::move(setup)), options_(std::move(options)), sequencer_(options_.ingest) {}
+
+MapperCore::~MapperCore() {
+  if (store_) {
+    const Status s = store_->Close();
+    if (!s.ok()) spdlog::error("mapper: closing the store: {}", s.ToString());
+  }
+}
+
+Status MapperCore::Close() {
+  if (!store_) return Status::Ok();
+  return store_->Close();
+}
+
+StatusOr<std::unique_ptr<MapperCore>> MapperCore::Open(const DataDirSetup& setup,
+                                                       CoreOptions options) {
+  std::unique_ptr<MapperCore> core(new MapperCore(setup, std::move(options)));
+  db::StoreOptions store_options;
+  store_options.sync_interval_ms = core->options_.sync_interval_ms;
+  store_options.on_durable = core->options_.on_durable;
+  auto store = db::FingerprintStore::Open(setup.store_dir().string(), std::move(store_options));
+  if (!store.ok()) return store.status().WithContext("opening the store");
+  core->store_ = std::move(store).value();
+  const size_t stored_antennas = core->store_->num_antennas();
+  if (stored_antennas != 0 && stored_antennas != setup.config.antennas.size())
+    return FailedPreconditionError(fmt::format(
+        "the store in {} holds fingerprints with {} antennas, but {} are configured",
+        setup.store_dir().string(), stored_antennas, setup.config.antennas.size()));
+  auto pipeline = MakePipeline(setup.config, setup.calibration);
+  if (!pipeline.ok()) return pipeline.status();
+  core->pipeline_ = std::move(pipeline).value();
+  TAGFLEET_RETURN_IF_ERROR(core->Replay());
+  return core;
+}
+
+Status MapperCore::Replay() {
+  const auto start = std::chrono::steady_clock::now();
+  recovery_.store = store_->recovery_report();
+  // Per robot, its messages in seq order (odometry and inquiries share one seq space).
+  struct Robot {
+    std::vector<RobotMessage> messages;
+    size_t next = 0;
+  };
+  const std::vector<std::string> names = store_->Robots();
+  std::vector<Robot> robots(names.size());
+  for (size_t r = 0; r < names.size(); ++r) {
+    std::vector<RobotMessage>& m = robots[r].messages;
+    store_->VisitOdometry(names[r], [&](uint64_t seq, const slam::OdometrySample& s) {
+      m.push_back({seq, s});
+    });
+    store_->VisitInquiries(names[r], [&](uint64_t seq, const slam::Inquiry& q) {
+      m.push_back({seq, q});
+    });
+    std::sort(m.begin(), m.end(),
+              [](const RobotMessage& a, const RobotMessage& b) { return a.seq < b.seq; });
+    for (const RobotMessage& msg : m) (msg.is_inquiry() ? recovery_.inquiries : recovery_.odometry)++;
+  }
+  // Across robots: by stamp, odometry first at equal stamps, then store robot order: the order
+  // of method::FeedDataset, i.e. of `tagfleet evaluate`. Within a robot strictly by seq.
+  using Key = std::tuple<double, int, size_t>;
+  std::priority_queue<Key, std::vector<Key>, std::greater<>> heads;
+  auto push = [&](size_t r) {
+    const Robot& robot = robots[r];
+    if (robot.next < robot.messages.size()) {
+      const RobotMessage& m = robot.messages[robot.next];
+      heads.emplace(m.stamp_s(), m.is_inquiry() ? 1 : 0, r);
+    }
+  };
+  for (size_t r = 0; r < robots.size(); ++r) push(r);
+  {
+    std::lock_guard<std::mutex> lock(pipeline_mu_);
+    while (!heads.empty()) {
+      const size_t r = std::get<2>(heads.top());
+      heads.pop();
+      FeedPipelineLocked(robots[r].messages[robots[r].next]);
+      ++robots[r].next;
+      push(r);
+    }
+    recovery_.pipeline_errors = pipeline_errors_;
+    recovery_.nodes = pipeline_->graph().num_nodes();
+    recovery_.loop_closures = pipeline_->loop_closures().size();
+  }
+  for (size_t r = 0; r < names.size(); ++r)
+    sequencer_.Seed(names[r], store_->DurableWatermark(names[r]));
+  recovery_.robots = names.size();
+  recovery_.replay_seconds = SecondsSince(start);
+  return Status::Ok();
+}
+
+void MapperCore::FeedPipelineLocked(const RobotMessage& m) {
+  Status s;
+  if (m.is_inquiry()) {
+    s = pipeline_->AddInquiry(std::get<slam::Inquiry>(m.body));
+  } else {
+    const auto& o = std::get<slam::OdometrySample>(m.body);
+    s = pipeline_->AddOdometry(o.robot, o.stamp_s, o.pose);
+    if (s.ok()) {
+      LatestOdometry& latest = latest_odometry_[o.robot];
+      latest.stamp_s = o.stamp_s;
+      latest.pose = o.pose;
+    }
+  }
+  if (!s.ok()) {
+    ++pipeline_errors_;
+    ErrorLog().Log(1, spdlog::level::warn, "mapper: {} seq {} of robot {} not mapped: {}",
+                   m.is_inquiry() ? "inquiry" : "odometry", m.seq, m.robot(), s.message());
+  }
+  BumpChangeCounterLocked();
+}
+
+void MapperCore::BumpChangeCounterLocked() {
+  const slam::PoseGraph& g = pipeline_->graph();
+  change_counter_.store(g.num_nodes() + g.num_edges(), std::memory_order_release);
+}
+
+ApplyResult MapperCore::ApplyReady(std::span<const std::string> robots,
+                                   const slam::TagDictionary& source_tags) {
+  ApplyResult result;
+  std::lock_guard<std::mutex> lock(pipeline_mu_);
+  for (const std::string& robot : robots) {
+    const std::optional<uint32_t> id_before = pipeline_->RobotIndex(robot);
+    const size_t nodes_before =
+        id_before ? pipeline_->history().nodes(*id_before).size() : size_t{0};
+    while (const RobotMessage* next = sequencer_.Next(robot)) {
+      StatusOr<db::PutOutcome> put = db::PutOutcome::kDuplicate;
+      RobotMessage stored{next->seq, slam::OdometrySample{}};
+      if (next->is_inquiry()) {
+        slam::Inquiry inquiry = std::get<slam::Inquiry>(next->body);
+        Status translated = Status::Ok();
+        for (slam::SparseCounts& counts : inquiry.fingerprint.antennas) {
+          for (slam::TagCount& c : counts) {
+            if (c.tag >= tag_translation_.size()) tag_translation_.resize(c.tag + 1, -1);
+            int64_t& t = tag_translation_[c.tag];
+            if (t < 0) {
+              StatusOr<slam::TagIndex> interned = store_->InternTag(source_tags.epc(c.tag));
+              if (!interned.ok()) {
+                translated = interned.status();
+                break;
+              }
+              t = *interned;
+            }
+            c.tag = static_cast<slam::TagIndex>(t);
+          }
+          if (!translated.ok()) break;
+          slam::Canonicalize(counts);
+        }
+        put = translated.ok() ? store_->PutInquiry(next->seq, inquiry) : StatusOr<db::PutOutcome>(translated);
+        stored.body = std::move(inquiry);
+      } else {
+        put = store_->PutOdometry(next->seq, std::get<slam::OdometrySample>(next->body));
+        stored.body = std::get<slam::OdometrySample>(next->body);
+      }
+      if (!put.ok()) {
+        // Not stored, so not applied: the robot waits here (its ack does not advance) and the
+        // agent resends. A failed sync leaves the store refusing everything (reopen it).
+        ++store_errors_;
+        ErrorLog().Log(2, spdlog::level::err, "mapper: storing seq {} of robot {} failed: {}",
+                       next->seq, robot, put.status().ToString());
+        break;
+      }
+      if (*put == db::PutOutcome::kInserted) {
+        FeedPipelineLocked(stored);
+        (stored.is_inquiry() ? inquiries_applied_ : odometry_applied_)++;
+      }
+      // kDuplicate: stored before a restart beyond a gap, and replayed from there.
+      sequencer_.Advance(robot);
+      ++result.applied;
+    }
+    const std::optional<uint32_t> id = pipeline_->RobotIndex(robot);
+    if (id && pipeline_->history().nodes(*id).size() > nodes_before)
+      result.robots_with_new_nodes.push_back(robot);
+  }
+  return result;
+}
+
+CoreStats MapperCore::Stats() const {
+  std::lock_guard<std::mutex> lock(pipeline_mu_);
+  CoreStats s;
+  const slam::PoseGraph& g = pipeline_->graph();
+  s.nodes = g.num_nodes();
+  s.edges = g.num_edges();
+  s.loop_closures = pipeline_->loop_closures().size();
+  std::set<size_t> frames;
+  for (uint32_t id = 0; id < pipeline_->robots().size(); ++id) {
+    if (pipeline_->history().nodes(id).empty()) continue;
+    ++s.robots;
+    if (auto n = g.FindNode({id, 0})) frames.insert(g.ComponentOf(*n));
+  }
+  s.frames = frames.size();
+  s.inquiries_applied = inquiries_applied_;
+  s.odometry_applied = odometry_applied_;
+  s.store_errors = store_errors_;
+  s.pipeline_errors = pipeline_errors_;
+  s.graph_version = graph_version();
+  return s;
+}
+
+slam::PipelineStats MapperCore::PipelineStats() const {
+  std::lock_guard<std::mutex> lock(pipeline_mu_);
+  return pipeline_->stats();
+}
+
+MapperCore::GraphCopy MapperCore::CopyGraph() const {
+  std::lock_guard<std::mutex> lock(pipeline_mu_);
+  return GraphCopy{pipeline_->graph(), change_counter()};
+}
+
+slam::OptimizerOptions MapperCore::OptimizerOptions() const {
+  std::lock_guard<std::mutex> lock(pipeline_mu_);
+  return pipeline_->options().optimizer;
+}
+
+bool MapperCore::ApplySolution(const slam::PoseGraph& copy,
+                               std::span<const slam::Pose2> estimates) {
+  std::lock_guard<std::mutex> lock(pipeline_mu_);
+  const slam::PoseGraph& g = pipeline_->graph();
+  const size_t solved = std::min(copy.num_nodes(), estimates.size());
+  // Two components of the copy that are one now: the merge moved one of them rigidly, so the
+  // solution's poses of it are in a frame that no longer exists.
+  std::unordered_map<size_t, size_t> roots;
+  std::unordered_set<size_t> now_roots;
+  for (size_t i = 0; i < solved; ++i) {
+    const auto [it, inserted] = roots.emplace(copy.ComponentOf(i), g.ComponentOf(i));
+    if (inserted && !now_roots.insert(it->second).second) return false;
+  }
+  std::vector<slam::Pose2> all = g.Estimates();
+  std::copy(estimates.begin(), estimates.begin() + solved, all.begin());
+  // Nodes added since the copy continue from their (now corrected) predecessors.
+  for (size_t i = solved; i < all.size(); ++i) {
+    for (const size_t e : g.EdgesOf(i)) {
+      const slam::GraphEdge& edge = g.edges()[e];
+      if (edge.kind == slam::EdgeKind::kOdometry && edge.to == i && edge.from < i) {
+        all[i] = all[edge.from] * edge.measurement;
+        break;
+      }
+    }
+  }
+  pipeline_->ApplySolution(all);
+  graph_version_.fetch_add(1, std::memory_order_acq_rel);
+  return true;
+}
+
+StatusOr<slam::OptimizerSummary> MapperCore::FinalOptimize(std::optional<double> max_seconds) {
+  std::lock_guard<std::mutex> lock(pipeline_mu_);
+  const Status flushed = pipeline_->Flush();
+  if (!flushed.ok()) spdlog::warn("mapper: end of data: {}", flushed.message());
+  BumpChangeCounterLocked();
+  slam::OptimizerOptions options = pipeline_->options().optimizer;
+  options.max_seconds = max_seconds;
+  StatusOr<slam::SolveResult> solved =
+      method::SolveGraph(pipeline_->graph(), setup_.config.method.init, options);
+  if (!solved.ok()) return solved.status();
+  if (!solved->summary.usable)
+    return InternalError("the final optimisation found no usable solution: " +
+                         solved->summary.message);
+  pipeline_->ApplySolution(solved->estimates);
+  graph_version_.fetch_add(1, std::memory_order_acq_rel);
+  return solved->summary;
+}
+
+bool MapperCore::InMapFrameLocked(uint32_t robot_id) const {
+  const slam::PoseGraph& g = pipeline_->graph();
+  const std::optional<size_t> first = g.FindNode({robot_id, 0});
+  if (!first) return false;
+  if (g.ComponentHasPrior(*first)) return true;
+  // Without configured start poses the map frame is that of the first node ever added.
+  return setup_.config.start_poses.empty() && g.ComponentOf(*first) == g.ComponentOf(0);
+}
+
+std::vector<transport::TrajectoryMsg> MapperCore::Trajectories(
+    bool with_nodes, bool own_frames, std::span<const std::string> only) const {
+  std::lock_guard<std::mutex> lock(pipeline_mu_);
+  std::vector<transport::TrajectoryMsg> out;
+  const slam::PoseGraph& g = pipeline_->graph();
+  auto emit = [&](uint32_t id) {
+    const std::string& robot = pipeline_->robots()[id];
+    const auto& nodes = pipeline_->history().nodes(id);
+    if (nodes.empty()) return;
+    if (!own_frames && !InMapFrameLocked(id)) return;
+    const std::optional<size_t> last = g.FindNode({id, static_cast<uint32_t>(nodes.size() - 1)});
+    if (!last) return;
+    transport::TrajectoryMsg msg;
+    msg.robot = robot;
+    msg.graph_version = graph_version();
+    const slam::Pose2& estimate = g.node(*last).estimate;
+    msg.latest_stamp_s = nodes.back().stamp_s;
+    msg.latest_pose = estimate;
+    if (auto it = latest_odometry_.find(robot);
+        it != latest_odometry_.end() && it->second.stamp_s > nodes.back().stamp_s) {
+      msg.latest_stamp_s = it->second.stamp_s;
+      msg.latest_pose = estimate * nodes.back().odom.Between(it->second.pose);
+    }
+    if (with_nodes) {
+      const size_t first = nodes.size() > kMaxTrajectoryNodes ? nodes.size() - kMaxTrajectoryNodes : 0;
+      for (size_t i = first; i < nodes.size(); ++i) {
+        if (!msg.nodes.stamps_s.empty() && nodes[i].stamp_s <= msg.nodes.stamps_s.back()) continue;
+        const std::optional<size_t> n = g.FindNode({id, static_cast<uint32_t>(i)});
+        if (!n) continue;
+        msg.nodes.stamps_s.push_back(nodes[i].stamp_s);
+        msg.nodes.poses.push_back(g.node(*n).estimate);
+      }
+    }
+    out.push_back(std::move(msg));
+  };
+  if (only.empty()) {
+    for (uint32_t id = 0; id < pipeline_->robots().size(); ++id) emit(id);
+  } else {
+    for (const std::string& robot : only)
+      if (const auto id = pipeline_->RobotIndex(robot)) emit(*id);
+  }
+  return out;
+}
+
+Status MapperCore::WriteEstimatedCsv(const std::filesystem::path& path) const {
+  std::vector<slam::StampedPose> poses;
+  {
+    std::lock_guard<std::mutex> lock(pipeline_mu_);
+    for (const std::string& robot : pipeline_->robots()) {
+      double last = -1.0;
+      bool any = false;
+      for (slam::StampedPose& p : pipeline_->Estimates(robot)) {
+        // Two inquiries at one stamp are two nodes; the file holds one pose per stamp.
+        if (any && p.stamp_s <= last) continue;
+        last = p.stamp_s;
+        any = true;
+        poses.push_back(std::move(p));
+      }
+    }
+  }
+  return io::WritePoseCsvFile(path, std::move(poses));
+}
+
+}  // namespace tagfleet::mapper

@@ -1,0 +1,171 @@
+#ifndef TAGFLEET_SERVICES_MAPPER_MAPPER_CORE_H_
+#define TAGFLEET_SERVICES_MAPPER_MAPPER_CORE_H_
+
+#include <atomic>
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <span>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "common/status.h"
+#include "fingerprint_db/fingerprint_store.h"
+#include "services/mapper/data_dir.h"
+#include "services/mapper/ingest.h"
+#include "slam/core/tag_dictionary.h"
+#include "slam/graph/optimizer.h"
+#include "slam/graph/pose_graph.h"
+#include "slam/pipeline/mapping_pipeline.h"
+#include "transport/messages.h"
+
+namespace tagfleet::mapper {
+
+struct CoreOptions {
+  IngestSequencer::Options ingest;
+  // Group commit of the store; 0 runs no sync thread (export: nothing is written).
+  int sync_interval_ms = 10;
+  // The store's on_durable: called on its sync thread after each sync that advanced some
+  // robot's watermark. Must only record or enqueue.
+  std::function<void(const std::vector<db::RobotWatermark>&)> on_durable;
+};
+
+// What Open found in the store and rebuilt from it.
+struct RecoverySummary {
+  db::RecoveryReport store;
+  size_t robots = 0;
+  uint64_t inquiries = 0;
+  uint64_t odometry = 0;
+  size_t nodes = 0;
+  size_t loop_closures = 0;
+  uint64_t pipeline_errors = 0;
+  double replay_seconds = 0.0;
+  std::string ToString() const;
+};
+
+struct CoreStats {
+  size_t robots = 0;
+  size_t nodes = 0;
+  size_t edges = 0;
+  size_t loop_closures = 0;
+  size_t frames = 0;  // Connected components among the robots' first nodes.
+  uint64_t inquiries_applied = 0;  // Stored and fed live (replay not counted).
+  uint64_t odometry_applied = 0;
+  uint64_t store_errors = 0;     // Puts that failed: the message was not applied.
+  uint64_t pipeline_errors = 0;  // Stored messages the pipeline refused (e.g. time going back).
+  uint64_t graph_version = 0;
+};
+
+// Which robots an ApplyReady call changed.
+struct ApplyResult {
+  size_t applied = 0;
+  std::vector<std::string> robots_with_new_nodes;
+};
+
+// The mapper without DDS: the fingerprint store, the per-robot sequencer and the method pipeline,
+// and everything that reads or writes them. The DDS service (mapper_service.h), `tagfleet export`
+// and the benchmark drive it.
+//
+// Threads: Offer, ApplyReady and sequencer() belong to one ingest thread. Everything else may be
+// called from any thread; one mutex guards the pipeline, held for a batch of applies, a graph
+// copy or a solution write-back, never during a background solve.
+class MapperCore {
+ public:
+  // Opens (recovers) the store in setup.store_dir(), builds the pipeline of setup.config and
+  // replays every stored message into it in the order a live fleet delivers them (per robot in
+  // seq order; across robots by stamp, odometry before inquiries at equal stamps), and seeds the
+  // sequencer with each robot's durable watermark.
+  [[nodiscard]] static StatusOr<std::unique_ptr<MapperCore>> Open(const DataDirSetup& setup,
+                                                                  CoreOptions options);
+  ~MapperCore();
+  MapperCore(const MapperCore&) = delete;
+  MapperCore& operator=(const MapperCore&) = delete;
+
+  const RecoverySummary& recovery() const { return recovery_; }
+  const DataDirSetup& setup() const { return setup_; }
+
+  // --- Ingest thread ---
+  OfferOutcome Offer(RobotMessage message) { return sequencer_.Offer(std::move(message)); }
+  // Applies, for each robot in `robots`, every message that is now next in seq order: stores it
+  // (PutInquiry / PutOdometry) and feeds the pipeline. Inquiry tag indices are those of
+  // `source_tags` (always the same dictionary) and are translated to the store's.
+  ApplyResult ApplyReady(std::span<const std::string> robots,
+                         const slam::TagDictionary& source_tags);
+  const IngestSequencer& sequencer() const { return sequencer_; }
+
+  // --- Any thread ---
+  std::vector<db::RobotWatermark> DurableWatermarks() const { return store_->DurableWatermarks(); }
+  uint64_t DurableWatermark(std::string_view robot) const { return store_->DurableWatermark(robot); }
+  [[nodiscard]] Status Sync() { return store_->Sync(); }
+  [[nodiscard]] Status Snapshot() { return store_->Snapshot(); }
+  db::StoreStats StoreStats() const { return store_->Stats(); }
+  // Grows with every node and edge added to the graph.
+  uint64_t change_counter() const { return change_counter_.load(std::memory_order_acquire); }
+  uint64_t graph_version() const { return graph_version_.load(std::memory_order_acquire); }
+  CoreStats Stats() const;
+  slam::PipelineStats PipelineStats() const;
+
+  // A background round: copy under the lock, solve outside, write back.
+  struct GraphCopy {
+    slam::PoseGraph graph;
+    uint64_t change_counter = 0;
+  };
+  GraphCopy CopyGraph() const;
+  slam::OptimizerOptions OptimizerOptions() const;
+  // Writes `estimates` (a solution of `copy`) and chains the nodes added since the copy onto
+  // them by their odometry edges; bumps the graph version. Returns false and writes nothing if
+  // components merged since the copy (the solution is in frames that no longer exist).
+  bool ApplySolution(const slam::PoseGraph& copy, std::span<const slam::Pose2> estimates);
+  // End of data: turns inquiries still waiting for odometry into nodes, solves the whole graph
+  // with the configuration's init and iterations (`max_seconds` if given) and writes it back.
+  [[nodiscard]] StatusOr<slam::OptimizerSummary> FinalOptimize(std::optional<double> max_seconds);
+
+  // Robot trajectories in the map frame: the latest pose (last node with the odometry since
+  // chained on) and, with `with_nodes`, every node (strictly increasing stamps, the newest
+  // 100000). Robots that have not joined the map frame only with `own_frames`. `only`: these
+  // robots (all if null).
+  std::vector<transport::TrajectoryMsg> Trajectories(bool with_nodes, bool own_frames,
+                                                     std::span<const std::string> only = {}) const;
+  // Every robot's nodes (robot,t,x,y,theta; map frame of its component), atomically.
+  [[nodiscard]] Status WriteEstimatedCsv(const std::filesystem::path& path) const;
+
+  // Syncs and closes the store. Later calls that write fail.
+  [[nodiscard]] Status Close();
+
+ private:
+  MapperCore(DataDirSetup setup, CoreOptions options);
+  Status Replay();
+  // Feeds one stored message (store tag indices) to the pipeline. pipeline_mu_ held.
+  void FeedPipelineLocked(const RobotMessage& message);
+  bool InMapFrameLocked(uint32_t robot_id) const;
+  void BumpChangeCounterLocked();
+
+  DataDirSetup setup_;
+  CoreOptions options_;
+  std::unique_ptr<db::FingerprintStore> store_;
+  IngestSequencer sequencer_;
+  RecoverySummary recovery_;
+  std::vector<int64_t> tag_translation_;  // Source tag index -> store tag index, -1 unknown.
+
+  mutable std::mutex pipeline_mu_;  // Guards everything below.
+  std::unique_ptr<slam::MappingPipeline> pipeline_;
+  struct LatestOdometry {
+    double stamp_s = 0.0;
+    slam::Pose2 pose;
+  };
+  std::unordered_map<std::string, LatestOdometry> latest_odometry_;
+  uint64_t inquiries_applied_ = 0;
+  uint64_t odometry_applied_ = 0;
+  uint64_t store_errors_ = 0;
+  uint64_t pipeline_errors_ = 0;
+  std::atomic<uint64_t> change_counter_{0};
+  std::atomic<uint64_t> graph_version_{0};
+};
+
+}  // namespace tagfleet::mapper
+
+#endif  // TAGFLEET_SERVICES_MAPPER_MAPPER_CORE_H_

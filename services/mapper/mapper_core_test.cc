@@ -1,0 +1,334 @@
+#include "services/mapper/mapper_core.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <map>
+#include <set>
+#include <tuple>
+
+#include "io/pose_csv.h"
+#include "services/mapper/data_dir.h"
+#include "services/mapper/testing/synthetic_fleet.h"
+#include "services/mapper/testing/test_dirs.h"
+#include "slam/eval/trajectory_evaluation.h"
+#include "tools/method/dataset_runs.h"
+#include "tools/method/evaluation.h"
+
+namespace tagfleet::mapper {
+namespace {
+
+using testing::MakeSyntheticFleet;
+using testing::SyntheticFleet;
+using testing::SyntheticFleetOptions;
+using testing::TempDir;
+
+// Every robot's messages in the order a live fleet delivers them: by stamp, odometry first.
+std::vector<const RobotMessage*> GlobalOrder(const SyntheticFleet& fleet) {
+  std::vector<const RobotMessage*> all;
+  for (const auto& r : fleet.robots)
+    for (const auto& m : r.messages) all.push_back(&m);
+  std::stable_sort(all.begin(), all.end(), [](const RobotMessage* a, const RobotMessage* b) {
+    if (a->stamp_s() != b->stamp_s()) return a->stamp_s() < b->stamp_s();
+    return !a->is_inquiry() && b->is_inquiry();
+  });
+  return all;
+}
+
+StatusOr<DataDirSetup> MakeSetup(const std::filesystem::path& dir, MapperConfig config = {}) {
+  MapperOptions options;
+  options.data_dir = (dir / "data").string();
+  options.calibration_path = testing::WriteSyntheticCalibration(dir);
+  options.config = config;
+  return PrepareDataDir(options);
+}
+
+std::unique_ptr<MapperCore> Open(const DataDirSetup& setup) {
+  CoreOptions options;
+  options.sync_interval_ms = 5;
+  auto core = MapperCore::Open(setup, options);
+  EXPECT_TRUE(core.ok()) << core.status().ToString();
+  return core.ok() ? std::move(core).value() : nullptr;
+}
+
+// Offers messages [begin, end) of `order` and applies what is ready.
+void Feed(MapperCore& core, const SyntheticFleet& fleet,
+          const std::vector<const RobotMessage*>& order, size_t begin, size_t end) {
+  for (size_t i = begin; i < end; ++i) {
+    const RobotMessage& m = *order[i];
+    const OfferOutcome outcome = core.Offer(m);
+    if (outcome == OfferOutcome::kReady) {
+      const std::string robot = m.robot();
+      (void)core.ApplyReady(std::span<const std::string>(&robot, 1), fleet.tags);
+    }
+  }
+}
+
+std::map<std::string, std::vector<slam::StampedPose>> ByRobot(
+    const std::vector<slam::StampedPose>& poses) {
+  std::map<std::string, std::vector<slam::StampedPose>> out;
+  for (const auto& p : poses) out[p.robot].push_back(p);
+  return out;
+}
+
+class MapperCoreTest : public ::testing::Test {
+ protected:
+  MapperCoreTest() : dir_("mapper-core") {
+    SyntheticFleetOptions o;
+    o.robots = 3;
+    o.duration_s = 75.0;
+    fleet_ = MakeSyntheticFleet(o);
+    order_ = GlobalOrder(fleet_);
+  }
+  TempDir dir_;
+  SyntheticFleet fleet_;
+  std::vector<const RobotMessage*> order_;
+};
+
+TEST_F(MapperCoreTest, IngestStoresMapsAndFindsSameAndCrossRobotClosures) {
+  auto setup = MakeSetup(dir_.path());
+  ASSERT_TRUE(setup.ok()) << setup.status().ToString();
+  auto core = Open(*setup);
+  ASSERT_NE(core, nullptr);
+  Feed(*core, fleet_, order_, 0, order_.size());
+  ASSERT_TRUE(core->Sync().ok());
+  const CoreStats s = core->Stats();
+  EXPECT_EQ(s.inquiries_applied, fleet_.inquiries());
+  EXPECT_EQ(s.robots, 3u);
+  EXPECT_EQ(s.nodes, fleet_.inquiries());
+  EXPECT_EQ(s.pipeline_errors, 0u);
+  EXPECT_EQ(s.store_errors, 0u);
+  EXPECT_GT(s.loop_closures, 10u);
+  EXPECT_EQ(s.frames, 1u) << "every robot joined the map frame through a cross-robot closure";
+  for (const auto& r : fleet_.robots)
+    EXPECT_EQ(core->DurableWatermark(r.name), r.messages.size()) << r.name;
+}
+
+// The rebuilt pipeline is the one `tagfleet evaluate` builds from the same data (same order,
+// same options mapping), and the final optimisation gives the same trajectories.
+TEST_F(MapperCoreTest, RestartRebuildsWhatEvaluateComputes) {
+  auto setup = MakeSetup(dir_.path());
+  ASSERT_TRUE(setup.ok()) << setup.status().ToString();
+  {
+    auto core = Open(*setup);
+    ASSERT_NE(core, nullptr);
+    // Arrival order differs from stamp order (robot by robot): the replay order does not.
+    for (const auto& r : fleet_.robots) {
+      for (const auto& m : r.messages) {
+        ASSERT_EQ(core->Offer(m), OfferOutcome::kReady);
+        const std::string robot = m.robot();
+        (void)core->ApplyReady(std::span<const std::string>(&robot, 1), fleet_.tags);
+      }
+    }
+    ASSERT_TRUE(core->Close().ok());
+  }
+  auto core = Open(*setup);
+  ASSERT_NE(core, nullptr);
+  EXPECT_EQ(core->recovery().inquiries, fleet_.inquiries());
+  EXPECT_EQ(core->recovery().robots, 3u);
+  EXPECT_EQ(core->recovery().nodes, fleet_.inquiries());
+
+  const io::Dataset dataset = fleet_.ToDataset();
+  auto evaluated = method::Evaluate(dataset, setup->calibration, setup->config.method);
+  ASSERT_TRUE(evaluated.ok()) << evaluated.status().ToString();
+  EXPECT_EQ(core->recovery().loop_closures, evaluated->closures.size());
+
+  auto summary = core->FinalOptimize(std::nullopt);
+  ASSERT_TRUE(summary.ok()) << summary.status().ToString();
+  const std::filesystem::path csv = dir_.path() / "estimated.csv";
+  ASSERT_TRUE(core->WriteEstimatedCsv(csv).ok());
+  auto written = io::ReadPoseCsvFile(csv);
+  ASSERT_TRUE(written.ok()) << written.status().ToString();
+  EXPECT_EQ(written->size(), fleet_.inquiries());
+
+  // Node by node the same estimate as evaluate's.
+  std::map<std::string, const slam::Trajectory*> expected;
+  for (const auto& r : evaluated->estimates) expected[r.robot] = &r.trajectory;
+  double worst = 0.0;
+  for (const auto& [robot, poses] : ByRobot(*written)) {
+    ASSERT_TRUE(expected.count(robot));
+    const slam::Trajectory& e = *expected[robot];
+    ASSERT_EQ(e.size(), poses.size()) << robot;
+    for (size_t i = 0; i < poses.size(); ++i) {
+      ASSERT_DOUBLE_EQ(e.stamps_s[i], poses[i].stamp_s);
+      worst = std::max(worst, std::hypot(e.poses[i].x_m - poses[i].pose.x_m,
+                                         e.poses[i].y_m - poses[i].pose.y_m));
+    }
+  }
+  EXPECT_LT(worst, 1e-6) << "mapper export and tagfleet evaluate disagree";
+
+  // And the joint error is far below odometry's.
+  std::vector<slam::RobotTrajectory> truth;
+  for (const auto& r : fleet_.robots) {
+    slam::RobotTrajectory t{r.name, {}};
+    for (const auto& p : r.truth) {
+      t.trajectory.stamps_s.push_back(p.stamp_s);
+      t.trajectory.poses.push_back(p.pose);
+    }
+    truth.push_back(std::move(t));
+  }
+  const auto scored = slam::EvaluateTrajectories(evaluated->estimates, truth);
+  const auto odometry = slam::EvaluateTrajectories(evaluated->odometry, truth);
+  EXPECT_LT(scored.joint.mean_m, 0.5 * odometry.pooled.mean_m)
+      << "joint " << scored.joint.mean_m << " m, odometry " << odometry.pooled.mean_m << " m";
+}
+
+TEST_F(MapperCoreTest, RestartContinuesAfterTheWatermark) {
+  auto setup = MakeSetup(dir_.path());
+  ASSERT_TRUE(setup.ok());
+  const size_t half = order_.size() / 2;
+  std::map<std::string, uint64_t> acked;
+  {
+    auto core = Open(*setup);
+    ASSERT_NE(core, nullptr);
+    Feed(*core, fleet_, order_, 0, half);
+    ASSERT_TRUE(core->Sync().ok());
+    for (const auto& w : core->DurableWatermarks()) acked[w.robot] = w.seq;
+    // Destroyed without a final optimisation, as after a crash once the data are synced.
+  }
+  auto core = Open(*setup);
+  ASSERT_NE(core, nullptr);
+  for (const auto& [robot, w] : acked) {
+    EXPECT_EQ(core->DurableWatermark(robot), w) << "acknowledged data lost for " << robot;
+    EXPECT_EQ(core->sequencer().next_expected(robot), w + 1);
+  }
+  // The agents resend from their watermark; a few older ones too.
+  size_t duplicates = 0;
+  for (size_t i = 0; i < order_.size(); ++i) {
+    const RobotMessage& m = *order_[i];
+    const OfferOutcome o = core->Offer(m);
+    if (o == OfferOutcome::kDuplicate) ++duplicates;
+    if (o == OfferOutcome::kReady) {
+      const std::string robot = m.robot();
+      (void)core->ApplyReady(std::span<const std::string>(&robot, 1), fleet_.tags);
+    }
+  }
+  EXPECT_EQ(duplicates, half);
+  const CoreStats s = core->Stats();
+  EXPECT_EQ(s.nodes, fleet_.inquiries()) << "every inquiry once";
+  EXPECT_EQ(s.pipeline_errors, 0u);
+  ASSERT_TRUE(core->Sync().ok());
+  for (const auto& r : fleet_.robots) EXPECT_EQ(core->DurableWatermark(r.name), r.messages.size());
+}
+
+TEST_F(MapperCoreTest, StartPosesPutEveryRobotInTheMapFrameFromItsFirstNode) {
+  MapperConfig config;
+  for (const auto& r : fleet_.robots) config.start_poses.push_back({r.name, r.start_pose});
+  auto setup = MakeSetup(dir_.path(), config);
+  ASSERT_TRUE(setup.ok()) << setup.status().ToString();
+  auto core = Open(*setup);
+  ASSERT_NE(core, nullptr);
+  // A few steps only: no closure yet.
+  Feed(*core, fleet_, order_, 0, 60);
+  EXPECT_EQ(core->Stats().loop_closures, 0u);
+  EXPECT_EQ(core->Stats().frames, 3u);
+  const auto trajectories = core->Trajectories(true, /*own_frames=*/false);
+  ASSERT_EQ(trajectories.size(), 3u) << "all robots in the map frame";
+  for (const auto& t : trajectories) {
+    const auto& robot = *std::find_if(fleet_.robots.begin(), fleet_.robots.end(),
+                                      [&](const auto& r) { return r.name == t.robot; });
+    ASSERT_FALSE(t.nodes.empty());
+    // The first node is at the first inquiry, at the stamp of the first odometry sample.
+    EXPECT_NEAR(t.nodes.poses[0].x_m, robot.start_pose.x_m, 1e-6);
+    EXPECT_NEAR(t.nodes.poses[0].y_m, robot.start_pose.y_m, 1e-6);
+  }
+  // Without start poses only the first robot's frame is the map frame.
+  TempDir other("mapper-core-noprior");
+  auto plain = MakeSetup(other.path());
+  ASSERT_TRUE(plain.ok());
+  auto core2 = Open(*plain);
+  Feed(*core2, fleet_, order_, 0, 60);
+  EXPECT_EQ(core2->Trajectories(false, false).size(), 1u);
+  EXPECT_EQ(core2->Trajectories(false, true).size(), 3u);
+}
+
+TEST_F(MapperCoreTest, SolutionFromBeforeAMergeIsDiscarded) {
+  auto setup = MakeSetup(dir_.path());
+  ASSERT_TRUE(setup.ok());
+  auto core = Open(*setup);
+  ASSERT_NE(core, nullptr);
+  size_t i = 0;
+  // Feed until two robots are in separate frames, and copy the graph then.
+  while (i < order_.size() && core->Stats().robots < 3) Feed(*core, fleet_, order_, i, i + 1), ++i;
+  ASSERT_GT(core->Stats().frames, 1u);
+  MapperCore::GraphCopy copy = core->CopyGraph();
+  const size_t frames = core->Stats().frames;
+  while (i < order_.size() && core->Stats().frames == frames) Feed(*core, fleet_, order_, i, i + 1), ++i;
+  ASSERT_LT(core->Stats().frames, frames) << "no merge happened";
+  const uint64_t version = core->graph_version();
+  EXPECT_FALSE(core->ApplySolution(copy.graph, copy.graph.Estimates()));
+  EXPECT_EQ(core->graph_version(), version);
+  // A copy taken after the merge applies, nodes added since are chained on.
+  copy = core->CopyGraph();
+  Feed(*core, fleet_, order_, i, std::min(order_.size(), i + 20));
+  EXPECT_TRUE(core->ApplySolution(copy.graph, copy.graph.Estimates()));
+  EXPECT_EQ(core->graph_version(), version + 1);
+}
+
+TEST(MapperDataDirTest, RestartWithDifferentOptionsIsRefusedUnlessForced) {
+  TempDir dir("mapper-datadir");
+  MapperOptions first;
+  first.data_dir = (dir.path() / "data").string();
+  ASSERT_FALSE(PrepareDataDir(first).ok()) << "a new directory needs --calibration";
+  first.calibration_path = testing::WriteSyntheticCalibration(dir.path());
+  ASSERT_TRUE(PrepareDataDir(first).ok());
+
+  MapperOptions again;  // Nothing given: the recorded configuration.
+  again.data_dir = first.data_dir;
+  again.config.method.theta_s = 0.9;  // Not given on the command line: ignored.
+  auto setup = PrepareDataDir(again);
+  ASSERT_TRUE(setup.ok()) << setup.status().ToString();
+  EXPECT_EQ(setup->config.method.theta_s, first.config.method.theta_s);
+
+  again.given = {"theta_s"};
+  auto refused = PrepareDataDir(again);
+  ASSERT_FALSE(refused.ok());
+  EXPECT_EQ(refused.status().code(), StatusCode::kFailedPrecondition);
+  EXPECT_NE(refused.status().message().find("theta_s"), std::string::npos);
+  EXPECT_NE(refused.status().message().find("--force"), std::string::npos);
+
+  again.force = true;
+  auto forced = PrepareDataDir(again);
+  ASSERT_TRUE(forced.ok()) << forced.status().ToString();
+  EXPECT_EQ(forced->config.method.theta_s, 0.9);
+  auto loaded = LoadDataDir(first.data_dir);
+  ASSERT_TRUE(loaded.ok());
+  EXPECT_EQ(loaded->config.method.theta_s, 0.9) << "the record follows a forced change";
+
+  // A different calibration file is a difference too.
+  MapperOptions calib = again;
+  calib.force = false;
+  calib.given.clear();
+  io::CalibrationSet other = testing::SyntheticCalibration();
+  other.min_inquiries_per_m = 4.0;
+  const auto other_path = dir.path() / "other.tfcal";
+  ASSERT_TRUE(io::WriteCalibrationFile(other, other_path).ok());
+  calib.calibration_path = other_path.string();
+  auto refused_calibration = PrepareDataDir(calib);
+  ASSERT_FALSE(refused_calibration.ok());
+  EXPECT_NE(refused_calibration.status().message().find("calibration"), std::string::npos);
+}
+
+TEST(MapperConfigTest, JsonRoundTripAndStartPoseParsing) {
+  MapperConfig c;
+  c.method.measure = slam::SimilarityMeasure::kTerm;
+  c.method.theta_s = 0.31;
+  c.antennas = {"a1", "a2", "a3"};
+  c.start_poses = {{"r1", slam::Pose2(1.5, -2, 0.25)}};
+  auto back = MapperConfigFromJson(MapperConfigToJson(c), "mapper.json");
+  ASSERT_TRUE(back.ok()) << back.status().ToString();
+  EXPECT_TRUE(ConfigDifferences(c, *back).empty());
+  auto p = ParseStartPose("dock-3=1,2.5,-0.5");
+  ASSERT_TRUE(p.ok());
+  EXPECT_EQ(p->robot, "dock-3");
+  EXPECT_EQ(p->pose.y_m, 2.5);
+  EXPECT_EQ(p->pose.theta_rad, -0.5);
+  for (const char* bad : {"r1", "r1=1,2", "r1=1,2,x", "=1,2,3", "r 1=1,2,3", "r1=1,2,3,4", "r1=nan,0,0"})
+    EXPECT_FALSE(ParseStartPose(bad).ok()) << bad;
+  MapperConfig dup;
+  dup.antennas = {"left", "left"};
+  EXPECT_FALSE(dup.Validate().ok());
+}
+
+}  // namespace
+}  // namespace tagfleet::mapper

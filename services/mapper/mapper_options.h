@@ -1,0 +1,81 @@
+#ifndef TAGFLEET_SERVICES_MAPPER_MAPPER_OPTIONS_H_
+#define TAGFLEET_SERVICES_MAPPER_MAPPER_OPTIONS_H_
+
+#include <CLI/CLI.hpp>
+#include <cstdint>
+#include <set>
+#include <string>
+
+#include "common/status.h"
+#include "services/mapper/mapper_config.h"
+#include "transport/rejection.h"
+
+namespace tagfleet::mapper {
+
+// Everything `tagfleet-mapper` is started with. `config` decides the results and is recorded in
+// DATA/mapper.json; the rest is how the service runs and may change between starts.
+struct MapperOptions {
+  std::string data_dir;
+  // Required at the first start (copied to DATA/calibration.tfcal); later optional.
+  std::string calibration_path;
+  MapperConfig config;
+  // Names of the `config` fields given on the command line (mapper.json keys); on a restart the
+  // others come from DATA/mapper.json, and a given one that differs is refused unless `force`.
+  std::set<std::string> given;
+  bool force = false;
+
+  // DDS
+  int dds_domain = -1;  // -1: Cyclone's default domain.
+  std::string partition;
+  std::string node_name = "mapper";  // Status heartbeat id.
+  // Receiver limits of the inquiry and odometry subscribers (a sample beyond them is rejected).
+  transport::ValidationLimits limits;
+
+  // Ingest
+  size_t reorder_buffer = 2048;  // Messages held ahead of a gap, per robot.
+  size_t max_robots = 1024;
+  int sync_interval_ms = 10;  // Group commit of the store; acks follow each sync.
+
+  // Background optimisation
+  int optimize_period_ms = 200;     // At least this long from the end of one round to the next.
+  double optimize_budget_s = 0.5;   // Ceres wall-clock budget per round.
+  int optimize_iterations = 20;     // Iterations per round at most.
+  double final_budget_s = 0.0;      // Final optimisation at shutdown; 0: no time limit.
+  bool publish_own_frames = false;  // Also publish robots that have not joined the map frame.
+
+  // Housekeeping
+  int status_period_ms = 1000;
+  double log_period_s = 5.0;
+  double snapshot_interval_s = 300.0;  // Store snapshot; 0: never.
+
+  [[nodiscard]] Status Validate() const;
+};
+
+// Adds every option of `tagfleet-mapper` to `app`, writing into `options`. After app.parse(),
+// call FinishMapperOptions to fill `given` and validate.
+struct MapperCli {
+  CLI::Option* measure = nullptr;
+  CLI::Option* theta_s = nullptr;
+  CLI::Option* theta_d = nullptr;
+  CLI::Option* relaxation = nullptr;
+  CLI::Option* exclusion = nullptr;
+  CLI::Option* loss = nullptr;
+  CLI::Option* loss_scale = nullptr;
+  CLI::Option* init = nullptr;
+  CLI::Option* max_iterations = nullptr;
+  CLI::Option* antennas = nullptr;
+  CLI::Option* start_poses = nullptr;
+  CLI::Option* start_sigma_m = nullptr;
+  CLI::Option* start_sigma_rad = nullptr;
+  std::string measure_text;
+  std::string loss_text = "none";
+  std::string init_text = "as-given";
+  std::string antennas_text = "left,right";
+  std::vector<std::string> start_pose_texts;
+};
+void AddMapperOptions(CLI::App& app, MapperOptions* options, MapperCli* cli);
+[[nodiscard]] Status FinishMapperOptions(const MapperCli& cli, MapperOptions* options);
+
+}  // namespace tagfleet::mapper
+
+#endif  // TAGFLEET_SERVICES_MAPPER_MAPPER_OPTIONS_H_

@@ -1,0 +1,433 @@
+#include "services/mapper/mapper_service.h"
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <random>
+
+namespace tagfleet::mapper {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+uint64_t NewIncarnation() {
+  std::random_device rd;
+  uint64_t v = 0;
+  while (v == 0) {
+    v = (static_cast<uint64_t>(rd()) << 32) ^ rd() ^
+        static_cast<uint64_t>(std::chrono::system_clock::now().time_since_epoch().count());
+  }
+  return v;
+}
+
+double WallSeconds() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
+}  // namespace
+
+StatusOr<std::unique_ptr<MapperService>> MapperService::Create(const MapperOptions& options) {
+  TAGFLEET_RETURN_IF_ERROR(options.Validate());
+  std::unique_ptr<MapperService> service(new MapperService(options));
+  TAGFLEET_RETURN_IF_ERROR(service->Init());
+  return service;
+}
+
+Status MapperService::Init() {
+  incarnation_ = NewIncarnation();
+  StatusOr<DataDirSetup> setup = PrepareDataDir(options_);
+  if (!setup.ok()) return setup.status();
+  for (const std::string& note : setup->notes) spdlog::warn("mapper: {}", note);
+
+  StatusOr<transport::Participant> participant = transport::Participant::Create(
+      options_.dds_domain < 0 ? DDS_DOMAIN_DEFAULT : static_cast<dds_domainid_t>(options_.dds_domain));
+  if (!participant.ok()) return participant.status().WithContext("DDS participant");
+  participant_.emplace(std::move(participant).value());
+  StatusOr<transport::WaitSet> waitset = transport::WaitSet::Create(*participant_);
+  if (!waitset.ok()) return waitset.status();
+  waitset_.emplace(std::move(waitset).value());
+  waitset_ready_ = true;
+
+  transport::PublisherOptions pub;
+  pub.partition = options_.partition;
+  auto status_pub = transport::Publisher<transport::StatusMsg>::Create(*participant_, pub);
+  if (!status_pub.ok()) return status_pub.status();
+  status_pub_.emplace(std::move(status_pub).value());
+  PublishStatus(transport::NodeState::kStarting);
+
+  spdlog::info("mapper: data {}{}, incarnation {:016x}, {}", setup->dir.string(),
+               setup->first_start ? " (new)" : "", incarnation_, setup->config.Describe());
+  CoreOptions core_options;
+  core_options.ingest.max_held_per_robot = options_.reorder_buffer;
+  core_options.ingest.max_robots = options_.max_robots;
+  core_options.sync_interval_ms = options_.sync_interval_ms;
+  core_options.on_durable = [this](const std::vector<db::RobotWatermark>& w) { OnDurable(w); };
+  StatusOr<std::unique_ptr<MapperCore>> core = MapperCore::Open(*setup, std::move(core_options));
+  if (!core.ok()) return core.status();
+  core_ = std::move(core).value();
+  spdlog::info("mapper: {}", core_->recovery().ToString());
+
+  auto ack_pub = transport::Publisher<transport::AckMsg>::Create(*participant_, pub);
+  if (!ack_pub.ok()) return ack_pub.status();
+  ack_pub_.emplace(std::move(ack_pub).value());
+  auto trajectory_pub = transport::Publisher<transport::TrajectoryMsg>::Create(*participant_, pub);
+  if (!trajectory_pub.ok()) return trajectory_pub.status();
+  trajectory_pub_.emplace(std::move(trajectory_pub).value());
+
+  transport::SubscriberOptions sub;
+  sub.partition = options_.partition;
+  sub.known_antennas = core_->setup().config.antennas;
+  sub.dictionary = &received_tags_;
+  // The mapper orders and deduplicates by seq itself (ingest.h): a resend below the topic's
+  // last seq may be exactly what fills a gap.
+  sub.pass_backwards_seq = true;
+  sub.limits = options_.limits;
+  sub.limits.max_tracked_sources = static_cast<uint32_t>(options_.max_robots);
+  auto inquiry_sub = transport::Subscriber<transport::InquiryMsg>::Create(*participant_, sub);
+  if (!inquiry_sub.ok()) return inquiry_sub.status();
+  inquiry_sub_.emplace(std::move(inquiry_sub).value());
+  sub.dictionary = nullptr;
+  sub.known_antennas.clear();
+  auto odometry_sub = transport::Subscriber<transport::OdometryMsg>::Create(*participant_, sub);
+  if (!odometry_sub.ok()) return odometry_sub.status();
+  odometry_sub_.emplace(std::move(odometry_sub).value());
+  TAGFLEET_RETURN_IF_ERROR(waitset_->Attach(inquiry_sub_->read_condition()));
+  TAGFLEET_RETURN_IF_ERROR(waitset_->Attach(odometry_sub_->read_condition()));
+
+  // Everything recovered is durable: tell every known robot's agent, with the new incarnation.
+  std::map<std::string, uint64_t> acks;
+  for (const db::RobotWatermark& w : core_->DurableWatermarks()) acks[w.robot] = w.seq;
+  PublishAcks(acks);
+
+  OptimizerLoopOptions loop;
+  loop.period = std::chrono::milliseconds(options_.optimize_period_ms);
+  loop.budget_s = options_.optimize_budget_s;
+  loop.max_iterations = options_.optimize_iterations;
+  optimizer_ = std::make_unique<OptimizerLoop>(*core_, loop,
+                                               [this] { PublishTrajectories(true, {}); });
+  return Status::Ok();
+}
+
+MapperService::~MapperService() {
+  StopThreads();
+  optimizer_.reset();
+  core_.reset();  // Closes the store (syncing what it holds) while OnDurable's targets live.
+}
+
+void MapperService::Start() {
+  stop_ = false;
+  const auto now = Clock::now();
+  next_status_ = now;
+  next_log_ = now + std::chrono::duration_cast<Clock::duration>(
+                        std::chrono::duration<double>(options_.log_period_s));
+  logged_at_ = now;
+  ingest_thread_ = std::thread([this] { IngestLoop(); });
+  optimizer_->Start();
+  if (options_.snapshot_interval_s > 0.0) snapshot_thread_ = std::thread([this] { SnapshotLoop(); });
+}
+
+void MapperService::RequestStop() {
+  stop_ = true;
+  if (waitset_ready_) (void)waitset_->Wake();
+}
+
+void MapperService::StopThreads() {
+  RequestStop();
+  if (ingest_thread_.joinable()) ingest_thread_.join();
+  {
+    std::lock_guard<std::mutex> lock(snapshot_mu_);
+    snapshot_stop_ = true;
+  }
+  snapshot_wake_.notify_all();
+  if (snapshot_thread_.joinable()) snapshot_thread_.join();
+  if (optimizer_) optimizer_->Stop();
+}
+
+Status MapperService::Stop(bool final_outputs) {
+  if (stopped_) return Status::Ok();
+  stopped_ = true;
+  RequestStop();
+  if (ingest_thread_.joinable()) ingest_thread_.join();
+  PublishStatus(transport::NodeState::kStopping);
+  Status result = core_->Sync();
+  if (!result.ok()) spdlog::error("mapper: final sync failed: {}", result.ToString());
+  PublishPendingAcks();
+  StopThreads();
+  if (final_outputs) {
+    const auto start = Clock::now();
+    StatusOr<slam::OptimizerSummary> summary = core_->FinalOptimize(
+        options_.final_budget_s > 0.0 ? std::optional<double>(options_.final_budget_s)
+                                      : std::nullopt);
+    if (!summary.ok()) {
+      spdlog::error("mapper: final optimisation: {}", summary.status().ToString());
+      if (result.ok()) result = summary.status();
+    } else {
+      spdlog::info("mapper: final optimisation: {} iterations, chi2 {:.6g} -> {:.6g}, {:.2f} s",
+                   summary->iterations, summary->initial_chi2, summary->final_chi2,
+                   std::chrono::duration<double>(Clock::now() - start).count());
+      PublishTrajectories(true, {});
+    }
+    const Status written = core_->WriteEstimatedCsv(core_->setup().estimated_csv());
+    if (!written.ok()) {
+      spdlog::error("mapper: writing {}: {}", core_->setup().estimated_csv().string(),
+                    written.ToString());
+      if (result.ok()) result = written;
+    } else {
+      spdlog::info("mapper: wrote {}", core_->setup().estimated_csv().string());
+    }
+  }
+  const Status closed = core_->Close();
+  if (!closed.ok() && result.ok()) result = closed;
+  LogProgress();
+  return result;
+}
+
+void MapperService::OnDurable(const std::vector<db::RobotWatermark>& advanced) {
+  {
+    std::lock_guard<std::mutex> lock(ack_mu_);
+    for (const db::RobotWatermark& w : advanced) {
+      uint64_t& v = pending_acks_[w.robot];
+      v = std::max(v, w.seq);
+    }
+  }
+  if (waitset_ready_) (void)waitset_->Wake();
+}
+
+void MapperService::PublishAcks(const std::map<std::string, uint64_t>& acks) {
+  for (const auto& [robot, w] : acks) {
+    // One seq space per robot: both watermarks are the same durable prefix (docs/mapper.md).
+    transport::AckMsg ack{robot, incarnation_, w, w};
+    const Status s = ack_pub_->Write(ack);
+    if (!s.ok()) {
+      spdlog::warn("mapper: ack of {} at {}: {}", robot, w, s.ToString());
+      continue;
+    }
+    acks_published_.fetch_add(1, std::memory_order_relaxed);
+  }
+}
+
+void MapperService::PublishPendingAcks() {
+  std::map<std::string, uint64_t> acks;
+  {
+    std::lock_guard<std::mutex> lock(ack_mu_);
+    acks.swap(pending_acks_);
+  }
+  if (!acks.empty()) PublishAcks(acks);
+}
+
+void MapperService::PublishTrajectories(bool with_nodes, std::span<const std::string> only) {
+  if (!with_nodes && only.empty()) return;
+  std::vector<transport::TrajectoryMsg> msgs =
+      core_->Trajectories(with_nodes, options_.publish_own_frames, only);
+  std::lock_guard<std::mutex> lock(trajectory_mu_);
+  for (const transport::TrajectoryMsg& m : msgs) {
+    const Status s = trajectory_pub_->Write(m);
+    if (!s.ok()) {
+      spdlog::warn("mapper: trajectory of {}: {}", m.robot, s.ToString());
+      continue;
+    }
+    trajectories_published_.fetch_add(1, std::memory_order_relaxed);
+  }
+}
+
+MapperServiceStats MapperService::Stats() const {
+  MapperServiceStats s;
+  s.incarnation = incarnation_;
+  if (inquiry_sub_ && odometry_sub_) {
+    s.inquiries_received = inquiry_sub_->accepted();
+    s.odometry_received = odometry_sub_->accepted();
+    s.passed_backwards = inquiry_sub_->passed_backwards() + odometry_sub_->passed_backwards();
+    for (size_t r = 0; r < transport::kNumRejectReasons; ++r) {
+      const auto reason = static_cast<transport::RejectReason>(r);
+      s.rejected[r] = inquiry_sub_->rejects().count(reason) + odometry_sub_->rejects().count(reason);
+      s.rejected_total += s.rejected[r];
+    }
+  }
+  {
+    std::lock_guard<std::mutex> lock(stats_mu_);
+    s.ingest = ingest_snapshot_;
+    s.held_now = held_snapshot_;
+  }
+  s.core = core_->Stats();
+  if (optimizer_) s.optimizer = optimizer_->stats();
+  s.acks_published = acks_published_.load();
+  s.trajectories_published = trajectories_published_.load();
+  s.status_published = status_published_.load();
+  return s;
+}
+
+void MapperService::PublishStatus(transport::NodeState state) {
+  transport::StatusMsg msg;
+  msg.node = options_.node_name;
+  msg.kind = transport::NodeKind::kMapper;
+  msg.stamp_s = WallSeconds();
+  if (core_) {
+    const MapperServiceStats s = Stats();
+    if (state == transport::NodeState::kRunning && s.core.store_errors > 0)
+      state = transport::NodeState::kDegraded;
+    msg.detail = fmt::format("robots {}, nodes {}, closures {}, frames {}, graph v{}",
+                             s.core.robots, s.core.nodes, s.core.loop_closures, s.core.frames,
+                             s.core.graph_version);
+    auto add = [&](const char* name, uint64_t v) { msg.counters.emplace_back(name, v); };
+    add("inquiries_received", s.inquiries_received);
+    add("odometry_received", s.odometry_received);
+    add("inquiries_applied", s.core.inquiries_applied);
+    add("odometry_applied", s.core.odometry_applied);
+    add("duplicates", s.ingest.duplicates);
+    add("held", s.ingest.held);
+    add("reordered", s.ingest.reordered);
+    add("held_now", s.held_now);
+    add("dropped_buffer_full", s.ingest.dropped_full);
+    add("dropped_robot_limit", s.ingest.robot_limit);
+    add("passed_backwards", s.passed_backwards);
+    for (size_t r = 0; r < transport::kNumRejectReasons; ++r)
+      add(fmt::format("rejected_{}", transport::RejectReasonName(
+                                         static_cast<transport::RejectReason>(r)))
+              .c_str(),
+          s.rejected[r]);
+    // add() copies the name into the message; the temporary above is gone afterwards.
+    add("rejected_total", s.rejected_total);
+    add("store_errors", s.core.store_errors);
+    add("pipeline_errors", s.core.pipeline_errors);
+    add("robots", s.core.robots);
+    add("nodes", s.core.nodes);
+    add("loop_closures", s.core.loop_closures);
+    add("frames", s.core.frames);
+    add("graph_version", s.core.graph_version);
+    add("optimizer_rounds", s.optimizer.rounds);
+    add("optimizer_discarded", s.optimizer.discarded);
+    add("acks_published", s.acks_published);
+    add("trajectories_published", s.trajectories_published);
+  }
+  msg.state = state;
+  const Status st = status_pub_->Write(msg);
+  if (!st.ok()) {
+    spdlog::warn("mapper: status: {}", st.ToString());
+    return;
+  }
+  status_published_.fetch_add(1, std::memory_order_relaxed);
+}
+
+void MapperService::LogProgress() {
+  const MapperServiceStats s = Stats();
+  const auto now = Clock::now();
+  const double dt = std::chrono::duration<double>(now - logged_at_).count();
+  const double rate =
+      dt > 0 ? static_cast<double>(s.core.inquiries_applied - logged_inquiries_) / dt : 0.0;
+  logged_inquiries_ = s.core.inquiries_applied;
+  logged_at_ = now;
+  spdlog::info(
+      "mapper: robots {}, inquiries {} ({:.0f}/s), odometry {}, nodes {}, closures {}, frames {}, "
+      "graph v{} (last round {:.3f} s on {} nodes), held {}, duplicates {}, rejected {}, "
+      "acks {}",
+      s.core.robots, s.core.inquiries_applied, rate, s.core.odometry_applied, s.core.nodes,
+      s.core.loop_closures, s.core.frames, s.core.graph_version, s.optimizer.last_round_s,
+      s.optimizer.last_nodes, s.held_now, s.ingest.duplicates, s.rejected_total,
+      s.acks_published);
+}
+
+void MapperService::IngestLoop() {
+  std::vector<RobotMessage> batch;
+  std::set<std::string> duplicate_robots;
+  std::set<std::string> new_nodes;
+  while (!stop_.load()) {
+    const auto now = Clock::now();
+    auto timeout = std::chrono::duration_cast<std::chrono::milliseconds>(next_status_ - now);
+    timeout = std::clamp(timeout, std::chrono::milliseconds(0), std::chrono::milliseconds(50));
+    StatusOr<bool> woke = waitset_->Wait(timeout);
+    if (!woke.ok()) {
+      spdlog::error("mapper: waitset: {}", woke.status().ToString());
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    if (stop_.load()) break;
+    batch.clear();
+    duplicate_robots.clear();
+    new_nodes.clear();
+    // Odometry first: at each time step a robot publishes odometry before the inquiry.
+    StatusOr<std::vector<transport::OdometryMsg>> odometry = odometry_sub_->Take(512);
+    if (odometry.ok()) {
+      for (transport::OdometryMsg& o : *odometry)
+        batch.push_back(
+            RobotMessage{o.seq, slam::OdometrySample{std::move(o.robot), o.stamp_s, o.pose}});
+    } else {
+      spdlog::error("mapper: taking odometry: {}", odometry.status().ToString());
+    }
+    StatusOr<std::vector<transport::InquiryMsg>> inquiries = inquiry_sub_->Take(512);
+    if (inquiries.ok()) {
+      for (transport::InquiryMsg& q : *inquiries)
+        batch.push_back(RobotMessage{q.seq, std::move(q.inquiry)});
+    } else {
+      spdlog::error("mapper: taking inquiries: {}", inquiries.status().ToString());
+    }
+    // Per robot in seq order, so that what this batch itself fills is applied, not held.
+    std::stable_sort(batch.begin(), batch.end(), [](const RobotMessage& a, const RobotMessage& b) {
+      return a.robot() != b.robot() ? a.robot() < b.robot() : a.seq < b.seq;
+    });
+    for (RobotMessage& m : batch) {
+      const std::string robot = m.robot();
+      const OfferOutcome outcome = core_->Offer(std::move(m));
+      if (outcome == OfferOutcome::kReady) {
+        const ApplyResult applied =
+            core_->ApplyReady(std::span<const std::string>(&robot, 1), received_tags_);
+        for (const std::string& r : applied.robots_with_new_nodes) new_nodes.insert(r);
+      } else if (outcome == OfferOutcome::kDuplicate) {
+        duplicate_robots.insert(robot);
+      }
+    }
+    if (!new_nodes.empty()) {
+      const std::vector<std::string> robots(new_nodes.begin(), new_nodes.end());
+      PublishTrajectories(false, robots);
+    }
+    {
+      std::lock_guard<std::mutex> lock(stats_mu_);
+      ingest_snapshot_ = core_->sequencer().counters();
+      held_snapshot_ = core_->sequencer().total_held();
+    }
+    PublishPendingAcks();
+    // A resend of what is stored already: the agent may have missed the ack, so repeat it (at
+    // most once a second per robot).
+    if (!duplicate_robots.empty()) {
+      std::map<std::string, uint64_t> reacks;
+      const auto t = Clock::now();
+      for (const std::string& robot : duplicate_robots) {
+        auto [it, fresh] = reacked_.try_emplace(robot, t);
+        if (!fresh && t - it->second < std::chrono::seconds(1)) continue;
+        it->second = t;
+        if (const uint64_t w = core_->DurableWatermark(robot); w > 0) reacks[robot] = w;
+      }
+      PublishAcks(reacks);
+    }
+    const auto t = Clock::now();
+    if (t >= next_status_) {
+      PublishStatus(transport::NodeState::kRunning);
+      next_status_ = t + std::chrono::milliseconds(options_.status_period_ms);
+    }
+    if (t >= next_log_) {
+      LogProgress();
+      next_log_ = t + std::chrono::duration_cast<Clock::duration>(
+                          std::chrono::duration<double>(options_.log_period_s));
+    }
+  }
+}
+
+void MapperService::SnapshotLoop() {
+  const auto interval = std::chrono::duration_cast<std::chrono::milliseconds>(
+      std::chrono::duration<double>(options_.snapshot_interval_s));
+  while (true) {
+    {
+      std::unique_lock<std::mutex> lock(snapshot_mu_);
+      if (snapshot_wake_.wait_for(lock, interval, [this] { return snapshot_stop_; })) return;
+    }
+    const auto start = Clock::now();
+    const Status s = core_->Snapshot();
+    if (!s.ok()) {
+      spdlog::error("mapper: snapshot: {}", s.ToString());
+    } else {
+      spdlog::info("mapper: snapshot written in {:.2f} s",
+                   std::chrono::duration<double>(Clock::now() - start).count());
+    }
+  }
+}
+
+}  // namespace tagfleet::mapper

@@ -1,0 +1,292 @@
+// The mapper service in-process over loopback DDS, with a test publisher as the fleet.
+#include "services/mapper/mapper_service.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include "io/pose_csv.h"
+#include "services/mapper/testing/fleet_client.h"
+#include "services/mapper/testing/synthetic_fleet.h"
+#include "services/mapper/testing/test_dirs.h"
+#include "transport/codecs.h"
+#include "transport/typed_writer.h"
+
+namespace tagfleet::mapper {
+namespace {
+
+using std::chrono::milliseconds;
+using testing::FleetClient;
+using testing::TempDir;
+using transport::RejectReason;
+
+constexpr milliseconds kTimeout{10000};
+
+int TestDomain() { return 1 + getpid() % 200; }
+
+std::string TestPartition() {
+  const ::testing::TestInfo* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  return "mapper-" + std::to_string(getpid()) + "-" + info->name();
+}
+
+uint64_t Rejected(const MapperServiceStats& s, RejectReason r) {
+  return s.rejected[static_cast<size_t>(r)];
+}
+
+bool Eventually(const std::function<bool()>& done, milliseconds timeout = kTimeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (!done()) {
+    if (std::chrono::steady_clock::now() >= deadline) return false;
+    std::this_thread::sleep_for(milliseconds(5));
+  }
+  return true;
+}
+
+class MapperServiceTest : public ::testing::Test {
+ protected:
+  MapperServiceTest() : dir_("mapper-service") {
+    testing::SyntheticFleetOptions o;
+    o.robots = 2;
+    o.duration_s = 40.0;
+    fleet_ = testing::MakeSyntheticFleet(o);
+    options_.data_dir = (dir_.path() / "data").string();
+    options_.calibration_path = testing::WriteSyntheticCalibration(dir_.path());
+    options_.dds_domain = TestDomain();
+    options_.partition = TestPartition();
+    options_.sync_interval_ms = 5;
+    options_.optimize_period_ms = 50;
+    options_.optimize_budget_s = 0.2;
+    options_.status_period_ms = 100;
+    options_.snapshot_interval_s = 0;
+    options_.limits.max_reads_per_antenna = 64;
+  }
+
+  std::unique_ptr<MapperService> StartService() {
+    auto s = MapperService::Create(options_);
+    EXPECT_TRUE(s.ok()) << s.status().ToString();
+    if (!s.ok()) return nullptr;
+    (*s)->Start();
+    return std::move(s).value();
+  }
+
+  std::unique_ptr<FleetClient> Client() {
+    auto c = FleetClient::Create(options_.dds_domain, options_.partition, &fleet_.tags);
+    EXPECT_TRUE(c.ok()) << c.status().ToString();
+    if (!c.ok()) return nullptr;
+    EXPECT_TRUE((*c)->WaitForMapper(kTimeout).ok());
+    return std::move(c).value();
+  }
+
+  const testing::SyntheticRobot& robot(size_t i) const { return fleet_.robots[i]; }
+
+  TempDir dir_;
+  testing::SyntheticFleet fleet_;
+  MapperOptions options_;
+};
+
+TEST_F(MapperServiceTest, AcksFollowSyncDuplicatesAreIgnoredTopicsAreReordered) {
+  auto service = StartService();
+  ASSERT_NE(service, nullptr);
+  auto client = Client();
+  ASSERT_NE(client, nullptr);
+  const auto& r = robot(0);
+  const size_t n = 60;  // 30 steps: odometry + inquiry each.
+  // Every inquiry of the batch before its odometry: the mapper must hold them until the gaps
+  // (odometry seqs) fill.
+  for (size_t i = 0; i < n; ++i)
+    if (r.messages[i].is_inquiry()) ASSERT_TRUE(client->Publish(r.messages[i]).ok());
+  ASSERT_TRUE(Eventually([&] { return service->Stats().held_now == n / 2; }))
+      << "the inquiries wait for the odometry before them";
+  for (size_t i = 0; i < n; ++i)
+    if (!r.messages[i].is_inquiry()) ASSERT_TRUE(client->Publish(r.messages[i]).ok());
+  ASSERT_TRUE(client->WaitForAck(r.name, n, service->incarnation(), kTimeout));
+  EXPECT_EQ(client->ack(r.name)->watermark, n);
+  // The ack is never ahead of what the store made durable.
+  EXPECT_LE(client->ack(r.name)->watermark, service->core().DurableWatermark(r.name));
+
+  // A resend of all of it: ignored, counted, nothing changes.
+  for (size_t i = 0; i < n; ++i) ASSERT_TRUE(client->Publish(r.messages[i]).ok());
+  ASSERT_TRUE(Eventually([&] { return service->Stats().ingest.duplicates >= n; }));
+  const MapperServiceStats s = service->Stats();
+  EXPECT_EQ(s.ingest.duplicates, n);
+  EXPECT_EQ(s.passed_backwards, n) << "resends below the topic's last seq reach the mapper";
+  EXPECT_EQ(s.core.inquiries_applied, n / 2);
+  EXPECT_EQ(s.core.odometry_applied, n / 2);
+  EXPECT_EQ(s.core.nodes, n / 2);
+  EXPECT_EQ(s.ingest.reordered, n / 2) << "every inquiry waited for its odometry";
+  EXPECT_EQ(s.ingest.held, n / 2);
+  EXPECT_EQ(s.rejected_total, 0u);
+  EXPECT_GT(s.status_published, 0u);
+  ASSERT_TRUE(service->Stop(/*final_outputs=*/true).ok());
+  auto csv = io::ReadPoseCsvFile(dir_.path() / "data" / "estimated.csv");
+  ASSERT_TRUE(csv.ok()) << csv.status().ToString();
+  EXPECT_EQ(csv->size(), n / 2);
+}
+
+TEST_F(MapperServiceTest, CorrectedTrajectoriesArePublished) {
+  auto service = StartService();
+  ASSERT_NE(service, nullptr);
+  auto client = Client();
+  ASSERT_NE(client, nullptr);
+  // Both robots, in stamp order, until cross-robot closures joined them.
+  std::vector<const RobotMessage*> order;
+  for (const auto& r : fleet_.robots)
+    for (const auto& m : r.messages) order.push_back(&m);
+  std::stable_sort(order.begin(), order.end(), [](auto* a, auto* b) {
+    return a->stamp_s() < b->stamp_s() || (a->stamp_s() == b->stamp_s() && !a->is_inquiry() && b->is_inquiry());
+  });
+  for (const RobotMessage* m : order) ASSERT_TRUE(client->Publish(*m).ok());
+  for (const auto& r : fleet_.robots)
+    ASSERT_TRUE(client->WaitForAck(r.name, r.messages.size(), service->incarnation(), kTimeout));
+  ASSERT_TRUE(Eventually([&] {
+    client->Poll();
+    const auto& t = client->trajectories();
+    return t.size() == 2 && t.at("r1").graph_version >= 1 && t.at("r2").graph_version >= 1 &&
+           !t.at("r1").nodes.empty();
+  })) << "both robots in the map frame with corrected trajectories";
+  const MapperServiceStats s = service->Stats();
+  EXPECT_EQ(s.core.frames, 1u);
+  EXPECT_GT(s.core.loop_closures, 0u);
+  EXPECT_GE(s.optimizer.rounds, 1u);
+  // The latest pose belongs to the newest data.
+  ASSERT_TRUE(Eventually([&] {
+    client->Poll();
+    return client->trajectories().at("r2").latest_stamp_s == robot(1).truth.back().stamp_s;
+  }));
+  ASSERT_TRUE(service->Stop(true).ok());
+}
+
+// A raw inquiry sample with one antenna and `n` reads, for what a well-behaved publisher refuses
+// to send.
+struct RawInquiry {
+  RawInquiry(const char* robot, uint64_t seq, double stamp, const char* antenna, size_t n,
+             uint32_t count = 3, const char* epc = nullptr) {
+    std::snprintf(sample.robot, sizeof sample.robot, "%s", robot);
+    sample.seq = seq;
+    sample.stamp_s = stamp;
+    reads.resize(n);
+    for (size_t i = 0; i < n; ++i) {
+      std::snprintf(reads[i].epc, sizeof reads[i].epc, "3034F87DE4000000%08zX", i);
+      if (epc) std::snprintf(reads[i].epc, sizeof reads[i].epc, "%s", epc);
+      reads[i].count = count;
+    }
+    std::snprintf(antenna_reads.name, sizeof antenna_reads.name, "%s", antenna);
+    antenna_reads.reads = {static_cast<uint32_t>(n), static_cast<uint32_t>(n), reads.data(), false};
+    sample.antennas = {1, 1, &antenna_reads, false};
+  }
+  RawInquiry(const RawInquiry&) = delete;
+  std::vector<tagfleet_wire_TagRead> reads;
+  tagfleet_wire_AntennaReads antenna_reads{};
+  tagfleet_wire_Inquiry sample{};
+};
+
+TEST_F(MapperServiceTest, BadSamplesAreRejectedAndCountedWhileAGoodRobotIsServed) {
+  auto service = StartService();
+  ASSERT_NE(service, nullptr);
+  auto client = Client();
+  ASSERT_NE(client, nullptr);
+  using Inq = transport::Codec<transport::InquiryMsg>;
+  using Odo = transport::Codec<transport::OdometryMsg>;
+  auto raw_inq = transport::TypedWriter<Inq::Wire>::Create(
+      client->participant(), Inq::Descriptor(), Inq::kTopic, Inq::Qos(), options_.partition);
+  auto raw_odo = transport::TypedWriter<Odo::Wire>::Create(
+      client->participant(), Odo::Descriptor(), Odo::kTopic, Odo::Qos(), options_.partition);
+  ASSERT_TRUE(raw_inq.ok() && raw_odo.ok());
+  ASSERT_TRUE(raw_inq->WaitForReaders(1, kTimeout).ok());
+  ASSERT_TRUE(raw_odo->WaitForReaders(1, kTimeout).ok());
+  auto odo = [&](const char* robot, uint64_t seq, double stamp, double x) {
+    tagfleet_wire_Odometry s{};
+    std::snprintf(s.robot, sizeof s.robot, "%s", robot);
+    s.seq = seq;
+    s.stamp_s = stamp;
+    s.x_m = x;
+    ASSERT_TRUE(raw_odo->Write(s).ok());
+  };
+  auto inq = [&](RawInquiry&& r) { ASSERT_TRUE(raw_inq->Write(r.sample).ok()); };
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+
+  const auto& good = robot(0);
+  const size_t half = good.messages.size() / 2;
+  for (size_t i = 0; i < half; ++i) ASSERT_TRUE(client->Publish(good.messages[i]).ok());
+  // The bad robot's stream: two good messages, then garbage of every kind.
+  odo("bad", 1, 1.0, 0.0);
+  inq(RawInquiry("bad", 2, 1.0, "left", 3));
+  // Stored before the garbage (the two topics are not ordered with respect to each other).
+  ASSERT_TRUE(client->WaitForAck("bad", 2, service->incarnation(), kTimeout));
+  odo("bad", 3, 2.0, nan);                       // NaN pose
+  odo("bad", 3, 2.0, 1e9);                       // off the map
+  odo("bad robot", 3, 2.0, 0.0);                 // bad robot id
+  odo("bad", 0, 2.0, 0.0);                       // seq 0
+  inq(RawInquiry("bad", 3, 2.0, "left", 65));    // oversized list (receiver limit 64)
+  inq(RawInquiry("bad", 3, 2.0, "mast", 3));     // unknown antenna
+  inq(RawInquiry("bad", 3, 2.0, "left", 3, 0));  // zero count
+  inq(RawInquiry("bad", 3, 2.0, "left", 1, 3, "3034F87DE4000000000000ZZ"));  // malformed EPC
+  odo("bad", 2, 1.0, 0.0);                       // seq backwards: a resend of a stored seq
+  odo("bad", 5, 0.5, 0.0);                       // stamp backwards
+  for (size_t i = half; i < good.messages.size(); ++i)
+    ASSERT_TRUE(client->Publish(good.messages[i]).ok());
+
+  ASSERT_TRUE(client->WaitForAck(good.name, good.messages.size(), service->incarnation(), kTimeout))
+      << "the good robot is served to the end";
+  ASSERT_TRUE(client->WaitForAck("bad", 2, service->incarnation(), kTimeout));
+  ASSERT_TRUE(Eventually([&] { return service->Stats().rejected_total >= 9; }));
+  const MapperServiceStats s = service->Stats();
+  EXPECT_EQ(Rejected(s, RejectReason::kNonFinite), 1u);
+  EXPECT_EQ(Rejected(s, RejectReason::kOutOfRange), 2u);  // |x| > 1e6 m, seq 0
+  EXPECT_EQ(Rejected(s, RejectReason::kBadId), 1u);
+  EXPECT_EQ(Rejected(s, RejectReason::kOversizedList), 1u);
+  EXPECT_EQ(Rejected(s, RejectReason::kUnknownAntenna), 1u);
+  EXPECT_EQ(Rejected(s, RejectReason::kBadCount), 1u);
+  EXPECT_EQ(Rejected(s, RejectReason::kMalformedEpc), 1u);
+  EXPECT_EQ(Rejected(s, RejectReason::kStampBackwards), 1u);
+  EXPECT_EQ(s.rejected_total, 9u);
+  EXPECT_EQ(s.ingest.duplicates, 1u) << "the backwards seq is a resend of a stored message";
+  EXPECT_EQ(client->ack("bad")->watermark, 2u);
+  EXPECT_EQ(s.core.inquiries_applied, good.inquiries + 1);
+  EXPECT_EQ(s.core.pipeline_errors, 0u);
+  ASSERT_TRUE(service->Stop(false).ok());
+}
+
+TEST_F(MapperServiceTest, RestartKeepsEverythingAckedAndContinues) {
+  const auto& r = robot(0);
+  const size_t half = r.messages.size() / 2;
+  uint64_t first_incarnation = 0;
+  uint64_t acked = 0;
+  {
+    auto service = StartService();
+    ASSERT_NE(service, nullptr);
+    first_incarnation = service->incarnation();
+    auto client = Client();
+    for (size_t i = 0; i < half; ++i) ASSERT_TRUE(client->Publish(r.messages[i]).ok());
+    ASSERT_TRUE(client->WaitForAck(r.name, half, first_incarnation, kTimeout));
+    acked = client->ack(r.name)->watermark;
+    // Destroyed without Stop: no final optimisation, no estimated.csv.
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir_.path() / "data" / "estimated.csv"));
+  options_.calibration_path.clear();  // A restart takes the copy in DATA.
+  auto service = StartService();
+  ASSERT_NE(service, nullptr);
+  EXPECT_NE(service->incarnation(), first_incarnation);
+  auto client = Client();
+  // The new incarnation's ack says where to continue: nothing acknowledged was lost.
+  ASSERT_TRUE(client->WaitForAck(r.name, acked, service->incarnation(), kTimeout));
+  const uint64_t w = client->ack(r.name)->watermark;
+  EXPECT_GE(w, acked);
+  // The agent resends from a little before the watermark (duplicates are harmless) to the end.
+  for (size_t i = w > 10 ? w - 10 : 0; i < r.messages.size(); ++i)
+    ASSERT_TRUE(client->Publish(r.messages[i]).ok());
+  ASSERT_TRUE(client->WaitForAck(r.name, r.messages.size(), service->incarnation(), kTimeout));
+  const MapperServiceStats s = service->Stats();
+  EXPECT_EQ(s.core.nodes, r.inquiries) << "every inquiry exactly once";
+  EXPECT_EQ(s.ingest.duplicates, std::min<uint64_t>(w, 10));
+  ASSERT_TRUE(service->Stop(true).ok());
+  auto csv = io::ReadPoseCsvFile(dir_.path() / "data" / "estimated.csv");
+  ASSERT_TRUE(csv.ok());
+  EXPECT_EQ(csv->size(), r.inquiries);
+}
+
+}  // namespace
+}  // namespace tagfleet::mapper

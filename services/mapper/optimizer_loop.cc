@@ -1,0 +1,72 @@
+#include "services/mapper/optimizer_loop.h"
+
+#include <spdlog/spdlog.h>
+
+namespace tagfleet::mapper {
+
+void OptimizerLoop::Start() {
+  std::lock_guard<std::mutex> lock(mu_);
+  if (thread_.joinable()) return;
+  stop_ = false;
+  thread_ = std::thread([this] { Loop(); });
+}
+
+void OptimizerLoop::Stop() {
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    stop_ = true;
+  }
+  wake_.notify_all();
+  if (thread_.joinable()) thread_.join();
+}
+
+OptimizerLoopStats OptimizerLoop::stats() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return stats_;
+}
+
+bool OptimizerLoop::RunRound() {
+  const auto start = std::chrono::steady_clock::now();
+  MapperCore::GraphCopy copy = core_.CopyGraph();
+  if (copy.graph.num_edges() == 0) return false;
+  slam::OptimizerOptions options = core_.OptimizerOptions();
+  options.max_seconds = options_.budget_s;
+  options.max_iterations = std::min(options.max_iterations, options_.max_iterations);
+  options.progress = nullptr;
+  StatusOr<slam::SolveResult> solved = slam::Solve(copy.graph, options);
+  const double solve_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  bool written = false;
+  if (!solved.ok() || !solved->summary.usable) {
+    spdlog::warn("mapper: optimisation round failed: {}",
+                 solved.ok() ? solved->summary.message : solved.status().ToString());
+    std::lock_guard<std::mutex> lock(mu_);
+    ++stats_.failed;
+  } else {
+    written = core_.ApplySolution(copy.graph, solved->estimates);
+    if (written && publish_) publish_();
+    std::lock_guard<std::mutex> lock(mu_);
+    (written ? stats_.rounds : stats_.discarded)++;
+    stats_.last_solve_s = solve_s;
+    stats_.last_nodes = copy.graph.num_nodes();
+    stats_.last_round_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  }
+  return written;
+}
+
+void OptimizerLoop::Loop() {
+  uint64_t solved_counter = 0;
+  while (true) {
+    {
+      std::unique_lock<std::mutex> lock(mu_);
+      if (wake_.wait_for(lock, options_.period, [this] { return stop_; })) return;
+    }
+    const uint64_t counter = core_.change_counter();
+    if (counter == solved_counter) continue;
+    // A discarded round leaves the counter unsolved, so the next round retries at once.
+    if (RunRound()) solved_counter = counter;
+  }
+}
+
+}  // namespace tagfleet::mapper

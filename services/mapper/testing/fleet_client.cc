@@ -1,0 +1,94 @@
+#include "services/mapper/testing/fleet_client.h"
+
+namespace tagfleet::mapper::testing {
+
+StatusOr<std::unique_ptr<FleetClient>> FleetClient::Create(int domain,
+                                                           const std::string& partition,
+                                                           const slam::TagDictionary* tags,
+                                                           std::vector<std::string> antennas) {
+  std::unique_ptr<FleetClient> c(new FleetClient());
+  c->antennas_ = std::move(antennas);
+  auto p = transport::Participant::Create(domain < 0 ? DDS_DOMAIN_DEFAULT
+                                                     : static_cast<dds_domainid_t>(domain));
+  if (!p.ok()) return p.status();
+  c->participant_.emplace(std::move(p).value());
+  transport::PublisherOptions pub;
+  pub.partition = partition;
+  auto odo = transport::Publisher<transport::OdometryMsg>::Create(*c->participant_, pub);
+  if (!odo.ok()) return odo.status();
+  c->odometry_.emplace(std::move(odo).value());
+  pub.dictionary = tags;
+  auto inq = transport::Publisher<transport::InquiryMsg>::Create(*c->participant_, pub);
+  if (!inq.ok()) return inq.status();
+  c->inquiries_.emplace(std::move(inq).value());
+  transport::SubscriberOptions sub;
+  sub.partition = partition;
+  auto acks = transport::Subscriber<transport::AckMsg>::Create(*c->participant_, sub);
+  if (!acks.ok()) return acks.status();
+  c->acks_.emplace(std::move(acks).value());
+  auto traj = transport::Subscriber<transport::TrajectoryMsg>::Create(*c->participant_, sub);
+  if (!traj.ok()) return traj.status();
+  c->trajectory_.emplace(std::move(traj).value());
+  return c;
+}
+
+Status FleetClient::WaitForMapper(std::chrono::milliseconds timeout) {
+  TAGFLEET_RETURN_IF_ERROR(odometry_->WaitForSubscribers(1, timeout));
+  return inquiries_->WaitForSubscribers(1, timeout);
+}
+
+Status FleetClient::Publish(const RobotMessage& m) {
+  for (int attempt = 0;; ++attempt) {
+    Status s;
+    if (m.is_inquiry()) {
+      transport::InquiryMsg msg;
+      msg.seq = m.seq;
+      msg.antenna_names = antennas_;
+      msg.inquiry = std::get<slam::Inquiry>(m.body);
+      s = inquiries_->Write(msg);
+    } else {
+      const auto& o = std::get<slam::OdometrySample>(m.body);
+      s = odometry_->Write(transport::OdometryMsg{o.robot, m.seq, o.stamp_s, o.pose});
+    }
+    // A full keep-all reader (a busy mapper) pushes back; wait and retry.
+    if (s.code() != StatusCode::kUnavailable || attempt >= 100) return s;
+  }
+}
+
+void FleetClient::Poll() {
+  while (true) {
+    auto acks = acks_->Take();
+    if (!acks.ok() || acks->empty()) break;
+    for (const auto& a : *acks) acked_[a.robot] = Ack{a.incarnation, a.inquiry_watermark};
+  }
+  while (true) {
+    auto traj = trajectory_->Take();
+    if (!traj.ok() || traj->empty()) break;
+    const auto now = std::chrono::steady_clock::now();
+    for (auto& t : *traj) {
+      if (keep_log) log_.emplace_back(now, t);
+      latest_[t.robot] = std::move(t);
+    }
+  }
+}
+
+std::optional<FleetClient::Ack> FleetClient::ack(const std::string& robot) const {
+  auto it = acked_.find(robot);
+  if (it == acked_.end()) return std::nullopt;
+  return it->second;
+}
+
+bool FleetClient::WaitForAck(const std::string& robot, uint64_t watermark, uint64_t incarnation,
+                             std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (true) {
+    Poll();
+    const auto a = ack(robot);
+    if (a && a->watermark >= watermark && (incarnation == 0 || a->incarnation == incarnation))
+      return true;
+    if (std::chrono::steady_clock::now() >= deadline) return false;
+    (void)acks_->WaitForData(std::chrono::milliseconds(20));
+  }
+}
+
+}  // namespace tagfleet::mapper::testing

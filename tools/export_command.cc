@@ -1,0 +1,74 @@
+// `tagfleet export`: the mapper's result from a stopped mapper's data directory.
+#ifdef TAGFLEET_HAVE_MAPPER
+#include <chrono>
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include "services/mapper/data_dir.h"
+#include "services/mapper/mapper_core.h"
+#include "tools/command_registry.h"
+
+namespace tagfleet::tools {
+namespace {
+
+struct ExportOptions {
+  std::string data;
+  std::string out;
+  double max_seconds = 0.0;
+};
+
+int RunExport(const ExportOptions& o) {
+  const auto start = std::chrono::steady_clock::now();
+  StatusOr<mapper::DataDirSetup> setup = mapper::LoadDataDir(o.data);
+  if (!setup.ok()) {
+    std::fprintf(stderr, "export: %s\n", setup.status().ToString().c_str());
+    return setup.status().code() == StatusCode::kNotFound ? 2 : 1;
+  }
+  mapper::CoreOptions options;
+  options.sync_interval_ms = 0;  // Nothing is written to the store.
+  StatusOr<std::unique_ptr<mapper::MapperCore>> core = mapper::MapperCore::Open(*setup, options);
+  if (!core.ok()) {
+    // The mapper holds the store's lock while it runs.
+    std::fprintf(stderr, "export: %s\n", core.status().ToString().c_str());
+    return 1;
+  }
+  std::fprintf(stderr, "export: %s\n", (*core)->recovery().ToString().c_str());
+  StatusOr<slam::OptimizerSummary> summary = (*core)->FinalOptimize(
+      o.max_seconds > 0.0 ? std::optional<double>(o.max_seconds) : std::nullopt);
+  if (!summary.ok()) {
+    std::fprintf(stderr, "export: %s\n", summary.status().ToString().c_str());
+    return 1;
+  }
+  if (const Status s = (*core)->WriteEstimatedCsv(o.out); !s.ok()) {
+    std::fprintf(stderr, "export: writing %s: %s\n", o.out.c_str(), s.ToString().c_str());
+    return 1;
+  }
+  const mapper::CoreStats stats = (*core)->Stats();
+  std::printf(
+      "exported %zu robots, %zu nodes, %zu loop closures, %zu frames (chi2 %.6g -> %.6g, %d "
+      "iterations) to %s in %.2f s\n",
+      stats.robots, stats.nodes, stats.loop_closures, stats.frames, summary->initial_chi2,
+      summary->final_chi2, summary->iterations, o.out.c_str(),
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  return 0;
+}
+
+const CommandRegistration kReg("export", [](CLI::App& app) {
+  app.description(
+      "Rebuild a stopped mapper's pipeline from its data directory (store, mapper.json, "
+      "calibration copy), run the final optimisation and write every robot's nodes "
+      "(robot,t,x,y,theta; map frame of its component), as the mapper writes "
+      "DATA/estimated.csv at shutdown.");
+  auto opts = std::make_shared<ExportOptions>();
+  app.add_option("--data", opts->data, "The mapper's data directory")->required();
+  app.add_option("--out", opts->out, "CSV file to write")->required();
+  app.add_option("--max-seconds", opts->max_seconds,
+                 "Wall-clock budget of the final optimisation (0: none)")
+      ->check(CLI::NonNegativeNumber);
+  return [opts] { return RunExport(*opts); };
+});
+
+}  // namespace
+}  // namespace tagfleet::tools
+#endif  // TAGFLEET_HAVE_MAPPER
