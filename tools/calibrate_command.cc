@@ -1,0 +1,152 @@
+// `tagfleet calibrate`: learns the loop-closure uncertainty models of Sect. IV-D from a training
+// dataset with ground truth and writes them, with the odometry noise, to one calibration file.
+#include <fmt/format.h>
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "io/calibration_file.h"
+#include "io/dataset.h"
+#include "io/text_file.h"
+#include "tools/command_registry.h"
+#include "tools/method/calibration_figure.h"
+#include "tools/method/calibration_training.h"
+#include "tools/method/method_config.h"
+
+namespace tagfleet::tools {
+namespace {
+
+struct CalibrateCommandOptions {
+  std::string dataset;
+  std::string out;
+  std::string measure;            // Empty: all three.
+  std::optional<double> theta_d;  // Unset: 1, 2 and 3 m.
+  std::string figure;             // Empty: beside the calibration file.
+  double exclusion_m = method::RecommendedConfig().exclusion_m;
+  double bin_width = 0.1;
+  int64_t min_pairs = slam::CalibrationOptions{}.min_pairs_per_bin;
+  double min_inquiries_per_m = 3.0;
+  int threads = 2;
+};
+
+std::vector<method::ModelSpec> SpecsFor(const CalibrateCommandOptions& o) {
+  std::vector<method::ModelSpec> specs;
+  for (const method::ModelSpec& s : method::PaperModelSpecs()) {
+    if (!o.measure.empty() && slam::SimilarityMeasureName(s.measure) != o.measure) continue;
+    if (o.theta_d && std::abs(s.theta_d_m - *o.theta_d) > 1e-9) continue;
+    specs.push_back(s);
+  }
+  // A --theta-d outside the paper's grid.
+  if (specs.empty() && o.theta_d) {
+    for (slam::SimilarityMeasure m : slam::kAllSimilarityMeasures)
+      if (o.measure.empty() || slam::SimilarityMeasureName(m) == o.measure)
+        specs.push_back({m, *o.theta_d});
+  }
+  return specs;
+}
+
+// Fig. 1 is drawn for S_seq at 3 m when that model was calibrated, else for the first model.
+const io::CalibrationModel& FigureModel(const io::CalibrationSet& set) {
+  const io::CalibrationModel* m = set.Find(slam::SimilarityMeasure::kSeq, 3.0);
+  return m ? *m : set.models.front();
+}
+
+int Run(const CalibrateCommandOptions& o) {
+  const auto start = std::chrono::steady_clock::now();
+  const std::vector<method::ModelSpec> specs = SpecsFor(o);
+  fmt::print(stderr, "reading training dataset {}\n", o.dataset);
+  StatusOr<io::Dataset> dataset = io::ReadDataset(o.dataset);
+  if (!dataset.ok()) {
+    fmt::print(stderr, "calibrate: {}\n", dataset.status().message());
+    return 1;
+  }
+  method::CalibrateOptions options;
+  options.exclusion_m = o.exclusion_m;
+  options.min_inquiries_per_m = o.min_inquiries_per_m;
+  options.fit.bin_width = o.bin_width;
+  options.fit.min_pairs_per_bin = o.min_pairs;
+  options.threads = o.threads;
+  options.training_dataset = o.dataset;
+  fmt::print(stderr, "calibrating {} model(s) on {} thread(s)...\n", specs.size(), o.threads);
+  StatusOr<io::CalibrationSet> set =
+      method::CalibrateDataset(*dataset, specs, options, [&](const method::ModelDone& d) {
+        fmt::print(stderr, "  [{}/{}] {} at theta_D {} m done in {:.1f} s\n", d.done, d.total,
+                   slam::SimilarityMeasureName(specs[d.index].measure), specs[d.index].theta_d_m,
+                   d.seconds);
+      });
+  if (!set.ok()) {
+    fmt::print(stderr, "calibrate: {}: {}\n", o.dataset, set.status().message());
+    return 1;
+  }
+  if (const Status w = io::WriteCalibrationFile(*set, o.out); !w.ok()) {
+    fmt::print(stderr, "calibrate: {}\n", w.message());
+    return 1;
+  }
+  const std::string figure =
+      o.figure.empty() ? std::filesystem::path(o.out).replace_extension("").string() + "_fig1.svg"
+                       : o.figure;
+  if (const Status w =
+          io::WriteTextFileAtomically(figure, method::RenderCalibrationFigure(FigureModel(*set)));
+      !w.ok()) {
+    fmt::print(stderr, "calibrate: {}\n", w.message());
+    return 1;
+  }
+
+  const slam::MotionNoiseModel& mn = set->motion_noise;
+  fmt::print(
+      "odometry noise from the training runs: forward {:.3g} m^2/m, lateral {:.3g} m^2/m, "
+      "heading {:.3g} rad^2/rad and {:.3g} rad^2/m\n",
+      mn.forward_var_per_m, mn.lateral_var_per_m, mn.heading_var_per_rad, mn.heading_var_per_m);
+  for (const io::CalibrationModel& m : set->models) fmt::print("{}", method::FormatModelTable(m));
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  fmt::print("wrote {} ({}) and {} in {:.1f} s\n", o.out, set->Describe(), figure, seconds);
+  return 0;
+}
+
+const CommandRegistration kReg("calibrate", [](CLI::App& app) {
+  app.description(
+      "Calibrate the loop-closure models (Sect. IV-D): on a training dataset with ground truth, "
+      "bin the similarity of all fingerprint pairs in steps of 0.1 and store per bin the spread "
+      "of the true displacement, plus the odometry noise, in a versioned protobuf file. Without "
+      "--measure/--theta-d every measure is calibrated for theta_D 1, 2 and 3 m. Also writes "
+      "Fig. 1 (right) as an SVG.");
+  auto opts = std::make_shared<CalibrateCommandOptions>();
+  app.add_option("--dataset", opts->dataset, "Training dataset folder (with ground_truth.csv)")
+      ->required();
+  app.add_option("--out", opts->out, "Calibration file to write")->required();
+  app.add_option("--measure", opts->measure, "Only this measure: single|seq|term")
+      ->check(CLI::IsMember({"single", "seq", "term"}));
+  app.add_option("--theta-d", opts->theta_d, "Only this window distance theta_D in metres")
+      ->check(CLI::Range(0.01, 100.0));
+  app.add_option("--figure", opts->figure,
+                 "Fig. 1 SVG path (default: CALIB without extension + _fig1.svg)");
+  app.add_option("--exclusion", opts->exclusion_m,
+                 "Same-robot pairs closer than this along the path (m) are left out; keep it "
+                 "equal to evaluate's")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option("--bin-width", opts->bin_width, "Similarity bin width")
+      ->check(CLI::Range(0.01, 1.0))
+      ->capture_default_str();
+  app.add_option("--min-pairs", opts->min_pairs,
+                 "Bins with fewer pairs pool their neighbours' pairs; unusable if still short")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--min-inquiries-per-m", opts->min_inquiries_per_m,
+                 "Minimum combination density (paper: three per metre)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option("--threads", opts->threads, "Models calibrated in parallel")
+      ->check(CLI::Range(1, 64))
+      ->capture_default_str();
+  return [opts]() -> int { return Run(*opts); };
+});
+
+}  // namespace
+}  // namespace tagfleet::tools

@@ -1,0 +1,157 @@
+// `tagfleet evaluate`: the paper's method on one dataset folder: combined fingerprints, loop
+// closures with calibrated covariances, pose-graph optimisation, and (with ground truth) the
+// residuals of odometry and estimate.
+#include <fmt/format.h>
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <string>
+
+#include "io/calibration_file.h"
+#include "io/dataset.h"
+#include "tools/command_registry.h"
+#include "tools/method/evaluation.h"
+#include "tools/method/evaluation_output.h"
+#include "tools/method/method_config.h"
+
+namespace tagfleet::tools {
+namespace {
+
+struct EvaluateCommandOptions {
+  std::string dataset;
+  std::string calibration;
+  std::string out;
+  std::string measure{slam::SimilarityMeasureName(method::RecommendedConfig().measure)};
+  std::string loss{slam::LossKindName(method::RecommendedConfig().loop_closure_loss.kind)};
+  std::string init{slam::InitMethodName(method::RecommendedConfig().init)};
+  method::MethodConfig config = method::RecommendedConfig();
+  bool quiet = false;
+};
+
+double SecondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+int Run(EvaluateCommandOptions& o) {
+  method::MethodConfig& config = o.config;
+  config.measure = *slam::ParseSimilarityMeasure(o.measure);
+  config.loop_closure_loss.kind = *slam::ParseLossKind(o.loss);
+  config.init = *slam::ParseInitMethod(o.init);
+  if (const Status v = config.Validate(); !v.ok()) {
+    fmt::print(stderr, "evaluate: {}\n", v.message());
+    return 2;
+  }
+  StatusOr<io::CalibrationSet> calibration = io::ReadCalibrationFile(o.calibration);
+  if (!calibration.ok()) {
+    fmt::print(stderr, "evaluate: {}\n", calibration.status().message());
+    return 1;
+  }
+  StatusOr<const io::CalibrationModel*> model = method::FindModel(*calibration, config);
+  if (!model.ok()) {
+    fmt::print(stderr, "evaluate: {}: {}\n", o.calibration, model.status().message());
+    return 1;
+  }
+  if (std::abs((*model)->exclusion_m - config.exclusion_m) > 1e-9)
+    fmt::print(stderr,
+               "evaluate: warning: the model was calibrated with exclusion {} m, this run uses {} "
+               "m, so its candidates differ from the training pairs\n",
+               (*model)->exclusion_m, config.exclusion_m);
+
+  if (!o.quiet) fmt::print(stderr, "reading dataset {}\n", o.dataset);
+  StatusOr<io::Dataset> dataset = io::ReadDataset(o.dataset);
+  if (!dataset.ok()) {
+    fmt::print(stderr, "evaluate: {}\n", dataset.status().message());
+    return 1;
+  }
+  if (!o.quiet)
+    fmt::print(stderr, "{} robot(s), antennas {}, {} inquiries; {}\n", dataset->Robots().size(),
+               fmt::join(dataset->antenna_names, ", "), dataset->inquiries.size(),
+               config.Describe());
+
+  // Progress for long runs only: at most one line every half second.
+  const auto start = std::chrono::steady_clock::now();
+  double last_print_s = 0.0;
+  method::EvaluateProgress progress;
+  if (!o.quiet) {
+    progress.feed = [&](size_t done, size_t total) {
+      const double t = SecondsSince(start);
+      if (t - last_print_s < 0.5 && done < total) return;
+      last_print_s = t;
+      fmt::print(stderr, "building the graph: {:3.0f}% ({:.1f} s)\n", 100.0 * done / total, t);
+    };
+    progress.optimizer = [&](const slam::OptimizerProgress& p) {
+      const double t = SecondsSince(start);
+      if (t - last_print_s < 0.5) return;
+      last_print_s = t;
+      fmt::print(stderr, "optimising: iteration {}, cost {:.6g} ({:.1f} s)\n", p.iteration, p.cost,
+                 t);
+    };
+  }
+  StatusOr<method::EvaluationResult> result =
+      method::Evaluate(*dataset, *calibration, config, progress);
+  if (!result.ok()) {
+    fmt::print(stderr, "evaluate: {}: {}\n", o.dataset, result.status().message());
+    return 1;
+  }
+  const method::EvaluationInputs inputs{o.dataset, o.calibration, dataset->antenna_names};
+  if (const Status w = method::WriteEvaluation(*result, inputs, o.out); !w.ok()) {
+    fmt::print(stderr, "evaluate: {}\n", w.message());
+    return 1;
+  }
+  fmt::print("{}", method::FormatEvaluationSummary(*result));
+  fmt::print("wrote {}/{{{}, {}, {}}}\n", o.out, method::kEstimatedFile, method::kLoopClosuresFile,
+             method::kMetricsFile);
+  return 0;
+}
+
+const CommandRegistration kReg("evaluate", [](CLI::App& app) {
+  app.description(
+      "Estimate the trajectories of a dataset folder (any number of robots) with RFID loop "
+      "closure and write OUT/estimated.csv, OUT/loop_closures.csv and OUT/metrics.json. "
+      "Defaults are the configuration the sweep recommends (docs/method.md).");
+  auto opts = std::make_shared<EvaluateCommandOptions>();
+  method::MethodConfig& c = opts->config;
+  app.add_option("--dataset", opts->dataset, "Dataset folder")->required();
+  app.add_option("--calibration", opts->calibration, "Calibration file (tagfleet calibrate)")
+      ->required();
+  app.add_option("--out", opts->out, "Output folder (created if missing)")->required();
+  app.add_option("--measure", opts->measure, "Similarity measure: single|seq|term")
+      ->check(CLI::IsMember({"single", "seq", "term"}))
+      ->capture_default_str();
+  app.add_option("--theta-s", c.theta_s, "Similarity threshold theta_S for a loop closure")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  app.add_option("--theta-d", c.theta_d_m, "Window distance theta_D in metres")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--relaxation", c.relaxation, "Factor on every odometry covariance")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--exclusion", c.exclusion_m,
+                 "A robot's own fingerprints this close along its path (m) are no candidates")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option("--loop-closure-loss", opts->loss,
+                 "Robust loss on loop closures (beyond the paper): none|huber|cauchy")
+      ->check(CLI::IsMember({"none", "huber", "cauchy"}))
+      ->capture_default_str();
+  app.add_option("--loss-scale", c.loop_closure_loss.scale,
+                 "Robust loss scale in standard deviations")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--init", opts->init,
+                 "Initial guess: as-given (odometry chain), odometry, spanning-tree, "
+                 "orientation-first")
+      ->check(CLI::IsMember({"as-given", "odometry", "spanning-tree", "orientation-first"}))
+      ->capture_default_str();
+  app.add_option("--max-iterations", c.max_iterations, "Solver iterations")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_flag("--quiet", opts->quiet, "No progress on stderr");
+  return [opts]() -> int { return Run(*opts); };
+});
+
+}  // namespace
+}  // namespace tagfleet::tools

@@ -1,0 +1,250 @@
+// `tagfleet sweep`: the experiment of Sect. V-B: measures × ϑ_D × ϑ_S (× relaxation, × robust
+// loss) over simulated supermarket and sparse trajectories; writes the runs, their summary over
+// seeds, Figs. 3-5 and the recommended configuration.
+#include <fmt/format.h>
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "io/calibration_file.h"
+#include "io/text_file.h"
+#include "sim/simulator.h"
+#include "tools/command_registry.h"
+#include "tools/method/method_config.h"
+#include "tools/method/progress_bar.h"
+#include "tools/method/sweep.h"
+#include "tools/method/sweep_figures.h"
+#include "tools/method/sweep_summary.h"
+
+namespace tagfleet::tools {
+namespace {
+
+struct SweepCommandOptions {
+  std::string calibration;
+  std::string out;
+  int supermarket_seeds = 10;
+  int sparse_seeds = 6;
+  std::vector<std::string> measures = {"single", "seq", "term"};
+  std::vector<double> theta_d = {1.0, 2.0, 3.0};
+  std::vector<double> theta_s = {0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9};
+  std::vector<double> relaxation = {method::RecommendedConfig().relaxation};
+  std::vector<std::string> losses = {"none"};
+  std::string init{slam::InitMethodName(method::RecommendedConfig().init)};
+  int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+};
+
+// "none", "huber:1.5", "cauchy:2" (scale in standard deviations, default 1).
+std::optional<slam::RobustLoss> ParseLoss(const std::string& text) {
+  const size_t colon = text.find(':');
+  const auto kind = slam::ParseLossKind(text.substr(0, colon));
+  if (!kind) return std::nullopt;
+  slam::RobustLoss loss{*kind, 1.0};
+  if (colon != std::string::npos) {
+    try {
+      loss.scale = std::stod(text.substr(colon + 1));
+    } catch (...) {
+      return std::nullopt;
+    }
+    if (!(loss.scale > 0.0)) return std::nullopt;
+  }
+  return loss;
+}
+
+Status WriteText(const std::filesystem::path& path, const std::string& text) {
+  return io::WriteTextFileAtomically(path, text);
+}
+
+// Whether evaluate's defaults already are the sweep's recommendation.
+bool SameAsDefaults(const method::SummaryRow& best) {
+  const method::MethodConfig c = method::RecommendedConfig();
+  return best.measure == c.measure && best.theta_d_m == c.theta_d_m && best.theta_s == c.theta_s &&
+         best.relaxation == c.relaxation && best.loss.kind == c.loop_closure_loss.kind &&
+         (best.loss.kind == slam::LossKind::kNone || best.loss.scale == c.loop_closure_loss.scale);
+}
+
+int Run(const SweepCommandOptions& o) {
+  const auto start = std::chrono::steady_clock::now();
+  method::SweepGrid grid;
+  grid.measures.clear();
+  for (const auto& m : o.measures) grid.measures.push_back(*slam::ParseSimilarityMeasure(m));
+  grid.theta_d_m = o.theta_d;
+  grid.theta_s = o.theta_s;
+  std::sort(grid.theta_s.begin(), grid.theta_s.end());
+  grid.relaxation = o.relaxation;
+  grid.losses.clear();
+  for (const auto& l : o.losses) {
+    const auto loss = ParseLoss(l);
+    if (!loss) {
+      fmt::print(stderr, "sweep: --loss {}: expected none, huber[:SCALE] or cauchy[:SCALE]\n", l);
+      return 2;
+    }
+    grid.losses.push_back(*loss);
+  }
+  grid.init = *slam::ParseInitMethod(o.init);
+  if (const Status v = grid.Validate(); !v.ok()) {
+    fmt::print(stderr, "sweep: {}\n", v.message());
+    return 2;
+  }
+  StatusOr<io::CalibrationSet> calibration = io::ReadCalibrationFile(o.calibration);
+  if (!calibration.ok()) {
+    fmt::print(stderr, "sweep: {}\n", calibration.status().message());
+    return 1;
+  }
+
+  std::vector<method::SweepDataset> datasets;
+  fmt::print(stderr, "simulating {} supermarket and {} sparse trajectories\n",
+             o.supermarket_seeds, o.sparse_seeds);
+  for (const auto& [scenario, seeds] : {std::pair{std::string("supermarket"), o.supermarket_seeds},
+                                        std::pair{std::string("sparse"), o.sparse_seeds}}) {
+    for (int seed = 1; seed <= seeds; ++seed) {
+      sim::SimulationOptions so;
+      so.scenario = scenario;
+      so.seed = static_cast<uint64_t>(seed);
+      StatusOr<sim::SimulationResult> r = sim::Simulate(so);
+      if (!r.ok()) {
+        fmt::print(stderr, "sweep: simulating {} seed {}: {}\n", scenario, seed,
+                   r.status().message());
+        return 1;
+      }
+      datasets.push_back({scenario, so.seed, std::move(r->dataset)});
+    }
+  }
+  fmt::print(stderr, "simulated {} datasets; {} optimisations on {} thread(s)\n", datasets.size(),
+             datasets.size() * grid.RunsPerDataset(), o.threads);
+
+  method::ProgressBar bar(stderr, "runs");
+  StatusOr<std::vector<method::SweepRow>> rows =
+      method::RunSweep(datasets, *calibration, grid, o.threads,
+                       [&](size_t done, size_t total) { bar.Update(done, total); });
+  bar.Finish();
+  if (!rows.ok()) {
+    fmt::print(stderr, "sweep: {}\n", rows.status().message());
+    return 1;
+  }
+  const std::vector<method::SummaryRow> summary = method::Summarize(*rows);
+
+  const std::filesystem::path out(o.out);
+  std::error_code ec;
+  std::filesystem::create_directories(out, ec);
+  if (ec) {
+    fmt::print(stderr, "sweep: cannot create {}: {}\n", o.out, ec.message());
+    return 1;
+  }
+  const method::SummaryRow* best = method::Recommend(summary, "supermarket");
+  // Figures show the paper's dimensions at the recommended relaxation and loss.
+  method::FigureSlice slice;
+  if (best) {
+    slice.relaxation = best->relaxation;
+    slice.loss = best->loss;
+  } else {
+    slice.relaxation = grid.relaxation.front();
+    slice.loss = grid.losses.front();
+  }
+  std::vector<std::pair<std::string, std::string>> files = {
+      {"sweep.csv", method::FormatSweepCsv(*rows)},
+      {"summary.csv", method::FormatSummaryCsv(summary)}};
+  for (const std::string scenario : {"supermarket", "sparse"}) {
+    slice.scenario = scenario;
+    files.push_back({"fig3_" + scenario + ".svg", method::RenderErrorFigure(summary, slice)});
+  }
+  slice.scenario = "supermarket";
+  files.push_back({"fig4.svg", method::RenderConstraintCountFigure(summary, slice)});
+  method::FigureSlice fig5 = slice;
+  fig5.theta_d_m = {2.0};
+  files.push_back({"fig5.svg", method::RenderConstraintErrorFigure(summary, fig5)});
+  if (best) {
+    nlohmann::json j = {{"scenario", best->scenario},
+                        {"measure", slam::SimilarityMeasureName(best->measure)},
+                        {"theta_d_m", best->theta_d_m},
+                        {"theta_s", best->theta_s},
+                        {"relaxation", best->relaxation},
+                        {"loop_closure_loss", slam::LossKindName(best->loss.kind)},
+                        {"loss_scale", best->loss.scale},
+                        {"estimate_error_mean_m", best->estimate_error_mean_m},
+                        {"estimate_error_std_m", best->estimate_error_std_m},
+                        {"odometry_error_mean_m", best->odometry_error_mean_m},
+                        {"runs", best->runs}};
+    files.push_back({"recommended.json", j.dump(2) + "\n"});
+  }
+  for (const auto& [name, text] : files) {
+    if (const Status w = WriteText(out / name, text); !w.ok()) {
+      fmt::print(stderr, "sweep: {}\n", w.message());
+      return 1;
+    }
+  }
+
+  for (const std::string scenario : {"supermarket", "sparse"}) {
+    const method::SummaryRow* b = method::Recommend(summary, scenario);
+    if (!b) continue;
+    fmt::print("{}: odometry {:.3f} m; best {:.3f} m (std {:.3f}, {} runs): {}\n", scenario,
+               b->odometry_error_mean_m, b->estimate_error_mean_m, b->estimate_error_std_m, b->runs,
+               method::DescribeConfiguration(*b));
+  }
+  if (best && !SameAsDefaults(*best))
+    fmt::print("note: evaluate's built-in defaults ({}) differ from this recommendation\n",
+               method::RecommendedConfig().Describe());
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  fmt::print("wrote {} files to {} in {:.0f} s\n", files.size(), o.out, seconds);
+  return 0;
+}
+
+const CommandRegistration kReg("sweep", [](CLI::App& app) {
+  app.description(
+      "The paper's experiment (Sect. V-B): every measure x theta_D x theta_S over simulated "
+      "supermarket and sparse trajectories, in parallel. Writes OUT/sweep.csv (one row per run), "
+      "OUT/summary.csv (mean and std over seeds), fig3_supermarket.svg, fig3_sparse.svg, "
+      "fig4.svg, fig5.svg and recommended.json (lowest mean supermarket error).");
+  auto opts = std::make_shared<SweepCommandOptions>();
+  app.add_option("--calibration", opts->calibration,
+                 "Calibration file holding every model of the grid (tagfleet calibrate)")
+      ->required();
+  app.add_option("--out", opts->out, "Output folder (created if missing)")->required();
+  app.add_option("--supermarket-seeds", opts->supermarket_seeds,
+                 "Supermarket trajectories (seeds 1..N)")
+      ->check(CLI::Range(0, 1000))
+      ->capture_default_str();
+  app.add_option("--sparse-seeds", opts->sparse_seeds, "Sparse trajectories (seeds 1..N)")
+      ->check(CLI::Range(0, 1000))
+      ->capture_default_str();
+  app.add_option("--measures", opts->measures, "Comma-separated: single,seq,term")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"single", "seq", "term"}))
+      ->capture_default_str();
+  app.add_option("--theta-d", opts->theta_d, "Comma-separated window distances in metres")
+      ->delimiter(',')
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--theta-s", opts->theta_s, "Comma-separated similarity thresholds")
+      ->delimiter(',')
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  app.add_option("--relaxation", opts->relaxation,
+                 "Comma-separated factors on the odometry covariances")
+      ->delimiter(',')
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--loss", opts->losses,
+                 "Comma-separated loop-closure losses (beyond the paper): none, huber[:SCALE], "
+                 "cauchy[:SCALE]")
+      ->delimiter(',')
+      ->capture_default_str();
+  app.add_option("--init", opts->init,
+                 "Initial guess: as-given, odometry, spanning-tree, orientation-first")
+      ->check(CLI::IsMember({"as-given", "odometry", "spanning-tree", "orientation-first"}))
+      ->capture_default_str();
+  app.add_option("--threads", opts->threads, "Worker threads")
+      ->check(CLI::Range(1, 256))
+      ->capture_default_str();
+  return [opts]() -> int { return Run(*opts); };
+});
+
+}  // namespace
+}  // namespace tagfleet::tools
