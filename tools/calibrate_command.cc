@@ -17,6 +17,7 @@
 #include "tools/method/calibration_figure.h"
 #include "tools/method/calibration_training.h"
 #include "tools/method/method_config.h"
+#include "tools/tagmap/tag_mapping_run.h"
 
 namespace tagfleet::tools {
 namespace {
@@ -82,6 +83,26 @@ int Run(const CalibrateCommandOptions& o) {
   if (!set.ok()) {
     fmt::print(stderr, "calibrate: {}: {}\n", o.dataset, set.status().message());
     return 1;
+  }
+  // The second mapping pass (tag positions) reads its sensor model from the same file.
+  if (!dataset->tag_truth.empty()) {
+    fmt::print(stderr, "learning the RFID detection model for tag mapping...\n");
+    StatusOr<slam::DetectionModel> detection = TrainDetectionModel(*dataset);
+    if (!detection.ok()) {
+      fmt::print(stderr, "calibrate: {}: {}\n", o.dataset, detection.status().message());
+      return 1;
+    }
+    set->detection_model = std::move(detection).value();
+    for (const std::string& robot : dataset->Robots()) {
+      const slam::Trajectory truth = dataset->GroundTruthOf(robot);
+      for (const slam::Inquiry* q : dataset->InquiriesOf(robot))
+        set->detection_model_inquiries += !truth.empty() && truth.Covers(q->stamp_s) ? 1 : 0;
+    }
+  } else {
+    fmt::print(stderr,
+               "calibrate: note: {} has no tags.csv, so the file holds no detection model for "
+               "tag mapping\n",
+               o.dataset);
   }
   if (const Status w = io::WriteCalibrationFile(*set, o.out); !w.ok()) {
     fmt::print(stderr, "calibrate: {}\n", w.message());
