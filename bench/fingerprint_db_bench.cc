@@ -96,8 +96,10 @@ struct BenchStore {
   uint64_t wal_bytes = 0;
   uint64_t snapshot_dir_bytes = 0;
   double recovery_wal_s = 0.0;
+  double recovery_wal_cpu_s = 0.0;  // All threads.
   double snapshot_s = 0.0;
   double recovery_snapshot_s = 0.0;
+  double recovery_snapshot_cpu_s = 0.0;
   double mean_tags_per_antenna = 0.0;
   double mean_combined_tags_per_antenna = 0.0;
   double mean_window = 0.0;  // Inquiries per combined fingerprint.
@@ -110,6 +112,9 @@ struct Row {
   std::map<SimilarityMeasure, double> brute_ms;                         // median
   std::map<SimilarityMeasure, double> candidates;                       // mean per query
   std::map<SimilarityMeasure, double> rescored;
+  std::map<SimilarityMeasure, double> scored;
+  std::map<SimilarityMeasure, double> postings;
+  std::map<SimilarityMeasure, double> exhaustive_share;
   std::map<SimilarityMeasure, size_t> brute_queries;
   size_t mismatches = 0;
   size_t scratch_bytes = 0;  // The query's per-document accumulators, once allocated.
@@ -238,8 +243,10 @@ void Fill(benchmark::State& state, size_t n) {
     // Recovery from the log alone, then from a snapshot.
     if (!store.Close().ok()) std::abort();
     b->store.reset();
+    double cpu0 = CpuSeconds(CLOCK_PROCESS_CPUTIME_ID);
     auto reopened = FingerprintStore::Open(b->dir->path(), BenchOptions());
     if (!reopened.ok()) std::abort();
+    b->recovery_wal_cpu_s = CpuSeconds(CLOCK_PROCESS_CPUTIME_ID) - cpu0;
     b->recovery_wal_s = (*reopened)->recovery_report().seconds;
     const auto s0 = Clock::now();
     if (!(*reopened)->Snapshot().ok()) std::abort();
@@ -248,8 +255,10 @@ void Fill(benchmark::State& state, size_t n) {
     reopened = StatusOr<std::unique_ptr<FingerprintStore>>(nullptr);  // Release.
     malloc_trim(0);
     const size_t rss1 = RssBytes();
+    cpu0 = CpuSeconds(CLOCK_PROCESS_CPUTIME_ID);
     auto from_snapshot = FingerprintStore::Open(b->dir->path(), BenchOptions());
     if (!from_snapshot.ok()) std::abort();
+    b->recovery_snapshot_cpu_s = CpuSeconds(CLOCK_PROCESS_CPUTIME_ID) - cpu0;
     b->recovered_rss = RssBytes() - rss1;
     b->recovered_stats = (*from_snapshot)->Stats();
     b->recovery_snapshot_s = (*from_snapshot)->recovery_report().seconds;
@@ -306,7 +315,8 @@ void Query(benchmark::State& state, size_t n, SimilarityMeasure m) {
     FingerprintStore& store = *g_store->store;
     const std::vector<QueryInput> inputs = QueryInputs(store, g_store->query_keys);
     std::vector<double> us, cpu_us;
-    double candidates = 0.0, rescored = 0.0;
+    double candidates = 0.0, rescored = 0.0, scored = 0.0, postings = 0.0;
+    size_t exhaustive = 0;
     for (const QueryInput& q : inputs) {
       const QueryRequest r = RequestFor(q, m);
       const auto t0 = Clock::now();
@@ -319,6 +329,9 @@ void Query(benchmark::State& state, size_t n, SimilarityMeasure m) {
       const QueryStats qs = store.last_query_stats();
       candidates += static_cast<double>(qs.candidates);
       rescored += static_cast<double>(qs.rescored);
+      scored += static_cast<double>(qs.scored);
+      postings += static_cast<double>(qs.postings_visited);
+      if (qs.exhaustive) ++exhaustive;
     }
     Row& row = g_rows[n];
     row.index_us[m] = {Percentile(us, 0.5), Percentile(us, 0.99)};
@@ -326,6 +339,9 @@ void Query(benchmark::State& state, size_t n, SimilarityMeasure m) {
     row.scratch_bytes = std::max(row.scratch_bytes, store.Stats().query_scratch_bytes);
     row.candidates[m] = candidates / static_cast<double>(inputs.size());
     row.rescored[m] = rescored / static_cast<double>(inputs.size());
+    row.scored[m] = scored / static_cast<double>(inputs.size());
+    row.postings[m] = postings / static_cast<double>(inputs.size());
+    row.exhaustive_share[m] = static_cast<double>(exhaustive) / static_cast<double>(inputs.size());
     state.counters["median_us"] = row.index_us[m].first;
     state.counters["p99_us"] = row.index_us[m].second;
     state.counters["candidates"] = row.candidates[m];
@@ -369,25 +385,28 @@ void PrintTable() {
   std::printf(
       "\n| inquiries | inserts/s wall (CPU-bound) | bytes/inquiry while filling | bytes/inquiry "
       "after restart (RSS growth of the open) | disk bytes/inquiry (WAL; snapshot) | recovery s "
-      "(WAL; "
-      "snapshot) | snapshot s | tags/antenna |\n|---|---|---|---|---|---|---|---|\n");
+      "wall (CPU) from WAL; from snapshot | snapshot s | tags/antenna |\n"
+      "|---|---|---|---|---|---|---|---|\n");
   for (const auto& [n, row] : g_rows) {
     const BenchStore* s = row.s;
     if (!s) continue;
     const double per = static_cast<double>(n);
     std::printf(
-        "| %zu | %.0f (%.0f) | %.0f | %.0f (%.0f) | %.0f; %.0f | %.2f; %.2f | %.2f | %.1f |\n", n,
-        s->inserts_per_s, per / s->insert_cpu_s,
+        "| %zu | %.0f (%.0f) | %.0f | %.0f (%.0f) | %.0f; %.0f | %.2f (%.2f); %.2f (%.2f) | %.2f | "
+        "%.1f |\n",
+        n, s->inserts_per_s, per / s->insert_cpu_s,
         static_cast<double>(s->stats.memory.total() + row.scratch_bytes) / per,
         static_cast<double>(s->recovered_stats.memory.total() + row.scratch_bytes) / per,
         static_cast<double>(s->recovered_rss) / per, static_cast<double>(s->wal_bytes) / per,
-        static_cast<double>(s->snapshot_dir_bytes) / per, s->recovery_wal_s, s->recovery_snapshot_s,
-        s->snapshot_s, s->mean_tags_per_antenna);
+        static_cast<double>(s->snapshot_dir_bytes) / per, s->recovery_wal_s, s->recovery_wal_cpu_s,
+        s->recovery_snapshot_s, s->recovery_snapshot_cpu_s, s->snapshot_s,
+        s->mean_tags_per_antenna);
   }
   std::printf(
       "\n| inquiries | measure | index median us wall (CPU) | index p99 us wall (CPU) | "
-      "candidates/query | rescored/query | brute force median ms (queries) |\n"
-      "|---|---|---|---|---|---|---|\n");
+      "postings/query | candidates/query | scored/query | unpruned share | rescored/query | "
+      "brute force median ms (queries) |\n"
+      "|---|---|---|---|---|---|---|---|---|---|\n");
   for (const auto& [n, row] : g_rows) {
     for (SimilarityMeasure m : slam::kAllSimilarityMeasures) {
       auto it = row.index_us.find(m);
@@ -398,9 +417,11 @@ void PrintTable() {
       if (b != row.brute_ms.end()) {
         std::snprintf(brute, sizeof(brute), "%.1f (%zu)", b->second, row.brute_queries.at(m));
       }
-      std::printf("| %zu | %s | %.0f (%.0f) | %.0f (%.0f) | %.0f | %.1f | %s |\n", n,
-                  std::string(slam::SimilarityMeasureName(m)).c_str(), it->second.first, cpu.first,
-                  it->second.second, cpu.second, row.candidates.at(m), row.rescored.at(m), brute);
+      std::printf(
+          "| %zu | %s | %.0f (%.0f) | %.0f (%.0f) | %.0f | %.0f | %.0f | %.2f | %.1f | %s |\n", n,
+          std::string(slam::SimilarityMeasureName(m)).c_str(), it->second.first, cpu.first,
+          it->second.second, cpu.second, row.postings.at(m), row.candidates.at(m), row.scored.at(m),
+          row.exhaustive_share.at(m), row.rescored.at(m), brute);
     }
   }
   for (const auto& [n, row] : g_rows) {

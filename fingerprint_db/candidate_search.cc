@@ -4,6 +4,7 @@
 #include <bit>
 #include <cmath>
 #include <limits>
+#include <queue>
 
 #include "fingerprint_db/record_codec.h"
 #include "slam/similarity/seq_similarity.h"
@@ -24,9 +25,15 @@ constexpr double kRescoreMargin = 1e-9;
 // Pruning tests compare bounds with θ·(1 − kPruneSlack), so that rounding in a bound can never
 // drop a document whose similarity is θ or more.
 constexpr double kPruneSlack = 1e-9;
-// Thresholds tried for a top-k query before the unpruned search; a revisited place usually has k
-// matches above the first.
-constexpr double kThresholds[] = {0.5, 0.3};
+// The pruned search keeps small per-candidate arrays on the stack; more antennas than this run
+// the unpruned search (readers have two antenna pairs, four at most).
+constexpr size_t kMaxAntennas = 16;
+// Thresholds tried for a top-k query before the unpruned search, highest first: the higher θ,
+// the fewer postings a search reads, and a well revisited place has k matches above the first.
+// Single inquiries are noisier than windows, so their cosines run lower (as in the paper, where
+// S_seq beats S_single), and their schedule starts lower. Only speed depends on these values.
+constexpr double kWindowThresholds[] = {0.8, 0.5, 0.3};
+constexpr double kSingleThresholds[] = {0.5, 0.35, 0.25};
 
 // Similarity descending, then robot id and seq ascending: a total order, so results are unique.
 struct Ranked {
@@ -184,21 +191,23 @@ Status ValidateQuery(const FingerprintTables& tables, const QueryRequest& reques
   return Status::Ok();
 }
 
-void CandidateSearch::Accumulator::Prepare(size_t num_docs, size_t num_antennas) {
+void CandidateSearch::Accumulator::Prepare(size_t num_docs, size_t slots_per_doc) {
   if (++current == 0) {  // Wrapped: stale stamps could collide, so clear them once.
     std::fill(stamp.begin(), stamp.end(), 0u);
     current = 1;
   }
   if (stamp.size() < num_docs) stamp.resize(num_docs, 0u);
-  if (dots.size() < num_docs * num_antennas) dots.resize(num_docs * num_antennas);
+  if (dots.size() < num_docs * slots_per_doc) dots.resize(num_docs * slots_per_doc);
+  stride = slots_per_doc;
   touched.clear();
 }
 
 void CandidateSearch::Accumulate(const InvertedIndex& index, size_t num_docs,
                                  const std::vector<const slam::SparseCounts*>& query,
-                                 Accumulator& acc) {
+                                 Accumulator& acc, bool squares) {
   const size_t na = query.size();
-  acc.Prepare(num_docs, na);
+  const size_t stride = squares ? 2 * na : na;
+  acc.Prepare(num_docs, stride);
   const uint32_t cur = acc.current;
   uint32_t* stamp = acc.stamp.data();
   uint64_t* dots = acc.dots.data();
@@ -208,24 +217,28 @@ void CandidateSearch::Accumulate(const InvertedIndex& index, size_t num_docs,
   for (const slam::TagCount& q : *query[0]) {
     index.ForEachPosting(0, q.tag, [&](uint32_t doc, uint32_t count) {
       ++visited;
-      uint64_t* d = dots + static_cast<size_t>(doc) * na;
+      uint64_t* d = dots + static_cast<size_t>(doc) * stride;
       if (stamp[doc] != cur) {
         stamp[doc] = cur;
-        std::fill(d, d + na, uint64_t{0});
+        std::fill(d, d + stride, uint64_t{0});
         acc.touched.push_back(doc);
       }
       d[0] += static_cast<uint64_t>(q.count) * count;
+      if (squares) d[na] += static_cast<uint64_t>(count) * count;
     });
   }
   for (size_t a = 1; a < na && !acc.touched.empty(); ++a) {
     for (const slam::TagCount& q : *query[a]) {
       index.ForEachPosting(a, q.tag, [&](uint32_t doc, uint32_t count) {
         ++visited;
-        if (stamp[doc] == cur) dots[static_cast<size_t>(doc) * na + a] += uint64_t{q.count} * count;
+        if (stamp[doc] != cur) return;
+        uint64_t* d = dots + static_cast<size_t>(doc) * stride;
+        d[a] += uint64_t{q.count} * count;
+        if (squares) d[na + a] += static_cast<uint64_t>(count) * count;
       });
     }
     std::erase_if(acc.touched, [&](uint32_t doc) {
-      if (dots[static_cast<size_t>(doc) * na + a] != 0) return false;
+      if (dots[static_cast<size_t>(doc) * stride + a] != 0) return false;
       stamp[doc] = 0;  // Out of this query: later antennas must not count it.
       return true;
     });
@@ -241,9 +254,9 @@ bool CandidateSearch::Admitted(const FingerprintTables& tables, const QueryReque
 double CandidateSearch::TermInquiryScore(const FingerprintTables& tables,
                                          const slam::CombinedFingerprint& query, uint32_t inquiry) {
   if (memo_.stamp[inquiry] == memo_.current) return std::bit_cast<double>(memo_.dots[inquiry]);
-  const double score = TermProduct(query, tables.num_antennas(), [&](size_t a) {
-    return tables.InquiryDot(inquiry, a, dense_[a].data());
-  });
+  uint64_t dots[kMaxAntennas];
+  tables.InquiryDots(inquiry, dense_, dots);
+  const double score = TermProduct(query, tables.num_antennas(), [&](size_t a) { return dots[a]; });
   memo_.stamp[inquiry] = memo_.current;
   memo_.dots[inquiry] = std::bit_cast<uint64_t>(score);
   return score;
@@ -338,13 +351,18 @@ void CandidateSearch::SearchAbove(const FingerprintTables& tables, const QueryRe
   prefix_.assign(na, {});
   std::vector<const slam::SparseCounts*> prefix(na);
   for (size_t a = 0; a < na; ++a) prefix[a] = &prefix_[a];
+  const bool term = request.measure == SimilarityMeasure::kTerm;
+  const bool single = request.measure == SimilarityMeasure::kSingle;
 
-  if (request.measure != SimilarityMeasure::kTerm) {
+  // Per antenna: the query's norm, the leftover outside the prefix, and for S_term the bounds.
+  std::vector<double> norm(na), rest_ratio(na), query_norms(na);
+  std::vector<double> big_d(na), s_max(na), d_rest(na), d_rest_norm(na);
+  double target = floor;  // What a document's bound must reach: θ, or θ·s̄_t for S_term.
+  if (!term) {
     // Cosine measures. A document that shares no tag of the prefix P_a on antenna a has
-    // cos_a <= ‖q_rest‖/‖q‖ (Cauchy-Schwarz) < floor, so the product is below θ: only the
-    // postings of P_a, the heaviest tags, need reading. For a reached document,
+    // cos_a <= ‖q_rest‖/‖q‖ (Cauchy-Schwarz) < θ, so the product is below θ: only the postings
+    // of P_a, the heaviest tags, need reading. For a reached document,
     // cos_a <= dot_P/(‖q‖‖c‖) + ‖q_rest‖/‖q‖ bounds each factor.
-    std::vector<double> norm(na), rest_ratio(na), query_norms(na);
     for (size_t a = 0; a < na; ++a) {
       const slam::SparseCounts& q = QueryCounts(request, a);
       const double total_sq = slam::SquaredNorm(q);
@@ -355,110 +373,153 @@ void CandidateSearch::SearchAbove(const FingerprintTables& tables, const QueryRe
         prefix_[a].push_back(t);
         rest_sq -= static_cast<double>(t.count) * static_cast<double>(t.count);
       }
-      std::sort(prefix_[a].begin(), prefix_[a].end(),
-                [](const slam::TagCount& x, const slam::TagCount& y) { return x.tag < y.tag; });
       norm[a] = std::sqrt(total_sq);
       rest_ratio[a] = std::sqrt(std::max(0.0, rest_sq)) / norm[a];
       query_norms[a] = QuerySquaredNorm(request, a);
     }
-    const bool single = request.measure == SimilarityMeasure::kSingle;
-    Accumulator& acc = single ? inquiry_acc_ : combined_acc_;
-    Accumulate(single ? tables.inquiry_index() : tables.combined_index(),
-               single ? tables.num_inquiries() : tables.num_combined(), prefix, acc);
-    for (uint32_t id : acc.touched) {
-      const uint32_t doc = single ? tables.inquiry(id).newest_of_combined : id;
-      if (doc == kNoId) continue;
-      ++stats_.candidates;
-      if (!Admitted(tables, request, doc)) continue;
-      const uint64_t* dots = &acc.dots[static_cast<size_t>(id) * na];
-      double bound = 1.0;
+  } else {
+    // S_term. With query sums d and D_a = Σ_k d_a^(k), an inquiry's eq. 9 score is
+    // s_a = Σ_k f^(k) d^(k) / D_a <= min(d_max · T, ‖d‖ · ‖f‖) / D_a, with T and ‖f‖ at most the
+    // largest count total and norm of any stored inquiry: s_max,a. A window none of whose
+    // inquiries saw a tag of the prefix P_a has, on antenna a, every
+    // s_a <= min(d_rest · T_max, ‖d_rest‖ · ‖f‖_max) / D_a (d_rest: sums outside P_a), so its mean
+    // of eq. 11 is below that times Π_{b≠a} s_max,b. P_a is the shortest prefix that makes this
+    // fall below θ·s̄_t.
+    const slam::CombinedFingerprint& q = *request.combined;
+    const double self = q.term_self_score;
+    if (!(self > 0.0)) return;  // ScoreRatio(0, x) is 0 for every candidate.
+    target = floor * self;
+    for (size_t a = 0; a < na; ++a) {
+      big_d[a] = static_cast<double>(q.antennas[a].total);
+      if (!(big_d[a] > 0.0)) return;
+      uint32_t d_max = 0;
+      for (const slam::TagCount& t : q.antennas[a].sums) d_max = std::max(d_max, t.count);
+      s_max[a] =
+          std::min(static_cast<double>(d_max) * static_cast<double>(tables.max_inquiry_total(a)),
+                   std::sqrt(q.antennas[a].squared_norm) *
+                       std::sqrt(tables.max_inquiry_squared_norm(a))) /
+          big_d[a];
+    }
+    for (size_t a = 0; a < na; ++a) {
+      double others = 1.0;
+      for (size_t b = 0; b < na; ++b) {
+        if (b != a) others *= s_max[b];
+      }
+      const std::vector<slam::TagCount> sorted = HeaviestFirst(q.antennas[a].sums);
+      std::vector<double> tail_sq(sorted.size() + 1, 0.0);  // Σ d² from index m on.
+      for (size_t m = sorted.size(); m-- > 0;) {
+        const double d = static_cast<double>(sorted[m].count);
+        tail_sq[m] = tail_sq[m + 1] + d * d;
+      }
+      const double t_max = static_cast<double>(tables.max_inquiry_total(a));
+      const double f_max = std::sqrt(tables.max_inquiry_squared_norm(a));
+      size_t m = 0;
+      while (m < sorted.size() &&
+             std::min(static_cast<double>(sorted[m].count) * t_max, std::sqrt(tail_sq[m]) * f_max) /
+                     big_d[a] * others >=
+                 target) {
+        ++m;
+      }
+      prefix_[a].assign(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(m));
+      d_rest[a] = m < sorted.size() ? static_cast<double>(sorted[m].count) : 0.0;
+      d_rest_norm[a] = std::sqrt(tail_sq[m]);
+      if (prefix_[a].empty()) return;  // Even the heaviest tag cannot lift a window to θ.
+    }
+  }
+  for (size_t a = 0; a < na; ++a) {
+    std::sort(prefix_[a].begin(), prefix_[a].end(),
+              [](const slam::TagCount& x, const slam::TagCount& y) { return x.tag < y.tag; });
+  }
+  Accumulator& acc = single ? inquiry_acc_ : combined_acc_;
+  Accumulate(single ? tables.inquiry_index() : tables.combined_index(),
+             single ? tables.num_inquiries() : tables.num_combined(), prefix, acc,
+             /*squares=*/true);
+
+  // Bound every reached candidate, then score them best bound first; once a bound falls below
+  // the k-th best score so far (and θ), no later candidate can enter the top k.
+  bounded_.clear();
+  for (uint32_t id : acc.touched) {
+    const uint32_t doc = single ? tables.inquiry(id).newest_of_combined : id;
+    if (doc == kNoId) continue;
+    ++stats_.candidates;
+    const uint64_t* dots = &acc.dots[static_cast<size_t>(id) * acc.stride];
+    const uint64_t* prefix_sq = dots + na;  // Σ c² over the prefix tags.
+    double bound = 1.0;
+    if (!term) {
+      // Over the tags outside P: Σ q·c <= ‖q_rest‖·‖c_rest‖, ‖c_rest‖² = ‖c‖² − Σ_P c².
       for (size_t a = 0; a < na; ++a) {
         const double c_sq =
             single ? tables.inquiry_squared_norm(id, a) : tables.combined_squared_norm(doc, a);
-        bound *= std::min(
-            1.0, static_cast<double>(dots[a]) / (norm[a] * std::sqrt(c_sq)) + rest_ratio[a]);
+        const double c_rest = std::sqrt(std::max(0.0, c_sq - static_cast<double>(prefix_sq[a])));
+        bound *= std::min(1.0, (static_cast<double>(dots[a]) + rest_ratio[a] * norm[a] * c_rest) /
+                                   (norm[a] * std::sqrt(c_sq)));
       }
-      if (bound < floor) continue;
-      ++stats_.scored;
+    } else {
+      // For a reached window of n inquiries with sums W: Σ_i s_{i,a} = Σ_k W^(k) d^(k) / D_a
+      // <= (dot_P + min(d_rest · ΣW, ‖d_rest‖ · ‖W_rest‖)) / D_a, and the mean of eq. 11 is at most
+      // that / n times Π_{b≠a} s_max,b.
+      const auto n = static_cast<double>(tables.combined(doc).n);
+      bound = std::numeric_limits<double>::infinity();
+      for (size_t a = 0; a < na; ++a) {
+        const uint64_t w = tables.combined_total(doc, a);
+        // A sum clamped at 2^32 - 1 understates its inquiries' counts: no bound then.
+        if (w >= std::numeric_limits<uint32_t>::max()) {
+          bound = std::numeric_limits<double>::infinity();
+          break;
+        }
+        const double w_rest = std::sqrt(std::max(
+            0.0, tables.combined_squared_norm(doc, a) - static_cast<double>(prefix_sq[a])));
+        const double rest = std::min(d_rest[a] * static_cast<double>(w), d_rest_norm[a] * w_rest);
+        double b = (static_cast<double>(dots[a]) + rest) / big_d[a] / n;
+        for (size_t o = 0; o < na; ++o) {
+          if (o != a) b *= s_max[o];
+        }
+        bound = std::min(bound, b);
+      }
+    }
+    // Admission after the bound: it reads the document's entry, a cache miss per candidate at
+    // a million documents, and most candidates fail the bound.
+    if (bound < target || !Admitted(tables, request, doc)) continue;
+    bounded_.push_back({bound, id, doc});
+  }
+  std::sort(bounded_.begin(), bounded_.end(),
+            [](const Bounded& x, const Bounded& y) { return x.bound > y.bound; });
+  // S_term bounds are on the mean score; a score ratio of at least the k-th best needs a mean of
+  // at least that ratio times s̄_t.
+  const double scale = term ? request.combined->term_self_score : 1.0;
+  std::priority_queue<double, std::vector<double>, std::greater<double>> best;
+  for (const Bounded& c : bounded_) {
+    double cut = target;
+    if (best.size() == request.top_k) cut = std::max(cut, (best.top() - kRescoreMargin) * scale);
+    if (c.bound < cut) break;
+    ++stats_.scored;
+    double similarity = 0.0;
+    uint64_t dots[kMaxAntennas];
+    if (!term) {
       // The exact dot products, from the document's own counts against the dense query.
+      if (single) {
+        tables.InquiryDots(c.id, dense_, dots);
+      } else {
+        tables.CombinedDots(c.doc, dense_, dots);
+      }
       double product = 1.0;
       for (size_t a = 0; a < na && product != 0.0; ++a) {
-        const uint64_t dot = single ? tables.InquiryDot(id, a, dense_[a].data())
-                                    : tables.CombinedDot(doc, a, dense_[a].data());
         const double c_sq =
-            single ? tables.inquiry_squared_norm(id, a) : tables.combined_squared_norm(doc, a);
-        product *= slam::CosineFromParts(static_cast<double>(dot), query_norms[a], c_sq);
+            single ? tables.inquiry_squared_norm(c.id, a) : tables.combined_squared_norm(c.doc, a);
+        product *= slam::CosineFromParts(static_cast<double>(dots[a]), query_norms[a], c_sq);
       }
-      out.push_back({product, doc});
+      similarity = product;
+    } else {
+      const slam::CombinedFingerprint& q = *request.combined;
+      tables.DecodeWindow(c.doc, window_);
+      double sum = 0.0;  // Eq. 11, in window order as slam::TermWeights::MeanScore adds.
+      for (uint32_t inquiry : window_) sum += TermInquiryScore(tables, q, inquiry);
+      const double mean = window_.empty() ? 0.0 : sum / static_cast<double>(window_.size());
+      similarity = slam::ScoreRatio(q.term_self_score, mean);
     }
-    return;
-  }
-
-  // S_term. With query sums d and D_a = Σ_k d_a^(k), an inquiry's eq. 9 score is
-  // s_a = Σ_k f^(k) d^(k) / D_a <= d_max,a · T_a / D_a, where T_a is its count total, at most the
-  // largest of any stored inquiry (T_max,a). A window none of whose inquiries saw a tag of the
-  // prefix P_a has, on antenna a, every s_a <= d_rest,a · T_max,a / D_a (d_rest,a: the heaviest
-  // sum outside P_a), so its mean of eq. 11 is below that times Π_{b≠a} d_max,b T_max,b / D_b.
-  // P_a is the shortest prefix that makes this fall below θ·s̄_t, so unreached windows are below
-  // θ. For a reached window of n inquiries with sums total W_a, Σ_i s_{i,a} =
-  // Σ_k W^(k) d^(k) / D_a <= (dot_P + d_rest,a · W_a) / D_a bounds the mean the same way.
-  const slam::CombinedFingerprint& q = *request.combined;
-  const double self = q.term_self_score;
-  if (!(self > 0.0)) return;  // ScoreRatio(0, x) is 0 for every candidate.
-  const double target = floor * self;
-  std::vector<double> big_d(na), s_max(na), d_rest(na);
-  for (size_t a = 0; a < na; ++a) {
-    big_d[a] = static_cast<double>(q.antennas[a].total);
-    if (!(big_d[a] > 0.0)) return;
-    uint32_t d_max = 0;
-    for (const slam::TagCount& t : q.antennas[a].sums) d_max = std::max(d_max, t.count);
-    s_max[a] =
-        static_cast<double>(d_max) * static_cast<double>(tables.max_inquiry_total(a)) / big_d[a];
-  }
-  for (size_t a = 0; a < na; ++a) {
-    double others = 1.0;
-    for (size_t b = 0; b < na; ++b) {
-      if (b != a) others *= s_max[b];
-    }
-    const double per_rest =
-        static_cast<double>(tables.max_inquiry_total(a)) / big_d[a] * others;  // per unit of d
-    const std::vector<slam::TagCount> sorted = HeaviestFirst(q.antennas[a].sums);
-    size_t m = 0;
-    while (m < sorted.size() && static_cast<double>(sorted[m].count) * per_rest >= target) ++m;
-    prefix_[a].assign(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(m));
-    d_rest[a] = m < sorted.size() ? static_cast<double>(sorted[m].count) : 0.0;
-    std::sort(prefix_[a].begin(), prefix_[a].end(),
-              [](const slam::TagCount& x, const slam::TagCount& y) { return x.tag < y.tag; });
-    if (prefix_[a].empty()) return;  // Even the heaviest tag cannot lift a window to θ.
-  }
-  Accumulate(tables.combined_index(), tables.num_combined(), prefix, combined_acc_);
-  for (uint32_t doc : combined_acc_.touched) {
-    ++stats_.candidates;
-    if (!Admitted(tables, request, doc)) continue;
-    const CombinedEntry& e = tables.combined(doc);
-    const uint64_t* dots = &combined_acc_.dots[static_cast<size_t>(doc) * na];
-    double bound = std::numeric_limits<double>::infinity();
-    for (size_t a = 0; a < na; ++a) {
-      const uint64_t w = tables.combined_total(doc, a);
-      // A sum clamped at 2^32 - 1 understates its inquiries' counts: no bound then.
-      if (w >= std::numeric_limits<uint32_t>::max()) {
-        bound = std::numeric_limits<double>::infinity();
-        break;
-      }
-      double b = (static_cast<double>(dots[a]) + d_rest[a] * static_cast<double>(w)) / big_d[a] /
-                 static_cast<double>(e.n);
-      for (size_t o = 0; o < na; ++o) {
-        if (o != a) b *= s_max[o];
-      }
-      bound = std::min(bound, b);
-    }
-    if (bound < target) continue;
-    ++stats_.scored;
-    tables.DecodeWindow(doc, window_);
-    double sum = 0.0;  // Eq. 11, in window order as slam::TermWeights::MeanScore adds.
-    for (uint32_t inquiry : window_) sum += TermInquiryScore(tables, q, inquiry);
-    const double mean = window_.empty() ? 0.0 : sum / static_cast<double>(window_.size());
-    out.push_back({slam::ScoreRatio(self, mean), doc});
+    out.push_back({similarity, c.doc});
+    best.push(similarity);
+    if (best.size() > request.top_k) best.pop();
   }
 }
 
@@ -484,7 +545,11 @@ StatusOr<std::vector<QueryMatch>> CandidateSearch::Query(const FingerprintTables
 
   std::vector<Candidate> candidates;
   bool complete = false;
-  for (double guess : kThresholds) {
+  const double* thresholds =
+      request.measure == SimilarityMeasure::kSingle ? kSingleThresholds : kWindowThresholds;
+  for (int round = 0; round < 3; ++round) {
+    const double guess = thresholds[round];
+    if (na > kMaxAntennas) break;
     const double theta = std::max(guess, request.min_similarity);
     candidates.clear();
     SearchAbove(tables, request, theta, candidates);
@@ -498,7 +563,8 @@ StatusOr<std::vector<QueryMatch>> CandidateSearch::Query(const FingerprintTables
       break;
     }
   }
-  if (!complete && request.min_similarity > 0.0 && request.min_similarity < kThresholds[1]) {
+  if (!complete && na <= kMaxAntennas && request.min_similarity > 0.0 &&
+      request.min_similarity < thresholds[2]) {
     candidates.clear();
     SearchAbove(tables, request, request.min_similarity, candidates);
     complete = true;

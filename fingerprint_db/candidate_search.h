@@ -87,20 +87,29 @@ class CandidateSearch {
   // slot belongs to the current query, so nothing is cleared between queries.
   struct Accumulator {
     std::vector<uint32_t> stamp;
-    std::vector<uint64_t> dots;  // [doc * num_antennas + antenna]
+    // [doc * stride + antenna]: Σ q·c; with squares also [doc * stride + num_antennas + antenna]:
+    // Σ c² over the same tags.
+    std::vector<uint64_t> dots;
     std::vector<uint32_t> touched;
     uint32_t current = 0;
-    void Prepare(size_t num_docs, size_t num_antennas);
+    size_t stride = 0;
+    void Prepare(size_t num_docs, size_t slots_per_doc);
   };
   struct Candidate {
     double similarity;  // Computed like slam/ does; rescored by slam/ near the cut.
+    uint32_t doc;
+  };
+  struct Bounded {
+    double bound;  // Upper bound of the similarity (S_term: of the mean score).
+    uint32_t id;   // In the searched index.
     uint32_t doc;
   };
 
   // Accumulates Σ q·c per (doc, antenna) over the postings of `index` for each antenna's counts
   // of the query. Documents missing an antenna's tags are dropped as soon as that antenna is done.
   void Accumulate(const InvertedIndex& index, size_t num_docs,
-                  const std::vector<const slam::SparseCounts*>& query, Accumulator& acc);
+                  const std::vector<const slam::SparseCounts*>& query, Accumulator& acc,
+                  bool squares = false);
   // The unpruned search: every document sharing a tag on every antenna, scored.
   void SearchAll(const FingerprintTables& tables, const QueryRequest& request,
                  std::vector<Candidate>& out);
@@ -120,6 +129,7 @@ class CandidateSearch {
   std::vector<uint64_t> bounds_;              // Per robot: highest seq admitted.
   std::vector<uint32_t> window_;
   std::vector<slam::SparseCounts> prefix_;
+  std::vector<Bounded> bounded_;
   QueryStats stats_;
 };
 

@@ -107,12 +107,17 @@ uint32_t FingerprintTables::AddInquiry(uint32_t robot, uint64_t seq, double stam
   if (scratch_.size() < bound) scratch_.resize(bound);
   uint8_t* p = scratch_.data();
   ReserveGently(inquiry_norms_, fp.num_antennas());
-  if (max_inquiry_total_.size() < fp.num_antennas()) max_inquiry_total_.resize(fp.num_antennas());
+  if (max_inquiry_total_.size() < fp.num_antennas()) {
+    max_inquiry_total_.resize(fp.num_antennas());
+    max_inquiry_norm_.resize(fp.num_antennas());
+  }
   for (size_t a = 0; a < fp.num_antennas(); ++a) {
     const slam::SparseCounts& counts = fp.antennas[a];
     p = EncodeCounts(counts, p);
-    inquiry_norms_.push_back(CompactNorm(slam::SquaredNorm(counts)));
+    const double norm = slam::SquaredNorm(counts);
+    inquiry_norms_.push_back(CompactNorm(norm));
     max_inquiry_total_[a] = std::max(max_inquiry_total_[a], slam::Total(counts));
+    max_inquiry_norm_[a] = std::max(max_inquiry_norm_[a], norm);
   }
   const std::span<const uint8_t> encoded(scratch_.data(), static_cast<size_t>(p - scratch_.data()));
   PushBackGently(inquiries_,
@@ -296,32 +301,32 @@ uint64_t FingerprintTables::combined_total(uint32_t id, size_t antenna) const {
 
 namespace {
 
-// Skips to `antenna` in an arena entry of per-antenna counts and returns its dot product with a
-// dense weight array.
-uint64_t DotAt(const uint8_t* p, size_t antenna, const uint32_t* weights) {
-  for (size_t a = 0; a < antenna; ++a) {
+// Dot products of an arena entry's per-antenna counts with dense per-antenna weights.
+void DotsAt(const uint8_t* p, size_t num_antennas,
+            const std::vector<std::vector<uint32_t>>& weights, uint64_t* dots) {
+  for (size_t a = 0; a < num_antennas; ++a) {
+    const uint32_t* w = weights[a].data();
     const auto n = static_cast<size_t>(ReadVarint(p));
-    for (size_t i = 0; i < 2 * n; ++i) ReadVarint(p);
+    uint64_t dot = 0;
+    slam::TagIndex tag = 0;
+    for (size_t i = 0; i < n; ++i) {
+      tag += static_cast<slam::TagIndex>(ReadVarint(p));
+      dot += ReadVarint(p) * uint64_t{w[tag]};
+    }
+    dots[a] = dot;
   }
-  const auto n = static_cast<size_t>(ReadVarint(p));
-  uint64_t dot = 0;
-  slam::TagIndex tag = 0;
-  for (size_t i = 0; i < n; ++i) {
-    tag += static_cast<slam::TagIndex>(ReadVarint(p));
-    dot += ReadVarint(p) * uint64_t{weights[tag]};
-  }
-  return dot;
 }
 
 }  // namespace
 
-uint64_t FingerprintTables::InquiryDot(uint32_t id, size_t antenna, const uint32_t* weights) const {
-  return DotAt(inquiry_arena_.At(inquiries_[id].counts), antenna, weights);
+void FingerprintTables::InquiryDots(uint32_t id, const std::vector<std::vector<uint32_t>>& weights,
+                                    uint64_t* dots) const {
+  DotsAt(inquiry_arena_.At(inquiries_[id].counts), num_antennas_, weights, dots);
 }
 
-uint64_t FingerprintTables::CombinedDot(uint32_t id, size_t antenna,
-                                        const uint32_t* weights) const {
-  return DotAt(combined_arena_.At(combined_[id].data), antenna, weights);
+void FingerprintTables::CombinedDots(uint32_t id, const std::vector<std::vector<uint32_t>>& weights,
+                                     uint64_t* dots) const {
+  DotsAt(combined_arena_.At(combined_[id].data), num_antennas_, weights, dots);
 }
 
 void FingerprintTables::DecodeCombined(uint32_t id, slam::CombinedFingerprint& out) const {

@@ -137,10 +137,17 @@ class FingerprintTables {
   uint64_t max_inquiry_total(size_t antenna) const {
     return antenna < max_inquiry_total_.size() ? max_inquiry_total_[antenna] : 0;
   }
+  // The largest squared norm of any stored inquiry's counts on `antenna` (Cauchy-Schwarz bound).
+  double max_inquiry_squared_norm(size_t antenna) const {
+    return antenna < max_inquiry_norm_.size() ? max_inquiry_norm_[antenna] : 0.0;
+  }
   // Adds Σ_k counts^(k) · weights[tag^(k)] over one antenna of a stored fingerprint, straight
   // from the arena. Used to score candidates exactly against a dense query.
-  uint64_t InquiryDot(uint32_t id, size_t antenna, const uint32_t* weights) const;
-  uint64_t CombinedDot(uint32_t id, size_t antenna, const uint32_t* weights) const;
+  // The same for every antenna at once: dots[a] for a < num_antennas().
+  void InquiryDots(uint32_t id, const std::vector<std::vector<uint32_t>>& weights,
+                   uint64_t* dots) const;
+  void CombinedDots(uint32_t id, const std::vector<std::vector<uint32_t>>& weights,
+                    uint64_t* dots) const;
   // Decode into `out`, reusing its storage.
   void DecodeInquiry(uint32_t id, slam::Fingerprint& out) const;
   void DecodeCombined(uint32_t id, slam::CombinedFingerprint& out) const;
@@ -206,6 +213,7 @@ class FingerprintTables {
   std::vector<uint32_t> combined_norms_;
   std::vector<uint32_t> combined_totals_;    // Compact like the norms.
   std::vector<uint64_t> max_inquiry_total_;  // Per antenna.
+  std::vector<double> max_inquiry_norm_;     // Per antenna, squared.
   ByteArena combined_arena_;
   InvertedIndex inquiry_index_;
   InvertedIndex combined_index_;
