@@ -7,6 +7,11 @@ if(NOT TARGET tagfleet_method AND EXISTS ${PROJECT_SOURCE_DIR}/tools/method/CMak
   add_subdirectory(${PROJECT_SOURCE_DIR}/tools/method ${CMAKE_BINARY_DIR}/tools/method)
 endif()
 
+# The tag-mapping pass (tools/tagmap) writes DATA/tags_estimated.csv at shutdown, if present.
+if(NOT TARGET tagfleet_tagmap_tools AND EXISTS ${PROJECT_SOURCE_DIR}/tools/tagmap/CMakeLists.txt)
+  add_subdirectory(${PROJECT_SOURCE_DIR}/tools/tagmap ${CMAKE_BINARY_DIR}/tools/tagmap)
+endif()
+
 # --- mapper (docs/mapper.md) ---
 set(_mapper ${CMAKE_CURRENT_SOURCE_DIR}/mapper)
 file(GLOB _mapper_srcs CONFIGURE_DEPENDS ${_mapper}/*.cc)
@@ -17,6 +22,11 @@ target_include_directories(tagfleet_mapper PUBLIC ${PROJECT_SOURCE_DIR} ${PROJEC
 target_link_libraries(tagfleet_mapper PUBLIC tagfleet_transport tagfleet_fingerprint_db
   tagfleet_slam tagfleet_io tagfleet_method CLI11::CLI11 nlohmann_json::nlohmann_json
   spdlog::spdlog Threads::Threads)
+
+if(TARGET tagfleet_tagmap_tools)
+  target_link_libraries(tagfleet_mapper PUBLIC tagfleet_tagmap_tools)
+  target_compile_definitions(tagfleet_mapper PRIVATE TAGFLEET_MAPPER_TAGS=1)
+endif()
 
 add_executable(tagfleet-mapper ${_mapper}/main.cc)
 target_link_libraries(tagfleet-mapper PRIVATE tagfleet_mapper)
@@ -50,6 +60,11 @@ if(TARGET mapper_kill_test)
   add_dependencies(mapper_kill_test tagfleet-mapper)
 endif()
 
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/inventory/CMakeLists.txt)
+  add_subdirectory(inventory)
+endif()
+
+# --- inventory (docs/inventory.md): its own CMakeLists.txt ---
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/inventory/CMakeLists.txt)
   add_subdirectory(inventory)
 endif()

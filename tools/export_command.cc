@@ -15,6 +15,7 @@ namespace {
 struct ExportOptions {
   std::string data;
   std::string out;
+  std::string tags_out;
   double max_seconds = 0.0;
 };
 
@@ -44,6 +45,12 @@ int RunExport(const ExportOptions& o) {
     std::fprintf(stderr, "export: writing %s: %s\n", o.out.c_str(), s.ToString().c_str());
     return 1;
   }
+  if (!o.tags_out.empty()) {
+    if (const Status s = (*core)->WriteTagsCsv(o.tags_out); !s.ok()) {
+      std::fprintf(stderr, "export: writing %s: %s\n", o.tags_out.c_str(), s.ToString().c_str());
+      return 1;
+    }
+  }
   const mapper::CoreStats stats = (*core)->Stats();
   std::printf(
       "exported %zu robots, %zu nodes, %zu loop closures, %zu frames (chi2 %.6g -> %.6g, %d "
@@ -63,6 +70,9 @@ const CommandRegistration kReg("export", [](CLI::App& app) {
   auto opts = std::make_shared<ExportOptions>();
   app.add_option("--data", opts->data, "The mapper's data directory")->required();
   app.add_option("--out", opts->out, "CSV file to write")->required();
+  app.add_option("--tags-out", opts->tags_out,
+                 "Also map the tags along the result and write tags_estimated.csv here (needs a "
+                 "calibration with a detection model)");
   app.add_option("--max-seconds", opts->max_seconds,
                  "Wall-clock budget of the final optimisation (0: none)")
       ->check(CLI::NonNegativeNumber);

@@ -12,6 +12,9 @@
 #include "io/pose_csv.h"
 #include "tools/method/evaluation.h"
 #include "transport/rate_limited_log.h"
+#ifdef TAGFLEET_MAPPER_TAGS
+#include "tools/tagmap/tag_mapping_run.h"
+#endif
 
 namespace tagfleet::mapper {
 namespace {
@@ -244,6 +247,11 @@ CoreStats MapperCore::Stats() const {
   return s;
 }
 
+std::vector<std::string> MapperCore::Robots() const {
+  std::lock_guard<std::mutex> lock(pipeline_mu_);
+  return pipeline_->robots();
+}
+
 slam::PipelineStats MapperCore::PipelineStats() const {
   std::lock_guard<std::mutex> lock(pipeline_mu_);
   return pipeline_->stats();
@@ -377,6 +385,42 @@ Status MapperCore::WriteEstimatedCsv(const std::filesystem::path& path) const {
     }
   }
   return io::WritePoseCsvFile(path, std::move(poses));
+}
+
+Status MapperCore::WriteTagsCsv(const std::filesystem::path& path) const {
+#ifdef TAGFLEET_MAPPER_TAGS
+  const slam::DetectionModel& model = setup_.calibration.detection_model;
+  if (model.empty())
+    return FailedPreconditionError(
+        "the calibration has no detection model (calibrate with tags.csv) for tag mapping");
+  io::Dataset data;
+  data.antenna_names = setup_.config.antennas;
+  data.tags = store_->Tags();
+  std::map<std::string, slam::Trajectory> trajectories;
+  {
+    std::lock_guard<std::mutex> lock(pipeline_mu_);
+    for (const std::string& robot : pipeline_->robots()) {
+      slam::Trajectory t;
+      for (const slam::StampedPose& p : pipeline_->Estimates(robot)) {
+        if (!t.stamps_s.empty() && p.stamp_s <= t.stamps_s.back()) continue;
+        t.stamps_s.push_back(p.stamp_s);
+        t.poses.push_back(p.pose);
+      }
+      if (t.empty()) continue;
+      // Dataset::Robots() orders robots by their odometry; one sample each is enough here.
+      data.odometry.push_back({robot, t.stamps_s.front(), t.poses.front()});
+      trajectories.emplace(robot, std::move(t));
+    }
+  }
+  for (const auto& [robot, t] : trajectories)
+    store_->VisitInquiries(robot, [&](uint64_t, const slam::Inquiry& q) { data.inquiries.push_back(q); });
+  StatusOr<std::vector<tools::TagRow>> rows = tools::MapTags(data, trajectories, model);
+  if (!rows.ok()) return rows.status();
+  return tools::WriteTagsCsv(path, *rows);
+#else
+  (void)path;
+  return FailedPreconditionError("this build has no tag mapping (tools/tagmap)");
+#endif
 }
 
 }  // namespace tagfleet::mapper

@@ -107,6 +107,7 @@ class MapperCore {
   uint64_t change_counter() const { return change_counter_.load(std::memory_order_acquire); }
   uint64_t graph_version() const { return graph_version_.load(std::memory_order_acquire); }
   CoreStats Stats() const;
+  std::vector<std::string> Robots() const;  // Registered in the pipeline, in id order.
   slam::PipelineStats PipelineStats() const;
 
   // A background round: copy under the lock, solve outside, write back.
@@ -132,6 +133,12 @@ class MapperCore {
                                                      std::span<const std::string> only = {}) const;
   // Every robot's nodes (robot,t,x,y,theta; map frame of its component), atomically.
   [[nodiscard]] Status WriteEstimatedCsv(const std::filesystem::path& path) const;
+
+  // Tag positions along the current trajectories (the second mapping pass, tools/tagmap) with the
+  // calibration's detection model, atomically (epc,x,y,cov_xx,cov_xy,cov_yy,n_reads,last_seen,
+  // robot,modes). FailedPrecondition if the calibration has no detection model or this build has
+  // no tag mapping.
+  [[nodiscard]] Status WriteTagsCsv(const std::filesystem::path& path) const;
 
   // Syncs and closes the store. Later calls that write fail.
   [[nodiscard]] Status Close();

@@ -176,6 +176,14 @@ Status MapperService::Stop(bool final_outputs) {
     } else {
       spdlog::info("mapper: wrote {}", core_->setup().estimated_csv().string());
     }
+    const auto tags_path = core_->setup().dir / kTagsEstimatedFile;
+    if (const Status tags = core_->WriteTagsCsv(tags_path); tags.ok()) {
+      spdlog::info("mapper: wrote {}", tags_path.string());
+    } else if (tags.code() == StatusCode::kFailedPrecondition) {
+      spdlog::info("mapper: no {}: {}", kTagsEstimatedFile, tags.message());
+    } else {
+      spdlog::error("mapper: writing {}: {}", tags_path.string(), tags.ToString());
+    }
   }
   const Status closed = core_->Close();
   if (!closed.ok() && result.ok()) result = closed;
@@ -218,16 +226,27 @@ void MapperService::PublishPendingAcks() {
 
 void MapperService::PublishTrajectories(bool with_nodes, std::span<const std::string> only) {
   if (!with_nodes && only.empty()) return;
-  std::vector<transport::TrajectoryMsg> msgs =
-      core_->Trajectories(with_nodes, options_.publish_own_frames, only);
-  std::lock_guard<std::mutex> lock(trajectory_mu_);
-  for (const transport::TrajectoryMsg& m : msgs) {
-    const Status s = trajectory_pub_->Write(m);
-    if (!s.ok()) {
-      spdlog::warn("mapper: trajectory of {}: {}", m.robot, s.ToString());
-      continue;
+  auto publish = [&](const std::vector<transport::TrajectoryMsg>& msgs) {
+    for (const transport::TrajectoryMsg& m : msgs) {
+      // Per sample, so that the ingest thread's latest poses slip in between a round's full
+      // trajectories.
+      std::lock_guard<std::mutex> lock(trajectory_mu_);
+      const Status s = trajectory_pub_->Write(m);
+      if (!s.ok()) {
+        spdlog::warn("mapper: trajectory of {}: {}", m.robot, s.ToString());
+        continue;
+      }
+      trajectories_published_.fetch_add(1, std::memory_order_relaxed);
     }
-    trajectories_published_.fetch_add(1, std::memory_order_relaxed);
+  };
+  if (!with_nodes) {
+    publish(core_->Trajectories(false, options_.publish_own_frames, only));
+    return;
+  }
+  // Full trajectories robot by robot: the core's lock is held for one robot's nodes at a time.
+  for (const std::string& robot : core_->Robots()) {
+    publish(core_->Trajectories(true, options_.publish_own_frames,
+                                std::span<const std::string>(&robot, 1)));
   }
 }
 

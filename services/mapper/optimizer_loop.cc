@@ -1,6 +1,8 @@
 #include "services/mapper/optimizer_loop.h"
 
 #include <spdlog/spdlog.h>
+#include <sys/resource.h>
+#include <unistd.h>
 
 namespace tagfleet::mapper {
 
@@ -56,6 +58,9 @@ bool OptimizerLoop::RunRound() {
 }
 
 void OptimizerLoop::Loop() {
+  // Solving uses what CPU is left over: ingest, acks and latest poses come first. Linux applies
+  // nice values per thread.
+  if (options_.nice > 0) (void)setpriority(PRIO_PROCESS, static_cast<id_t>(gettid()), options_.nice);
   uint64_t solved_counter = 0;
   while (true) {
     {

@@ -17,6 +17,7 @@ struct OptimizerLoopOptions {
   std::chrono::milliseconds period{200};  // From the end of one round to the start of the next.
   double budget_s = 0.5;                  // Ceres wall-clock budget of one round.
   int max_iterations = 20;
+  int nice = 10;  // Scheduling priority of the optimiser thread below the ingest thread.
 };
 
 struct OptimizerLoopStats {
