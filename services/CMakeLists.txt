@@ -60,10 +60,6 @@ if(TARGET mapper_kill_test)
   add_dependencies(mapper_kill_test tagfleet-mapper)
 endif()
 
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/inventory/CMakeLists.txt)
-  add_subdirectory(inventory)
-endif()
-
 # --- inventory (docs/inventory.md): its own CMakeLists.txt ---
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/inventory/CMakeLists.txt)
   add_subdirectory(inventory)
