@@ -24,7 +24,7 @@
 namespace tagfleet {
 namespace {
 
-constexpr slam::InitMethod kInit = slam::InitMethod::kOrientationFirst;
+constexpr slam::InitMethod kInit = slam::kDefaultInitMethod;
 
 double Seconds(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();

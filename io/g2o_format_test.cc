@@ -8,6 +8,8 @@
 #include <random>
 
 #include "slam/graph/edge_error.h"
+#include "slam/graph/initialization.h"
+#include "slam/graph/optimizer.h"
 
 namespace tagfleet::io {
 namespace {
@@ -221,6 +223,25 @@ TEST(G2oFormatTest, Chi2OfPublicBenchmarksMatchesG2o) {
     const StatusOr<PoseGraphFile> f = ReadPoseGraphFile(dir / name);
     ASSERT_TRUE(f.ok()) << f.status().message();
     EXPECT_NEAR(slam::TotalChi2(f->graph), expected, 5e-9 * expected) << name;
+  }
+}
+
+// From the default start, one optimisation reaches g2o's best χ² (REFERENCE.md) to 0.1 % on every
+// public benchmark, including MIT and city10000 where plain LM from the file's vertices stalls.
+TEST(G2oFormatTest, DefaultStartReachesReferenceChi2OnPublicBenchmarks) {
+  const std::filesystem::path dir = "/work/shared/datasets/posegraph";
+  if (!std::filesystem::is_directory(dir)) GTEST_SKIP() << dir << " not present";
+  const std::pair<const char*, double> reference[] = {
+      {"intel.g2o", 45.0047}, {"input_M3500_g2o.g2o", 137.913}, {"city10000.g2o", 511.985},
+      {"MIT.g2o", 41.1633},   {"CSAIL.g2o", 40.5551},
+  };
+  for (const auto& [name, chi2] : reference) {
+    StatusOr<PoseGraphFile> f = ReadPoseGraphFile(dir / name);
+    ASSERT_TRUE(f.ok()) << f.status().message();
+    ASSERT_TRUE(slam::Initialize(f->graph, slam::kDefaultInitMethod).ok());
+    const StatusOr<slam::OptimizerSummary> s = slam::Optimize(f->graph, slam::OptimizerOptions{});
+    ASSERT_TRUE(s.ok() && s->usable) << name;
+    EXPECT_LT(std::abs(s->final_chi2 - chi2), 1e-3 * chi2) << name << ": " << s->final_chi2;
   }
 }
 

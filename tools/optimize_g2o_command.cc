@@ -21,7 +21,7 @@ namespace {
 struct OptimizeG2oOptions {
   std::string input;
   std::string output;
-  std::string init = "orientation-first";
+  std::string init = slam::InitMethodName(slam::kDefaultInitMethod);
   bool json = false;
   int max_iterations = 100;
   double max_seconds = 0.0;

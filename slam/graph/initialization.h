@@ -18,6 +18,10 @@ enum class InitMethod {
   kOrientationFirst,  // Headings by linear least squares, then positions by linear least squares.
 };
 
+// The start the CLI and the benchmarks use: it ignores the graph's estimates and reaches every
+// public benchmark's reference χ² in the fewest steps (docs/pose-graph.md).
+inline constexpr InitMethod kDefaultInitMethod = InitMethod::kOrientationFirst;
+
 // "as-given", "odometry", "spanning-tree", "orientation-first".
 const char* InitMethodName(InitMethod method);
 std::optional<InitMethod> ParseInitMethod(std::string_view name);
