@@ -1,0 +1,272 @@
+// `tagfleet query where|near|box`: asks the inventory service (docs/inventory.md).
+#ifdef TAGFLEET_HAVE_INVENTORY
+#include <fmt/format.h>
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "services/inventory/inventory_client.h"
+#include "services/inventory/query_engine.h"
+#include "tools/command_registry.h"
+#include "tools/json_output.h"
+#include "transport/participant.h"
+
+namespace tagfleet::tools {
+namespace {
+
+using inventory::QueryKindName;
+using inventory::Radius95M;
+using inventory::ReplyStatusName;
+using transport::InventoryReplyMsg;
+using transport::InventoryRequestMsg;
+using transport::QueryKind;
+using transport::ReplyStatus;
+using transport::TagMapEntryMsg;
+
+// Exit codes beyond the CLI's 0/1/2, so that scripts can tell an absent tag from a failure.
+constexpr int kExitNotSeen = 3;
+
+struct QueryOptions {
+  std::string epc;
+  double x_m = 0.0, y_m = 0.0, radius_m = 0.0;
+  double x0_m = 0.0, y0_m = 0.0, x1_m = 0.0, y1_m = 0.0;
+  uint32_t limit = inventory::QueryLimits{}.default_limit;
+  double timeout_s = 5.0;
+  std::string partition;
+  std::string client_id;
+  int domain = -1;
+  bool json = false;
+};
+
+nlohmann::json QueryJson(const InventoryRequestMsg& r, const QueryOptions& o) {
+  nlohmann::json q = {{"kind", QueryKindName(r.kind)}};
+  switch (r.kind) {
+    case QueryKind::kWhere:
+      q["epc"] = o.epc;
+      break;
+    case QueryKind::kNear:
+      q["x_m"] = r.x_m;
+      q["y_m"] = r.y_m;
+      q["radius_m"] = r.radius_m;
+      q["limit"] = r.limit;
+      break;
+    case QueryKind::kBox:
+      q["x0_m"] = r.x0_m;
+      q["y0_m"] = r.y0_m;
+      q["x1_m"] = r.x1_m;
+      q["y1_m"] = r.y1_m;
+      q["limit"] = r.limit;
+      break;
+  }
+  return q;
+}
+
+// Where the distance of a result is measured from: the centre (near) or the box centre (box).
+bool Origin(const InventoryRequestMsg& r, double* x, double* y) {
+  if (r.kind == QueryKind::kNear) {
+    *x = r.x_m;
+    *y = r.y_m;
+    return true;
+  }
+  if (r.kind == QueryKind::kBox) {
+    *x = 0.5 * (r.x0_m + r.x1_m);
+    *y = 0.5 * (r.y0_m + r.y1_m);
+    return true;
+  }
+  return false;
+}
+
+nlohmann::json ResultJson(const TagMapEntryMsg& e, const InventoryRequestMsg& r) {
+  nlohmann::json j = {{"epc", e.epc.ToString()},
+                      {"x_m", e.x_m},
+                      {"y_m", e.y_m},
+                      {"cov_xx_m2", e.cov_xx_m2},
+                      {"cov_xy_m2", e.cov_xy_m2},
+                      {"cov_yy_m2", e.cov_yy_m2},
+                      {"radius95_m", Radius95M(e)},
+                      {"n_reads", e.n_reads},
+                      {"last_seen_s", e.last_seen_s},
+                      {"last_robot", e.last_robot},
+                      {"map_version", e.map_version}};
+  double ox = 0.0, oy = 0.0;
+  if (Origin(r, &ox, &oy)) j["distance_m"] = std::hypot(e.x_m - ox, e.y_m - oy);
+  return j;
+}
+
+void PrintWhere(const TagMapEntryMsg& e, uint64_t map_version) {
+  fmt::print("tag {}\n", e.epc.ToString());
+  fmt::print("  position     x {:.3f} m, y {:.3f} m\n", e.x_m, e.y_m);
+  fmt::print(
+      "  uncertainty  95 % within {:.3f} m (cov_xx {:.4g}, cov_xy {:.4g}, cov_yy {:.4g} m²)\n",
+      Radius95M(e), e.cov_xx_m2, e.cov_xy_m2, e.cov_yy_m2);
+  fmt::print("  reads        {}\n", e.n_reads);
+  fmt::print("  last seen    {:.3f} s by robot {}\n", e.last_seen_s, e.last_robot);
+  fmt::print("  map version  {}\n", map_version);
+}
+
+void PrintTable(const InventoryReplyMsg& reply, const InventoryRequestMsg& r) {
+  const size_t n = reply.results.size();
+  if (r.kind == QueryKind::kNear) {
+    fmt::print("{} tag{} within {:g} m of ({:g}, {:g}), nearest first (map version {})\n", n,
+               n == 1 ? "" : "s", r.radius_m, r.x_m, r.y_m, reply.map_version);
+  } else {
+    fmt::print(
+        "{} tag{} in [{:g}, {:g}] x [{:g}, {:g}], nearest its centre first (map version {})\n", n,
+        n == 1 ? "" : "s", r.x0_m, r.x1_m, r.y0_m, r.y1_m, reply.map_version);
+  }
+  if (!reply.message.empty()) fmt::print("{}\n", reply.message);
+  if (n == 0) return;
+  fmt::print("{:<24}  {:>10}  {:>10}  {:>8}  {:>7}  {:>6}  {:>12}  {}\n", "epc", "x_m", "y_m",
+             "dist_m", "r95_m", "reads", "last_seen_s", "robot");
+  double ox = 0.0, oy = 0.0;
+  Origin(r, &ox, &oy);
+  for (const TagMapEntryMsg& e : reply.results) {
+    fmt::print("{:<24}  {:>10.3f}  {:>10.3f}  {:>8.3f}  {:>7.3f}  {:>6}  {:>12.3f}  {}\n",
+               e.epc.ToString(), e.x_m, e.y_m, std::hypot(e.x_m - ox, e.y_m - oy), Radius95M(e),
+               e.n_reads, e.last_seen_s, e.last_robot);
+  }
+}
+
+// Prints a failure (JSON on stdout with --json, the message on stderr either way).
+int Fail(const QueryOptions& o, const nlohmann::json& query, const char* status,
+         const std::string& message, int exit_code) {
+  if (o.json) {
+    PrintJson({{"query", query},
+               {"status", status},
+               {"message", message},
+               {"results", nlohmann::json::array()}});
+  }
+  std::fprintf(stderr, "query: %s\n", message.c_str());
+  return exit_code;
+}
+
+int Run(QueryKind kind, const QueryOptions& o) {
+  InventoryRequestMsg request;
+  request.kind = kind;
+  request.x_m = o.x_m;
+  request.y_m = o.y_m;
+  request.radius_m = o.radius_m;
+  request.x0_m = o.x0_m;
+  request.y0_m = o.y0_m;
+  request.x1_m = o.x1_m;
+  request.y1_m = o.y1_m;
+  request.limit = kind == QueryKind::kWhere ? 1 : o.limit;
+  const nlohmann::json query = QueryJson(request, o);
+  if (kind == QueryKind::kWhere) {
+    StatusOr<slam::Epc> epc = inventory::ParseEpcText(o.epc);
+    if (!epc.ok()) return Fail(o, query, "invalid_argument", epc.status().message(), 1);
+    request.epc = *epc;
+  }
+  // The transport drops what breaks its own rules without an answer, so those are caught here;
+  // the service checks its configured limits (radius, area) itself.
+  if (const Status valid = inventory::ValidateRequest(request, inventory::TransportQueryLimits());
+      !valid.ok()) {
+    return Fail(o, query, "invalid_argument", valid.message(), 1);
+  }
+
+  StatusOr<transport::Participant> participant = transport::Participant::Create(
+      o.domain >= 0 ? static_cast<dds_domainid_t>(o.domain) : DDS_DOMAIN_DEFAULT);
+  if (!participant.ok()) return Fail(o, query, "internal", participant.status().ToString(), 1);
+  inventory::InventoryClientOptions client_options;
+  client_options.client_id = o.client_id;
+  client_options.partition = o.partition;
+  StatusOr<inventory::InventoryClient> client =
+      inventory::InventoryClient::Create(*participant, client_options);
+  if (!client.ok()) {
+    return Fail(o, query, "invalid_argument", client.status().message(), 2);
+  }
+  const auto timeout =
+      std::chrono::milliseconds(static_cast<int64_t>(std::llround(o.timeout_s * 1000.0)));
+  StatusOr<InventoryReplyMsg> reply = client->Query(request, timeout);
+  if (!reply.ok()) return Fail(o, query, "unavailable", reply.status().message(), 1);
+
+  if (reply->status != ReplyStatus::kOk) {
+    const bool not_seen = reply->status == ReplyStatus::kNotFound;
+    if (o.json) {
+      PrintJson({{"query", query},
+                 {"status", ReplyStatusName(reply->status)},
+                 {"message", reply->message},
+                 {"map_version", reply->map_version},
+                 {"results", nlohmann::json::array()}});
+    } else if (not_seen) {
+      fmt::print("tag {}: not seen\n", request.epc.ToString());
+    }
+    if (!not_seen) std::fprintf(stderr, "query: %s\n", reply->message.c_str());
+    return not_seen ? kExitNotSeen : 1;
+  }
+  if (o.json) {
+    nlohmann::json results = nlohmann::json::array();
+    for (const TagMapEntryMsg& e : reply->results) results.push_back(ResultJson(e, request));
+    PrintJson({{"query", query},
+               {"status", "ok"},
+               {"message", reply->message},
+               {"map_version", reply->map_version},
+               {"count", reply->results.size()},
+               {"results", results}});
+  } else if (kind == QueryKind::kWhere) {
+    if (!reply->results.empty()) PrintWhere(reply->results.front(), reply->map_version);
+  } else {
+    PrintTable(*reply, request);
+  }
+  return 0;
+}
+
+std::function<int()> Setup(CLI::App& app) {
+  app.description(
+      "Ask the inventory service: where is a tag, which tags are near a point, which are in a "
+      "box. Results carry the position covariance and the 95 % radius sqrt(5.991 λmax).\n"
+      "Exit status: 0 answered, 1 invalid query, service error or no answer within "
+      "--timeout-s, 2 bad usage, 3 tag not seen.");
+  auto opts = std::make_shared<QueryOptions>();
+  auto kind = std::make_shared<QueryKind>(QueryKind::kWhere);
+  app.require_subcommand(1);
+  // Options may come before or after the query kind.
+  app.fallthrough();
+  app.add_flag("--json", opts->json, "One JSON document on stdout");
+  app.add_option("--limit", opts->limit,
+                 "near/box: at most this many results, nearest first (1..10000)")
+      ->capture_default_str();
+  app.add_option("--timeout-s", opts->timeout_s,
+                 "Give up when no service answered within this long, s")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 3600.0));
+  app.add_option("--partition", opts->partition,
+                 "DDS partition of the service's requests and replies (its --query-partition)");
+  app.add_option("--domain", opts->domain, "DDS domain id (default: Cyclone's default domain)")
+      ->check(CLI::Range(0, 230));
+  app.add_option("--client-id", opts->client_id,
+                 "Client id (default: <host>-<pid>-<random>; must be unique)");
+
+  CLI::App* where = app.add_subcommand("where",
+                                       "Where is tag EPC: position, uncertainty, "
+                                       "reads, last seen and by which robot");
+  where->add_option("EPC", opts->epc, "24 hexadecimal digits")->required();
+  where->callback([kind] { *kind = QueryKind::kWhere; });
+
+  CLI::App* near = app.add_subcommand("near", "Tags within R m of (X, Y), nearest first");
+  near->add_option("X", opts->x_m, "m")->required();
+  near->add_option("Y", opts->y_m, "m")->required();
+  near->add_option("R", opts->radius_m, "radius, m (0..1000 by default)")->required();
+  near->callback([kind] { *kind = QueryKind::kNear; });
+
+  CLI::App* box = app.add_subcommand(
+      "box", "Tags in [X0, X1] x [Y0, Y1], nearest the box centre first (area up to 1e6 m²)");
+  box->add_option("X0", opts->x0_m, "m")->required();
+  box->add_option("Y0", opts->y0_m, "m")->required();
+  box->add_option("X1", opts->x1_m, "m")->required();
+  box->add_option("Y1", opts->y1_m, "m")->required();
+  box->callback([kind] { *kind = QueryKind::kBox; });
+
+  return [opts, kind] { return Run(*kind, *opts); };
+}
+
+const CommandRegistration kReg("query", Setup);
+
+}  // namespace
+}  // namespace tagfleet::tools
+#endif  // TAGFLEET_HAVE_INVENTORY
