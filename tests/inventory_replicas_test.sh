@@ -14,9 +14,12 @@ PIDS=()
 cleanup() {
   for pid in "${PIDS[@]}"; do kill "$pid" 2>/dev/null || true; done
   for pid in "${PIDS[@]}"; do wait "$pid" 2>/dev/null || true; done
-  [ -n "${KEEP_WORK:-}" ] || rm -rf "$WORK"
+  [ -n "${KEEP_WORK:-}" ] || rm -rf "$WORK"  # KEEP_WORK=1 keeps the files for a look
 }
 trap cleanup EXIT
+# A signal (or a closed output pipe) ends the script through exit, so the EXIT trap stops the
+# children too.
+trap 'exit 1' INT TERM HUP PIPE
 
 fail() {
   echo "FAIL: $*" >&2
