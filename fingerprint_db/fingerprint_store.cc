@@ -393,6 +393,7 @@ Status FingerprintStore::FlushLocked(bool rotate_after, uint64_t* new_segment,
     if (cut) {
       cut->extent = ExtentOf(tables_);
       cut->num_antennas = static_cast<uint32_t>(tables_.num_antennas());
+      cut->postings = PostingCutOf(tables_);
     }
   }
   Status s = Status::Ok();
@@ -524,7 +525,7 @@ Status FingerprintStore::WriteSnapshotFile(const std::string& path, uint64_t num
   if (!file.ok()) return file.status();
   RecordFileWriter& w = *file;
   std::string payload;
-  EncodeSnapshotBegin(number, cut.num_antennas, &payload);
+  EncodeSnapshotBegin(number, cut.num_antennas, /*postings_included=*/true, &payload);
   TAGFLEET_RETURN_IF_ERROR(w.AppendRecord(payload));
   // The tables only grow, so the first `cut` entries of each stay as they were at the cut while
   // writers append behind them; encoding takes the lock per chunk so puts wait at most one chunk.
@@ -550,6 +551,22 @@ Status FingerprintStore::WriteSnapshotFile(const std::string& path, uint64_t num
   TAGFLEET_RETURN_IF_ERROR(chunks(cut.extent.inquiries, EncodeInquiryChunk));
   TAGFLEET_RETURN_IF_ERROR(chunks(cut.extent.odometry, EncodeOdometryChunk));
   TAGFLEET_RETURN_IF_ERROR(chunks(cut.extent.combined, EncodeCombinedChunk));
+  for (uint32_t index = 0; index < 2; ++index) {
+    const auto& per_antenna = cut.postings.lists[index];
+    for (size_t a = 0; a < per_antenna.size(); ++a) {
+      // The list tables may run past the dictionary (they grow ahead); those lists are empty.
+      const auto tags =
+          static_cast<slam::TagIndex>(std::min<uint64_t>(per_antenna[a].size(), cut.extent.tags));
+      for (slam::TagIndex begin = 0; begin < tags; begin += kSnapshotChunkLists) {
+        const slam::TagIndex end = std::min<slam::TagIndex>(tags, begin + kSnapshotChunkLists);
+        {
+          std::lock_guard<std::mutex> lock(mu_);
+          EncodePostingChunk(tables_, index, a, begin, end, per_antenna[a], &payload);
+        }
+        TAGFLEET_RETURN_IF_ERROR(w.AppendRecord(payload));
+      }
+    }
+  }
   EncodeSnapshotEnd(cut.extent, &payload);
   TAGFLEET_RETURN_IF_ERROR(w.AppendRecord(payload));
   TAGFLEET_RETURN_IF_ERROR(w.Sync());

@@ -191,6 +191,7 @@ class FingerprintStore {
   struct SnapshotCut {
     SnapshotExtent extent;
     uint32_t num_antennas = 0;
+    PostingCut postings;
   };
   Status FlushLocked(bool rotate_after, uint64_t* new_segment,
                      std::vector<RobotWatermark>* advanced, SnapshotCut* cut);

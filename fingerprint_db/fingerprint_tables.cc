@@ -123,7 +123,7 @@ uint32_t FingerprintTables::AddInquiry(uint32_t robot, uint64_t seq, double stam
   PushBackGently(inquiries_,
                  InquiryEntry{seq, stamp_s, inquiry_arena_.Append(encoded), robot, kNoId});
   InsertSorted(r.inquiries, id, [this](uint32_t i) { return inquiries_[i].seq; });
-  for (size_t a = 0; a < fp.num_antennas(); ++a) {
+  for (size_t a = 0; a < fp.num_antennas() && !snapshot_postings_; ++a) {
     if (bulk_) {
       inquiry_index_.CountAntenna(id, a, fp.antennas[a]);
     } else {
@@ -166,13 +166,42 @@ bool FingerprintTables::BulkHasMessage(uint32_t robot, uint64_t seq) const {
          (!above_odometry && FindOdometry(robot, seq));
 }
 
+Status FingerprintTables::LoadPostings(uint32_t index, size_t antenna, slam::TagIndex tag,
+                                       std::string_view bytes, uint32_t postings,
+                                       uint32_t last_doc) {
+  if (!bulk_ || !snapshot_postings_) return InvalidArgumentError("posting lists out of place");
+  if (postings == 0 && bytes.empty()) return Status::Ok();  // Nothing to install.
+  if (index > 1 || antenna >= num_antennas_ || tag >= tags_.size()) {
+    return InvalidArgumentError("posting list for index " + std::to_string(index) + ", antenna " +
+                                std::to_string(antenna) + ", tag " + std::to_string(tag) +
+                                ", which do not exist");
+  }
+  const size_t docs = index == 0 ? inquiries_.size() : combined_.size();
+  // Each posting is at least two bytes; the lists' own content is covered by the record CRC.
+  if ((postings > 0 && last_doc >= docs) || bytes.size() < 2 * size_t{postings} ||
+      bytes.size() > 20 * size_t{postings}) {
+    return InvalidArgumentError("posting list inconsistent with the snapshot's documents");
+  }
+  (index == 0 ? inquiry_index_ : combined_index_).LoadList(antenna, tag, bytes, postings, last_doc);
+  return Status::Ok();
+}
+
+void FingerprintTables::EndSnapshotPostings() {
+  snapshot_postings_ = false;
+  indexed_inquiries_ = static_cast<uint32_t>(inquiries_.size());
+  indexed_combined_ = static_cast<uint32_t>(combined_.size());
+}
+
 void FingerprintTables::BeginBulkLoad() {
   assert(inquiries_.empty() && combined_.empty() && odometry_.empty());
   bulk_ = true;
+  indexed_inquiries_ = 0;
+  indexed_combined_ = 0;
 }
 
 Status FingerprintTables::FinishBulkLoad() {
   bulk_ = false;
+  snapshot_postings_ = false;
   for (Robot& r : robots_) {
     // Both lists are sorted by seq: merge them into the seq set in increasing order.
     size_t i = 0, o = 0;
@@ -194,12 +223,12 @@ Status FingerprintTables::FinishBulkLoad() {
   // (antenna, tag) that occurs, so no thread resizes a list table.
   auto fill = [this](size_t antenna, size_t* inquiry_postings, size_t* combined_postings) {
     slam::SparseCounts counts;
-    for (uint32_t id = 0; id < inquiries_.size(); ++id) {
+    for (uint32_t id = indexed_inquiries_; id < inquiries_.size(); ++id) {
       const uint8_t* p = inquiry_arena_.At(inquiries_[id].counts);
       for (size_t a = 0; a <= antenna; ++a) DecodeCounts(p, counts);
       *inquiry_postings += inquiry_index_.AddAntennaBulk(id, antenna, counts);
     }
-    for (uint32_t id = 0; id < combined_.size(); ++id) {
+    for (uint32_t id = indexed_combined_; id < combined_.size(); ++id) {
       const uint8_t* p = combined_arena_.At(combined_[id].data);
       for (size_t a = 0; a <= antenna; ++a) DecodeCounts(p, counts);
       *combined_postings += combined_index_.AddAntennaBulk(id, antenna, counts);
@@ -220,6 +249,9 @@ Status FingerprintTables::FinishBulkLoad() {
 }
 
 std::optional<uint32_t> FingerprintTables::FindCombined(uint32_t robot, uint64_t newest_seq) const {
+  // Combined fingerprints mostly come in seq order: above the last one, no search.
+  const std::vector<uint32_t>& ids = robots_[robot].combined;
+  if (ids.empty() || combined_[ids.back()].newest_seq < newest_seq) return std::nullopt;
   return FindSorted(robots_[robot].combined, newest_seq,
                     [this](uint32_t i) { return combined_[i].newest_seq; });
 }
@@ -254,7 +286,7 @@ uint32_t FingerprintTables::AddCombined(uint32_t robot, const slam::CombinedFing
                                combined_arena_.Append(encoded), robot, c.n, window.back()});
   inquiries_[window.back()].newest_of_combined = id;
   InsertSorted(robots_[robot].combined, id, [this](uint32_t i) { return combined_[i].newest_seq; });
-  for (size_t a = 0; a < c.num_antennas(); ++a) {
+  for (size_t a = 0; a < c.num_antennas() && !snapshot_postings_; ++a) {
     if (bulk_) {
       combined_index_.CountAntenna(id, a, c.antennas[a].sums);
     } else {

@@ -103,6 +103,13 @@ class FingerprintTables {
   void BeginBulkLoad();
   // InvalidArgument if a robot has an inquiry and an odometry sample with the same seq.
   [[nodiscard]] Status FinishBulkLoad();
+  // During a bulk load, when a snapshot brings its posting lists: entries added until
+  // EndSnapshotPostings are not indexed again, and LoadPostings installs their lists
+  // (index 0: raw inquiries, 1: combined fingerprints).
+  void BeginSnapshotPostings() { snapshot_postings_ = true; }
+  [[nodiscard]] Status LoadPostings(uint32_t index, size_t antenna, slam::TagIndex tag,
+                                    std::string_view bytes, uint32_t postings, uint32_t last_doc);
+  void EndSnapshotPostings();
 
   // --- Robot messages (inquiries and odometry share one seq space per robot) ---
   bool HasMessage(uint32_t robot, uint64_t seq) const {
@@ -199,6 +206,10 @@ class FingerprintTables {
   slam::TagDictionary tags_;
   size_t num_antennas_ = 0;
   bool bulk_ = false;
+  bool snapshot_postings_ = false;
+  // Entries below these ids are already in the indexes (from a snapshot's posting lists).
+  uint32_t indexed_inquiries_ = 0;
+  uint32_t indexed_combined_ = 0;
 
   // Squared norms are sums of squared integer counts: they fit a uint32 except in absurd cases,
   // which store kNormTooLarge and are recomputed from the counts when asked for.

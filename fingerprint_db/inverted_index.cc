@@ -39,6 +39,7 @@ size_t InvertedIndex::AddAntennaBulk(uint32_t doc, size_t antenna,
     const size_t n = EncodeVarint(doc - list.last_doc, p);
     list.size += static_cast<uint32_t>(n + EncodeVarint(c.count, p + n));
     list.last_doc = doc;
+    ++list.postings;
   }
   return counts.size();
 }
@@ -46,22 +47,52 @@ size_t InvertedIndex::AddAntennaBulk(uint32_t doc, size_t antenna,
 void InvertedIndex::CountAntenna(uint32_t doc, size_t antenna, const slam::SparseCounts& counts) {
   for (const slam::TagCount& c : counts) {
     PostingList& list = List(antenna, c.tag);
-    list.counted_bytes +=
-        static_cast<uint32_t>(VarintSize(doc - list.last_doc) + VarintSize(c.count));
-    list.last_doc = doc;
+    // Every counted posting adds at least two bytes: none counted yet means "after last_doc".
+    const uint32_t prev = list.counted_bytes == 0 ? list.last_doc : list.counted_last_doc;
+    list.counted_bytes += static_cast<uint32_t>(VarintSize(doc - prev) + VarintSize(c.count));
+    list.counted_last_doc = doc;
   }
 }
 
 void InvertedIndex::ReserveCounted() {
-  assert(num_postings_ == 0);
   for (auto& lists : lists_) {
     for (PostingList& l : lists) {
       // The slack of 10 bytes lets the next live append proceed without an immediate copy.
-      if (l.counted_bytes > 0) l.Reserve(l.counted_bytes + 10);
+      if (l.counted_bytes > 0) l.Reserve(l.size + l.counted_bytes + 10);
       l.counted_bytes = 0;
-      l.last_doc = 0;
     }
   }
+}
+
+std::vector<std::vector<InvertedIndex::ListCut>> InvertedIndex::Cut() const {
+  std::vector<std::vector<ListCut>> cut(lists_.size());
+  for (size_t a = 0; a < lists_.size(); ++a) {
+    cut[a].resize(lists_[a].size());
+    for (size_t t = 0; t < lists_[a].size(); ++t) {
+      const PostingList& l = lists_[a][t];
+      cut[a][t] = {l.size, l.postings, l.last_doc};
+    }
+  }
+  return cut;
+}
+
+std::string_view InvertedIndex::ListBytes(size_t antenna, slam::TagIndex tag,
+                                          uint32_t bytes) const {
+  const PostingList& l = lists_[antenna][tag];
+  assert(bytes <= l.size);
+  return {reinterpret_cast<const char*>(l.data.get()), bytes};
+}
+
+void InvertedIndex::LoadList(size_t antenna, slam::TagIndex tag, std::string_view bytes,
+                             uint32_t postings, uint32_t last_doc) {
+  PostingList& list = List(antenna, tag);
+  assert(list.size == 0);
+  list.Reserve(static_cast<uint32_t>(bytes.size()) + 10);
+  if (!bytes.empty()) std::memcpy(list.data.get(), bytes.data(), bytes.size());
+  list.size = static_cast<uint32_t>(bytes.size());
+  list.postings = postings;
+  list.last_doc = last_doc;
+  num_postings_ += postings;
 }
 
 size_t InvertedIndex::PostingCount(size_t antenna, slam::TagIndex tag) const {

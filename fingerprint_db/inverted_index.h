@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <memory>
 #include <span>
+#include <string_view>
 #include <vector>
 
 #include "fingerprint_db/varint.h"
@@ -38,10 +39,24 @@ class InvertedIndex {
     }
   }
 
-  // Bulk building (recovery) of an empty index: Count every posting first, then ReserveCounted,
-  // then Add them all; the lists get exactly the capacity they need instead of growing by copies.
+  // Bulk building (recovery): Count every posting to be added first, then ReserveCounted, then
+  // Add them all; the lists get exactly the capacity they need instead of growing by copies.
   void CountAntenna(uint32_t doc, size_t antenna, const slam::SparseCounts& counts);
   void ReserveCounted();
+
+  // Snapshots store the lists as they are in memory. Cut() notes each list's length at one
+  // instant (documents only ever get larger ids, so a list's first `bytes` then hold exactly the
+  // postings of the documents stored by then); ListBytes reads such a prefix; LoadList installs
+  // a list into an index that does not have it yet.
+  struct ListCut {
+    uint32_t bytes = 0;
+    uint32_t postings = 0;
+    uint32_t last_doc = 0;
+  };
+  std::vector<std::vector<ListCut>> Cut() const;
+  std::string_view ListBytes(size_t antenna, slam::TagIndex tag, uint32_t bytes) const;
+  void LoadList(size_t antenna, slam::TagIndex tag, std::string_view bytes, uint32_t postings,
+                uint32_t last_doc);
   // AddAntenna for bulk building: different antennas may be filled from different threads
   // concurrently (after ReserveCounted; nothing else may run meanwhile). Returns the postings
   // added; pass their total to AddBulkPostingCount when all threads are done.
@@ -65,7 +80,10 @@ class InvertedIndex {
     uint32_t size = 0;
     uint32_t capacity = 0;
     uint32_t last_doc = 0;
-    uint32_t counted_bytes = 0;  // Bulk building only.
+    uint32_t postings = 0;
+    // Bulk building: bytes counted so far, and the doc of the last counted posting.
+    uint32_t counted_bytes = 0;
+    uint32_t counted_last_doc = 0;
     void Reserve(uint32_t bytes);
   };
   PostingList& List(size_t antenna, slam::TagIndex tag);

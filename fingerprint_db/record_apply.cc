@@ -152,9 +152,11 @@ Status RecordApplier::ApplyOdometry(const OdometryRecord& r) {
 
 Status RecordApplier::ApplyCombined(uint32_t robot) {
   TAGFLEET_RETURN_IF_ERROR(CheckRobot(robot));
+  // The scalars are recomputed here, so checking them against the sums again would be circular.
   for (slam::CombinedAntenna& a : combined_.antennas) slam::UpdateSumScalars(a);
-  TAGFLEET_RETURN_IF_ERROR(
-      ValidateCombined(combined_, tables_.num_antennas(), tables_.tags().size()));
+  TAGFLEET_RETURN_IF_ERROR(ValidateCombined(combined_, tables_.num_antennas(),
+                                            tables_.tags().size(),
+                                            /*check_scalars=*/false));
   if (window_seqs_.size() != combined_.n || window_seqs_.front() != combined_.oldest_seq ||
       window_seqs_.back() != combined_.newest_seq) {
     return InvalidArgumentError("combined window seqs disagree with n, oldest_seq or newest_seq");
@@ -309,6 +311,18 @@ Status RecordApplier::ApplyCombinedChunk(const CombinedChunk& chunk) {
   return Status::Ok();
 }
 
+Status RecordApplier::ApplyPostingChunk(const PostingChunk& chunk) {
+  if (chunk.postings_size() != chunk.lists_size() || chunk.last_doc_size() != chunk.lists_size()) {
+    return InvalidArgumentError("posting chunk with inconsistent column lengths");
+  }
+  for (int i = 0; i < chunk.lists_size(); ++i) {
+    TAGFLEET_RETURN_IF_ERROR(tables_.LoadPostings(
+        chunk.index(), chunk.antenna(), chunk.first_tag() + static_cast<uint32_t>(i),
+        chunk.lists(i), chunk.postings(i), chunk.last_doc(i)));
+  }
+  return Status::Ok();
+}
+
 Status RecordApplier::ApplySnapshotRecord(const Record& record) {
   if (snapshot_ended_) return InvalidArgumentError("record after the snapshot's end record");
   if (!snapshot_begun_ && record.kind_case() != Record::kSnapshotBegin) {
@@ -320,6 +334,8 @@ Status RecordApplier::ApplySnapshotRecord(const Record& record) {
       snapshot_begun_ = true;
       snapshot_number_ = record.snapshot_begin().snapshot_number();
       snapshot_antennas_ = record.snapshot_begin().num_antennas();
+      snapshot_postings_ = record.snapshot_begin().postings_included();
+      if (snapshot_postings_) tables_.BeginSnapshotPostings();
       return Status::Ok();
     case Record::kRobotRegistered:
       ++records_;
@@ -340,6 +356,9 @@ Status RecordApplier::ApplySnapshotRecord(const Record& record) {
       return ApplyOdometryChunk(record.odometry_chunk());
     case Record::kCombinedChunk:
       return ApplyCombinedChunk(record.combined_chunk());
+    case Record::kPostingChunk:
+      if (!snapshot_postings_) return InvalidArgumentError("posting chunk in a snapshot without");
+      return ApplyPostingChunk(record.posting_chunk());
     case Record::kSnapshotEnd: {
       const SnapshotEnd& e = record.snapshot_end();
       if (e.num_robots() != tables_.num_robots() || e.num_tags() != tables_.tags().size() ||
@@ -349,6 +368,7 @@ Status RecordApplier::ApplySnapshotRecord(const Record& record) {
         return InvalidArgumentError("snapshot end record counts disagree with its contents");
       }
       snapshot_ended_ = true;
+      if (snapshot_postings_) tables_.EndSnapshotPostings();
       return Status::Ok();
     }
     default:

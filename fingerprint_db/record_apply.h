@@ -60,6 +60,7 @@ class RecordApplier {
   Status ApplyInquiryChunk(const InquiryChunk& chunk);
   Status ApplyOdometryChunk(const OdometryChunk& chunk);
   Status ApplyCombinedChunk(const CombinedChunk& chunk);
+  Status ApplyPostingChunk(const PostingChunk& chunk);
 
   FingerprintTables& tables_;
   uint64_t records_ = 0;
@@ -69,6 +70,7 @@ class RecordApplier {
   bool snapshot_ended_ = false;
   uint64_t snapshot_number_ = 0;
   uint32_t snapshot_antennas_ = 0;
+  bool snapshot_postings_ = false;
   // Reused between records.
   slam::Fingerprint fingerprint_;
   slam::CombinedFingerprint combined_;

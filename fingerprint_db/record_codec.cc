@@ -56,7 +56,7 @@ Status ValidateFingerprint(const slam::Fingerprint& fp, size_t expected_antennas
 }
 
 Status ValidateCombined(const slam::CombinedFingerprint& c, size_t expected_antennas,
-                        size_t num_tags) {
+                        size_t num_tags, bool check_scalars) {
   if (c.num_antennas() == 0) return InvalidArgumentError("combined fingerprint without antennas");
   if (expected_antennas != 0 && c.num_antennas() != expected_antennas) {
     return InvalidArgumentError("combined fingerprint has " + std::to_string(c.num_antennas()) +
@@ -75,8 +75,8 @@ Status ValidateCombined(const slam::CombinedFingerprint& c, size_t expected_ante
     Status s = ValidateCounts(antenna.sums, num_tags);
     if (!s.ok()) return s.WithContext("combined antenna " + std::to_string(a));
     // The same two functions as slam::UpdateSumScalars, without copying the sums.
-    if (slam::Total(antenna.sums) != antenna.total ||
-        slam::SquaredNorm(antenna.sums) != antenna.squared_norm) {
+    if (check_scalars && (slam::Total(antenna.sums) != antenna.total ||
+                          slam::SquaredNorm(antenna.sums) != antenna.squared_norm)) {
       return InvalidArgumentError("combined antenna " + std::to_string(a) +
                                   ": total or squared norm disagrees with the sums");
     }

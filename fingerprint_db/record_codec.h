@@ -31,7 +31,7 @@ void CountsToProto(const slam::SparseCounts& counts, AntennaCounts* out);
 // sums whose total and squared norm equal slam::UpdateSumScalars' (the index scores with them),
 // n >= 1, oldest_seq <= newest_seq, finite nonnegative path length and self score.
 [[nodiscard]] Status ValidateCombined(const slam::CombinedFingerprint& c, size_t expected_antennas,
-                                      size_t num_tags);
+                                      size_t num_tags, bool check_scalars = true);
 
 // Window seqs <-> the gap encoding of CombinedRecord.window_seq_deltas.
 void WindowSeqsToDeltas(uint64_t oldest_seq, std::span<const uint64_t> seqs,

@@ -18,10 +18,37 @@ SnapshotExtent ExtentOf(const FingerprintTables& tables) {
                         tables.num_odometry(), tables.num_combined()};
 }
 
-void EncodeSnapshotBegin(uint64_t snapshot_number, uint32_t num_antennas, std::string* payload) {
+PostingCut PostingCutOf(const FingerprintTables& tables) {
+  PostingCut cut;
+  cut.lists[0] = tables.inquiry_index().Cut();
+  cut.lists[1] = tables.combined_index().Cut();
+  return cut;
+}
+
+void EncodeSnapshotBegin(uint64_t snapshot_number, uint32_t num_antennas, bool postings_included,
+                         std::string* payload) {
   Record r;
   r.mutable_snapshot_begin()->set_snapshot_number(snapshot_number);
   r.mutable_snapshot_begin()->set_num_antennas(num_antennas);
+  r.mutable_snapshot_begin()->set_postings_included(postings_included);
+  Serialize(r, payload);
+}
+
+void EncodePostingChunk(const FingerprintTables& tables, uint32_t index, size_t antenna,
+                        slam::TagIndex begin, slam::TagIndex end,
+                        const std::vector<InvertedIndex::ListCut>& cut, std::string* payload) {
+  Record r;
+  PostingChunk* chunk = r.mutable_posting_chunk();
+  chunk->set_index(index);
+  chunk->set_antenna(static_cast<uint32_t>(antenna));
+  chunk->set_first_tag(begin);
+  const InvertedIndex& ix = index == 0 ? tables.inquiry_index() : tables.combined_index();
+  for (slam::TagIndex t = begin; t < end; ++t) {
+    const InvertedIndex::ListCut& c = cut[t];
+    chunk->add_lists(std::string(ix.ListBytes(antenna, t, c.bytes)));
+    chunk->add_postings(c.postings);
+    chunk->add_last_doc(c.last_doc);
+  }
   Serialize(r, payload);
 }
 

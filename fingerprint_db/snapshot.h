@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "common/status.h"
 #include "fingerprint_db/fingerprint_tables.h"
@@ -25,11 +26,20 @@ struct SnapshotExtent {
 };
 
 inline constexpr uint32_t kSnapshotChunkEntries = 4096;
+inline constexpr uint32_t kSnapshotChunkLists = 256;
+
+// The posting lists' lengths at the cut, per index (0: raw inquiries, 1: combined fingerprints),
+// antenna and tag.
+struct PostingCut {
+  std::vector<std::vector<InvertedIndex::ListCut>> lists[2];
+};
+PostingCut PostingCutOf(const FingerprintTables& tables);
 
 SnapshotExtent ExtentOf(const FingerprintTables& tables);
 
 // Each writes one serialized Record into *payload.
-void EncodeSnapshotBegin(uint64_t snapshot_number, uint32_t num_antennas, std::string* payload);
+void EncodeSnapshotBegin(uint64_t snapshot_number, uint32_t num_antennas, bool postings_included,
+                         std::string* payload);
 void EncodeRobot(const FingerprintTables& tables, uint32_t robot, std::string* payload);
 void EncodeTagChunk(const FingerprintTables& tables, uint64_t begin, uint64_t end,
                     std::string* payload);
@@ -39,6 +49,10 @@ void EncodeOdometryChunk(const FingerprintTables& tables, uint64_t begin, uint64
                          std::string* payload);
 void EncodeCombinedChunk(const FingerprintTables& tables, uint64_t begin, uint64_t end,
                          std::string* payload);
+// The lists of tags [begin, end) of one index and antenna, each cut at its length in `cut`.
+void EncodePostingChunk(const FingerprintTables& tables, uint32_t index, size_t antenna,
+                        slam::TagIndex begin, slam::TagIndex end,
+                        const std::vector<InvertedIndex::ListCut>& cut, std::string* payload);
 void EncodeSnapshotEnd(const SnapshotExtent& extent, std::string* payload);
 
 struct SnapshotLoad {
