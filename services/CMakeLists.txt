@@ -58,6 +58,8 @@ endif()
 if(TARGET mapper_kill_test)
   target_link_libraries(mapper_kill_test PRIVATE tagfleet_mapper tagfleet_mapper_testing)
   add_dependencies(mapper_kill_test tagfleet-mapper)
+  target_compile_definitions(mapper_kill_test PRIVATE
+    TAGFLEET_MAPPER_EXE="$<TARGET_FILE:tagfleet-mapper>")
 endif()
 
 # --- inventory (docs/inventory.md): its own CMakeLists.txt ---

@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <string>
 #include <thread>
@@ -29,8 +30,10 @@ constexpr milliseconds kTimeout{20000};
 class MapperProcess {
  public:
   explicit MapperProcess(std::vector<std::string> args) {
+    // The build's own executable; TAGFLEET_BIN_DIR overrides it.
     const char* bin = std::getenv("TAGFLEET_BIN_DIR");
-    const std::string exe = std::string(bin ? bin : ".") + "/tagfleet-mapper";
+    const std::string exe =
+        bin ? std::string(bin) + "/tagfleet-mapper" : std::string(TAGFLEET_MAPPER_EXE);
     pid_ = fork();
     if (pid_ == 0) {
       std::vector<char*> argv;
@@ -38,6 +41,7 @@ class MapperProcess {
       for (auto& a : args) argv.push_back(a.data());
       argv.push_back(nullptr);
       execv(exe.c_str(), argv.data());
+      std::perror(("exec " + exe).c_str());
       _exit(127);
     }
   }
