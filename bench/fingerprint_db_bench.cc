@@ -105,8 +105,20 @@ struct BenchStore {
   double mean_window = 0.0;  // Inquiries per combined fingerprint.
 };
 
+// What was measured on one filled store; a copy, because the store is freed before the next size.
+struct Measured {
+  double insert_s = 0.0, insert_cpu_s = 0.0, inserts_per_s = 0.0;
+  size_t combined = 0;
+  StoreStats stats, recovered_stats;
+  size_t recovered_rss = 0;
+  uint64_t wal_bytes = 0, snapshot_dir_bytes = 0;
+  double recovery_wal_s = 0.0, recovery_wal_cpu_s = 0.0, snapshot_s = 0.0;
+  double recovery_snapshot_s = 0.0, recovery_snapshot_cpu_s = 0.0;
+  double mean_tags_per_antenna = 0.0, mean_combined_tags_per_antenna = 0.0, mean_window = 0.0;
+};
+
 struct Row {
-  BenchStore* s = nullptr;
+  std::optional<Measured> s;
   std::map<SimilarityMeasure, std::pair<double, double>> index_us;      // median, p99
   std::map<SimilarityMeasure, std::pair<double, double>> index_cpu_us;  // median, p99
   std::map<SimilarityMeasure, double> brute_ms;                         // median
@@ -271,7 +283,25 @@ void Fill(benchmark::State& state, size_t n) {
         static_cast<double>(n);
     state.counters["recovery_wal_s"] = b->recovery_wal_s;
     state.counters["recovery_snapshot_s"] = b->recovery_snapshot_s;
-    g_rows[n].s = b.get();
+    Measured m;
+    m.insert_s = b->insert_s;
+    m.insert_cpu_s = b->insert_cpu_s;
+    m.inserts_per_s = b->inserts_per_s;
+    m.combined = b->combined;
+    m.stats = b->stats;
+    m.recovered_stats = b->recovered_stats;
+    m.recovered_rss = b->recovered_rss;
+    m.wal_bytes = b->wal_bytes;
+    m.snapshot_dir_bytes = b->snapshot_dir_bytes;
+    m.recovery_wal_s = b->recovery_wal_s;
+    m.recovery_wal_cpu_s = b->recovery_wal_cpu_s;
+    m.snapshot_s = b->snapshot_s;
+    m.recovery_snapshot_s = b->recovery_snapshot_s;
+    m.recovery_snapshot_cpu_s = b->recovery_snapshot_cpu_s;
+    m.mean_tags_per_antenna = b->mean_tags_per_antenna;
+    m.mean_combined_tags_per_antenna = b->mean_combined_tags_per_antenna;
+    m.mean_window = b->mean_window;
+    g_rows[n].s = m;
     g_store = std::move(b);
   }
 }
@@ -388,8 +418,8 @@ void PrintTable() {
       "wall (CPU) from WAL; from snapshot | snapshot s | tags/antenna |\n"
       "|---|---|---|---|---|---|---|---|\n");
   for (const auto& [n, row] : g_rows) {
-    const BenchStore* s = row.s;
-    if (!s) continue;
+    if (!row.s) continue;
+    const Measured* s = &*row.s;
     const double per = static_cast<double>(n);
     std::printf(
         "| %zu | %.0f (%.0f) | %.0f | %.0f (%.0f) | %.0f; %.0f | %.2f (%.2f); %.2f (%.2f) | %.2f | "

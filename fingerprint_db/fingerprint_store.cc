@@ -51,6 +51,9 @@ StatusOr<std::unique_ptr<FingerprintStore>> FingerprintStore::Open(const std::st
   if (store->options_.sync_interval_ms > 0) {
     store->sync_thread_ = std::thread([s = store.get()] { s->SyncLoop(); });
   }
+  if (store->options_.auto_snapshot_wal_bytes > 0) {
+    store->snapshot_thread_ = std::thread([s = store.get()] { s->SnapshotLoop(); });
+  }
   return store;
 }
 
@@ -66,6 +69,8 @@ Status FingerprintStore::Close() {
     stop_ = true;
   }
   wake_.notify_all();
+  snapshot_wake_.notify_all();
+  if (snapshot_thread_.joinable()) snapshot_thread_.join();
   if (sync_thread_.joinable()) sync_thread_.join();
   Status s = SyncAndNotify();
   std::lock_guard<std::mutex> sync_lock(sync_mu_);
@@ -416,6 +421,13 @@ Status FingerprintStore::FlushLocked(bool rotate_after, uint64_t* new_segment,
   ++syncs_;
   wal_bytes_written_ += written;
   current_segment_ = wal_.segment_number();
+  // A snapshot's cut starts the count again: what was written before it is covered.
+  wal_bytes_since_snapshot_ = cut ? 0 : wal_bytes_since_snapshot_ + written;
+  if (options_.auto_snapshot_wal_bytes > 0 && !snapshot_requested_ &&
+      wal_bytes_since_snapshot_ >= options_.auto_snapshot_wal_bytes) {
+    snapshot_requested_ = true;
+    snapshot_wake_.notify_one();
+  }
   for (uint32_t r = 0; r < prefixes.size(); ++r) {
     if (prefixes[r] > durable_[r]) {
       durable_[r] = prefixes[r];
@@ -460,6 +472,23 @@ void FingerprintStore::SyncLoop() {
       spdlog::error("fingerprint store {}: group commit failed: {}", dir_, s.ToString());
       reported = true;
     }
+  }
+}
+
+void FingerprintStore::SnapshotLoop() {
+  while (true) {
+    {
+      std::unique_lock<std::mutex> lock(mu_);
+      snapshot_wake_.wait(lock, [this] { return stop_ || snapshot_requested_; });
+      if (stop_) return;
+    }
+    // Its own thread: writing a snapshot takes seconds at fleet scale, and group commits (and
+    // so acknowledgements) must not wait for it.
+    const Status s = Snapshot();
+    if (!s.ok()) spdlog::error("fingerprint store {}: automatic snapshot: {}", dir_, s.ToString());
+    std::lock_guard<std::mutex> lock(mu_);
+    snapshot_requested_ = false;
+    if (!failure_.ok()) return;
   }
 }
 
@@ -586,6 +615,8 @@ Status FingerprintStore::DeleteCoveredFiles(uint64_t snapshot_number) {
     }
   }
   if (removed) TAGFLEET_RETURN_IF_ERROR(SyncDirectory(dir_));
+  std::lock_guard<std::mutex> lock(mu_);
+  ++snapshots_;
   return Status::Ok();
 }
 
@@ -714,6 +745,7 @@ StoreStats FingerprintStore::Stats() const {
   s.syncs = syncs_;
   s.wal_bytes_written = wal_bytes_written_;
   s.current_segment = current_segment_;
+  s.snapshots = snapshots_;
   return s;
 }
 

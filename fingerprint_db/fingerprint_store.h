@@ -46,6 +46,9 @@ struct StoreOptions {
   // A put that finds this many bytes waiting syncs them itself before returning, which bounds
   // memory and makes writers wait when the disk falls behind.
   uint64_t max_pending_bytes = uint64_t{64} << 20;
+  // Once this much WAL has been written since the last snapshot, a background thread takes one,
+  // so that recovery replays at most about this much log. 0: only explicit Snapshot() calls.
+  uint64_t auto_snapshot_wal_bytes = uint64_t{256} << 20;
   // Called after each sync that advanced some watermark, with the robots whose watermark
   // advanced, in sync order, on the syncing thread. Must only record or enqueue: it must not call
   // Sync(), Snapshot() or Close() (those wait for the sync that is calling it).
@@ -86,6 +89,7 @@ struct StoreStats {
   size_t query_scratch_bytes = 0;
   uint64_t syncs = 0;
   uint64_t wal_bytes_written = 0;  // Since open.
+  uint64_t snapshots = 0;          // Taken since open (explicit and automatic).
   uint64_t current_segment = 0;
 };
 
@@ -198,6 +202,7 @@ class FingerprintStore {
   Status SyncAndNotify();
   StatusOr<PutOutcome> FinishPut(std::unique_lock<std::mutex>& lock);
   void SyncLoop();
+  void SnapshotLoop();
   Status WriteSnapshotFile(const std::string& path, uint64_t number, const SnapshotCut& cut);
   Status DeleteCoveredFiles(uint64_t snapshot_number);
 
@@ -224,6 +229,10 @@ class FingerprintStore {
   uint64_t syncs_ = 0;
   uint64_t wal_bytes_written_ = 0;
   uint64_t current_segment_ = 0;
+  uint64_t wal_bytes_since_snapshot_ = 0;
+  uint64_t snapshots_ = 0;
+  bool snapshot_requested_ = false;
+  std::condition_variable snapshot_wake_;
 
   std::mutex sync_mu_;  // Guards wal_ and orders syncs.
   WalWriter wal_;
@@ -234,6 +243,7 @@ class FingerprintStore {
 
   RecoveryReport report_;
   std::thread sync_thread_;
+  std::thread snapshot_thread_;
 };
 
 }  // namespace tagfleet::db

@@ -249,6 +249,32 @@ TEST(FingerprintStoreTest, SnapshotDeletesCoveredSegmentsAndRecovers) {
   EXPECT_EQ(again->Stats().inquiries, 80u);
 }
 
+TEST(FingerprintStoreTest, AutomaticSnapshotsBoundTheLogToReplay) {
+  TempDir dir;
+  StoreOptions o;
+  o.sync_interval_ms = 2;
+  o.auto_snapshot_wal_bytes = 16 << 10;
+  o.segment_bytes = 4 << 10;
+  {
+    auto store = OpenOrDie(dir.path(), o);
+    InternTags(*store, kTags);
+    for (uint64_t seq = 1; seq <= 3000; ++seq) {
+      ASSERT_TRUE(store->PutInquiry(seq, InquiryFor("a", seq, kTags)).ok());
+    }
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+    while (store->Stats().snapshots == 0 && std::chrono::steady_clock::now() < deadline) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+    EXPECT_GT(store->Stats().snapshots, 0u);
+    ASSERT_TRUE(store->Close().ok());
+  }
+  auto store = OpenOrDie(dir.path(), ManualSync());
+  EXPECT_GT(store->recovery_report().snapshot_number, 0u);
+  EXPECT_LT(store->recovery_report().records_replayed, 3000u) << "the snapshot covers most";
+  EXPECT_EQ(store->Stats().inquiries, 3000u);
+  EXPECT_EQ(store->DurableWatermark("a"), 3000u);
+}
+
 TEST(FingerprintStoreTest, LeftoversOfAnInterruptedSnapshotAreCleanedUp) {
   TempDir dir;
   {
