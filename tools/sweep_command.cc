@@ -9,19 +9,23 @@
 #include <filesystem>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <string>
 #include <thread>
+#include <tuple>
 #include <vector>
 
 #include "io/calibration_file.h"
 #include "io/text_file.h"
 #include "sim/simulator.h"
 #include "tools/command_registry.h"
+#include "tools/method/evaluation.h"
 #include "tools/method/method_config.h"
 #include "tools/method/progress_bar.h"
 #include "tools/method/sweep.h"
 #include "tools/method/sweep_figures.h"
 #include "tools/method/sweep_summary.h"
+#include "tools/method/sweep_tables.h"
 
 namespace tagfleet::tools {
 namespace {
@@ -59,6 +63,48 @@ std::optional<slam::RobustLoss> ParseLoss(const std::string& text) {
 
 Status WriteText(const std::filesystem::path& path, const std::string& text) {
   return io::WriteTextFileAtomically(path, text);
+}
+
+// tables.md: the numbers behind the figures and the recommendation, as markdown.
+std::string Tables(const std::vector<method::SummaryRow>& summary,
+                   const std::vector<method::SweepRow>& rows, method::FigureSlice slice) {
+  std::string out;
+  for (const std::string scenario : {"supermarket", "sparse"}) {
+    out += "## " + scenario + ": best configuration per measure and theta_D\n\n" +
+           method::FormatBestTable(summary, scenario) + "\n";
+    out += "## " + scenario + ": best configuration per relaxation and loss\n\n" +
+           method::FormatRelaxationTable(summary, scenario) + "\n";
+    slice.scenario = scenario;
+    slice.theta_d_m = {1.0, 2.0, 3.0};
+    out += fmt::format("## {}: mean error ± std [m] vs theta_S (relaxation {}, loss {})\n\n",
+                       scenario, slice.relaxation, slam::LossKindName(slice.loss.kind)) +
+           method::FormatThresholdTable(summary, slice, method::TableValue::kErrorMeanStd) + "\n";
+    out += fmt::format("## {}: constraints per trajectory vs theta_S\n\n", scenario) +
+           method::FormatThresholdTable(summary, slice, method::TableValue::kConstraints) + "\n";
+    out += fmt::format("## {}: constraint error [m] vs theta_S\n\n", scenario) +
+           method::FormatThresholdTable(summary, slice, method::TableValue::kConstraintError) +
+           "\n";
+  }
+  // Detection does not depend on theta_S, relaxation or loss: one sample per detection run.
+  std::vector<double> medians, maxima, cpu_medians, cpu_maxima;
+  std::set<std::tuple<std::string, uint64_t, int, double>> seen;
+  for (const auto& r : rows) {
+    if (!seen.insert({r.scenario, r.seed, static_cast<int>(r.measure), r.theta_d_m}).second)
+      continue;
+    medians.push_back(r.detection_ms_median);
+    maxima.push_back(r.detection_ms_max);
+    cpu_medians.push_back(r.query_cpu_ms_median);
+    cpu_maxima.push_back(r.query_cpu_ms_max);
+  }
+  out += fmt::format(
+      "## Loop-closure detection time per new fingerprint ({} detection runs)\n\n"
+      "| clock | median of run medians [ms] | largest run median [ms] | largest single query "
+      "[ms] |\n|---|---|---|---|\n"
+      "| wall (pipeline) | {:.3f} | {:.3f} | {:.1f} |\n"
+      "| thread CPU (whole step) | {:.3f} | {:.3f} | {:.1f} |\n",
+      medians.size(), method::Median(medians), method::Max(medians), method::Max(maxima),
+      method::Median(cpu_medians), method::Max(cpu_medians), method::Max(cpu_maxima));
+  return out;
 }
 
 // Whether evaluate's defaults already are the sweep's recommendation.
@@ -99,8 +145,8 @@ int Run(const SweepCommandOptions& o) {
   }
 
   std::vector<method::SweepDataset> datasets;
-  fmt::print(stderr, "simulating {} supermarket and {} sparse trajectories\n",
-             o.supermarket_seeds, o.sparse_seeds);
+  fmt::print(stderr, "simulating {} supermarket and {} sparse trajectories\n", o.supermarket_seeds,
+             o.sparse_seeds);
   for (const auto& [scenario, seeds] : {std::pair{std::string("supermarket"), o.supermarket_seeds},
                                         std::pair{std::string("sparse"), o.sparse_seeds}}) {
     for (int seed = 1; seed <= seeds; ++seed) {
@@ -159,6 +205,7 @@ int Run(const SweepCommandOptions& o) {
   method::FigureSlice fig5 = slice;
   fig5.theta_d_m = {2.0};
   files.push_back({"fig5.svg", method::RenderConstraintErrorFigure(summary, fig5)});
+  files.push_back({"tables.md", Tables(summary, *rows, slice)});
   if (best) {
     nlohmann::json j = {{"scenario", best->scenario},
                         {"measure", slam::SimilarityMeasureName(best->measure)},
@@ -180,6 +227,7 @@ int Run(const SweepCommandOptions& o) {
     }
   }
 
+  fmt::print("{}\n", method::FormatBestTable(summary, "supermarket"));
   for (const std::string scenario : {"supermarket", "sparse"}) {
     const method::SummaryRow* b = method::Recommend(summary, scenario);
     if (!b) continue;

@@ -1,10 +1,21 @@
 #include "tools/method/dataset_runs.h"
 
+#include <time.h>
+
 #include <algorithm>
 #include <cstdint>
 #include <string>
 
 namespace tagfleet::method {
+namespace {
+
+double ThreadCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+}  // namespace
 
 StatusOr<TrainingRuns> TrainingRunsFromDataset(const io::Dataset& dataset) {
   if (!dataset.has_ground_truth())
@@ -42,7 +53,7 @@ StatusOr<TrainingRuns> TrainingRunsFromDataset(const io::Dataset& dataset) {
 }
 
 Status FeedDataset(const io::Dataset& dataset, slam::MappingPipeline& pipeline,
-                   const FeedProgress& progress) {
+                   const FeedProgress& progress, FeedCpuTimes* cpu_times) {
   struct Event {
     double stamp_s;
     bool inquiry;  // false: odometry, which goes first at equal stamps.
@@ -64,12 +75,16 @@ Status FeedDataset(const io::Dataset& dataset, slam::MappingPipeline& pipeline,
   const size_t step = std::max<size_t>(1, events.size() / 100);
   for (size_t k = 0; k < events.size(); ++k) {
     const Event& e = events[k];
+    const int64_t queries_before = pipeline.stats().combined;
+    const double cpu_before = cpu_times ? ThreadCpuSeconds() : 0.0;
     if (e.inquiry) {
       TAGFLEET_RETURN_IF_ERROR(pipeline.AddInquiry(dataset.inquiries[e.index]));
     } else {
       const slam::StampedPose& odo = dataset.odometry[e.index];
       TAGFLEET_RETURN_IF_ERROR(pipeline.AddOdometry(odo.robot, odo.stamp_s, odo.pose));
     }
+    if (cpu_times && pipeline.stats().combined == queries_before + 1)
+      cpu_times->query_cpu_s.push_back(ThreadCpuSeconds() - cpu_before);
     if (progress && (k + 1) % step == 0) progress(k + 1, events.size());
   }
   TAGFLEET_RETURN_IF_ERROR(pipeline.Flush());

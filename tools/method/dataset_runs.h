@@ -26,12 +26,21 @@ struct TrainingRuns {
 // robot with inquiries has none.
 [[nodiscard]] StatusOr<TrainingRuns> TrainingRunsFromDataset(const io::Dataset& dataset);
 
+// Thread CPU time of each feed call that formed exactly one combined fingerprint (and so made
+// one loop-closure query): building that fingerprint, detection, and adding its edges. An upper
+// bound on the detection time per new fingerprint that, unlike the pipeline's wall-clock
+// detection times, does not count time the thread spent preempted on a loaded machine.
+struct FeedCpuTimes {
+  std::vector<double> query_cpu_s;
+};
+
 // Feeds every robot's odometry and inquiries to `pipeline` in one global stamp order (odometry
 // before inquiries of equal stamp), the order in which a mapper receives a live fleet, so that
 // every fingerprint is compared with everything recorded before it by any robot. Flushes at the
 // end.
 [[nodiscard]] Status FeedDataset(const io::Dataset& dataset, slam::MappingPipeline& pipeline,
-                                 const FeedProgress& progress = {});
+                                 const FeedProgress& progress = {},
+                                 FeedCpuTimes* cpu_times = nullptr);
 
 }  // namespace tagfleet::method
 

@@ -44,11 +44,20 @@ TEST(FeedDatasetTest, EveryInquiryBecomesANodeAndProgressReachesTheEnd) {
                                                 data.antenna_names.size());
   ASSERT_TRUE(pipeline.ok());
   size_t last = 0, total = 0;
-  ASSERT_TRUE(FeedDataset(data, **pipeline, [&](size_t d, size_t t) {
-                EXPECT_GE(d, last);
-                last = d;
-                total = t;
-              }).ok());
+  FeedCpuTimes cpu;
+  ASSERT_TRUE(FeedDataset(
+                  data, **pipeline,
+                  [&](size_t d, size_t t) {
+                    EXPECT_GE(d, last);
+                    last = d;
+                    total = t;
+                  },
+                  &cpu)
+                  .ok());
+  // At most one CPU time per query, none negative.
+  EXPECT_LE(cpu.query_cpu_s.size(), static_cast<size_t>((*pipeline)->stats().combined));
+  EXPECT_GT(cpu.query_cpu_s.size(), 0u);
+  for (double t : cpu.query_cpu_s) EXPECT_GE(t, 0.0);
   EXPECT_EQ(last, total);
   EXPECT_EQ(total, data.odometry.size() + data.inquiries.size());
   size_t nodes = 0;

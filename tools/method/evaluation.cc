@@ -136,7 +136,8 @@ StatusOr<slam::SolveResult> SolveGraph(const slam::PoseGraph& graph, slam::InitM
 StatusOr<std::unique_ptr<slam::MappingPipeline>> RunDetection(const io::Dataset& dataset,
                                                               const io::CalibrationSet& calibration,
                                                               const MethodConfig& config,
-                                                              const FeedProgress& progress) {
+                                                              const FeedProgress& progress,
+                                                              FeedCpuTimes* cpu_times) {
   TAGFLEET_RETURN_IF_ERROR(config.Validate());
   StatusOr<const io::CalibrationModel*> model = FindModel(calibration, config);
   if (!model.ok()) return model.status();
@@ -146,7 +147,7 @@ StatusOr<std::unique_ptr<slam::MappingPipeline>> RunDetection(const io::Dataset&
   auto pipeline = slam::MappingPipeline::Create(
       PipelineOptionsFor(config, calibration), (*model)->calibration, dataset.antenna_names.size());
   if (!pipeline.ok()) return pipeline.status();
-  TAGFLEET_RETURN_IF_ERROR(FeedDataset(dataset, **pipeline, progress));
+  TAGFLEET_RETURN_IF_ERROR(FeedDataset(dataset, **pipeline, progress, cpu_times));
   return std::move(pipeline).value();
 }
 
@@ -156,7 +157,8 @@ StatusOr<EvaluationResult> Evaluate(const io::Dataset& dataset,
   const auto start = std::chrono::steady_clock::now();
   EvaluationResult result;
   result.config = config;
-  auto pipeline_or = RunDetection(dataset, calibration, config, progress.feed);
+  FeedCpuTimes cpu;
+  auto pipeline_or = RunDetection(dataset, calibration, config, progress.feed, &cpu);
   if (!pipeline_or.ok()) return pipeline_or.status();
   slam::MappingPipeline& pipeline = **pipeline_or;
   result.timings.feed_s = SecondsSince(start);
@@ -197,6 +199,9 @@ StatusOr<EvaluationResult> Evaluate(const io::Dataset& dataset,
     result.timings.detection_total_s += d;
     result.timings.detection_over_10ms += d > 0.010 ? 1 : 0;
   }
+  result.timings.query_cpu_median_s = Median(cpu.query_cpu_s);
+  result.timings.query_cpu_p99_s = Quantile(cpu.query_cpu_s, 0.99);
+  result.timings.query_cpu_max_s = Max(cpu.query_cpu_s);
   result.timings.total_s = SecondsSince(start);
   return result;
 }

@@ -70,7 +70,7 @@ TruthScores ScoreAgainstTruth(const io::Dataset& dataset,
 // Fails with a clear message if the calibration lacks the model or the data are unusable.
 [[nodiscard]] StatusOr<std::unique_ptr<slam::MappingPipeline>> RunDetection(
     const io::Dataset& dataset, const io::CalibrationSet& calibration, const MethodConfig& config,
-    const FeedProgress& progress = {});
+    const FeedProgress& progress = {}, FeedCpuTimes* cpu_times = nullptr);
 
 struct EvaluationTimings {
   double feed_s = 0.0;              // Building the graph: fingerprints, detection, edges.
@@ -80,6 +80,10 @@ struct EvaluationTimings {
   double detection_total_s = 0.0;
   // Queries slower than the paper's bound ("less than 10 ms", Sect. VI).
   size_t detection_over_10ms = 0;
+  // Thread CPU time per new fingerprint (FeedCpuTimes): immune to preemption.
+  double query_cpu_median_s = 0.0;
+  double query_cpu_p99_s = 0.0;
+  double query_cpu_max_s = 0.0;
   double optimization_s = 0.0;  // Initialisation and solve.
   double total_s = 0.0;
 };

@@ -90,6 +90,9 @@ nlohmann::json MetricsJson(const EvaluationResult& r, const EvaluationInputs& in
                   {"detection_p99_ms", 1e3 * r.timings.detection_p99_s},
                   {"detection_max_ms", 1e3 * r.timings.detection_max_s},
                   {"detection_over_10ms", r.timings.detection_over_10ms},
+                  {"query_cpu_median_ms", 1e3 * r.timings.query_cpu_median_s},
+                  {"query_cpu_p99_ms", 1e3 * r.timings.query_cpu_p99_s},
+                  {"query_cpu_max_ms", 1e3 * r.timings.query_cpu_max_s},
                   {"detection_total_s", r.timings.detection_total_s},
                   {"detection_queries", r.stats.detection_seconds.size()},
                   {"graph_building_s", r.timings.feed_s},
@@ -139,12 +142,18 @@ std::string FormatEvaluationSummary(const EvaluationResult& r) {
     s += "no ground truth: no residuals\n";
   }
   s += fmt::format(
-      "detection per fingerprint: median {:.3f} ms, 99% {:.3f} ms, max {:.3f} ms ({} of {} over "
-      "10 ms); optimisation {:.2f} s ({} iterations); total {:.2f} s\n",
+      "detection per new fingerprint (wall): median {:.3f} ms, 99% {:.3f} ms, max {:.3f} ms ({} of "
+      "{} over 10 ms)\n",
       1e3 * r.timings.detection_median_s, 1e3 * r.timings.detection_p99_s,
       1e3 * r.timings.detection_max_s, r.timings.detection_over_10ms,
-      r.stats.detection_seconds.size(), r.timings.optimization_s, r.optimizer.iterations,
-      r.timings.total_s);
+      r.stats.detection_seconds.size());
+  s += fmt::format(
+      "processing per new fingerprint (thread CPU, detection included): median {:.3f} ms, 99% "
+      "{:.3f} ms, max {:.3f} ms\n",
+      1e3 * r.timings.query_cpu_median_s, 1e3 * r.timings.query_cpu_p99_s,
+      1e3 * r.timings.query_cpu_max_s);
+  s += fmt::format("optimisation {:.2f} s ({} iterations); total {:.2f} s\n",
+                   r.timings.optimization_s, r.optimizer.iterations, r.timings.total_s);
   return s;
 }
 

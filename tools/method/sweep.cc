@@ -31,7 +31,8 @@ StatusOr<std::vector<SweepRow>> RunJob(const SweepDataset& data,
   config.exclusion_m = grid.exclusion_m;
   config.init = grid.init;
   config.max_iterations = grid.max_iterations;
-  auto pipeline_or = RunDetection(data.dataset, calibration, config);
+  FeedCpuTimes cpu;
+  auto pipeline_or = RunDetection(data.dataset, calibration, config, {}, &cpu);
   if (!pipeline_or.ok()) return pipeline_or.status();
   const slam::MappingPipeline& pipeline = **pipeline_or;
   const std::vector<slam::RobotTrajectory> odometry = OdometryTrajectories(pipeline);
@@ -39,6 +40,8 @@ StatusOr<std::vector<SweepRow>> RunJob(const SweepDataset& data,
   const double det_median_ms = 1e3 * Median(detection);
   const double det_p99_ms = 1e3 * Quantile(detection, 0.99);
   const double det_max_ms = 1e3 * Max(detection);
+  const double cpu_median_ms = 1e3 * Median(cpu.query_cpu_s);
+  const double cpu_max_ms = 1e3 * Max(cpu.query_cpu_s);
   constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
   std::vector<SweepRow> rows;
@@ -78,6 +81,8 @@ StatusOr<std::vector<SweepRow>> RunJob(const SweepDataset& data,
         row.detection_ms_median = det_median_ms;
         row.detection_ms_p99 = det_p99_ms;
         row.detection_ms_max = det_max_ms;
+        row.query_cpu_ms_median = cpu_median_ms;
+        row.query_cpu_ms_max = cpu_max_ms;
         rows.push_back(std::move(row));
         run_done();
       }

@@ -61,6 +61,9 @@ struct SweepRow {
   double detection_ms_median = 0.0;
   double detection_ms_p99 = 0.0;
   double detection_ms_max = 0.0;
+  // Thread CPU time per new fingerprint, detection included (FeedCpuTimes).
+  double query_cpu_ms_median = 0.0;
+  double query_cpu_ms_max = 0.0;
   double optimization_s = 0.0;
   int iterations = 0;
   bool usable = true;  // The solver's solution was usable; otherwise the error is odometry's.

@@ -7,6 +7,8 @@
 #include <map>
 #include <tuple>
 
+#include "tools/method/evaluation.h"
+
 namespace tagfleet::method {
 namespace {
 
@@ -52,7 +54,7 @@ std::vector<SummaryRow> Summarize(const std::vector<SweepRow>& rows) {
     s.runs = m.size();
     double odo = 0.0, est = 0.0, est2 = 0.0, cons = 0.0, ce_sum = 0.0;
     size_t ce_n = 0;
-    std::vector<double> medians;
+    std::vector<double> medians, cpu_medians;
     for (const SweepRow* r : m) {
       s.unusable += r->usable ? 0 : 1;
       odo += r->odometry_error_m;
@@ -63,7 +65,9 @@ std::vector<SummaryRow> Summarize(const std::vector<SweepRow>& rows) {
       ce_sum += r->constraint_error_sum_m;
       ce_n += r->constraints_with_truth;
       medians.push_back(r->detection_ms_median);
+      cpu_medians.push_back(r->query_cpu_ms_median);
       s.detection_ms_max = std::max(s.detection_ms_max, r->detection_ms_max);
+      s.query_cpu_ms_max = std::max(s.query_cpu_ms_max, r->query_cpu_ms_max);
     }
     const double n = static_cast<double>(s.runs);
     s.odometry_error_mean_m = odo / n;
@@ -72,11 +76,8 @@ std::vector<SummaryRow> Summarize(const std::vector<SweepRow>& rows) {
         s.runs > 1 ? std::sqrt(std::max(0.0, (est2 - est * est / n) / (n - 1.0))) : 0.0;
     s.constraints_mean = cons / n;
     if (ce_n > 0) s.constraint_error_mean_m = ce_sum / static_cast<double>(ce_n);
-    std::sort(medians.begin(), medians.end());
-    s.detection_ms_median =
-        medians.size() % 2 == 1
-            ? medians[medians.size() / 2]
-            : 0.5 * (medians[medians.size() / 2 - 1] + medians[medians.size() / 2]);
+    s.detection_ms_median = Median(medians);
+    s.query_cpu_ms_median = Median(cpu_medians);
   }
   return out;
 }
@@ -107,14 +108,15 @@ std::string FormatSweepCsv(const std::vector<SweepRow>& rows) {
   std::string out =
       "scenario,seed,measure,theta_d_m,theta_s,relaxation,loss,odometry_error_m,"
       "estimate_error_m,constraints,constraint_error_m,detection_ms_median,detection_ms_p99,"
-      "detection_ms_max,optimization_s,iterations,usable\n";
+      "detection_ms_max,query_cpu_ms_median,query_cpu_ms_max,optimization_s,iterations,usable\n";
   for (const SweepRow& r : rows) {
     const auto ce = r.constraint_error_m();
-    out += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", r.scenario, r.seed,
-                       slam::SimilarityMeasureName(r.measure), r.theta_d_m, r.theta_s, r.relaxation,
-                       LossName(r.loss), Num(r.odometry_error_m), Num(r.estimate_error_m),
-                       r.constraints, ce ? Num(*ce) : "", Num(r.detection_ms_median),
-                       Num(r.detection_ms_p99), Num(r.detection_ms_max), Num(r.optimization_s),
+    out += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", r.scenario,
+                       r.seed, slam::SimilarityMeasureName(r.measure), r.theta_d_m, r.theta_s,
+                       r.relaxation, LossName(r.loss), Num(r.odometry_error_m),
+                       Num(r.estimate_error_m), r.constraints, ce ? Num(*ce) : "",
+                       Num(r.detection_ms_median), Num(r.detection_ms_p99), Num(r.detection_ms_max),
+                       Num(r.query_cpu_ms_median), Num(r.query_cpu_ms_max), Num(r.optimization_s),
                        r.iterations, r.usable ? 1 : 0);
   }
   return out;
@@ -124,15 +126,17 @@ std::string FormatSummaryCsv(const std::vector<SummaryRow>& summary) {
   std::string out =
       "scenario,measure,theta_d_m,theta_s,relaxation,loss,runs,unusable,odometry_error_mean_m,"
       "estimate_error_mean_m,estimate_error_std_m,estimate_error_max_m,constraints_mean,"
-      "constraint_error_mean_m,detection_ms_median,detection_ms_max\n";
+      "constraint_error_mean_m,detection_ms_median,detection_ms_max,query_cpu_ms_median,"
+      "query_cpu_ms_max\n";
   for (const SummaryRow& s : summary) {
-    out += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", s.scenario,
+    out += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", s.scenario,
                        slam::SimilarityMeasureName(s.measure), s.theta_d_m, s.theta_s, s.relaxation,
                        LossName(s.loss), s.runs, s.unusable, Num(s.odometry_error_mean_m),
                        Num(s.estimate_error_mean_m), Num(s.estimate_error_std_m),
                        Num(s.estimate_error_max_m), Num(s.constraints_mean),
                        s.constraint_error_mean_m ? Num(*s.constraint_error_mean_m) : "",
-                       Num(s.detection_ms_median), Num(s.detection_ms_max));
+                       Num(s.detection_ms_median), Num(s.detection_ms_max),
+                       Num(s.query_cpu_ms_median), Num(s.query_cpu_ms_max));
   }
   return out;
 }

@@ -28,6 +28,8 @@ struct SummaryRow {
   std::optional<double> constraint_error_mean_m;
   double detection_ms_median = 0.0;  // Median of the per-run medians.
   double detection_ms_max = 0.0;     // Worst single query of all runs.
+  double query_cpu_ms_median = 0.0;  // Thread CPU per new fingerprint: median of medians.
+  double query_cpu_ms_max = 0.0;
 };
 
 // Groups rows by (scenario, measure, ϑ_D, ϑ_S, relaxation, loss), in order of first appearance.
