@@ -52,10 +52,11 @@ struct ChildRun {
 };
 
 // Starts the writer and SIGKILLs it `delay` after it printed READY or, if `from_spawn`, after its
-// start (which lands inside its recovery). Collects its output, including lines still in the pipe
+// start (which lands inside its recovery); with `after_snapshot`, `delay` after READY and its
+// first finished snapshot. Collects its output, including lines still in the pipe
 // after its death: it wrote them, so those acks were sent.
 ChildRun RunAndKill(const std::string& dir, uint32_t seed, std::chrono::microseconds delay,
-                    bool from_spawn) {
+                    bool from_spawn, bool after_snapshot) {
   ChildRun run;
   int fds[2];
   EXPECT_EQ(::pipe2(fds, O_CLOEXEC), 0);
@@ -88,8 +89,11 @@ ChildRun RunAndKill(const std::string& dir, uint32_t seed, std::chrono::microsec
   if (!from_spawn) {
     // The machine may be busy: wait for the child's own signal rather than guess its start-up.
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
-    while (out.find("READY\n") == std::string::npos &&
-           std::chrono::steady_clock::now() < deadline) {
+    const auto waiting = [&] {
+      return out.find("READY\n") == std::string::npos ||
+             (after_snapshot && out.find("SNAPSHOT-END\n") == std::string::npos);
+    };
+    while (waiting() && std::chrono::steady_clock::now() < deadline) {
       pollfd p{fds[0], POLLIN, 0};
       if (::poll(&p, 1, 100) <= 0) continue;
       if ((n = ::read(fds[0], buf, sizeof(buf))) <= 0) break;
@@ -197,8 +201,12 @@ TEST(CrashRecoveryTest, AcknowledgedRecordsSurviveRepeatedSigkill) {
     // Mostly while writing (0-80 ms after READY); every sixth kill 0-20 ms after the start,
     // inside the child's recovery.
     const bool in_recovery = i % 6 == 5;
+    // Every tenth kill waits for a finished snapshot first, so that recovery from a snapshot
+    // plus log is exercised however slowly a loaded machine runs the writer.
+    const bool after_snapshot = i % 10 == 3;
     const auto delay = std::chrono::microseconds(rng() % (in_recovery ? 20000 : 80000));
-    const ChildRun run = RunAndKill(dir.path(), static_cast<uint32_t>(rng()), delay, in_recovery);
+    const ChildRun run =
+        RunAndKill(dir.path(), static_cast<uint32_t>(rng()), delay, in_recovery, after_snapshot);
     ++kills;
     if (!run.ready) ++killed_before_ready;
     if (run.killed_in_snapshot) ++killed_in_snapshot;

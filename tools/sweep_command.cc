@@ -206,18 +206,29 @@ int Run(const SweepCommandOptions& o) {
   fig5.theta_d_m = {2.0};
   files.push_back({"fig5.svg", method::RenderConstraintErrorFigure(summary, fig5)});
   files.push_back({"tables.md", Tables(summary, *rows, slice)});
-  if (best) {
-    nlohmann::json j = {{"scenario", best->scenario},
-                        {"measure", slam::SimilarityMeasureName(best->measure)},
-                        {"theta_d_m", best->theta_d_m},
-                        {"theta_s", best->theta_s},
-                        {"relaxation", best->relaxation},
-                        {"loop_closure_loss", slam::LossKindName(best->loss.kind)},
-                        {"loss_scale", best->loss.scale},
-                        {"estimate_error_mean_m", best->estimate_error_mean_m},
-                        {"estimate_error_std_m", best->estimate_error_std_m},
-                        {"odometry_error_mean_m", best->odometry_error_mean_m},
-                        {"runs", best->runs}};
+  const auto row_json = [](const method::SummaryRow& r) {
+    return nlohmann::json{{"scenario", r.scenario},
+                          {"measure", slam::SimilarityMeasureName(r.measure)},
+                          {"theta_d_m", r.theta_d_m},
+                          {"theta_s", r.theta_s},
+                          {"relaxation", r.relaxation},
+                          {"loop_closure_loss", slam::LossKindName(r.loss.kind)},
+                          {"loss_scale", r.loss.scale},
+                          {"estimate_error_mean_m", r.estimate_error_mean_m},
+                          {"estimate_error_std_m", r.estimate_error_std_m},
+                          {"odometry_error_mean_m", r.odometry_error_mean_m},
+                          {"runs", r.runs}};
+  };
+  std::vector<std::string> scenarios;
+  for (const std::string scenario : {"supermarket", "sparse"})
+    if (method::Recommend(summary, scenario)) scenarios.push_back(scenario);
+  const std::vector<const method::SummaryRow*> across = method::RecommendAcross(summary, scenarios);
+  if (!across.empty()) {
+    nlohmann::json j;
+    for (const std::string& scenario : scenarios)
+      j["best_per_scenario"][scenario] = row_json(*method::Recommend(summary, scenario));
+    for (const method::SummaryRow* r : across)
+      j["across_scenarios"].push_back(row_json(*r));
     files.push_back({"recommended.json", j.dump(2) + "\n"});
   }
   for (const auto& [name, text] : files) {
@@ -235,9 +246,17 @@ int Run(const SweepCommandOptions& o) {
                b->odometry_error_mean_m, b->estimate_error_mean_m, b->estimate_error_std_m, b->runs,
                method::DescribeConfiguration(*b));
   }
-  if (best && !SameAsDefaults(*best))
-    fmt::print("note: evaluate's built-in defaults ({}) differ from this recommendation\n",
-               method::RecommendedConfig().Describe());
+  if (!across.empty()) {
+    std::string errors;
+    for (const method::SummaryRow* r : across)
+      errors += fmt::format("{}{} {:.3f} m", errors.empty() ? "" : ", ", r->scenario,
+                            r->estimate_error_mean_m);
+    fmt::print("across scenarios (lowest worst-scenario mean): {} ({})\n",
+               method::DescribeConfiguration(*across.front()), errors);
+    if (!SameAsDefaults(*across.front()))
+      fmt::print("note: evaluate's built-in defaults ({}) differ from this recommendation\n",
+                 method::RecommendedConfig().Describe());
+  }
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   fmt::print("wrote {} files to {} in {:.0f} s\n", files.size(), o.out, seconds);

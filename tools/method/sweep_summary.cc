@@ -98,6 +98,36 @@ const SummaryRow* Recommend(const std::vector<SummaryRow>& summary, const std::s
   return pick;
 }
 
+std::vector<const SummaryRow*> RecommendAcross(const std::vector<SummaryRow>& summary,
+                                               const std::vector<std::string>& scenarios) {
+  const auto same_configuration = [](const SummaryRow& a, const SummaryRow& b) {
+    return a.measure == b.measure && a.theta_d_m == b.theta_d_m && a.theta_s == b.theta_s &&
+           a.relaxation == b.relaxation && a.loss.kind == b.loss.kind &&
+           a.loss.scale == b.loss.scale;
+  };
+  std::vector<const SummaryRow*> best;
+  double best_worst = INFINITY;
+  if (scenarios.empty()) return best;
+  for (const SummaryRow& first : summary) {
+    if (first.scenario != scenarios.front()) continue;
+    std::vector<const SummaryRow*> rows;
+    double worst = 0.0;
+    for (const std::string& scenario : scenarios) {
+      const SummaryRow* match = nullptr;
+      for (const SummaryRow& s : summary)
+        if (s.scenario == scenario && same_configuration(s, first)) match = &s;
+      if (match == nullptr) break;
+      rows.push_back(match);
+      worst = std::max(worst, match->estimate_error_mean_m);
+    }
+    if (rows.size() == scenarios.size() && worst < best_worst) {
+      best_worst = worst;
+      best = rows;
+    }
+  }
+  return best;
+}
+
 std::string DescribeConfiguration(const SummaryRow& r) {
   return fmt::format("{}, theta_D {} m, theta_S {}, relaxation {}, loss {}",
                      slam::SimilarityMeasureName(r.measure), r.theta_d_m, r.theta_s, r.relaxation,

@@ -41,6 +41,13 @@ std::vector<SummaryRow> Summarize(const std::vector<SweepRow>& rows);
 const SummaryRow* Recommend(const std::vector<SummaryRow>& summary, const std::string& scenario,
                             double tie_m = 0.005);
 
+// The configuration for a user who does not know which environment they map: among the
+// configurations run on every one of `scenarios`, the one whose worst scenario mean error is
+// lowest (minimax). Returns that configuration's row of each scenario, in the order of
+// `scenarios`; empty if no configuration was run on all of them.
+std::vector<const SummaryRow*> RecommendAcross(const std::vector<SummaryRow>& summary,
+                                               const std::vector<std::string>& scenarios);
+
 // "seq, theta_D 1 m, theta_S 0.5, relaxation 4, loss none".
 std::string DescribeConfiguration(const SummaryRow& row);
 
