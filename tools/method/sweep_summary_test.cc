@@ -75,6 +75,25 @@ TEST(RecommendTest, LowestMeanWinsAndTiesGoToTheSmallerSpread) {
   EXPECT_EQ(Recommend(s, "corridor"), nullptr);
 }
 
+TEST(RecommendAcrossTest, LowestWorstScenarioWinsAmongConfigurationsRunEverywhere) {
+  std::vector<SummaryRow> s(5);
+  for (SummaryRow& r : s) r.theta_d_m = 1.0;
+  // Configuration A (theta_S 0.2): 0.10 / 0.40; B (0.3): 0.20 / 0.25; C (0.4): supermarket only.
+  s[0] = s[1] = s[2] = s[3] = s[4];
+  s[0].scenario = "supermarket", s[0].theta_s = 0.2, s[0].estimate_error_mean_m = 0.10;
+  s[1].scenario = "sparse", s[1].theta_s = 0.2, s[1].estimate_error_mean_m = 0.40;
+  s[2].scenario = "supermarket", s[2].theta_s = 0.3, s[2].estimate_error_mean_m = 0.20;
+  s[3].scenario = "sparse", s[3].theta_s = 0.3, s[3].estimate_error_mean_m = 0.25;
+  s[4].scenario = "supermarket", s[4].theta_s = 0.4, s[4].estimate_error_mean_m = 0.01;
+  const auto pick = RecommendAcross(s, {"supermarket", "sparse"});
+  ASSERT_EQ(pick.size(), 2u);
+  EXPECT_EQ(pick[0], &s[2]);
+  EXPECT_EQ(pick[1], &s[3]);
+  EXPECT_EQ(RecommendAcross(s, {"supermarket"}).at(0), &s[4]);
+  EXPECT_TRUE(RecommendAcross(s, {"supermarket", "corridor"}).empty());
+  EXPECT_TRUE(RecommendAcross(s, {}).empty());
+}
+
 TEST(SweepCsvTest, OneLinePerRowAndAHeader) {
   std::vector<SweepRow> rows = {Row("a", 1, 0.3, 0.2, 10, 2.0, 10), Row("a", 2, 0.3, 0.4, 0, 0, 0)};
   rows[1].odometry_error_m = std::nan("");
