@@ -8,6 +8,7 @@
 #include <cmath>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "io/calibration_file.h"
 #include "io/dataset.h"
@@ -69,6 +70,19 @@ int Run(EvaluateCommandOptions& o) {
     fmt::print(stderr, "{} robot(s), antennas {}, {} inquiries; {}\n", dataset->Robots().size(),
                fmt::join(dataset->antenna_names, ", "), dataset->inquiries.size(),
                config.Describe());
+  // The measures multiply over antennas (docs/method.md), so an antenna that never detects
+  // anything makes every similarity zero: say so rather than silently find no loop closure.
+  std::vector<size_t> detecting(dataset->antenna_names.size(), 0);
+  for (const slam::Inquiry& inquiry : dataset->inquiries)
+    for (size_t a = 0; a < inquiry.fingerprint.antennas.size() && a < detecting.size(); ++a)
+      if (!inquiry.fingerprint.antennas[a].empty()) ++detecting[a];
+  for (size_t a = 0; a < detecting.size(); ++a)
+    if (detecting[a] == 0)
+      fmt::print(stderr,
+                 "evaluate: warning: antenna '{}' detected no tag in any of the {} inquiries; "
+                 "similarities are products over antennas, so no loop closure can be found. "
+                 "Remove that antenna from the dataset.\n",
+                 dataset->antenna_names[a], dataset->inquiries.size());
 
   // Progress for long runs only: at most one line every half second.
   const auto start = std::chrono::steady_clock::now();
