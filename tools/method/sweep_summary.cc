@@ -99,33 +99,44 @@ const SummaryRow* Recommend(const std::vector<SummaryRow>& summary, const std::s
 }
 
 std::vector<const SummaryRow*> RecommendAcross(const std::vector<SummaryRow>& summary,
-                                               const std::vector<std::string>& scenarios) {
+                                               const std::vector<std::string>& scenarios,
+                                               double tie_m) {
   const auto same_configuration = [](const SummaryRow& a, const SummaryRow& b) {
     return a.measure == b.measure && a.theta_d_m == b.theta_d_m && a.theta_s == b.theta_s &&
            a.relaxation == b.relaxation && a.loss.kind == b.loss.kind &&
            a.loss.scale == b.loss.scale;
   };
-  std::vector<const SummaryRow*> best;
-  double best_worst = INFINITY;
-  if (scenarios.empty()) return best;
+  struct Candidate {
+    std::vector<const SummaryRow*> rows;
+    double worst_mean = 0.0;
+    double worst_std = 0.0;
+  };
+  std::vector<Candidate> candidates;
+  if (scenarios.empty()) return {};
   for (const SummaryRow& first : summary) {
     if (first.scenario != scenarios.front()) continue;
-    std::vector<const SummaryRow*> rows;
-    double worst = 0.0;
+    Candidate c;
     for (const std::string& scenario : scenarios) {
       const SummaryRow* match = nullptr;
       for (const SummaryRow& s : summary)
         if (s.scenario == scenario && same_configuration(s, first)) match = &s;
       if (match == nullptr) break;
-      rows.push_back(match);
-      worst = std::max(worst, match->estimate_error_mean_m);
+      c.rows.push_back(match);
+      c.worst_mean = std::max(c.worst_mean, match->estimate_error_mean_m);
+      c.worst_std = std::max(c.worst_std, match->estimate_error_std_m);
     }
-    if (rows.size() == scenarios.size() && worst < best_worst) {
-      best_worst = worst;
-      best = rows;
-    }
+    if (c.rows.size() == scenarios.size()) candidates.push_back(std::move(c));
   }
-  return best;
+  double best = INFINITY;
+  for (const Candidate& c : candidates) best = std::min(best, c.worst_mean);
+  const Candidate* pick = nullptr;
+  for (const Candidate& c : candidates) {
+    if (!(c.worst_mean <= best + tie_m)) continue;
+    if (pick == nullptr || c.worst_std < pick->worst_std ||
+        (c.worst_std == pick->worst_std && c.worst_mean < pick->worst_mean))
+      pick = &c;
+  }
+  return pick ? pick->rows : std::vector<const SummaryRow*>{};
 }
 
 std::string DescribeConfiguration(const SummaryRow& r) {

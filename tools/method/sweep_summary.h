@@ -43,10 +43,12 @@ const SummaryRow* Recommend(const std::vector<SummaryRow>& summary, const std::s
 
 // The configuration for a user who does not know which environment they map: among the
 // configurations run on every one of `scenarios`, the one whose worst scenario mean error is
-// lowest (minimax). Returns that configuration's row of each scenario, in the order of
-// `scenarios`; empty if no configuration was run on all of them.
+// lowest (minimax); configurations within `tie_m` of it count as tied, and the one whose worst
+// scenario standard deviation is smallest wins. Returns that configuration's row of each
+// scenario, in the order of `scenarios`; empty if no configuration was run on all of them.
 std::vector<const SummaryRow*> RecommendAcross(const std::vector<SummaryRow>& summary,
-                                               const std::vector<std::string>& scenarios);
+                                               const std::vector<std::string>& scenarios,
+                                               double tie_m = 0.005);
 
 // "seq, theta_D 1 m, theta_S 0.5, relaxation 4, loss none".
 std::string DescribeConfiguration(const SummaryRow& row);

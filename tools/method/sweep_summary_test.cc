@@ -91,6 +91,14 @@ TEST(RecommendAcrossTest, LowestWorstScenarioWinsAmongConfigurationsRunEverywher
   EXPECT_EQ(pick[1], &s[3]);
   EXPECT_EQ(RecommendAcross(s, {"supermarket"}).at(0), &s[4]);
   EXPECT_TRUE(RecommendAcross(s, {"supermarket", "corridor"}).empty());
+  // Within the tie margin the smaller worst-scenario spread wins: A' (0.252 worst, std 0.01).
+  s[0].estimate_error_mean_m = 0.252;
+  s[0].estimate_error_std_m = 0.01;
+  s[1].estimate_error_mean_m = 0.10;
+  s[1].estimate_error_std_m = 0.01;
+  s[2].estimate_error_std_m = s[3].estimate_error_std_m = 0.05;
+  EXPECT_EQ(RecommendAcross(s, {"supermarket", "sparse"}, 0.005).at(0), &s[0]);
+  EXPECT_EQ(RecommendAcross(s, {"supermarket", "sparse"}, 0.0).at(0), &s[2]);
   EXPECT_TRUE(RecommendAcross(s, {}).empty());
 }
 
