@@ -268,7 +268,7 @@ const CommandRegistration kReg("sweep", [](CLI::App& app) {
       "The paper's experiment (Sect. V-B): every measure x theta_D x theta_S over simulated "
       "supermarket and sparse trajectories, in parallel. Writes OUT/sweep.csv (one row per run), "
       "OUT/summary.csv (mean and std over seeds), fig3_supermarket.svg, fig3_sparse.svg, "
-      "fig4.svg, fig5.svg and recommended.json (lowest mean supermarket error).");
+      "fig4.svg, fig5.svg and recommended.json (the best configuration per scenario, and the one whose worst scenario is best: evaluate's defaults).");
   auto opts = std::make_shared<SweepCommandOptions>();
   app.add_option("--calibration", opts->calibration,
                  "Calibration file holding every model of the grid (tagfleet calibrate)")
