@@ -227,8 +227,7 @@ int Run(const SweepCommandOptions& o) {
     nlohmann::json j;
     for (const std::string& scenario : scenarios)
       j["best_per_scenario"][scenario] = row_json(*method::Recommend(summary, scenario));
-    for (const method::SummaryRow* r : across)
-      j["across_scenarios"].push_back(row_json(*r));
+    for (const method::SummaryRow* r : across) j["across_scenarios"].push_back(row_json(*r));
     files.push_back({"recommended.json", j.dump(2) + "\n"});
   }
   for (const auto& [name, text] : files) {
@@ -268,7 +267,8 @@ const CommandRegistration kReg("sweep", [](CLI::App& app) {
       "The paper's experiment (Sect. V-B): every measure x theta_D x theta_S over simulated "
       "supermarket and sparse trajectories, in parallel. Writes OUT/sweep.csv (one row per run), "
       "OUT/summary.csv (mean and std over seeds), fig3_supermarket.svg, fig3_sparse.svg, "
-      "fig4.svg, fig5.svg and recommended.json (the best configuration per scenario, and the one whose worst scenario is best: evaluate's defaults).");
+      "fig4.svg, fig5.svg and recommended.json (the best configuration per scenario, and the one "
+      "whose worst scenario is best: evaluate's defaults).");
   auto opts = std::make_shared<SweepCommandOptions>();
   app.add_option("--calibration", opts->calibration,
                  "Calibration file holding every model of the grid (tagfleet calibrate)")
