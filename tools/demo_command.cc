@@ -231,7 +231,10 @@ int RunDemo(const DemoOptions& o) {
   std::signal(SIGTERM, OnInterrupt);
   const std::string domain_arg = std::to_string(o.domain);
   std::vector<std::string> mapper_argv = {mapper_exe.string(), "--data", data.string(),
-                                          "--calibration", calibration->string()};
+                                          "--calibration", calibration->string(),
+                                          // The summary needs estimated.csv only; tag mapping at
+                                          // shutdown would add minutes.
+                                          "--no-tags"};
   if (o.domain >= 0) mapper_argv.insert(mapper_argv.end(), {"--domain", domain_arg});
   StatusOr<ChildProcess> mapper =
       ChildProcess::Spawn("mapper", mapper_argv, {}, logs / "mapper.log");

@@ -88,6 +88,24 @@ StatusOr<std::unique_ptr<MapperCore>> MapperCore::Open(const DataDirSetup& setup
 Status MapperCore::Replay() {
   const auto start = std::chrono::steady_clock::now();
   recovery_.store = store_->recovery_report();
+  {
+    std::lock_guard<std::mutex> lock(pipeline_mu_);
+    const ReplayCounts counts = FeedStoreLocked();
+    recovery_.inquiries = counts.inquiries;
+    recovery_.odometry = counts.odometry;
+    recovery_.pipeline_errors = pipeline_errors_;
+    recovery_.nodes = pipeline_->graph().num_nodes();
+    recovery_.loop_closures = pipeline_->loop_closures().size();
+  }
+  const std::vector<std::string> names = store_->Robots();
+  for (const std::string& name : names) sequencer_.Seed(name, store_->DurableWatermark(name));
+  recovery_.robots = names.size();
+  recovery_.replay_seconds = SecondsSince(start);
+  return Status::Ok();
+}
+
+MapperCore::ReplayCounts MapperCore::FeedStoreLocked() {
+  ReplayCounts counts;
   // Per robot, its messages in seq order (odometry and inquiries share one seq space).
   struct Robot {
     std::vector<RobotMessage> messages;
@@ -105,7 +123,7 @@ Status MapperCore::Replay() {
     });
     std::sort(m.begin(), m.end(),
               [](const RobotMessage& a, const RobotMessage& b) { return a.seq < b.seq; });
-    for (const RobotMessage& msg : m) (msg.is_inquiry() ? recovery_.inquiries : recovery_.odometry)++;
+    for (const RobotMessage& msg : m) (msg.is_inquiry() ? counts.inquiries : counts.odometry)++;
   }
   // Across robots: by stamp, odometry first at equal stamps, then store robot order: the order
   // of method::FeedDataset, i.e. of `tagfleet evaluate`. Within a robot strictly by seq.
@@ -119,24 +137,14 @@ Status MapperCore::Replay() {
     }
   };
   for (size_t r = 0; r < robots.size(); ++r) push(r);
-  {
-    std::lock_guard<std::mutex> lock(pipeline_mu_);
-    while (!heads.empty()) {
-      const size_t r = std::get<2>(heads.top());
-      heads.pop();
-      FeedPipelineLocked(robots[r].messages[robots[r].next]);
-      ++robots[r].next;
-      push(r);
-    }
-    recovery_.pipeline_errors = pipeline_errors_;
-    recovery_.nodes = pipeline_->graph().num_nodes();
-    recovery_.loop_closures = pipeline_->loop_closures().size();
+  while (!heads.empty()) {
+    const size_t r = std::get<2>(heads.top());
+    heads.pop();
+    FeedPipelineLocked(robots[r].messages[robots[r].next]);
+    ++robots[r].next;
+    push(r);
   }
-  for (size_t r = 0; r < names.size(); ++r)
-    sequencer_.Seed(names[r], store_->DurableWatermark(names[r]));
-  recovery_.robots = names.size();
-  recovery_.replay_seconds = SecondsSince(start);
-  return Status::Ok();
+  return counts;
 }
 
 void MapperCore::FeedPipelineLocked(const RobotMessage& m) {
@@ -297,8 +305,28 @@ bool MapperCore::ApplySolution(const slam::PoseGraph& copy,
   return true;
 }
 
-StatusOr<slam::OptimizerSummary> MapperCore::FinalOptimize(std::optional<double> max_seconds) {
+StatusOr<slam::OptimizerSummary> MapperCore::FinalOptimize(std::optional<double> max_seconds,
+                                                           bool rebuild) {
   std::lock_guard<std::mutex> lock(pipeline_mu_);
+  if (rebuild) {
+    // The live graph depends on arrival order (each fingerprint is compared with what arrived
+    // before it) and its estimates on the background rounds, and with a robust loss the solve
+    // from there can settle in another minimum. Rebuilt from the store in evaluate's order and
+    // solved from its start, the final result is `tagfleet evaluate`'s on the same data.
+    const auto start = std::chrono::steady_clock::now();
+    auto pipeline = MakePipeline(setup_.config, setup_.calibration);
+    if (!pipeline.ok()) return pipeline.status();
+    pipeline_ = std::move(pipeline).value();
+    latest_odometry_.clear();
+    const uint64_t errors_before = pipeline_errors_;
+    (void)FeedStoreLocked();
+    spdlog::info(
+        "mapper: rebuilt {} nodes, {} loop closures from the store in {:.2f} s{}",
+        pipeline_->graph().num_nodes(), pipeline_->loop_closures().size(), SecondsSince(start),
+        pipeline_errors_ > errors_before
+            ? fmt::format(" ({} stored messages refused)", pipeline_errors_ - errors_before)
+            : std::string());
+  }
   const Status flushed = pipeline_->Flush();
   if (!flushed.ok()) spdlog::warn("mapper: end of data: {}", flushed.message());
   BumpChangeCounterLocked();

@@ -121,9 +121,12 @@ class MapperCore {
   // them by their odometry edges; bumps the graph version. Returns false and writes nothing if
   // components merged since the copy (the solution is in frames that no longer exist).
   bool ApplySolution(const slam::PoseGraph& copy, std::span<const slam::Pose2> estimates);
-  // End of data: turns inquiries still waiting for odometry into nodes, solves the whole graph
-  // with the configuration's init and iterations (`max_seconds` if given) and writes it back.
-  [[nodiscard]] StatusOr<slam::OptimizerSummary> FinalOptimize(std::optional<double> max_seconds);
+  // End of data: with `rebuild`, first rebuilds the pipeline from the store in the replay order
+  // (the order of `tagfleet evaluate`; no background estimates); then turns inquiries still
+  // waiting for odometry into nodes, solves the whole graph with the configuration's init and
+  // iterations (`max_seconds` if given) and writes it back. Takes the lock throughout.
+  [[nodiscard]] StatusOr<slam::OptimizerSummary> FinalOptimize(std::optional<double> max_seconds,
+                                                               bool rebuild = false);
 
   // Robot trajectories in the map frame: the latest pose (last node with the odometry since
   // chained on) and, with `with_nodes`, every node (strictly increasing stamps, the newest
@@ -146,6 +149,12 @@ class MapperCore {
  private:
   MapperCore(DataDirSetup setup, CoreOptions options);
   Status Replay();
+  struct ReplayCounts {
+    uint64_t inquiries = 0;
+    uint64_t odometry = 0;
+  };
+  // Feeds every stored message to pipeline_ in the replay order. pipeline_mu_ held.
+  ReplayCounts FeedStoreLocked();
   // Feeds one stored message (store tag indices) to the pipeline. pipeline_mu_ held.
   void FeedPipelineLocked(const RobotMessage& message);
   bool InMapFrameLocked(uint32_t robot_id) const;

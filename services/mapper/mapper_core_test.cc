@@ -9,6 +9,7 @@
 
 #include "io/pose_csv.h"
 #include "services/mapper/data_dir.h"
+#include "services/mapper/optimizer_loop.h"
 #include "services/mapper/testing/synthetic_fleet.h"
 #include "services/mapper/testing/test_dirs.h"
 #include "slam/eval/trajectory_evaluation.h"
@@ -171,6 +172,50 @@ TEST_F(MapperCoreTest, RestartRebuildsWhatEvaluateComputes) {
   const auto odometry = slam::EvaluateTrajectories(evaluated->odometry, truth);
   EXPECT_LT(scored.joint.mean_m, 0.5 * odometry.pooled.mean_m)
       << "joint " << scored.joint.mean_m << " m, odometry " << odometry.pooled.mean_m << " m";
+}
+
+// Without a restart: the live graph, built robot by robot (not in stamp order) and changed by a
+// background round, is rebuilt at the final optimisation, which then gives evaluate's result.
+TEST_F(MapperCoreTest, FinalOptimizeWithRebuildGivesWhatEvaluateComputes) {
+  auto setup = MakeSetup(dir_.path());
+  ASSERT_TRUE(setup.ok()) << setup.status().ToString();
+  auto core = Open(*setup);
+  ASSERT_NE(core, nullptr);
+  for (const auto& r : fleet_.robots) {
+    for (const auto& m : r.messages) {
+      ASSERT_EQ(core->Offer(m), OfferOutcome::kReady);
+      const std::string robot = m.robot();
+      (void)core->ApplyReady(std::span<const std::string>(&robot, 1), fleet_.tags);
+    }
+  }
+  OptimizerLoop loop(*core, OptimizerLoopOptions{}, nullptr);
+  ASSERT_TRUE(loop.RunRound());
+  const uint64_t version = core->graph_version();
+
+  auto summary = core->FinalOptimize(std::nullopt, /*rebuild=*/true);
+  ASSERT_TRUE(summary.ok()) << summary.status().ToString();
+  EXPECT_GT(core->graph_version(), version);
+  EXPECT_EQ(core->Stats().nodes, fleet_.inquiries()) << "the rebuild holds every inquiry once";
+  const std::filesystem::path csv = dir_.path() / "estimated.csv";
+  ASSERT_TRUE(core->WriteEstimatedCsv(csv).ok());
+  auto written = io::ReadPoseCsvFile(csv);
+  ASSERT_TRUE(written.ok()) << written.status().ToString();
+  ASSERT_EQ(written->size(), fleet_.inquiries());
+
+  auto evaluated = method::Evaluate(fleet_.ToDataset(), setup->calibration, setup->config.method);
+  ASSERT_TRUE(evaluated.ok()) << evaluated.status().ToString();
+  std::map<std::string, const slam::Trajectory*> expected;
+  for (const auto& r : evaluated->estimates) expected[r.robot] = &r.trajectory;
+  double worst = 0.0;
+  for (const auto& [robot, poses] : ByRobot(*written)) {
+    ASSERT_TRUE(expected.count(robot));
+    const slam::Trajectory& e = *expected[robot];
+    ASSERT_EQ(e.size(), poses.size()) << robot;
+    for (size_t i = 0; i < poses.size(); ++i)
+      worst = std::max(worst, std::hypot(e.poses[i].x_m - poses[i].pose.x_m,
+                                         e.poses[i].y_m - poses[i].pose.y_m));
+  }
+  EXPECT_LT(worst, 1e-6) << "the mapper's final result and tagfleet evaluate disagree";
 }
 
 TEST_F(MapperCoreTest, RestartContinuesAfterTheWatermark) {

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "slam/graph/initialization.h"
+#include "slam/graph/optimizer.h"
 #include "slam/similarity/similarity_measure.h"
 
 namespace tagfleet::mapper {
@@ -59,6 +60,10 @@ void AddMapperOptions(CLI::App& app, MapperOptions* o, MapperCli* cli) {
                                   "Same-robot candidates closer than this along the path (m) are "
                                   "skipped; must match the calibration")
                        ->capture_default_str();
+  // Defaults from the recommended method config, as for --measure: the mapper must run what
+  // `tagfleet evaluate` runs by default (a fixed "none" here once made the two disagree).
+  cli->loss_text = slam::LossKindName(c.method.loop_closure_loss.kind);
+  cli->init_text = slam::InitMethodName(c.method.init);
   cli->loss = app.add_option("--loss", cli->loss_text,
                              "Robust loss on loop closures: none|huber|cauchy")
                   ->check(CLI::IsMember({"none", "huber", "cauchy"}))
@@ -118,6 +123,13 @@ void AddMapperOptions(CLI::App& app, MapperOptions* o, MapperCli* cli) {
       ->capture_default_str();
   app.add_flag("--publish-own-frames", o->publish_own_frames,
                "Also publish trajectories of robots that have not joined the map frame");
+  app.add_flag("--final-rebuild,!--no-final-rebuild", o->final_rebuild,
+               "Rebuild the graph from the store in evaluate's order before the final "
+               "optimisation (default), or solve the live graph as it stands")
+      ->capture_default_str();
+  app.add_flag("--no-tags", o->no_tags,
+               "Do not map tags at shutdown (no DATA/tags_estimated.csv; shutdown ends after "
+               "estimated.csv)");
   app.add_option("--status-period-ms", o->status_period_ms, "Status heartbeat period")
       ->capture_default_str();
   app.add_option("--log-period-s", o->log_period_s, "Progress log period")->capture_default_str();

@@ -37,11 +37,18 @@ struct MapperOptions {
   int sync_interval_ms = 10;  // Group commit of the store; acks follow each sync.
 
   // Background optimisation
-  int optimize_period_ms = 200;     // At least this long from the end of one round to the next.
-  double optimize_budget_s = 0.5;   // Ceres wall-clock budget per round.
-  int optimize_iterations = 20;     // Iterations per round at most.
-  double final_budget_s = 0.0;      // Final optimisation at shutdown; 0: no time limit.
+  int optimize_period_ms = 200;    // At least this long from the end of one round to the next.
+  double optimize_budget_s = 0.5;  // Ceres wall-clock budget per round.
+  int optimize_iterations = 20;    // Iterations per round at most.
+  double final_budget_s = 0.0;     // Final optimisation at shutdown; 0: no time limit.
+  // Rebuild the graph from the store before the final optimisation (MapperCore::FinalOptimize):
+  // the result then equals `tagfleet evaluate`'s, whatever the arrival order was. Costs one
+  // replay (loop-closure detection over every stored inquiry again).
+  bool final_rebuild = true;
   bool publish_own_frames = false;  // Also publish robots that have not joined the map frame.
+  // Skip DATA/tags_estimated.csv at shutdown: tag mapping walks every inquiry against the
+  // detection model and can take minutes on a long run, after estimated.csv is already written.
+  bool no_tags = false;
 
   // Housekeeping
   int status_period_ms = 1000;

@@ -158,7 +158,8 @@ Status MapperService::Stop(bool final_outputs) {
     const auto start = Clock::now();
     StatusOr<slam::OptimizerSummary> summary = core_->FinalOptimize(
         options_.final_budget_s > 0.0 ? std::optional<double>(options_.final_budget_s)
-                                      : std::nullopt);
+                                      : std::nullopt,
+        options_.final_rebuild);
     if (!summary.ok()) {
       spdlog::error("mapper: final optimisation: {}", summary.status().ToString());
       if (result.ok()) result = summary.status();
@@ -177,7 +178,9 @@ Status MapperService::Stop(bool final_outputs) {
       spdlog::info("mapper: wrote {}", core_->setup().estimated_csv().string());
     }
     const auto tags_path = core_->setup().dir / kTagsEstimatedFile;
-    if (const Status tags = core_->WriteTagsCsv(tags_path); tags.ok()) {
+    if (options_.no_tags) {
+      spdlog::info("mapper: no {} (--no-tags)", kTagsEstimatedFile);
+    } else if (const Status tags = core_->WriteTagsCsv(tags_path); tags.ok()) {
       spdlog::info("mapper: wrote {}", tags_path.string());
     } else if (tags.code() == StatusCode::kFailedPrecondition) {
       spdlog::info("mapper: no {}: {}", kTagsEstimatedFile, tags.message());
@@ -383,7 +386,17 @@ void MapperService::IngestLoop() {
     std::stable_sort(batch.begin(), batch.end(), [](const RobotMessage& a, const RobotMessage& b) {
       return a.robot() != b.robot() ? a.robot() < b.robot() : a.seq < b.seq;
     });
-    for (RobotMessage& m : batch) {
+    // A robot's corrected latest pose goes out as soon as its part of the batch is applied, not
+    // after the whole batch: a batch can hold hundreds of inquiries of many robots, and waiting
+    // for all of their loop-closure detection would add that to every robot's latency.
+    auto publish_new = [&] {
+      if (new_nodes.empty()) return;
+      const std::vector<std::string> robots(new_nodes.begin(), new_nodes.end());
+      PublishTrajectories(false, robots);
+      new_nodes.clear();
+    };
+    for (size_t i = 0; i < batch.size(); ++i) {
+      RobotMessage& m = batch[i];
       const std::string robot = m.robot();
       const OfferOutcome outcome = core_->Offer(std::move(m));
       if (outcome == OfferOutcome::kReady) {
@@ -393,10 +406,7 @@ void MapperService::IngestLoop() {
       } else if (outcome == OfferOutcome::kDuplicate) {
         duplicate_robots.insert(robot);
       }
-    }
-    if (!new_nodes.empty()) {
-      const std::vector<std::string> robots(new_nodes.begin(), new_nodes.end());
-      PublishTrajectories(false, robots);
+      if (i + 1 == batch.size() || batch[i + 1].robot() != robot) publish_new();
     }
     {
       std::lock_guard<std::mutex> lock(stats_mu_);
