@@ -5,7 +5,9 @@ foreach(_s ${_scripts})
   add_test(NAME ${_name} COMMAND bash ${_s})
   set_tests_properties(${_name} PROPERTIES
     ENVIRONMENT "TAGFLEET_SOURCE_DIR=${PROJECT_SOURCE_DIR};TAGFLEET_BIN_DIR=${CMAKE_BINARY_DIR}/bin;CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds/loopback.xml"
-    TIMEOUT 600)
+    TIMEOUT 600
+    # A script that cannot run here (e.g. no network namespaces) exits 77: skipped, not failed.
+    SKIP_RETURN_CODE 77)
 endforeach()
 file(GLOB _subdirs CONFIGURE_DEPENDS LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(_d ${_subdirs})

@@ -1,0 +1,173 @@
+# Shared helpers of the fleet tests (tests/fleet_*_test.sh). Source after `set -euo pipefail`.
+#
+# Every test is self-contained: its own work directory, its own DDS domain (claimed with a lock
+# among 201..230, so that fleet tests running in parallel, or next to the transport unit tests
+# that use 1..200, never see each other's traffic), every child recorded and stopped on exit.
+# DDS traffic stays on loopback (deploy/cyclonedds/loopback.xml) unless a test builds its own
+# network namespaces.
+
+FLEET_NAME=${FLEET_NAME:-fleet}
+FLEET_SRC=${TAGFLEET_SOURCE_DIR:-$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)}
+FLEET_BIN=${TAGFLEET_BIN_DIR:-$FLEET_SRC/build/bin}
+export CYCLONEDDS_URI="file://$FLEET_SRC/deploy/cyclonedds/loopback.xml"
+FLEET_PIDS=()
+FLEET_CLEANUPS=()
+FLEET_WORK=$(mktemp -d "${TMPDIR:-/tmp}/tagfleet-$FLEET_NAME.XXXXXX")
+FLEET_T0=$(date +%s)
+
+fleet_log() { echo "[$FLEET_NAME $(( $(date +%s) - FLEET_T0 ))s] $*"; }
+fleet_fail() {
+  echo "[$FLEET_NAME] FAIL: $*" >&2
+  exit 1
+}
+
+# Stops every recorded child (TERM, then KILL), runs the test's own cleanups (FLEET_CLEANUPS,
+# e.g. deleting network namespaces), and removes the work directory; after a failure the
+# directory is kept and the tail of every log printed.
+fleet_cleanup() {
+  local rc=$?
+  set +e
+  local pid
+  for pid in "${FLEET_PIDS[@]}"; do kill -TERM "$pid" 2>/dev/null; done
+  for pid in "${FLEET_PIDS[@]}"; do
+    for _ in $(seq 1 50); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
+    kill -KILL "$pid" 2>/dev/null
+    wait "$pid" 2>/dev/null
+  done
+  local c
+  for c in "${FLEET_CLEANUPS[@]}"; do eval "$c"; done
+  if [ $rc -ne 0 ] && [ $rc -ne 77 ]; then  # 77: skipped (SKIP_RETURN_CODE)
+    echo "[$FLEET_NAME] failed (exit $rc); logs kept in $FLEET_WORK" >&2
+    local f
+    for f in "$FLEET_WORK"/*.log; do
+      [ -f "$f" ] || continue
+      echo "----- tail of $f" >&2
+      tail -n 25 "$f" >&2
+    done
+  else
+    rm -rf "$FLEET_WORK"
+  fi
+  exit $rc
+}
+trap fleet_cleanup EXIT
+trap 'exit 130' INT TERM
+
+fleet_require_bins() {
+  local b
+  for b in "$@"; do
+    [ -x "$FLEET_BIN/$b" ] || fleet_fail "$FLEET_BIN/$b is missing (build first)"
+  done
+}
+
+# Claims a DDS domain id in 201..230 for this test (lock held until the test exits).
+fleet_claim_domain() {
+  local d
+  for d in $(seq 201 230); do
+    exec {FLEET_DOMAIN_FD}>"${TMPDIR:-/tmp}/tagfleet-dds-domain-$d.lock"
+    if flock -n "$FLEET_DOMAIN_FD"; then
+      FLEET_DOMAIN=$d
+      fleet_log "DDS domain $d, CYCLONEDDS_URI=$CYCLONEDDS_URI"
+      return 0
+    fi
+    exec {FLEET_DOMAIN_FD}>&-
+  done
+  fleet_fail "no free DDS domain among 201..230"
+}
+
+# fleet_spawn NAME CMD... : runs CMD in the background, output to $FLEET_WORK/NAME.log; sets
+# FLEET_LAST_PID.
+fleet_spawn() {
+  local name=$1
+  shift
+  "$@" >"$FLEET_WORK/$name.log" 2>&1 &
+  FLEET_LAST_PID=$!
+  FLEET_PIDS+=("$FLEET_LAST_PID")
+}
+
+# fleet_wait PID TIMEOUT_S : waits for a child; prints nothing; returns its exit code, or 124
+# if it is still running after the timeout (it is left running).
+fleet_wait() {
+  local pid=$1 timeout=$2 end
+  end=$(( $(date +%s) + timeout ))
+  while kill -0 "$pid" 2>/dev/null; do
+    [ "$(date +%s)" -lt "$end" ] || return 124
+    sleep 0.2
+  done
+  local rc=0
+  wait "$pid" || rc=$?
+  return $rc
+}
+
+# fleet_wait_for_log FILE REGEX TIMEOUT_S
+fleet_wait_for_log() {
+  local file=$1 re=$2 timeout=$3 end
+  end=$(( $(date +%s) + timeout ))
+  until grep -Eq "$re" "$file" 2>/dev/null; do
+    [ "$(date +%s)" -lt "$end" ] || return 1
+    sleep 0.2
+  done
+}
+
+# A calibration trained on a simulated corridor (400 m, seed 7) for the mapper's default model
+# only (measure single, theta_D 1 m), shared by the fleet tests and cached next to the binaries:
+# built once, under a lock, by whichever test needs it first.
+fleet_calibration() {
+  local cache="$FLEET_BIN/../fleet-test-cache"
+  mkdir -p "$cache"
+  FLEET_CALIBRATION="$cache/calibration-corridor-7-400m-single-1m.tfcal"
+  (
+    flock 8
+    if [ ! -s "$FLEET_CALIBRATION" ]; then
+      "$FLEET_BIN/tagfleet" simulate --scenario corridor --seed 7 --length 400 \
+        --out "$cache/corridor-7-400m" >"$cache/calibration.log" 2>&1 || exit 1
+      "$FLEET_BIN/tagfleet" calibrate --dataset "$cache/corridor-7-400m" --measure single --theta-d 1 \
+        --out "$FLEET_CALIBRATION.partial" >>"$cache/calibration.log" 2>&1 || exit 1
+      mv "$FLEET_CALIBRATION.partial" "$FLEET_CALIBRATION"
+    fi
+  ) 8>"$cache/calibration.lock" || fleet_fail "calibration failed: $(tail -n 5 "$cache/calibration.log")"
+  fleet_log "calibration $FLEET_CALIBRATION"
+}
+
+# fleet_dataset DIR SEED LENGTH_M : the small three-robot warehouse the tests replay.
+fleet_dataset() {
+  "$FLEET_BIN/tagfleet" simulate --scenario warehouse --seed "$2" --robots 3 --length "$3" \
+    --out "$1" >"$FLEET_WORK/simulate.log" 2>&1 || fleet_fail "simulate: $(tail -n 5 "$FLEET_WORK/simulate.log")"
+  fleet_log "dataset $1: $(grep -Eo '[0-9]+ inquiries' "$FLEET_WORK/simulate.log" | head -n 1)"
+}
+
+# fleet_mapper NAME DATA_DIR [extra mapper args...] : starts a mapper in the test's domain.
+# --no-tags: the tests check trajectories; tag mapping at shutdown would take minutes.
+fleet_mapper() {
+  local name=$1 data=$2
+  shift 2
+  fleet_spawn "$name" "$FLEET_BIN/tagfleet-mapper" --data "$data" --calibration "$FLEET_CALIBRATION" \
+    --domain "$FLEET_DOMAIN" --no-tags "$@"
+  FLEET_MAPPER_PID=$FLEET_LAST_PID
+}
+
+# fleet_agent ROBOT SOURCE RATE TIMEOUT_S [extra agent args...] : sets FLEET_LAST_PID.
+fleet_agent() {
+  local robot=$1 source=$2 rate=$3 timeout=$4
+  shift 4
+  fleet_spawn "agent-$robot" "$FLEET_BIN/tagfleet-agent" --robot "$robot" --source "$source" \
+    --rate "$rate" --timeout-s "$timeout" --domain "$FLEET_DOMAIN" "$@"
+}
+
+# fleet_stop_mapper PID TIMEOUT_S : SIGTERM (final optimisation, estimated.csv) and wait.
+fleet_stop_mapper() {
+  kill -TERM "$1" 2>/dev/null || true
+  local rc=0
+  fleet_wait "$1" "$2" || rc=$?
+  [ $rc -eq 0 ] || fleet_fail "mapper exited with $rc after SIGTERM (124: did not stop in $2 s)"
+}
+
+# fleet_probe NODE TIMEOUT_S CONDITIONS... : the node's heartbeat counters (status-probe).
+fleet_probe() {
+  local node=$1 timeout=$2
+  shift 2
+  local args=()
+  local c
+  for c in "$@"; do args+=(--until "$c"); done
+  "$FLEET_BIN/tagfleet-status-probe" --node "$node" --timeout-s "$timeout" \
+    --domain "$FLEET_DOMAIN" "${args[@]}"
+}
