@@ -61,8 +61,11 @@ function(tagfleet_library name dir)
   if(_tests)
     add_executable(${name}_test ${_tests})
     target_link_libraries(${name}_test PRIVATE ${name} ${ARG_TEST_DEPS} GTest::gmock GTest::gtest_main)
+    # One variable only: gtest_discover_tests passes each element of a list value as a separate
+    # argument, so a second ENVIRONMENT entry would be lost. Test binaries find the executables
+    # they start next to themselves (TAGFLEET_BIN_DIR overrides).
     gtest_discover_tests(${name}_test DISCOVERY_TIMEOUT 60
-      PROPERTIES ENVIRONMENT "TAGFLEET_SOURCE_DIR=${PROJECT_SOURCE_DIR};TAGFLEET_BIN_DIR=${CMAKE_BINARY_DIR}/bin;CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds/loopback.xml")
+      PROPERTIES ENVIRONMENT "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds/loopback.xml")
   endif()
 endfunction()
 

@@ -4,5 +4,5 @@ if(CycloneDDS_FOUND)
   add_executable(mapper_kill_test mapper_kill_test.cc)
   target_link_libraries(mapper_kill_test PRIVATE GTest::gtest_main)
   gtest_discover_tests(mapper_kill_test DISCOVERY_TIMEOUT 60
-    PROPERTIES ENVIRONMENT "TAGFLEET_SOURCE_DIR=${PROJECT_SOURCE_DIR};TAGFLEET_BIN_DIR=${CMAKE_BINARY_DIR}/bin;CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds/loopback.xml")
+    PROPERTIES ENVIRONMENT "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds/loopback.xml")
 endif()
