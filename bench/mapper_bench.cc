@@ -114,6 +114,7 @@ struct SustainedResult {
   bool all_acked = false;
   size_t inquiries_mapped = 0;
   std::vector<double> latencies_ms;
+  std::vector<double> max_latency_per_s_ms;  // Worst latency of the inquiries sent in second k.
   double cpu_s = 0, wall_s = 0;
   uint64_t rounds = 0;
   double last_round_s = 0;
@@ -174,8 +175,13 @@ SustainedResult RunSustained(const testing::SyntheticFleet& fleet) {
     if (it == sent.end()) continue;
     size_t& k = cursor[msg.robot];
     while (k < it->second.size() && it->second[k].first <= msg.latest_stamp_s) {
-      r.latencies_ms.push_back(
-          std::chrono::duration<double, std::milli>(at - it->second[k].second).count());
+      const double ms =
+          std::chrono::duration<double, std::milli>(at - it->second[k].second).count();
+      r.latencies_ms.push_back(ms);
+      const size_t second = static_cast<size_t>(
+          std::max(0.0, std::chrono::duration<double>(it->second[k].second - t0).count()));
+      if (r.max_latency_per_s_ms.size() <= second) r.max_latency_per_s_ms.resize(second + 1, 0.0);
+      r.max_latency_per_s_ms[second] = std::max(r.max_latency_per_s_ms[second], ms);
       ++k;
     }
   }
@@ -231,5 +237,9 @@ int main(int argc, char** argv) {
       live.inquiries(), Percentile(s.latencies_ms, 0.5), Percentile(s.latencies_ms, 0.99),
       Percentile(s.latencies_ms, 1.0), s.latencies_ms.size(), s.cpu_s, s.wall_s,
       static_cast<unsigned long long>(s.rounds), s.last_round_s);
+  // Where in the run the tail comes from: the worst latency per second of publishing.
+  std::printf("max latency per second of the run (ms):");
+  for (double ms : s.max_latency_per_s_ms) std::printf(" %.0f", ms);
+  std::printf("\n");
   return s.all_acked && s.inquiries_mapped == live.inquiries() ? 0 : 1;
 }
