@@ -13,9 +13,10 @@
 
 namespace tagfleet::transport {
 
-// The last accepted (seq, stamp) of every robot on one sequenced topic (inquiries and odometry
-// are separate sequence spaces, so each has its own tracker). Gaps in seq are accepted: the
-// receiver's durability logic, not validation, decides what a gap means.
+// The last accepted (seq, stamp) of every robot on one sequenced topic; the inquiry and the
+// odometry subscriber each have one. A robot numbers both topics in one seq space, so each topic
+// sees gaps, which are accepted: the receiver's durability logic, not validation, decides what
+// a gap means.
 class SequenceTracker {
  public:
   explicit SequenceTracker(size_t max_sources = 4096) : max_sources_(max_sources) {}
