@@ -100,10 +100,20 @@ Status WriteCalibrationFile(const CalibrationSet& set, const std::filesystem::pa
     pd->set_half_extent_m(dm.half_extent_m());
     pd->set_max_count(dm.max_count());
     pd->set_far_rate(dm.far_rate());
+    pd->set_concentration(dm.concentration());
     pd->set_num_inquiries(set.detection_model_inquiries);
     for (int a = 0; a < dm.num_antennas(); ++a) {
       auto* grid = pd->add_antennas();
       grid->mutable_rate()->Add(dm.rate(a).begin(), dm.rate(a).end());
+    }
+    for (int c = 0; c < dm.num_gain_classes(); ++c) {
+      auto* pc = pd->add_gain_classes();
+      pc->set_weight(dm.gain_class_weight(c));
+      pc->set_concentration(dm.gain_class(c).concentration());
+      for (int a = 0; a < dm.num_antennas(); ++a) {
+        const auto& rate = dm.gain_class(c).rate(a);
+        pc->add_antennas()->mutable_rate()->Add(rate.begin(), rate.end());
+      }
     }
   }
   std::string bytes;
@@ -210,20 +220,46 @@ StatusOr<CalibrationSet> ReadCalibrationFile(const std::filesystem::path& path) 
                             : 0.0;
     if (!(side >= 1.0 && side <= 4096.0) || pd.max_count() < 1 || pd.antennas_size() < 1)
       return DataLossError(where + ": detection model has a malformed grid");
+    if (!(pd.concentration() >= 0.0 && std::isfinite(pd.concentration())))
+      return DataLossError(where + ": detection model concentration is not a finite value >= 0");
+    // The rate grids of one model (pooled or one gain class).
+    auto read_grids = [&](const auto& antennas, std::vector<std::vector<float>>& rates) -> Status {
+      if (antennas.size() != pd.antennas_size())
+        return DataLossError(where + ": detection model gain class has " +
+                             std::to_string(antennas.size()) + " antennas, expected " +
+                             std::to_string(pd.antennas_size()));
+      for (int a = 0; a < antennas.size(); ++a) {
+        const auto& r = antennas.Get(a).rate();
+        if (r.size() != static_cast<int>(side * side))
+          return DataLossError(where + ": detection model antenna " + std::to_string(a) + " has " +
+                               std::to_string(r.size()) + " cells, expected " +
+                               std::to_string(static_cast<int>(side * side)));
+        for (float q : r)
+          if (!(q >= 0.0f && q <= 1.0f))
+            return DataLossError(where + ": detection model rate outside [0, 1]");
+        rates.emplace_back(r.begin(), r.end());
+      }
+      return Status::Ok();
+    };
     std::vector<std::vector<float>> rates;
-    for (int a = 0; a < pd.antennas_size(); ++a) {
-      const auto& r = pd.antennas(a).rate();
-      if (r.size() != static_cast<int>(side * side))
-        return DataLossError(where + ": detection model antenna " + std::to_string(a) + " has " +
-                             std::to_string(r.size()) + " cells, expected " +
-                             std::to_string(static_cast<int>(side * side)));
-      for (float q : r)
-        if (!(q >= 0.0f && q <= 1.0f))
-          return DataLossError(where + ": detection model rate outside [0, 1]");
-      rates.emplace_back(r.begin(), r.end());
+    if (Status st = read_grids(pd.antennas(), rates); !st.ok()) return st;
+    set.detection_model =
+        slam::DetectionModel(pd.antennas_size(), pd.cell_m(), pd.half_extent_m(), pd.max_count(),
+                             std::move(rates), pd.far_rate(), pd.concentration());
+    std::vector<slam::DetectionModel> classes;
+    std::vector<double> weights;
+    for (const auto& pc : pd.gain_classes()) {
+      if (!(pc.weight() > 0.0 && std::isfinite(pc.weight())) ||
+          !(pc.concentration() >= 0.0 && std::isfinite(pc.concentration())))
+        return DataLossError(where + ": detection model gain class with a bad weight");
+      std::vector<std::vector<float>> class_rates;
+      if (Status st = read_grids(pc.antennas(), class_rates); !st.ok()) return st;
+      classes.emplace_back(pd.antennas_size(), pd.cell_m(), pd.half_extent_m(), pd.max_count(),
+                           std::move(class_rates), pd.far_rate(), pc.concentration());
+      weights.push_back(pc.weight());
     }
-    set.detection_model = slam::DetectionModel(pd.antennas_size(), pd.cell_m(), pd.half_extent_m(),
-                                               pd.max_count(), std::move(rates), pd.far_rate());
+    if (!classes.empty())
+      set.detection_model.SetGainClasses(std::move(classes), std::move(weights));
     set.detection_model_inquiries = pd.num_inquiries();
   }
   return set;

@@ -99,7 +99,16 @@ TEST(CalibrationFileTest, DetectionModelRoundTrip) {
     rates[1][i] = 0.5f;
   }
   CalibrationSet set = MakeSet();
-  set.detection_model = slam::DetectionModel(2, 0.5, 2.0, 8, rates, 1e-4);
+  set.detection_model = slam::DetectionModel(2, 0.5, 2.0, 8, rates, 1e-4, 3.5);
+  {
+    std::vector<std::vector<float>> weak = rates;
+    for (auto& grid : weak)
+      for (float& q : grid) q *= 0.5f;
+    std::vector<slam::DetectionModel> classes;
+    classes.emplace_back(2, 0.5, 2.0, 8, weak, 1e-4, 7.0);
+    classes.emplace_back(2, 0.5, 2.0, 8, rates, 1e-4, 9.0);
+    set.detection_model.SetGainClasses(std::move(classes), {1.0, 3.0});
+  }
   set.detection_model_inquiries = 1234;
   const auto path = TempPath("detection.calib");
   ASSERT_TRUE(WriteCalibrationFile(set, path).ok());
@@ -111,6 +120,11 @@ TEST(CalibrationFileTest, DetectionModelRoundTrip) {
   EXPECT_EQ(m.max_count(), 8);
   EXPECT_EQ(m.cells_per_side(), side);
   EXPECT_EQ(m.rate(0), rates[0]);
+  EXPECT_DOUBLE_EQ(m.concentration(), 3.5);
+  ASSERT_EQ(m.num_gain_classes(), 2);
+  EXPECT_DOUBLE_EQ(m.gain_class_weight(0), 0.25);
+  EXPECT_DOUBLE_EQ(m.gain_class(1).concentration(), 9.0);
+  EXPECT_EQ(m.gain_class(0).rate(1), set.detection_model.gain_class(0).rate(1));
   EXPECT_EQ(read->detection_model_inquiries, 1234);
   // A file without a model reads back an empty one.
   ASSERT_TRUE(WriteCalibrationFile(MakeSet(), path).ok());

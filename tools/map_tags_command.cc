@@ -20,6 +20,11 @@ struct MapTagsOptions {
   bool ground_truth = false;
   std::string out;
   bool json = false;
+  std::string training;  // Learn the detection model from this dataset instead.
+  bool binomial = false;
+  int gain_classes = slam::DetectionModelOptions{}.gain_classes;
+  slam::TagMapOptions map;
+  std::string summary = "grid";
 };
 
 int RunMapTags(const MapTagsOptions& o) {
@@ -32,6 +37,24 @@ int RunMapTags(const MapTagsOptions& o) {
   if (!calib.ok()) {
     std::fprintf(stderr, "map-tags: %s\n", calib.status().message().c_str());
     return 1;
+  }
+  if (!o.training.empty()) {
+    auto training = io::ReadDataset(o.training);
+    if (!training.ok()) {
+      std::fprintf(stderr, "map-tags: %s\n", training.status().message().c_str());
+      return 1;
+    }
+    slam::DetectionModelOptions dm;
+    dm.fit_overdispersion = !o.binomial;
+    dm.gain_classes = o.gain_classes;
+    auto model = TrainDetectionModel(*training, dm);
+    if (!model.ok()) {
+      std::fprintf(stderr, "map-tags: %s\n", model.status().message().c_str());
+      return 1;
+    }
+    calib->detection_model = std::move(model).value();
+    std::fprintf(stderr, "detection model from %s: concentration %g\n", o.training.c_str(),
+                 calib->detection_model.concentration());
   }
   if (calib->detection_model.empty()) {
     std::fprintf(stderr,
@@ -60,7 +83,11 @@ int RunMapTags(const MapTagsOptions& o) {
   }
   std::fprintf(stderr, "mapping %zu tags along %zu robot trajectories...\n", dataset->tags.size(),
                trajectories.size());
-  auto rows = MapTags(*dataset, trajectories, calib->detection_model);
+  slam::TagMapOptions map = o.map;
+  map.posterior.summary = o.summary == "grid"   ? slam::TagSummary::kWholeGrid
+                          : o.summary == "peak" ? slam::TagSummary::kPeak
+                                                : slam::TagSummary::kMainMode;
+  auto rows = MapTags(*dataset, trajectories, calib->detection_model, map);
   if (!rows.ok()) {
     std::fprintf(stderr, "map-tags: %s\n", rows.status().message().c_str());
     return 1;
@@ -108,6 +135,21 @@ const CommandRegistration kRegistration("map-tags", [](CLI::App& app) {
   est->excludes(gt);
   app.add_option("--out", o->out, "output CSV")->required();
   app.add_flag("--json", o->json, "print the metrics as one JSON object");
+  app.add_option("--training", o->training,
+                 "learn the detection model from this dataset (ground truth and tags.csv) instead "
+                 "of the calibration file's");
+  app.add_flag("--binomial", o->binomial, "with --training: plain Binomial counts");
+  app.add_option("--gain-classes", o->gain_classes, "with --training: tag gain classes")
+      ->capture_default_str();
+  app.add_option("--temperature", o->map.posterior.temperature,
+                 "divide every log-likelihood by this")
+      ->capture_default_str();
+  app.add_option("--correlation", o->map.correlation_m,
+                 "weight each inquiry by 1 / (inquiries within this radius); 0 = weight 1")
+      ->capture_default_str();
+  app.add_option("--summary", o->summary, "mean and covariance over the main mode or the grid")
+      ->check(CLI::IsMember({"mode", "grid", "peak"}))
+      ->capture_default_str();
   return [o]() -> int {
     if (o->estimated.empty() && !o->ground_truth) {
       std::fprintf(stderr, "map-tags: give --estimated FILE or --ground-truth\n");

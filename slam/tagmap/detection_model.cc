@@ -6,26 +6,39 @@
 
 namespace tagfleet::slam {
 
+double CountLogLikelihood(uint32_t k_in, int n, double q, double concentration) {
+  q = std::clamp(q, 1e-6, 1.0 - 1e-6);
+  const double k = std::min<double>(k_in, n);
+  if (!(concentration > 0.0)) return k * std::log(q) + (n - k) * std::log1p(-q);
+  const double a = q * concentration, b = (1.0 - q) * concentration;
+  return std::lgamma(k + a) + std::lgamma(n - k + b) - std::lgamma(n + concentration) -
+         (std::lgamma(a) + std::lgamma(b) - std::lgamma(concentration));
+}
+
 DetectionModel::DetectionModel(int num_antennas, double cell_m, double half_extent_m, int max_count,
-                               std::vector<std::vector<float>> rate, double far_rate)
+                               std::vector<std::vector<float>> rate, double far_rate,
+                               double concentration)
     : cell_m_(cell_m),
       half_extent_m_(half_extent_m),
       side_(static_cast<int>(std::lround(2.0 * half_extent_m / cell_m))),
       max_count_(std::max(1, max_count)),
       rate_(std::move(rate)),
-      far_rate_(far_rate) {
+      far_rate_(far_rate),
+      concentration_(std::max(0.0, concentration)) {
   (void)num_antennas;
-  log_q_.resize(rate_.size());
-  log_not_q_.resize(rate_.size());
+  const int nk = max_count_ + 1;
+  log_p_.resize(rate_.size());
   for (size_t a = 0; a < rate_.size(); ++a) {
-    log_q_[a].resize(rate_[a].size());
-    log_not_q_[a].resize(rate_[a].size());
-    for (size_t i = 0; i < rate_[a].size(); ++i) {
-      const double q = std::clamp<double>(rate_[a][i], 1e-6, 1.0 - 1e-6);
-      log_q_[a][i] = static_cast<float>(std::log(q));
-      log_not_q_[a][i] = static_cast<float>(std::log1p(-q));
-    }
+    log_p_[a].resize(rate_[a].size() * nk);
+    for (size_t i = 0; i < rate_[a].size(); ++i)
+      for (int k = 0; k < nk; ++k)
+        log_p_[a][i * nk + k] =
+            static_cast<float>(CountLogLikelihood(k, max_count_, rate_[a][i], concentration_));
   }
+  far_log_p_.resize(nk);
+  for (int k = 0; k < nk; ++k)
+    far_log_p_[k] =
+        static_cast<float>(CountLogLikelihood(k, max_count_, far_rate_, concentration_));
 }
 
 int DetectionModel::Cell(const Eigen::Vector2d& p) const {
@@ -43,12 +56,9 @@ double DetectionModel::Rate(int antenna, const Eigen::Vector2d& tag_in_robot) co
 double DetectionModel::LogLikelihood(int antenna, const Eigen::Vector2d& tag_in_robot,
                                      uint32_t count) const {
   const int c = Cell(tag_in_robot);
-  const double k = std::min<double>(count, max_count_);
-  if (c < 0) {
-    const double q = std::clamp(far_rate_, 1e-6, 1.0 - 1e-6);
-    return k * std::log(q) + (max_count_ - k) * std::log1p(-q);
-  }
-  return k * log_q_[antenna][c] + (max_count_ - k) * log_not_q_[antenna][c];
+  const uint32_t k = std::min<uint32_t>(count, max_count_);
+  if (c < 0) return far_log_p_[k];
+  return log_p_[antenna][static_cast<size_t>(c) * (max_count_ + 1) + k];
 }
 
 double DetectionModel::ReachM(double min_rate) const {
@@ -66,12 +76,20 @@ double DetectionModel::ReachM(double min_rate) const {
   return reach;
 }
 
+void DetectionModel::SetGainClasses(std::vector<DetectionModel> classes,
+                                    std::vector<double> weights) {
+  classes_ = std::move(classes);
+  class_weights_ = std::move(weights);
+  class_weights_.resize(classes_.size(), 1.0);
+  double sum = 0.0;
+  for (double w : class_weights_) sum += w;
+  for (double& w : class_weights_) w = sum > 0.0 ? w / sum : 1.0 / class_weights_.size();
+}
+
 DetectionModelTrainer::DetectionModelTrainer(int num_antennas, const DetectionModelOptions& options)
     : options_(options),
       side_(static_cast<int>(std::lround(2.0 * options.half_extent_m / options.cell_m))),
-      num_antennas_(num_antennas),
-      trials_(num_antennas, std::vector<double>(side_ * side_, 0.0)),
-      counts_(num_antennas, std::vector<double>(side_ * side_, 0.0)) {}
+      num_antennas_(num_antennas) {}
 
 void DetectionModelTrainer::Add(const Pose2& robot_pose, const Fingerprint& fingerprint,
                                 std::span<const Eigen::Vector2d> tag_positions) {
@@ -94,7 +112,7 @@ void DetectionModelTrainer::Add(const Pose2& robot_pose, const Fingerprint& fing
     const bool inside = std::abs(local.x()) < h && std::abs(local.y()) < h;
     for (int a = 0; a < na; ++a) {
       auto it = seen[a].find(static_cast<TagIndex>(k));
-      const double count = it == seen[a].end() ? 0.0 : it->second;
+      const uint32_t count = it == seen[a].end() ? 0 : it->second;
       if (!inside) {
         far_trials_ += 1.0;
         far_counts_ += count;
@@ -103,16 +121,30 @@ void DetectionModelTrainer::Add(const Pose2& robot_pose, const Fingerprint& fing
       const int col = static_cast<int>(std::floor((local.x() + h) / options_.cell_m));
       const int row = static_cast<int>(std::floor((local.y() + h) / options_.cell_m));
       if (col < 0 || row < 0 || col >= side_ || row >= side_) continue;
-      trials_[a][row * side_ + col] += 1.0;
-      counts_[a][row * side_ + col] += count;
+      samples_.push_back({static_cast<uint32_t>(k), static_cast<uint32_t>(row * side_ + col),
+                          static_cast<uint16_t>(a),
+                          static_cast<uint16_t>(std::min<uint32_t>(count, 65535))});
     }
   }
 }
 
-DetectionModel DetectionModelTrainer::Fit() const {
+DetectionModel DetectionModelTrainer::FitSamples(const std::vector<char>& use) const {
   const double n = static_cast<double>(max_count_);
+  const int nk = static_cast<int>(max_count_) + 1;
+  const size_t cells = static_cast<size_t>(side_) * side_;
+  std::vector<std::vector<double>> trials(num_antennas_, std::vector<double>(cells, 0.0));
+  std::vector<std::vector<double>> counts = trials;
+  // Per antenna and cell, how many samples gave each count.
+  std::vector<std::vector<float>> histogram(num_antennas_, std::vector<float>(cells * nk, 0.0f));
+  for (size_t i = 0; i < samples_.size(); ++i) {
+    if (!use.empty() && !use[i]) continue;
+    const Sample& s = samples_[i];
+    trials[s.antenna][s.cell] += 1.0;
+    counts[s.antenna][s.cell] += s.count;
+    histogram[s.antenna][s.cell * nk + std::min<int>(s.count, nk - 1)] += 1.0f;
+  }
   const int r = options_.smoothing_cells;
-  std::vector<std::vector<float>> rate(num_antennas_, std::vector<float>(side_ * side_, 0.0f));
+  std::vector<std::vector<float>> rate(num_antennas_, std::vector<float>(cells, 0.0f));
   for (int a = 0; a < num_antennas_; ++a) {
     for (int row = 0; row < side_; ++row) {
       for (int col = 0; col < side_; ++col) {
@@ -121,8 +153,8 @@ DetectionModel DetectionModelTrainer::Fit() const {
           for (int dc = -r; dc <= r; ++dc) {
             const int rr = row + dr, cc = col + dc;
             if (rr < 0 || cc < 0 || rr >= side_ || cc >= side_) continue;
-            t += trials_[a][rr * side_ + cc];
-            c += counts_[a][rr * side_ + cc];
+            t += trials[a][rr * side_ + cc];
+            c += counts[a][rr * side_ + cc];
           }
         }
         // Each inquiry of a tag is max_count Bernoulli trials.
@@ -134,8 +166,69 @@ DetectionModel DetectionModelTrainer::Fit() const {
   }
   const double far = (far_counts_ + options_.prior_rate * options_.prior_trials) /
                      (far_trials_ * n + options_.prior_trials);
+  // The concentration by maximum likelihood over the training counts, each cell at its fitted
+  // rate, on a log grid (0 = Binomial is a candidate too).
+  double best_s = 0.0;
+  if (options_.fit_overdispersion) {
+    const int nmax = static_cast<int>(max_count_);
+    auto total = [&](double conc) {
+      double ll = 0.0;
+      for (int a = 0; a < num_antennas_; ++a) {
+        for (size_t i = 0; i < cells; ++i) {
+          for (int k = 0; k < nk; ++k) {
+            const float h = histogram[a][i * nk + k];
+            if (h > 0.0f) ll += h * CountLogLikelihood(k, nmax, rate[a][i], conc);
+          }
+        }
+      }
+      return ll;
+    };
+    double best = total(0.0);
+    for (double conc = 0.125; conc <= 1024.0; conc *= std::sqrt(2.0)) {
+      const double ll = total(conc);
+      if (ll > best) {
+        best = ll;
+        best_s = conc;
+      }
+    }
+  }
   return DetectionModel(num_antennas_, options_.cell_m, options_.half_extent_m,
-                        static_cast<int>(max_count_), std::move(rate), far);
+                        static_cast<int>(max_count_), std::move(rate), far, best_s);
+}
+
+DetectionModel DetectionModelTrainer::Fit() const {
+  DetectionModel pooled = FitSamples({});
+  const int g = options_.gain_classes;
+  if (g <= 1 || samples_.empty()) return pooled;
+  // Each tag's read strength: observed over expected count under the pooled model.
+  std::unordered_map<uint32_t, std::pair<double, double>> strength;  // tag -> (observed, expected)
+  const int nk = static_cast<int>(max_count_);
+  for (const Sample& s : samples_) {
+    auto& e = strength[s.tag];
+    e.first += s.count;
+    e.second += nk * pooled.rate(s.antenna)[s.cell];
+  }
+  std::vector<std::pair<double, uint32_t>> order;
+  for (const auto& [tag, e] : strength)
+    if (e.second > 0.0) order.push_back({e.first / e.second, tag});
+  std::sort(order.begin(), order.end());
+  if (order.size() < static_cast<size_t>(g)) return pooled;
+  std::unordered_map<uint32_t, int> klass;
+  for (size_t i = 0; i < order.size(); ++i)
+    klass[order[i].second] = static_cast<int>(i * g / order.size());
+  std::vector<DetectionModel> classes;
+  std::vector<double> weights;
+  for (int c = 0; c < g; ++c) {
+    std::vector<char> use(samples_.size(), 0);
+    for (size_t i = 0; i < samples_.size(); ++i) {
+      auto it = klass.find(samples_[i].tag);
+      use[i] = it != klass.end() && it->second == c;
+    }
+    classes.push_back(FitSamples(use));
+    weights.push_back(1.0 / g);
+  }
+  pooled.SetGainClasses(std::move(classes), std::move(weights));
+  return pooled;
 }
 
 }  // namespace tagfleet::slam

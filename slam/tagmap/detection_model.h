@@ -2,6 +2,7 @@
 #define TAGFLEET_SLAM_TAGMAP_DETECTION_MODEL_H_
 
 #include <Eigen/Core>
+#include <array>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -13,13 +14,16 @@ namespace tagfleet::slam {
 
 // A Hähnel-style sensor model: per antenna, on a grid in the robot frame (x forward, y left), the
 // per-trial detection rate q of a tag at that offset. An inquiry's count for a tag is modelled as
-// Binomial(max_count, q): max_count trials (inventory rounds times antennas of the pair), each
-// detecting with probability q. Detections and non-detections (count 0) are both evidence.
+// BetaBinomial(max_count, q, s): max_count trials (inventory rounds times antennas of the pair)
+// whose common rate varies about q as Beta(q s, (1 - q) s). The rounds of one inquiry share the
+// tag's mounting, orientation and the fading at that place, so their counts are overdispersed
+// against Binomial(max_count, q); s (the concentration) is fitted to the training counts and
+// s = 0 means plain Binomial. Detections and non-detections (count 0) are both evidence.
 class DetectionModel {
  public:
   DetectionModel() = default;
   DetectionModel(int num_antennas, double cell_m, double half_extent_m, int max_count,
-                 std::vector<std::vector<float>> rate, double far_rate);
+                 std::vector<std::vector<float>> rate, double far_rate, double concentration = 0.0);
 
   int num_antennas() const { return static_cast<int>(rate_.size()); }
   double cell_m() const { return cell_m_; }
@@ -27,15 +31,31 @@ class DetectionModel {
   int cells_per_side() const { return side_; }
   int max_count() const { return max_count_; }
   double far_rate() const { return far_rate_; }
+  // Beta-binomial concentration s; 0 = Binomial.
+  double concentration() const { return concentration_; }
   const std::vector<float>& rate(int antenna) const { return rate_[antenna]; }
   bool empty() const { return rate_.empty(); }
 
   // q at a tag offset in the robot frame; far_rate outside the grid.
   double Rate(int antenna, const Eigen::Vector2d& tag_in_robot) const;
-  // log P(count | q) up to the position-independent binomial coefficient.
+  // log P(count | q, s) up to the position-independent binomial coefficient.
   double LogLikelihood(int antenna, const Eigen::Vector2d& tag_in_robot, uint32_t count) const;
+  // log P(count) of a tag beyond the grid (the same for every antenna).
+  double FarLogLikelihood(uint32_t count) const {
+    return far_log_p_[std::min<uint32_t>(count, max_count_)];
+  }
   // Largest distance from the robot at which some antenna's rate exceeds `min_rate`.
   double ReachM(double min_rate = 0.01) const;
+
+  // Tags differ in how well they read everywhere (mounting, orientation, what they are stuck
+  // on), which a rate per offset averaged over tags cannot express: a weak tag looks like a far
+  // one. Optionally the model carries gain classes, each a model of its own (same grid) fitted to
+  // the training tags of one quantile of read strength, with prior weights; a tag's position
+  // posterior then marginalises over its class.
+  void SetGainClasses(std::vector<DetectionModel> classes, std::vector<double> weights);
+  int num_gain_classes() const { return static_cast<int>(classes_.size()); }
+  const DetectionModel& gain_class(int c) const { return classes_[c]; }
+  double gain_class_weight(int c) const { return class_weights_[c]; }
 
  private:
   int Cell(const Eigen::Vector2d& p) const;  // -1 outside
@@ -45,10 +65,18 @@ class DetectionModel {
   int side_ = 0;
   int max_count_ = 1;
   std::vector<std::vector<float>> rate_;  // [antenna][row * side + col], row along y
-  // log q and log(1 - q) per cell, precomputed.
-  std::vector<std::vector<float>> log_q_, log_not_q_;
   double far_rate_ = 1e-4;
+  double concentration_ = 0.0;
+  // log P(k | cell) for k = 0..max_count, per antenna, [cell * (max_count + 1) + k]; far cells.
+  std::vector<std::vector<float>> log_p_;
+  std::vector<float> far_log_p_;
+  std::vector<DetectionModel> classes_;
+  std::vector<double> class_weights_;
 };
+
+// log P(k | n, q, s) of BetaBinomial(n, q s, (1 - q) s) without the binomial coefficient;
+// Binomial(n, q) for s = 0.
+double CountLogLikelihood(uint32_t k, int n, double q, double concentration);
 
 struct DetectionModelOptions {
   double cell_m = 0.25;
@@ -59,6 +87,12 @@ struct DetectionModelOptions {
   double prior_trials = 2.0;
   // Box blur radius in cells applied to the counts before the rate is taken.
   int smoothing_cells = 1;
+  // Fit the beta-binomial concentration to the training counts (else plain Binomial).
+  bool fit_overdispersion = true;
+  // Gain classes (see DetectionModel::SetGainClasses): training tags split into this many equal
+  // groups by observed / expected count under the pooled model; 1 = no classes. Three: see
+  // docs/tag-mapping.md.
+  int gain_classes = 3;
 };
 
 // Learns the model from inquiries with true poses and true tag positions.
@@ -73,12 +107,22 @@ class DetectionModelTrainer {
   int64_t num_inquiries() const { return num_inquiries_; }
 
  private:
+  // One (tag, antenna) pair of an inquiry with the tag inside the grid.
+  struct Sample {
+    uint32_t tag;
+    uint32_t cell;
+    uint16_t antenna;
+    uint16_t count;
+  };
+  // The model fitted to the samples `use` selects (all if empty).
+  DetectionModel FitSamples(const std::vector<char>& use) const;
+
   DetectionModelOptions options_;
   int side_;
   int num_antennas_;
   int64_t num_inquiries_ = 0;
   uint32_t max_count_ = 1;
-  std::vector<std::vector<double>> trials_, counts_;  // per antenna per cell
+  std::vector<Sample> samples_;
   double far_trials_ = 0.0, far_counts_ = 0.0;
 };
 

@@ -57,6 +57,30 @@ void TagMap::BuildHash() {
   }
 }
 
+void TagMap::ComputeWeights() {
+  weight_.assign(nodes_.size(), 1.0);
+  const double r = options_.correlation_m;
+  if (!(r > 0.0)) return;
+  std::unordered_map<int64_t, std::vector<size_t>> cells;
+  auto cell_of = [&](double v) { return static_cast<int64_t>(std::floor(v / r)); };
+  for (size_t i = 0; i < nodes_.size(); ++i)
+    cells[HashKey(cell_of(nodes_[i].pose.x_m), cell_of(nodes_[i].pose.y_m))].push_back(i);
+  for (size_t i = 0; i < nodes_.size(); ++i) {
+    const Pose2& p = nodes_[i].pose;
+    const int64_t cx = cell_of(p.x_m), cy = cell_of(p.y_m);
+    int n = 0;
+    for (int64_t dx = -1; dx <= 1; ++dx) {
+      for (int64_t dy = -1; dy <= 1; ++dy) {
+        auto it = cells.find(HashKey(cx + dx, cy + dy));
+        if (it == cells.end()) continue;
+        for (size_t j : it->second)
+          n += std::hypot(nodes_[j].pose.x_m - p.x_m, nodes_[j].pose.y_m - p.y_m) <= r;
+      }
+    }
+    weight_[i] = 1.0 / std::max(1, n);
+  }
+}
+
 template <typename F>
 void TagMap::ForNodesNear(double x, double y, double radius, F&& f) const {
   const auto cx0 = static_cast<int64_t>(std::floor((x - radius) / reach_m_));
@@ -92,6 +116,7 @@ std::vector<TagIndex> TagMap::Recompute() {
     });
   }
   changed_.clear();
+  ComputeWeights();
 
   std::vector<TagIndex> recomputed(stale.begin(), stale.end());
   std::sort(recomputed.begin(), recomputed.end());
@@ -116,6 +141,7 @@ std::vector<TagIndex> TagMap::Recompute() {
       const Node& n = nodes_[id];
       TagObservation o;
       o.pose = n.pose;
+      o.weight = weight_[id];
       o.counts.resize(n.fingerprint.antennas.size());
       bool hit = false;
       for (size_t a = 0; a < o.counts.size(); ++a) {

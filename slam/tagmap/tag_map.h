@@ -28,6 +28,11 @@ struct TagMapOptions {
   // them stale.
   double moved_m = 0.05;
   double moved_rad = 0.02;
+  // Inquiries made within this distance of each other see the tag through the same fading and
+  // geometry, so they are not independent evidence: each observation is weighted by one over the
+  // number of inquiries (of any robot, itself included) within this radius of its pose. 0 weights
+  // every observation 1. 0.5 m: see docs/tag-mapping.md.
+  double correlation_m = 0.5;
 };
 
 // The second mapping pass (Sect. VI: "a second pass over the sensor data"): every tag's position
@@ -59,6 +64,7 @@ class TagMap {
   };
   uint32_t CountOf(const Node& n, size_t antenna, TagIndex tag) const;
   void BuildHash();
+  void ComputeWeights();
   template <typename F>
   void ForNodesNear(double x, double y, double radius, F&& f) const;
 
@@ -71,6 +77,7 @@ class TagMap {
   std::vector<size_t> changed_;  // New or moved nodes since the last Recompute.
   std::unordered_map<int64_t, std::vector<size_t>> hash_;
   std::unordered_map<TagIndex, TagMapEntry> entries_;
+  std::vector<double> weight_;  // Per node, see TagMapOptions::correlation_m.
 };
 
 }  // namespace tagfleet::slam

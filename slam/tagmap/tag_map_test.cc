@@ -165,6 +165,145 @@ TEST(TagPosteriorTest, AmbiguousSideGivesTwoModes) {
   EXPECT_LT(e.peak_mass, 0.6);
 }
 
+TEST(TagPosteriorTest, MainModeSummaryKeepsToOneSide) {
+  // The ambiguous case again: summarised over the main mode, the estimate sits on one side.
+  std::vector<std::vector<float>> rate(1);
+  const double cell = 0.25, half = 8.0;
+  const int side = static_cast<int>(2 * half / cell);
+  rate[0].resize(side * side);
+  for (int r = 0; r < side; ++r) {
+    for (int c = 0; c < side; ++c) {
+      const double x = (c + 0.5) * cell - half, y = (r + 0.5) * cell - half;
+      const double d = std::hypot(x, std::abs(y) - 1.5);
+      rate[0][r * side + c] = static_cast<float>(0.9 * std::exp(-d * d / 0.5) + 1e-3);
+    }
+  }
+  const DetectionModel model(1, cell, half, 8, rate, 1e-4);
+  std::vector<TagObservation> obs;
+  for (double s = 0.0; s <= 10.0; s += 0.25) {
+    TagObservation o;
+    o.pose = Pose2(s, 0.0, 0.0);
+    o.counts = {static_cast<uint32_t>(
+        std::lround(8 * model.Rate(0, o.pose.Inverse().TransformPoint({5.0, 1.5}))))};
+    obs.push_back(o);
+  }
+  TagPosteriorOptions options;
+  options.summary = TagSummary::kMainMode;
+  const TagEstimate e = EstimateTagPosition(obs, model, options);
+  EXPECT_EQ(e.num_modes, 2);
+  EXPECT_NEAR(std::abs(e.mean.y()), 1.5, 0.3);
+  EXPECT_LT(e.covariance(1, 1), 0.5);
+  EXPECT_LT(e.summary_mass, 0.6);
+}
+
+TEST(TagPosteriorTest, WeightsAndTemperatureWidenThePosterior) {
+  const DetectionModel model = TrainModel();
+  std::mt19937 rng(5);
+  const std::vector<Eigen::Vector2d> tags = {{5.0, 1.2}};
+  std::vector<TagObservation> obs;
+  for (double s = 0.0; s <= 10.0; s += 0.3) {
+    const Pose2 pose(s, 0.0, 0.0);
+    const Fingerprint f = Read(pose, tags, rng);
+    TagObservation o;
+    o.pose = pose;
+    o.counts = {f.antennas[0].empty() ? 0u : f.antennas[0][0].count,
+                f.antennas[1].empty() ? 0u : f.antennas[1][0].count};
+    obs.push_back(o);
+  }
+  const TagEstimate plain = EstimateTagPosition(obs, model, TagPosteriorOptions{});
+  for (auto& o : obs) o.weight = 0.25;
+  const TagEstimate weighted = EstimateTagPosition(obs, model, TagPosteriorOptions{});
+  for (auto& o : obs) o.weight = 1.0;
+  TagPosteriorOptions tempered;
+  tempered.temperature = 4.0;
+  const TagEstimate hot = EstimateTagPosition(obs, model, tempered);
+  // A weight of 1/4 on every observation is the same as a temperature of 4.
+  EXPECT_NEAR(weighted.covariance.determinant(), hot.covariance.determinant(), 1e-9);
+  EXPECT_GT(weighted.covariance.determinant(), 2.0 * plain.covariance.determinant());
+  EXPECT_LT((plain.mean - tags[0]).norm(), 0.5);
+}
+
+TEST(TagMapTest, InquiriesAtOnePlaceShareOneObservationsWeight) {
+  // A robot standing still inquires many times at one place: with the per-place weights the
+  // estimate is as confident as from one inquiry there, without them far more.
+  const DetectionModel model = TrainModel();
+  std::mt19937 rng(7);
+  const std::vector<Eigen::Vector2d> tags = {{0.5, 1.0}};
+  auto run = [&](double correlation_m) {
+    TagMapOptions options;
+    options.correlation_m = correlation_m;
+    TagMap map(model, options);
+    for (uint32_t i = 0; i < 40; ++i) {
+      const Pose2 pose(0.0, 0.0, 0.0);
+      map.AddInquiry({0, i}, i, Read(pose, tags, rng), pose);
+    }
+    map.Recompute();
+    return map.entries().at(0).estimate;
+  };
+  const TagEstimate weighted = run(0.5), unweighted = run(0.0);
+  EXPECT_GT(weighted.covariance.determinant(), 5.0 * unweighted.covariance.determinant());
+}
+
+TEST(DetectionModelTest, GainClassesSeparateWeakFromStrongTags) {
+  // Half the tags read at a third of the rate of the others everywhere.
+  std::mt19937 rng(3);
+  const auto tags = AisleTags(rng);
+  DetectionModelOptions options;
+  options.gain_classes = 2;
+  DetectionModelTrainer trainer(2, options);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (const Pose2& pose : Passes(6)) {
+    Fingerprint f;
+    f.antennas.resize(2);
+    const Pose2 inv = pose.Inverse();
+    for (size_t k = 0; k < tags.size(); ++k) {
+      const double gain = k % 2 == 0 ? 1.0 : 1.0 / 3.0;
+      for (int a = 0; a < 2; ++a) {
+        uint32_t count = 0;
+        for (int r = 0; r < 8; ++r)
+          count += u(rng) < gain * TrueRate(a, inv.TransformPoint(tags[k]));
+        if (count) f.antennas[a].push_back({static_cast<TagIndex>(k), count});
+      }
+    }
+    trainer.Add(pose, f, tags);
+  }
+  const DetectionModel model = trainer.Fit();
+  ASSERT_EQ(model.num_gain_classes(), 2);
+  EXPECT_NEAR(model.gain_class_weight(0), 0.5, 1e-9);
+  const double weak = model.gain_class(0).Rate(0, {0.0, 1.2});
+  const double strong = model.gain_class(1).Rate(0, {0.0, 1.2});
+  EXPECT_NEAR(strong, TrueRate(0, {0.0, 1.2}), 0.15);
+  EXPECT_NEAR(weak, TrueRate(0, {0.0, 1.2}) / 3.0, 0.1);
+}
+
+TEST(DetectionModelTest, OverdispersedCountsGiveAFiniteConcentration) {
+  // Counts whose rate varies per inquiry (Beta(1, 1)) are far from Binomial: the fitted
+  // concentration is small; Binomial counts give none or a large one.
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  auto fit = [&](bool overdispersed) {
+    DetectionModelOptions options;
+    options.gain_classes = 1;
+    DetectionModelTrainer trainer(1, options);
+    const std::vector<Eigen::Vector2d> tag = {{0.0, 1.0}};
+    for (int i = 0; i < 4000; ++i) {
+      const double q = overdispersed ? u(rng) : 0.5;
+      Fingerprint f;
+      f.antennas.resize(1);
+      uint32_t count = 0;
+      for (int r = 0; r < 8; ++r) count += u(rng) < q;
+      if (count) f.antennas[0].push_back({0, count});
+      trainer.Add(Pose2(0.0, 0.0, 0.0), f, tag);
+    }
+    return trainer.Fit().concentration();
+  };
+  const double over = fit(true);
+  EXPECT_GT(over, 0.5);
+  EXPECT_LT(over, 4.0);
+  const double plain = fit(false);
+  EXPECT_TRUE(plain == 0.0 || plain > 50.0) << plain;
+}
+
 TEST(TagPosteriorTest, NoDetectionNoEstimate) {
   const DetectionModel model = TrainModel();
   std::vector<TagObservation> obs(3);

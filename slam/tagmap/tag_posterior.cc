@@ -17,8 +17,49 @@ struct Grid {
   size_t argmax = 0;
 };
 
+// Adds every observation's weighted, tempered log-likelihood under `model` to `logp`.
+void AddLogLikelihood(std::span<const TagObservation> observations, const DetectionModel& model,
+                      double x0, double y0, double cell, double temperature, const Grid& g,
+                      std::vector<double>& logp) {
+  const int na = model.num_antennas();
+  // Beyond the model's grid an observation's likelihood is the same everywhere, so only cells
+  // within its grid (a square of half-diagonal reach around the pose) differ from that constant,
+  // which is added to every cell at the end (it differs between gain classes).
+  const double reach = model.half_extent_m() * std::sqrt(2.0);
+  double far_total = 0.0;
+  for (const auto& o : observations) {
+    const double scale = o.weight / temperature;
+    if (!(scale > 0.0)) continue;
+    double far = 0.0;
+    for (int a = 0; a < na && a < static_cast<int>(o.counts.size()); ++a)
+      far += model.FarLogLikelihood(o.counts[a]);
+    far_total += scale * far;
+    const int i0 = std::max(0, static_cast<int>(std::floor((o.pose.x_m - reach - x0) / cell)));
+    const int i1 =
+        std::min(g.nx - 1, static_cast<int>(std::floor((o.pose.x_m + reach - x0) / cell)));
+    const int j0 = std::max(0, static_cast<int>(std::floor((o.pose.y_m - reach - y0) / cell)));
+    const int j1 =
+        std::min(g.ny - 1, static_cast<int>(std::floor((o.pose.y_m + reach - y0) / cell)));
+    const Pose2 inv = o.pose.Inverse();
+    const double c = std::cos(inv.theta_rad), s = std::sin(inv.theta_rad);
+    for (int j = j0; j <= j1; ++j) {
+      for (int i = i0; i <= i1; ++i) {
+        const size_t k = static_cast<size_t>(j) * g.nx + i;
+        const Eigen::Vector2d& p = g.centers[k];
+        const Eigen::Vector2d local(inv.x_m + c * p.x() - s * p.y(),
+                                    inv.y_m + s * p.x() + c * p.y());
+        double ll = -far;
+        for (int a = 0; a < na && a < static_cast<int>(o.counts.size()); ++a)
+          ll += model.LogLikelihood(a, local, o.counts[a]);
+        logp[k] += scale * ll;
+      }
+    }
+  }
+  for (double& v : logp) v += far_total;
+}
+
 Grid Evaluate(std::span<const TagObservation> observations, const DetectionModel& model, double x0,
-              double y0, double x1, double y1, double cell) {
+              double y0, double x1, double y1, double cell, double temperature) {
   Grid g;
   g.cell = cell;
   g.nx = std::max(1, static_cast<int>(std::ceil((x1 - x0) / cell)));
@@ -27,18 +68,20 @@ Grid Evaluate(std::span<const TagObservation> observations, const DetectionModel
   for (int j = 0; j < g.ny; ++j)
     for (int i = 0; i < g.nx; ++i)
       g.centers[j * g.nx + i] = {x0 + (i + 0.5) * cell, y0 + (j + 0.5) * cell};
-  std::vector<double> logp(g.centers.size(), 0.0);
-  const int na = model.num_antennas();
-  for (const auto& o : observations) {
-    const Pose2 inv = o.pose.Inverse();
-    const double c = std::cos(inv.theta_rad), s = std::sin(inv.theta_rad);
-    for (size_t k = 0; k < g.centers.size(); ++k) {
-      const Eigen::Vector2d& p = g.centers[k];
-      const Eigen::Vector2d local(inv.x_m + c * p.x() - s * p.y(), inv.y_m + s * p.x() + c * p.y());
-      double ll = 0.0;
-      for (int a = 0; a < na && a < static_cast<int>(o.counts.size()); ++a)
-        ll += model.LogLikelihood(a, local, o.counts[a]);
-      logp[k] += ll;
+  // Per gain class (or the pooled model), the log-likelihood per cell; the posterior mixes them.
+  const int num_classes = std::max(1, model.num_gain_classes());
+  std::vector<double> logp(g.centers.size(), -std::numeric_limits<double>::infinity());
+  std::vector<double> logp_class(g.centers.size());
+  for (int cls = 0; cls < num_classes; ++cls) {
+    const DetectionModel& m = model.num_gain_classes() > 0 ? model.gain_class(cls) : model;
+    const double log_weight =
+        model.num_gain_classes() > 0 ? std::log(model.gain_class_weight(cls)) : 0.0;
+    std::fill(logp_class.begin(), logp_class.end(), 0.0);
+    AddLogLikelihood(observations, m, x0, y0, cell, temperature, g, logp_class);
+    for (size_t k = 0; k < logp.size(); ++k) {
+      const double v = logp_class[k] + log_weight;
+      const double hi = std::max(logp[k], v);
+      logp[k] = hi + std::log(std::exp(logp[k] - hi) + std::exp(v - hi));
     }
   }
   const double peak = *std::max_element(logp.begin(), logp.end());
@@ -49,6 +92,28 @@ Grid Evaluate(std::span<const TagObservation> observations, const DetectionModel
     if (g.w[k] > g.w[g.argmax]) g.argmax = k;
   }
   return g;
+}
+
+// Cells 4-connected to `seed` with weight at least `floor` (the peak has weight 1), labelled `id`.
+double FloodFill(const Grid& g, size_t seed, double floor, int id, std::vector<int>& label) {
+  double mass = 0.0;
+  std::vector<size_t> stack(1, seed);
+  label[seed] = id;
+  while (!stack.empty()) {
+    const size_t k = stack.back();
+    stack.pop_back();
+    mass += g.w[k] / g.total;
+    const int i = static_cast<int>(k % g.nx), j = static_cast<int>(k / g.nx);
+    const int ni[4] = {i - 1, i + 1, i, i}, nj[4] = {j, j, j - 1, j + 1};
+    for (int q = 0; q < 4; ++q) {
+      if (ni[q] < 0 || nj[q] < 0 || ni[q] >= g.nx || nj[q] >= g.ny) continue;
+      const size_t n = static_cast<size_t>(nj[q]) * g.nx + ni[q];
+      if (label[n] >= 0 || g.w[n] < floor) continue;
+      label[n] = id;
+      stack.push_back(n);
+    }
+  }
+  return mass;
 }
 
 }  // namespace
@@ -72,8 +137,9 @@ TagEstimate EstimateTagPosition(std::span<const TagObservation> observations,
   // Coarse pass over everything the detections allow, then a fine pass over where the coarse
   // posterior holds any mass: the fine grid costs a fraction of the whole area.
   const double coarse_cell = 4.0 * options.cell_m;
+  const double temperature = std::max(1e-6, options.temperature);
   const Grid coarse = Evaluate(observations, model, x0 - margin, y0 - margin, x1 + margin,
-                               y1 + margin, coarse_cell);
+                               y1 + margin, coarse_cell, temperature);
   double fx0 = std::numeric_limits<double>::infinity(), fy0 = fx0, fx1 = -fx0, fy1 = -fx0;
   for (size_t k = 0; k < coarse.w.size(); ++k) {
     if (coarse.w[k] < 1e-6) continue;
@@ -83,48 +149,46 @@ TagEstimate EstimateTagPosition(std::span<const TagObservation> observations,
     fy1 = std::max(fy1, coarse.centers[k].y());
   }
   const Grid g = Evaluate(observations, model, fx0 - coarse_cell, fy0 - coarse_cell,
-                          fx1 + coarse_cell, fy1 + coarse_cell, options.cell_m);
-  const int nx = g.nx, ny = g.ny;
+                          fx1 + coarse_cell, fy1 + coarse_cell, options.cell_m, temperature);
   const double cell = g.cell;
   const auto& w = g.w;
   const auto& centers = g.centers;
-  const double total = g.total;
   const size_t argmax = g.argmax;
 
-  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
-  for (size_t k = 0; k < w.size(); ++k) mean += (w[k] / total) * centers[k];
-  Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
-  for (size_t k = 0; k < w.size(); ++k) {
-    const Eigen::Vector2d d = centers[k] - mean;
-    cov += (w[k] / total) * d * d.transpose();
-  }
-  // The grid's own resolution is a floor on the spread (uniform within a cell: cell²/12).
-  cov += Eigen::Matrix2d::Identity() * (cell * cell / 12.0);
   // Modes: 4-connected components of cells above mode_floor of the peak.
   std::vector<int> label(w.size(), -1);
   std::vector<double> masses;
-  std::vector<size_t> stack;
   for (size_t seed = 0; seed < w.size(); ++seed) {
     if (label[seed] >= 0 || w[seed] < options.mode_floor) continue;
     const int id = static_cast<int>(masses.size());
-    masses.push_back(0.0);
-    stack.assign(1, seed);
-    label[seed] = id;
-    while (!stack.empty()) {
-      const size_t k = stack.back();
-      stack.pop_back();
-      masses[id] += w[k] / total;
-      const int i = static_cast<int>(k % nx), j = static_cast<int>(k / nx);
-      const int ni[4] = {i - 1, i + 1, i, i}, nj[4] = {j, j, j - 1, j + 1};
-      for (int q = 0; q < 4; ++q) {
-        if (ni[q] < 0 || nj[q] < 0 || ni[q] >= nx || nj[q] >= ny) continue;
-        const size_t n = static_cast<size_t>(nj[q]) * nx + ni[q];
-        if (label[n] >= 0 || w[n] < options.mode_floor) continue;
-        label[n] = id;
-        stack.push_back(n);
-      }
-    }
+    masses.push_back(FloodFill(g, seed, options.mode_floor, id, label));
   }
+  // The cells the summary is taken over: all, or the main mode's region.
+  std::vector<char> member(w.size(), 1);
+  double mass = 1.0;
+  if (options.summary != TagSummary::kWholeGrid) {
+    std::vector<int> region(w.size(), -1);
+    mass = FloodFill(g, argmax, options.cluster_floor, 0, region);
+    for (size_t k = 0; k < w.size(); ++k) member[k] = region[k] == 0;
+  }
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  double sum = 0.0;
+  for (size_t k = 0; k < w.size(); ++k) {
+    if (!member[k]) continue;
+    mean += w[k] * centers[k];
+    sum += w[k];
+  }
+  mean /= sum;
+  if (options.summary == TagSummary::kPeak) mean = centers[argmax];
+  Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
+  for (size_t k = 0; k < w.size(); ++k) {
+    if (!member[k]) continue;
+    const Eigen::Vector2d d = centers[k] - mean;
+    cov += (w[k] / sum) * d * d.transpose();
+  }
+  // The grid's own resolution is a floor on the spread (uniform within a cell: cell²/12).
+  cov += Eigen::Matrix2d::Identity() * (cell * cell / 12.0);
+  out.summary_mass = mass;
   out.num_modes = 0;
   for (double m : masses) out.num_modes += m >= options.min_mode_mass;
   out.num_modes = std::max(out.num_modes, 1);

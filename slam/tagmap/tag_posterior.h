@@ -15,6 +15,19 @@ namespace tagfleet::slam {
 struct TagObservation {
   Pose2 pose;
   std::vector<uint32_t> counts;  // Per antenna.
+  // The observation's share of one independent observation (see TagMapOptions::correlation_m):
+  // its log-likelihood is multiplied by this.
+  double weight = 1.0;
+};
+
+// How the posterior grid is summarised.
+enum class TagSummary {
+  kWholeGrid,  // Mean and covariance over the whole grid.
+  kMainMode,   // Over the connected region around the most probable cell (cluster_floor).
+  // The most probable cell as the position, and the second moment about it over the main mode's
+  // region as the covariance (so the ellipse still holds the mode's spread and the offset of its
+  // mean).
+  kPeak,
 };
 
 struct TagPosteriorOptions {
@@ -25,20 +38,30 @@ struct TagPosteriorOptions {
   // `min_mode_mass` of the posterior.
   double mode_floor = 0.05;
   double min_mode_mass = 0.1;
+  // Every log-likelihood is divided by this (tempering, > 1 widens the posterior): the evidence
+  // left correlated after the per-place weights, e.g. a tag's own mounting and orientation that
+  // every inquiry of it shares.
+  double temperature = 1.0;
+  TagSummary summary = TagSummary::kWholeGrid;
+  // With kMainMode: the region is the 4-connected set of cells above this share of the peak that
+  // holds the most probable cell.
+  double cluster_floor = 1e-3;
 };
 
 struct TagEstimate {
   Eigen::Vector2d mean = Eigen::Vector2d::Zero();
   Eigen::Matrix2d covariance = Eigen::Matrix2d::Identity();
   Eigen::Vector2d map_point = Eigen::Vector2d::Zero();  // The most probable cell.
-  int num_modes = 0;       // 1 = unimodal; more means the mean may sit between the modes.
-  double peak_mass = 0.0;  // Posterior mass of the mode holding the map point.
-  bool valid = false;      // False without any detection.
+  int num_modes = 0;          // 1 = unimodal; more means the mean may sit between the modes.
+  double peak_mass = 0.0;     // Posterior mass of the mode holding the map point.
+  double summary_mass = 1.0;  // Posterior mass the mean and covariance were taken over.
+  bool valid = false;         // False without any detection.
 };
 
-// The grid posterior of a tag's position (uniform prior over the grid) given all observations,
-// summarised by mean and covariance over the whole grid, with its modes counted so that a
-// bimodal case (e.g. a tag seen from both sides of a rack) is not hidden behind its mean.
+// The grid posterior of a tag's position (uniform prior over the grid) given all observations
+// (log-likelihoods weighted per observation and tempered), summarised by mean and covariance over
+// the whole grid or its main mode, with its modes counted so that a bimodal case (e.g. a tag seen
+// from both sides of a rack) is not hidden behind its mean.
 TagEstimate EstimateTagPosition(std::span<const TagObservation> observations,
                                 const DetectionModel& model, const TagPosteriorOptions& options);
 
