@@ -6,16 +6,20 @@
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "io/calibration_file.h"
 #include "io/dataset.h"
+#include "io/text_file.h"
 #include "tools/command_registry.h"
 #include "tools/method/evaluation.h"
 #include "tools/method/evaluation_output.h"
 #include "tools/method/method_config.h"
+#include "tools/tagmap/tag_mapping_run.h"
 
 namespace tagfleet::tools {
 namespace {
@@ -117,6 +121,54 @@ int Run(EvaluateCommandOptions& o) {
   fmt::print("{}", method::FormatEvaluationSummary(*result));
   fmt::print("wrote {}/{{{}, {}, {}}}\n", o.out, method::kEstimatedFile, method::kLoopClosuresFile,
              method::kMetricsFile);
+  // The second mapping pass along the estimate, when the calibration has a detection model.
+  const slam::DetectionModel& detection = calibration->detection_model;
+  if (detection.empty() ||
+      detection.num_antennas() != static_cast<int>(dataset->antenna_names.size())) {
+    if (!o.quiet)
+      fmt::print(stderr, "no tag map: {} has no detection model for these antennas\n",
+                 o.calibration);
+    return 0;
+  }
+  std::map<std::string, slam::Trajectory> trajectories;
+  for (const auto& r : result->estimates) trajectories[r.robot] = r.trajectory;
+  if (!o.quiet) fmt::print(stderr, "mapping {} tags along the estimate...\n", dataset->tags.size());
+  StatusOr<std::vector<TagRow>> rows = MapTags(*dataset, trajectories, detection);
+  if (!rows.ok()) {
+    fmt::print(stderr, "evaluate: tag map: {}\n", rows.status().message());
+    return 1;
+  }
+  const std::filesystem::path tags_file = std::filesystem::path(o.out) / "tags_estimated.csv";
+  if (const Status w = WriteTagsCsv(tags_file, *rows); !w.ok()) {
+    fmt::print(stderr, "evaluate: {}\n", w.message());
+    return 1;
+  }
+  fmt::print("wrote {} ({} tags)\n", tags_file.string(), rows->size());
+  if (dataset->tag_truth.empty()) return 0;
+  // An estimated map's frame is arbitrary: the tags move with the trajectory's rigid alignment.
+  const auto align = JointAlignment(*dataset, trajectories);
+  const TagErrorMetrics m = EvaluateTags(*rows, *dataset, align.value_or(slam::Pose2()));
+  nlohmann::json metrics = method::MetricsJson(*result, inputs);
+  metrics["tags"] = {{"estimated", m.num_estimated},
+                     {"compared", m.num_compared},
+                     {"true", m.num_true_tags},
+                     {"mean_m", m.mean_m},
+                     {"median_m", m.median_m},
+                     {"p90_m", m.p90_m},
+                     {"max_m", m.max_m},
+                     {"inside_95", m.inside_95},
+                     {"multimodal", m.multimodal},
+                     {"aligned", align.has_value()}};
+  if (const Status w = io::WriteTextFileAtomically(
+          std::filesystem::path(o.out) / method::kMetricsFile, metrics.dump(2) + "\n");
+      !w.ok()) {
+    fmt::print(stderr, "evaluate: {}\n", w.message());
+    return 1;
+  }
+  fmt::print(
+      "tag error: mean {:.3f} m, median {:.3f} m, p90 {:.3f} m; inside 95% ellipse {:.1f}% ({} "
+      "tags)\n",
+      m.mean_m, m.median_m, m.p90_m, 100.0 * m.inside_95, m.num_compared);
   return 0;
 }
 
