@@ -26,6 +26,7 @@
 #include "tools/demo_monitor.h"
 #include "tools/demo_process.h"
 #include "tools/demo_report.h"
+#include "tools/method/method_config.h"
 #include "tools/trajectory_inputs.h"
 
 namespace tagfleet::tools {
@@ -95,21 +96,27 @@ Status RunStep(const fs::path& tagfleet, const std::string& name,
 StatusOr<fs::path> EnsureCalibration(const DemoOptions& o, const fs::path& tagfleet,
                                      const fs::path& out, const fs::path& logs) {
   if (!o.calibration.empty()) {
-    if (!fs::exists(o.calibration)) return NotFoundError("--calibration " + o.calibration + ": no such file");
+    if (!fs::exists(o.calibration))
+      return NotFoundError("--calibration " + o.calibration + ": no such file");
     return fs::path(o.calibration);
   }
   const fs::path cache = out / "cache";
-  const fs::path calibration =
-      cache / fmt::format("calibration-corridor-{}.tfcal", o.calibration_seed);
+  // Only the model the mapper's defaults use: a few seconds instead of minutes for all nine.
+  const method::MethodConfig defaults = method::RecommendedConfig();
+  const std::string measure{slam::SimilarityMeasureName(defaults.measure)};
+  const std::string theta_d = fmt::format("{}", defaults.theta_d_m);
+  const fs::path calibration = cache / fmt::format("calibration-corridor-{}-{}-{}m.tfcal",
+                                                   o.calibration_seed, measure, theta_d);
   if (fs::exists(calibration)) {
     fmt::print("calibration: {} (cached)\n", calibration.string());
     return calibration;
   }
   fs::create_directories(cache);
   const fs::path corridor = cache / fmt::format("corridor-{}", o.calibration_seed);
-  fmt::print("calibration: none cached; simulating a corridor run (seed {}) and calibrating on it"
-             " (first run only)...\n",
-             o.calibration_seed);
+  fmt::print(
+      "calibration: none cached; simulating a corridor run (seed {}) and calibrating on it"
+      " (first run only)...\n",
+      o.calibration_seed);
   std::fflush(stdout);
   TAGFLEET_RETURN_IF_ERROR(RunStep(tagfleet, "simulate corridor",
                                    {"simulate", "--scenario", "corridor", "--seed",
@@ -117,8 +124,8 @@ StatusOr<fs::path> EnsureCalibration(const DemoOptions& o, const fs::path& tagfl
                                    logs / "calibration.log"));
   const fs::path partial = calibration.string() + ".partial";
   TAGFLEET_RETURN_IF_ERROR(RunStep(tagfleet, "calibrate",
-                                   {"calibrate", "--dataset", corridor.string(), "--out",
-                                    partial.string()},
+                                   {"calibrate", "--dataset", corridor.string(), "--measure",
+                                    measure, "--theta-d", theta_d, "--out", partial.string()},
                                    logs / "calibration.log"));
   fs::rename(partial, calibration);
   fmt::print("calibration: wrote {}\n", calibration.string());
@@ -139,10 +146,14 @@ std::string CorrectionOf(const transport::StatusMsg* m) {
 
 const char* StateName(transport::NodeState s) {
   switch (s) {
-    case transport::NodeState::kStarting: return "starting";
-    case transport::NodeState::kRunning: return "running";
-    case transport::NodeState::kDegraded: return "no mapper";
-    case transport::NodeState::kStopping: return "done";
+    case transport::NodeState::kStarting:
+      return "starting";
+    case transport::NodeState::kRunning:
+      return "running";
+    case transport::NodeState::kDegraded:
+      return "no mapper";
+    case transport::NodeState::kStopping:
+      return "done";
   }
   return "?";
 }
@@ -224,7 +235,7 @@ int RunDemo(const DemoOptions& o) {
 
   const dds_domainid_t domain =
       o.domain >= 0 ? static_cast<dds_domainid_t>(o.domain) : DDS_DOMAIN_DEFAULT;
-  StatusOr<std::unique_ptr<StatusMonitor>> monitor = StatusMonitor::Create(domain);
+  StatusOr<std::unique_ptr<StatusMonitor> > monitor = StatusMonitor::Create(domain);
   if (!monitor.ok()) return Fail("status monitor: " + monitor.status().ToString());
 
   std::signal(SIGINT, OnInterrupt);
@@ -247,8 +258,14 @@ int RunDemo(const DemoOptions& o) {
                                  ? fmt::format("sim:{}:{}", o.scenario, o.seed)
                                  : "replay:" + dataset_dir.string();
   for (const std::string& robot : robots) {
-    std::vector<std::string> argv = {agent_exe.string(), "--robot", robot, "--source", source,
-                                     "--rate", fmt::format("{}", o.rate), "--timeout-s",
+    std::vector<std::string> argv = {agent_exe.string(),
+                                     "--robot",
+                                     robot,
+                                     "--source",
+                                     source,
+                                     "--rate",
+                                     fmt::format("{}", o.rate),
+                                     "--timeout-s",
                                      fmt::format("{}", o.timeout_s)};
     if (o.domain >= 0) argv.insert(argv.end(), {"--domain", domain_arg});
     StatusOr<ChildProcess> agent =
@@ -267,8 +284,8 @@ int RunDemo(const DemoOptions& o) {
   std::optional<Clock::time_point> t_all_acked;
   while (true) {
     (*monitor)->Poll();
-    const bool running = std::any_of(agents.begin(), agents.end(),
-                                     [](ChildProcess& a) { return a.Running(); });
+    const bool running =
+        std::any_of(agents.begin(), agents.end(), [](ChildProcess& a) { return a.Running(); });
     if (!running && !t_all_acked) t_all_acked = Clock::now();
     const auto now = Clock::now();
     if (now >= next_draw || !running) {
@@ -286,12 +303,12 @@ int RunDemo(const DemoOptions& o) {
                                   "acked", "resent", "state", "correction (map - odometry)"));
       for (const std::string& robot : robots) {
         const transport::StatusMsg* a = (*monitor)->Latest("agent-" + robot);
-        lines.push_back(fmt::format(
-            "  {:<6} {:>15} {:>8} {:>7}  {:<9}  {}", robot,
-            fmt::format("{}/{}", StatusMonitor::CounterOr0(a, "sent_seq"),
-                        StatusMonitor::CounterOr0(a, "total_messages")),
-            StatusMonitor::CounterOr0(a, "acked_seq"), StatusMonitor::CounterOr0(a, "resends"),
-            a ? StateName(a->state) : "waiting", CorrectionOf(a)));
+        lines.push_back(fmt::format("  {:<6} {:>15} {:>8} {:>7}  {:<9}  {}", robot,
+                                    fmt::format("{}/{}", StatusMonitor::CounterOr0(a, "sent_seq"),
+                                                StatusMonitor::CounterOr0(a, "total_messages")),
+                                    StatusMonitor::CounterOr0(a, "acked_seq"),
+                                    StatusMonitor::CounterOr0(a, "resends"),
+                                    a ? StateName(a->state) : "waiting", CorrectionOf(a)));
       }
       table.Draw(lines);
       next_draw = now + period;
@@ -343,7 +360,7 @@ int RunDemo(const DemoOptions& o) {
                             mapper->log().string(), TailOfFile(mapper->log(), 20)));
   }
   const double final_s = Seconds(Clock::now() - t_stop);
-  StatusOr<std::vector<slam::RobotTrajectory>> estimates =
+  StatusOr<std::vector<slam::RobotTrajectory> > estimates =
       ReadEstimatedTrajectories(data / "estimated.csv");
   if (!estimates.ok()) return Fail(estimates.status().message());
 
@@ -430,7 +447,8 @@ const CommandRegistration kReg("demo", [](CLI::App& app) {
   app.add_option("--rate", o->rate, "Replay speed: stream seconds per wall second (0: unpaced)")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 10000.0));
-  app.add_option("--length", o->length_m, "Driving length per robot in metres (default: scenario's)")
+  app.add_option("--length", o->length_m,
+                 "Driving length per robot in metres (default: scenario's)")
       ->check(CLI::Range(10.0, 100000.0));
   app.add_option("--calibration", o->calibration,
                  "Calibration file (default: trained once on a simulated corridor, cached in "
@@ -440,8 +458,9 @@ const CommandRegistration kReg("demo", [](CLI::App& app) {
       ->check(CLI::IsMember({"replay", "sim"}));
   app.add_option("--timeout-s", o->timeout_s, "Give the agents this long to finish")
       ->capture_default_str();
-  app.add_option("--bin", o->bin, "Folder of tagfleet-mapper and tagfleet-agent (default: this "
-                                  "executable's)");
+  app.add_option("--bin", o->bin,
+                 "Folder of tagfleet-mapper and tagfleet-agent (default: this "
+                 "executable's)");
   app.add_option("--domain", o->domain, "DDS domain id (default: Cyclone's default)")
       ->check(CLI::Range(0, 230));
   return [o]() -> int { return RunDemo(*o); };
