@@ -51,7 +51,7 @@ fleet_stop_mapper "$mapper" 180
 
 fleet_log "offline: tagfleet evaluate on the same dataset"
 "$FLEET_BIN/tagfleet" evaluate --dataset "$ds" --calibration "$FLEET_CALIBRATION" \
-  --out "$FLEET_WORK/offline" --quiet >"$FLEET_WORK/evaluate.log" 2>&1 ||
+  --out "$FLEET_WORK/offline" --quiet --no-tags >"$FLEET_WORK/evaluate.log" 2>&1 ||
   fleet_fail "tagfleet evaluate failed: $(tail -n 5 "$FLEET_WORK/evaluate.log")"
 "$FLEET_BIN/tagfleet-fleet-check" --dataset "$ds" --estimated "$data/estimated.csv" \
   --max-joint-to-odometry 0.5 --reference "$FLEET_WORK/offline/estimated.csv" --tolerance-m 0.5 |

@@ -33,6 +33,7 @@ struct EvaluateCommandOptions {
   std::string init{slam::InitMethodName(method::RecommendedConfig().init)};
   method::MethodConfig config = method::RecommendedConfig();
   bool quiet = false;
+  bool no_tags = false;
 };
 
 double SecondsSince(std::chrono::steady_clock::time_point start) {
@@ -122,6 +123,7 @@ int Run(EvaluateCommandOptions& o) {
   fmt::print("wrote {}/{{{}, {}, {}}}\n", o.out, method::kEstimatedFile, method::kLoopClosuresFile,
              method::kMetricsFile);
   // The second mapping pass along the estimate, when the calibration has a detection model.
+  if (o.no_tags) return 0;
   const slam::DetectionModel& detection = calibration->detection_model;
   if (detection.empty() ||
       detection.num_antennas() != static_cast<int>(dataset->antenna_names.size())) {
@@ -212,6 +214,8 @@ const CommandRegistration kReg("evaluate", [](CLI::App& app) {
                  "orientation-first")
       ->check(CLI::IsMember({"as-given", "odometry", "spanning-tree", "orientation-first"}))
       ->capture_default_str();
+  app.add_flag("--no-tags", opts->no_tags,
+               "Skip the tag map (it takes minutes on datasets with thousands of tags)");
   app.add_option("--max-iterations", c.max_iterations, "Solver iterations")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
