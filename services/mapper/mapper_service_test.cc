@@ -96,12 +96,18 @@ TEST_F(MapperServiceTest, AcksFollowSyncDuplicatesAreIgnoredTopicsAreReordered) 
   const size_t n = 60;  // 30 steps: odometry + inquiry each.
   // Every inquiry of the batch before its odometry: the mapper must hold them until the gaps
   // (odometry seqs) fill.
-  for (size_t i = 0; i < n; ++i)
-    if (r.messages[i].is_inquiry()) ASSERT_TRUE(client->Publish(r.messages[i]).ok());
+  for (size_t i = 0; i < n; ++i) {
+    if (r.messages[i].is_inquiry()) {
+      ASSERT_TRUE(client->Publish(r.messages[i]).ok());
+    }
+  }
   ASSERT_TRUE(Eventually([&] { return service->Stats().held_now == n / 2; }))
       << "the inquiries wait for the odometry before them";
-  for (size_t i = 0; i < n; ++i)
-    if (!r.messages[i].is_inquiry()) ASSERT_TRUE(client->Publish(r.messages[i]).ok());
+  for (size_t i = 0; i < n; ++i) {
+    if (!r.messages[i].is_inquiry()) {
+      ASSERT_TRUE(client->Publish(r.messages[i]).ok());
+    }
+  }
   ASSERT_TRUE(client->WaitForAck(r.name, n, service->incarnation(), kTimeout));
   EXPECT_EQ(client->ack(r.name)->watermark, n);
   // The ack is never ahead of what the store made durable.

@@ -197,8 +197,9 @@ TEST(MappingPipelineTest, TwoRobotsJoinOneFrameAtTheirFirstClosure) {
     for (const auto& [name, d] : {std::pair<std::string, const Drive*>{"a", &a}, {"b", &b}}) {
       if (i >= d->stamps.size()) continue;
       ASSERT_TRUE((*p)->AddOdometry(name, d->stamps[i], d->odom[i]).ok());
-      if (i % 7 == 3)
+      if (i % 7 == 3) {
         ASSERT_TRUE((*p)->AddInquiry({name, d->stamps[i], world.Read(d->truth[i])}).ok());
+      }
     }
   }
   ASSERT_TRUE((*p)->Flush().ok());
