@@ -45,17 +45,6 @@ double Percentile(std::vector<double> v, double p) {
   return v[i];
 }
 
-std::vector<const RobotMessage*> GlobalOrder(const testing::SyntheticFleet& fleet) {
-  std::vector<const RobotMessage*> all;
-  for (const auto& r : fleet.robots)
-    for (const auto& m : r.messages) all.push_back(&m);
-  std::stable_sort(all.begin(), all.end(), [](const RobotMessage* a, const RobotMessage* b) {
-    if (a->stamp_s() != b->stamp_s()) return a->stamp_s() < b->stamp_s();
-    return !a->is_inquiry() && b->is_inquiry();
-  });
-  return all;
-}
-
 MapperConfig ConfigWithStarts(const testing::SyntheticFleet& fleet) {
   MapperConfig c;
   for (const auto& r : fleet.robots) c.start_poses.push_back({r.name, r.start_pose});
@@ -85,7 +74,7 @@ IngestResult RunIngest(const testing::SyntheticFleet& fleet, bool optimize) {
   if (!core.ok()) std::exit(1);
   OptimizerLoop loop(**core, OptimizerLoopOptions{}, nullptr);
   if (optimize) loop.Start();
-  const auto order = GlobalOrder(fleet);
+  const auto order = fleet.GlobalOrder();
   const double cpu0 = CpuSeconds();
   const auto t0 = Clock::now();
   for (const RobotMessage* m : order) {
@@ -141,7 +130,7 @@ SustainedResult RunSustained(const testing::SyntheticFleet& fleet) {
   auto& c = **client;
   c.keep_log = true;
 
-  const auto order = GlobalOrder(fleet);
+  const auto order = fleet.GlobalOrder();
   // Per robot: (stamp, publish time) of each inquiry.
   std::map<std::string, std::vector<std::pair<double, Clock::time_point>>> sent;
   SustainedResult r;
@@ -213,8 +202,8 @@ int main(int argc, char** argv) {
   o.inquiry_hz = hz;
   o.duration_s = std::max(ingest_s, 1.0);
   const testing::SyntheticFleet fleet = testing::MakeSyntheticFleet(o);
-  std::printf("fleet: %d robots at %.0f Hz, %zu inquiries over %.0f s of data, %zu tags\n",
-              robots, hz, fleet.inquiries(), ingest_s, fleet.tags.size());
+  std::printf("fleet: %d robots at %.0f Hz, %zu inquiries over %.0f s of data, %zu tags\n", robots,
+              hz, fleet.inquiries(), ingest_s, fleet.tags.size());
   for (bool optimize : {false, true}) {
     if (ingest_s <= 0) break;
     const IngestResult r = RunIngest(fleet, optimize);
@@ -222,8 +211,8 @@ int main(int argc, char** argv) {
         "ingest%s: %zu inquiries in %.2f s wall, %.2f s CPU: %.0f inquiries/s wall, %.0f per "
         "CPU-second; detection median %.3f ms, p99 %.3f ms; %zu loop closures; %zu rounds\n",
         optimize ? " + background optimisation" : "", r.inquiries, r.wall_s, r.cpu_s,
-        r.inquiries / r.wall_s, r.inquiries / r.cpu_s, r.detection_median_ms,
-        r.detection_p99_ms, r.closures, r.rounds);
+        r.inquiries / r.wall_s, r.inquiries / r.cpu_s, r.detection_median_ms, r.detection_p99_ms,
+        r.closures, r.rounds);
   }
   o.duration_s = sustained_s;
   const testing::SyntheticFleet live = testing::MakeSyntheticFleet(o);

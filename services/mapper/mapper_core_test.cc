@@ -24,18 +24,6 @@ using testing::SyntheticFleet;
 using testing::SyntheticFleetOptions;
 using testing::TempDir;
 
-// Every robot's messages in the order a live fleet delivers them: by stamp, odometry first.
-std::vector<const RobotMessage*> GlobalOrder(const SyntheticFleet& fleet) {
-  std::vector<const RobotMessage*> all;
-  for (const auto& r : fleet.robots)
-    for (const auto& m : r.messages) all.push_back(&m);
-  std::stable_sort(all.begin(), all.end(), [](const RobotMessage* a, const RobotMessage* b) {
-    if (a->stamp_s() != b->stamp_s()) return a->stamp_s() < b->stamp_s();
-    return !a->is_inquiry() && b->is_inquiry();
-  });
-  return all;
-}
-
 StatusOr<DataDirSetup> MakeSetup(const std::filesystem::path& dir, MapperConfig config = {}) {
   MapperOptions options;
   options.data_dir = (dir / "data").string();
@@ -65,6 +53,18 @@ void Feed(MapperCore& core, const SyntheticFleet& fleet,
   }
 }
 
+// Robot by robot, each in seq order: every message is ready at once, but the graph is built in
+// an order that differs from the stamp order evaluate uses.
+void FeedRobotByRobot(MapperCore& core, const SyntheticFleet& fleet) {
+  for (const auto& r : fleet.robots) {
+    for (const auto& m : r.messages) {
+      ASSERT_EQ(core.Offer(m), OfferOutcome::kReady);
+      const std::string robot = m.robot();
+      (void)core.ApplyReady(std::span<const std::string>(&robot, 1), fleet.tags);
+    }
+  }
+}
+
 std::map<std::string, std::vector<slam::StampedPose>> ByRobot(
     const std::vector<slam::StampedPose>& poses) {
   std::map<std::string, std::vector<slam::StampedPose>> out;
@@ -79,7 +79,7 @@ class MapperCoreTest : public ::testing::Test {
     o.robots = 3;
     o.duration_s = 75.0;
     fleet_ = MakeSyntheticFleet(o);
-    order_ = GlobalOrder(fleet_);
+    order_ = fleet_.GlobalOrder();
   }
   TempDir dir_;
   SyntheticFleet fleet_;
@@ -114,13 +114,7 @@ TEST_F(MapperCoreTest, RestartRebuildsWhatEvaluateComputes) {
     auto core = Open(*setup);
     ASSERT_NE(core, nullptr);
     // Arrival order differs from stamp order (robot by robot): the replay order does not.
-    for (const auto& r : fleet_.robots) {
-      for (const auto& m : r.messages) {
-        ASSERT_EQ(core->Offer(m), OfferOutcome::kReady);
-        const std::string robot = m.robot();
-        (void)core->ApplyReady(std::span<const std::string>(&robot, 1), fleet_.tags);
-      }
-    }
+    ASSERT_NO_FATAL_FAILURE(FeedRobotByRobot(*core, fleet_));
     ASSERT_TRUE(core->Close().ok());
   }
   auto core = Open(*setup);
@@ -181,13 +175,7 @@ TEST_F(MapperCoreTest, FinalOptimizeWithRebuildGivesWhatEvaluateComputes) {
   ASSERT_TRUE(setup.ok()) << setup.status().ToString();
   auto core = Open(*setup);
   ASSERT_NE(core, nullptr);
-  for (const auto& r : fleet_.robots) {
-    for (const auto& m : r.messages) {
-      ASSERT_EQ(core->Offer(m), OfferOutcome::kReady);
-      const std::string robot = m.robot();
-      (void)core->ApplyReady(std::span<const std::string>(&robot, 1), fleet_.tags);
-    }
-  }
+  ASSERT_NO_FATAL_FAILURE(FeedRobotByRobot(*core, fleet_));
   OptimizerLoop loop(*core, OptimizerLoopOptions{}, nullptr);
   ASSERT_TRUE(loop.RunRound());
   const uint64_t version = core->graph_version();
@@ -298,7 +286,8 @@ TEST_F(MapperCoreTest, SolutionFromBeforeAMergeIsDiscarded) {
   ASSERT_GT(core->Stats().frames, 1u);
   MapperCore::GraphCopy copy = core->CopyGraph();
   const size_t frames = core->Stats().frames;
-  while (i < order_.size() && core->Stats().frames == frames) Feed(*core, fleet_, order_, i, i + 1), ++i;
+  while (i < order_.size() && core->Stats().frames == frames)
+    Feed(*core, fleet_, order_, i, i + 1), ++i;
   ASSERT_LT(core->Stats().frames, frames) << "no merge happened";
   const uint64_t version = core->graph_version();
   EXPECT_FALSE(core->ApplySolution(copy.graph, copy.graph.Estimates()));
@@ -368,7 +357,8 @@ TEST(MapperConfigTest, JsonRoundTripAndStartPoseParsing) {
   EXPECT_EQ(p->robot, "dock-3");
   EXPECT_EQ(p->pose.y_m, 2.5);
   EXPECT_EQ(p->pose.theta_rad, -0.5);
-  for (const char* bad : {"r1", "r1=1,2", "r1=1,2,x", "=1,2,3", "r 1=1,2,3", "r1=1,2,3,4", "r1=nan,0,0"})
+  for (const char* bad :
+       {"r1", "r1=1,2", "r1=1,2,x", "=1,2,3", "r 1=1,2,3", "r1=1,2,3,4", "r1=nan,0,0"})
     EXPECT_FALSE(ParseStartPose(bad).ok()) << bad;
   MapperConfig dup;
   dup.antennas = {"left", "left"};

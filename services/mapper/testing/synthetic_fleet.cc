@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -130,6 +131,17 @@ SyntheticFleet MakeSyntheticFleet(const SyntheticFleetOptions& o) {
   return fleet;
 }
 
+std::vector<const RobotMessage*> SyntheticFleet::GlobalOrder() const {
+  std::vector<const RobotMessage*> all;
+  for (const auto& r : robots)
+    for (const auto& m : r.messages) all.push_back(&m);
+  std::stable_sort(all.begin(), all.end(), [](const RobotMessage* a, const RobotMessage* b) {
+    if (a->stamp_s() != b->stamp_s()) return a->stamp_s() < b->stamp_s();
+    return !a->is_inquiry() && b->is_inquiry();
+  });
+  return all;
+}
+
 io::CalibrationSet SyntheticCalibration() {
   std::vector<slam::CalibrationBin> bins;
   for (int b = 0; b < 10; ++b) {
@@ -143,8 +155,8 @@ io::CalibrationSet SyntheticCalibration() {
     const double sigma_m = 0.2 + 0.8 * (1.0 - bin.hi);  // 0.2 m at 1.0, 0.6 m at 0.5
     // The loops' corners are sharp: matched places a metre apart may differ by 90 degrees.
     const double sigma_rad = 1.0;
-    bin.second_moment = Eigen::Vector3d(sigma_m * sigma_m, sigma_m * sigma_m, sigma_rad * sigma_rad)
-                            .asDiagonal();
+    bin.second_moment =
+        Eigen::Vector3d(sigma_m * sigma_m, sigma_m * sigma_m, sigma_rad * sigma_rad).asDiagonal();
     bins.push_back(bin);
   }
   io::CalibrationSet set;

@@ -20,7 +20,7 @@ namespace tagfleet::mapper::testing {
 
 struct SyntheticFleetOptions {
   int robots = 3;
-  int loops = 1;              // Separate rectangular loops; robot i drives loop i % loops.
+  int loops = 1;  // Separate rectangular loops; robot i drives loop i % loops.
   double loop_width_m = 20.0;
   double loop_height_m = 10.0;
   double tag_spacing_m = 0.4;
@@ -28,7 +28,7 @@ struct SyntheticFleetOptions {
   double speed_mps = 1.0;
   double inquiry_hz = 10.0;  // One odometry sample and one inquiry per step.
   double duration_s = 60.0;
-  double odometry_scale_noise = 0.01;   // Per-step relative error of the distance.
+  double odometry_scale_noise = 0.01;  // Per-step relative error of the distance.
   double odometry_heading_drift_rad_per_m = 0.004;
   uint64_t seed = 1;
 };
@@ -51,6 +51,8 @@ struct SyntheticFleet {
   size_t inquiries() const;
   // The same data as a dataset folder would hold (for `tagfleet evaluate`'s code path).
   io::Dataset ToDataset() const;
+  // Every robot's messages in the order a live fleet delivers them: by stamp, odometry first.
+  std::vector<const RobotMessage*> GlobalOrder() const;
 };
 
 SyntheticFleet MakeSyntheticFleet(const SyntheticFleetOptions& options);
