@@ -19,6 +19,7 @@ DetectionModel::DetectionModel(int num_antennas, double cell_m, double half_exte
                                std::vector<std::vector<float>> rate, double far_rate,
                                double concentration)
     : cell_m_(cell_m),
+      inv_cell_m_(1.0 / cell_m),
       half_extent_m_(half_extent_m),
       side_(static_cast<int>(std::lround(2.0 * half_extent_m / cell_m))),
       max_count_(std::max(1, max_count)),

@@ -2,6 +2,7 @@
 #define TAGFLEET_SLAM_TAGMAP_DETECTION_MODEL_H_
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <span>
@@ -44,6 +45,25 @@ class DetectionModel {
   double FarLogLikelihood(uint32_t count) const {
     return far_log_p_[std::min<uint32_t>(count, max_count_)];
   }
+  // The grid cell of a tag offset in the robot frame, -1 outside; with LogLikelihoodAt, the
+  // inner loop of the tag posterior (one cell lookup for every antenna and gain class, which
+  // share the grid).
+  int CellIndex(const Eigen::Vector2d& tag_in_robot) const {
+    const double u = (tag_in_robot.x() + half_extent_m_) * inv_cell_m_;
+    const double v = (tag_in_robot.y() + half_extent_m_) * inv_cell_m_;
+    if (!(u >= 0.0 && v >= 0.0 && u < side_ && v < side_)) return -1;
+    return static_cast<int>(v) * side_ + static_cast<int>(u);
+  }
+  // LogLikelihood at a cell of CellIndex (>= 0).
+  float LogLikelihoodAt(int antenna, int cell, uint32_t count) const {
+    return log_p_[antenna][static_cast<size_t>(cell) * (max_count_ + 1) +
+                           std::min<uint32_t>(count, max_count_)];
+  }
+  // True if `other` has the same grid (cell size, extent), so CellIndex carries over.
+  bool SameGrid(const DetectionModel& other) const {
+    return other.cell_m_ == cell_m_ && other.half_extent_m_ == half_extent_m_ &&
+           other.side_ == side_;
+  }
   // Largest distance from the robot at which some antenna's rate exceeds `min_rate`.
   double ReachM(double min_rate = 0.01) const;
 
@@ -61,6 +81,7 @@ class DetectionModel {
   int Cell(const Eigen::Vector2d& p) const;  // -1 outside
 
   double cell_m_ = 0.25;
+  double inv_cell_m_ = 4.0;
   double half_extent_m_ = 8.0;
   int side_ = 0;
   int max_count_ = 1;

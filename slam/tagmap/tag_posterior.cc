@@ -17,23 +17,31 @@ struct Grid {
   size_t argmax = 0;
 };
 
-// Adds every observation's weighted, tempered log-likelihood under `model` to `logp`.
-void AddLogLikelihood(std::span<const TagObservation> observations, const DetectionModel& model,
-                      double x0, double y0, double cell, double temperature, const Grid& g,
-                      std::vector<double>& logp) {
-  const int na = model.num_antennas();
+// Adds every observation's weighted, tempered log-likelihood under each of `models` (the gain
+// classes, which share one grid, or the pooled model alone) to `logp[class]`.
+void AddLogLikelihood(std::span<const TagObservation> observations,
+                      std::span<const DetectionModel* const> models, double x0, double y0,
+                      double cell, double temperature, const Grid& g,
+                      std::vector<std::vector<double>>& logp) {
+  const DetectionModel& grid_model = *models[0];
+  const int na = grid_model.num_antennas();
+  const size_t nc = models.size();
   // Beyond the model's grid an observation's likelihood is the same everywhere, so only cells
   // within its grid (a square of half-diagonal reach around the pose) differ from that constant,
   // which is added to every cell at the end (it differs between gain classes).
-  const double reach = model.half_extent_m() * std::sqrt(2.0);
-  double far_total = 0.0;
+  const double reach = grid_model.half_extent_m() * std::sqrt(2.0);
+  std::vector<double> far_total(nc, 0.0), far(nc), ll(nc);
+  std::vector<uint32_t> counts(na);
   for (const auto& o : observations) {
     const double scale = o.weight / temperature;
     if (!(scale > 0.0)) continue;
-    double far = 0.0;
-    for (int a = 0; a < na && a < static_cast<int>(o.counts.size()); ++a)
-      far += model.FarLogLikelihood(o.counts[a]);
-    far_total += scale * far;
+    for (int a = 0; a < na; ++a)
+      counts[a] = a < static_cast<int>(o.counts.size()) ? o.counts[a] : 0;
+    for (size_t m = 0; m < nc; ++m) {
+      far[m] = 0.0;
+      for (int a = 0; a < na; ++a) far[m] += models[m]->FarLogLikelihood(counts[a]);
+      far_total[m] += scale * far[m];
+    }
     const int i0 = std::max(0, static_cast<int>(std::floor((o.pose.x_m - reach - x0) / cell)));
     const int i1 =
         std::min(g.nx - 1, static_cast<int>(std::floor((o.pose.x_m + reach - x0) / cell)));
@@ -48,14 +56,19 @@ void AddLogLikelihood(std::span<const TagObservation> observations, const Detect
         const Eigen::Vector2d& p = g.centers[k];
         const Eigen::Vector2d local(inv.x_m + c * p.x() - s * p.y(),
                                     inv.y_m + s * p.x() + c * p.y());
-        double ll = -far;
-        for (int a = 0; a < na && a < static_cast<int>(o.counts.size()); ++a)
-          ll += model.LogLikelihood(a, local, o.counts[a]);
-        logp[k] += scale * ll;
+        // Outside the grid the likelihood is the far one, already counted in far_total.
+        const int cell_index = grid_model.CellIndex(local);
+        if (cell_index < 0) continue;
+        for (size_t m = 0; m < nc; ++m) {
+          double v = -far[m];
+          for (int a = 0; a < na; ++a) v += models[m]->LogLikelihoodAt(a, cell_index, counts[a]);
+          logp[m][k] += scale * v;
+        }
       }
     }
   }
-  for (double& v : logp) v += far_total;
+  for (size_t m = 0; m < nc; ++m)
+    for (double& v : logp[m]) v += far_total[m];
 }
 
 Grid Evaluate(std::span<const TagObservation> observations, const DetectionModel& model, double x0,
@@ -69,17 +82,34 @@ Grid Evaluate(std::span<const TagObservation> observations, const DetectionModel
     for (int i = 0; i < g.nx; ++i)
       g.centers[j * g.nx + i] = {x0 + (i + 0.5) * cell, y0 + (j + 0.5) * cell};
   // Per gain class (or the pooled model), the log-likelihood per cell; the posterior mixes them.
-  const int num_classes = std::max(1, model.num_gain_classes());
+  std::vector<const DetectionModel*> models;
+  std::vector<double> log_weights;
+  for (int cls = 0; cls < model.num_gain_classes(); ++cls) {
+    models.push_back(&model.gain_class(cls));
+    log_weights.push_back(std::log(model.gain_class_weight(cls)));
+  }
+  if (models.empty()) {
+    models.push_back(&model);
+    log_weights.push_back(0.0);
+  }
+  std::vector<std::vector<double>> logp_class(models.size(),
+                                              std::vector<double>(g.centers.size(), 0.0));
+  bool same_grid = true;
+  for (const DetectionModel* m : models) same_grid &= m->SameGrid(*models[0]);
+  if (same_grid) {
+    AddLogLikelihood(observations, models, x0, y0, cell, temperature, g, logp_class);
+  } else {
+    for (size_t m = 0; m < models.size(); ++m) {
+      std::vector<std::vector<double>> one(1, std::vector<double>(g.centers.size(), 0.0));
+      AddLogLikelihood(observations, std::span<const DetectionModel* const>(&models[m], 1), x0, y0,
+                       cell, temperature, g, one);
+      logp_class[m] = std::move(one[0]);
+    }
+  }
   std::vector<double> logp(g.centers.size(), -std::numeric_limits<double>::infinity());
-  std::vector<double> logp_class(g.centers.size());
-  for (int cls = 0; cls < num_classes; ++cls) {
-    const DetectionModel& m = model.num_gain_classes() > 0 ? model.gain_class(cls) : model;
-    const double log_weight =
-        model.num_gain_classes() > 0 ? std::log(model.gain_class_weight(cls)) : 0.0;
-    std::fill(logp_class.begin(), logp_class.end(), 0.0);
-    AddLogLikelihood(observations, m, x0, y0, cell, temperature, g, logp_class);
+  for (size_t m = 0; m < models.size(); ++m) {
     for (size_t k = 0; k < logp.size(); ++k) {
-      const double v = logp_class[k] + log_weight;
+      const double v = logp_class[m][k] + log_weights[m];
       const double hi = std::max(logp[k], v);
       logp[k] = hi + std::log(std::exp(logp[k] - hi) + std::exp(v - hi));
     }
