@@ -45,7 +45,8 @@ std::string RecoverySummary::ToString() const {
           ? fmt::format(", torn tail of {} cut at {}", store.torn_tail_file, store.torn_tail_offset)
           : std::string(),
       nodes, loop_closures);
-  if (pipeline_errors > 0) s += fmt::format(", {} stored messages refused by the pipeline", pipeline_errors);
+  if (pipeline_errors > 0)
+    s += fmt::format(", {} stored messages refused by the pipeline", pipeline_errors);
   return s;
 }
 
@@ -75,9 +76,9 @@ StatusOr<std::unique_ptr<MapperCore>> MapperCore::Open(const DataDirSetup& setup
   core->store_ = std::move(store).value();
   const size_t stored_antennas = core->store_->num_antennas();
   if (stored_antennas != 0 && stored_antennas != setup.config.antennas.size())
-    return FailedPreconditionError(fmt::format(
-        "the store in {} holds fingerprints with {} antennas, but {} are configured",
-        setup.store_dir().string(), stored_antennas, setup.config.antennas.size()));
+    return FailedPreconditionError(
+        fmt::format("the store in {} holds fingerprints with {} antennas, but {} are configured",
+                    setup.store_dir().string(), stored_antennas, setup.config.antennas.size()));
   auto pipeline = MakePipeline(setup.config, setup.calibration);
   if (!pipeline.ok()) return pipeline.status();
   core->pipeline_ = std::move(pipeline).value();
@@ -204,7 +205,8 @@ ApplyResult MapperCore::ApplyReady(std::span<const std::string> robots,
           if (!translated.ok()) break;
           slam::Canonicalize(counts);
         }
-        put = translated.ok() ? store_->PutInquiry(next->seq, inquiry) : StatusOr<db::PutOutcome>(translated);
+        put = translated.ok() ? store_->PutInquiry(next->seq, inquiry)
+                              : StatusOr<db::PutOutcome>(translated);
         stored.body = std::move(inquiry);
       } else {
         put = store_->PutOdometry(next->seq, std::get<slam::OdometrySample>(next->body));
@@ -376,7 +378,8 @@ std::vector<transport::TrajectoryMsg> MapperCore::Trajectories(
       msg.latest_pose = estimate * nodes.back().odom.Between(it->second.pose);
     }
     if (with_nodes) {
-      const size_t first = nodes.size() > kMaxTrajectoryNodes ? nodes.size() - kMaxTrajectoryNodes : 0;
+      const size_t first =
+          nodes.size() > kMaxTrajectoryNodes ? nodes.size() - kMaxTrajectoryNodes : 0;
       for (size_t i = first; i < nodes.size(); ++i) {
         if (!msg.nodes.stamps_s.empty() && nodes[i].stamp_s <= msg.nodes.stamps_s.back()) continue;
         const std::optional<size_t> n = g.FindNode({id, static_cast<uint32_t>(i)});
@@ -441,7 +444,8 @@ Status MapperCore::WriteTagsCsv(const std::filesystem::path& path) const {
     }
   }
   for (const auto& [robot, t] : trajectories)
-    store_->VisitInquiries(robot, [&](uint64_t, const slam::Inquiry& q) { data.inquiries.push_back(q); });
+    store_->VisitInquiries(robot,
+                           [&](uint64_t, const slam::Inquiry& q) { data.inquiries.push_back(q); });
   StatusOr<std::vector<tools::TagRow>> rows = tools::MapTags(data, trajectories, model);
   if (!rows.ok()) return rows.status();
   return tools::WriteTagsCsv(path, *rows);
@@ -449,6 +453,38 @@ Status MapperCore::WriteTagsCsv(const std::filesystem::path& path) const {
   (void)path;
   return FailedPreconditionError("this build has no tag mapping (tools/tagmap)");
 #endif
+}
+
+MapperCore::TagMapFeed MapperCore::TagMapFeedSince(
+    const std::unordered_map<std::string, size_t>& known) const {
+  TagMapFeed feed;
+  {
+    std::lock_guard<std::mutex> lock(pipeline_mu_);
+    feed.graph_version = graph_version();
+    const std::vector<std::string>& robots = pipeline_->robots();
+    for (uint32_t id = 0; id < robots.size(); ++id) {
+      if (!InMapFrameLocked(id)) continue;
+      TagMapFeed::Robot r;
+      r.name = robots[id];
+      for (const slam::StampedPose& p : pipeline_->Estimates(r.name)) {
+        if (!r.trajectory.stamps_s.empty() && p.stamp_s <= r.trajectory.stamps_s.back()) continue;
+        r.trajectory.stamps_s.push_back(p.stamp_s);
+        r.trajectory.poses.push_back(p.pose);
+      }
+      if (!r.trajectory.empty()) feed.robots.push_back(std::move(r));
+    }
+  }
+  // The store has its own lock: ingest may go on meanwhile. Inquiries stored after the estimates
+  // were taken lie beyond the trajectory's end and get its last pose until the next call.
+  for (TagMapFeed::Robot& r : feed.robots) {
+    const auto it = known.find(r.name);
+    const size_t skip = it == known.end() ? 0 : it->second;
+    size_t i = 0;
+    store_->VisitInquiries(r.name, [&](uint64_t, const slam::Inquiry& q) {
+      if (i++ >= skip) r.new_inquiries.push_back(q);
+    });
+  }
+  return feed;
 }
 
 }  // namespace tagfleet::mapper

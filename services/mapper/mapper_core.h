@@ -17,6 +17,7 @@
 #include "fingerprint_db/fingerprint_store.h"
 #include "services/mapper/data_dir.h"
 #include "services/mapper/ingest.h"
+#include "slam/core/odometry.h"
 #include "slam/core/tag_dictionary.h"
 #include "slam/graph/optimizer.h"
 #include "slam/graph/pose_graph.h"
@@ -52,7 +53,7 @@ struct CoreStats {
   size_t nodes = 0;
   size_t edges = 0;
   size_t loop_closures = 0;
-  size_t frames = 0;  // Connected components among the robots' first nodes.
+  size_t frames = 0;               // Connected components among the robots' first nodes.
   uint64_t inquiries_applied = 0;  // Stored and fed live (replay not counted).
   uint64_t odometry_applied = 0;
   uint64_t store_errors = 0;     // Puts that failed: the message was not applied.
@@ -99,7 +100,9 @@ class MapperCore {
 
   // --- Any thread ---
   std::vector<db::RobotWatermark> DurableWatermarks() const { return store_->DurableWatermarks(); }
-  uint64_t DurableWatermark(std::string_view robot) const { return store_->DurableWatermark(robot); }
+  uint64_t DurableWatermark(std::string_view robot) const {
+    return store_->DurableWatermark(robot);
+  }
   [[nodiscard]] Status Sync() { return store_->Sync(); }
   [[nodiscard]] Status Snapshot() { return store_->Snapshot(); }
   db::StoreStats StoreStats() const { return store_->Stats(); }
@@ -142,6 +145,22 @@ class MapperCore {
   // robot,modes). FailedPrecondition if the calibration has no detection model or this build has
   // no tag mapping.
   [[nodiscard]] Status WriteTagsCsv(const std::filesystem::path& path) const;
+
+  // What the running second mapping pass (TagMapLoop) needs since its last call: every robot in
+  // the map frame with its node estimates, and its stored inquiries after the first
+  // `known[robot]` (store tag indices; tag_dictionary() names them). Robots outside the map
+  // frame are left out until they join it.
+  struct TagMapFeed {
+    struct Robot {
+      std::string name;
+      slam::Trajectory trajectory;               // Node estimates, strictly increasing stamps.
+      std::vector<slam::Inquiry> new_inquiries;  // In seq order.
+    };
+    std::vector<Robot> robots;
+    uint64_t graph_version = 0;  // Of the estimates.
+  };
+  TagMapFeed TagMapFeedSince(const std::unordered_map<std::string, size_t>& known) const;
+  slam::TagDictionary tag_dictionary() const { return store_->Tags(); }
 
   // Syncs and closes the store. Later calls that write fail.
   [[nodiscard]] Status Close();

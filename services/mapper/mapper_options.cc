@@ -24,6 +24,8 @@ Status MapperOptions::Validate() const {
   if (!(optimize_budget_s > 0.0) || !std::isfinite(optimize_budget_s))
     return InvalidArgumentError("--optimize-budget-s must be > 0");
   if (optimize_iterations <= 0) return InvalidArgumentError("--optimize-iterations must be > 0");
+  if (!(tag_map_period_s >= 0.05) || !std::isfinite(tag_map_period_s))
+    return InvalidArgumentError("--tag-map-period-s must be >= 0.05");
   if (!(final_budget_s >= 0.0) || !std::isfinite(final_budget_s))
     return InvalidArgumentError("--final-budget-s must be >= 0");
   if (status_period_ms <= 0) return InvalidArgumentError("--status-period-ms must be > 0");
@@ -45,17 +47,18 @@ void AddMapperOptions(CLI::App& app, MapperOptions* o, MapperCli* cli) {
 
   MapperConfig& c = o->config;
   cli->measure_text = std::string(slam::SimilarityMeasureName(c.method.measure));
-  cli->measure = app.add_option("--measure", cli->measure_text, "Similarity measure: single|seq|term")
-                     ->check(CLI::IsMember({"single", "seq", "term"}))
-                     ->capture_default_str();
+  cli->measure =
+      app.add_option("--measure", cli->measure_text, "Similarity measure: single|seq|term")
+          ->check(CLI::IsMember({"single", "seq", "term"}))
+          ->capture_default_str();
   cli->theta_s = app.add_option("--theta-s", c.method.theta_s, "Loop-closure threshold ϑ_S")
                      ->capture_default_str();
-  cli->theta_d = app.add_option("--theta-d", c.method.theta_d_m,
-                                "Combined-fingerprint window ϑ_D in metres")
-                     ->capture_default_str();
-  cli->relaxation = app.add_option("--relaxation", c.method.relaxation,
-                                   "Factor on every odometry covariance")
-                        ->capture_default_str();
+  cli->theta_d =
+      app.add_option("--theta-d", c.method.theta_d_m, "Combined-fingerprint window ϑ_D in metres")
+          ->capture_default_str();
+  cli->relaxation =
+      app.add_option("--relaxation", c.method.relaxation, "Factor on every odometry covariance")
+          ->capture_default_str();
   cli->exclusion = app.add_option("--exclusion", c.method.exclusion_m,
                                   "Same-robot candidates closer than this along the path (m) are "
                                   "skipped; must match the calibration")
@@ -64,19 +67,19 @@ void AddMapperOptions(CLI::App& app, MapperOptions* o, MapperCli* cli) {
   // `tagfleet evaluate` runs by default (a fixed "none" here once made the two disagree).
   cli->loss_text = slam::LossKindName(c.method.loop_closure_loss.kind);
   cli->init_text = slam::InitMethodName(c.method.init);
-  cli->loss = app.add_option("--loss", cli->loss_text,
-                             "Robust loss on loop closures: none|huber|cauchy")
-                  ->check(CLI::IsMember({"none", "huber", "cauchy"}))
-                  ->capture_default_str();
+  cli->loss =
+      app.add_option("--loss", cli->loss_text, "Robust loss on loop closures: none|huber|cauchy")
+          ->check(CLI::IsMember({"none", "huber", "cauchy"}))
+          ->capture_default_str();
   cli->loss_scale = app.add_option("--loss-scale", c.method.loop_closure_loss.scale,
                                    "Robust loss scale (Mahalanobis units)")
                         ->capture_default_str();
-  cli->init = app.add_option("--init", cli->init_text,
-                             "Initial guess of the final optimisation: "
-                             "as-given|odometry|spanning-tree|orientation-first")
-                  ->check(CLI::IsMember({"as-given", "odometry", "spanning-tree",
-                                         "orientation-first"}))
-                  ->capture_default_str();
+  cli->init =
+      app.add_option("--init", cli->init_text,
+                     "Initial guess of the final optimisation: "
+                     "as-given|odometry|spanning-tree|orientation-first")
+          ->check(CLI::IsMember({"as-given", "odometry", "spanning-tree", "orientation-first"}))
+          ->capture_default_str();
   cli->max_iterations = app.add_option("--max-iterations", c.method.max_iterations,
                                        "Iterations of the final optimisation")
                             ->capture_default_str();
@@ -128,8 +131,13 @@ void AddMapperOptions(CLI::App& app, MapperOptions* o, MapperCli* cli) {
                "optimisation (default), or solve the live graph as it stands")
       ->capture_default_str();
   app.add_flag("--no-tags", o->no_tags,
-               "Do not map tags at shutdown (no DATA/tags_estimated.csv; shutdown ends after "
-               "estimated.csv)");
+               "Do not map tags: no tag map on tagfleet/tag_map while running, no "
+               "DATA/tags_estimated.csv at shutdown");
+  app.add_option("--tag-map-period-s", o->tag_map_period_s,
+                 "Pause between rounds of the running tag map (tags near new or moved "
+                 "inquiries are recomputed and published)")
+      ->check(CLI::Range(0.05, 3600.0))
+      ->capture_default_str();
   app.add_option("--status-period-ms", o->status_period_ms, "Status heartbeat period")
       ->capture_default_str();
   app.add_option("--log-period-s", o->log_period_s, "Progress log period")->capture_default_str();
@@ -158,20 +166,19 @@ Status FinishMapperOptions(const MapperCli& cli, MapperOptions* o) {
     if (!s.ok()) return s.status();
     c.start_poses.push_back(*s);
   }
-  const std::pair<CLI::Option*, const char*> keys[] = {
-      {cli.measure, "measure"},
-      {cli.theta_s, "theta_s"},
-      {cli.theta_d, "theta_d_m"},
-      {cli.relaxation, "relaxation"},
-      {cli.exclusion, "exclusion_m"},
-      {cli.loss, "loop_closure_loss"},
-      {cli.loss_scale, "loop_closure_loss_scale"},
-      {cli.init, "init"},
-      {cli.max_iterations, "max_iterations"},
-      {cli.antennas, "antennas"},
-      {cli.start_poses, "start_poses"},
-      {cli.start_sigma_m, "start_sigma_m"},
-      {cli.start_sigma_rad, "start_sigma_rad"}};
+  const std::pair<CLI::Option*, const char*> keys[] = {{cli.measure, "measure"},
+                                                       {cli.theta_s, "theta_s"},
+                                                       {cli.theta_d, "theta_d_m"},
+                                                       {cli.relaxation, "relaxation"},
+                                                       {cli.exclusion, "exclusion_m"},
+                                                       {cli.loss, "loop_closure_loss"},
+                                                       {cli.loss_scale, "loop_closure_loss_scale"},
+                                                       {cli.init, "init"},
+                                                       {cli.max_iterations, "max_iterations"},
+                                                       {cli.antennas, "antennas"},
+                                                       {cli.start_poses, "start_poses"},
+                                                       {cli.start_sigma_m, "start_sigma_m"},
+                                                       {cli.start_sigma_rad, "start_sigma_rad"}};
   o->given.clear();
   for (const auto& [opt, key] : keys)
     if (opt != nullptr && opt->count() > 0) o->given.insert(key);

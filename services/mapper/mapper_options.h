@@ -49,6 +49,9 @@ struct MapperOptions {
   // Skip DATA/tags_estimated.csv at shutdown: tag mapping walks every inquiry against the
   // detection model and can take minutes on a long run, after estimated.csv is already written.
   bool no_tags = false;
+  // Pause between rounds of the running tag map (published on tagfleet/tag_map); without
+  // --no-tags and with a detection model in the calibration.
+  double tag_map_period_s = 5.0;
 
   // Housekeeping
   int status_period_ms = 1000;

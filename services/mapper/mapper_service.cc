@@ -41,7 +41,8 @@ Status MapperService::Init() {
   for (const std::string& note : setup->notes) spdlog::warn("mapper: {}", note);
 
   StatusOr<transport::Participant> participant = transport::Participant::Create(
-      options_.dds_domain < 0 ? DDS_DOMAIN_DEFAULT : static_cast<dds_domainid_t>(options_.dds_domain));
+      options_.dds_domain < 0 ? DDS_DOMAIN_DEFAULT
+                              : static_cast<dds_domainid_t>(options_.dds_domain));
   if (!participant.ok()) return participant.status().WithContext("DDS participant");
   participant_.emplace(std::move(participant).value());
   StatusOr<transport::WaitSet> waitset = transport::WaitSet::Create(*participant_);
@@ -104,13 +105,36 @@ Status MapperService::Init() {
   loop.period = std::chrono::milliseconds(options_.optimize_period_ms);
   loop.budget_s = options_.optimize_budget_s;
   loop.max_iterations = options_.optimize_iterations;
-  optimizer_ = std::make_unique<OptimizerLoop>(*core_, loop,
-                                               [this] { PublishTrajectories(true, {}); });
+  optimizer_ =
+      std::make_unique<OptimizerLoop>(*core_, loop, [this] { PublishTrajectories(true, {}); });
+
+  const slam::DetectionModel& model = core_->setup().calibration.detection_model;
+  if (options_.no_tags) {
+    spdlog::info("mapper: no tag map (--no-tags)");
+  } else if (model.empty()) {
+    spdlog::info(
+        "mapper: no tag map: the calibration has no detection model (calibrate with "
+        "tags.csv)");
+  } else if (model.num_antennas() != static_cast<int>(core_->setup().config.antennas.size())) {
+    spdlog::warn("mapper: no tag map: the detection model has {} antennas, the mapper {}",
+                 model.num_antennas(), core_->setup().config.antennas.size());
+  } else {
+    auto tag_map_pub = transport::Publisher<transport::TagMapEntryMsg>::Create(*participant_, pub);
+    if (!tag_map_pub.ok()) return tag_map_pub.status();
+    tag_map_pub_.emplace(std::move(tag_map_pub).value());
+    TagMapLoopOptions tag_loop;
+    tag_loop.period = std::chrono::duration_cast<std::chrono::milliseconds>(
+        std::chrono::duration<double>(options_.tag_map_period_s));
+    tag_map_ = std::make_unique<TagMapLoop>(
+        *core_, model, tag_loop,
+        [this](const std::vector<transport::TagMapEntryMsg>& e) { PublishTagMap(e); });
+  }
   return Status::Ok();
 }
 
 MapperService::~MapperService() {
   StopThreads();
+  tag_map_.reset();
   optimizer_.reset();
   core_.reset();  // Closes the store (syncing what it holds) while OnDurable's targets live.
 }
@@ -124,7 +148,9 @@ void MapperService::Start() {
   logged_at_ = now;
   ingest_thread_ = std::thread([this] { IngestLoop(); });
   optimizer_->Start();
-  if (options_.snapshot_interval_s > 0.0) snapshot_thread_ = std::thread([this] { SnapshotLoop(); });
+  if (tag_map_) tag_map_->Start();
+  if (options_.snapshot_interval_s > 0.0)
+    snapshot_thread_ = std::thread([this] { SnapshotLoop(); });
 }
 
 void MapperService::RequestStop() {
@@ -142,6 +168,7 @@ void MapperService::StopThreads() {
   snapshot_wake_.notify_all();
   if (snapshot_thread_.joinable()) snapshot_thread_.join();
   if (optimizer_) optimizer_->Stop();
+  if (tag_map_) tag_map_->Stop();
 }
 
 Status MapperService::Stop(bool final_outputs) {
@@ -177,15 +204,23 @@ Status MapperService::Stop(bool final_outputs) {
     } else {
       spdlog::info("mapper: wrote {}", core_->setup().estimated_csv().string());
     }
+    // The running tag map brought up to the final trajectories: the entries the inventory
+    // holds and tags_estimated.csv are the same estimates.
     const auto tags_path = core_->setup().dir / kTagsEstimatedFile;
-    if (options_.no_tags) {
-      spdlog::info("mapper: no {} (--no-tags)", kTagsEstimatedFile);
-    } else if (const Status tags = core_->WriteTagsCsv(tags_path); tags.ok()) {
-      spdlog::info("mapper: wrote {}", tags_path.string());
-    } else if (tags.code() == StatusCode::kFailedPrecondition) {
-      spdlog::info("mapper: no {}: {}", kTagsEstimatedFile, tags.message());
+    if (tag_map_) {
+      const auto tags_start = Clock::now();
+      const size_t updated = tag_map_->RunRound();
+      const TagMapLoopStats ts = tag_map_->stats();
+      spdlog::info("mapper: final tag map: {} tags, {} updated in {:.2f} s", ts.tags, updated,
+                   std::chrono::duration<double>(Clock::now() - tags_start).count());
+      if (const Status tags = tag_map_->WriteCsv(tags_path); tags.ok()) {
+        spdlog::info("mapper: wrote {}", tags_path.string());
+      } else {
+        spdlog::error("mapper: writing {}: {}", tags_path.string(), tags.ToString());
+        if (result.ok()) result = tags;
+      }
     } else {
-      spdlog::error("mapper: writing {}: {}", tags_path.string(), tags.ToString());
+      spdlog::info("mapper: no {}", kTagsEstimatedFile);
     }
   }
   const Status closed = core_->Close();
@@ -253,6 +288,13 @@ void MapperService::PublishTrajectories(bool with_nodes, std::span<const std::st
   }
 }
 
+void MapperService::PublishTagMap(const std::vector<transport::TagMapEntryMsg>& entries) {
+  for (const transport::TagMapEntryMsg& e : entries) {
+    const Status s = tag_map_pub_->Write(e);
+    if (!s.ok()) spdlog::warn("mapper: tag map entry {}: {}", e.epc.ToString(), s.ToString());
+  }
+}
+
 MapperServiceStats MapperService::Stats() const {
   MapperServiceStats s;
   s.incarnation = incarnation_;
@@ -262,7 +304,8 @@ MapperServiceStats MapperService::Stats() const {
     s.passed_backwards = inquiry_sub_->passed_backwards() + odometry_sub_->passed_backwards();
     for (size_t r = 0; r < transport::kNumRejectReasons; ++r) {
       const auto reason = static_cast<transport::RejectReason>(r);
-      s.rejected[r] = inquiry_sub_->rejects().count(reason) + odometry_sub_->rejects().count(reason);
+      s.rejected[r] =
+          inquiry_sub_->rejects().count(reason) + odometry_sub_->rejects().count(reason);
       s.rejected_total += s.rejected[r];
     }
   }
@@ -273,6 +316,7 @@ MapperServiceStats MapperService::Stats() const {
   }
   s.core = core_->Stats();
   if (optimizer_) s.optimizer = optimizer_->stats();
+  if (tag_map_) s.tag_map = tag_map_->stats();
   s.acks_published = acks_published_.load();
   s.trajectories_published = trajectories_published_.load();
   s.status_published = status_published_.load();
@@ -288,9 +332,9 @@ void MapperService::PublishStatus(transport::NodeState state) {
     const MapperServiceStats s = Stats();
     if (state == transport::NodeState::kRunning && s.core.store_errors > 0)
       state = transport::NodeState::kDegraded;
-    msg.detail = fmt::format("robots {}, nodes {}, closures {}, frames {}, graph v{}",
-                             s.core.robots, s.core.nodes, s.core.loop_closures, s.core.frames,
-                             s.core.graph_version);
+    msg.detail =
+        fmt::format("robots {}, nodes {}, closures {}, frames {}, graph v{}", s.core.robots,
+                    s.core.nodes, s.core.loop_closures, s.core.frames, s.core.graph_version);
     auto add = [&](const char* name, uint64_t v) { msg.counters.emplace_back(name, v); };
     add("inquiries_received", s.inquiries_received);
     add("odometry_received", s.odometry_received);
@@ -304,8 +348,8 @@ void MapperService::PublishStatus(transport::NodeState state) {
     add("dropped_robot_limit", s.ingest.robot_limit);
     add("passed_backwards", s.passed_backwards);
     for (size_t r = 0; r < transport::kNumRejectReasons; ++r)
-      add(fmt::format("rejected_{}", transport::RejectReasonName(
-                                         static_cast<transport::RejectReason>(r)))
+      add(fmt::format("rejected_{}",
+                      transport::RejectReasonName(static_cast<transport::RejectReason>(r)))
               .c_str(),
           s.rejected[r]);
     // add() copies the name into the message; the temporary above is gone afterwards.
@@ -321,6 +365,9 @@ void MapperService::PublishStatus(transport::NodeState state) {
     add("optimizer_discarded", s.optimizer.discarded);
     add("acks_published", s.acks_published);
     add("trajectories_published", s.trajectories_published);
+    add("tag_map_rounds", s.tag_map.rounds);
+    add("tags_mapped", s.tag_map.tags);
+    add("tag_entries_published", s.tag_map.entries_published);
   }
   msg.state = state;
   const Status st = status_pub_->Write(msg);
@@ -345,8 +392,7 @@ void MapperService::LogProgress() {
       "acks {}",
       s.core.robots, s.core.inquiries_applied, rate, s.core.odometry_applied, s.core.nodes,
       s.core.loop_closures, s.core.frames, s.core.graph_version, s.optimizer.last_round_s,
-      s.optimizer.last_nodes, s.held_now, s.ingest.duplicates, s.rejected_total,
-      s.acks_published);
+      s.optimizer.last_nodes, s.held_now, s.ingest.duplicates, s.rejected_total, s.acks_published);
 }
 
 void MapperService::IngestLoop() {

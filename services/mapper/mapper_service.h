@@ -17,6 +17,7 @@
 #include "services/mapper/mapper_core.h"
 #include "services/mapper/mapper_options.h"
 #include "services/mapper/optimizer_loop.h"
+#include "services/mapper/tag_map_loop.h"
 #include "slam/core/tag_dictionary.h"
 #include "transport/participant.h"
 #include "transport/publisher.h"
@@ -30,13 +31,14 @@ struct MapperServiceStats {
   uint64_t incarnation = 0;
   uint64_t inquiries_received = 0;  // Passed transport validation.
   uint64_t odometry_received = 0;
-  uint64_t passed_backwards = 0;    // Of those, seq not above the topic's last (resends).
+  uint64_t passed_backwards = 0;  // Of those, seq not above the topic's last (resends).
   std::array<uint64_t, transport::kNumRejectReasons> rejected{};  // Both topics, per reason.
   uint64_t rejected_total = 0;
   IngestCounters ingest;
   size_t held_now = 0;
   CoreStats core;
   OptimizerLoopStats optimizer;
+  TagMapLoopStats tag_map;
   uint64_t acks_published = 0;
   uint64_t trajectories_published = 0;
   uint64_t status_published = 0;
@@ -48,7 +50,8 @@ struct MapperServiceStats {
 // heartbeat.
 //
 // Threads: an ingest thread (takes, applies, publishes acks, latest poses and status), the
-// optimiser thread (publishes full trajectories after each round), a snapshot thread and the
+// optimiser thread (publishes full trajectories after each round), the tag map thread (publishes
+// changed tag entries after each round), a snapshot thread and the
 // store's sync thread (whose on_durable only enqueues acks and wakes the ingest thread).
 class MapperService {
  public:
@@ -82,6 +85,7 @@ class MapperService {
   void PublishAcks(const std::map<std::string, uint64_t>& acks);
   void PublishPendingAcks();
   void PublishTrajectories(bool with_nodes, std::span<const std::string> only);
+  void PublishTagMap(const std::vector<transport::TagMapEntryMsg>& entries);
   void PublishStatus(transport::NodeState state);
   void LogProgress();
   void SnapshotLoop();
@@ -108,6 +112,8 @@ class MapperService {
 
   std::unique_ptr<MapperCore> core_;
   std::unique_ptr<OptimizerLoop> optimizer_;
+  std::optional<transport::Publisher<transport::TagMapEntryMsg>> tag_map_pub_;
+  std::unique_ptr<TagMapLoop> tag_map_;  // Null with --no-tags or without a detection model.
 
   std::atomic<bool> stop_{false};
   std::thread ingest_thread_;

@@ -40,6 +40,7 @@ io::Dataset SyntheticFleet::ToDataset() const {
   io::Dataset d;
   d.antenna_names = antennas;
   d.tags = tags;
+  d.tag_truth = tag_truth;
   for (const SyntheticRobot& r : robots) {
     for (const RobotMessage& m : r.messages) {
       if (m.is_inquiry()) {
@@ -70,6 +71,7 @@ SyntheticFleet MakeSyntheticFleet(const SyntheticFleetOptions& o) {
         const std::string hex = fmt::format("30340000{:016X}", ++serial);
         const slam::TagIndex index = fleet.tags.Intern(*slam::Epc::Parse(hex));
         loop_tags[l].push_back({index, x, y});
+        fleet.tag_truth.push_back({fleet.tags.epc(index), x, y});
       }
     }
   }

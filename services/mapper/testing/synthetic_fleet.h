@@ -47,6 +47,7 @@ struct SyntheticFleet {
   std::vector<std::string> antennas = {"left", "right"};
   slam::TagDictionary tags;
   std::vector<SyntheticRobot> robots;
+  std::vector<io::TagTruth> tag_truth;  // Map frame.
 
   size_t inquiries() const;
   // The same data as a dataset folder would hold (for `tagfleet evaluate`'s code path).

@@ -1,0 +1,93 @@
+#ifndef TAGFLEET_SERVICES_MAPPER_TAG_MAP_LOOP_H_
+#define TAGFLEET_SERVICES_MAPPER_TAG_MAP_LOOP_H_
+
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <unordered_map>
+#include <vector>
+
+#include "common/status.h"
+#include "services/mapper/mapper_core.h"
+#include "slam/tagmap/detection_model.h"
+#include "slam/tagmap/tag_map.h"
+#include "transport/messages.h"
+
+namespace tagfleet::mapper {
+
+struct TagMapLoopOptions {
+  // From the end of one round to the start of the next. A round recomputes the tags near
+  // inquiries that are new or moved, which after a large correction can be most of the map.
+  std::chrono::milliseconds period{5000};
+  int nice = 15;  // Below the optimiser (10): ingest, then the graph, then the tag map.
+  slam::TagMapOptions map;
+};
+
+struct TagMapLoopStats {
+  uint64_t rounds = 0;
+  uint64_t entries_published = 0;
+  size_t tags = 0;           // Tags with an estimate.
+  size_t inquiries = 0;      // Inquiries in the map.
+  uint64_t map_version = 0;  // Graph version of the last round's trajectories.
+  double last_round_s = 0.0;
+  size_t last_changed = 0;
+};
+
+// The second mapping pass while the mapper runs (docs/mapper.md, "Tag map"): each round takes
+// the inquiries stored since the last round and every map-frame robot's current estimates from
+// the core, updates the incremental slam::TagMap (new inquiries added, moved ones re-posed),
+// recomputes the tags whose evidence changed and hands exactly those entries to `publish`.
+class TagMapLoop {
+ public:
+  using Publish = std::function<void(const std::vector<transport::TagMapEntryMsg>&)>;
+  TagMapLoop(MapperCore& core, slam::DetectionModel model, TagMapLoopOptions options,
+             Publish publish);
+  ~TagMapLoop() { Stop(); }
+  TagMapLoop(const TagMapLoop&) = delete;
+  TagMapLoop& operator=(const TagMapLoop&) = delete;
+
+  void Start();
+  // Lets the running round finish, then returns.
+  void Stop();
+
+  // One round on the calling thread, whether or not anything changed; returns the entries it
+  // published.
+  size_t RunRound();
+  // Every tag with an estimate, sorted by EPC.
+  std::vector<transport::TagMapEntryMsg> Entries() const;
+  // tags_estimated.csv of the current map (epc,x,y,cov_xx,cov_xy,cov_yy,n_reads,last_seen,robot,
+  // modes), atomically.
+  [[nodiscard]] Status WriteCsv(const std::filesystem::path& path) const;
+  TagMapLoopStats stats() const;
+
+ private:
+  void Loop();
+  transport::TagMapEntryMsg EntryLocked(const slam::TagMapEntry& e,
+                                        const slam::TagDictionary& tags) const;
+
+  MapperCore& core_;
+  const TagMapLoopOptions options_;
+  Publish publish_;
+
+  mutable std::mutex map_mu_;  // Guards the map state below; held for a round.
+  slam::TagMap map_;
+  std::vector<std::string> robots_;                // NodeKey::robot -> name.
+  std::unordered_map<std::string, size_t> known_;  // Robot -> inquiries in the map.
+  std::vector<std::vector<double>> stamps_;        // NodeKey -> inquiry stamp.
+  uint64_t map_version_ = 0;
+
+  std::thread thread_;
+  mutable std::mutex mu_;  // Guards stop_ and stats_.
+  std::condition_variable wake_;
+  bool stop_ = false;
+  TagMapLoopStats stats_;
+};
+
+}  // namespace tagfleet::mapper
+
+#endif  // TAGFLEET_SERVICES_MAPPER_TAG_MAP_LOOP_H_
