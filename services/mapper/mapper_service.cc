@@ -368,6 +368,8 @@ void MapperService::PublishStatus(transport::NodeState state) {
     add("tag_map_rounds", s.tag_map.rounds);
     add("tags_mapped", s.tag_map.tags);
     add("tag_entries_published", s.tag_map.entries_published);
+    add("tag_map_inquiries", s.tag_map.inquiries);
+    add("tag_map_version", s.tag_map.map_version);
   }
   msg.state = state;
   const Status st = status_pub_->Write(msg);

@@ -29,28 +29,62 @@ void AddLogLikelihood(std::span<const TagObservation> observations,
   // Beyond the model's grid an observation's likelihood is the same everywhere, so only cells
   // within its grid (a square of half-diagonal reach around the pose) differ from that constant,
   // which is added to every cell at the end (it differs between gain classes).
-  const double reach = grid_model.half_extent_m() * std::sqrt(2.0);
+  const double half = grid_model.half_extent_m();
+  const double reach = half * std::sqrt(2.0);
   std::vector<double> far_total(nc, 0.0), far(nc), ll(nc);
   std::vector<uint32_t> counts(na);
+  // Most observations of a tag are non-detections on every antenna: their log-likelihood per
+  // model cell, all classes side by side, is one small table.
+  const int model_cells = grid_model.cells_per_side() * grid_model.cells_per_side();
+  std::vector<float> none(static_cast<size_t>(model_cells) * nc);
+  for (int cell = 0; cell < model_cells; ++cell) {
+    for (size_t m = 0; m < nc; ++m) {
+      float v = 0.0f;
+      for (int a = 0; a < na; ++a) v += models[m]->LogLikelihoodAt(a, cell, 0);
+      none[static_cast<size_t>(cell) * nc + m] = v;
+    }
+  }
   for (const auto& o : observations) {
     const double scale = o.weight / temperature;
     if (!(scale > 0.0)) continue;
-    for (int a = 0; a < na; ++a)
+    bool detected = false;
+    for (int a = 0; a < na; ++a) {
       counts[a] = a < static_cast<int>(o.counts.size()) ? o.counts[a] : 0;
+      detected |= counts[a] > 0;
+    }
     for (size_t m = 0; m < nc; ++m) {
       far[m] = 0.0;
       for (int a = 0; a < na; ++a) far[m] += models[m]->FarLogLikelihood(counts[a]);
       far_total[m] += scale * far[m];
     }
-    const int i0 = std::max(0, static_cast<int>(std::floor((o.pose.x_m - reach - x0) / cell)));
-    const int i1 =
-        std::min(g.nx - 1, static_cast<int>(std::floor((o.pose.x_m + reach - x0) / cell)));
     const int j0 = std::max(0, static_cast<int>(std::floor((o.pose.y_m - reach - y0) / cell)));
     const int j1 =
         std::min(g.ny - 1, static_cast<int>(std::floor((o.pose.y_m + reach - y0) / cell)));
     const Pose2 inv = o.pose.Inverse();
     const double c = std::cos(inv.theta_rad), s = std::sin(inv.theta_rad);
     for (int j = j0; j <= j1; ++j) {
+      // Along a row the offset in the robot frame is linear in x: local = (c x + bx, s x + by).
+      // Only the x where both lie within the model's square [-h, h] need a visit.
+      const double py = y0 + (j + 0.5) * cell;
+      const double bx = inv.x_m - s * py, by = inv.y_m + c * py;
+      double lo = o.pose.x_m - reach, hi = o.pose.x_m + reach;
+      auto clip = [&](double slope, double offset) {
+        if (std::abs(slope) < 1e-12) {
+          if (offset < -half || offset >= half) hi = lo - 1.0;
+          return;
+        }
+        double a = (-half - offset) / slope, b = (half - offset) / slope;
+        if (a > b) std::swap(a, b);
+        lo = std::max(lo, a);
+        hi = std::min(hi, b);
+      };
+      clip(c, bx);
+      clip(s, by);
+      if (hi < lo) continue;
+      // Cell centres x0 + (i + 0.5) cell within [lo, hi], one cell of slack for rounding
+      // (CellIndex decides).
+      const int i0 = std::max(0, static_cast<int>(std::floor((lo - x0) / cell - 0.5)));
+      const int i1 = std::min(g.nx - 1, static_cast<int>(std::ceil((hi - x0) / cell - 0.5)));
       for (int i = i0; i <= i1; ++i) {
         const size_t k = static_cast<size_t>(j) * g.nx + i;
         const Eigen::Vector2d& p = g.centers[k];
@@ -59,6 +93,11 @@ void AddLogLikelihood(std::span<const TagObservation> observations,
         // Outside the grid the likelihood is the far one, already counted in far_total.
         const int cell_index = grid_model.CellIndex(local);
         if (cell_index < 0) continue;
+        if (!detected) {
+          const float* v = &none[static_cast<size_t>(cell_index) * nc];
+          for (size_t m = 0; m < nc; ++m) logp[m][k] += scale * (v[m] - far[m]);
+          continue;
+        }
         for (size_t m = 0; m < nc; ++m) {
           double v = -far[m];
           for (int a = 0; a < na; ++a) v += models[m]->LogLikelihoodAt(a, cell_index, counts[a]);
