@@ -128,9 +128,10 @@ fleet_calibration() {
   fleet_log "calibration $FLEET_CALIBRATION"
 }
 
-# fleet_dataset DIR SEED LENGTH_M : the small three-robot warehouse the tests replay.
+# fleet_dataset DIR SEED LENGTH_M [SCENARIO] : the small three-robot warehouse (or SCENARIO) the
+# tests replay.
 fleet_dataset() {
-  "$FLEET_BIN/tagfleet" simulate --scenario warehouse --seed "$2" --robots 3 --length "$3" \
+  "$FLEET_BIN/tagfleet" simulate --scenario "${4:-warehouse}" --seed "$2" --robots 3 --length "$3" \
     --out "$1" >"$FLEET_WORK/simulate.log" 2>&1 || fleet_fail "simulate: $(tail -n 5 "$FLEET_WORK/simulate.log")"
   fleet_log "dataset $1: $(grep -Eo '[0-9]+ inquiries' "$FLEET_WORK/simulate.log" | head -n 1)"
 }
