@@ -44,6 +44,8 @@ fleet_cleanup() {
       echo "----- tail of $f" >&2
       tail -n 25 "$f" >&2
     done
+  elif [ -n "${FLEET_KEEP_WORK:-}" ]; then  # FLEET_KEEP_WORK=1 keeps a passing run's files too
+    echo "[$FLEET_NAME] work directory kept: $FLEET_WORK" >&2
   else
     rm -rf "$FLEET_WORK"
   fi

@@ -23,11 +23,16 @@
 #include "io/text_file.h"
 #include "sim/simulator.h"
 #include "tools/command_registry.h"
+#include "tools/demo_inventory.h"
 #include "tools/demo_monitor.h"
 #include "tools/demo_process.h"
 #include "tools/demo_report.h"
 #include "tools/method/method_config.h"
 #include "tools/trajectory_inputs.h"
+#ifdef TAGFLEET_HAVE_INVENTORY
+#include "services/inventory/inventory_client.h"
+#include "transport/participant.h"
+#endif
 
 namespace tagfleet::tools {
 namespace {
@@ -49,6 +54,7 @@ struct DemoOptions {
   double timeout_s = 600.0;
   std::string bin;
   int domain = -1;
+  bool inventory = true;  // Map tags, run an inventory service, ask it a few questions.
 };
 
 volatile std::sig_atomic_t g_interrupted = 0;
@@ -176,6 +182,91 @@ int Fail(const std::string& message) {
   return 1;
 }
 
+#ifdef TAGFLEET_HAVE_INVENTORY
+// The demo's last act: a few questions to the inventory service, which holds the tag map the
+// mapper published, each answer next to the simulator's truth.
+int AskInventory(const DemoOptions& o, const io::Dataset& dataset, const fs::path& tags_csv,
+                 const slam::Pose2& truth_to_map) {
+  fmt::print("\n== inventory ==\n");
+  StatusOr<std::vector<transport::TagMapEntryMsg>> picked = PickDemoTags(tags_csv, 3, 2);
+  if (!picked.ok()) return Fail("inventory: " + picked.status().message());
+  auto participant = transport::Participant::Create(
+      o.domain >= 0 ? static_cast<dds_domainid_t>(o.domain) : DDS_DOMAIN_DEFAULT);
+  if (!participant.ok()) return Fail("inventory: " + participant.status().ToString());
+  StatusOr<inventory::InventoryClient> client = inventory::InventoryClient::Create(*participant);
+  if (!client.ok()) return Fail("inventory: " + client.status().ToString());
+  auto ask = [&](transport::InventoryRequestMsg request,
+                 const std::string& text) -> StatusOr<transport::InventoryReplyMsg> {
+    StatusOr<transport::InventoryReplyMsg> reply = client->Query(request, milliseconds(20000));
+    if (!reply.ok()) return reply.status();
+    if (reply->status != transport::ReplyStatus::kOk)
+      return UnavailableError(text + ": " + reply->message);
+    return reply;
+  };
+  fmt::print("{:<34} {:>15} {:>15} {:>7} {:>8} {:>6}  {}\n", "query", "answer (x, y)",
+             "truth (x, y)", "error", "95% r", "reads", "last seen");
+  size_t inside = 0, asked = 0;
+  auto show = [&](const DemoQueryCheck& c) {
+    ++asked;
+    inside += c.inside();
+    fmt::print("{:<34} {:>15} {:>15} {:>6.2f}m {:>7.2f}m {:>6}  {:.0f} s by {}{}\n", c.query,
+               fmt::format("({:.2f}, {:.2f})", c.answer.x_m, c.answer.y_m),
+               fmt::format("({:.2f}, {:.2f})", c.truth_x_m, c.truth_y_m), c.error_m, c.radius95_m,
+               c.answer.n_reads, c.answer.last_seen_s, c.answer.last_robot,
+               c.inside() ? "" : "  (outside its 95 % radius)");
+  };
+  for (const transport::TagMapEntryMsg& tag : *picked) {
+    transport::InventoryRequestMsg q;
+    q.kind = transport::QueryKind::kWhere;
+    q.epc = tag.epc;
+    const std::string text = "where " + tag.epc.ToString();
+    StatusOr<transport::InventoryReplyMsg> reply = ask(q, text);
+    if (!reply.ok()) return Fail("inventory: " + reply.status().message());
+    if (reply->results.size() != 1) return Fail("inventory: " + text + ": no single result");
+    StatusOr<DemoQueryCheck> c = CheckAgainstTruth(text, reply->results[0], dataset, truth_to_map);
+    if (!c.ok()) return Fail("inventory: " + c.status().message());
+    show(*c);
+  }
+  // What is near the best-read tag: the nearest few, each against its truth.
+  const transport::TagMapEntryMsg& first = picked->front();
+  transport::InventoryRequestMsg near;
+  near.kind = transport::QueryKind::kNear;
+  near.x_m = first.x_m;
+  near.y_m = first.y_m;
+  near.radius_m = 1.0;
+  near.limit = 3;
+  const std::string near_text = fmt::format("near ({:.1f}, {:.1f}) 1 m", first.x_m, first.y_m);
+  StatusOr<transport::InventoryReplyMsg> reply = ask(near, near_text);
+  if (!reply.ok()) return Fail("inventory: " + reply.status().message());
+  for (size_t i = 0; i < reply->results.size(); ++i) {
+    StatusOr<DemoQueryCheck> c = CheckAgainstTruth(fmt::format("{} #{}", near_text, i + 1),
+                                                   reply->results[i], dataset, truth_to_map);
+    if (!c.ok()) return Fail("inventory: " + c.status().message());
+    show(*c);
+  }
+  transport::InventoryRequestMsg unknown;
+  unknown.kind = transport::QueryKind::kWhere;
+  unknown.epc = *slam::Epc::Parse("FFFFFFFFFFFFFFFFFFFFFFFF");
+  StatusOr<transport::InventoryReplyMsg> missing = client->Query(unknown, milliseconds(20000));
+  if (!missing.ok()) return Fail("inventory: " + missing.status().message());
+  fmt::print("{:<34} {}\n", "where FFFFFFFFFFFFFFFFFFFFFFFF",
+             missing->status == transport::ReplyStatus::kNotFound ? "not seen (as expected)"
+                                                                  : missing->message);
+  fmt::print(
+      "{} of {} answers within their 95 % radius of the truth (truth moved into the map frame by "
+      "the trajectory's joint alignment)\n",
+      inside, asked);
+  StatusOr<DemoTagMapStats> whole = CompareTagMap(tags_csv, dataset, truth_to_map);
+  if (!whole.ok()) return Fail("inventory: " + whole.status().message());
+  fmt::print(
+      "the whole tag map ({}): {} tags, error mean {:.2f} m, median {:.2f} m; truth within the 95 "
+      "% radius for {:.1f} %\n",
+      tags_csv.string(), whole->tags, whole->mean_m, whole->median_m,
+      100.0 * whole->inside_radius95);
+  return 0;
+}
+#endif
+
 int RunDemo(const DemoOptions& o) {
 #ifndef TAGFLEET_HAVE_AGENT
   (void)o;
@@ -235,21 +326,44 @@ int RunDemo(const DemoOptions& o) {
 
   const dds_domainid_t domain =
       o.domain >= 0 ? static_cast<dds_domainid_t>(o.domain) : DDS_DOMAIN_DEFAULT;
-  StatusOr<std::unique_ptr<StatusMonitor> > monitor = StatusMonitor::Create(domain);
+  StatusOr<std::unique_ptr<StatusMonitor>> monitor = StatusMonitor::Create(domain);
   if (!monitor.ok()) return Fail("status monitor: " + monitor.status().ToString());
 
   std::signal(SIGINT, OnInterrupt);
   std::signal(SIGTERM, OnInterrupt);
   const std::string domain_arg = std::to_string(o.domain);
+#ifndef TAGFLEET_HAVE_INVENTORY
+  const bool inventory = false;
+#else
+  const bool inventory = o.inventory;
+#endif
+  const fs::path inventory_exe = bin / "tagfleet-inventory";
+  if (inventory && access(inventory_exe.c_str(), X_OK) != 0)
+    return Fail(inventory_exe.string() + " is missing: build everything first, or --no-inventory");
   std::vector<std::string> mapper_argv = {mapper_exe.string(), "--data", data.string(),
-                                          "--calibration", calibration->string(),
-                                          // The summary needs estimated.csv only; tag mapping at
-                                          // shutdown would add minutes.
-                                          "--no-tags"};
+                                          "--calibration", calibration->string()};
+  if (inventory) {
+    // One tag map round, at shutdown along the final trajectories: a round while the robots
+    // stream would be superseded by the next correction, and the one running at SIGTERM would
+    // have to finish before the final one.
+    mapper_argv.insert(mapper_argv.end(), {"--tag-map-period-s", "3600"});
+  } else {
+    mapper_argv.push_back("--no-tags");
+  }
   if (o.domain >= 0) mapper_argv.insert(mapper_argv.end(), {"--domain", domain_arg});
   StatusOr<ChildProcess> mapper =
       ChildProcess::Spawn("mapper", mapper_argv, {}, logs / "mapper.log");
   if (!mapper.ok()) return Fail(mapper.status().message());
+
+  std::optional<ChildProcess> inventory_service;
+  if (inventory) {
+    std::vector<std::string> argv = {inventory_exe.string(), "--name", "demo-inventory"};
+    if (o.domain >= 0) argv.insert(argv.end(), {"--domain", domain_arg});
+    StatusOr<ChildProcess> child =
+        ChildProcess::Spawn("inventory", argv, {}, logs / "inventory.log");
+    if (!child.ok()) return Fail(child.status().message());
+    inventory_service.emplace(std::move(*child));
+  }
 
   const auto t_stream = Clock::now();
   std::vector<ChildProcess> agents;
@@ -318,6 +432,7 @@ int RunDemo(const DemoOptions& o) {
       fmt::print("\ninterrupted: stopping the agents and the mapper\n");
       for (ChildProcess& a : agents) a.Stop(milliseconds(3000));
       mapper->Stop(milliseconds(10000));
+      if (inventory_service) inventory_service->Stop(milliseconds(3000));
       return 130;
     }
     if (now > deadline) {
@@ -345,8 +460,9 @@ int RunDemo(const DemoOptions& o) {
   const uint64_t closures = StatusMonitor::CounterOr0(final_status, "loop_closures");
   const uint64_t frames = StatusMonitor::CounterOr0(final_status, "frames");
 
-  fmt::print("\nstopping the mapper (SIGTERM: final optimisation, {})...\n",
-             (data / "estimated.csv").string());
+  fmt::print("\nstopping the mapper (SIGTERM: final optimisation, {}{})...\n",
+             (data / "estimated.csv").string(),
+             inventory ? ", the tag map and " + (data / "tags_estimated.csv").string() : "");
   std::fflush(stdout);
   const auto t_stop = Clock::now();
   mapper->Signal(SIGTERM);
@@ -360,7 +476,7 @@ int RunDemo(const DemoOptions& o) {
                             mapper->log().string(), TailOfFile(mapper->log(), 20)));
   }
   const double final_s = Seconds(Clock::now() - t_stop);
-  StatusOr<std::vector<slam::RobotTrajectory> > estimates =
+  StatusOr<std::vector<slam::RobotTrajectory>> estimates =
       ReadEstimatedTrajectories(data / "estimated.csv");
   if (!estimates.ok()) return Fail(estimates.status().message());
 
@@ -416,15 +532,23 @@ int RunDemo(const DemoOptions& o) {
   const double inquiries_per_s = stream_s > 0 ? dataset.inquiries.size() / stream_s : 0.0;
   fmt::print(
       "throughput: {} inquiries + {} odometry acknowledged in {:.1f} s ({:.0f} inquiries/s, "
-      "{:.0f} messages/s; {:.0f}x real time); final optimisation {:.1f} s\n",
+      "{:.0f} messages/s; {:.0f}x real time); shutdown (final optimisation{}) {:.1f} s\n",
       dataset.inquiries.size(), dataset.odometry.size(), stream_s, inquiries_per_s,
       stream_s > 0 ? (dataset.inquiries.size() + dataset.odometry.size()) / stream_s : 0.0,
-      stream_s > 0 ? duration_s / stream_s : 0.0, final_s);
+      stream_s > 0 ? duration_s / stream_s : 0.0, inventory ? ", tag map" : "", final_s);
   fmt::print("wrote {} (merged map), {}, logs in {}; total {:.0f} s\n", svg.string(),
              (data / "estimated.csv").string(), logs.string(), Seconds(Clock::now() - t_start));
+  int code = 0;
+#ifdef TAGFLEET_HAVE_INVENTORY
+  if (inventory_service) {
+    code = AskInventory(o, dataset, data / "tags_estimated.csv",
+                        summary.estimate.joint_alignment.Inverse());
+    inventory_service->Stop(milliseconds(3000));
+  }
+#endif
   if (!agents_ok) return Fail("an agent failed (see above)");
   if (!summary.exactly_once()) return Fail("ingestion was not exactly once (see the table)");
-  return 0;
+  return code;
 #endif
 }
 
@@ -433,7 +557,8 @@ const CommandRegistration kReg("demo", [](CLI::App& app) {
       "The fleet end to end on this machine: the mapper and one agent per robot as separate "
       "processes over loopback DDS, a simulated warehouse replayed accelerated, live progress, "
       "and a summary (errors per robot and of the merged map, closures, throughput) with an SVG "
-      "of the merged map.");
+      "of the merged map; then the tag map and an inventory service, asked where a few tags "
+      "are, each answer next to the simulator's truth.");
   auto o = std::make_shared<DemoOptions>();
   app.add_option("--out", o->out, "Output folder (data, logs, dataset, SVG; cache kept)")
       ->capture_default_str();
@@ -463,6 +588,10 @@ const CommandRegistration kReg("demo", [](CLI::App& app) {
                  "executable's)");
   app.add_option("--domain", o->domain, "DDS domain id (default: Cyclone's default)")
       ->check(CLI::Range(0, 230));
+  app.add_flag("--inventory,!--no-inventory", o->inventory,
+               "Map the tags at the end, run an inventory service and ask it a few questions "
+               "(default), or only the trajectories")
+      ->capture_default_str();
   return [o]() -> int { return RunDemo(*o); };
 });
 

@@ -36,3 +36,13 @@ if(TARGET tagfleet)
   target_link_libraries(tagfleet PRIVATE tagfleet_inventory)
   target_compile_definitions(tagfleet PRIVATE TAGFLEET_HAVE_INVENTORY=1)
 endif()
+
+# The demo's inventory questions (tools/demo_inventory.cc) need this library; tested here.
+if(EXISTS ${PROJECT_SOURCE_DIR}/tools/demo_inventory_test.cc)
+  add_executable(tagfleet_demo_inventory_test ${PROJECT_SOURCE_DIR}/tools/demo_inventory_test.cc
+    ${PROJECT_SOURCE_DIR}/tools/demo_inventory.cc)
+  target_compile_definitions(tagfleet_demo_inventory_test PRIVATE TAGFLEET_HAVE_INVENTORY=1)
+  target_link_libraries(tagfleet_demo_inventory_test PRIVATE tagfleet_inventory tagfleet_io
+    GTest::gtest_main)
+  gtest_discover_tests(tagfleet_demo_inventory_test DISCOVERY_TIMEOUT 60)
+endif()
