@@ -343,9 +343,9 @@ int RunDemo(const DemoOptions& o) {
   std::vector<std::string> mapper_argv = {mapper_exe.string(), "--data", data.string(),
                                           "--calibration", calibration->string()};
   if (inventory) {
-    // One tag map round, at shutdown along the final trajectories: a round while the robots
-    // stream would be superseded by the next correction, and the one running at SIGTERM would
-    // have to finish before the final one.
+    // One tag map round, at shutdown along the final trajectories: the robots stream 20 times
+    // faster than real time, and a round while they do would be superseded by the next
+    // correction.
     mapper_argv.insert(mapper_argv.end(), {"--tag-map-period-s", "3600"});
   } else {
     mapper_argv.push_back("--no-tags");

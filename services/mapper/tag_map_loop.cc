@@ -1,5 +1,6 @@
 #include "services/mapper/tag_map_loop.h"
 
+#include <fmt/format.h>
 #include <spdlog/spdlog.h>
 #include <sys/resource.h>
 #include <unistd.h>
@@ -21,6 +22,7 @@ void TagMapLoop::Start() {
   std::lock_guard<std::mutex> lock(mu_);
   if (thread_.joinable()) return;
   stop_ = false;
+  cancel_ = false;
   thread_ = std::thread([this] { Loop(); });
 }
 
@@ -29,8 +31,10 @@ void TagMapLoop::Stop() {
     std::lock_guard<std::mutex> lock(mu_);
     stop_ = true;
   }
+  cancel_ = true;
   wake_.notify_all();
   if (thread_.joinable()) thread_.join();
+  cancel_ = false;
 }
 
 TagMapLoopStats TagMapLoop::stats() const {
@@ -54,10 +58,10 @@ transport::TagMapEntryMsg TagMapLoop::EntryLocked(const slam::TagMapEntry& e,
   return m;
 }
 
-size_t TagMapLoop::RunRound() {
+size_t TagMapLoop::RunRound(bool cancellable) {
   const auto start = std::chrono::steady_clock::now();
   std::vector<transport::TagMapEntryMsg> changed;
-  size_t tags = 0, inquiries = 0;
+  size_t tags = 0, inquiries = 0, pending = 0;
   {
     std::lock_guard<std::mutex> lock(map_mu_);
     const MapperCore::TagMapFeed feed = core_.TagMapFeedSince(known_);
@@ -80,7 +84,10 @@ size_t TagMapLoop::RunRound() {
       known_[r.name] = stamps.size();
     }
     map_version_ = feed.graph_version;
-    const std::vector<slam::TagIndex> recomputed = map_.Recompute();
+    const std::vector<slam::TagIndex> recomputed =
+        cancellable ? map_.Recompute([this] { return cancel_.load(std::memory_order_relaxed); })
+                    : map_.Recompute();
+    pending = map_.num_pending();
     const slam::TagDictionary dictionary = core_.tag_dictionary();
     const auto& entries = map_.entries();
     for (slam::TagIndex tag : recomputed) {
@@ -99,6 +106,7 @@ size_t TagMapLoop::RunRound() {
   stats_.inquiries = inquiries;
   stats_.map_version = map_version_;
   stats_.last_changed = changed.size();
+  stats_.pending = pending;
   stats_.last_round_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return changed.size();
@@ -134,12 +142,14 @@ void TagMapLoop::Loop() {
     const uint64_t version = core_.graph_version();
     if (!first && counter == done_counter && version == done_version) continue;
     first = false;
-    const size_t n = RunRound();
+    const size_t n = RunRound(/*cancellable=*/true);
     done_counter = counter;
     done_version = version;
     const TagMapLoopStats s = stats();
-    spdlog::info("mapper: tag map: {} tags from {} inquiries (graph v{}), {} updated in {:.2f} s",
-                 s.tags, s.inquiries, s.map_version, n, s.last_round_s);
+    spdlog::info("mapper: tag map: {} tags from {} inquiries (graph v{}), {} updated in {:.2f} s{}",
+                 s.tags, s.inquiries, s.map_version, n, s.last_round_s,
+                 s.pending > 0 ? fmt::format(" (cut short: {} left for the next round)", s.pending)
+                               : std::string());
   }
 }
 

@@ -1,6 +1,7 @@
 #ifndef TAGFLEET_SERVICES_MAPPER_TAG_MAP_LOOP_H_
 #define TAGFLEET_SERVICES_MAPPER_TAG_MAP_LOOP_H_
 
+#include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
@@ -36,6 +37,7 @@ struct TagMapLoopStats {
   uint64_t map_version = 0;  // Graph version of the last round's trajectories.
   double last_round_s = 0.0;
   size_t last_changed = 0;
+  size_t pending = 0;  // Tags a cut-short round left for the next.
 };
 
 // The second mapping pass while the mapper runs (docs/mapper.md, "Tag map"): each round takes
@@ -52,12 +54,13 @@ class TagMapLoop {
   TagMapLoop& operator=(const TagMapLoop&) = delete;
 
   void Start();
-  // Lets the running round finish, then returns.
+  // Cuts the running round short (what it computed is published), then returns.
   void Stop();
 
   // One round on the calling thread, whether or not anything changed; returns the entries it
-  // published.
-  size_t RunRound();
+  // published. With `cancellable`, Stop() cuts it short: the tags it did not reach are
+  // recomputed by the next round.
+  size_t RunRound(bool cancellable = false);
   // Every tag with an estimate, sorted by EPC.
   std::vector<transport::TagMapEntryMsg> Entries() const;
   // tags_estimated.csv of the current map (epc,x,y,cov_xx,cov_xy,cov_yy,n_reads,last_seen,robot,
@@ -85,6 +88,7 @@ class TagMapLoop {
   mutable std::mutex mu_;  // Guards stop_ and stats_.
   std::condition_variable wake_;
   bool stop_ = false;
+  std::atomic<bool> cancel_{false};  // Set by Stop(): the running round ends early.
   TagMapLoopStats stats_;
 };
 

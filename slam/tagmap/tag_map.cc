@@ -99,12 +99,13 @@ void TagMap::ForNodesNear(double x, double y, double radius, F&& f) const {
   }
 }
 
-std::vector<TagIndex> TagMap::Recompute() {
-  if (changed_.empty()) return {};
+std::vector<TagIndex> TagMap::Recompute(const std::function<bool()>& cancelled) {
+  if (changed_.empty() && pending_.empty()) return {};
   BuildHash();
   // Stale tags: those seen by a changed node or by any node within reach of one (the changed
-  // node is a non-detection for them).
-  std::unordered_set<TagIndex> stale;
+  // node is a non-detection for them), and those a cancelled call left.
+  std::unordered_set<TagIndex> stale(pending_.begin(), pending_.end());
+  pending_.clear();
   std::vector<char> visited(nodes_.size(), 0);
   for (size_t id : changed_) {
     const Node& c = nodes_[id];
@@ -122,7 +123,13 @@ std::vector<TagIndex> TagMap::Recompute() {
   std::sort(recomputed.begin(), recomputed.end());
   std::vector<TagObservation> obs;
   std::vector<char> used(nodes_.size(), 0);
-  for (TagIndex tag : recomputed) {
+  for (size_t r = 0; r < recomputed.size(); ++r) {
+    const TagIndex tag = recomputed[r];
+    if (cancelled && cancelled()) {
+      pending_.assign(recomputed.begin() + r, recomputed.end());
+      recomputed.resize(r);
+      break;
+    }
     const auto& seen_by = detections_[tag];
     obs.clear();
     std::vector<size_t> members;

@@ -2,6 +2,7 @@
 #define TAGFLEET_SLAM_TAGMAP_TAG_MAP_H_
 
 #include <cstdint>
+#include <functional>
 #include <unordered_map>
 #include <unordered_set>
 #include <vector>
@@ -47,8 +48,12 @@ class TagMap {
                   const Pose2& pose);
   // The node's current estimate; only a move beyond the thresholds marks tags stale.
   void UpdatePose(const NodeKey& node, const Pose2& pose);
-  // Recomputes stale tags; returns them (sorted).
-  std::vector<TagIndex> Recompute();
+  // Recomputes stale tags; returns them (sorted). `cancelled`, if given, is asked before each
+  // tag: once it returns true the remaining stale tags stay stale for the next call, so a long
+  // round can be cut short (e.g. at shutdown) without losing anything.
+  std::vector<TagIndex> Recompute(const std::function<bool()>& cancelled = nullptr);
+  // Tags a cancelled Recompute left stale.
+  size_t num_pending() const { return pending_.size(); }
 
   const std::unordered_map<TagIndex, TagMapEntry>& entries() const { return entries_; }
   size_t num_inquiries() const { return nodes_.size(); }
@@ -74,7 +79,8 @@ class TagMap {
   std::vector<Node> nodes_;
   std::unordered_map<NodeKey, size_t, NodeKeyHash> node_ids_;
   std::unordered_map<TagIndex, std::vector<size_t>> detections_;  // tag -> nodes that saw it
-  std::vector<size_t> changed_;  // New or moved nodes since the last Recompute.
+  std::vector<size_t> changed_;    // New or moved nodes since the last Recompute.
+  std::vector<TagIndex> pending_;  // Stale tags a cancelled Recompute did not reach.
   std::unordered_map<int64_t, std::vector<size_t>> hash_;
   std::unordered_map<TagIndex, TagMapEntry> entries_;
   std::vector<double> weight_;  // Per node, see TagMapOptions::correlation_m.

@@ -132,6 +132,35 @@ TEST(TagMapTest, RecomputesOnlyWhatMovedAndFollowsTheTrajectory) {
   EXPECT_EQ(map.entries().at(0).estimate.mean, before.at(0).estimate.mean);
 }
 
+TEST(TagMapTest, ACancelledRecomputeLeavesTheRestForTheNextCall) {
+  const DetectionModel model = TrainModel();
+  std::mt19937 rng(3);
+  const auto tags = AisleTags(rng);
+  const auto poses = Passes(1);
+  TagMap whole(model, TagMapOptions{}), cut(model, TagMapOptions{});
+  for (uint32_t i = 0; i < poses.size(); ++i) {
+    const Fingerprint f = Read(poses[i], tags, rng);
+    whole.AddInquiry({0, i}, i, f, poses[i]);
+    cut.AddInquiry({0, i}, i, f, poses[i]);
+  }
+  const auto all = whole.Recompute();
+  ASSERT_GT(all.size(), 5u);
+  int asked = 0;
+  const auto first = cut.Recompute([&] { return ++asked > 5; });
+  ASSERT_EQ(first.size(), 5u);
+  EXPECT_EQ(cut.num_pending(), all.size() - 5);
+  const auto rest = cut.Recompute();
+  EXPECT_EQ(cut.num_pending(), 0u);
+  std::vector<TagIndex> both(first);
+  both.insert(both.end(), rest.begin(), rest.end());
+  EXPECT_EQ(both, all);
+  for (TagIndex t : all) {
+    EXPECT_EQ(cut.entries().at(t).estimate.mean, whole.entries().at(t).estimate.mean);
+    EXPECT_EQ(cut.entries().at(t).num_reads, whole.entries().at(t).num_reads);
+  }
+  EXPECT_TRUE(cut.Recompute().empty());
+}
+
 TEST(TagPosteriorTest, AmbiguousSideGivesTwoModes) {
   // One antenna that sees both sides alike, one straight pass: left and right of the path explain
   // the reads equally well, and the estimate must say so.
