@@ -19,6 +19,11 @@ class DisjointSets {
   bool Same(size_t a, size_t b) const { return Find(a) == Find(b); }
   size_t SetSize(size_t x) const { return size_[Find(x)]; }
   size_t NumSets() const { return num_sets_; }
+  // Room for `n` elements, so that Add and copy-assignment up to that size do not reallocate.
+  void Reserve(size_t n) {
+    parent_.reserve(n);
+    size_.reserve(n);
+  }
 
  private:
   std::vector<size_t> parent_;

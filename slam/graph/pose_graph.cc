@@ -1,5 +1,6 @@
 #include "slam/graph/pose_graph.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -105,6 +106,12 @@ Status PoseGraph::AddPrior(const NodeKey& key, const Pose2& measurement,
 }
 
 void PoseGraph::TransformComponent(size_t root, const Pose2& transform) {
+  // A singleton is its own root. Every node a mapper adds joins its robot's component as one,
+  // and the scan over all nodes below made each addition O(nodes).
+  if (sets_.SetSize(root) == 1) {
+    nodes_[root].estimate = transform * nodes_[root].estimate;
+    return;
+  }
   for (size_t i = 0; i < nodes_.size(); ++i) {
     if (sets_.Find(i) == root) nodes_[i].estimate = transform * nodes_[i].estimate;
   }
@@ -132,6 +139,49 @@ std::vector<Pose2> PoseGraph::Estimates() const {
   out.reserve(nodes_.size());
   for (const GraphNode& n : nodes_) out.push_back(n.estimate);
   return out;
+}
+
+bool PoseGraph::CatchUp(const PoseGraph& newer) {
+  const size_t old_nodes = nodes_.size(), old_edges = edges_.size();
+  if (old_nodes > newer.nodes_.size() || old_edges > newer.edges_.size()) return false;
+  if (options_.align_components_on_merge != newer.options_.align_components_on_merge) return false;
+  // Nodes and edges are never removed or reordered, so comparing the last of each catches a
+  // graph that is not a later state of this one in the usual cases; it is no proof (a caller
+  // that may have rebuilt the graph tracks that itself, as MapperCore does).
+  if (old_nodes > 0 && !(nodes_.back().key == newer.nodes_[old_nodes - 1].key)) return false;
+  if (old_edges > 0) {
+    const GraphEdge& a = edges_.back();
+    const GraphEdge& b = newer.edges_[old_edges - 1];
+    if (a.kind != b.kind || a.from != b.from || a.to != b.to) return false;
+  }
+  // Estimates of old nodes change (solutions, merges), so all of them are taken over.
+  nodes_.assign(newer.nodes_.begin(), newer.nodes_.end());
+  edges_.insert(edges_.end(), newer.edges_.begin() + static_cast<std::ptrdiff_t>(old_edges),
+                newer.edges_.end());
+  incident_.resize(nodes_.size());
+  // Edge ids grow with insertion, so appending in id order reproduces `newer`'s lists.
+  for (size_t e = old_edges; e < edges_.size(); ++e) {
+    const GraphEdge& edge = edges_[e];
+    incident_[edge.from].push_back(e);
+    if (edge.to != edge.from) incident_[edge.to].push_back(e);
+  }
+  for (size_t i = old_nodes; i < nodes_.size(); ++i) index_.emplace(nodes_[i].key, i);
+  sets_ = newer.sets_;
+  root_info_ = newer.root_info_;
+  return true;
+}
+
+void PoseGraph::ReserveHeadroom(size_t nodes, size_t edges) {
+  const size_t n = nodes_.size() + nodes, e = edges_.size() + edges;
+  if (nodes_.capacity() < n) {
+    const size_t to = std::max(n, 2 * nodes_.capacity());
+    nodes_.reserve(to);
+    incident_.reserve(to);
+    root_info_.reserve(to);
+    sets_.Reserve(to);
+    index_.reserve(to);
+  }
+  if (edges_.capacity() < e) edges_.reserve(std::max(e, 2 * edges_.capacity()));
 }
 
 std::optional<size_t> PoseGraph::AnchorOf(size_t node_id) const {

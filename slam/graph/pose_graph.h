@@ -79,6 +79,17 @@ class PoseGraph {
   void SetEstimates(std::span<const Pose2> estimates);
   std::vector<Pose2> Estimates() const;
 
+  // Makes this graph equal to `newer`, of which it must be an earlier state (a copy taken
+  // before `newer` grew), in time linear in what was appended since plus a flat copy of the
+  // per-node arrays: no per-node allocation or hashing for what both already hold, so a
+  // background optimiser can refresh its copy with the live graph's lock held only briefly.
+  // Returns false and changes nothing if this is not a prefix of `newer` (then copy-assign).
+  bool CatchUp(const PoseGraph& newer);
+  // Makes room (growing geometrically) for `nodes` more nodes and `edges` more edges, so that
+  // adding or catching up that many does not reallocate: a copy can grow outside a lock and
+  // then be caught up under it.
+  void ReserveHeadroom(size_t nodes, size_t edges);
+
   // Connected components: a root id per node (equal for nodes of one component).
   size_t ComponentOf(size_t node_id) const { return sets_.Find(node_id); }
   size_t NumComponents() const { return sets_.NumSets(); }
