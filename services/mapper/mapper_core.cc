@@ -45,7 +45,8 @@ std::string RecoverySummary::ToString() const {
           ? fmt::format(", torn tail of {} cut at {}", store.torn_tail_file, store.torn_tail_offset)
           : std::string(),
       nodes, loop_closures);
-  if (pipeline_errors > 0) s += fmt::format(", {} stored messages refused by the pipeline", pipeline_errors);
+  if (pipeline_errors > 0)
+    s += fmt::format(", {} stored messages refused by the pipeline", pipeline_errors);
   return s;
 }
 
@@ -75,9 +76,9 @@ StatusOr<std::unique_ptr<MapperCore>> MapperCore::Open(const DataDirSetup& setup
   core->store_ = std::move(store).value();
   const size_t stored_antennas = core->store_->num_antennas();
   if (stored_antennas != 0 && stored_antennas != setup.config.antennas.size())
-    return FailedPreconditionError(fmt::format(
-        "the store in {} holds fingerprints with {} antennas, but {} are configured",
-        setup.store_dir().string(), stored_antennas, setup.config.antennas.size()));
+    return FailedPreconditionError(
+        fmt::format("the store in {} holds fingerprints with {} antennas, but {} are configured",
+                    setup.store_dir().string(), stored_antennas, setup.config.antennas.size()));
   auto pipeline = MakePipeline(setup.config, setup.calibration);
   if (!pipeline.ok()) return pipeline.status();
   core->pipeline_ = std::move(pipeline).value();
@@ -204,7 +205,8 @@ ApplyResult MapperCore::ApplyReady(std::span<const std::string> robots,
           if (!translated.ok()) break;
           slam::Canonicalize(counts);
         }
-        put = translated.ok() ? store_->PutInquiry(next->seq, inquiry) : StatusOr<db::PutOutcome>(translated);
+        put = translated.ok() ? store_->PutInquiry(next->seq, inquiry)
+                              : StatusOr<db::PutOutcome>(translated);
         stored.body = std::move(inquiry);
       } else {
         put = store_->PutOdometry(next->seq, std::get<slam::OdometrySample>(next->body));
@@ -265,9 +267,17 @@ slam::PipelineStats MapperCore::PipelineStats() const {
   return pipeline_->stats();
 }
 
-MapperCore::GraphCopy MapperCore::CopyGraph() const {
+void MapperCore::UpdateCopy(GraphCopy& copy) const {
+  // Outside the lock: room for more than what a round adds. Growing the arrays during the
+  // catch-up reallocated them under the lock, onto fresh pages (measured: catch-ups of up to
+  // 23 ms CPU on 30 000 nodes, against 0.3 ms usually).
+  copy.graph.ReserveHeadroom(std::max<size_t>(4096, copy.graph.num_nodes() / 2),
+                             std::max<size_t>(8192, copy.graph.num_edges() / 2));
   std::lock_guard<std::mutex> lock(pipeline_mu_);
-  return GraphCopy{pipeline_->graph(), change_counter()};
+  if (copy.pipeline_generation != pipeline_generation_ || !copy.graph.CatchUp(pipeline_->graph()))
+    copy.graph = pipeline_->graph();
+  copy.pipeline_generation = pipeline_generation_;
+  copy.change_counter = change_counter();
 }
 
 slam::OptimizerOptions MapperCore::OptimizerOptions() const {
@@ -277,21 +287,40 @@ slam::OptimizerOptions MapperCore::OptimizerOptions() const {
 
 bool MapperCore::ApplySolution(const slam::PoseGraph& copy,
                                std::span<const slam::Pose2> estimates) {
+  const size_t solved = std::min(copy.num_nodes(), estimates.size());
+  // One node per component of the copy among the solved nodes. Edges are only added, so each
+  // of the copy's components lies within one component of today's graph, and two of them are
+  // one now exactly when their roots are: the merge check under the lock is per component,
+  // not per node.
+  std::vector<size_t> copy_roots;
+  {
+    std::vector<bool> seen(copy.num_nodes(), false);
+    for (size_t i = 0; i < solved; ++i) {
+      const size_t root = copy.ComponentOf(i);
+      if (!seen[root]) {
+        seen[root] = true;
+        copy_roots.push_back(root);
+      }
+    }
+  }
+  std::vector<slam::Pose2> all;
+  // Room for the nodes added during the solve, so that the lock is not held for a reallocation.
+  all.reserve(solved + solved / 8 + 4096);
+  all.assign(estimates.begin(), estimates.begin() + static_cast<std::ptrdiff_t>(solved));
+
   std::lock_guard<std::mutex> lock(pipeline_mu_);
   const slam::PoseGraph& g = pipeline_->graph();
-  const size_t solved = std::min(copy.num_nodes(), estimates.size());
+  if (g.num_nodes() < copy.num_nodes()) return false;  // Not a later state of the copy's graph.
   // Two components of the copy that are one now: the merge moved one of them rigidly, so the
   // solution's poses of it are in a frame that no longer exists.
-  std::unordered_map<size_t, size_t> roots;
   std::unordered_set<size_t> now_roots;
-  for (size_t i = 0; i < solved; ++i) {
-    const auto [it, inserted] = roots.emplace(copy.ComponentOf(i), g.ComponentOf(i));
-    if (inserted && !now_roots.insert(it->second).second) return false;
-  }
-  std::vector<slam::Pose2> all = g.Estimates();
-  std::copy(estimates.begin(), estimates.begin() + solved, all.begin());
-  // Nodes added since the copy continue from their (now corrected) predecessors.
+  for (const size_t root : copy_roots)
+    if (!now_roots.insert(g.ComponentOf(root)).second) return false;
+  all.resize(g.num_nodes());
+  // Nodes added since the copy continue from their (now corrected) predecessors; a robot's
+  // first node (no predecessor) keeps its estimate.
   for (size_t i = solved; i < all.size(); ++i) {
+    all[i] = g.node(i).estimate;
     for (const size_t e : g.EdgesOf(i)) {
       const slam::GraphEdge& edge = g.edges()[e];
       if (edge.kind == slam::EdgeKind::kOdometry && edge.to == i && edge.from < i) {
@@ -317,6 +346,7 @@ StatusOr<slam::OptimizerSummary> MapperCore::FinalOptimize(std::optional<double>
     auto pipeline = MakePipeline(setup_.config, setup_.calibration);
     if (!pipeline.ok()) return pipeline.status();
     pipeline_ = std::move(pipeline).value();
+    ++pipeline_generation_;
     latest_odometry_.clear();
     const uint64_t errors_before = pipeline_errors_;
     (void)FeedStoreLocked();
@@ -376,7 +406,8 @@ std::vector<transport::TrajectoryMsg> MapperCore::Trajectories(
       msg.latest_pose = estimate * nodes.back().odom.Between(it->second.pose);
     }
     if (with_nodes) {
-      const size_t first = nodes.size() > kMaxTrajectoryNodes ? nodes.size() - kMaxTrajectoryNodes : 0;
+      const size_t first =
+          nodes.size() > kMaxTrajectoryNodes ? nodes.size() - kMaxTrajectoryNodes : 0;
       for (size_t i = first; i < nodes.size(); ++i) {
         if (!msg.nodes.stamps_s.empty() && nodes[i].stamp_s <= msg.nodes.stamps_s.back()) continue;
         const std::optional<size_t> n = g.FindNode({id, static_cast<uint32_t>(i)});
@@ -441,7 +472,8 @@ Status MapperCore::WriteTagsCsv(const std::filesystem::path& path) const {
     }
   }
   for (const auto& [robot, t] : trajectories)
-    store_->VisitInquiries(robot, [&](uint64_t, const slam::Inquiry& q) { data.inquiries.push_back(q); });
+    store_->VisitInquiries(robot,
+                           [&](uint64_t, const slam::Inquiry& q) { data.inquiries.push_back(q); });
   StatusOr<std::vector<tools::TagRow>> rows = tools::MapTags(data, trajectories, model);
   if (!rows.ok()) return rows.status();
   return tools::WriteTagsCsv(path, *rows);

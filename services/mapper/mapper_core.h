@@ -52,7 +52,7 @@ struct CoreStats {
   size_t nodes = 0;
   size_t edges = 0;
   size_t loop_closures = 0;
-  size_t frames = 0;  // Connected components among the robots' first nodes.
+  size_t frames = 0;               // Connected components among the robots' first nodes.
   uint64_t inquiries_applied = 0;  // Stored and fed live (replay not counted).
   uint64_t odometry_applied = 0;
   uint64_t store_errors = 0;     // Puts that failed: the message was not applied.
@@ -99,7 +99,9 @@ class MapperCore {
 
   // --- Any thread ---
   std::vector<db::RobotWatermark> DurableWatermarks() const { return store_->DurableWatermarks(); }
-  uint64_t DurableWatermark(std::string_view robot) const { return store_->DurableWatermark(robot); }
+  uint64_t DurableWatermark(std::string_view robot) const {
+    return store_->DurableWatermark(robot);
+  }
   [[nodiscard]] Status Sync() { return store_->Sync(); }
   [[nodiscard]] Status Snapshot() { return store_->Snapshot(); }
   db::StoreStats StoreStats() const { return store_->Stats(); }
@@ -110,16 +112,28 @@ class MapperCore {
   std::vector<std::string> Robots() const;  // Registered in the pipeline, in id order.
   slam::PipelineStats PipelineStats() const;
 
-  // A background round: copy under the lock, solve outside, write back.
+  // A background round: bring a copy up to date under the lock, solve outside, write back.
   struct GraphCopy {
     slam::PoseGraph graph;
     uint64_t change_counter = 0;
+    uint64_t pipeline_generation = 0;  // Of the pipeline the copy was taken from; 0: none.
   };
-  GraphCopy CopyGraph() const;
+  // Makes `copy` equal to the current graph. The ingest thread waits for the lock meanwhile, so
+  // a copy taken from this pipeline before is caught up (PoseGraph::CatchUp: flat arrays and
+  // what was added since; 0.3 ms median on 30 000 nodes where a whole copy, with an allocation
+  // per node, took 4.5 ms); any other copy is replaced by a whole one.
+  void UpdateCopy(GraphCopy& copy) const;
+  GraphCopy CopyGraph() const {
+    GraphCopy copy;
+    UpdateCopy(copy);
+    return copy;
+  }
   slam::OptimizerOptions OptimizerOptions() const;
   // Writes `estimates` (a solution of `copy`) and chains the nodes added since the copy onto
   // them by their odometry edges; bumps the graph version. Returns false and writes nothing if
-  // components merged since the copy (the solution is in frames that no longer exist).
+  // components merged since the copy (the solution is in frames that no longer exist) or the
+  // graph is not a later state of the copy's. What only needs the copy is done before the lock
+  // is taken.
   bool ApplySolution(const slam::PoseGraph& copy, std::span<const slam::Pose2> estimates);
   // End of data: with `rebuild`, first rebuilds the pipeline from the store in the replay order
   // (the order of `tagfleet evaluate`; no background estimates); then turns inquiries still
@@ -178,6 +192,7 @@ class MapperCore {
   uint64_t odometry_applied_ = 0;
   uint64_t store_errors_ = 0;
   uint64_t pipeline_errors_ = 0;
+  uint64_t pipeline_generation_ = 1;  // Bumped when pipeline_ is replaced (a rebuild).
   std::atomic<uint64_t> change_counter_{0};
   std::atomic<uint64_t> graph_version_{0};
 };

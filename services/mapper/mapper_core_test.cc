@@ -299,6 +299,49 @@ TEST_F(MapperCoreTest, SolutionFromBeforeAMergeIsDiscarded) {
   EXPECT_EQ(core->graph_version(), version + 1);
 }
 
+// The optimiser keeps one copy and catches it up each round; it must equal a fresh copy, also
+// after write-backs changed old estimates, and be copied whole after the pipeline is rebuilt.
+TEST_F(MapperCoreTest, UpdatedCopyEqualsAFreshCopy) {
+  auto setup = MakeSetup(dir_.path());
+  ASSERT_TRUE(setup.ok());
+  auto core = Open(*setup);
+  ASSERT_NE(core, nullptr);
+  auto expect_equal = [](const slam::PoseGraph& a, const slam::PoseGraph& b) {
+    ASSERT_EQ(a.num_nodes(), b.num_nodes());
+    ASSERT_EQ(a.num_edges(), b.num_edges());
+    EXPECT_EQ(a.NumComponents(), b.NumComponents());
+    for (size_t i = 0; i < a.num_nodes(); ++i) {
+      EXPECT_EQ(a.node(i).key, b.node(i).key);
+      EXPECT_EQ(a.node(i).estimate.x_m, b.node(i).estimate.x_m) << i;
+      EXPECT_EQ(a.node(i).estimate.theta_rad, b.node(i).estimate.theta_rad) << i;
+      EXPECT_EQ(a.EdgesOf(i), b.EdgesOf(i)) << i;
+      EXPECT_EQ(a.ComponentOf(i), b.ComponentOf(i)) << i;
+    }
+  };
+  MapperCore::GraphCopy copy;
+  const size_t step = order_.size() / 4;
+  for (size_t begin = 0; begin < order_.size(); begin += step) {
+    Feed(*core, fleet_, order_, begin, std::min(order_.size(), begin + step));
+    core->UpdateCopy(copy);
+    const MapperCore::GraphCopy fresh = core->CopyGraph();
+    ASSERT_NO_FATAL_FAILURE(expect_equal(copy.graph, fresh.graph));
+    EXPECT_EQ(copy.change_counter, fresh.change_counter);
+    // A write-back moves old nodes; the next catch-up must take that over.
+    std::vector<slam::Pose2> moved = copy.graph.Estimates();
+    for (slam::Pose2& p : moved) p.x_m += 0.25;
+    ASSERT_TRUE(core->ApplySolution(copy.graph, moved));
+  }
+  core->UpdateCopy(copy);
+  ASSERT_NO_FATAL_FAILURE(expect_equal(copy.graph, core->CopyGraph().graph));
+
+  // The rebuild replaces the graph with one of the same nodes in another order.
+  ASSERT_TRUE(core->FinalOptimize(std::nullopt, /*rebuild=*/true).ok());
+  const uint64_t generation = copy.pipeline_generation;
+  core->UpdateCopy(copy);
+  EXPECT_NE(copy.pipeline_generation, generation);
+  ASSERT_NO_FATAL_FAILURE(expect_equal(copy.graph, core->CopyGraph().graph));
+}
+
 TEST(MapperDataDirTest, RestartWithDifferentOptionsIsRefusedUnlessForced) {
   TempDir dir("mapper-datadir");
   MapperOptions first;

@@ -27,15 +27,33 @@ OptimizerLoopStats OptimizerLoop::stats() const {
   return stats_;
 }
 
-bool OptimizerLoop::RunRound() {
+bool OptimizerLoop::RunRound() { return Round(/*low_priority_solve=*/false); }
+
+bool OptimizerLoop::Round(bool low_priority_solve) {
+  std::lock_guard<std::mutex> round_lock(round_mu_);
   const auto start = std::chrono::steady_clock::now();
-  MapperCore::GraphCopy copy = core_.CopyGraph();
+  MapperCore::GraphCopy& copy = copy_;
+  core_.UpdateCopy(copy);
   if (copy.graph.num_edges() == 0) return false;
   slam::OptimizerOptions options = core_.OptimizerOptions();
   options.max_seconds = options_.budget_s;
   options.max_iterations = std::min(options.max_iterations, options_.max_iterations);
   options.progress = nullptr;
-  StatusOr<slam::SolveResult> solved = slam::Solve(copy.graph, options);
+  StatusOr<slam::SolveResult> solved = InternalError("the solve did not run");
+  if (low_priority_solve && options_.nice > 0) {
+    // Only the solve runs below the ingest thread's priority. The copy, the write-back and the
+    // publication take locks the ingest thread waits for, and a holder at nice 10 is kept off
+    // the CPU by every runnable normal-priority thread: measured on 30 000 nodes, catch-ups of
+    // 0.3 ms (median) held the core's lock for up to 92 ms that way. Linux applies nice per
+    // thread, and threads the solver starts inherit it.
+    std::thread solver([&] {
+      (void)setpriority(PRIO_PROCESS, static_cast<id_t>(gettid()), options_.nice);
+      solved = slam::Solve(copy.graph, options);
+    });
+    solver.join();
+  } else {
+    solved = slam::Solve(copy.graph, options);
+  }
   const double solve_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   bool written = false;
@@ -58,9 +76,6 @@ bool OptimizerLoop::RunRound() {
 }
 
 void OptimizerLoop::Loop() {
-  // Solving uses what CPU is left over: ingest, acks and latest poses come first. Linux applies
-  // nice values per thread.
-  if (options_.nice > 0) (void)setpriority(PRIO_PROCESS, static_cast<id_t>(gettid()), options_.nice);
   uint64_t solved_counter = 0;
   while (true) {
     {
@@ -70,7 +85,8 @@ void OptimizerLoop::Loop() {
     const uint64_t counter = core_.change_counter();
     if (counter == solved_counter) continue;
     // A discarded round leaves the counter unsolved, so the next round retries at once.
-    if (RunRound()) solved_counter = counter;
+    // Solving uses what CPU is left over: ingest, acks and latest poses come first.
+    if (Round(/*low_priority_solve=*/true)) solved_counter = counter;
   }
 }
 

@@ -17,7 +17,9 @@ struct OptimizerLoopOptions {
   std::chrono::milliseconds period{200};  // From the end of one round to the start of the next.
   double budget_s = 0.5;                  // Ceres wall-clock budget of one round.
   int max_iterations = 20;
-  int nice = 10;  // Scheduling priority of the optimiser thread below the ingest thread.
+  // Scheduling priority of the background solve below the ingest thread (the rest of a round,
+  // which takes the core's lock, runs at normal priority).
+  int nice = 10;
 };
 
 struct OptimizerLoopStats {
@@ -29,10 +31,10 @@ struct OptimizerLoopStats {
   size_t last_nodes = 0;
 };
 
-// Background optimisation (docs/mapper.md, "Optimisation"): whenever the graph has grown, copy
-// it under the core's lock, solve the copy outside the lock, warm-started from the current
-// estimates, within a time and iteration budget, write the solution back (nodes added meanwhile
-// are chained on), and hand the corrected trajectories to `publish`.
+// Background optimisation (docs/mapper.md, "Optimisation"): whenever the graph has grown, bring
+// its copy up to date under the core's lock, solve the copy outside the lock, warm-started from the
+// current estimates, within a time and iteration budget, write the solution back (nodes added
+// meanwhile are chained on), and hand the corrected trajectories to `publish`.
 class OptimizerLoop {
  public:
   using Publish = std::function<void()>;
@@ -51,6 +53,8 @@ class OptimizerLoop {
 
  private:
   void Loop();
+  // With `low_priority_solve`, the solve runs on a thread of its own at options_.nice.
+  bool Round(bool low_priority_solve);
 
   MapperCore& core_;
   const OptimizerLoopOptions options_;
@@ -60,6 +64,10 @@ class OptimizerLoop {
   std::condition_variable wake_;
   bool stop_ = false;
   OptimizerLoopStats stats_;
+  // Serialises rounds (the loop's and RunRound's callers) over copy_.
+  std::mutex round_mu_;
+  // Kept between rounds, so that each round only catches it up with the live graph.
+  MapperCore::GraphCopy copy_;
 };
 
 }  // namespace tagfleet::mapper
