@@ -86,9 +86,10 @@ TEST(MapperKillTest, AcknowledgedDataSurviveSigkill) {
   const std::string calibration = testing::WriteSyntheticCalibration(dir.path());
   const int domain = 1 + getpid() % 200;
   const std::string partition = "mapper-kill-" + std::to_string(getpid());
-  std::vector<std::string> common = {"--data", data, "--domain", std::to_string(domain),
-                                     "--partition", partition, "--sync-interval-ms", "5",
-                                     "--log-level", "warn"};
+  std::vector<std::string> common = {
+      "--data",      data,      "--domain",           std::to_string(domain),
+      "--partition", partition, "--sync-interval-ms", "5",
+      "--log-level", "warn"};
   auto args = common;
   args.insert(args.end(), {"--calibration", calibration});
 
@@ -105,7 +106,8 @@ TEST(MapperKillTest, AcknowledgedDataSurviveSigkill) {
     for (size_t k = 0; k < steps; ++k)
       for (size_t r = 0; r < fleet.robots.size(); ++r) {
         const auto& msgs = fleet.robots[r].messages;
-        for (int j = 0; j < 2 && sent[r] < msgs.size(); ++j) ASSERT_TRUE(c.Publish(msgs[sent[r]++]).ok());
+        for (int j = 0; j < 2 && sent[r] < msgs.size(); ++j)
+          ASSERT_TRUE(c.Publish(msgs[sent[r]++]).ok());
       }
   };
   const uint64_t target = fleet.robots[0].messages.size() / 3;
@@ -144,8 +146,38 @@ TEST(MapperKillTest, AcknowledgedDataSurviveSigkill) {
   ASSERT_TRUE(c.WaitForMapper(kTimeout).ok());
   while (sent[0] < fleet.robots[0].messages.size() || sent[1] < fleet.robots[1].messages.size())
     publish_step(10);
-  for (const auto& r : fleet.robots)
-    ASSERT_TRUE(c.WaitForAck(r.name, r.messages.size(), second_incarnation, kTimeout)) << r.name;
+  // As an agent's outbox does: what stays unacknowledged for a second is sent again from the
+  // watermark. On a loaded machine the restarted mapper's readers may match this writer only
+  // after the first resends went out (volatile topics: those are gone), leaving a gap.
+  const auto ack_deadline = std::chrono::steady_clock::now() + kTimeout;
+  std::vector<uint64_t> progress(fleet.robots.size(), 0);
+  auto last_progress = std::chrono::steady_clock::now();
+  size_t resent_rounds = 0;
+  while (true) {
+    c.Poll();
+    bool all = true;
+    for (size_t r = 0; r < fleet.robots.size(); ++r) {
+      const auto a = c.ack(fleet.robots[r].name);
+      const uint64_t w = a && a->incarnation == second_incarnation ? a->watermark : 0;
+      all &= w >= fleet.robots[r].messages.size();
+      if (w > progress[r]) {
+        progress[r] = w;
+        last_progress = std::chrono::steady_clock::now();
+      }
+    }
+    if (all) break;
+    ASSERT_LT(std::chrono::steady_clock::now(), ack_deadline)
+        << "not everything acknowledged after " << resent_rounds << " resend rounds";
+    if (std::chrono::steady_clock::now() - last_progress > std::chrono::seconds(1)) {
+      for (size_t r = 0; r < fleet.robots.size(); ++r) {
+        const auto& msgs = fleet.robots[r].messages;
+        for (size_t i = progress[r]; i < msgs.size(); ++i) ASSERT_TRUE(c.Publish(msgs[i]).ok());
+      }
+      ++resent_rounds;
+      last_progress = std::chrono::steady_clock::now();
+    }
+    std::this_thread::sleep_for(milliseconds(10));
+  }
   EXPECT_EQ(mapper->Terminate(kTimeout), 0) << "SIGTERM: final optimisation and exit 0";
 
   auto csv = io::ReadPoseCsvFile(std::filesystem::path(data) / "estimated.csv");
