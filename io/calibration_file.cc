@@ -101,6 +101,7 @@ Status WriteCalibrationFile(const CalibrationSet& set, const std::filesystem::pa
     pd->set_max_count(dm.max_count());
     pd->set_far_rate(dm.far_rate());
     pd->set_concentration(dm.concentration());
+    pd->set_path_prior_m(dm.path_prior_m());
     pd->set_num_inquiries(set.detection_model_inquiries);
     for (int a = 0; a < dm.num_antennas(); ++a) {
       auto* grid = pd->add_antennas();
@@ -260,6 +261,10 @@ StatusOr<CalibrationSet> ReadCalibrationFile(const std::filesystem::path& path) 
     }
     if (!classes.empty())
       set.detection_model.SetGainClasses(std::move(classes), std::move(weights));
+    if (!(pd.path_prior_m() >= 0.0 && std::isfinite(pd.path_prior_m())))
+      return DataLossError(where + ": detection model path prior " +
+                           std::to_string(pd.path_prior_m()) + " m is not a distance");
+    set.detection_model.set_path_prior_m(pd.path_prior_m());
     set.detection_model_inquiries = pd.num_inquiries();
   }
   return set;

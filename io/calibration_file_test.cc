@@ -109,6 +109,7 @@ TEST(CalibrationFileTest, DetectionModelRoundTrip) {
     classes.emplace_back(2, 0.5, 2.0, 8, rates, 1e-4, 9.0);
     set.detection_model.SetGainClasses(std::move(classes), {1.0, 3.0});
   }
+  set.detection_model.set_path_prior_m(1.75);
   set.detection_model_inquiries = 1234;
   const auto path = TempPath("detection.calib");
   ASSERT_TRUE(WriteCalibrationFile(set, path).ok());
@@ -126,6 +127,7 @@ TEST(CalibrationFileTest, DetectionModelRoundTrip) {
   EXPECT_DOUBLE_EQ(m.gain_class(1).concentration(), 9.0);
   EXPECT_EQ(m.gain_class(0).rate(1), set.detection_model.gain_class(0).rate(1));
   EXPECT_EQ(read->detection_model_inquiries, 1234);
+  EXPECT_DOUBLE_EQ(m.path_prior_m(), 1.75);
   // A file without a model reads back an empty one.
   ASSERT_TRUE(WriteCalibrationFile(MakeSet(), path).ok());
   EXPECT_TRUE(ReadCalibrationFile(path)->detection_model.empty());

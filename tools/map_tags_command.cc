@@ -147,6 +147,13 @@ const CommandRegistration kRegistration("map-tags", [](CLI::App& app) {
   app.add_option("--correlation", o->map.correlation_m,
                  "weight each inquiry by 1 / (inquiries within this radius); 0 = weight 1")
       ->capture_default_str();
+  app.add_option("--path-prior", o->map.posterior.path_prior_m,
+                 "prior: a tag lies at most this far from the nearest inquiry pose, m (0 = none; "
+                 "negative = the detection model's, learned in training)")
+      ->capture_default_str();
+  app.add_option("--path-prior-sigma", o->map.posterior.path_prior_sigma_m,
+                 "fall-off of the path prior beyond --path-prior, m")
+      ->capture_default_str();
   app.add_option("--summary", o->summary, "mean and covariance over the main mode or the grid")
       ->check(CLI::IsMember({"mode", "grid", "peak"}))
       ->capture_default_str();

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <unordered_map>
 
 namespace tagfleet::slam {
@@ -106,9 +107,18 @@ void DetectionModelTrainer::Add(const Pose2& robot_pose, const Fingerprint& fing
       max_count_ = std::max(max_count_, c.count);
     }
   }
+  if (nearest_pose_d2_.size() < tag_positions.size()) {
+    nearest_pose_d2_.resize(tag_positions.size(), std::numeric_limits<double>::infinity());
+    detected_.resize(tag_positions.size(), 0);
+  }
+  for (int a = 0; a < na; ++a)
+    for (const TagCount& c : fingerprint.antennas[a])
+      if (c.tag < detected_.size() && c.count > 0) detected_[c.tag] = 1;
   for (size_t k = 0; k < tag_positions.size(); ++k) {
     const Eigen::Vector2d& tag = tag_positions[k];
     if (!std::isfinite(tag.x())) continue;
+    const double dx = tag.x() - robot_pose.x_m, dy = tag.y() - robot_pose.y_m;
+    nearest_pose_d2_[k] = std::min(nearest_pose_d2_[k], dx * dx + dy * dy);
     const Eigen::Vector2d local = inv.TransformPoint(tag);
     const bool inside = std::abs(local.x()) < h && std::abs(local.y()) < h;
     for (int a = 0; a < na; ++a) {
@@ -197,8 +207,19 @@ DetectionModel DetectionModelTrainer::FitSamples(const std::vector<char>& use) c
                         static_cast<int>(max_count_), std::move(rate), far, best_s);
 }
 
+double DetectionModelTrainer::PathPriorM() const {
+  std::vector<double> d;
+  for (size_t k = 0; k < detected_.size(); ++k)
+    if (detected_[k] && std::isfinite(nearest_pose_d2_[k]))
+      d.push_back(std::sqrt(nearest_pose_d2_[k]));
+  if (d.empty()) return 0.0;
+  std::sort(d.begin(), d.end());
+  return d[std::min(d.size() - 1, static_cast<size_t>(0.99 * static_cast<double>(d.size())))];
+}
+
 DetectionModel DetectionModelTrainer::Fit() const {
   DetectionModel pooled = FitSamples({});
+  pooled.set_path_prior_m(PathPriorM());
   const int g = options_.gain_classes;
   if (g <= 1 || samples_.empty()) return pooled;
   // Each tag's read strength: observed over expected count under the pooled model.

@@ -74,6 +74,12 @@ class DetectionModel {
   // posterior then marginalises over its class.
   void SetGainClasses(std::vector<DetectionModel> classes, std::vector<double> weights);
   int num_gain_classes() const { return static_cast<int>(classes_.size()); }
+
+  // How far from the robots' path tags lie, learned from the training set: the 99th percentile of
+  // the distance from each detected training tag to the nearest inquiry pose (0 = unknown). The
+  // tag posterior's path prior (TagPosteriorOptions::path_prior_m) is flat up to it.
+  double path_prior_m() const { return path_prior_m_; }
+  void set_path_prior_m(double m) { path_prior_m_ = m; }
   const DetectionModel& gain_class(int c) const { return classes_[c]; }
   double gain_class_weight(int c) const { return class_weights_[c]; }
 
@@ -93,6 +99,7 @@ class DetectionModel {
   std::vector<float> far_log_p_;
   std::vector<DetectionModel> classes_;
   std::vector<double> class_weights_;
+  double path_prior_m_ = 0.0;
 };
 
 // log P(k | n, q, s) of BetaBinomial(n, q s, (1 - q) s) without the binomial coefficient;
@@ -137,6 +144,7 @@ class DetectionModelTrainer {
   };
   // The model fitted to the samples `use` selects (all if empty).
   DetectionModel FitSamples(const std::vector<char>& use) const;
+  double PathPriorM() const;
 
   DetectionModelOptions options_;
   int side_;
@@ -145,6 +153,9 @@ class DetectionModelTrainer {
   uint32_t max_count_ = 1;
   std::vector<Sample> samples_;
   double far_trials_ = 0.0, far_counts_ = 0.0;
+  // Per training tag: the nearest inquiry pose so far (squared, m²) and whether it was detected.
+  std::vector<double> nearest_pose_d2_;
+  std::vector<char> detected_;
 };
 
 }  // namespace tagfleet::slam

@@ -161,6 +161,52 @@ TEST(TagMapTest, ACancelledRecomputeLeavesTheRestForTheNextCall) {
   EXPECT_TRUE(cut.Recompute().empty());
 }
 
+TEST(DetectionModelTest, LearnsHowFarTagsLieFromThePath) {
+  // The aisle's tags sit 1.2 +- 0.2 m beside passes 0-0.5 m off the centre line, every 0.3 m.
+  const DetectionModel model = TrainModel();
+  EXPECT_GT(model.path_prior_m(), 0.9);
+  EXPECT_LT(model.path_prior_m(), 1.7);
+}
+
+TEST(TagPosteriorTest, PathPriorCutsTheRangeRidgeOfAOneSidedTag) {
+  // An antenna that tells the side and the bearing but not the range (the same rate from 0.5 to
+  // 6 m to the left): a tag seen from one straight pass lies anywhere on a ridge away from the
+  // path, unless the prior says tags are near the path.
+  const double cell = 0.25, half = 8.0;
+  const int side = static_cast<int>(2 * half / cell);
+  std::vector<std::vector<float>> rate(1, std::vector<float>(side * side, 1e-3f));
+  for (int r = 0; r < side; ++r) {
+    for (int c = 0; c < side; ++c) {
+      const double x = (c + 0.5) * cell - half, y = (r + 0.5) * cell - half;
+      if (std::abs(x) < 0.5 && y > 0.5 && y < 6.0) rate[0][r * side + c] = 0.6f;
+    }
+  }
+  const DetectionModel model(1, cell, half, 8, rate, 1e-4);
+  const Eigen::Vector2d tag(5.0, 1.2);
+  std::vector<TagObservation> obs;
+  for (double s = 0.0; s <= 10.0; s += 0.25) {
+    TagObservation o;
+    o.pose = Pose2(s, 0.0, 0.0);
+    o.counts = {static_cast<uint32_t>(
+        std::lround(8 * model.Rate(0, o.pose.Inverse().TransformPoint(tag))))};
+    obs.push_back(o);
+  }
+  TagPosteriorOptions none;
+  none.path_prior_m = 0.0;
+  TagPosteriorOptions prior;
+  prior.path_prior_m = 1.5;
+  const TagEstimate a = EstimateTagPosition(obs, model, none);
+  const TagEstimate b = EstimateTagPosition(obs, model, prior);
+  ASSERT_TRUE(a.valid && b.valid);
+  EXPECT_GT(a.mean.y(), 2.5);  // The middle of the 0.5-6 m ridge.
+  EXPECT_LT(std::abs(b.mean.y() - tag.y()), 0.6);
+  EXPECT_LT(b.covariance(1, 1), 0.5 * a.covariance(1, 1));
+  EXPECT_NEAR(b.mean.x(), tag.x(), 0.3);
+  // A model without a learned distance adds no prior by default.
+  const TagEstimate c = EstimateTagPosition(obs, model, TagPosteriorOptions{});
+  EXPECT_EQ(c.mean, a.mean);
+}
+
 TEST(TagPosteriorTest, AmbiguousSideGivesTwoModes) {
   // One antenna that sees both sides alike, one straight pass: left and right of the path explain
   // the reads equally well, and the estimate must say so.

@@ -110,8 +110,35 @@ void AddLogLikelihood(std::span<const TagObservation> observations,
     for (double& v : logp[m]) v += far_total[m];
 }
 
+// Adds the path prior (TagPosteriorOptions::path_prior_m) to every cell of `logp`.
+void AddPathPrior(std::span<const TagObservation> observations, double x0, double y0, double cell,
+                  double flat_m, double sigma_m, const Grid& g, std::vector<double>& logp) {
+  const double reach = flat_m + 4.0 * sigma_m;
+  std::vector<double> d2(logp.size(), reach * reach);
+  for (const auto& o : observations) {
+    const int i0 = std::max(0, static_cast<int>(std::floor((o.pose.x_m - reach - x0) / cell)));
+    const int i1 =
+        std::min(g.nx - 1, static_cast<int>(std::floor((o.pose.x_m + reach - x0) / cell)));
+    const int j0 = std::max(0, static_cast<int>(std::floor((o.pose.y_m - reach - y0) / cell)));
+    const int j1 =
+        std::min(g.ny - 1, static_cast<int>(std::floor((o.pose.y_m + reach - y0) / cell)));
+    for (int j = j0; j <= j1; ++j) {
+      for (int i = i0; i <= i1; ++i) {
+        const size_t k = static_cast<size_t>(j) * g.nx + i;
+        const double dx = g.centers[k].x() - o.pose.x_m, dy = g.centers[k].y() - o.pose.y_m;
+        d2[k] = std::min(d2[k], dx * dx + dy * dy);
+      }
+    }
+  }
+  for (size_t k = 0; k < logp.size(); ++k) {
+    const double beyond = std::max(0.0, std::sqrt(d2[k]) - flat_m);
+    logp[k] -= beyond * beyond / (2.0 * sigma_m * sigma_m);
+  }
+}
+
 Grid Evaluate(std::span<const TagObservation> observations, const DetectionModel& model, double x0,
-              double y0, double x1, double y1, double cell, double temperature) {
+              double y0, double x1, double y1, double cell, double temperature,
+              const TagPosteriorOptions& options) {
   Grid g;
   g.cell = cell;
   g.nx = std::max(1, static_cast<int>(std::ceil((x1 - x0) / cell)));
@@ -153,6 +180,11 @@ Grid Evaluate(std::span<const TagObservation> observations, const DetectionModel
       logp[k] = hi + std::log(std::exp(logp[k] - hi) + std::exp(v - hi));
     }
   }
+  const double path_prior_m =
+      options.path_prior_m < 0.0 ? model.path_prior_m() : options.path_prior_m;
+  if (path_prior_m > 0.0)
+    AddPathPrior(observations, x0, y0, cell, path_prior_m,
+                 std::max(1e-3, options.path_prior_sigma_m), g, logp);
   const double peak = *std::max_element(logp.begin(), logp.end());
   g.w.resize(logp.size());
   for (size_t k = 0; k < g.w.size(); ++k) {
@@ -208,7 +240,7 @@ TagEstimate EstimateTagPosition(std::span<const TagObservation> observations,
   const double coarse_cell = 4.0 * options.cell_m;
   const double temperature = std::max(1e-6, options.temperature);
   const Grid coarse = Evaluate(observations, model, x0 - margin, y0 - margin, x1 + margin,
-                               y1 + margin, coarse_cell, temperature);
+                               y1 + margin, coarse_cell, temperature, options);
   double fx0 = std::numeric_limits<double>::infinity(), fy0 = fx0, fx1 = -fx0, fy1 = -fx0;
   for (size_t k = 0; k < coarse.w.size(); ++k) {
     if (coarse.w[k] < 1e-6) continue;
@@ -217,8 +249,9 @@ TagEstimate EstimateTagPosition(std::span<const TagObservation> observations,
     fx1 = std::max(fx1, coarse.centers[k].x());
     fy1 = std::max(fy1, coarse.centers[k].y());
   }
-  const Grid g = Evaluate(observations, model, fx0 - coarse_cell, fy0 - coarse_cell,
-                          fx1 + coarse_cell, fy1 + coarse_cell, options.cell_m, temperature);
+  const Grid g =
+      Evaluate(observations, model, fx0 - coarse_cell, fy0 - coarse_cell, fx1 + coarse_cell,
+               fy1 + coarse_cell, options.cell_m, temperature, options);
   const double cell = g.cell;
   const auto& w = g.w;
   const auto& centers = g.centers;

@@ -46,6 +46,14 @@ struct TagPosteriorOptions {
   // With kMainMode: the region is the 4-connected set of cells above this share of the peak that
   // holds the most probable cell.
   double cluster_floor = 1e-3;
+  // Prior on how far a tag lies from the robots' path (the nearest pose among the tag's
+  // observations): flat up to path_prior_m, a Gaussian fall-off of path_prior_sigma_m beyond.
+  // Negative: the detection model's (DetectionModel::path_prior_m, learned from the training
+  // set); 0 = no prior (uniform over the grid). Without it a tag seen from one side only, e.g.
+  // on a wall shelf, has a posterior ridge reaching behind the shelf where no inquiry gives
+  // negative evidence (docs/tag-mapping.md).
+  double path_prior_m = -1.0;
+  double path_prior_sigma_m = 0.5;
 };
 
 struct TagEstimate {
