@@ -53,8 +53,9 @@ int RunMapTags(const MapTagsOptions& o) {
       return 1;
     }
     calib->detection_model = std::move(model).value();
-    std::fprintf(stderr, "detection model from %s: concentration %g\n", o.training.c_str(),
-                 calib->detection_model.concentration());
+    std::fprintf(stderr, "detection model from %s: concentration %g, path prior %.3f m\n",
+                 o.training.c_str(), calib->detection_model.concentration(),
+                 calib->detection_model.path_prior_m());
   }
   if (calib->detection_model.empty()) {
     std::fprintf(stderr,
