@@ -88,14 +88,26 @@ tags=$(counter "$status" tags_mapped)
 fleet_log "mapper: $tags tags mapped from $total_inquiries inquiries at graph v$version"
 [ "$tags" -gt 100 ] || fleet_fail "only $tags tags mapped"
 
-fleet_probe inv-a 30 "tags==$tags" >"$FLEET_WORK/inv-a-status.txt" &&
-  grep -q "^detail $tags tags, map version $version$" "$FLEET_WORK/inv-a-status.txt" ||
+fleet_probe inv-a 30 "tags==$tags" >"$FLEET_WORK/inv-a-status.txt" ||
   { cat "$FLEET_WORK/inv-a-status.txt"; fleet_fail "replica A does not hold the whole map"; }
+# ...and has taken the last round's entries: its update count stays put for a second.
+for _ in $(seq 1 30); do
+  updates=$(counter "$FLEET_WORK/inv-a-status.txt" tag_updates)
+  sleep 1
+  fleet_probe inv-a 5 >"$FLEET_WORK/inv-a-status.txt" || fleet_fail "no status from replica A"
+  [ "$(counter "$FLEET_WORK/inv-a-status.txt" tag_updates)" = "$updates" ] && break
+done
+# An entry carries the graph version its round used, and a round that moved no tag publishes
+# nothing: the map's version is that of the last round that changed an entry, at most the
+# mapper's.
+map_version=$(sed -n 's/^detail [0-9]* tags, map version \([0-9]*\)$/\1/p' "$FLEET_WORK/inv-a-status.txt")
+[ -n "$map_version" ] && [ "$map_version" -ge 1 ] && [ "$map_version" -le "$version" ] ||
+  fleet_fail "replica A's map version '$map_version' (mapper at v$version)"
 
 # Everything, from replica A, against the simulator's truth.
 query inv-a --json --limit 10000 box -200 -200 800 800 >"$FLEET_WORK/a-all.json" ||
   fleet_fail "replica A: box over the whole map"
-python3 - "$FLEET_WORK/a-all.json" "$ds/tags.csv" "$tags" "$version" \
+python3 - "$FLEET_WORK/a-all.json" "$ds/tags.csv" "$tags" "$map_version" \
   "$FLEET_WORK/best.txt" <<'PY' || fleet_fail "replica A's map against the truth"
 import csv, json, math, sys
 r = json.load(open(sys.argv[1]))
@@ -141,7 +153,7 @@ fleet_log "where: $inside of 10 best-read tags within their 95 % radius of the t
 # Replica B starts now, after the map is complete: it gets it from the mapper's writer.
 fleet_spawn inv-b "$FLEET_BIN/tagfleet-inventory" --domain "$FLEET_DOMAIN" --name inv-b \
   --query-partition inv-b
-fleet_wait_for_log "$FLEET_WORK/inv-b.log" "answering from $tags tags \(map version $version\)" 30 ||
+fleet_wait_for_log "$FLEET_WORK/inv-b.log" "answering from $tags tags \(map version $map_version\)" 30 ||
   fleet_fail "replica B did not receive the whole map: $(tail -n 3 "$FLEET_WORK/inv-b.log")"
 query inv-b --json --limit 10000 box -200 -200 800 800 >"$FLEET_WORK/b-all.json" ||
   fleet_fail "replica B: box over the whole map"
