@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <fstream>
 #include <map>
 #include <string>
@@ -35,8 +36,9 @@ class TagMapLoopTest : public ::testing::Test {
   }
 
   // A data dir whose calibration carries a detection model learned from the fleet itself, with
-  // the robots' start poses, so that every robot is in the (true) map frame from the start.
-  std::unique_ptr<MapperCore> OpenCore() {
+  // the start poses of the first `with_start_pose` robots (all by default), which are in the
+  // (true) map frame from the start.
+  std::unique_ptr<MapperCore> OpenCore(size_t with_start_pose = SIZE_MAX) {
     io::CalibrationSet calibration = testing::SyntheticCalibration();
     auto model = tools::TrainDetectionModel(fleet_.ToDataset());
     EXPECT_TRUE(model.ok()) << model.status().ToString();
@@ -47,8 +49,8 @@ class TagMapLoopTest : public ::testing::Test {
     MapperOptions options;
     options.data_dir = (dir_.path() / "data").string();
     options.calibration_path = cal.string();
-    for (const auto& r : fleet_.robots)
-      options.config.start_poses.push_back({r.name, r.start_pose});
+    for (size_t r = 0; r < fleet_.robots.size() && r < with_start_pose; ++r)
+      options.config.start_poses.push_back({fleet_.robots[r].name, fleet_.robots[r].start_pose});
     auto setup = PrepareDataDir(options);
     EXPECT_TRUE(setup.ok()) << setup.status().ToString();
     if (!setup.ok()) return nullptr;
@@ -122,8 +124,8 @@ TEST_F(TagMapLoopTest, PublishesEveryMappedTagThenOnlyWhatChanged) {
   for (const transport::TrajectoryMsg& t : core->Trajectories(true, false))
     trajectories[t.robot] = t.nodes;
   ASSERT_EQ(trajectories.size(), 2u);
-  auto batch = tools::MapTags(fleet_.ToDataset(), trajectories,
-                              core->setup().calibration.detection_model);
+  auto batch =
+      tools::MapTags(fleet_.ToDataset(), trajectories, core->setup().calibration.detection_model);
   ASSERT_TRUE(batch.ok()) << batch.status().ToString();
   ASSERT_EQ(batch->size(), all.size());
   std::vector<double> errors;
@@ -163,21 +165,8 @@ TEST_F(TagMapLoopTest, PublishesEveryMappedTagThenOnlyWhatChanged) {
 
 TEST_F(TagMapLoopTest, ARobotOutsideTheMapFrameIsLeftOutUntilItJoins) {
   // Only r1 has a start pose: r2's frame is its own until a cross-robot closure joins it.
-  io::CalibrationSet calibration = testing::SyntheticCalibration();
-  auto model = tools::TrainDetectionModel(fleet_.ToDataset());
-  ASSERT_TRUE(model.ok());
-  calibration.detection_model = *model;
-  const std::filesystem::path cal = dir_.path() / "with-model.tfcal";
-  ASSERT_TRUE(io::WriteCalibrationFile(calibration, cal).ok());
-  MapperOptions options;
-  options.data_dir = (dir_.path() / "data-one").string();
-  options.calibration_path = cal.string();
-  options.config.start_poses.push_back({"r1", fleet_.robots[0].start_pose});
-  auto setup = PrepareDataDir(options);
-  ASSERT_TRUE(setup.ok()) << setup.status().ToString();
-  auto opened = MapperCore::Open(*setup, CoreOptions{});
-  ASSERT_TRUE(opened.ok());
-  std::unique_ptr<MapperCore> core = std::move(opened).value();
+  std::unique_ptr<MapperCore> core = OpenCore(1);
+  ASSERT_NE(core, nullptr);
   // r2's messages only: r2 never meets r1, so nothing is in the map frame.
   for (const auto& m : fleet_.robots[1].messages) {
     ASSERT_EQ(core->Offer(m), OfferOutcome::kReady);
