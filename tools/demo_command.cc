@@ -188,8 +188,10 @@ int Fail(const std::string& message) {
 int AskInventory(const DemoOptions& o, const io::Dataset& dataset, const fs::path& tags_csv,
                  const slam::Pose2& truth_to_map) {
   fmt::print("\n== inventory ==\n");
-  StatusOr<std::vector<transport::TagMapEntryMsg>> picked = PickDemoTags(tags_csv, 3, 2);
-  if (!picked.ok()) return Fail("inventory: " + picked.status().message());
+  StatusOr<std::vector<transport::TagMapEntryMsg>> tag_map = ReadTagMap(tags_csv);
+  if (!tag_map.ok()) return Fail("inventory: " + tag_map.status().message());
+  if (tag_map->empty()) return Fail("inventory: " + tags_csv.string() + ": no tags");
+  const std::vector<transport::TagMapEntryMsg> picked = PickDemoTags(*tag_map, 3, 2);
   auto participant = transport::Participant::Create(
       o.domain >= 0 ? static_cast<dds_domainid_t>(o.domain) : DDS_DOMAIN_DEFAULT);
   if (!participant.ok()) return Fail("inventory: " + participant.status().ToString());
@@ -215,7 +217,7 @@ int AskInventory(const DemoOptions& o, const io::Dataset& dataset, const fs::pat
                c.answer.n_reads, c.answer.last_seen_s, c.answer.last_robot,
                c.inside() ? "" : "  (outside its 95 % radius)");
   };
-  for (const transport::TagMapEntryMsg& tag : *picked) {
+  for (const transport::TagMapEntryMsg& tag : picked) {
     transport::InventoryRequestMsg q;
     q.kind = transport::QueryKind::kWhere;
     q.epc = tag.epc;
@@ -228,7 +230,7 @@ int AskInventory(const DemoOptions& o, const io::Dataset& dataset, const fs::pat
     show(*c);
   }
   // What is near the best-read tag: the nearest few, each against its truth.
-  const transport::TagMapEntryMsg& first = picked->front();
+  const transport::TagMapEntryMsg& first = picked.front();
   transport::InventoryRequestMsg near;
   near.kind = transport::QueryKind::kNear;
   near.x_m = first.x_m;
@@ -256,13 +258,12 @@ int AskInventory(const DemoOptions& o, const io::Dataset& dataset, const fs::pat
       "{} of {} answers within their 95 % radius of the truth (truth moved into the map frame by "
       "the trajectory's joint alignment)\n",
       inside, asked);
-  StatusOr<DemoTagMapStats> whole = CompareTagMap(tags_csv, dataset, truth_to_map);
-  if (!whole.ok()) return Fail("inventory: " + whole.status().message());
+  const TagErrorMetrics whole = CompareTagMap(*tag_map, dataset, truth_to_map.Inverse());
   fmt::print(
-      "the whole tag map ({}): {} tags, error mean {:.2f} m, median {:.2f} m; truth within the 95 "
-      "% radius for {:.1f} %\n",
-      tags_csv.string(), whole->tags, whole->mean_m, whole->median_m,
-      100.0 * whole->inside_radius95);
+      "the whole tag map ({}): {} tags, error mean {:.2f} m, median {:.2f} m, p90 {:.2f} m; "
+      "inside the 95 % ellipse {:.1f} %\n",
+      tags_csv.string(), whole.num_compared, whole.mean_m, whole.median_m, whole.p90_m,
+      100.0 * whole.inside_95);
   return 0;
 }
 #endif

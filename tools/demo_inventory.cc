@@ -6,24 +6,19 @@
 #include <cmath>
 
 #include "io/text_file.h"
+#include "services/inventory/query_engine.h"
 #include "services/inventory/tag_map_csv.h"
 
 namespace tagfleet::tools {
 
-double Radius95(const transport::TagMapEntryMsg& e) {
-  const double a = e.cov_xx_m2, b = e.cov_xy_m2, c = e.cov_yy_m2;
-  const double lambda_max = 0.5 * (a + c) + std::hypot(0.5 * (a - c), b);
-  return std::sqrt(5.991464547107979 * std::max(0.0, lambda_max));
-}
-
-StatusOr<std::vector<transport::TagMapEntryMsg>> PickDemoTags(const std::filesystem::path& tags_csv,
-                                                              size_t best, size_t median) {
+StatusOr<std::vector<transport::TagMapEntryMsg>> ReadTagMap(const std::filesystem::path& tags_csv) {
   StatusOr<std::string> text = io::ReadTextFile(tags_csv);
   if (!text.ok()) return text.status();
-  auto entries = inventory::ParseTagMapCsv(*text, tags_csv.string(), {});
-  if (!entries.ok()) return entries.status();
-  std::vector<transport::TagMapEntryMsg> all = std::move(entries).value();
-  if (all.empty()) return NotFoundError(tags_csv.string() + ": no tags");
+  return inventory::ParseTagMapCsv(*text, tags_csv.string(), {});
+}
+
+std::vector<transport::TagMapEntryMsg> PickDemoTags(std::vector<transport::TagMapEntryMsg> all,
+                                                    size_t best, size_t median) {
   std::sort(all.begin(), all.end(), [](const auto& a, const auto& b) {
     return a.n_reads != b.n_reads ? a.n_reads > b.n_reads : a.epc < b.epc;
   });
@@ -50,35 +45,26 @@ StatusOr<DemoQueryCheck> CheckAgainstTruth(const std::string& query,
   c.truth_x_m = truth.x_m;
   c.truth_y_m = truth.y_m;
   c.error_m = std::hypot(answer.x_m - truth.x_m, answer.y_m - truth.y_m);
-  c.radius95_m = Radius95(answer);
+  c.radius95_m = inventory::Radius95M(answer);
   return c;
 }
 
-StatusOr<DemoTagMapStats> CompareTagMap(const std::filesystem::path& tags_csv,
-                                        const io::Dataset& dataset,
-                                        const slam::Pose2& truth_to_map) {
-  StatusOr<std::string> text = io::ReadTextFile(tags_csv);
-  if (!text.ok()) return text.status();
-  auto entries = inventory::ParseTagMapCsv(*text, tags_csv.string(), {});
-  if (!entries.ok()) return entries.status();
-  std::vector<double> errors;
-  size_t inside = 0;
-  for (const transport::TagMapEntryMsg& e : *entries) {
-    StatusOr<DemoQueryCheck> c = CheckAgainstTruth("", e, dataset, truth_to_map);
-    if (!c.ok()) continue;
-    errors.push_back(c->error_m);
-    inside += c->inside();
+TagErrorMetrics CompareTagMap(const std::vector<transport::TagMapEntryMsg>& entries,
+                              const io::Dataset& dataset, const slam::Pose2& map_to_truth) {
+  std::vector<TagRow> rows;
+  rows.reserve(entries.size());
+  for (const transport::TagMapEntryMsg& e : entries) {
+    TagRow r;
+    r.epc = e.epc;
+    r.x_m = e.x_m;
+    r.y_m = e.y_m;
+    r.cov_xx = e.cov_xx_m2;
+    r.cov_xy = e.cov_xy_m2;
+    r.cov_yy = e.cov_yy_m2;
+    r.n_reads = e.n_reads;
+    rows.push_back(r);
   }
-  DemoTagMapStats stats;
-  stats.tags = errors.size();
-  if (errors.empty()) return stats;
-  std::sort(errors.begin(), errors.end());
-  double sum = 0.0;
-  for (double e : errors) sum += e;
-  stats.mean_m = sum / errors.size();
-  stats.median_m = errors[errors.size() / 2];
-  stats.inside_radius95 = static_cast<double>(inside) / errors.size();
-  return stats;
+  return EvaluateTags(rows, dataset, map_to_truth);
 }
 
 }  // namespace tagfleet::tools

@@ -8,6 +8,7 @@
 #include "common/status.h"
 #include "io/dataset.h"
 #include "slam/core/pose2.h"
+#include "tools/tagmap/tag_mapping_run.h"
 #include "transport/messages.h"
 
 namespace tagfleet::tools {
@@ -22,13 +23,14 @@ struct DemoQueryCheck {
   bool inside() const { return error_m <= radius95_m; }
 };
 
-// The 95 % radius of an entry's position covariance: sqrt(5.991 λmax).
-double Radius95(const transport::TagMapEntryMsg& e);
+// The mapper's tags_estimated.csv.
+[[nodiscard]] StatusOr<std::vector<transport::TagMapEntryMsg>> ReadTagMap(
+    const std::filesystem::path& tags_csv);
 
-// The tags the demo asks for, from the mapper's tags_estimated.csv: the `best` most-read tags
-// and `median` tags of median reads, in that order.
-[[nodiscard]] StatusOr<std::vector<transport::TagMapEntryMsg>> PickDemoTags(
-    const std::filesystem::path& tags_csv, size_t best, size_t median);
+// The tags the demo asks for: the `best` most-read tags and `median` tags of median reads, in
+// that order.
+std::vector<transport::TagMapEntryMsg> PickDemoTags(std::vector<transport::TagMapEntryMsg> all,
+                                                    size_t best, size_t median);
 
 // Compares an answer with the dataset's tags.csv; `truth_to_map` brings the truth into the map
 // frame (the inverse of the estimate's joint alignment). NotFound if the EPC is not in tags.csv.
@@ -37,15 +39,10 @@ double Radius95(const transport::TagMapEntryMsg& e);
                                                          const io::Dataset& dataset,
                                                          const slam::Pose2& truth_to_map);
 
-// The whole tag map (tags_estimated.csv) against tags.csv, truth moved into the map frame.
-struct DemoTagMapStats {
-  size_t tags = 0;
-  double mean_m = 0.0, median_m = 0.0;
-  double inside_radius95 = 0.0;  // Share of tags whose truth lies within their 95 % radius.
-};
-[[nodiscard]] StatusOr<DemoTagMapStats> CompareTagMap(const std::filesystem::path& tags_csv,
-                                                      const io::Dataset& dataset,
-                                                      const slam::Pose2& truth_to_map);
+// The whole tag map against tags.csv (tools::EvaluateTags: error statistics and the share inside
+// the 95 % ellipse), the map moved by `map_to_truth`.
+TagErrorMetrics CompareTagMap(const std::vector<transport::TagMapEntryMsg>& entries,
+                              const io::Dataset& dataset, const slam::Pose2& map_to_truth);
 
 }  // namespace tagfleet::tools
 

@@ -19,15 +19,6 @@ transport::TagMapEntryMsg Entry(const char* epc, double x, double y, double var,
   return e;
 }
 
-TEST(DemoInventoryTest, Radius95IsTheChiSquareQuantileOfTheLargerAxis) {
-  transport::TagMapEntryMsg e = Entry("300000000000000000000001", 0, 0, 0.0, 1);
-  e.cov_xx_m2 = 0.04;
-  e.cov_yy_m2 = 0.01;
-  EXPECT_NEAR(Radius95(e), std::sqrt(5.991464547107979 * 0.04), 1e-12);
-  e.cov_xy_m2 = 0.01;  // λmax = 0.025 + hypot(0.015, 0.01)
-  EXPECT_NEAR(Radius95(e), std::sqrt(5.991464547107979 * (0.025 + std::hypot(0.015, 0.01))), 1e-12);
-}
-
 TEST(DemoInventoryTest, TruthIsMovedIntoTheMapFrameBeforeComparing) {
   io::Dataset d;
   d.tag_truth.push_back({*slam::Epc::Parse("300000000000000000000001"), 1.0, 0.0});
@@ -60,23 +51,25 @@ TEST(DemoInventoryTest, PicksTheMostReadTagsThenTheMedianAndComparesTheWholeMap)
       f << "30000000000000000000000" << i << ',' << i << ",0,0.01,0,0.01," << (i + 1) * 10
         << ",100,r1,1\n";
   }
-  auto picked = PickDemoTags(csv, 2, 1);
-  ASSERT_TRUE(picked.ok()) << picked.status().ToString();
-  ASSERT_EQ(picked->size(), 3u);
-  EXPECT_EQ((*picked)[0].n_reads, 90u);
-  EXPECT_EQ((*picked)[1].n_reads, 80u);
-  EXPECT_EQ((*picked)[2].n_reads, 50u);  // The median of nine, by reads.
+  auto entries = ReadTagMap(csv);
+  ASSERT_TRUE(entries.ok()) << entries.status().ToString();
+  ASSERT_EQ(entries->size(), 9u);
+  const auto picked = PickDemoTags(*entries, 2, 1);
+  ASSERT_EQ(picked.size(), 3u);
+  EXPECT_EQ(picked[0].n_reads, 90u);
+  EXPECT_EQ(picked[1].n_reads, 80u);
+  EXPECT_EQ(picked[2].n_reads, 50u);  // The median of nine, by reads.
 
   io::Dataset d;
   for (int i = 0; i < 9; ++i)  // Truth 0.1 m off for all but the last two, 1 m off for those.
     d.tag_truth.push_back({*slam::Epc::Parse("30000000000000000000000" + std::to_string(i)),
                            static_cast<double>(i), i < 7 ? 0.1 : 1.0});
-  auto stats = CompareTagMap(csv, d, slam::Pose2());
-  ASSERT_TRUE(stats.ok()) << stats.status().ToString();
-  EXPECT_EQ(stats->tags, 9u);
-  EXPECT_NEAR(stats->mean_m, (7 * 0.1 + 2 * 1.0) / 9, 1e-9);
-  EXPECT_NEAR(stats->median_m, 0.1, 1e-9);
-  EXPECT_NEAR(stats->inside_radius95, 7.0 / 9.0, 1e-12);
+  // Inside the 95 % ellipse (radius sqrt(5.991 * 0.01) = 0.245 m here): the seven 0.1 m off.
+  const TagErrorMetrics stats = CompareTagMap(*entries, d, slam::Pose2());
+  EXPECT_EQ(stats.num_compared, 9u);
+  EXPECT_NEAR(stats.mean_m, (7 * 0.1 + 2 * 1.0) / 9, 1e-9);
+  EXPECT_NEAR(stats.median_m, 0.1, 1e-9);
+  EXPECT_NEAR(stats.inside_95, 7.0 / 9.0, 1e-12);
   std::filesystem::remove(csv);
 }
 
