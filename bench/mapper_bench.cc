@@ -23,6 +23,7 @@
 #include "services/mapper/mapper_core.h"
 #include "services/mapper/mapper_service.h"
 #include "services/mapper/optimizer_loop.h"
+#include "services/mapper/testing/feed.h"
 #include "services/mapper/testing/fleet_client.h"
 #include "services/mapper/testing/synthetic_fleet.h"
 #include "services/mapper/testing/test_dirs.h"
@@ -77,12 +78,7 @@ IngestResult RunIngest(const testing::SyntheticFleet& fleet, bool optimize) {
   const auto order = fleet.GlobalOrder();
   const double cpu0 = CpuSeconds();
   const auto t0 = Clock::now();
-  for (const RobotMessage* m : order) {
-    if ((*core)->Offer(*m) == OfferOutcome::kReady) {
-      const std::string robot = m->robot();
-      (void)(*core)->ApplyReady(std::span<const std::string>(&robot, 1), fleet.tags);
-    }
-  }
+  for (const RobotMessage* m : order) testing::OfferAndApply(**core, *m, fleet.tags);
   IngestResult r;
   r.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
   r.cpu_s = CpuSeconds() - cpu0;

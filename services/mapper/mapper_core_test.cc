@@ -10,6 +10,7 @@
 #include "io/pose_csv.h"
 #include "services/mapper/data_dir.h"
 #include "services/mapper/optimizer_loop.h"
+#include "services/mapper/testing/feed.h"
 #include "services/mapper/testing/synthetic_fleet.h"
 #include "services/mapper/testing/test_dirs.h"
 #include "slam/eval/trajectory_evaluation.h"
@@ -43,25 +44,15 @@ std::unique_ptr<MapperCore> Open(const DataDirSetup& setup) {
 // Offers messages [begin, end) of `order` and applies what is ready.
 void Feed(MapperCore& core, const SyntheticFleet& fleet,
           const std::vector<const RobotMessage*>& order, size_t begin, size_t end) {
-  for (size_t i = begin; i < end; ++i) {
-    const RobotMessage& m = *order[i];
-    const OfferOutcome outcome = core.Offer(m);
-    if (outcome == OfferOutcome::kReady) {
-      const std::string robot = m.robot();
-      (void)core.ApplyReady(std::span<const std::string>(&robot, 1), fleet.tags);
-    }
-  }
+  testing::FeedRange(core, order, begin, end, fleet.tags);
 }
 
 // Robot by robot, each in seq order: every message is ready at once, but the graph is built in
 // an order that differs from the stamp order evaluate uses.
 void FeedRobotByRobot(MapperCore& core, const SyntheticFleet& fleet) {
   for (const auto& r : fleet.robots) {
-    for (const auto& m : r.messages) {
-      ASSERT_EQ(core.Offer(m), OfferOutcome::kReady);
-      const std::string robot = m.robot();
-      (void)core.ApplyReady(std::span<const std::string>(&robot, 1), fleet.tags);
-    }
+    for (const auto& m : r.messages)
+      ASSERT_EQ(testing::OfferAndApply(core, m, fleet.tags), OfferOutcome::kReady);
   }
 }
 
@@ -228,13 +219,8 @@ TEST_F(MapperCoreTest, RestartContinuesAfterTheWatermark) {
   // The agents resend from their watermark; a few older ones too.
   size_t duplicates = 0;
   for (size_t i = 0; i < order_.size(); ++i) {
-    const RobotMessage& m = *order_[i];
-    const OfferOutcome o = core->Offer(m);
-    if (o == OfferOutcome::kDuplicate) ++duplicates;
-    if (o == OfferOutcome::kReady) {
-      const std::string robot = m.robot();
-      (void)core->ApplyReady(std::span<const std::string>(&robot, 1), fleet_.tags);
-    }
+    if (testing::OfferAndApply(*core, *order_[i], fleet_.tags) == OfferOutcome::kDuplicate)
+      ++duplicates;
   }
   EXPECT_EQ(duplicates, half);
   const CoreStats s = core->Stats();

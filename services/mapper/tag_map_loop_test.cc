@@ -12,6 +12,7 @@
 #include "io/calibration_file.h"
 #include "services/mapper/data_dir.h"
 #include "services/mapper/optimizer_loop.h"
+#include "services/mapper/testing/feed.h"
 #include "services/mapper/testing/synthetic_fleet.h"
 #include "services/mapper/testing/test_dirs.h"
 #include "tools/tagmap/tag_mapping_run.h"
@@ -62,13 +63,7 @@ class TagMapLoopTest : public ::testing::Test {
   }
 
   void Feed(MapperCore& core, size_t begin, size_t end) {
-    for (size_t i = begin; i < end && i < order_.size(); ++i) {
-      const RobotMessage& m = *order_[i];
-      if (core.Offer(m) == OfferOutcome::kReady) {
-        const std::string robot = m.robot();
-        (void)core.ApplyReady(std::span<const std::string>(&robot, 1), fleet_.tags);
-      }
-    }
+    testing::FeedRange(core, order_, begin, end, fleet_.tags);
   }
 
   TempDir dir_;
@@ -168,11 +163,8 @@ TEST_F(TagMapLoopTest, ARobotOutsideTheMapFrameIsLeftOutUntilItJoins) {
   std::unique_ptr<MapperCore> core = OpenCore(1);
   ASSERT_NE(core, nullptr);
   // r2's messages only: r2 never meets r1, so nothing is in the map frame.
-  for (const auto& m : fleet_.robots[1].messages) {
-    ASSERT_EQ(core->Offer(m), OfferOutcome::kReady);
-    const std::string robot = m.robot();
-    (void)core->ApplyReady(std::span<const std::string>(&robot, 1), fleet_.tags);
-  }
+  for (const auto& m : fleet_.robots[1].messages)
+    ASSERT_EQ(testing::OfferAndApply(*core, m, fleet_.tags), OfferOutcome::kReady);
   size_t sent = 0;
   TagMapLoop loop(*core, core->setup().calibration.detection_model, {},
                   [&](const std::vector<transport::TagMapEntryMsg>& e) { sent += e.size(); });
