@@ -68,6 +68,39 @@ DetectionModel TrainModel() {
   return trainer.Fit();
 }
 
+// A one-antenna model on the 0.25 m, ±8 m grid with rate(x, y) in the robot frame.
+template <typename Rate>
+DetectionModel OneAntennaModel(Rate rate_at) {
+  const double cell = 0.25, half = 8.0;
+  const int side = static_cast<int>(2 * half / cell);
+  std::vector<std::vector<float>> rate(1, std::vector<float>(side * side));
+  for (int r = 0; r < side; ++r)
+    for (int c = 0; c < side; ++c)
+      rate[0][r * side + c] =
+          static_cast<float>(rate_at((c + 0.5) * cell - half, (r + 0.5) * cell - half));
+  return DetectionModel(1, cell, half, 8, rate, 1e-4);
+}
+
+// One straight pass along the x axis from 0 to 10 m, an inquiry every 0.25 m, each with the
+// count the model expects for `tag`.
+std::vector<TagObservation> StraightPass(const DetectionModel& model, const Eigen::Vector2d& tag) {
+  std::vector<TagObservation> obs;
+  for (double s = 0.0; s <= 10.0; s += 0.25) {
+    TagObservation o;
+    o.pose = Pose2(s, 0.0, 0.0);
+    o.counts = {static_cast<uint32_t>(
+        std::lround(8 * model.Rate(0, o.pose.Inverse().TransformPoint(tag))))};
+    obs.push_back(o);
+  }
+  return obs;
+}
+
+// Sees both sides alike, 1.5 m from the path.
+double BothSidesRate(double x, double y) {
+  const double d = std::hypot(x, std::abs(y) - 1.5);
+  return 0.9 * std::exp(-d * d / 0.5) + 1e-3;
+}
+
 TEST(DetectionModelTest, LearnsTheSideAndTheFalloff) {
   const DetectionModel model = TrainModel();
   EXPECT_EQ(model.max_count(), 8);
@@ -172,25 +205,10 @@ TEST(TagPosteriorTest, PathPriorCutsTheRangeRidgeOfAOneSidedTag) {
   // An antenna that tells the side and the bearing but not the range (the same rate from 0.5 to
   // 6 m to the left): a tag seen from one straight pass lies anywhere on a ridge away from the
   // path, unless the prior says tags are near the path.
-  const double cell = 0.25, half = 8.0;
-  const int side = static_cast<int>(2 * half / cell);
-  std::vector<std::vector<float>> rate(1, std::vector<float>(side * side, 1e-3f));
-  for (int r = 0; r < side; ++r) {
-    for (int c = 0; c < side; ++c) {
-      const double x = (c + 0.5) * cell - half, y = (r + 0.5) * cell - half;
-      if (std::abs(x) < 0.5 && y > 0.5 && y < 6.0) rate[0][r * side + c] = 0.6f;
-    }
-  }
-  const DetectionModel model(1, cell, half, 8, rate, 1e-4);
+  const DetectionModel model = OneAntennaModel(
+      [](double x, double y) { return std::abs(x) < 0.5 && y > 0.5 && y < 6.0 ? 0.6 : 1e-3; });
   const Eigen::Vector2d tag(5.0, 1.2);
-  std::vector<TagObservation> obs;
-  for (double s = 0.0; s <= 10.0; s += 0.25) {
-    TagObservation o;
-    o.pose = Pose2(s, 0.0, 0.0);
-    o.counts = {static_cast<uint32_t>(
-        std::lround(8 * model.Rate(0, o.pose.Inverse().TransformPoint(tag))))};
-    obs.push_back(o);
-  }
+  const std::vector<TagObservation> obs = StraightPass(model, tag);
   TagPosteriorOptions none;
   none.path_prior_m = 0.0;
   TagPosteriorOptions prior;
@@ -210,27 +228,8 @@ TEST(TagPosteriorTest, PathPriorCutsTheRangeRidgeOfAOneSidedTag) {
 TEST(TagPosteriorTest, AmbiguousSideGivesTwoModes) {
   // One antenna that sees both sides alike, one straight pass: left and right of the path explain
   // the reads equally well, and the estimate must say so.
-  std::vector<std::vector<float>> rate(1);
-  const double cell = 0.25, half = 8.0;
-  const int side = static_cast<int>(2 * half / cell);
-  rate[0].resize(side * side);
-  for (int r = 0; r < side; ++r) {
-    for (int c = 0; c < side; ++c) {
-      const double x = (c + 0.5) * cell - half, y = (r + 0.5) * cell - half;
-      const double d = std::hypot(x, std::abs(y) - 1.5);
-      rate[0][r * side + c] = static_cast<float>(0.9 * std::exp(-d * d / 0.5) + 1e-3);
-    }
-  }
-  const DetectionModel model(1, cell, half, 8, rate, 1e-4);
-  std::vector<TagObservation> obs;
-  const Eigen::Vector2d tag(5.0, 1.5);
-  for (double s = 0.0; s <= 10.0; s += 0.25) {
-    TagObservation o;
-    o.pose = Pose2(s, 0.0, 0.0);
-    const double q = model.Rate(0, o.pose.Inverse().TransformPoint(tag));
-    o.counts = {static_cast<uint32_t>(std::lround(8 * q))};
-    obs.push_back(o);
-  }
+  const DetectionModel model = OneAntennaModel(BothSidesRate);
+  const std::vector<TagObservation> obs = StraightPass(model, {5.0, 1.5});
   const TagEstimate e = EstimateTagPosition(obs, model, TagPosteriorOptions{});
   ASSERT_TRUE(e.valid);
   EXPECT_EQ(e.num_modes, 2);
@@ -242,26 +241,8 @@ TEST(TagPosteriorTest, AmbiguousSideGivesTwoModes) {
 
 TEST(TagPosteriorTest, MainModeSummaryKeepsToOneSide) {
   // The ambiguous case again: summarised over the main mode, the estimate sits on one side.
-  std::vector<std::vector<float>> rate(1);
-  const double cell = 0.25, half = 8.0;
-  const int side = static_cast<int>(2 * half / cell);
-  rate[0].resize(side * side);
-  for (int r = 0; r < side; ++r) {
-    for (int c = 0; c < side; ++c) {
-      const double x = (c + 0.5) * cell - half, y = (r + 0.5) * cell - half;
-      const double d = std::hypot(x, std::abs(y) - 1.5);
-      rate[0][r * side + c] = static_cast<float>(0.9 * std::exp(-d * d / 0.5) + 1e-3);
-    }
-  }
-  const DetectionModel model(1, cell, half, 8, rate, 1e-4);
-  std::vector<TagObservation> obs;
-  for (double s = 0.0; s <= 10.0; s += 0.25) {
-    TagObservation o;
-    o.pose = Pose2(s, 0.0, 0.0);
-    o.counts = {static_cast<uint32_t>(
-        std::lround(8 * model.Rate(0, o.pose.Inverse().TransformPoint({5.0, 1.5}))))};
-    obs.push_back(o);
-  }
+  const DetectionModel model = OneAntennaModel(BothSidesRate);
+  const std::vector<TagObservation> obs = StraightPass(model, {5.0, 1.5});
   TagPosteriorOptions options;
   options.summary = TagSummary::kMainMode;
   const TagEstimate e = EstimateTagPosition(obs, model, options);
