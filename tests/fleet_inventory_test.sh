@@ -39,9 +39,6 @@ query() {  # query REPLICA ARGS...
   shift
   "$FLEET_BIN/tagfleet" query --domain "$FLEET_DOMAIN" --partition "$replica" --timeout-s 20 "$@"
 }
-counter() {  # counter FILE NAME: a counter of a status-probe output
-  awk -v n="$2" '$1 == n { print $2 }' "$1"
-}
 
 fleet_spawn inv-a "$FLEET_BIN/tagfleet-inventory" --domain "$FLEET_DOMAIN" --name inv-a \
   --query-partition inv-a --status-period-s 0.5
@@ -70,13 +67,13 @@ fleet_probe mapper 120 "inquiries_applied==$total_inquiries" "tag_map_inquiries=
 stable=0
 for _ in $(seq 1 120); do
   fleet_probe mapper 5 >"$status" || fleet_fail "no mapper status"
-  version=$(counter "$status" graph_version)
-  if [ "$(counter "$status" tag_map_version)" = "$version" ]; then
-    published=$(counter "$status" tag_entries_published)
+  version=$(fleet_counter "$status" graph_version)
+  if [ "$(fleet_counter "$status" tag_map_version)" = "$version" ]; then
+    published=$(fleet_counter "$status" tag_entries_published)
     sleep 3  # three rounds' periods
     fleet_probe mapper 5 >"$status" || fleet_fail "no mapper status"
-    if [ "$(counter "$status" graph_version)" = "$version" ] &&
-      [ "$(counter "$status" tag_entries_published)" = "$published" ]; then
+    if [ "$(fleet_counter "$status" graph_version)" = "$version" ] &&
+      [ "$(fleet_counter "$status" tag_entries_published)" = "$published" ]; then
       stable=1
       break
     fi
@@ -84,7 +81,7 @@ for _ in $(seq 1 120); do
   sleep 1
 done
 [ $stable -eq 1 ] || fleet_fail "the tag map did not settle: $(grep -E '^(graph_version|tag_map)' "$status" | tr '\n' ' ')"
-tags=$(counter "$status" tags_mapped)
+tags=$(fleet_counter "$status" tags_mapped)
 fleet_log "mapper: $tags tags mapped from $total_inquiries inquiries at graph v$version"
 [ "$tags" -gt 100 ] || fleet_fail "only $tags tags mapped"
 
@@ -92,10 +89,10 @@ fleet_probe inv-a 30 "tags==$tags" >"$FLEET_WORK/inv-a-status.txt" ||
   { cat "$FLEET_WORK/inv-a-status.txt"; fleet_fail "replica A does not hold the whole map"; }
 # ...and has taken the last round's entries: its update count stays put for a second.
 for _ in $(seq 1 30); do
-  updates=$(counter "$FLEET_WORK/inv-a-status.txt" tag_updates)
+  updates=$(fleet_counter "$FLEET_WORK/inv-a-status.txt" tag_updates)
   sleep 1
   fleet_probe inv-a 5 >"$FLEET_WORK/inv-a-status.txt" || fleet_fail "no status from replica A"
-  [ "$(counter "$FLEET_WORK/inv-a-status.txt" tag_updates)" = "$updates" ] && break
+  [ "$(fleet_counter "$FLEET_WORK/inv-a-status.txt" tag_updates)" = "$updates" ] && break
 done
 # An entry carries the graph version its round used, and a round that moved no tag publishes
 # nothing: the map's version is that of the last round that changed an entry, at most the

@@ -164,6 +164,11 @@ fleet_stop_mapper() {
   [ $rc -eq 0 ] || fleet_fail "mapper exited with $rc after SIGTERM (124: did not stop in $2 s)"
 }
 
+# fleet_counter FILE NAME : one counter of a saved fleet_probe output.
+fleet_counter() {
+  awk -v n="$2" '$1 == n { print $2 }' "$1"
+}
+
 # fleet_probe NODE TIMEOUT_S CONDITIONS... : the node's heartbeat counters (status-probe).
 fleet_probe() {
   local node=$1 timeout=$2

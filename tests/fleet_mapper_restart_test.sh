@@ -38,7 +38,7 @@ acked_before=0
 for r in r1 r2 r3; do
   fleet_probe "agent-$r" 10 'acked_seq>=1' >"$FLEET_WORK/before-kill-$r.txt" ||
     fleet_fail "no heartbeat from agent $r"
-  w=$(awk '$1 == "acked_seq" {print $2}' "$FLEET_WORK/before-kill-$r.txt")
+  w=$(fleet_counter "$FLEET_WORK/before-kill-$r.txt" acked_seq)
   acked_before=$((acked_before + w))
 done
 kill -KILL "$mapper"
