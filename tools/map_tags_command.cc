@@ -24,7 +24,7 @@ struct MapTagsOptions {
   bool binomial = false;
   int gain_classes = slam::DetectionModelOptions{}.gain_classes;
   slam::TagMapOptions map;
-  std::string summary = "grid";
+  std::string summary = "median";
 };
 
 int RunMapTags(const MapTagsOptions& o) {
@@ -85,9 +85,10 @@ int RunMapTags(const MapTagsOptions& o) {
   std::fprintf(stderr, "mapping %zu tags along %zu robot trajectories...\n", dataset->tags.size(),
                trajectories.size());
   slam::TagMapOptions map = o.map;
-  map.posterior.summary = o.summary == "grid"   ? slam::TagSummary::kWholeGrid
-                          : o.summary == "peak" ? slam::TagSummary::kPeak
-                                                : slam::TagSummary::kMainMode;
+  map.posterior.summary = o.summary == "grid"     ? slam::TagSummary::kWholeGrid
+                          : o.summary == "peak"   ? slam::TagSummary::kPeak
+                          : o.summary == "median" ? slam::TagSummary::kMedian
+                                                  : slam::TagSummary::kMainMode;
   auto rows = MapTags(*dataset, trajectories, calib->detection_model, map);
   if (!rows.ok()) {
     std::fprintf(stderr, "map-tags: %s\n", rows.status().message().c_str());
@@ -155,8 +156,16 @@ const CommandRegistration kRegistration("map-tags", [](CLI::App& app) {
   app.add_option("--path-prior-sigma", o->map.posterior.path_prior_sigma_m,
                  "fall-off of the path prior beyond --path-prior, m")
       ->capture_default_str();
-  app.add_option("--summary", o->summary, "mean and covariance over the main mode or the grid")
-      ->check(CLI::IsMember({"mode", "grid", "peak"}))
+  app.add_option("--path-prior-floor", o->map.posterior.path_prior_floor,
+                 "the path prior's lowest value, as a share of its flat part (0 = Gaussian "
+                 "fall-off only)")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  app.add_option("--summary", o->summary,
+                 "the position: the posterior's spatial median (the least expected distance to "
+                 "the tag), its mean over the grid or over the main mode, or its peak; the "
+                 "covariance is the second moment about it")
+      ->check(CLI::IsMember({"mode", "grid", "peak", "median"}))
       ->capture_default_str();
   return [o]() -> int {
     if (o->estimated.empty() && !o->ground_truth) {

@@ -213,6 +213,7 @@ TEST(TagPosteriorTest, PathPriorCutsTheRangeRidgeOfAOneSidedTag) {
   none.path_prior_m = 0.0;
   TagPosteriorOptions prior;
   prior.path_prior_m = 1.5;
+  prior.path_prior_floor = 0.0;
   const TagEstimate a = EstimateTagPosition(obs, model, none);
   const TagEstimate b = EstimateTagPosition(obs, model, prior);
   ASSERT_TRUE(a.valid && b.valid);
@@ -220,9 +221,34 @@ TEST(TagPosteriorTest, PathPriorCutsTheRangeRidgeOfAOneSidedTag) {
   EXPECT_LT(std::abs(b.mean.y() - tag.y()), 0.6);
   EXPECT_LT(b.covariance(1, 1), 0.5 * a.covariance(1, 1));
   EXPECT_NEAR(b.mean.x(), tag.x(), 0.3);
+  // With a floor the far part of the ridge keeps some prior: the estimate lies between, and the
+  // covariance still reaches out there.
+  TagPosteriorOptions floored = prior;
+  floored.path_prior_floor = 0.2;
+  const TagEstimate f = EstimateTagPosition(obs, model, floored);
+  EXPECT_GT(f.mean.y(), b.mean.y() + 0.1);
+  EXPECT_LT(f.mean.y(), a.mean.y() - 0.1);
+  EXPECT_GT(f.covariance(1, 1), 1.5 * b.covariance(1, 1));
   // A model without a learned distance adds no prior by default.
   const TagEstimate c = EstimateTagPosition(obs, model, TagPosteriorOptions{});
   EXPECT_EQ(c.mean, a.mean);
+}
+
+TEST(TagPosteriorTest, PathPriorFloorIsExactWhereTheFallOffMeetsIt) {
+  // The fall-off is capped where it meets the floor (cells beyond are not visited): a floor just
+  // above e^-8 (the cap at 4 sigma without a floor) must give the no-floor posterior.
+  const DetectionModel model = OneAntennaModel(
+      [](double x, double y) { return std::abs(x) < 0.5 && y > 0.5 && y < 6.0 ? 0.6 : 1e-3; });
+  const std::vector<TagObservation> obs = StraightPass(model, {5.0, 1.2});
+  TagPosteriorOptions a;
+  a.path_prior_m = 1.5;
+  a.path_prior_floor = 0.0;
+  TagPosteriorOptions b = a;
+  b.path_prior_floor = 1.001 * std::exp(-8.0);
+  const TagEstimate ea = EstimateTagPosition(obs, model, a);
+  const TagEstimate eb = EstimateTagPosition(obs, model, b);
+  EXPECT_NEAR((ea.mean - eb.mean).norm(), 0.0, 1e-4);
+  EXPECT_NEAR(ea.covariance(1, 1), eb.covariance(1, 1), 1e-4);
 }
 
 TEST(TagPosteriorTest, AmbiguousSideGivesTwoModes) {
@@ -250,6 +276,45 @@ TEST(TagPosteriorTest, MainModeSummaryKeepsToOneSide) {
   EXPECT_NEAR(std::abs(e.mean.y()), 1.5, 0.3);
   EXPECT_LT(e.covariance(1, 1), 0.5);
   EXPECT_LT(e.summary_mass, 0.6);
+}
+
+TEST(TagPosteriorTest, SpatialMedianSitsInTheHeavierModeWhereTheMeanFallsBetween) {
+  // Both sides explain the reads, the left one a little better (weak evidence, weight 0.3 per
+  // inquiry, keeps both modes alive): the mean lands in the aisle between the
+  // modes, far from either; the spatial median (the least expected distance) stays with the
+  // heavier one, and the covariance about it still spans both.
+  const DetectionModel model = OneAntennaModel([](double x, double y) {
+    const double d = std::hypot(x, std::abs(y) - 1.5);
+    return (y > 0.0 ? 0.9 : 0.8) * std::exp(-d * d / 0.5) + 1e-3;
+  });
+  std::vector<TagObservation> obs = StraightPass(model, {5.0, 1.5});
+  for (TagObservation& o : obs) o.weight = 0.3;
+  TagPosteriorOptions grid;
+  grid.summary = TagSummary::kWholeGrid;
+  TagPosteriorOptions median;
+  median.summary = TagSummary::kMedian;
+  const TagEstimate a = EstimateTagPosition(obs, model, grid);
+  const TagEstimate b = EstimateTagPosition(obs, model, median);
+  ASSERT_TRUE(a.valid && b.valid);
+  EXPECT_EQ(b.num_modes, 2);
+  EXPECT_GT(b.peak_mass, 0.5);
+  EXPECT_LT(a.mean.y(), 0.5);
+  EXPECT_NEAR(b.mean.y(), 1.5, 0.4);
+  EXPECT_NEAR(b.mean.x(), 5.0, 0.3);
+  EXPECT_GT(b.covariance(1, 1), 1.0);
+}
+
+TEST(TagPosteriorTest, SpatialMedianOfASymmetricPosteriorIsItsMean) {
+  const DetectionModel model = OneAntennaModel(BothSidesRate);
+  const std::vector<TagObservation> obs = StraightPass(model, {5.0, 1.5});
+  TagPosteriorOptions grid;
+  grid.summary = TagSummary::kWholeGrid;
+  TagPosteriorOptions median;
+  median.summary = TagSummary::kMedian;
+  const TagEstimate a = EstimateTagPosition(obs, model, grid);
+  const TagEstimate b = EstimateTagPosition(obs, model, median);
+  EXPECT_NEAR((a.mean - b.mean).norm(), 0.0, 0.05);
+  EXPECT_NEAR(a.covariance(1, 1), b.covariance(1, 1), 0.05);
 }
 
 TEST(TagPosteriorTest, WeightsAndTemperatureWidenThePosterior) {

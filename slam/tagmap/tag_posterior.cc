@@ -112,8 +112,13 @@ void AddLogLikelihood(std::span<const TagObservation> observations,
 
 // Adds the path prior (TagPosteriorOptions::path_prior_m) to every cell of `logp`.
 void AddPathPrior(std::span<const TagObservation> observations, double x0, double y0, double cell,
-                  double flat_m, double sigma_m, const Grid& g, std::vector<double>& logp) {
-  const double reach = flat_m + 4.0 * sigma_m;
+                  double flat_m, double sigma_m, double floor, const Grid& g,
+                  std::vector<double>& logp) {
+  const double log_floor = floor > 0.0 ? std::log(floor) : -std::numeric_limits<double>::infinity();
+  // Cells farther than this from every pose get the fall-off at its cap: where it meets the
+  // floor, or 4 sigma (e^-8) without one.
+  const double cap = floor > std::exp(-8.0) ? std::sqrt(-2.0 * std::log(floor)) : 4.0;
+  const double reach = flat_m + cap * sigma_m;
   std::vector<double> d2(logp.size(), reach * reach);
   for (const auto& o : observations) {
     const int i0 = std::max(0, static_cast<int>(std::floor((o.pose.x_m - reach - x0) / cell)));
@@ -132,7 +137,7 @@ void AddPathPrior(std::span<const TagObservation> observations, double x0, doubl
   }
   for (size_t k = 0; k < logp.size(); ++k) {
     const double beyond = std::max(0.0, std::sqrt(d2[k]) - flat_m);
-    logp[k] -= beyond * beyond / (2.0 * sigma_m * sigma_m);
+    logp[k] += std::max(-beyond * beyond / (2.0 * sigma_m * sigma_m), log_floor);
   }
 }
 
@@ -184,7 +189,7 @@ Grid Evaluate(std::span<const TagObservation> observations, const DetectionModel
       options.path_prior_m < 0.0 ? model.path_prior_m() : options.path_prior_m;
   if (path_prior_m > 0.0)
     AddPathPrior(observations, x0, y0, cell, path_prior_m,
-                 std::max(1e-3, options.path_prior_sigma_m), g, logp);
+                 std::max(1e-3, options.path_prior_sigma_m), options.path_prior_floor, g, logp);
   const double peak = *std::max_element(logp.begin(), logp.end());
   g.w.resize(logp.size());
   for (size_t k = 0; k < g.w.size(); ++k) {
@@ -215,6 +220,29 @@ double FloodFill(const Grid& g, size_t seed, double floor, int id, std::vector<i
     }
   }
   return mass;
+}
+
+// Weiszfeld's iteration for the point minimising sum_k w_k |c_k - m|, from `start`.
+Eigen::Vector2d SpatialMedian(const Grid& g, Eigen::Vector2d start) {
+  Eigen::Vector2d m = start;
+  const double floor = 1e-9 * g.total;
+  for (int iter = 0; iter < 100; ++iter) {
+    Eigen::Vector2d num = Eigen::Vector2d::Zero();
+    double den = 0.0;
+    for (size_t k = 0; k < g.w.size(); ++k) {
+      if (g.w[k] < floor) continue;
+      // A cell centre on the iterate would divide by zero; a quarter cell stands in for the
+      // distance to the cell's own mass.
+      const double d = std::max((g.centers[k] - m).norm(), 0.25 * g.cell);
+      num += (g.w[k] / d) * g.centers[k];
+      den += g.w[k] / d;
+    }
+    const Eigen::Vector2d next = num / den;
+    const double step = (next - m).norm();
+    m = next;
+    if (step < 1e-3 * g.cell) break;
+  }
+  return m;
 }
 
 }  // namespace
@@ -268,7 +296,7 @@ TagEstimate EstimateTagPosition(std::span<const TagObservation> observations,
   // The cells the summary is taken over: all, or the main mode's region.
   std::vector<char> member(w.size(), 1);
   double mass = 1.0;
-  if (options.summary != TagSummary::kWholeGrid) {
+  if (options.summary == TagSummary::kMainMode || options.summary == TagSummary::kPeak) {
     std::vector<int> region(w.size(), -1);
     mass = FloodFill(g, argmax, options.cluster_floor, 0, region);
     for (size_t k = 0; k < w.size(); ++k) member[k] = region[k] == 0;
@@ -282,6 +310,7 @@ TagEstimate EstimateTagPosition(std::span<const TagObservation> observations,
   }
   mean /= sum;
   if (options.summary == TagSummary::kPeak) mean = centers[argmax];
+  if (options.summary == TagSummary::kMedian) mean = SpatialMedian(g, mean);
   Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
   for (size_t k = 0; k < w.size(); ++k) {
     if (!member[k]) continue;

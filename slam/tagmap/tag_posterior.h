@@ -28,6 +28,11 @@ enum class TagSummary {
   // region as the covariance (so the ellipse still holds the mode's spread and the offset of its
   // mean).
   kPeak,
+  // The posterior's spatial (geometric) median over the whole grid, i.e. the point that minimises
+  // the expected Euclidean distance to the tag, with the second moment about it as the
+  // covariance. Unlike the mean it is not dragged by a long tail of the posterior (a ridge
+  // running away from the path), and unlike the peak it does not jump to a narrow spike.
+  kMedian,
 };
 
 struct TagPosteriorOptions {
@@ -42,7 +47,7 @@ struct TagPosteriorOptions {
   // left correlated after the per-place weights, e.g. a tag's own mounting and orientation that
   // every inquiry of it shares.
   double temperature = 1.0;
-  TagSummary summary = TagSummary::kWholeGrid;
+  TagSummary summary = TagSummary::kMedian;
   // With kMainMode: the region is the 4-connected set of cells above this share of the peak that
   // holds the most probable cell.
   double cluster_floor = 1e-3;
@@ -54,6 +59,12 @@ struct TagPosteriorOptions {
   // negative evidence (docs/tag-mapping.md).
   double path_prior_m = -1.0;
   double path_prior_sigma_m = 0.5;
+  // The prior never falls below this share of its flat part. The training drive passes every
+  // tag closely, a working route need not: a tag in a part of the store off every route, read
+  // only through reflections, must keep some prior where the non-detections put it. 0 = the
+  // Gaussian fall-off all the way (down to e^-8, beyond 4 sigma). 0.2 was chosen on
+  // supermarket seeds 11-20, not on the test seeds 1-10 (docs/tag-mapping.md).
+  double path_prior_floor = 0.2;
 };
 
 struct TagEstimate {
