@@ -97,6 +97,7 @@ Status MapperCore::Replay() {
     recovery_.pipeline_errors = pipeline_errors_;
     recovery_.nodes = pipeline_->graph().num_nodes();
     recovery_.loop_closures = pipeline_->loop_closures().size();
+    SetDeferDetectionLocked();
   }
   const std::vector<std::string> names = store_->Robots();
   for (const std::string& name : names) sequencer_.Seed(name, store_->DurableWatermark(name));
@@ -172,6 +173,23 @@ void MapperCore::FeedPipelineLocked(const RobotMessage& m) {
 void MapperCore::BumpChangeCounterLocked() {
   const slam::PoseGraph& g = pipeline_->graph();
   change_counter_.store(g.num_nodes() + g.num_edges(), std::memory_order_release);
+  pending_detections_.store(pipeline_->pending_detections(), std::memory_order_release);
+}
+
+void MapperCore::SetDeferDetectionLocked() {
+  // Turning deferral on leaves nothing to run; a replayed pipeline has detected everything.
+  (void)pipeline_->SetDeferDetection(options_.defer_detection);
+}
+
+size_t MapperCore::DetectNext() {
+  std::lock_guard<std::mutex> lock(pipeline_mu_);
+  const Status s = pipeline_->DetectNext();
+  if (!s.ok()) {
+    ++pipeline_errors_;
+    ErrorLog().Log(1, spdlog::level::warn, "mapper: loop-closure detection: {}", s.message());
+  }
+  BumpChangeCounterLocked();
+  return pipeline_->pending_detections();
 }
 
 ApplyResult MapperCore::ApplyReady(std::span<const std::string> robots,
@@ -254,6 +272,7 @@ CoreStats MapperCore::Stats() const {
   s.store_errors = store_errors_;
   s.pipeline_errors = pipeline_errors_;
   s.graph_version = graph_version();
+  s.pending_detections = pipeline_->pending_detections();
   return s;
 }
 
@@ -265,6 +284,11 @@ std::vector<std::string> MapperCore::Robots() const {
 slam::PipelineStats MapperCore::PipelineStats() const {
   std::lock_guard<std::mutex> lock(pipeline_mu_);
   return pipeline_->stats();
+}
+
+std::vector<slam::LoopClosureRecord> MapperCore::LoopClosures() const {
+  std::lock_guard<std::mutex> lock(pipeline_mu_);
+  return pipeline_->loop_closures();
 }
 
 void MapperCore::UpdateCopy(GraphCopy& copy) const {
@@ -350,6 +374,7 @@ StatusOr<slam::OptimizerSummary> MapperCore::FinalOptimize(std::optional<double>
     latest_odometry_.clear();
     const uint64_t errors_before = pipeline_errors_;
     (void)FeedStoreLocked();
+    SetDeferDetectionLocked();
     spdlog::info(
         "mapper: rebuilt {} nodes, {} loop closures from the store in {:.2f} s{}",
         pipeline_->graph().num_nodes(), pipeline_->loop_closures().size(), SecondsSince(start),

@@ -30,6 +30,11 @@ struct CoreOptions {
   IngestSequencer::Options ingest;
   // Group commit of the store; 0 runs no sync thread (export: nothing is written).
   int sync_interval_ms = 10;
+  // Live ingest: ApplyReady adds nodes but leaves their loop-closure detection queued for
+  // DetectNext, so that the caller can publish latest poses first (MappingPipeline::
+  // SetDeferDetection: the same loop closures for the same apply order). Off, ApplyReady detects
+  // inline as replay and evaluate do.
+  bool defer_detection = false;
   // The store's on_durable: called on its sync thread after each sync that advanced some
   // robot's watermark. Must only record or enqueue.
   std::function<void(const std::vector<db::RobotWatermark>&)> on_durable;
@@ -59,6 +64,7 @@ struct CoreStats {
   uint64_t store_errors = 0;     // Puts that failed: the message was not applied.
   uint64_t pipeline_errors = 0;  // Stored messages the pipeline refused (e.g. time going back).
   uint64_t graph_version = 0;
+  size_t pending_detections = 0;  // Deferred loop-closure detections not run yet.
 };
 
 // Which robots an ApplyReady call changed.
@@ -97,6 +103,10 @@ class MapperCore {
   ApplyResult ApplyReady(std::span<const std::string> robots,
                          const slam::TagDictionary& source_tags);
   const IngestSequencer& sequencer() const { return sequencer_; }
+  // With defer_detection: runs the oldest queued detection (the lock is held for that one only,
+  // so other threads get in between) and returns how many are left.
+  size_t DetectNext();
+  size_t pending_detections() const { return pending_detections_.load(std::memory_order_acquire); }
 
   // --- Any thread ---
   std::vector<db::RobotWatermark> DurableWatermarks() const { return store_->DurableWatermarks(); }
@@ -112,6 +122,7 @@ class MapperCore {
   CoreStats Stats() const;
   std::vector<std::string> Robots() const;  // Registered in the pipeline, in id order.
   slam::PipelineStats PipelineStats() const;
+  std::vector<slam::LoopClosureRecord> LoopClosures() const;
 
   // A background round: bring a copy up to date under the lock, solve outside, write back.
   struct GraphCopy {
@@ -190,6 +201,8 @@ class MapperCore {
   void FeedPipelineLocked(const RobotMessage& message);
   bool InMapFrameLocked(uint32_t robot_id) const;
   void BumpChangeCounterLocked();
+  // Applies options_.defer_detection to a new pipeline (after its replay).
+  void SetDeferDetectionLocked();
 
   DataDirSetup setup_;
   CoreOptions options_;
@@ -212,6 +225,7 @@ class MapperCore {
   uint64_t pipeline_generation_ = 1;  // Bumped when pipeline_ is replaced (a rebuild).
   std::atomic<uint64_t> change_counter_{0};
   std::atomic<uint64_t> graph_version_{0};
+  std::atomic<size_t> pending_detections_{0};  // pipeline_->pending_detections().
 };
 
 }  // namespace tagfleet::mapper

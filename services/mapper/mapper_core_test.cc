@@ -197,6 +197,97 @@ TEST_F(MapperCoreTest, FinalOptimizeWithRebuildGivesWhatEvaluateComputes) {
   EXPECT_LT(worst, 1e-6) << "the mapper's final result and tagfleet evaluate disagree";
 }
 
+// The service's mode: nodes (and so latest poses) at once, detection later in idle time. The
+// loop closures must be those of inline detection for the same arrival order, and a restart
+// replays inline.
+TEST_F(MapperCoreTest, DeferredDetectionFindsWhatInlineDetectionFinds) {
+  auto setup = MakeSetup(dir_.path());
+  ASSERT_TRUE(setup.ok()) << setup.status().ToString();
+  TempDir other("mapper-core-deferred");
+  auto deferred_setup = MakeSetup(other.path());
+  ASSERT_TRUE(deferred_setup.ok()) << deferred_setup.status().ToString();
+  auto inline_core = Open(*setup);
+  ASSERT_NE(inline_core, nullptr);
+  CoreOptions options;
+  options.sync_interval_ms = 5;
+  options.defer_detection = true;
+  auto opened = MapperCore::Open(*deferred_setup, options);
+  ASSERT_TRUE(opened.ok()) << opened.status().ToString();
+  std::unique_ptr<MapperCore> core = std::move(opened).value();
+
+  // Robot by robot: each robot's whole drive is ready at once, so the queue gets long.
+  ASSERT_NO_FATAL_FAILURE(FeedRobotByRobot(*inline_core, fleet_));
+  const size_t half = fleet_.robots.size() / 2;
+  for (size_t r = 0; r < fleet_.robots.size(); ++r) {
+    for (const auto& m : fleet_.robots[r].messages)
+      ASSERT_EQ(testing::OfferAndApply(*core, m, fleet_.tags), OfferOutcome::kReady);
+    if (r + 1 == half) {
+      // Part of the queue worked off in between, as the ingest thread does when input pauses.
+      const size_t pending = core->pending_detections();
+      ASSERT_GT(pending, 10u);
+      for (size_t i = 0; i < pending / 2; ++i) core->DetectNext();
+      EXPECT_EQ(core->pending_detections(), pending - pending / 2);
+    }
+  }
+  CoreStats s = core->Stats();
+  EXPECT_EQ(s.nodes, fleet_.inquiries()) << "every node is there before its detection";
+  EXPECT_GT(s.pending_detections, 0u);
+  EXPECT_LT(s.loop_closures, inline_core->Stats().loop_closures);
+  EXPECT_EQ(core->Trajectories(false, /*own_frames=*/true).size(), fleet_.robots.size());
+  const uint64_t counter = core->change_counter();
+  size_t left = core->pending_detections();
+  while (left > 0) {
+    const size_t now = core->DetectNext();
+    ASSERT_EQ(now, left - 1);
+    left = now;
+  }
+  EXPECT_EQ(core->DetectNext(), 0u) << "nothing left to run";
+  EXPECT_GT(core->change_counter(), counter) << "closure edges wake the optimiser";
+  s = core->Stats();
+  EXPECT_EQ(s.pending_detections, 0u);
+  EXPECT_EQ(s.pipeline_errors, 0u);
+  EXPECT_EQ(s.frames, inline_core->Stats().frames);
+
+  const auto want = inline_core->LoopClosures();
+  const auto got = core->LoopClosures();
+  EXPECT_GT(want.size(), 10u);
+  ASSERT_EQ(got.size(), want.size());
+  for (size_t i = 0; i < want.size(); ++i) {
+    EXPECT_EQ(got[i].query, want[i].query) << i;
+    EXPECT_EQ(got[i].match, want[i].match) << i;
+    EXPECT_EQ(got[i].similarity, want[i].similarity) << i;
+  }
+
+  // A restart replays the store with inline detection (the same order for both stores), and
+  // deferral applies to what arrives afterwards only.
+  ASSERT_TRUE(inline_core->Close().ok());
+  ASSERT_TRUE(core->Close().ok());
+  inline_core.reset();
+  core.reset();
+  auto inline_again = Open(*setup);
+  ASSERT_NE(inline_again, nullptr);
+  auto reopened = MapperCore::Open(*deferred_setup, options);
+  ASSERT_TRUE(reopened.ok()) << reopened.status().ToString();
+  EXPECT_EQ((*reopened)->pending_detections(), 0u);
+  EXPECT_EQ((*reopened)->recovery().loop_closures, inline_again->recovery().loop_closures);
+  EXPECT_EQ((*reopened)->recovery().nodes, fleet_.inquiries());
+}
+
+TEST_F(MapperCoreTest, FinalOptimizeRunsDeferredDetections) {
+  auto setup = MakeSetup(dir_.path());
+  ASSERT_TRUE(setup.ok()) << setup.status().ToString();
+  CoreOptions options;
+  options.sync_interval_ms = 5;
+  options.defer_detection = true;
+  auto core = MapperCore::Open(*setup, options);
+  ASSERT_TRUE(core.ok()) << core.status().ToString();
+  Feed(**core, fleet_, order_, 0, order_.size());
+  ASSERT_GT((*core)->pending_detections(), 0u);
+  ASSERT_TRUE((*core)->FinalOptimize(std::nullopt).ok());
+  EXPECT_EQ((*core)->pending_detections(), 0u);
+  EXPECT_GT((*core)->Stats().loop_closures, 10u);
+}
+
 TEST_F(MapperCoreTest, RestartContinuesAfterTheWatermark) {
   auto setup = MakeSetup(dir_.path());
   ASSERT_TRUE(setup.ok());

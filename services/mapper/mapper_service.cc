@@ -63,6 +63,9 @@ Status MapperService::Init() {
   core_options.ingest.max_held_per_robot = options_.reorder_buffer;
   core_options.ingest.max_robots = options_.max_robots;
   core_options.sync_interval_ms = options_.sync_interval_ms;
+  // A single detection can take tens of milliseconds of CPU and a batch's hundreds; every robot
+  // behind them would wait that long for its latest pose. Detection runs when no input waits.
+  core_options.defer_detection = true;
   core_options.on_durable = [this](const std::vector<db::RobotWatermark>& w) { OnDurable(w); };
   StatusOr<std::unique_ptr<MapperCore>> core = MapperCore::Open(*setup, std::move(core_options));
   if (!core.ok()) return core.status();
@@ -401,10 +404,13 @@ void MapperService::IngestLoop() {
   std::vector<RobotMessage> batch;
   std::set<std::string> duplicate_robots;
   std::set<std::string> new_nodes;
+  // The last detection slice stopped because input or a wake was waiting (a Wait consumed it).
+  bool input_waiting = false;
   while (!stop_.load()) {
     const auto now = Clock::now();
     auto timeout = std::chrono::duration_cast<std::chrono::milliseconds>(next_status_ - now);
     timeout = std::clamp(timeout, std::chrono::milliseconds(0), std::chrono::milliseconds(50));
+    if (input_waiting || core_->pending_detections() > 0) timeout = std::chrono::milliseconds(0);
     StatusOr<bool> woke = waitset_->Wait(timeout);
     if (!woke.ok()) {
       spdlog::error("mapper: waitset: {}", woke.status().ToString());
@@ -434,9 +440,9 @@ void MapperService::IngestLoop() {
     std::stable_sort(batch.begin(), batch.end(), [](const RobotMessage& a, const RobotMessage& b) {
       return a.robot() != b.robot() ? a.robot() < b.robot() : a.seq < b.seq;
     });
-    // A robot's corrected latest pose goes out as soon as its part of the batch is applied, not
-    // after the whole batch: a batch can hold hundreds of inquiries of many robots, and waiting
-    // for all of their loop-closure detection would add that to every robot's latency.
+    // A robot's corrected latest pose goes out as soon as its part of the batch is applied (its
+    // detections wait for DetectUntilInput below; a detection can only move the robot's frame
+    // into another's, which the next sample carries).
     auto publish_new = [&] {
       if (new_nodes.empty()) return;
       const std::vector<std::string> robots(new_nodes.begin(), new_nodes.end());
@@ -485,7 +491,22 @@ void MapperService::IngestLoop() {
       next_log_ = t + std::chrono::duration_cast<Clock::duration>(
                           std::chrono::duration<double>(options_.log_period_s));
     }
+    // Short slices, so that the status heartbeat and the log above keep their periods while a
+    // backlog of detections is worked off.
+    input_waiting = DetectUntilInput(std::chrono::milliseconds(10));
   }
+}
+
+bool MapperService::DetectUntilInput(std::chrono::milliseconds slice) {
+  const auto end = Clock::now() + slice;
+  while (core_->pending_detections() > 0 && !stop_.load()) {
+    (void)core_->DetectNext();
+    // A zero wait only checks the attached conditions and the wake guard.
+    const StatusOr<bool> woke = waitset_->Wait(std::chrono::milliseconds(0));
+    if (woke.ok() && *woke) return true;
+    if (Clock::now() >= end) return false;
+  }
+  return false;
 }
 
 void MapperService::SnapshotLoop() {

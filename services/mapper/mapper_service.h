@@ -49,7 +49,8 @@ struct MapperServiceStats {
 // optimises in the background (OptimizerLoop) and publishes corrected trajectories and a status
 // heartbeat.
 //
-// Threads: an ingest thread (takes, applies, publishes acks, latest poses and status), the
+// Threads: an ingest thread (takes, applies, publishes acks, latest poses and status, and in
+// between runs the loop-closure detection of what it applied: MapperCore::DetectNext), the
 // optimiser thread (publishes full trajectories after each round), the tag map thread (publishes
 // changed tag entries after each round), a snapshot thread and the
 // store's sync thread (whose on_durable only enqueues acks and wakes the ingest thread).
@@ -81,6 +82,9 @@ class MapperService {
   explicit MapperService(const MapperOptions& options) : options_(options) {}
   Status Init();
   void IngestLoop();
+  // Runs deferred loop-closure detections one at a time until none is left, input or a wake is
+  // waiting (then returns true), or `slice` has passed.
+  bool DetectUntilInput(std::chrono::milliseconds slice);
   void OnDurable(const std::vector<db::RobotWatermark>& advanced);
   void PublishAcks(const std::map<std::string, uint64_t>& acks);
   void PublishPendingAcks();

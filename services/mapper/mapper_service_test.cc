@@ -142,7 +142,8 @@ TEST_F(MapperServiceTest, CorrectedTrajectoriesArePublished) {
   for (const auto& r : fleet_.robots)
     for (const auto& m : r.messages) order.push_back(&m);
   std::stable_sort(order.begin(), order.end(), [](auto* a, auto* b) {
-    return a->stamp_s() < b->stamp_s() || (a->stamp_s() == b->stamp_s() && !a->is_inquiry() && b->is_inquiry());
+    return a->stamp_s() < b->stamp_s() ||
+           (a->stamp_s() == b->stamp_s() && !a->is_inquiry() && b->is_inquiry());
   });
   for (const RobotMessage* m : order) ASSERT_TRUE(client->Publish(*m).ok());
   for (const auto& r : fleet_.robots)
@@ -153,6 +154,8 @@ TEST_F(MapperServiceTest, CorrectedTrajectoriesArePublished) {
     return t.size() == 2 && t.at("r1").graph_version >= 1 && t.at("r2").graph_version >= 1 &&
            !t.at("r1").nodes.empty();
   })) << "both robots in the map frame with corrected trajectories";
+  // Detection waits for idle time on the ingest thread, which the end of input leaves.
+  ASSERT_TRUE(Eventually([&] { return service->Stats().core.pending_detections == 0; }));
   const MapperServiceStats s = service->Stats();
   EXPECT_EQ(s.core.frames, 1u);
   EXPECT_GT(s.core.loop_closures, 0u);

@@ -57,6 +57,7 @@ StatusOr<NodeKey> FingerprintHistory::Add(uint32_t robot, const Inquiry& inquiry
   }
   node.moving = step->moving();
   node.fingerprint = inquiry.fingerprint;
+  node.squared_norms = AntennaSquaredNorms(node.fingerprint);
   node.combined = std::move(step->combined);
   nodes.push_back(std::move(node));
   return NodeKey{robot, index};
@@ -80,7 +81,8 @@ double FingerprintHistory::Score(const Node& query, const NodeKey& candidate,
   const Node& c = node(candidate);
   switch (measure) {
     case SimilarityMeasure::kSingle:
-      return SingleSimilarity(query.fingerprint, c.fingerprint);
+      return SingleSimilarity(query.fingerprint, query.squared_norms, c.fingerprint,
+                              c.squared_norms);
     case SimilarityMeasure::kSeq:
       return SeqSimilarity(*query.combined, *c.combined);
     case SimilarityMeasure::kTerm:

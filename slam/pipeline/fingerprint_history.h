@@ -32,6 +32,7 @@ class FingerprintHistory {
     double path_m = 0.0;  // Odometry path length from the robot's first inquiry.
     bool moving = false;
     Fingerprint fingerprint;
+    std::vector<double> squared_norms;  // Per antenna of `fingerprint`, for S_single.
     std::optional<CombinedFingerprint> combined;
   };
   struct Match {

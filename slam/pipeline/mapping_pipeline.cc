@@ -92,6 +92,8 @@ Status MappingPipeline::AddInquiry(const Inquiry& inquiry) {
 }
 
 Status MappingPipeline::Flush() {
+  // Deferred queries are older than the nodes made here: the queue stays in creation order.
+  TAGFLEET_RETURN_IF_ERROR(DetectPending());
   for (uint32_t id = 0; id < robots_.size(); ++id) {
     Robot& robot = robots_[id];
     if (robot.odometry.empty()) {
@@ -107,6 +109,33 @@ Status MappingPipeline::Flush() {
       TAGFLEET_RETURN_IF_ERROR(ProcessInquiry(id, inquiry));
     }
   }
+  return DetectPending();
+}
+
+Status MappingPipeline::SetDeferDetection(bool defer) {
+  defer_detection_ = defer;
+  return defer ? Status::Ok() : DetectPending();
+}
+
+Status MappingPipeline::DetectNext() {
+  if (pending_detections_.empty()) return Status::Ok();
+  const NodeKey key = pending_detections_.front();
+  pending_detections_.pop_front();
+  return DetectAndAddCandidate(key);
+}
+
+Status MappingPipeline::DetectPending() {
+  Status first = Status::Ok();
+  while (!pending_detections_.empty()) {
+    const Status s = DetectNext();
+    if (!s.ok() && first.ok()) first = s;
+  }
+  return first;
+}
+
+Status MappingPipeline::DetectAndAddCandidate(const NodeKey& query) {
+  TAGFLEET_RETURN_IF_ERROR(DetectLoopClosure(query));
+  history_.MakeCandidate(query);
   return Status::Ok();
 }
 
@@ -142,8 +171,11 @@ Status MappingPipeline::ProcessInquiry(uint32_t robot_id, const Inquiry& inquiry
   ++stats_.inquiries;
   if (nodes.back().combined) {
     ++stats_.combined;
-    TAGFLEET_RETURN_IF_ERROR(DetectLoopClosure(*key));
-    history_.MakeCandidate(*key);
+    if (defer_detection_) {
+      pending_detections_.push_back(*key);
+    } else {
+      TAGFLEET_RETURN_IF_ERROR(DetectAndAddCandidate(*key));
+    }
   }
   return Status::Ok();
 }
@@ -183,10 +215,12 @@ Status MappingPipeline::SetStartPose(const std::string& robot_name, const Pose2&
     return InvalidArgumentError("start pose of " + robot_name + " is not finite");
   const uint32_t id = history_.RobotId(robot_name);
   Robot& robot = RobotState(id);
-  if (robot.start_pose) return FailedPreconditionError("start pose of " + robot_name + " set twice");
+  if (robot.start_pose)
+    return FailedPreconditionError("start pose of " + robot_name + " set twice");
   if (robot.graph_ids.empty()) {
     // Checked here rather than at the first node, so that a bad matrix fails the caller.
-    if (!information.isApprox(information.transpose()) || information.llt().info() != Eigen::Success)
+    if (!information.isApprox(information.transpose()) ||
+        information.llt().info() != Eigen::Success)
       return InvalidArgumentError("start pose information of " + robot_name +
                                   " is not symmetric positive definite");
     robot.start_pose = pose;
@@ -200,6 +234,7 @@ Status MappingPipeline::SetStartPose(const std::string& robot_name, const Pose2&
 }
 
 StatusOr<OptimizerSummary> MappingPipeline::Optimize() {
+  TAGFLEET_RETURN_IF_ERROR(DetectPending());
   return slam::Optimize(graph_, options_.optimizer);
 }
 

@@ -80,10 +80,28 @@ class MappingPipeline {
   // An inquiry in stamp order for its robot. It becomes a node as soon as the robot's odometry
   // reaches its stamp; until then it waits.
   [[nodiscard]] Status AddInquiry(const Inquiry& inquiry);
-  // Turns every waiting inquiry into a node, with odometry held at its last sample (end of data).
+  // Turns every waiting inquiry into a node, with odometry held at its last sample (end of data),
+  // and runs every deferred detection.
   [[nodiscard]] Status Flush();
 
+  // Runs every deferred detection first.
   [[nodiscard]] StatusOr<OptimizerSummary> Optimize();
+
+  // Deferred detection: a new node is added to the graph with its odometry edge at once, but its
+  // loop-closure detection waits in a queue until DetectNext / DetectPending. A live mapper can
+  // so publish every robot's latest pose before the expensive part. The queue runs in node
+  // creation order and a fingerprint becomes a candidate only after its own detection, so each
+  // query is scored against exactly the candidates it would meet inline, and the loop closures
+  // found are the same as without deferral (detection reads no estimate). Estimates may differ
+  // in rounding: a merge then moves a component that already holds the nodes added since.
+  // Turning deferral off runs the queue first.
+  [[nodiscard]] Status SetDeferDetection(bool defer);
+  bool defer_detection() const { return defer_detection_; }
+  size_t pending_detections() const { return pending_detections_.size(); }
+  // The oldest deferred detection, if any. An error (the loop-closure edge was refused) drops the
+  // query, as inline detection does; the queue goes on.
+  [[nodiscard]] Status DetectNext();
+  [[nodiscard]] Status DetectPending();
 
   // A known start in the map frame (a docking station): `pose` is the robot's map pose at its
   // first odometry sample. Its first node gets a prior there (composed with the odometry up to
@@ -115,7 +133,7 @@ class MappingPipeline {
   struct Robot {
     Trajectory odometry;
     std::deque<Inquiry> pending;
-    std::vector<size_t> graph_ids;  // Per node of the robot in history_.
+    std::vector<size_t> graph_ids;    // Per node of the robot in history_.
     std::optional<Pose2> start_pose;  // SetStartPose: map pose at the first odometry sample.
     Eigen::Matrix3d start_information = Eigen::Matrix3d::Identity();
   };
@@ -124,6 +142,8 @@ class MappingPipeline {
                   FingerprintHistory history);
   Robot& RobotState(uint32_t id);
   Status ProcessInquiry(uint32_t robot_id, const Inquiry& inquiry);
+  // Detection of `query`, then `query` becomes a candidate for later queries.
+  Status DetectAndAddCandidate(const NodeKey& query);
   Status DetectLoopClosure(const NodeKey& query);
 
   PipelineOptions options_;
@@ -133,6 +153,8 @@ class MappingPipeline {
   std::vector<Robot> robots_;
   std::vector<LoopClosureRecord> closures_;
   PipelineStats stats_;
+  bool defer_detection_ = false;
+  std::deque<NodeKey> pending_detections_;
 };
 
 }  // namespace tagfleet::slam

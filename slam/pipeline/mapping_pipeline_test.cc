@@ -214,6 +214,97 @@ TEST(MappingPipelineTest, TwoRobotsJoinOneFrameAtTheirFirstClosure) {
   EXPECT_LT(std::hypot(b0.x_m - expected.x_m, b0.y_m - expected.y_m), 1.5);
 }
 
+// Two robots interleaved as a live fleet delivers them; `after_each` runs after every message.
+template <typename AfterEach>
+void FeedTwoRobots(MappingPipeline& p, LoopWorld& world, AfterEach after_each) {
+  const Drive a = MakeDrive(1.3, 0.0), b = MakeDrive(1.3, 20.0);
+  for (size_t i = 0; i < std::max(a.stamps.size(), b.stamps.size()); ++i) {
+    for (const auto& [name, d] : {std::pair<std::string, const Drive*>{"a", &a}, {"b", &b}}) {
+      if (i >= d->stamps.size()) continue;
+      ASSERT_TRUE(p.AddOdometry(name, d->stamps[i], d->odom[i]).ok());
+      after_each();
+      if (i % 7 == 3) {
+        ASSERT_TRUE(p.AddInquiry({name, d->stamps[i], world.Read(d->truth[i])}).ok());
+        after_each();
+      }
+    }
+  }
+}
+
+TEST(MappingPipelineTest, DeferredDetectionFindsTheSameLoopClosures) {
+  for (SimilarityMeasure m : kAllSimilarityMeasures) {
+    SCOPED_TRACE(std::string(SimilarityMeasureName(m)));
+    const SimilarityCalibration calibration = TrainedCalibration(m);
+    auto inline_p = MappingPipeline::Create(TestOptions(m), calibration, 2);
+    auto deferred = MappingPipeline::Create(TestOptions(m), calibration, 2);
+    ASSERT_TRUE(inline_p.ok() && deferred.ok());
+    ASSERT_TRUE((*deferred)->SetDeferDetection(true).ok());
+    LoopWorld world_a(7), world_b(7);  // Same seed: the same reads in both.
+    ASSERT_NO_FATAL_FAILURE(FeedTwoRobots(**inline_p, world_a, [] {}));
+    // The queue is worked off at an uneven pace, as the ingest thread's idle time allows: not at
+    // all for a while, then at random up to two per message.
+    std::mt19937 rng(11);
+    size_t calls = 0, most_pending = 0;
+    ASSERT_NO_FATAL_FAILURE(FeedTwoRobots(**deferred, world_b, [&] {
+      most_pending = std::max(most_pending, (*deferred)->pending_detections());
+      if ((++calls / 300) % 2 == 0) return;
+      const int runs = std::uniform_int_distribution<int>(0, 2)(rng);
+      for (int r = 0; r < runs; ++r) ASSERT_TRUE((*deferred)->DetectNext().ok());
+    }));
+    EXPECT_GT(most_pending, 10u) << "the test must leave detections waiting";
+    // Every node is in the graph before its detection ran.
+    EXPECT_EQ((*deferred)->graph().num_nodes(), (*inline_p)->graph().num_nodes());
+    ASSERT_TRUE((*inline_p)->Flush().ok());
+    ASSERT_TRUE((*deferred)->Flush().ok());
+    EXPECT_EQ((*deferred)->pending_detections(), 0u);
+
+    const auto& want = (*inline_p)->loop_closures();
+    const auto& got = (*deferred)->loop_closures();
+    EXPECT_GT(want.size(), 5u);
+    ASSERT_EQ(got.size(), want.size());
+    for (size_t i = 0; i < want.size(); ++i) {
+      EXPECT_EQ(got[i].query, want[i].query) << i;
+      EXPECT_EQ(got[i].match, want[i].match) << i;
+      EXPECT_EQ(got[i].similarity, want[i].similarity) << i;  // Bit for bit: the same scoring.
+      EXPECT_EQ(got[i].bin, want[i].bin) << i;
+    }
+    EXPECT_EQ((*deferred)->stats().candidates_scored, (*inline_p)->stats().candidates_scored);
+    EXPECT_EQ((*deferred)->stats().combined, (*inline_p)->stats().combined);
+    EXPECT_EQ((*deferred)->graph().num_edges(), (*inline_p)->graph().num_edges());
+    EXPECT_EQ((*deferred)->SameFrame("a", "b"), (*inline_p)->SameFrame("a", "b"));
+  }
+}
+
+TEST(MappingPipelineTest, TurningDeferralOffAndOptimizeRunTheQueue) {
+  const SimilarityCalibration calibration = TrainedCalibration(SimilarityMeasure::kSeq);
+  auto p = MappingPipeline::Create(TestOptions(SimilarityMeasure::kSeq), calibration, 2);
+  ASSERT_TRUE(p.ok());
+  ASSERT_TRUE((*p)->SetDeferDetection(true).ok());
+  EXPECT_TRUE((*p)->defer_detection());
+  LoopWorld world(8);
+  ASSERT_NO_FATAL_FAILURE(FeedTwoRobots(**p, world, [] {}));
+  const size_t pending = (*p)->pending_detections();
+  EXPECT_EQ(static_cast<int64_t>(pending), (*p)->stats().combined);
+  EXPECT_TRUE((*p)->loop_closures().empty());
+  EXPECT_TRUE((*p)->stats().detection_seconds.empty());
+  ASSERT_TRUE((*p)->DetectNext().ok());
+  EXPECT_EQ((*p)->pending_detections(), pending - 1);
+  EXPECT_EQ((*p)->stats().detection_seconds.size(), 1u);
+  ASSERT_TRUE((*p)->SetDeferDetection(false).ok());
+  EXPECT_EQ((*p)->pending_detections(), 0u);
+  EXPECT_FALSE((*p)->loop_closures().empty());
+
+  auto q = MappingPipeline::Create(TestOptions(SimilarityMeasure::kSeq), calibration, 2);
+  ASSERT_TRUE(q.ok());
+  ASSERT_TRUE((*q)->SetDeferDetection(true).ok());
+  LoopWorld world_q(8);
+  ASSERT_NO_FATAL_FAILURE(FeedTwoRobots(**q, world_q, [] {}));
+  ASSERT_GT((*q)->pending_detections(), 0u);
+  ASSERT_TRUE((*q)->Optimize().ok());
+  EXPECT_EQ((*q)->pending_detections(), 0u);
+  EXPECT_EQ((*q)->loop_closures().size(), (*p)->loop_closures().size());
+}
+
 TEST(MappingPipelineTest, InquiriesWaitForOdometryAndBadInputIsRejected) {
   auto p = MappingPipeline::Create(TestOptions(SimilarityMeasure::kSeq),
                                    TrainedCalibration(SimilarityMeasure::kSeq), 2);

@@ -32,6 +32,26 @@ double Cosine(const SparseCounts& a, const SparseCounts& b) {
   return CosineFromParts(ab, aa, bb);
 }
 
+std::vector<double> AntennaSquaredNorms(const Fingerprint& f) {
+  std::vector<double> norms;
+  norms.reserve(f.num_antennas());
+  for (const SparseCounts& counts : f.antennas) norms.push_back(SquaredNorm(counts));
+  return norms;
+}
+
+double SingleSimilarity(const Fingerprint& a, std::span<const double> a_norms, const Fingerprint& b,
+                        std::span<const double> b_norms) {
+  const size_t num_antennas = a.num_antennas();
+  if (num_antennas == 0 || num_antennas != b.num_antennas()) return 0.0;
+  double product = 1.0;
+  for (size_t k = 0; k < num_antennas; ++k) {
+    if (a_norms[k] <= 0.0 || b_norms[k] <= 0.0) return 0.0;
+    product *= CosineFromParts(Dot(a.antennas[k], b.antennas[k]), a_norms[k], b_norms[k]);
+    if (product == 0.0) return 0.0;
+  }
+  return product;
+}
+
 double SingleSimilarity(const Fingerprint& a, const Fingerprint& b) {
   const size_t num_antennas = a.num_antennas();
   if (num_antennas == 0 || num_antennas != b.num_antennas()) return 0.0;

@@ -1,6 +1,9 @@
 #ifndef TAGFLEET_SLAM_SIMILARITY_SINGLE_SIMILARITY_H_
 #define TAGFLEET_SLAM_SIMILARITY_SINGLE_SIMILARITY_H_
 
+#include <span>
+#include <vector>
+
 #include "slam/core/fingerprint.h"
 
 namespace tagfleet::slam {
@@ -13,6 +16,16 @@ double Cosine(const SparseCounts& a, const SparseCounts& b);
 // same antenna layout and are not comparable) or no antennas at all, and 0 whenever one antenna on
 // either side detected nothing. Inputs must be canonical (see Canonicalize). Does not allocate.
 double SingleSimilarity(const Fingerprint& a, const Fingerprint& b);
+
+// Each antenna's SquaredNorm, for the overload below.
+std::vector<double> AntennaSquaredNorms(const Fingerprint& f);
+
+// SingleSimilarity with both sides' AntennaSquaredNorms given, for a caller that scores one
+// fingerprint against many and keeps them: the merge then only sums the shared tags' products.
+// Bit for bit the same value, as the sums of integer counts are exact in any order
+// (sparse_dot.h).
+double SingleSimilarity(const Fingerprint& a, std::span<const double> a_norms, const Fingerprint& b,
+                        std::span<const double> b_norms);
 
 }  // namespace tagfleet::slam
 

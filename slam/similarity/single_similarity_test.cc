@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 #include "slam/similarity/test_fingerprints.h"
 
@@ -77,6 +78,41 @@ TEST(SingleSimilarityTest, IncomparableLayoutsScoreZero) {
   EXPECT_EQ(SingleSimilarity(three, two), 0.0);
   // The product over no antennas would be 1; there is nothing to compare, so 0.
   EXPECT_EQ(SingleSimilarity(Fingerprint{}, Fingerprint{}), 0.0);
+}
+
+TEST(SingleSimilarityTest, GivenNormsGiveTheSameValueBitForBit) {
+  // Random fingerprints on two antennas with overlapping tag ranges and counts up to 10^6, some
+  // antennas empty: every value must equal the two-argument form exactly.
+  std::mt19937 rng(5);
+  auto random_fp = [&] {
+    Fingerprint f;
+    f.antennas.resize(2);
+    for (SparseCounts& counts : f.antennas) {
+      const int n = std::uniform_int_distribution<int>(0, 40)(rng);
+      for (int i = 0; i < n; ++i) {
+        const auto tag = static_cast<TagIndex>(std::uniform_int_distribution<int>(0, 60)(rng));
+        const auto count = std::uniform_int_distribution<uint32_t>(1, 1000000)(rng);
+        counts.push_back({tag, count});
+      }
+      Canonicalize(counts);
+    }
+    return f;
+  };
+  int nonzero = 0;
+  for (int trial = 0; trial < 2000; ++trial) {
+    const Fingerprint f = random_fp(), g = random_fp();
+    const std::vector<double> nf = AntennaSquaredNorms(f), ng = AntennaSquaredNorms(g);
+    const double want = SingleSimilarity(f, g);
+    ASSERT_EQ(SingleSimilarity(f, nf, g, ng), want) << trial;
+    ASSERT_EQ(SingleSimilarity(g, ng, f, nf), SingleSimilarity(g, f)) << trial;
+    nonzero += want > 0.0;
+  }
+  EXPECT_GT(nonzero, 1000) << "most pairs must share tags for the comparison to mean something";
+  const Fingerprint two = Fp({{{1, 2}}, {{3, 1}}});
+  const Fingerprint three = Fp({{{1, 2}}, {{3, 1}}, {{4, 1}}});
+  EXPECT_EQ(SingleSimilarity(two, AntennaSquaredNorms(two), three, AntennaSquaredNorms(three)),
+            0.0);
+  EXPECT_EQ(AntennaSquaredNorms(three), (std::vector<double>{4.0, 1.0, 1.0}));
 }
 
 }  // namespace
