@@ -24,6 +24,7 @@ namespace {
 
 struct CalibrateCommandOptions {
   std::string dataset;
+  std::string tag_training;  // Empty: the detection model is learned from `dataset`.
   std::string out;
   std::string measure;            // Empty: all three.
   std::optional<double> theta_d;  // Unset: 1, 2 and 3 m.
@@ -66,6 +67,23 @@ int Run(const CalibrateCommandOptions& o) {
     fmt::print(stderr, "calibrate: {}\n", dataset.status().message());
     return 1;
   }
+  // Read before the long calibration, so that a bad tag training set fails at once.
+  std::optional<io::Dataset> tag_dataset;
+  if (!o.tag_training.empty()) {
+    fmt::print(stderr, "reading tag training dataset {}\n", o.tag_training);
+    StatusOr<io::Dataset> d = io::ReadDataset(o.tag_training);
+    if (!d.ok()) {
+      fmt::print(stderr, "calibrate: --tag-training: {}\n", d.status().message());
+      return 1;
+    }
+    if (d->tag_truth.empty()) {
+      fmt::print(stderr,
+                 "calibrate: --tag-training {}: no tags.csv, which the detection model needs\n",
+                 o.tag_training);
+      return 1;
+    }
+    tag_dataset = std::move(d).value();
+  }
   method::CalibrateOptions options;
   options.exclusion_m = o.exclusion_m;
   options.min_inquiries_per_m = o.min_inquiries_per_m;
@@ -84,24 +102,31 @@ int Run(const CalibrateCommandOptions& o) {
     fmt::print(stderr, "calibrate: {}: {}\n", o.dataset, set.status().message());
     return 1;
   }
-  // The second mapping pass (tag positions) reads its sensor model from the same file.
-  if (!dataset->tag_truth.empty()) {
-    fmt::print(stderr, "learning the RFID detection model for tag mapping...\n");
-    StatusOr<slam::DetectionModel> detection = TrainDetectionModel(*dataset);
+  // The second mapping pass (tag positions) reads its sensor model from the same file. It may
+  // come from a drive of its own at the site (the tags' distances from the path and the antenna
+  // offsets a corridor never shows), while the loop-closure models keep the training set's.
+  const io::Dataset& tags_from = tag_dataset ? *tag_dataset : *dataset;
+  const std::string& tags_from_dir = tag_dataset ? o.tag_training : o.dataset;
+  if (!tags_from.tag_truth.empty()) {
+    fmt::print(stderr, "learning the RFID detection model for tag mapping from {}...\n",
+               tags_from_dir);
+    StatusOr<slam::DetectionModel> detection = TrainDetectionModel(tags_from);
     if (!detection.ok()) {
-      fmt::print(stderr, "calibrate: {}: {}\n", o.dataset, detection.status().message());
+      fmt::print(stderr, "calibrate: {}: {}\n", tags_from_dir, detection.status().message());
       return 1;
     }
     set->detection_model = std::move(detection).value();
-    for (const std::string& robot : dataset->Robots()) {
-      const slam::Trajectory truth = dataset->GroundTruthOf(robot);
-      for (const slam::Inquiry* q : dataset->InquiriesOf(robot))
+    for (const std::string& robot : tags_from.Robots()) {
+      const slam::Trajectory truth = tags_from.GroundTruthOf(robot);
+      for (const slam::Inquiry* q : tags_from.InquiriesOf(robot))
         set->detection_model_inquiries += !truth.empty() && truth.Covers(q->stamp_s) ? 1 : 0;
     }
+    fmt::print("detection model from {}: {} inquiries, path prior {:.3f} m\n", tags_from_dir,
+               set->detection_model_inquiries, set->detection_model.path_prior_m());
   } else {
     fmt::print(stderr,
                "calibrate: note: {} has no tags.csv, so the file holds no detection model for "
-               "tag mapping\n",
+               "tag mapping (see --tag-training)\n",
                o.dataset);
   }
   if (const Status w = io::WriteCalibrationFile(*set, o.out); !w.ok()) {
@@ -141,6 +166,9 @@ const CommandRegistration kReg("calibrate", [](CLI::App& app) {
   app.add_option("--dataset", opts->dataset, "Training dataset folder (with ground_truth.csv)")
       ->required();
   app.add_option("--out", opts->out, "Calibration file to write")->required();
+  app.add_option("--tag-training", opts->tag_training,
+                 "Learn the tag detection model from this dataset (ground truth and tags.csv, "
+                 "e.g. a calibration drive at the site) instead of --dataset");
   app.add_option("--measure", opts->measure, "Only this measure: single|seq|term")
       ->check(CLI::IsMember({"single", "seq", "term"}));
   app.add_option("--theta-d", opts->theta_d, "Only this window distance theta_D in metres")
