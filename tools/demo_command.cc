@@ -98,7 +98,10 @@ Status RunStep(const fs::path& tagfleet, const std::string& name,
   return Status::Ok();
 }
 
-// The cached calibration: trained once on a simulated corridor run (tagfleet calibrate).
+// The cached calibration, made once: the loop-closure models from a simulated corridor run, the
+// tag detection model from a calibration drive of one robot in the demo's own scenario (its own
+// seed and tags, none of the demo's), as a site would calibrate (docs/tag-mapping.md: a corridor
+// never shows a warehouse's offsets and distances).
 StatusOr<fs::path> EnsureCalibration(const DemoOptions& o, const fs::path& tagfleet,
                                      const fs::path& out, const fs::path& logs) {
   if (!o.calibration.empty()) {
@@ -111,28 +114,40 @@ StatusOr<fs::path> EnsureCalibration(const DemoOptions& o, const fs::path& tagfl
   const method::MethodConfig defaults = method::RecommendedConfig();
   const std::string measure{slam::SimilarityMeasureName(defaults.measure)};
   const std::string theta_d = fmt::format("{}", defaults.theta_d_m);
-  const fs::path calibration = cache / fmt::format("calibration-corridor-{}-{}-{}m.tfcal",
-                                                   o.calibration_seed, measure, theta_d);
+  // Never the demo's own seed: the drive must not see the tags it is then asked to map.
+  const uint64_t site_seed = o.calibration_seed + 100 + (o.calibration_seed + 100 == o.seed);
+  const fs::path calibration =
+      cache / fmt::format("calibration-corridor-{}-{}-{}m-tags-{}-{}.tfcal", o.calibration_seed,
+                          measure, theta_d, o.scenario, site_seed);
   if (fs::exists(calibration)) {
     fmt::print("calibration: {} (cached)\n", calibration.string());
     return calibration;
   }
   fs::create_directories(cache);
   const fs::path corridor = cache / fmt::format("corridor-{}", o.calibration_seed);
+  const fs::path site = cache / fmt::format("{}-drive-{}", o.scenario, site_seed);
   fmt::print(
-      "calibration: none cached; simulating a corridor run (seed {}) and calibrating on it"
-      " (first run only)...\n",
-      o.calibration_seed);
+      "calibration: none cached; simulating a corridor run (seed {}) for the loop-closure models"
+      " and a 1500 m {} drive (seed {}) for the tag detection model (first run only)...\n",
+      o.calibration_seed, o.scenario, site_seed);
   std::fflush(stdout);
-  TAGFLEET_RETURN_IF_ERROR(RunStep(tagfleet, "simulate corridor",
-                                   {"simulate", "--scenario", "corridor", "--seed",
-                                    std::to_string(o.calibration_seed), "--out", corridor.string()},
-                                   logs / "calibration.log"));
+  if (!fs::exists(corridor / "rfid.jsonl"))
+    TAGFLEET_RETURN_IF_ERROR(
+        RunStep(tagfleet, "simulate corridor",
+                {"simulate", "--scenario", "corridor", "--seed", std::to_string(o.calibration_seed),
+                 "--out", corridor.string()},
+                logs / "calibration.log"));
+  TAGFLEET_RETURN_IF_ERROR(
+      RunStep(tagfleet, "simulate calibration drive",
+              {"simulate", "--scenario", o.scenario, "--seed", std::to_string(site_seed),
+               "--robots", "1", "--length", "1500", "--out", site.string()},
+              logs / "calibration.log"));
   const fs::path partial = calibration.string() + ".partial";
-  TAGFLEET_RETURN_IF_ERROR(RunStep(tagfleet, "calibrate",
-                                   {"calibrate", "--dataset", corridor.string(), "--measure",
-                                    measure, "--theta-d", theta_d, "--out", partial.string()},
-                                   logs / "calibration.log"));
+  TAGFLEET_RETURN_IF_ERROR(
+      RunStep(tagfleet, "calibrate",
+              {"calibrate", "--dataset", corridor.string(), "--measure", measure, "--theta-d",
+               theta_d, "--tag-training", site.string(), "--out", partial.string()},
+              logs / "calibration.log"));
   fs::rename(partial, calibration);
   fmt::print("calibration: wrote {}\n", calibration.string());
   return calibration;
@@ -577,8 +592,9 @@ const CommandRegistration kReg("demo", [](CLI::App& app) {
                  "Driving length per robot in metres (default: scenario's)")
       ->check(CLI::Range(10.0, 100000.0));
   app.add_option("--calibration", o->calibration,
-                 "Calibration file (default: trained once on a simulated corridor, cached in "
-                 "OUT/cache)");
+                 "Calibration file (default: made once, cached in OUT/cache: loop-closure models "
+                 "from a simulated corridor, the tag detection model from a 1500 m drive in the "
+                 "scenario)");
   app.add_option("--source", o->source, "Agents replay the dataset (replay) or simulate (sim)")
       ->capture_default_str()
       ->check(CLI::IsMember({"replay", "sim"}));
