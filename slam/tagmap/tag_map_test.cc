@@ -5,6 +5,8 @@
 #include <Eigen/LU>
 #include <cmath>
 #include <random>
+#include <span>
+#include <utility>
 
 #include "slam/tagmap/detection_model.h"
 #include "slam/tagmap/tag_posterior.h"
@@ -278,23 +280,28 @@ TEST(TagPosteriorTest, MainModeSummaryKeepsToOneSide) {
   EXPECT_LT(e.summary_mass, 0.6);
 }
 
+// The same posterior summarised by its whole-grid mean and by its spatial median.
+std::pair<TagEstimate, TagEstimate> GridMeanAndMedian(std::span<const TagObservation> obs,
+                                                      const DetectionModel& model) {
+  TagPosteriorOptions grid;
+  grid.summary = TagSummary::kWholeGrid;
+  TagPosteriorOptions median;
+  median.summary = TagSummary::kMedian;
+  return {EstimateTagPosition(obs, model, grid), EstimateTagPosition(obs, model, median)};
+}
+
 TEST(TagPosteriorTest, SpatialMedianSitsInTheHeavierModeWhereTheMeanFallsBetween) {
   // Both sides explain the reads, the left one a little better (weak evidence, weight 0.3 per
-  // inquiry, keeps both modes alive): the mean lands in the aisle between the
-  // modes, far from either; the spatial median (the least expected distance) stays with the
-  // heavier one, and the covariance about it still spans both.
+  // inquiry, keeps both modes alive): the mean lands in the aisle between the modes, far from
+  // either; the spatial median (the least expected distance) stays with the heavier one, and the
+  // covariance about it still spans both.
   const DetectionModel model = OneAntennaModel([](double x, double y) {
     const double d = std::hypot(x, std::abs(y) - 1.5);
     return (y > 0.0 ? 0.9 : 0.8) * std::exp(-d * d / 0.5) + 1e-3;
   });
   std::vector<TagObservation> obs = StraightPass(model, {5.0, 1.5});
   for (TagObservation& o : obs) o.weight = 0.3;
-  TagPosteriorOptions grid;
-  grid.summary = TagSummary::kWholeGrid;
-  TagPosteriorOptions median;
-  median.summary = TagSummary::kMedian;
-  const TagEstimate a = EstimateTagPosition(obs, model, grid);
-  const TagEstimate b = EstimateTagPosition(obs, model, median);
+  const auto [a, b] = GridMeanAndMedian(obs, model);
   ASSERT_TRUE(a.valid && b.valid);
   EXPECT_EQ(b.num_modes, 2);
   EXPECT_GT(b.peak_mass, 0.5);
@@ -307,12 +314,7 @@ TEST(TagPosteriorTest, SpatialMedianSitsInTheHeavierModeWhereTheMeanFallsBetween
 TEST(TagPosteriorTest, SpatialMedianOfASymmetricPosteriorIsItsMean) {
   const DetectionModel model = OneAntennaModel(BothSidesRate);
   const std::vector<TagObservation> obs = StraightPass(model, {5.0, 1.5});
-  TagPosteriorOptions grid;
-  grid.summary = TagSummary::kWholeGrid;
-  TagPosteriorOptions median;
-  median.summary = TagSummary::kMedian;
-  const TagEstimate a = EstimateTagPosition(obs, model, grid);
-  const TagEstimate b = EstimateTagPosition(obs, model, median);
+  const auto [a, b] = GridMeanAndMedian(obs, model);
   EXPECT_NEAR((a.mean - b.mean).norm(), 0.0, 0.05);
   EXPECT_NEAR(a.covariance(1, 1), b.covariance(1, 1), 0.05);
 }
