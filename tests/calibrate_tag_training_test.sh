@@ -5,57 +5,49 @@
 # one from --dataset; a tag training set without tags.csv is refused with a clear message.
 set -euo pipefail
 
-BIN="${TAGFLEET_BIN_DIR:?TAGFLEET_BIN_DIR must name the bin directory of a build}"
-WORK=$(mktemp -d)
-trap '[ -n "${KEEP_WORK:-}" ] || rm -rf "$WORK"' EXIT
-
-fail() {
-  echo "FAIL: $*" >&2
-  for f in "$WORK"/*.log; do
-    [ -f "$f" ] && { echo "--- $f" >&2; tail -20 "$f" >&2; }
-  done
-  exit 1
-}
-
-tf() { "$BIN/tagfleet" "$@"; }
+FLEET_NAME=calibrate_tag_training
+source "$(dirname "$0")/fleet_lib.sh"
+fleet_require_bins tagfleet
+WORK=$FLEET_WORK
+tf() { "$FLEET_BIN/tagfleet" "$@"; }
 
 tf simulate --scenario corridor --seed 3 --length 120 --out "$WORK/corridor" > "$WORK/sim1.log" 2>&1 ||
-  fail "simulate corridor"
+  fleet_fail "simulate corridor"
 tf simulate --scenario supermarket --seed 41 --length 120 --out "$WORK/site" > "$WORK/sim2.log" 2>&1 ||
-  fail "simulate site drive"
+  fleet_fail "simulate site drive"
 tf simulate --scenario supermarket --seed 42 --length 80 --out "$WORK/test" > "$WORK/sim3.log" 2>&1 ||
-  fail "simulate test set"
+  fleet_fail "simulate test set"
 
 tf calibrate --dataset "$WORK/corridor" --measure single --theta-d 1 --out "$WORK/plain.pb" \
-  --threads 1 > "$WORK/cal1.log" 2>&1 || fail "calibrate without --tag-training"
+  --threads 1 > "$WORK/cal1.log" 2>&1 || fleet_fail "calibrate without --tag-training"
 tf calibrate --dataset "$WORK/corridor" --measure single --theta-d 1 --out "$WORK/site.pb" \
-  --tag-training "$WORK/site" --threads 1 > "$WORK/cal2.log" 2>&1 || fail "calibrate --tag-training"
-grep -q "detection model from $WORK/site:" "$WORK/cal2.log" || fail "calibrate does not name the tag training set"
+  --tag-training "$WORK/site" --threads 1 > "$WORK/cal2.log" 2>&1 || fleet_fail "calibrate --tag-training"
+grep -q "detection model from $WORK/site:" "$WORK/cal2.log" || fleet_fail "calibrate does not name the tag training set"
 
 map() {  # map CALIB OUT [args...]
   local calib=$1 out=$2
   shift 2
   tf map-tags --dataset "$WORK/test" --calibration "$calib" --ground-truth --out "$out" "$@" \
-    > "$out.log" 2>&1 || fail "map-tags $*"
+    > "$out.log" 2>&1 || fleet_fail "map-tags $*"
 }
 map "$WORK/site.pb" "$WORK/stored.csv"
 map "$WORK/plain.pb" "$WORK/learned.csv" --training "$WORK/site"
 map "$WORK/plain.pb" "$WORK/corridor.csv"
 cmp -s "$WORK/stored.csv" "$WORK/learned.csv" ||
-  fail "the stored detection model maps differently from map-tags --training on the same drive"
+  fleet_fail "the stored detection model maps differently from map-tags --training on the same drive"
 if cmp -s "$WORK/stored.csv" "$WORK/corridor.csv"; then
-  fail "--tag-training made no difference to the tag map"
+  fleet_fail "--tag-training made no difference to the tag map"
 fi
-[ "$(grep -c '' "$WORK/stored.csv")" -gt 10 ] || fail "too few tags mapped"
-echo "stored model = map-tags --training: $(($(grep -c '' "$WORK/stored.csv") - 1)) tags, identical"
+[ "$(grep -c '' "$WORK/stored.csv")" -gt 10 ] || fleet_fail "too few tags mapped"
+fleet_log "stored model = map-tags --training: $(($(grep -c '' "$WORK/stored.csv") - 1)) tags, identical"
 
 mkdir -p "$WORK/notags"
 cp "$WORK/site/ground_truth.csv" "$WORK/site/odometry.csv" "$WORK/site/rfid.jsonl" "$WORK/notags/"
 if tf calibrate --dataset "$WORK/corridor" --measure single --theta-d 1 --out "$WORK/x.pb" \
   --tag-training "$WORK/notags" --threads 1 > "$WORK/cal3.log" 2>&1; then
-  fail "calibrate accepted a tag training set without tags.csv"
+  fleet_fail "calibrate accepted a tag training set without tags.csv"
 fi
-grep -q "no tags.csv" "$WORK/cal3.log" || fail "unclear error for a tag training set without tags.csv: $(tail -1 "$WORK/cal3.log")"
-[ ! -e "$WORK/x.pb" ] || fail "a calibration file was written despite the error"
-echo "without tags.csv: $(tail -1 "$WORK/cal3.log")"
-echo "PASS"
+grep -q "no tags.csv" "$WORK/cal3.log" || fleet_fail "unclear error for a tag training set without tags.csv: $(tail -1 "$WORK/cal3.log")"
+[ ! -e "$WORK/x.pb" ] || fleet_fail "a calibration file was written despite the error"
+fleet_log "without tags.csv: $(tail -1 "$WORK/cal3.log")"
+fleet_log "PASS"
