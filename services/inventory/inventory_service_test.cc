@@ -208,8 +208,13 @@ TEST_F(InventoryServiceTest, LateReplicaReceivesTheWholeMapAndAnswersTheSame) {
 }
 
 TEST_F(InventoryServiceTest, ReplicasSharingAPartitionBothAnswerAndTheClientTakesOne) {
-  std::unique_ptr<InventoryService> a = MakeService(Options("inv-a", "-shared"));
-  std::unique_ptr<InventoryService> b = MakeService(Options("inv-b", "-shared"));
+  // The client goes on as soon as the faster replica answers, so the slower one can fall a
+  // whole run behind; with room for all of it, it answers every request rather than "busy".
+  InventoryServiceOptions oa = Options("inv-a", "-shared");
+  InventoryServiceOptions ob = Options("inv-b", "-shared");
+  oa.per_client_queue = ob.per_client_queue = 256;
+  std::unique_ptr<InventoryService> a = MakeService(oa);
+  std::unique_ptr<InventoryService> b = MakeService(ob);
   ASSERT_TRUE(a && b);
   a->Start();
   b->Start();
@@ -232,8 +237,10 @@ TEST_F(InventoryServiceTest, ReplicasSharingAPartitionBothAnswerAndTheClientTake
   EXPECT_TRUE(Eventually(
       [&] { return a->stats().answered_ok >= 20 && b->stats().answered_ok >= 20; }, kTimeout))
       << "a: " << a->stats().requests << " requests, " << a->stats().answered_ok << " ok, "
-      << a->stats().reply_failures << " failed; b: " << b->stats().requests << " requests, "
-      << b->stats().answered_ok << " ok, " << b->stats().reply_failures << " failed";
+      << a->stats().busy << " busy, " << a->stats().reply_failures << " failed; b: "
+      << b->stats().requests << " requests, " << b->stats().answered_ok << " ok, "
+      << b->stats().busy << " busy, " << b->stats().reply_failures << " failed";
+  EXPECT_EQ(a->stats().busy + b->stats().busy, 0u);
 }
 
 TEST_F(InventoryServiceTest, WithoutAMapQueriesAreUnavailableAndTheClientRetriesUntilOne) {
