@@ -237,8 +237,8 @@ TEST_F(InventoryServiceTest, ReplicasSharingAPartitionBothAnswerAndTheClientTake
   EXPECT_TRUE(Eventually(
       [&] { return a->stats().answered_ok >= 20 && b->stats().answered_ok >= 20; }, kTimeout))
       << "a: " << a->stats().requests << " requests, " << a->stats().answered_ok << " ok, "
-      << a->stats().busy << " busy, " << a->stats().reply_failures << " failed; b: "
-      << b->stats().requests << " requests, " << b->stats().answered_ok << " ok, "
+      << a->stats().busy << " busy, " << a->stats().reply_failures
+      << " failed; b: " << b->stats().requests << " requests, " << b->stats().answered_ok << " ok, "
       << b->stats().busy << " busy, " << b->stats().reply_failures << " failed";
   EXPECT_EQ(a->stats().busy + b->stats().busy, 0u);
 }
