@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -34,6 +35,8 @@ struct EvaluateCommandOptions {
   method::MethodConfig config = method::RecommendedConfig();
   bool quiet = false;
   bool no_tags = false;
+  std::string site_plan;
+  std::string start_pose;
 };
 
 double SecondsSince(std::chrono::steady_clock::time_point start) {
@@ -64,6 +67,27 @@ int Run(EvaluateCommandOptions& o) {
                "evaluate: warning: the model was calibrated with exclusion {} m, this run uses {} "
                "m, so its candidates differ from the training pairs\n",
                (*model)->exclusion_m, config.exclusion_m);
+
+  // The site plan and the start pose are read before the long part of the run, so that a typo
+  // fails at once.
+  std::shared_ptr<const slam::SitePlan> plan;
+  if (!o.site_plan.empty()) {
+    StatusOr<slam::SitePlan> read = ReadSitePlan(o.site_plan);
+    if (!read.ok()) {
+      fmt::print(stderr, "evaluate: --site-plan: {}\n", read.status().message());
+      return 1;
+    }
+    plan = std::make_shared<const slam::SitePlan>(std::move(read).value());
+  }
+  std::optional<PlanStart> plan_start;
+  if (!o.start_pose.empty()) {
+    StatusOr<PlanStart> parsed = ParsePlanStart(o.start_pose);
+    if (!parsed.ok()) {
+      fmt::print(stderr, "evaluate: --start-pose: {}\n", parsed.status().message());
+      return 2;
+    }
+    plan_start = *parsed;
+  }
 
   if (!o.quiet) fmt::print(stderr, "reading dataset {}\n", o.dataset);
   StatusOr<io::Dataset> dataset = io::ReadDataset(o.dataset);
@@ -134,8 +158,18 @@ int Run(EvaluateCommandOptions& o) {
   }
   std::map<std::string, slam::Trajectory> trajectories;
   for (const auto& r : result->estimates) trajectories[r.robot] = r.trajectory;
+  slam::TagMapOptions tag_options;
+  if (plan_start) {
+    if (const Status s =
+            MoveToPlanFrame(*plan_start, dataset->OdometryOf(plan_start->robot), trajectories);
+        !s.ok()) {
+      fmt::print(stderr, "evaluate: --start-pose: {}\n", s.message());
+      return 2;
+    }
+  }
+  if (plan) tag_options.posterior.site_plan = plan;
   if (!o.quiet) fmt::print(stderr, "mapping {} tags along the estimate...\n", dataset->tags.size());
-  StatusOr<std::vector<TagRow>> rows = MapTags(*dataset, trajectories, detection);
+  StatusOr<std::vector<TagRow>> rows = MapTags(*dataset, trajectories, detection, tag_options);
   if (!rows.ok()) {
     fmt::print(stderr, "evaluate: tag map: {}\n", rows.status().message());
     return 1;
@@ -216,6 +250,15 @@ const CommandRegistration kReg("evaluate", [](CLI::App& app) {
       ->capture_default_str();
   app.add_flag("--no-tags", opts->no_tags,
                "Skip the tag map (it takes minutes on datasets with thousands of tags)");
+  app.add_option("--site-plan", opts->site_plan,
+                 "the site's storage plan (layout.csv: kind,x0,y0,x1,y1; every kind but wall "
+                 "holds goods) for the tag map: tags are taken to lie on or next to it; give "
+                 "--start-pose unless the estimate's frame is the plan's")
+      ->check(CLI::ExistingFile);
+  app.add_option("--start-pose", opts->start_pose,
+                 "ROBOT=X,Y,THETA: the robot's pose at its first odometry sample in the site "
+                 "plan's frame (its dock); the tag map (tags_estimated.csv) is made and written in "
+                 "that frame, estimated.csv stays in the estimate's own");
   app.add_option("--max-iterations", c.max_iterations, "Solver iterations")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();

@@ -8,6 +8,7 @@
 #include "services/mapper/data_dir.h"
 #include "services/mapper/mapper_core.h"
 #include "tools/command_registry.h"
+#include "tools/tagmap/tag_mapping_run.h"
 
 namespace tagfleet::tools {
 namespace {
@@ -16,6 +17,7 @@ struct ExportOptions {
   std::string data;
   std::string out;
   std::string tags_out;
+  std::string site_plan;
   double max_seconds = 0.0;
 };
 
@@ -46,7 +48,23 @@ int RunExport(const ExportOptions& o) {
     return 1;
   }
   if (!o.tags_out.empty()) {
-    if (const Status s = (*core)->WriteTagsCsv(o.tags_out); !s.ok()) {
+    slam::TagMapOptions tag_options;
+    if (!o.site_plan.empty()) {
+      if (setup->config.start_poses.empty()) {
+        std::fprintf(stderr,
+                     "export: --site-plan: the mapper ran without --start-pose, so its map frame "
+                     "is not the plan's\n");
+        return 2;
+      }
+      StatusOr<slam::SitePlan> plan = ReadSitePlan(o.site_plan);
+      if (!plan.ok()) {
+        std::fprintf(stderr, "export: --site-plan: %s\n", plan.status().message().c_str());
+        return 1;
+      }
+      tag_options.posterior.site_plan =
+          std::make_shared<const slam::SitePlan>(std::move(plan).value());
+    }
+    if (const Status s = (*core)->WriteTagsCsv(o.tags_out, tag_options); !s.ok()) {
       std::fprintf(stderr, "export: writing %s: %s\n", o.tags_out.c_str(), s.ToString().c_str());
       return 1;
     }
@@ -73,6 +91,10 @@ const CommandRegistration kReg("export", [](CLI::App& app) {
   app.add_option("--tags-out", opts->tags_out,
                  "Also map the tags along the result and write tags_estimated.csv here (needs a "
                  "calibration with a detection model)");
+  app.add_option("--site-plan", opts->site_plan,
+                 "With --tags-out: the site's storage plan (layout.csv), as the mapper's "
+                 "--site-plan")
+      ->check(CLI::ExistingFile);
   app.add_option("--max-seconds", opts->max_seconds,
                  "Wall-clock budget of the final optimisation (0: none)")
       ->check(CLI::NonNegativeNumber);

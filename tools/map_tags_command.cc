@@ -25,6 +25,8 @@ struct MapTagsOptions {
   int gain_classes = slam::DetectionModelOptions{}.gain_classes;
   slam::TagMapOptions map;
   std::string summary = "median";
+  std::string site_plan;
+  std::string start_pose;
 };
 
 int RunMapTags(const MapTagsOptions& o) {
@@ -82,9 +84,28 @@ int RunMapTags(const MapTagsOptions& o) {
       t.poses.push_back(p.pose);
     }
   }
+  slam::TagMapOptions map = o.map;
+  if (!o.start_pose.empty()) {
+    StatusOr<PlanStart> start = ParsePlanStart(o.start_pose);
+    Status moved = start.ok()
+                       ? MoveToPlanFrame(*start, dataset->OdometryOf(start->robot), trajectories)
+                       : start.status();
+    if (!moved.ok()) {
+      std::fprintf(stderr, "map-tags: --start-pose: %s\n", moved.message().c_str());
+      return 2;
+    }
+  }
+  if (!o.site_plan.empty()) {
+    StatusOr<slam::SitePlan> plan = ReadSitePlan(o.site_plan);
+    if (!plan.ok()) {
+      std::fprintf(stderr, "map-tags: --site-plan: %s\n", plan.status().message().c_str());
+      return 1;
+    }
+    std::fprintf(stderr, "site plan %s: %zu storage areas\n", o.site_plan.c_str(), plan->size());
+    map.posterior.site_plan = std::make_shared<const slam::SitePlan>(std::move(plan).value());
+  }
   std::fprintf(stderr, "mapping %zu tags along %zu robot trajectories...\n", dataset->tags.size(),
                trajectories.size());
-  slam::TagMapOptions map = o.map;
   map.posterior.summary = o.summary == "grid"     ? slam::TagSummary::kWholeGrid
                           : o.summary == "peak"   ? slam::TagSummary::kPeak
                           : o.summary == "median" ? slam::TagSummary::kMedian
@@ -158,9 +179,31 @@ const CommandRegistration kRegistration("map-tags", [](CLI::App& app) {
       ->capture_default_str();
   app.add_option("--path-prior-floor", o->map.posterior.path_prior_floor,
                  "the path prior's lowest value, as a share of its flat part (0 = Gaussian "
-                 "fall-off only)")
+                 "fall-off only; default 0.2, or 0.5 with --site-plan)")
+      ->check(CLI::Range(0.0, 1.0));
+  app.add_option("--site-plan", o->site_plan,
+                 "the site's storage plan (layout.csv: kind,x0,y0,x1,y1; every kind but wall "
+                 "holds goods) in the trajectories' frame: tags are taken to lie on or next to "
+                 "it (see --start-pose)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--site-plan-margin", o->map.posterior.site_plan_margin_m,
+                 "with --site-plan: how far off a storage area a tag may still lie, m")
+      ->check(CLI::Range(0.0, 10.0))
+      ->capture_default_str();
+  app.add_option("--site-plan-sigma", o->map.posterior.site_plan_sigma_m,
+                 "with --site-plan: the prior's fall-off beyond the margin, m")
+      ->check(CLI::Range(0.001, 10.0))
+      ->capture_default_str();
+  app.add_option("--site-plan-floor", o->map.posterior.site_plan_floor,
+                 "with --site-plan: the prior's lowest value, as a share of its value on the plan")
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
+  auto* start = app.add_option(
+      "--start-pose", o->start_pose,
+      "ROBOT=X,Y,THETA: the robot's pose at its first odometry sample in the site "
+      "plan's frame (its dock); the --estimated trajectories are moved rigidly so (an "
+      "estimate's own frame starts where odometry does)");
+  start->excludes(gt);
   app.add_option("--summary", o->summary,
                  "the position: the posterior's spatial median (the least expected distance to "
                  "the tag), its mean over the grid or over the main mode, or its peak; the "

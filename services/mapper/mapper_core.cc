@@ -471,7 +471,8 @@ Status MapperCore::WriteEstimatedCsv(const std::filesystem::path& path) const {
   return io::WritePoseCsvFile(path, std::move(poses));
 }
 
-Status MapperCore::WriteTagsCsv(const std::filesystem::path& path) const {
+Status MapperCore::WriteTagsCsv(const std::filesystem::path& path,
+                                const slam::TagMapOptions& options) const {
 #ifdef TAGFLEET_MAPPER_TAGS
   const slam::DetectionModel& model = setup_.calibration.detection_model;
   if (model.empty())
@@ -499,11 +500,12 @@ Status MapperCore::WriteTagsCsv(const std::filesystem::path& path) const {
   for (const auto& [robot, t] : trajectories)
     store_->VisitInquiries(robot,
                            [&](uint64_t, const slam::Inquiry& q) { data.inquiries.push_back(q); });
-  StatusOr<std::vector<tools::TagRow>> rows = tools::MapTags(data, trajectories, model);
+  StatusOr<std::vector<tools::TagRow>> rows = tools::MapTags(data, trajectories, model, options);
   if (!rows.ok()) return rows.status();
   return tools::WriteTagsCsv(path, *rows);
 #else
   (void)path;
+  (void)options;
   return FailedPreconditionError("this build has no tag mapping (tools/tagmap)");
 #endif
 }

@@ -22,6 +22,7 @@
 #include "slam/graph/optimizer.h"
 #include "slam/graph/pose_graph.h"
 #include "slam/pipeline/mapping_pipeline.h"
+#include "slam/tagmap/tag_map.h"
 #include "transport/messages.h"
 
 namespace tagfleet::mapper {
@@ -167,7 +168,8 @@ class MapperCore {
   // calibration's detection model, atomically (epc,x,y,cov_xx,cov_xy,cov_yy,n_reads,last_seen,
   // robot,modes). FailedPrecondition if the calibration has no detection model or this build has
   // no tag mapping.
-  [[nodiscard]] Status WriteTagsCsv(const std::filesystem::path& path) const;
+  [[nodiscard]] Status WriteTagsCsv(const std::filesystem::path& path,
+                                    const slam::TagMapOptions& options = {}) const;
 
   // What the running second mapping pass (TagMapLoop) needs since its last call: every robot in
   // the map frame with its node estimates, and its stored inquiries after the first

@@ -138,6 +138,11 @@ void AddMapperOptions(CLI::App& app, MapperOptions* o, MapperCli* cli) {
                  "inquiries are recomputed and published)")
       ->check(CLI::Range(0.05, 3600.0))
       ->capture_default_str();
+  app.add_option("--site-plan", o->site_plan,
+                 "The site's storage plan for the tag map (layout.csv: kind,x0,y0,x1,y1; every "
+                 "kind but wall holds goods) in the map frame, which --start-pose fixes: tags are "
+                 "taken to lie on or next to it")
+      ->check(CLI::ExistingFile);
   app.add_option("--status-period-ms", o->status_period_ms, "Status heartbeat period")
       ->capture_default_str();
   app.add_option("--log-period-s", o->log_period_s, "Progress log period")->capture_default_str();

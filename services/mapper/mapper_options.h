@@ -52,6 +52,9 @@ struct MapperOptions {
   // Pause between rounds of the running tag map (published on tagfleet/tag_map); without
   // --no-tags and with a detection model in the calibration.
   double tag_map_period_s = 5.0;
+  // The site's storage plan (layout.csv) for the tag map, in the map frame: needs a start pose
+  // of at least one robot (docs/tag-mapping.md, "Site plan"). Read at every start.
+  std::string site_plan;
 
   // Housekeeping
   int status_period_ms = 1000;

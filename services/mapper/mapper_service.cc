@@ -6,6 +6,10 @@
 #include <chrono>
 #include <random>
 
+#ifdef TAGFLEET_MAPPER_TAGS
+#include "tools/tagmap/tag_mapping_run.h"
+#endif
+
 namespace tagfleet::mapper {
 namespace {
 
@@ -111,6 +115,23 @@ Status MapperService::Init() {
   optimizer_ =
       std::make_unique<OptimizerLoop>(*core_, loop, [this] { PublishTrajectories(true, {}); });
 
+  std::shared_ptr<const slam::SitePlan> site_plan;
+  if (!options_.site_plan.empty()) {
+    // Without a start pose the map frame is wherever the first robot began, not the plan's.
+    if (core_->setup().config.start_poses.empty())
+      return InvalidArgumentError(
+          "--site-plan: the plan is in the site's frame, so the map frame must be too: give "
+          "--start-pose for at least one robot");
+#ifdef TAGFLEET_MAPPER_TAGS
+    StatusOr<slam::SitePlan> plan = tools::ReadSitePlan(options_.site_plan);
+    if (!plan.ok()) return plan.status().WithContext("--site-plan");
+    spdlog::info("mapper: tag map with the site plan {} ({} storage areas)", options_.site_plan,
+                 plan->size());
+    site_plan = std::make_shared<const slam::SitePlan>(std::move(plan).value());
+#else
+    return FailedPreconditionError("--site-plan: this build has no tag mapping (tools/tagmap)");
+#endif
+  }
   const slam::DetectionModel& model = core_->setup().calibration.detection_model;
   if (options_.no_tags) {
     spdlog::info("mapper: no tag map (--no-tags)");
@@ -128,6 +149,7 @@ Status MapperService::Init() {
     TagMapLoopOptions tag_loop;
     tag_loop.period = std::chrono::duration_cast<std::chrono::milliseconds>(
         std::chrono::duration<double>(options_.tag_map_period_s));
+    tag_loop.map.posterior.site_plan = site_plan;
     tag_map_ = std::make_unique<TagMapLoop>(
         *core_, model, tag_loop,
         [this](const std::vector<transport::TagMapEntryMsg>& e) { PublishTagMap(e); });

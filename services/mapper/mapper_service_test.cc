@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <limits>
 
 #include "io/pose_csv.h"
@@ -86,6 +87,28 @@ class MapperServiceTest : public ::testing::Test {
   testing::SyntheticFleet fleet_;
   MapperOptions options_;
 };
+
+TEST_F(MapperServiceTest, SitePlanNeedsAStartPoseAndAReadablePlan) {
+  const std::filesystem::path plan = dir_.path() / "layout.csv";
+  {
+    std::FILE* f = std::fopen(plan.c_str(), "w");
+    ASSERT_NE(f, nullptr);
+    std::fputs("kind,x0,y0,x1,y1\nshelf,0,0,1,oops\n", f);
+    std::fclose(f);
+  }
+  options_.site_plan = plan.string();
+  auto no_start = MapperService::Create(options_);
+  ASSERT_FALSE(no_start.ok());
+  EXPECT_NE(no_start.status().message().find("--start-pose"), std::string::npos)
+      << no_start.status().ToString();
+
+  options_.config.start_poses = {{"r1", slam::Pose2(1.0, 2.0, 0.0)}};
+  options_.data_dir = (dir_.path() / "data2").string();
+  auto bad_plan = MapperService::Create(options_);
+  ASSERT_FALSE(bad_plan.ok());
+  EXPECT_NE(bad_plan.status().ToString().find("layout.csv:2"), std::string::npos)
+      << bad_plan.status().ToString();
+}
 
 TEST_F(MapperServiceTest, AcksFollowSyncDuplicatesAreIgnoredTopicsAreReordered) {
   auto service = StartService();
@@ -233,8 +256,8 @@ TEST_F(MapperServiceTest, BadSamplesAreRejectedAndCountedWhileAGoodRobotIsServed
   inq(RawInquiry("bad", 3, 2.0, "mast", 3));     // unknown antenna
   inq(RawInquiry("bad", 3, 2.0, "left", 3, 0));  // zero count
   inq(RawInquiry("bad", 3, 2.0, "left", 1, 3, "3034F87DE4000000000000ZZ"));  // malformed EPC
-  odo("bad", 2, 1.0, 0.0);                       // seq backwards: a resend of a stored seq
-  odo("bad", 5, 0.5, 0.0);                       // stamp backwards
+  odo("bad", 2, 1.0, 0.0);  // seq backwards: a resend of a stored seq
+  odo("bad", 5, 0.5, 0.0);  // stamp backwards
   for (size_t i = half; i < good.messages.size(); ++i)
     ASSERT_TRUE(client->Publish(good.messages[i]).ok());
 

@@ -4,6 +4,7 @@
 
 #include <Eigen/LU>
 #include <cmath>
+#include <memory>
 #include <random>
 #include <span>
 #include <utility>
@@ -317,6 +318,67 @@ TEST(TagPosteriorTest, SpatialMedianOfASymmetricPosteriorIsItsMean) {
   const auto [a, b] = GridMeanAndMedian(obs, model);
   EXPECT_NEAR((a.mean - b.mean).norm(), 0.0, 0.05);
   EXPECT_NEAR(a.covariance(1, 1), b.covariance(1, 1), 0.05);
+}
+
+TEST(TagPosteriorTest, SitePlanPicksTheSideWithAShelf) {
+  // The reads cannot tell left from right; a plan with a shelf on the left only can.
+  const DetectionModel model = OneAntennaModel(BothSidesRate);
+  const std::vector<TagObservation> obs = StraightPass(model, {5.0, 1.5});
+  TagPosteriorOptions options;
+  options.site_plan = std::make_shared<const SitePlan>(std::vector<PlanArea>{{0, 1.5, 10, 2.5}});
+  const TagEstimate e = EstimateTagPosition(obs, model, options);
+  ASSERT_TRUE(e.valid);
+  EXPECT_EQ(e.num_modes, 1);
+  EXPECT_NEAR(e.mean.x(), 5.0, 0.3);
+  EXPECT_NEAR(e.mean.y(), 1.5, 0.3);
+  EXPECT_LT(e.covariance(1, 1), 0.5);
+
+  // Shelves on both sides leave the ambiguity as it was.
+  options.site_plan = std::make_shared<const SitePlan>(
+      std::vector<PlanArea>{{0, 1.5, 10, 2.5}, {0, -2.5, 10, -1.5}});
+  const TagEstimate both = EstimateTagPosition(obs, model, options);
+  EXPECT_EQ(both.num_modes, 2);
+  EXPECT_NEAR(both.mean.y(), 0.0, 0.3);
+}
+
+TEST(TagPosteriorTest, PathPriorFloorDefaultsDependOnTheSitePlan) {
+  TagPosteriorOptions o;
+  EXPECT_DOUBLE_EQ(PathPriorFloor(o), 0.2);
+  o.site_plan = std::make_shared<const SitePlan>();  // An empty plan is no plan.
+  EXPECT_DOUBLE_EQ(PathPriorFloor(o), 0.2);
+  o.site_plan = std::make_shared<const SitePlan>(std::vector<PlanArea>{{0, 0, 1, 1}});
+  EXPECT_DOUBLE_EQ(PathPriorFloor(o), 0.5);
+  o.path_prior_floor = 0.0;
+  EXPECT_DOUBLE_EQ(PathPriorFloor(o), 0.0);
+}
+
+TEST(TagPosteriorTest, SitePlanCoveringEverythingChangesNothing) {
+  const DetectionModel model = OneAntennaModel(BothSidesRate);
+  const std::vector<TagObservation> obs = StraightPass(model, {5.0, 1.5});
+  TagPosteriorOptions options;
+  options.path_prior_floor = 0.2;
+  const TagEstimate without = EstimateTagPosition(obs, model, options);
+  options.site_plan =
+      std::make_shared<const SitePlan>(std::vector<PlanArea>{{-100, -100, 100, 100}});
+  const TagEstimate with = EstimateTagPosition(obs, model, options);
+  EXPECT_EQ(with.mean, without.mean);
+  EXPECT_EQ(with.covariance, without.covariance);
+}
+
+TEST(TagPosteriorTest, SitePlanFloorKeepsATagOffThePlanPossible) {
+  // One-sided reads put the tag on the right, where the plan has no shelf (one the plan
+  // misses): the floor bounds the prior, so the reads still win.
+  const DetectionModel model = OneAntennaModel([](double x, double y) {
+    const double d = std::hypot(x, y + 1.5);
+    return 0.9 * std::exp(-d * d / 0.5) + 1e-3;
+  });
+  const std::vector<TagObservation> obs = StraightPass(model, {5.0, -1.5});
+  TagPosteriorOptions options;
+  options.site_plan = std::make_shared<const SitePlan>(std::vector<PlanArea>{{0, 1.5, 10, 2.5}});
+  options.site_plan_floor = 0.05;
+  const TagEstimate e = EstimateTagPosition(obs, model, options);
+  ASSERT_TRUE(e.valid);
+  EXPECT_NEAR(e.mean.y(), -1.5, 0.3);
 }
 
 TEST(TagPosteriorTest, WeightsAndTemperatureWidenThePosterior) {

@@ -141,6 +141,25 @@ void AddPathPrior(std::span<const TagObservation> observations, double x0, doubl
   }
 }
 
+// Adds the site plan prior (TagPosteriorOptions::site_plan) to every cell of `logp`.
+void AddSitePlanPrior(const TagPosteriorOptions& options, const Grid& g,
+                      std::vector<double>& logp) {
+  const SitePlan& plan = *options.site_plan;
+  const double sigma = std::max(1e-3, options.site_plan_sigma_m);
+  const double log_floor = options.site_plan_floor > 0.0 ? std::log(options.site_plan_floor)
+                                                         : -std::numeric_limits<double>::infinity();
+  const double flat = std::max(0.0, options.site_plan_margin_m) + 0.5 * g.cell;
+  // Beyond where the fall-off meets the floor (or 4 sigma without one) every cell is alike.
+  const double cap = options.site_plan_floor > std::exp(-8.0)
+                         ? std::sqrt(-2.0 * std::log(options.site_plan_floor))
+                         : 4.0;
+  const double reach = flat + cap * sigma;
+  for (size_t k = 0; k < logp.size(); ++k) {
+    const double beyond = std::max(0.0, plan.DistanceM(g.centers[k], reach) - flat);
+    logp[k] += std::max(-beyond * beyond / (2.0 * sigma * sigma), log_floor);
+  }
+}
+
 Grid Evaluate(std::span<const TagObservation> observations, const DetectionModel& model, double x0,
               double y0, double x1, double y1, double cell, double temperature,
               const TagPosteriorOptions& options) {
@@ -185,11 +204,13 @@ Grid Evaluate(std::span<const TagObservation> observations, const DetectionModel
       logp[k] = hi + std::log(std::exp(logp[k] - hi) + std::exp(v - hi));
     }
   }
+  const bool has_plan = options.site_plan && !options.site_plan->empty();
   const double path_prior_m =
       options.path_prior_m < 0.0 ? model.path_prior_m() : options.path_prior_m;
   if (path_prior_m > 0.0)
     AddPathPrior(observations, x0, y0, cell, path_prior_m,
-                 std::max(1e-3, options.path_prior_sigma_m), options.path_prior_floor, g, logp);
+                 std::max(1e-3, options.path_prior_sigma_m), PathPriorFloor(options), g, logp);
+  if (has_plan) AddSitePlanPrior(options, g, logp);
   const double peak = *std::max_element(logp.begin(), logp.end());
   g.w.resize(logp.size());
   for (size_t k = 0; k < g.w.size(); ++k) {
@@ -246,6 +267,11 @@ Eigen::Vector2d SpatialMedian(const Grid& g, Eigen::Vector2d start) {
 }
 
 }  // namespace
+
+double PathPriorFloor(const TagPosteriorOptions& options) {
+  if (options.path_prior_floor >= 0.0) return options.path_prior_floor;
+  return options.site_plan && !options.site_plan->empty() ? 0.5 : 0.2;
+}
 
 TagEstimate EstimateTagPosition(std::span<const TagObservation> observations,
                                 const DetectionModel& model, const TagPosteriorOptions& options) {

@@ -2,11 +2,13 @@
 #define TAGFLEET_SLAM_TAGMAP_TAG_POSTERIOR_H_
 
 #include <Eigen/Core>
+#include <memory>
 #include <span>
 #include <vector>
 
 #include "slam/core/pose2.h"
 #include "slam/tagmap/detection_model.h"
+#include "slam/tagmap/site_plan.h"
 
 namespace tagfleet::slam {
 
@@ -62,9 +64,19 @@ struct TagPosteriorOptions {
   // The prior never falls below this share of its flat part. The training drive passes every
   // tag closely, a working route need not: a tag in a part of the store off every route, read
   // only through reflections, must keep some prior where the non-detections put it. 0 = the
-  // Gaussian fall-off all the way (down to e^-8, beyond 4 sigma). 0.2 was chosen on
+  // Gaussian fall-off all the way (down to e^-8, beyond 4 sigma). Negative: 0.2, or 0.5 with a
+  // site plan (which rules out the aisles and so needs less of the path prior), both chosen on
   // supermarket seeds 11-20, not on the test seeds 1-10 (docs/tag-mapping.md).
-  double path_prior_floor = 0.2;
+  double path_prior_floor = -1.0;
+  // The site's storage plan; null or empty: none. Cells within site_plan_margin_m (plus half a
+  // cell, so a cell overlapping an area's edge counts as on it) of an area keep their
+  // likelihood; beyond, a Gaussian fall-off of site_plan_sigma_m, down to site_plan_floor (a plan
+  // that misses a shelf, or a frame a little off, must not rule a tag out). Off by default: it
+  // needs a plan in the trajectories' frame (docs/tag-mapping.md, "Site plan").
+  std::shared_ptr<const SitePlan> site_plan;
+  double site_plan_margin_m = 0.1;
+  double site_plan_sigma_m = 0.2;
+  double site_plan_floor = 0.05;
 };
 
 struct TagEstimate {
@@ -76,6 +88,9 @@ struct TagEstimate {
   double summary_mass = 1.0;  // Posterior mass the mean and covariance were taken over.
   bool valid = false;         // False without any detection.
 };
+
+// TagPosteriorOptions::path_prior_floor, resolved.
+double PathPriorFloor(const TagPosteriorOptions& options);
 
 // The grid posterior of a tag's position (uniform prior over the grid) given all observations
 // (log-likelihoods weighted per observation and tempered), summarised by mean and covariance over

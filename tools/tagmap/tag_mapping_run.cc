@@ -8,7 +8,9 @@
 #include <limits>
 #include <sstream>
 
+#include "io/layout_csv.h"
 #include "io/number_format.h"
+#include "io/text_file.h"
 #include "slam/eval/rigid_alignment.h"
 
 namespace tagfleet::tools {
@@ -165,6 +167,70 @@ std::optional<slam::Pose2> JointAlignment(
   }
   if (src.empty()) return std::nullopt;
   return slam::AlignRigid2d(src, dst);
+}
+
+slam::SitePlan SitePlanOf(const std::vector<io::LayoutRect>& layout) {
+  std::vector<slam::PlanArea> areas;
+  for (const io::LayoutRect& r : layout) {
+    if (r.kind == "wall") continue;
+    areas.push_back({r.x0_m, r.y0_m, r.x1_m, r.y1_m});
+  }
+  return slam::SitePlan(std::move(areas));
+}
+
+StatusOr<slam::SitePlan> ReadSitePlan(const std::filesystem::path& layout_csv) {
+  StatusOr<std::string> text = io::ReadTextFile(layout_csv);
+  if (!text.ok()) return text.status();
+  StatusOr<std::vector<io::LayoutRect>> rects = io::ParseLayoutCsv(*text, layout_csv.string());
+  if (!rects.ok()) return rects.status();
+  slam::SitePlan plan = SitePlanOf(*rects);
+  if (plan.empty())
+    return InvalidArgumentError(layout_csv.string() + ": no storage areas (rows other than wall)");
+  return plan;
+}
+
+StatusOr<PlanStart> ParsePlanStart(std::string_view text) {
+  const auto bad = [&] {
+    return InvalidArgumentError("start pose '" + std::string(text) +
+                                "': expected ROBOT=X,Y,THETA with finite numbers");
+  };
+  const size_t eq = text.find('=');
+  if (eq == std::string_view::npos || eq == 0) return bad();
+  PlanStart out;
+  out.robot = std::string(text.substr(0, eq));
+  std::string rest(text.substr(eq + 1));
+  double v[3];
+  for (int i = 0; i < 3; ++i) {
+    const size_t comma = rest.find(',');
+    if ((i < 2) != (comma != std::string::npos)) return bad();
+    const std::string part = rest.substr(0, comma);
+    size_t used = 0;
+    try {
+      v[i] = std::stod(part, &used);
+    } catch (...) {
+      return bad();
+    }
+    if (part.empty() || used != part.size() || !std::isfinite(v[i])) return bad();
+    if (i < 2) rest = rest.substr(comma + 1);
+  }
+  out.pose = slam::Pose2(v[0], v[1], v[2]);
+  return out;
+}
+
+Status MoveToPlanFrame(const PlanStart& start, const slam::Trajectory& odometry,
+                       std::map<std::string, slam::Trajectory>& trajectories) {
+  const auto it = trajectories.find(start.robot);
+  if (it == trajectories.end() || it->second.poses.empty())
+    return InvalidArgumentError("start pose: robot '" + start.robot + "' has no trajectory");
+  if (odometry.empty())
+    return InvalidArgumentError("start pose: robot '" + start.robot + "' has no odometry");
+  const slam::Trajectory& t = it->second;
+  const double first = t.stamps_s.empty() ? odometry.stamps_s.front() : t.stamps_s.front();
+  const slam::Pose2 planned = start.pose * odometry.poses.front().Between(odometry.At(first));
+  const slam::Pose2 move = planned * t.poses.front().Inverse();
+  for (auto& [robot, t] : trajectories)
+    for (slam::Pose2& p : t.poses) p = move * p;
+  return Status::Ok();
 }
 
 }  // namespace tagfleet::tools

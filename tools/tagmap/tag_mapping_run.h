@@ -5,12 +5,14 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "common/status.h"
 #include "io/dataset.h"
 #include "slam/core/odometry.h"
 #include "slam/tagmap/detection_model.h"
+#include "slam/tagmap/site_plan.h"
 #include "slam/tagmap/tag_map.h"
 
 namespace tagfleet::tools {
@@ -64,6 +66,25 @@ TagErrorMetrics EvaluateTags(const std::vector<TagRow>& rows, const io::Dataset&
 // at the inquiry stamps, or nullopt without ground truth.
 std::optional<slam::Pose2> JointAlignment(
     const io::Dataset& dataset, const std::map<std::string, slam::Trajectory>& trajectories);
+
+// The storage areas of a layout (every kind but "wall": walls carry no goods) as a site plan.
+slam::SitePlan SitePlanOf(const std::vector<io::LayoutRect>& layout);
+// Reads a layout.csv (kind,x0,y0,x1,y1) as a site plan; errors name the file, line and field.
+[[nodiscard]] StatusOr<slam::SitePlan> ReadSitePlan(const std::filesystem::path& layout_csv);
+
+// "ROBOT=X,Y,THETA": the robot's pose at its first odometry sample in the site plan's frame
+// (where it was docked), as the mapper's --start-pose.
+struct PlanStart {
+  std::string robot;
+  slam::Pose2 pose;
+};
+[[nodiscard]] StatusOr<PlanStart> ParsePlanStart(std::string_view text);
+// Moves every trajectory by the one rigid motion that puts start.robot where its odometry says
+// it was relative to the start: its first estimated pose goes to start.pose composed with the
+// odometry from the first sample to that pose's stamp (the trajectories share one frame). Fails
+// if that robot has no poses or no odometry.
+[[nodiscard]] Status MoveToPlanFrame(const PlanStart& start, const slam::Trajectory& odometry,
+                                     std::map<std::string, slam::Trajectory>& trajectories);
 
 }  // namespace tagfleet::tools
 

@@ -2,6 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <filesystem>
+
+#include "io/text_file.h"
 #include "sim/simulator.h"
 
 namespace tagfleet::tools {
@@ -59,6 +63,64 @@ TEST(TagMappingRunTest, JointAlignmentUndoesARigidMotion) {
   const auto align = JointAlignment(run, moved);
   ASSERT_TRUE(align.has_value());
   EXPECT_TRUE(slam::ApproxEqual(*align, motion.Inverse(), 1e-6, 1e-6));
+}
+
+TEST(TagMappingRunTest, SitePlanOfALayoutLeavesOutWalls) {
+  const slam::SitePlan plan = SitePlanOf({{"wall", -1, -1, 0, 10}, {"shelf", 1, 1, 2, 5}});
+  ASSERT_EQ(plan.size(), 1u);
+  EXPECT_DOUBLE_EQ(plan.DistanceM({-0.5, 3.0}, 5.0), 1.5);
+}
+
+TEST(TagMappingRunTest, SitePlanOfTheSupermarketHoldsItsTags) {
+  const io::Dataset run = Simulate("supermarket", 5, 20.0);
+  const slam::SitePlan plan = SitePlanOf(run.layout);
+  ASSERT_FALSE(plan.empty());
+  // The simulator sticks tags just in front of the shelf faces.
+  for (const io::TagTruth& t : run.tag_truth) ASSERT_LT(plan.DistanceM({t.x_m, t.y_m}, 1.0), 0.1);
+}
+
+TEST(TagMappingRunTest, ReadSitePlanNamesTheFileAndLine) {
+  const std::filesystem::path dir = ::testing::TempDir();
+  const std::filesystem::path bad = dir / "tagfleet_bad_layout.csv";
+  ASSERT_TRUE(io::WriteTextFileAtomically(bad, "kind,x0,y0,x1,y1\nshelf,0,0,1,nope\n").ok());
+  const StatusOr<slam::SitePlan> r = ReadSitePlan(bad);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.status().message().find("tagfleet_bad_layout.csv:2"), std::string::npos)
+      << r.status().message();
+  const std::filesystem::path walls = dir / "tagfleet_walls_layout.csv";
+  ASSERT_TRUE(io::WriteTextFileAtomically(walls, "kind,x0,y0,x1,y1\nwall,0,0,1,1\n").ok());
+  EXPECT_EQ(ReadSitePlan(walls).status().code(), StatusCode::kInvalidArgument);
+  EXPECT_FALSE(ReadSitePlan(dir / "tagfleet_no_such_layout.csv").ok());
+}
+
+TEST(TagMappingRunTest, PlanStartParsesAndRefusesMalformedText) {
+  const StatusOr<PlanStart> s = ParsePlanStart("r1=1.5,-2,0.25");
+  ASSERT_TRUE(s.ok()) << s.status().ToString();
+  EXPECT_EQ(s->robot, "r1");
+  EXPECT_TRUE(slam::ApproxEqual(s->pose, slam::Pose2(1.5, -2.0, 0.25), 1e-12, 1e-12));
+  for (const char* bad : {"", "r1", "=1,2,3", "r1=1,2", "r1=1,2,3,4", "r1=1,,3", "r1=1,2,x",
+                          "r1=nan,2,3", "r1=1,2,3m"}) {
+    EXPECT_FALSE(ParsePlanStart(bad).ok()) << bad;
+  }
+}
+
+TEST(TagMappingRunTest, MoveToPlanFrameMovesEveryRobotRigidly) {
+  // r1 is docked at (10, 5) facing +y; odometry says it drove 2 m straight before its first
+  // node, which the estimate put at (0.1, 0) in its own frame.
+  slam::Trajectory odom;
+  odom.stamps_s = {0.0, 1.0, 2.0};
+  odom.poses = {slam::Pose2(0, 0, 0), slam::Pose2(1, 0, 0), slam::Pose2(2, 0, 0)};
+  std::map<std::string, slam::Trajectory> t;
+  t["r1"].stamps_s = {1.0, 2.0};
+  t["r1"].poses = {slam::Pose2(0.1, 0, 0), slam::Pose2(1.1, 0, 0)};
+  t["r2"].stamps_s = {1.0};
+  t["r2"].poses = {slam::Pose2(0.1, 2, M_PI / 2)};
+  ASSERT_TRUE(MoveToPlanFrame({"r1", slam::Pose2(10, 5, M_PI / 2)}, odom, t).ok());
+  EXPECT_TRUE(slam::ApproxEqual(t["r1"].poses[0], slam::Pose2(10, 6, M_PI / 2), 1e-12, 1e-12));
+  EXPECT_TRUE(slam::ApproxEqual(t["r1"].poses[1], slam::Pose2(10, 7, M_PI / 2), 1e-12, 1e-12));
+  EXPECT_TRUE(slam::ApproxEqual(t["r2"].poses[0], slam::Pose2(8, 6, M_PI), 1e-12, 1e-12));
+  EXPECT_FALSE(MoveToPlanFrame({"r9", slam::Pose2()}, odom, t).ok());
+  EXPECT_FALSE(MoveToPlanFrame({"r1", slam::Pose2()}, slam::Trajectory{}, t).ok());
 }
 
 }  // namespace
