@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Mapper, inventory and agents as separate processes over loopback DDS: three agents replay a
 # simulated three-robot supermarket (robots start at known docking poses, so the map frame is the
-# simulator's), the mapper maps the tags while it runs and publishes them on tagfleet/tag_map,
-# inventory replicas answer `tagfleet query`. Checks:
+# simulator's and the store plan, layout.csv, applies), the mapper maps the tags while it runs and
+# publishes them on tagfleet/tag_map, inventory replicas answer `tagfleet query`. Checks:
 #  - the whole map reaches replica A: every tag the mapper mapped, from the mapper's last round;
 #  - answers lie within their stated uncertainty of the simulator's truth: at least 90 % of all
 #    tags (and of the best-read tags asked one by one with `where`) lie inside their 95 % radius;
@@ -44,8 +44,10 @@ fleet_spawn inv-a "$FLEET_BIN/tagfleet-inventory" --domain "$FLEET_DOMAIN" --nam
   --query-partition inv-a --status-period-s 0.5
 inv_a=$FLEET_LAST_PID
 data=$FLEET_WORK/data
+# The store plan is in the simulator's frame, which the start poses make the map frame.
 fleet_spawn mapper "$FLEET_BIN/tagfleet-mapper" --data "$data" --calibration "$FLEET_CALIBRATION" \
-  --domain "$FLEET_DOMAIN" --tag-map-period-s 1 --status-period-ms 250 "${start_poses[@]}"
+  --domain "$FLEET_DOMAIN" --tag-map-period-s 1 --status-period-ms 250 "${start_poses[@]}" \
+  --site-plan "$ds/layout.csv"
 mapper=$FLEET_LAST_PID
 agents=()
 for r in r1 r2 r3; do
