@@ -76,7 +76,7 @@ struct TagPosteriorOptions {
   std::shared_ptr<const SitePlan> site_plan;
   double site_plan_margin_m = 0.1;
   double site_plan_sigma_m = 0.2;
-  double site_plan_floor = 0.05;
+  double site_plan_floor = 0.1;
 };
 
 struct TagEstimate {
