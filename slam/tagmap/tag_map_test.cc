@@ -325,13 +325,20 @@ TEST(TagPosteriorTest, SitePlanPicksTheSideWithAShelf) {
   const DetectionModel model = OneAntennaModel(BothSidesRate);
   const std::vector<TagObservation> obs = StraightPass(model, {5.0, 1.5});
   TagPosteriorOptions options;
+  const TagEstimate without = EstimateTagPosition(obs, model, options);
   options.site_plan = std::make_shared<const SitePlan>(std::vector<PlanArea>{{0, 1.5, 10, 2.5}});
   const TagEstimate e = EstimateTagPosition(obs, model, options);
-  ASSERT_TRUE(e.valid);
+  ASSERT_TRUE(e.valid && without.valid);
   EXPECT_EQ(e.num_modes, 1);
   EXPECT_NEAR(e.mean.x(), 5.0, 0.3);
   EXPECT_NEAR(e.mean.y(), 1.5, 0.3);
-  EXPECT_LT(e.covariance(1, 1), 0.5);
+  // The floor keeps a tenth of the prior on the right, so some spread remains...
+  EXPECT_LT(e.covariance(1, 1), 0.5 * without.covariance(1, 1));
+  // ...and without a floor (a fall-off of e^-8 at most) hardly any.
+  options.site_plan_floor = 0.0;
+  const TagEstimate hard = EstimateTagPosition(obs, model, options);
+  EXPECT_NEAR(hard.mean.y(), 1.5, 0.3);
+  EXPECT_LT(hard.covariance(1, 1), 0.5);
 
   // Shelves on both sides leave the ambiguity as it was.
   options.site_plan = std::make_shared<const SitePlan>(
