@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -94,6 +95,14 @@ int Run(EvaluateCommandOptions& o) {
   if (!dataset.ok()) {
     fmt::print(stderr, "evaluate: {}\n", dataset.status().message());
     return 1;
+  }
+  if (plan_start) {
+    const std::vector<std::string> robots = dataset->Robots();
+    if (std::find(robots.begin(), robots.end(), plan_start->robot) == robots.end()) {
+      fmt::print(stderr, "evaluate: --start-pose: {} has no robot '{}' (robots: {})\n", o.dataset,
+                 plan_start->robot, fmt::join(robots, ", "));
+      return 2;
+    }
   }
   if (!o.quiet)
     fmt::print(stderr, "{} robot(s), antennas {}, {} inquiries; {}\n", dataset->Robots().size(),
