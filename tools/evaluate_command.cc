@@ -80,9 +80,9 @@ int Run(EvaluateCommandOptions& o) {
     }
     plan = std::make_shared<const slam::SitePlan>(std::move(read).value());
   }
-  std::optional<PlanStart> plan_start;
+  std::optional<io::StartPose> plan_start;
   if (!o.start_pose.empty()) {
-    StatusOr<PlanStart> parsed = ParsePlanStart(o.start_pose);
+    StatusOr<io::StartPose> parsed = io::ParseStartPose(o.start_pose);
     if (!parsed.ok()) {
       fmt::print(stderr, "evaluate: --start-pose: {}\n", parsed.status().message());
       return 2;

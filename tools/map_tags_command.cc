@@ -86,7 +86,7 @@ int RunMapTags(const MapTagsOptions& o) {
   }
   slam::TagMapOptions map = o.map;
   if (!o.start_pose.empty()) {
-    StatusOr<PlanStart> start = ParsePlanStart(o.start_pose);
+    StatusOr<io::StartPose> start = io::ParseStartPose(o.start_pose);
     Status moved = start.ok()
                        ? MoveToPlanFrame(*start, dataset->OdometryOf(start->robot), trajectories)
                        : start.status();

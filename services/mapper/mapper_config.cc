@@ -28,43 +28,6 @@ std::string Num(double v) { return fmt::format("{}", v); }
 
 }  // namespace
 
-StatusOr<StartPose> ParseStartPose(std::string_view text) {
-  const size_t eq = text.find('=');
-  if (eq == std::string_view::npos)
-    return InvalidArgumentError(fmt::format("start pose '{}': expected ROBOT=X,Y,THETA", text));
-  StartPose out;
-  out.robot = std::string(text.substr(0, eq));
-  if (!IsValidId(out.robot, 64))
-    return InvalidArgumentError(fmt::format("start pose '{}': robot id '{}' is not valid", text,
-                                            out.robot));
-  std::string rest(text.substr(eq + 1));
-  double v[3];
-  size_t pos = 0;
-  for (int i = 0; i < 3; ++i) {
-    const size_t comma = rest.find(',', pos);
-    const std::string part =
-        rest.substr(pos, (i < 2 ? comma : std::string::npos) - (i < 2 ? pos : 0));
-    if ((i < 2 && comma == std::string::npos) || part.empty())
-      return InvalidArgumentError(fmt::format("start pose '{}': expected ROBOT=X,Y,THETA", text));
-    size_t used = 0;
-    try {
-      v[i] = std::stod(part, &used);
-    } catch (...) {
-      used = 0;
-    }
-    if (used != part.size() || !std::isfinite(v[i]))
-      return InvalidArgumentError(
-          fmt::format("start pose '{}': '{}' is not a finite number", text, part));
-    pos = comma + 1;
-  }
-  out.pose = slam::Pose2(v[0], v[1], v[2]);
-  return out;
-}
-
-std::string FormatStartPose(const StartPose& s) {
-  return fmt::format("{}={},{},{}", s.robot, s.pose.x_m, s.pose.y_m, s.pose.theta_rad);
-}
-
 Status MapperConfig::Validate() const {
   TAGFLEET_RETURN_IF_ERROR(method.Validate());
   if (antennas.empty()) return InvalidArgumentError("--antennas: at least one antenna is needed");
@@ -129,12 +92,13 @@ StatusOr<MapperConfig> MapperConfigFromJson(std::string_view text, const std::st
     const nlohmann::json j = nlohmann::json::parse(text);
     const int version = j.at("format_version").get<int>();
     if (version > kConfigFormatVersion)
-      return FailedPreconditionError(fmt::format(
-          "{}: format version {} is newer than this build's {}", file_name, version,
-          kConfigFormatVersion));
+      return FailedPreconditionError(
+          fmt::format("{}: format version {} is newer than this build's {}", file_name, version,
+                      kConfigFormatVersion));
     const std::string measure = j.at("measure").get<std::string>();
     const auto m = slam::ParseSimilarityMeasure(measure);
-    if (!m) return InvalidArgumentError(fmt::format("{}: unknown measure '{}'", file_name, measure));
+    if (!m)
+      return InvalidArgumentError(fmt::format("{}: unknown measure '{}'", file_name, measure));
     c.method.measure = *m;
     c.method.theta_s = j.at("theta_s").get<double>();
     c.method.theta_d_m = j.at("theta_d_m").get<double>();

@@ -8,6 +8,7 @@
 
 #include "common/status.h"
 #include "io/calibration_file.h"
+#include "io/start_pose.h"
 #include "slam/core/pose2.h"
 #include "slam/pipeline/mapping_pipeline.h"
 #include "tools/method/method_config.h"
@@ -16,16 +17,9 @@
 // restarts and `tagfleet export` rebuild the same pipeline (docs/mapper.md, "Data directory").
 namespace tagfleet::mapper {
 
-// A robot's known map pose at its first odometry sample (e.g. its docking station).
-struct StartPose {
-  std::string robot;
-  slam::Pose2 pose;
-  bool operator==(const StartPose&) const = default;
-};
-
-// "r1=x,y,theta" (metres, metres, radians).
-[[nodiscard]] StatusOr<StartPose> ParseStartPose(std::string_view text);
-std::string FormatStartPose(const StartPose& start);
+using io::FormatStartPose;
+using io::ParseStartPose;
+using io::StartPose;
 
 struct MapperConfig {
   // measure, ϑ_S, ϑ_D, relaxation, exclusion, loss, init, iterations: the same choices and the
@@ -34,7 +28,7 @@ struct MapperConfig {
   // The antennas inquiries may carry, in the order of the fingerprints' count lists.
   std::vector<std::string> antennas = {"left", "right"};
   std::vector<StartPose> start_poses;
-  double start_sigma_m = 0.05;  // Standard deviation of a start-pose prior, position.
+  double start_sigma_m = 0.05;    // Standard deviation of a start-pose prior, position.
   double start_sigma_rad = 0.02;  // ... and heading.
 
   [[nodiscard]] Status Validate() const;

@@ -189,35 +189,7 @@ StatusOr<slam::SitePlan> ReadSitePlan(const std::filesystem::path& layout_csv) {
   return plan;
 }
 
-StatusOr<PlanStart> ParsePlanStart(std::string_view text) {
-  const auto bad = [&] {
-    return InvalidArgumentError("start pose '" + std::string(text) +
-                                "': expected ROBOT=X,Y,THETA with finite numbers");
-  };
-  const size_t eq = text.find('=');
-  if (eq == std::string_view::npos || eq == 0) return bad();
-  PlanStart out;
-  out.robot = std::string(text.substr(0, eq));
-  std::string rest(text.substr(eq + 1));
-  double v[3];
-  for (int i = 0; i < 3; ++i) {
-    const size_t comma = rest.find(',');
-    if ((i < 2) != (comma != std::string::npos)) return bad();
-    const std::string part = rest.substr(0, comma);
-    size_t used = 0;
-    try {
-      v[i] = std::stod(part, &used);
-    } catch (...) {
-      return bad();
-    }
-    if (part.empty() || used != part.size() || !std::isfinite(v[i])) return bad();
-    if (i < 2) rest = rest.substr(comma + 1);
-  }
-  out.pose = slam::Pose2(v[0], v[1], v[2]);
-  return out;
-}
-
-Status MoveToPlanFrame(const PlanStart& start, const slam::Trajectory& odometry,
+Status MoveToPlanFrame(const io::StartPose& start, const slam::Trajectory& odometry,
                        std::map<std::string, slam::Trajectory>& trajectories) {
   const auto it = trajectories.find(start.robot);
   if (it == trajectories.end() || it->second.poses.empty())

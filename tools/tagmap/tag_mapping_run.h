@@ -5,11 +5,11 @@
 #include <map>
 #include <optional>
 #include <string>
-#include <string_view>
 #include <vector>
 
 #include "common/status.h"
 #include "io/dataset.h"
+#include "io/start_pose.h"
 #include "slam/core/odometry.h"
 #include "slam/tagmap/detection_model.h"
 #include "slam/tagmap/site_plan.h"
@@ -72,18 +72,12 @@ slam::SitePlan SitePlanOf(const std::vector<io::LayoutRect>& layout);
 // Reads a layout.csv (kind,x0,y0,x1,y1) as a site plan; errors name the file, line and field.
 [[nodiscard]] StatusOr<slam::SitePlan> ReadSitePlan(const std::filesystem::path& layout_csv);
 
-// "ROBOT=X,Y,THETA": the robot's pose at its first odometry sample in the site plan's frame
-// (where it was docked), as the mapper's --start-pose.
-struct PlanStart {
-  std::string robot;
-  slam::Pose2 pose;
-};
-[[nodiscard]] StatusOr<PlanStart> ParsePlanStart(std::string_view text);
 // Moves every trajectory by the one rigid motion that puts start.robot where its odometry says
-// it was relative to the start: its first estimated pose goes to start.pose composed with the
-// odometry from the first sample to that pose's stamp (the trajectories share one frame). Fails
-// if that robot has no poses or no odometry.
-[[nodiscard]] Status MoveToPlanFrame(const PlanStart& start, const slam::Trajectory& odometry,
+// it was relative to its start pose (its pose at the first odometry sample in the site plan's
+// frame, e.g. its dock): its first estimated pose goes to start.pose composed with the odometry
+// from the first sample to that pose's stamp (the trajectories share one frame). Fails if that
+// robot has no poses or no odometry.
+[[nodiscard]] Status MoveToPlanFrame(const io::StartPose& start, const slam::Trajectory& odometry,
                                      std::map<std::string, slam::Trajectory>& trajectories);
 
 }  // namespace tagfleet::tools

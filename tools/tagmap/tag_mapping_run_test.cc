@@ -93,17 +93,6 @@ TEST(TagMappingRunTest, ReadSitePlanNamesTheFileAndLine) {
   EXPECT_FALSE(ReadSitePlan(dir / "tagfleet_no_such_layout.csv").ok());
 }
 
-TEST(TagMappingRunTest, PlanStartParsesAndRefusesMalformedText) {
-  const StatusOr<PlanStart> s = ParsePlanStart("r1=1.5,-2,0.25");
-  ASSERT_TRUE(s.ok()) << s.status().ToString();
-  EXPECT_EQ(s->robot, "r1");
-  EXPECT_TRUE(slam::ApproxEqual(s->pose, slam::Pose2(1.5, -2.0, 0.25), 1e-12, 1e-12));
-  for (const char* bad : {"", "r1", "=1,2,3", "r1=1,2", "r1=1,2,3,4", "r1=1,,3", "r1=1,2,x",
-                          "r1=nan,2,3", "r1=1,2,3m"}) {
-    EXPECT_FALSE(ParsePlanStart(bad).ok()) << bad;
-  }
-}
-
 TEST(TagMappingRunTest, MoveToPlanFrameMovesEveryRobotRigidly) {
   // r1 is docked at (10, 5) facing +y; odometry says it drove 2 m straight before its first
   // node, which the estimate put at (0.1, 0) in its own frame.
