@@ -11,12 +11,8 @@ fleet_require_bins tagfleet
 WORK=$FLEET_WORK
 tf() { "$FLEET_BIN/tagfleet" "$@"; }
 
-tf simulate --scenario corridor --seed 3 --length 120 --out "$WORK/corridor" > "$WORK/sim1.log" 2>&1 ||
-  fleet_fail "simulate corridor"
-tf simulate --scenario supermarket --seed 41 --length 120 --out "$WORK/site" > "$WORK/sim2.log" 2>&1 ||
-  fleet_fail "simulate site drive"
-tf simulate --scenario supermarket --seed 42 --length 80 --out "$WORK/test" > "$WORK/sim3.log" 2>&1 ||
-  fleet_fail "simulate test set"
+fleet_tag_training
+fleet_simulate "$WORK/test" supermarket 42 80
 
 tf calibrate --dataset "$WORK/corridor" --measure single --theta-d 1 --out "$WORK/plain.pb" \
   --threads 1 > "$WORK/cal1.log" 2>&1 || fleet_fail "calibrate without --tag-training"

@@ -138,6 +138,20 @@ fleet_dataset() {
   fleet_log "dataset $1: $(grep -Eo '[0-9]+ inquiries' "$FLEET_WORK/simulate.log" | head -n 1)"
 }
 
+# fleet_simulate OUT SCENARIO SEED LENGTH_M : one robot's simulated dataset.
+fleet_simulate() {
+  "$FLEET_BIN/tagfleet" simulate --scenario "$2" --seed "$3" --length "$4" --out "$1" \
+    >"$1.log" 2>&1 || fleet_fail "simulate $2 (seed $3): $(tail -n 5 "$1.log")"
+}
+
+# fleet_tag_training : two short training drives in $FLEET_WORK for the tag-mapping tests: a
+# corridor (corridor/, the loop-closure models) and a supermarket drive (site/, the detection
+# model from a drive at the site).
+fleet_tag_training() {
+  fleet_simulate "$FLEET_WORK/corridor" corridor 3 120
+  fleet_simulate "$FLEET_WORK/site" supermarket 41 120
+}
+
 # fleet_mapper NAME DATA_DIR [extra mapper args...] : starts a mapper in the test's domain.
 # --no-tags: the tests check trajectories; tag mapping at shutdown would take minutes.
 fleet_mapper() {

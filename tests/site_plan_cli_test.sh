@@ -11,12 +11,8 @@ fleet_require_bins tagfleet
 WORK=$FLEET_WORK
 tf() { "$FLEET_BIN/tagfleet" "$@"; }
 
-tf simulate --scenario corridor --seed 3 --length 120 --out "$WORK/corridor" > "$WORK/sim1.log" 2>&1 ||
-  fleet_fail "simulate corridor"
-tf simulate --scenario supermarket --seed 41 --length 120 --out "$WORK/site" > "$WORK/sim2.log" 2>&1 ||
-  fleet_fail "simulate site drive"
-tf simulate --scenario supermarket --seed 42 --length 80 --out "$WORK/run" > "$WORK/sim3.log" 2>&1 ||
-  fleet_fail "simulate run"
+fleet_tag_training
+fleet_simulate "$WORK/run" supermarket 42 80
 tf calibrate --dataset "$WORK/corridor" --measure single --theta-d 1 --out "$WORK/calib.pb" \
   --tag-training "$WORK/site" --threads 1 > "$WORK/cal.log" 2>&1 || fleet_fail "calibrate"
 

@@ -10,6 +10,7 @@
 #include <limits>
 
 #include "io/pose_csv.h"
+#include "io/text_file.h"
 #include "services/mapper/testing/fleet_client.h"
 #include "services/mapper/testing/synthetic_fleet.h"
 #include "services/mapper/testing/test_dirs.h"
@@ -90,12 +91,7 @@ class MapperServiceTest : public ::testing::Test {
 
 TEST_F(MapperServiceTest, SitePlanNeedsAStartPoseAndAReadablePlan) {
   const std::filesystem::path plan = dir_.path() / "layout.csv";
-  {
-    std::FILE* f = std::fopen(plan.c_str(), "w");
-    ASSERT_NE(f, nullptr);
-    std::fputs("kind,x0,y0,x1,y1\nshelf,0,0,1,oops\n", f);
-    std::fclose(f);
-  }
+  ASSERT_TRUE(io::WriteTextFileAtomically(plan, "kind,x0,y0,x1,y1\nshelf,0,0,1,oops\n").ok());
   options_.site_plan = plan.string();
   auto no_start = MapperService::Create(options_);
   ASSERT_FALSE(no_start.ok());

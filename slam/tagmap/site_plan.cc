@@ -31,22 +31,22 @@ SitePlan::SitePlan(std::vector<PlanArea> areas) : areas_(std::move(areas)) {
     x1 = std::max(x1, a.x1_m);
     y1 = std::max(y1, a.y1_m);
   }
-  reach_m_ = kBucketReachM;
-  bucket_m_ = kBucketM;
-  x0_ = x0 - reach_m_;
-  y0_ = y0 - reach_m_;
-  nx_ = static_cast<int>(std::ceil((x1 + reach_m_ - x0_) / bucket_m_)) + 1;
-  ny_ = static_cast<int>(std::ceil((y1 + reach_m_ - y0_) / bucket_m_)) + 1;
+  x0_ = x0 - kBucketReachM;
+  y0_ = y0 - kBucketReachM;
+  nx_ = static_cast<int>(std::ceil((x1 + kBucketReachM - x0_) / kBucketM)) + 1;
+  ny_ = static_cast<int>(std::ceil((y1 + kBucketReachM - y0_) / kBucketM)) + 1;
   buckets_.assign(static_cast<size_t>(nx_) * ny_, {});
   for (int k = 0; k < static_cast<int>(areas_.size()); ++k) {
     const PlanArea& a = areas_[k];
     // Every bucket with a point within reach of the area lists it.
-    const int i0 = std::max(0, static_cast<int>(std::floor((a.x0_m - reach_m_ - x0_) / bucket_m_)));
+    const int i0 =
+        std::max(0, static_cast<int>(std::floor((a.x0_m - kBucketReachM - x0_) / kBucketM)));
     const int i1 =
-        std::min(nx_ - 1, static_cast<int>(std::floor((a.x1_m + reach_m_ - x0_) / bucket_m_)));
-    const int j0 = std::max(0, static_cast<int>(std::floor((a.y0_m - reach_m_ - y0_) / bucket_m_)));
+        std::min(nx_ - 1, static_cast<int>(std::floor((a.x1_m + kBucketReachM - x0_) / kBucketM)));
+    const int j0 =
+        std::max(0, static_cast<int>(std::floor((a.y0_m - kBucketReachM - y0_) / kBucketM)));
     const int j1 =
-        std::min(ny_ - 1, static_cast<int>(std::floor((a.y1_m + reach_m_ - y0_) / bucket_m_)));
+        std::min(ny_ - 1, static_cast<int>(std::floor((a.y1_m + kBucketReachM - y0_) / kBucketM)));
     for (int j = j0; j <= j1; ++j)
       for (int i = i0; i <= i1; ++i) buckets_[static_cast<size_t>(j) * nx_ + i].push_back(k);
   }
@@ -54,9 +54,9 @@ SitePlan::SitePlan(std::vector<PlanArea> areas) : areas_(std::move(areas)) {
 
 double SitePlan::DistanceM(const Eigen::Vector2d& p, double cap_m) const {
   double best = cap_m;
-  const int i = static_cast<int>(std::floor((p.x() - x0_) / bucket_m_));
-  const int j = static_cast<int>(std::floor((p.y() - y0_) / bucket_m_));
-  if (cap_m <= reach_m_ && i >= 0 && j >= 0 && i < nx_ && j < ny_) {
+  const int i = static_cast<int>(std::floor((p.x() - x0_) / kBucketM));
+  const int j = static_cast<int>(std::floor((p.y() - y0_) / kBucketM));
+  if (cap_m <= kBucketReachM && i >= 0 && j >= 0 && i < nx_ && j < ny_) {
     // p's bucket lists every area within reach of any of its points, so every area within
     // cap_m of p.
     for (int k : buckets_[static_cast<size_t>(j) * nx_ + i])
@@ -64,7 +64,7 @@ double SitePlan::DistanceM(const Eigen::Vector2d& p, double cap_m) const {
     return best;
   }
   // The grid spans the plan's box plus reach: off it, every area is farther than cap_m.
-  if (cap_m <= reach_m_ && !areas_.empty()) return best;
+  if (cap_m <= kBucketReachM && !areas_.empty()) return best;
   for (const PlanArea& a : areas_) best = std::min(best, DistanceToArea(a, p));
   return best;
 }

@@ -24,17 +24,16 @@ class SitePlan {
 
   bool empty() const { return areas_.empty(); }
   size_t size() const { return areas_.size(); }
-  const std::vector<PlanArea>& areas() const { return areas_; }
 
   // Distance from p to the nearest area, 0 inside one. Beyond `cap_m` of every area it returns
   // cap_m (callers need no more: the prior is flat there).
   double DistanceM(const Eigen::Vector2d& p, double cap_m) const;
 
  private:
-  // Areas touching each bucket of a uniform grid over the plan's bounding box (plus a margin that
-  // a query's cap may reach: queries beyond the grid scan every area).
   std::vector<PlanArea> areas_;
-  double x0_ = 0.0, y0_ = 0.0, bucket_m_ = 1.0, reach_m_ = 0.0;
+  // A uniform grid of buckets over the plan's bounding box grown by the largest cap the buckets
+  // answer; each lists the areas within that cap of any of its points.
+  double x0_ = 0.0, y0_ = 0.0;
   int nx_ = 0, ny_ = 0;
   std::vector<std::vector<int>> buckets_;
 };

@@ -204,13 +204,12 @@ Grid Evaluate(std::span<const TagObservation> observations, const DetectionModel
       logp[k] = hi + std::log(std::exp(logp[k] - hi) + std::exp(v - hi));
     }
   }
-  const bool has_plan = options.site_plan && !options.site_plan->empty();
   const double path_prior_m =
       options.path_prior_m < 0.0 ? model.path_prior_m() : options.path_prior_m;
   if (path_prior_m > 0.0)
     AddPathPrior(observations, x0, y0, cell, path_prior_m,
                  std::max(1e-3, options.path_prior_sigma_m), PathPriorFloor(options), g, logp);
-  if (has_plan) AddSitePlanPrior(options, g, logp);
+  if (HasSitePlan(options)) AddSitePlanPrior(options, g, logp);
   const double peak = *std::max_element(logp.begin(), logp.end());
   g.w.resize(logp.size());
   for (size_t k = 0; k < g.w.size(); ++k) {
@@ -268,9 +267,13 @@ Eigen::Vector2d SpatialMedian(const Grid& g, Eigen::Vector2d start) {
 
 }  // namespace
 
+bool HasSitePlan(const TagPosteriorOptions& options) {
+  return options.site_plan && !options.site_plan->empty();
+}
+
 double PathPriorFloor(const TagPosteriorOptions& options) {
   if (options.path_prior_floor >= 0.0) return options.path_prior_floor;
-  return options.site_plan && !options.site_plan->empty() ? 0.5 : 0.2;
+  return HasSitePlan(options) ? 0.5 : 0.2;
 }
 
 TagEstimate EstimateTagPosition(std::span<const TagObservation> observations,

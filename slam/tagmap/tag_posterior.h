@@ -89,6 +89,8 @@ struct TagEstimate {
   bool valid = false;         // False without any detection.
 };
 
+// Whether options.site_plan is set and holds an area.
+bool HasSitePlan(const TagPosteriorOptions& options);
 // TagPosteriorOptions::path_prior_floor, resolved.
 double PathPriorFloor(const TagPosteriorOptions& options);
 

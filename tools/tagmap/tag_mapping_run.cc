@@ -196,10 +196,10 @@ Status MoveToPlanFrame(const io::StartPose& start, const slam::Trajectory& odome
     return InvalidArgumentError("start pose: robot '" + start.robot + "' has no trajectory");
   if (odometry.empty())
     return InvalidArgumentError("start pose: robot '" + start.robot + "' has no odometry");
-  const slam::Trajectory& t = it->second;
-  const double first = t.stamps_s.empty() ? odometry.stamps_s.front() : t.stamps_s.front();
+  const slam::Trajectory& own = it->second;
+  const double first = own.stamps_s.empty() ? odometry.stamps_s.front() : own.stamps_s.front();
   const slam::Pose2 planned = start.pose * odometry.poses.front().Between(odometry.At(first));
-  const slam::Pose2 move = planned * t.poses.front().Inverse();
+  const slam::Pose2 move = planned * own.poses.front().Inverse();
   for (auto& [robot, t] : trajectories)
     for (slam::Pose2& p : t.poses) p = move * p;
   return Status::Ok();
