@@ -21,8 +21,10 @@
 #include <thread>
 #include <vector>
 
+#include "fingerprint_db/db_files.h"
 #include "fingerprint_db/fingerprint_store.h"
 #include "fingerprint_db/testing/deterministic_records.h"
+#include "fingerprint_db/testing/store_fixtures.h"
 #include "fingerprint_db/testing/temp_dir.h"
 
 extern char** environ;
@@ -31,7 +33,6 @@ namespace tagfleet::db {
 namespace {
 
 constexpr uint32_t kTags = 30;  // As in the writer.
-constexpr int kKills = 60;
 
 std::string WriterPath() {
   if (const char* bin = std::getenv("TAGFLEET_BIN_DIR")) {
@@ -182,25 +183,60 @@ void ExpectAcknowledgedPresent(const FingerprintStore& store, const std::string&
   EXPECT_GE(store.DurableWatermark(robot), acked);
 }
 
-TEST(CrashRecoveryTest, AcknowledgedRecordsSurviveRepeatedSigkill) {
+// Flips a byte in the middle of the newest snapshot, so that the next recovery must fall back to
+// the previous snapshot (or the whole log) and the segments after it. Only where such a fallback
+// exists: damaging the fallback too (before a new snapshot was taken) would be a second fault,
+// which no store survives.
+bool DamageNewestSnapshot(const std::string& dir) {
+  std::string newest;
+  uint64_t number = 0;
+  int snapshots = 0;
+  bool whole_log = false;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    const DbFileName f = ParseDbFileName(e.path().filename().string());
+    if (f.type == DbFileType::kWalSegment && f.number == 1) whole_log = true;
+    if (f.type != DbFileType::kSnapshot) continue;
+    ++snapshots;
+    if (f.number >= number) {
+      number = f.number;
+      newest = e.path().string();
+    }
+  }
+  if (newest.empty() || (snapshots < 2 && !whole_log)) return false;
+  testing::FlipByte(newest, 0.5, 0x5a);
+  return true;
+}
+
+struct CrashCampaign {
+  int kills = 0;
+  uint32_t seed = 0;
+  // Damage the newest snapshot before every other run, so that kills land during fallback
+  // recoveries too.
+  bool damage_snapshots = false;
+};
+
+void RunCrashCampaign(const CrashCampaign& campaign) {
   ASSERT_TRUE(std::filesystem::exists(WriterPath())) << WriterPath();
   // A process crash keeps the page cache, so tmpfs shows the same recovery behaviour as a disk;
   // without the disk's fsync latency (milliseconds to a tenth of a second here) the kills spread
   // over the writing rather than piling up inside the child's open.
   testing::TempDir dir(std::filesystem::is_directory("/dev/shm") ? "/dev/shm" : "");
   ASSERT_FALSE(dir.path().empty());
-  std::mt19937 rng(20240611);
+  std::mt19937 rng(campaign.seed);
   std::map<std::string, uint64_t> acked;    // Over all runs.
   std::map<std::string, uint64_t> checked;  // Contents verified up to here.
   int kills = 0;
   int killed_before_ready = 0;
   int killed_in_snapshot = 0;
   int snapshots = 0;
+  int damaged = 0;
+  int fallbacks = 0;
   uint64_t probe_seq = 0;
-  for (int i = 0; i < kKills; ++i) {
+  for (int i = 0; i < campaign.kills; ++i) {
+    if (campaign.damage_snapshots && i % 2 == 1 && DamageNewestSnapshot(dir.path())) ++damaged;
     // Mostly while writing (0-80 ms after READY); every sixth kill 0-20 ms after the start,
-    // inside the child's recovery.
-    const bool in_recovery = i % 6 == 5;
+    // inside the child's recovery (with a damaged snapshot: its fallback).
+    const bool in_recovery = i % 6 == 5 || (campaign.damage_snapshots && i % 4 == 1);
     // Every tenth kill waits for a finished snapshot first, so that recovery from a snapshot
     // plus log is exercised however slowly a loaded machine runs the writer.
     const bool after_snapshot = i % 10 == 3;
@@ -217,11 +253,18 @@ TEST(CrashRecoveryTest, AcknowledgedRecordsSurviveRepeatedSigkill) {
     StoreOptions options;
     options.sync_interval_ms = 0;
     auto store = FingerprintStore::Open(dir.path(), options);
-    ASSERT_TRUE(store.ok()) << "kill " << i << ": " << store.status().ToString();
+    if (!store.ok()) {
+      std::string listing;
+      for (const auto& e : std::filesystem::directory_iterator(dir.path())) {
+        listing += " " + e.path().filename().string();
+      }
+      FAIL() << "kill " << i << ": " << store.status().ToString() << "; files:" << listing;
+    }
     EXPECT_EQ((*store)->recovery_report().duplicate_records, 0u);
+    if ((*store)->recovery_report().snapshot_fallback) ++fallbacks;
     // Contents: everything every tenth kill and at the end, otherwise what is new since the
     // previous check (older records are covered by checksums and by the periodic full check).
-    const bool full = i % 10 == 0 || i + 1 == kKills;
+    const bool full = i % 10 == 0 || i + 1 == campaign.kills;
     for (const auto& [robot, seq] : acked) {
       ExpectAcknowledgedPresent(**store, robot, seq, full ? 1 : checked[robot] + 1, i);
       if (::testing::Test::HasFatalFailure()) return;
@@ -237,19 +280,33 @@ TEST(CrashRecoveryTest, AcknowledgedRecordsSurviveRepeatedSigkill) {
     EXPECT_EQ((*store)->DurableWatermark("probe"), probe_seq);
     ASSERT_TRUE((*store)->Close().ok());
   }
-  EXPECT_EQ(kills, kKills);
+  EXPECT_EQ(kills, campaign.kills);
   // The run must have made real progress for the checks to mean anything.
   ASSERT_EQ(acked.size(), 3u);
   for (const auto& [robot, seq] : acked) EXPECT_GT(seq, 2000u) << robot;
   EXPECT_GT(snapshots, 0);
+  if (campaign.damage_snapshots) {
+    EXPECT_GT(damaged, 0);
+  }
   std::printf(
-      "crash test: %d SIGKILLs (%d during recovery, %d during a snapshot), %d snapshots "
-      "completed, acknowledged watermarks:",
-      kills, killed_before_ready, killed_in_snapshot, snapshots);
+      "crash test: %d SIGKILLs (%d during recovery, %d during a snapshot or its verification), "
+      "%d snapshots completed, %d damaged before a run, %d fallbacks left to the test's open, "
+      "acknowledged watermarks:",
+      kills, killed_before_ready, killed_in_snapshot, snapshots, damaged, fallbacks);
   for (const auto& [robot, seq] : acked) {
     std::printf(" %s=%llu", robot.c_str(), static_cast<unsigned long long>(seq));
   }
   std::printf("\n");
+}
+
+TEST(CrashRecoveryTest, AcknowledgedRecordsSurviveRepeatedSigkill) {
+  RunCrashCampaign({.kills = 120, .seed = 20240611});
+}
+
+// Kills while recovery falls back from a damaged newest snapshot (and renames it aside), and
+// while the writer writes and verifies the snapshots that follow.
+TEST(CrashRecoveryTest, AcknowledgedRecordsSurviveSigkillDuringSnapshotFallback) {
+  RunCrashCampaign({.kills = 80, .seed = 20261218, .damage_snapshots = true});
 }
 
 }  // namespace

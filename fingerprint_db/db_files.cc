@@ -10,6 +10,7 @@ constexpr std::string_view kWalSuffix = ".log";
 constexpr std::string_view kSnapshotPrefix = "snapshot-";
 constexpr std::string_view kSnapshotSuffix = ".snap";
 constexpr std::string_view kTempSuffix = ".tmp";
+constexpr std::string_view kUnreadableSuffix = ".unreadable";
 constexpr size_t kDigits = 16;
 
 std::string Numbered(std::string_view prefix, uint64_t number, std::string_view suffix) {
@@ -43,6 +44,10 @@ std::string TemporaryFileName(std::string_view final_name) {
   return std::string(final_name) + std::string(kTempSuffix);
 }
 
+std::string UnreadableFileName(std::string_view final_name) {
+  return std::string(final_name) + std::string(kUnreadableSuffix);
+}
+
 DbFileName ParseDbFileName(std::string_view name) {
   DbFileName f;
   if (ParseNumbered(name, kWalPrefix, kWalSuffix, &f.number)) {
@@ -51,6 +56,8 @@ DbFileName ParseDbFileName(std::string_view name) {
     f.type = DbFileType::kSnapshot;
   } else if (name.ends_with(kTempSuffix)) {
     f.type = DbFileType::kTemporary;
+  } else if (name.ends_with(kUnreadableSuffix)) {
+    f.type = DbFileType::kUnreadable;
   } else if (name == "LOCK") {
     f.type = DbFileType::kLock;
   }

@@ -9,10 +9,11 @@
 //   wal-<16-digit number>.log        WAL segments, numbered 1, 2, ... without gaps
 //   snapshot-<16-digit number>.snap  snapshot covering every segment below <number>
 //   *.tmp                            a snapshot being written; removed on open
+//   *.unreadable                     a snapshot that did not load, set aside by recovery
 //   LOCK                             flock'ed by the open store
 namespace tagfleet::db {
 
-enum class DbFileType { kWalSegment, kSnapshot, kTemporary, kLock, kOther };
+enum class DbFileType { kWalSegment, kSnapshot, kTemporary, kUnreadable, kLock, kOther };
 
 struct DbFileName {
   DbFileType type = DbFileType::kOther;
@@ -22,6 +23,7 @@ struct DbFileName {
 std::string WalSegmentFileName(uint64_t number);
 std::string SnapshotFileName(uint64_t number);
 std::string TemporaryFileName(std::string_view final_name);
+std::string UnreadableFileName(std::string_view final_name);
 DbFileName ParseDbFileName(std::string_view name);
 
 }  // namespace tagfleet::db

@@ -3,8 +3,11 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <cassert>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
+#include <functional>
 #include <map>
 
 #include "fingerprint_db/db_files.h"
@@ -30,6 +33,12 @@ Status StoreOptions::Validate() const {
   if (sync_interval_ms < 0) return InvalidArgumentError("sync_interval_ms must be >= 0");
   if (segment_bytes == 0) return InvalidArgumentError("segment_bytes must be > 0");
   if (max_pending_bytes == 0) return InvalidArgumentError("max_pending_bytes must be > 0");
+  if (retry_interval_ms <= 0) return InvalidArgumentError("retry_interval_ms must be > 0");
+  if (snapshot_chunk_bytes < kMinSnapshotChunkBytes ||
+      snapshot_chunk_bytes > kMaxSnapshotChunkBytes) {
+    return InvalidArgumentError("snapshot_chunk_bytes must be in " + Str(kMinSnapshotChunkBytes) +
+                                ".." + Str(kMaxSnapshotChunkBytes));
+  }
   return Status::Ok();
 }
 
@@ -39,15 +48,29 @@ FingerprintStore::FingerprintStore(std::string dir, StoreOptions options)
 StatusOr<std::unique_ptr<FingerprintStore>> FingerprintStore::Open(const std::string& dir,
                                                                    StoreOptions options) {
   TAGFLEET_RETURN_IF_ERROR(options.Validate());
-  TAGFLEET_RETURN_IF_ERROR(CreateDirectories(dir));
-  StatusOr<DirectoryLock> lock = DirectoryLock::Acquire(dir);
-  if (!lock.ok()) return lock.status();
+  if (options.file_system == nullptr) options.file_system = FileSystem::Posix();
   std::unique_ptr<FingerprintStore> store(new FingerprintStore(dir, std::move(options)));
-  store->lock_ = std::move(lock).value();
+  if (store->options_.read_only) {
+    if (!std::filesystem::is_directory(dir)) return NotFoundError(dir + ": no such directory");
+  } else {
+    const bool existed = std::filesystem::is_directory(dir);
+    TAGFLEET_RETURN_IF_ERROR(CreateDirectories(dir));
+    // A new store's directory entry must be as durable as the first acknowledged record in it.
+    if (!existed) {
+      std::filesystem::path path = std::filesystem::absolute(dir).lexically_normal();
+      if (!path.has_filename()) path = path.parent_path();  // "a/b/" names "a/b".
+      TAGFLEET_RETURN_IF_ERROR(
+          SyncDirectory(path.parent_path().string(), store->options_.file_system));
+    }
+    StatusOr<DirectoryLock> lock = DirectoryLock::Acquire(dir);
+    if (!lock.ok()) return lock.status();
+    store->lock_ = std::move(lock).value();
+  }
   const auto start = std::chrono::steady_clock::now();
   TAGFLEET_RETURN_IF_ERROR(store->Recover());
   store->report_.seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (store->options_.read_only) return store;
   if (store->options_.sync_interval_ms > 0) {
     store->sync_thread_ = std::thread([s = store.get()] { s->SyncLoop(); });
   }
@@ -91,8 +114,16 @@ Status FingerprintStore::Recover() {
   StatusOr<std::vector<std::string>> names = ListFiles(dir_);
   if (!names.ok()) return names.status();
   auto warn = [this](std::string message) {
-    spdlog::warn("fingerprint store {}: {}", dir_, message);
+    if (!options_.read_only) spdlog::warn("fingerprint store {}: {}", dir_, message);
     report_.warnings.push_back(std::move(message));
+  };
+  // Every change recovery makes to the directory goes through here: a read-only open only
+  // reports what it would do.
+  const bool write = !options_.read_only;
+  auto change = [&](const std::string& what, const std::function<Status()>& fn) -> Status {
+    if (write) TAGFLEET_RETURN_IF_ERROR(fn());
+    warn(write ? what : "on open: " + what);
+    return Status::Ok();
   };
 
   std::vector<uint64_t> segments;
@@ -108,9 +139,11 @@ Status FingerprintStore::Recover() {
         break;
       case DbFileType::kTemporary:
         // An unfinished snapshot: the previous one (or the log) still holds everything.
-        TAGFLEET_RETURN_IF_ERROR(RemoveFile(dir_ + "/" + name));
-        warn("removed unfinished snapshot " + name);
+        TAGFLEET_RETURN_IF_ERROR(change("removed unfinished snapshot " + name, [&] {
+          return RemoveFile(dir_ + "/" + name, options_.file_system);
+        }));
         break;
+      case DbFileType::kUnreadable:
       case DbFileType::kLock:
       case DbFileType::kOther:
         break;
@@ -119,35 +152,76 @@ Status FingerprintStore::Recover() {
   std::sort(segments.begin(), segments.end());
   std::sort(snapshots.begin(), snapshots.end());
 
+  // The newest snapshot whose own file loads and whose later segments are all present; an older
+  // one (or the log from segment 1) stands in for a snapshot that does not load, which is why the
+  // store keeps one previous snapshot and the segments after it (ApplyRetention).
+  auto segments_from = [&](uint64_t first) {
+    std::vector<uint64_t> out;
+    for (uint64_t s : segments) {
+      if (s >= first) out.push_back(s);
+    }
+    return out;
+  };
+  auto contiguous_from = [&](uint64_t first) {
+    const std::vector<uint64_t> from = segments_from(first);
+    for (size_t i = 0; i < from.size(); ++i) {
+      if (from[i] != first + i) return false;
+    }
+    return true;
+  };
   tables_.BeginBulkLoad();
   uint64_t first_live = 1;
-  if (!snapshots.empty()) {
-    const uint64_t number = snapshots.back();
-    StatusOr<SnapshotLoad> load = LoadSnapshot(dir_ + "/" + SnapshotFileName(number), tables_);
-    if (!load.ok()) return load.status();
-    report_.snapshot_number = number;
-    report_.snapshot_entries = load->entries;
-    first_live = number;
+  std::vector<uint64_t> unreadable;
+  std::string failures;
+  bool loaded = snapshots.empty();
+  for (auto it = snapshots.rbegin(); it != snapshots.rend() && !loaded; ++it) {
+    const uint64_t number = *it;
+    if (!contiguous_from(number)) continue;  // The gap is reported below if nothing else loads.
+    StatusOr<SnapshotLoad> load =
+        LoadSnapshot(dir_ + "/" + SnapshotFileName(number), tables_, options_.file_system);
+    if (load.ok()) {
+      report_.snapshot_number = number;
+      report_.snapshot_entries = load->entries;
+      first_live = number;
+      loaded = true;
+      break;
+    }
+    // A newer format is not damage: no older snapshot may stand in for it. Anything else (damage,
+    // an I/O error reading it) leaves the previous snapshot and the log to stand in.
+    if (load.status().code() == StatusCode::kFailedPrecondition) return load.status();
+    failures += (failures.empty() ? "" : "; ") + load.status().message();
+    unreadable.push_back(number);
+    tables_ = FingerprintTables();
+    tables_.BeginBulkLoad();
   }
-
-  // Files a finished snapshot covers but that a crash kept from being deleted.
-  std::vector<uint64_t> live;
-  bool removed_covered = false;
-  for (uint64_t s : segments) {
-    if (s < first_live) {
-      TAGFLEET_RETURN_IF_ERROR(RemoveFile(dir_ + "/" + WalSegmentFileName(s)));
-      removed_covered = true;
-    } else {
-      live.push_back(s);
+  if (!loaded) {
+    if (!segments.empty() && segments.front() == 1 && contiguous_from(1)) {
+      loaded = true;  // The whole log is still there.
+    } else if (!unreadable.empty()) {
+      return DataLossError(failures + "; no older snapshot or complete log to recover from");
     }
   }
-  for (size_t i = 0; i + 1 < snapshots.size(); ++i) {
-    TAGFLEET_RETURN_IF_ERROR(RemoveFile(dir_ + "/" + SnapshotFileName(snapshots[i])));
-    removed_covered = true;
+  if (!unreadable.empty()) {
+    // Renamed aside rather than deleted: `tagfleet db check` lists them for inspection, and the
+    // next snapshot's retention no longer counts them as the previous good one.
+    for (uint64_t number : unreadable) {
+      const std::string name = SnapshotFileName(number);
+      TAGFLEET_RETURN_IF_ERROR(
+          change("snapshot " + name + " does not load; recovered from " +
+                     (first_live > 1 ? SnapshotFileName(first_live) : std::string("the log")) +
+                     " and the log after it, and renamed it " + UnreadableFileName(name),
+                 [&] {
+                   return RenameFile(dir_ + "/" + name, dir_ + "/" + UnreadableFileName(name),
+                                     options_.file_system);
+                 }));
+    }
+    report_.unreadable_snapshots = unreadable;
+    if (write) TAGFLEET_RETURN_IF_ERROR(SyncDirectory(dir_, options_.file_system));
+    report_.snapshot_fallback = true;
   }
-  if (removed_covered) TAGFLEET_RETURN_IF_ERROR(SyncDirectory(dir_));
 
   // The live segments must be first_live, first_live + 1, ... without a gap.
+  std::vector<uint64_t> live = segments_from(first_live);
   for (size_t i = 0; i < live.size(); ++i) {
     const uint64_t expected = first_live + i;
     if (live[i] != expected) {
@@ -156,22 +230,29 @@ Status FingerprintStore::Recover() {
                            WalSegmentFileName(live[i]) + " instead)");
     }
   }
+  // What a crash kept the last snapshot's retention from deleting.
+  if (write) TAGFLEET_RETURN_IF_ERROR(ApplyRetention(first_live));
 
   // A newest segment shorter than its header is a crash inside segment creation: nothing was
   // ever logged to it, so it is removed.
   if (!live.empty()) {
     const std::string path = dir_ + "/" + WalSegmentFileName(live.back());
-    StatusOr<MappedFile> file = MappedFile::Open(path);
+    StatusOr<ReadableFile> file = ReadableFile::Open(path, options_.file_system);
     if (!file.ok()) return file.status();
-    if (file->data().size() < kFileHeaderBytes) {
-      if (!IsPlausibleHeaderPrefix(file->data())) {
-        return DataLossError(path + ": truncated header (" + Str(file->data().size()) +
+    if (file->size() < kFileHeaderBytes) {
+      std::string bytes;
+      TAGFLEET_RETURN_IF_ERROR(file->ReadAt(0, file->size(), &bytes));
+      if (!IsPlausibleHeaderPrefix(bytes)) {
+        return DataLossError(path + ": truncated header (" + Str(bytes.size()) +
                              " bytes) that is not the start of a tagfleet header");
       }
-      TAGFLEET_RETURN_IF_ERROR(RemoveFile(path));
-      TAGFLEET_RETURN_IF_ERROR(SyncDirectory(dir_));
-      warn("removed " + WalSegmentFileName(live.back()) + ": " + Str(file->data().size()) +
-           "-byte header left by a crash during segment creation");
+      TAGFLEET_RETURN_IF_ERROR(
+          change("removed " + WalSegmentFileName(live.back()) + ": " + Str(file->size()) +
+                     "-byte header left by a crash during segment creation",
+                 [&]() -> Status {
+                   TAGFLEET_RETURN_IF_ERROR(RemoveFile(path, options_.file_system));
+                   return SyncDirectory(dir_, options_.file_system);
+                 }));
       live.pop_back();
     }
   }
@@ -182,29 +263,40 @@ Status FingerprintStore::Recover() {
     const bool newest = i + 1 == live.size();
     const std::string path = dir_ + "/" + WalSegmentFileName(live[i]);
     StatusOr<RecordFileScan> scan = ScanRecordFile(
-        path, FileKind::kWalSegment, newest, [&](std::string_view payload, uint64_t) -> Status {
+        path, FileKind::kWalSegment, newest,
+        [&](std::string_view payload, uint64_t) -> Status {
           if (!record.ParseFromArray(payload.data(), static_cast<int>(payload.size()))) {
             return DataLossError("record does not parse as tagfleet.db.Record");
           }
           Status s = applier.ApplyWalRecord(record);
           if (!s.ok()) return DataLossError(s.message());
           return Status::Ok();
-        });
+        },
+        options_.file_system);
     if (!scan.ok()) return scan.status();
     if (scan->header.file_number != live[i]) {
       return DataLossError(path + ": header names segment " + Str(scan->header.file_number));
     }
+    if (scan->torn_tail && scan->tail_written && !options_.drop_damaged_tail) {
+      return DataLossError(
+          path + ": the last record (" + scan->torn_reason +
+          ") was written completely and damaged afterwards, so it may have been synced and "
+          "acknowledged; `tagfleet db repair --drop-damaged-tail` cuts it (" +
+          Str(scan->file_bytes - scan->valid_end) + " bytes)");
+    }
     if (scan->torn_tail) {
-      TAGFLEET_RETURN_IF_ERROR(TruncateFile(path, scan->valid_end));
+      TAGFLEET_RETURN_IF_ERROR(
+          change("torn tail of " + path + " cut at offset " + Str(scan->valid_end) + " (" +
+                     scan->torn_reason + ", " + Str(scan->file_bytes - scan->valid_end) +
+                     " bytes dropped)",
+                 [&] { return TruncateFile(path, scan->valid_end, options_.file_system); }));
       report_.torn_tail_cut = true;
       report_.torn_tail_file = path;
       report_.torn_tail_offset = scan->valid_end;
-      warn("torn tail of " + path + " cut at offset " + Str(scan->valid_end) + " (" +
-           scan->torn_reason + ", " + Str(scan->file_bytes - scan->valid_end) + " bytes dropped)");
-    } else if (newest) {
+    } else if (newest && write) {
       // What a killed process wrote may still sit in the page cache only; everything recovered
       // counts as durable, so make it so.
-      StatusOr<FileHandle> f = FileHandle::OpenForAppend(path);
+      StatusOr<FileHandle> f = FileHandle::OpenForAppend(path, options_.file_system);
       if (!f.ok()) return f.status();
       TAGFLEET_RETURN_IF_ERROR(f->Sync());
     }
@@ -219,15 +311,19 @@ Status FingerprintStore::Recover() {
   report_.index_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - index_start).count();
 
+  durable_.resize(tables_.num_robots());
+  for (uint32_t r = 0; r < tables_.num_robots(); ++r) durable_[r] = tables_.messages(r).prefix();
+  if (!write) {
+    closed_ = true;  // Nothing may be written, and Close has nothing to sync.
+    return Status::Ok();
+  }
   // Each open writes a fresh segment, so a segment only ever grows within one process lifetime.
   const uint64_t next = live.empty() ? first_live : live.back() + 1;
-  StatusOr<WalWriter> wal = WalWriter::Create(dir_, next, options_.segment_bytes);
+  StatusOr<WalWriter> wal =
+      WalWriter::Create(dir_, next, options_.segment_bytes, options_.file_system);
   if (!wal.ok()) return wal.status();
   wal_ = std::move(wal).value();
   current_segment_ = wal_.segment_number();
-
-  durable_.resize(tables_.num_robots());
-  for (uint32_t r = 0; r < tables_.num_robots(); ++r) durable_[r] = tables_.messages(r).prefix();
   tables_.ShrinkToFit();  // Growth slack of the entry vectors; posting lists are exact already.
   return Status::Ok();
 }
@@ -236,8 +332,18 @@ Status FingerprintStore::Recover() {
 // Writes
 
 Status FingerprintStore::CheckWritable() const {
+  if (options_.read_only) {
+    return FailedPreconditionError("fingerprint store " + dir_ + " is open read-only");
+  }
   if (closed_) return FailedPreconditionError("fingerprint store " + dir_ + " is closed");
-  return failure_;
+  if (degraded_ && pending_.size() >= options_.max_pending_bytes) {
+    // Bounded memory while the disk is failing: refuse until the log can be written again. The
+    // robots keep what is unacknowledged and resend it.
+    return UnavailableError("fingerprint store " + dir_ + " is waiting for its disk (" +
+                            Str(pending_.size()) +
+                            " bytes not yet written): " + last_write_error_.message());
+  }
+  return Status::Ok();
 }
 
 uint32_t FingerprintStore::RobotIndexLocked(std::string_view robot) {
@@ -247,20 +353,25 @@ uint32_t FingerprintStore::RobotIndexLocked(std::string_view robot) {
   RobotRegistered* r = robot_record_.mutable_robot_registered();
   r->set_robot_index(index);
   r->set_robot_id(std::string(robot));
-  AppendRecordLocked(robot_record_);
+  // A registration is a few bytes plus an id the callers bound (a wire or dataset identifier).
+  const Status appended = AppendRecordLocked(robot_record_);
+  assert(appended.ok());
+  (void)appended;
   return index;
 }
 
-void FingerprintStore::AppendRecordLocked(const Record& record) {
+Status FingerprintStore::AppendRecordLocked(const Record& record) {
   payload_.clear();
   record.SerializeToString(&payload_);
-  AppendFrame(payload_, pending_);
+  return AppendFrame(payload_, pending_);
 }
 
 StatusOr<PutOutcome> FingerprintStore::FinishPut(std::unique_lock<std::mutex>& lock) {
-  const bool backlog = pending_.size() >= options_.max_pending_bytes;
+  const bool backlog = pending_.size() >= options_.max_pending_bytes && !degraded_;
   lock.unlock();
-  if (backlog) TAGFLEET_RETURN_IF_ERROR(SyncAndNotify());
+  // The put is stored either way; if the sync fails it stays pending (and unacknowledged) and the
+  // sync thread retries.
+  if (backlog) (void)SyncAndNotify();
   return PutOutcome::kInserted;
 }
 
@@ -272,7 +383,9 @@ StatusOr<slam::TagIndex> FingerprintStore::InternTag(const slam::Epc& epc) {
   TagInterned* t = tag_record_.mutable_tag_interned();
   t->set_tag_index(index);
   t->set_epc(std::string(reinterpret_cast<const char*>(epc.bytes().data()), epc.bytes().size()));
-  AppendRecordLocked(tag_record_);
+  const Status appended = AppendRecordLocked(tag_record_);
+  assert(appended.ok());  // 12 bytes of EPC and an index.
+  (void)appended;
   StatusOr<PutOutcome> put = FinishPut(lock);
   if (!put.ok()) return put.status();
   return index;
@@ -299,7 +412,8 @@ StatusOr<PutOutcome> FingerprintStore::PutInquiry(uint64_t seq, const slam::Inqu
   for (const slam::SparseCounts& counts : inquiry.fingerprint.antennas) {
     CountsToProto(counts, r->add_antennas());
   }
-  AppendRecordLocked(inquiry_record_);
+  TAGFLEET_RETURN_IF_ERROR(AppendRecordLocked(inquiry_record_)
+                               .WithContext("inquiry " + Str(seq) + " of robot " + inquiry.robot));
   tables_.AddInquiry(robot, seq, inquiry.stamp_s, inquiry.fingerprint);
   return FinishPut(lock);
 }
@@ -325,7 +439,7 @@ StatusOr<PutOutcome> FingerprintStore::PutOdometry(uint64_t seq,
   r->set_x_m(sample.pose.x_m);
   r->set_y_m(sample.pose.y_m);
   r->set_theta_rad(sample.pose.theta_rad);
-  AppendRecordLocked(odometry_record_);
+  TAGFLEET_RETURN_IF_ERROR(AppendRecordLocked(odometry_record_));
   tables_.AddOdometry(robot, seq, sample.stamp_s, sample.pose);
   return FinishPut(lock);
 }
@@ -374,7 +488,9 @@ StatusOr<PutOutcome> FingerprintStore::PutCombined(std::string_view robot_id,
   r->set_term_self_score(combined.term_self_score);
   for (const slam::CombinedAntenna& a : combined.antennas) CountsToProto(a.sums, r->add_sums());
   WindowSeqsToDeltas(combined.oldest_seq, window_seqs, r->mutable_window_seq_deltas());
-  AppendRecordLocked(combined_record_);
+  TAGFLEET_RETURN_IF_ERROR(AppendRecordLocked(combined_record_)
+                               .WithContext("combined fingerprint " + Str(combined.newest_seq) +
+                                            " of robot " + std::string(robot_id)));
   tables_.AddCombined(*robot, combined, window_ids_);
   return FinishPut(lock);
 }
@@ -385,10 +501,11 @@ StatusOr<PutOutcome> FingerprintStore::PutCombined(std::string_view robot_id,
 Status FingerprintStore::FlushLocked(bool rotate_after, uint64_t* new_segment,
                                      std::vector<RobotWatermark>* advanced, SnapshotCut* cut) {
   std::vector<uint64_t> prefixes;
+  bool rewind = false;
   {
     std::lock_guard<std::mutex> lock(mu_);
-    TAGFLEET_RETURN_IF_ERROR(failure_);
-    if (pending_.empty() && !rotate_after) return Status::Ok();
+    if (pending_.empty() && !rotate_after && !needs_rewind_) return Status::Ok();
+    rewind = needs_rewind_;
     writing_.swap(pending_);
     // Everything accepted so far is in writing_, so these prefixes are durable once it is.
     prefixes.resize(tables_.num_robots());
@@ -401,13 +518,15 @@ Status FingerprintStore::FlushLocked(bool rotate_after, uint64_t* new_segment,
       cut->postings = PostingCutOf(tables_);
     }
   }
-  Status s = Status::Ok();
-  if (!writing_.empty()) {
+  // After a failed write or fdatasync the segment is first cut back to its synced length: the
+  // group is then written again in full, never merely synced again (the kernel may have dropped
+  // the pages whose write-back failed).
+  Status s = rewind ? wal_.Rewind() : Status::Ok();
+  if (s.ok() && !writing_.empty()) {
     s = wal_.Write(writing_);
     if (s.ok()) s = wal_.Sync();
   }
   const uint64_t written = writing_.size();
-  writing_.clear();
   Status rotated = Status::Ok();
   if (s.ok() && (rotate_after || wal_.full())) {
     rotated = wal_.Rotate();
@@ -415,14 +534,35 @@ Status FingerprintStore::FlushLocked(bool rotate_after, uint64_t* new_segment,
   }
   std::lock_guard<std::mutex> lock(mu_);
   if (!s.ok()) {
-    failure_ = Status(s.code(), "write-ahead log failed; reopen the store: " + s.message());
-    return failure_;
+    // Nothing of this group is acknowledged. It goes back in front of what arrived meanwhile and
+    // is rewritten on the next attempt; puts continue into memory up to max_pending_bytes.
+    writing_.append(pending_);
+    pending_.swap(writing_);
+    writing_.clear();
+    needs_rewind_ = true;
+    if (!degraded_) {
+      spdlog::error(
+          "fingerprint store {}: write-ahead log write failed; retrying every {} ms "
+          "until it succeeds, nothing written since the last sync is acknowledged: {}",
+          dir_, options_.retry_interval_ms, s.ToString());
+    }
+    degraded_ = true;
+    ++write_failures_;
+    last_write_error_ = s;
+    return Status(s.code(), "write-ahead log write failed (the store retries): " + s.message());
+  }
+  writing_.clear();
+  needs_rewind_ = false;
+  if (degraded_) {
+    spdlog::info("fingerprint store {}: write-ahead log writes succeed again after {} failure(s)",
+                 dir_, write_failures_);
+    degraded_ = false;
   }
   ++syncs_;
   wal_bytes_written_ += written;
   current_segment_ = wal_.segment_number();
   // A snapshot's cut starts the count again: what was written before it is covered.
-  wal_bytes_since_snapshot_ = cut ? 0 : wal_bytes_since_snapshot_ + written;
+  wal_bytes_since_snapshot_ = cut && rotated.ok() ? 0 : wal_bytes_since_snapshot_ + written;
   if (options_.auto_snapshot_wal_bytes > 0 && !snapshot_requested_ &&
       wal_bytes_since_snapshot_ >= options_.auto_snapshot_wal_bytes) {
     snapshot_requested_ = true;
@@ -435,9 +575,10 @@ Status FingerprintStore::FlushLocked(bool rotate_after, uint64_t* new_segment,
     }
   }
   if (!rotated.ok()) {
-    failure_ = Status(rotated.code(), "starting the next WAL segment failed; reopen the store: " +
-                                          rotated.message());
-    return failure_;
+    // The current segment stays in use (it only grows past segment_bytes); the next flush tries
+    // again. A snapshot needs the new segment, so it fails.
+    ++rotation_failures_;
+    return Status(rotated.code(), "starting the next WAL segment failed: " + rotated.message());
   }
   return Status::Ok();
 }
@@ -460,18 +601,16 @@ Status FingerprintStore::Sync() {
 
 void FingerprintStore::SyncLoop() {
   const auto interval = std::chrono::milliseconds(options_.sync_interval_ms);
-  bool reported = false;
   while (true) {
     {
       std::unique_lock<std::mutex> lock(mu_);
-      if (wake_.wait_for(lock, interval, [this] { return stop_; })) return;
-      if (pending_.empty() || !failure_.ok()) continue;
+      const auto wait =
+          degraded_ ? std::chrono::milliseconds(options_.retry_interval_ms) : interval;
+      if (wake_.wait_for(lock, wait, [this] { return stop_; })) return;
+      if (pending_.empty() && !needs_rewind_) continue;
     }
-    const Status s = SyncAndNotify();
-    if (!s.ok() && !reported) {
-      spdlog::error("fingerprint store {}: group commit failed: {}", dir_, s.ToString());
-      reported = true;
-    }
+    // Failures are logged (once per episode) and counted by FlushLocked; the loop retries.
+    (void)SyncAndNotify();
   }
 }
 
@@ -488,7 +627,6 @@ void FingerprintStore::SnapshotLoop() {
     if (!s.ok()) spdlog::error("fingerprint store {}: automatic snapshot: {}", dir_, s.ToString());
     std::lock_guard<std::mutex> lock(mu_);
     snapshot_requested_ = false;
-    if (!failure_.ok()) return;
   }
 }
 
@@ -525,32 +663,39 @@ Status FingerprintStore::Snapshot() {
     record_marker_.Clear();
     record_marker_.mutable_snapshot_marker()->set_snapshot_number(number);
     std::string frame;
-    AppendFrame(record_marker_.SerializeAsString(), frame);
-    const Status m = wal_.Write(frame);
+    Status m = AppendFrame(record_marker_.SerializeAsString(), frame);
+    if (m.ok()) m = wal_.Write(frame);
     if (!m.ok()) {
+      // Informational only: cut it off again before the next group goes in.
       std::lock_guard<std::mutex> lock(mu_);
-      failure_ = Status(m.code(), "write-ahead log failed; reopen the store: " + m.message());
-      return failure_;
+      needs_rewind_ = true;
     }
   }
   const std::string final_path = dir_ + "/" + SnapshotFileName(number);
   const std::string temp_path = dir_ + "/" + TemporaryFileName(SnapshotFileName(number));
   Status s = WriteSnapshotFile(temp_path, number, cut);
-  if (s.ok()) s = RenameFile(temp_path, final_path);
-  if (s.ok()) s = SyncDirectory(dir_);
+  // Read back before it may replace anything: a snapshot that does not load would take the log
+  // it covers with it.
+  if (s.ok()) s = VerifySnapshot(temp_path, number, cut.extent, options_.file_system);
+  if (s.ok()) s = RenameFile(temp_path, final_path, options_.file_system);
+  if (s.ok()) s = SyncDirectory(dir_, options_.file_system);
   if (!s.ok()) {
     // The log still holds everything; the store stays usable without this snapshot.
-    const Status removed = RemoveFile(temp_path);
+    const Status removed = RemoveFile(temp_path, options_.file_system);
     (void)removed;
     return s.WithContext("writing snapshot " + final_path);
   }
-  return DeleteCoveredFiles(number);
+  TAGFLEET_RETURN_IF_ERROR(ApplyRetention(number));
+  std::lock_guard<std::mutex> lock(mu_);
+  ++snapshots_;
+  return Status::Ok();
 }
 
 Status FingerprintStore::WriteSnapshotFile(const std::string& path, uint64_t number,
                                            const SnapshotCut& cut) {
-  StatusOr<RecordFileWriter> file = RecordFileWriter::Create(
-      path, FileHeader{kFormatVersion, FileKind::kSnapshot, number}, /*sync_now=*/false);
+  StatusOr<RecordFileWriter> file =
+      RecordFileWriter::Create(path, FileHeader{kFormatVersion, FileKind::kSnapshot, number},
+                               /*sync_now=*/false, options_.file_system);
   if (!file.ok()) return file.status();
   RecordFileWriter& w = *file;
   std::string payload;
@@ -558,12 +703,12 @@ Status FingerprintStore::WriteSnapshotFile(const std::string& path, uint64_t num
   TAGFLEET_RETURN_IF_ERROR(w.AppendRecord(payload));
   // The tables only grow, so the first `cut` entries of each stay as they were at the cut while
   // writers append behind them; encoding takes the lock per chunk so puts wait at most one chunk.
+  const uint64_t max_bytes = options_.snapshot_chunk_bytes;
   auto chunks = [&](uint64_t count, auto encode) -> Status {
-    for (uint64_t begin = 0; begin < count; begin += kSnapshotChunkEntries) {
-      const uint64_t end = std::min<uint64_t>(count, begin + kSnapshotChunkEntries);
+    for (uint64_t begin = 0; begin < count;) {
       {
         std::lock_guard<std::mutex> lock(mu_);
-        encode(tables_, begin, end, &payload);
+        begin = encode(tables_, begin, count, max_bytes, &payload);
       }
       TAGFLEET_RETURN_IF_ERROR(w.AppendRecord(payload));
     }
@@ -586,11 +731,11 @@ Status FingerprintStore::WriteSnapshotFile(const std::string& path, uint64_t num
       // The list tables may run past the dictionary (they grow ahead); those lists are empty.
       const auto tags =
           static_cast<slam::TagIndex>(std::min<uint64_t>(per_antenna[a].size(), cut.extent.tags));
-      for (slam::TagIndex begin = 0; begin < tags; begin += kSnapshotChunkLists) {
-        const slam::TagIndex end = std::min<slam::TagIndex>(tags, begin + kSnapshotChunkLists);
+      PostingCursor cursor;
+      while (cursor.tag < tags) {
         {
           std::lock_guard<std::mutex> lock(mu_);
-          EncodePostingChunk(tables_, index, a, begin, end, per_antenna[a], &payload);
+          EncodePostingChunk(tables_, index, a, tags, per_antenna[a], max_bytes, &cursor, &payload);
         }
         TAGFLEET_RETURN_IF_ERROR(w.AppendRecord(payload));
       }
@@ -602,21 +747,28 @@ Status FingerprintStore::WriteSnapshotFile(const std::string& path, uint64_t num
   return w.Close();
 }
 
-Status FingerprintStore::DeleteCoveredFiles(uint64_t snapshot_number) {
+Status FingerprintStore::ApplyRetention(uint64_t newest_snapshot) {
   StatusOr<std::vector<std::string>> names = ListFiles(dir_);
   if (!names.ok()) return names.status();
+  // The snapshot before the newest, with the segments after it, is what recovery falls back to
+  // if the newest does not load; everything older is covered twice and goes.
+  uint64_t previous = 0;
+  for (const std::string& name : *names) {
+    const DbFileName f = ParseDbFileName(name);
+    if (f.type == DbFileType::kSnapshot && f.number < newest_snapshot) {
+      previous = std::max(previous, f.number);
+    }
+  }
   bool removed = false;
   for (const std::string& name : *names) {
     const DbFileName f = ParseDbFileName(name);
     if ((f.type == DbFileType::kWalSegment || f.type == DbFileType::kSnapshot) &&
-        f.number < snapshot_number) {
-      TAGFLEET_RETURN_IF_ERROR(RemoveFile(dir_ + "/" + name));
+        f.number < previous) {
+      TAGFLEET_RETURN_IF_ERROR(RemoveFile(dir_ + "/" + name, options_.file_system));
       removed = true;
     }
   }
-  if (removed) TAGFLEET_RETURN_IF_ERROR(SyncDirectory(dir_));
-  std::lock_guard<std::mutex> lock(mu_);
-  ++snapshots_;
+  if (removed) TAGFLEET_RETURN_IF_ERROR(SyncDirectory(dir_, options_.file_system));
   return Status::Ok();
 }
 
@@ -746,6 +898,11 @@ StoreStats FingerprintStore::Stats() const {
   s.wal_bytes_written = wal_bytes_written_;
   s.current_segment = current_segment_;
   s.snapshots = snapshots_;
+  s.degraded = degraded_;
+  s.write_failures = write_failures_;
+  s.rotation_failures = rotation_failures_;
+  s.pending_bytes = pending_.size();
+  s.last_write_error = last_write_error_.ok() ? "" : last_write_error_.message();
   return s;
 }
 

@@ -49,12 +49,28 @@ struct StoreOptions {
   // Once this much WAL has been written since the last snapshot, a background thread takes one,
   // so that recovery replays at most about this much log. 0: only explicit Snapshot() calls.
   uint64_t auto_snapshot_wal_bytes = uint64_t{256} << 20;
+  // While the log cannot be written (full disk, I/O error) the sync thread retries this often.
+  int retry_interval_ms = 200;
+  // Recovery cuts a damaged last record of the newest segment that was written completely
+  // (RecordFileScan::tail_written) instead of failing: it may have been acknowledged, so only an
+  // operator asks for this (`tagfleet db repair --drop-damaged-tail`).
+  bool drop_damaged_tail = false;
+  // The system calls on files; nullptr: the kernel's (FileSystem::Posix). Tests inject faults.
+  FileSystem* file_system = nullptr;
+  // Reads what is stored and changes nothing: no lock (a live store may be writing meanwhile),
+  // no files removed, renamed or cut, no new segment; RecoveryReport::warnings says what a
+  // writable open would change. Every write fails with FailedPrecondition. For checks and tools.
+  bool read_only = false;
+  // Largest snapshot record, in bytes (kMinSnapshotChunkBytes..kMaxSnapshotChunkBytes). Larger
+  // chunks parse a little faster; smaller ones bound the memory a snapshot's reader and writer
+  // hold per record. Tests set it small to exercise chunk and list splitting.
+  uint64_t snapshot_chunk_bytes = kDefaultSnapshotChunkBytes;
   // Called after each sync that advanced some watermark, with the robots whose watermark
   // advanced, in sync order, on the syncing thread. Must only record or enqueue: it must not call
   // Sync(), Snapshot() or Close() (those wait for the sync that is calling it).
   std::function<void(const std::vector<RobotWatermark>&)> on_durable;
 
-  // InvalidArgument for a negative interval or a zero size.
+  // InvalidArgument for a negative interval, a zero size or a chunk size out of range.
   [[nodiscard]] Status Validate() const;
 };
 
@@ -71,6 +87,10 @@ struct RecoveryReport {
   uint64_t records_replayed = 0;
   // Records that repeated an already stored key. The store never logs one, so this stays 0.
   uint64_t duplicate_records = 0;
+  // Snapshots that did not load, renamed to UnreadableFileName; recovery used an older one (or
+  // the whole log) and the segments after it instead.
+  bool snapshot_fallback = false;
+  std::vector<uint64_t> unreadable_snapshots;
   bool torn_tail_cut = false;
   std::string torn_tail_file;
   uint64_t torn_tail_offset = 0;      // The segment was truncated to this size.
@@ -91,6 +111,13 @@ struct StoreStats {
   uint64_t wal_bytes_written = 0;  // Since open.
   uint64_t snapshots = 0;          // Taken since open (explicit and automatic).
   uint64_t current_segment = 0;
+  // The log could not be written at the last attempt (the node is DEGRADED): puts are kept in
+  // memory, unacknowledged, up to max_pending_bytes and refused with Unavailable beyond.
+  bool degraded = false;
+  uint64_t write_failures = 0;     // Failed group writes or syncs since open.
+  uint64_t rotation_failures = 0;  // Failed starts of a new segment since open.
+  uint64_t pending_bytes = 0;
+  std::string last_write_error;
 };
 
 // The mapper's durable, indexed store of every robot's inquiries, odometry and combined
@@ -112,9 +139,11 @@ struct StoreStats {
 class FingerprintStore {
  public:
   // Opens or creates the database in `dir` and recovers it: newest snapshot, then replay of the
-  // WAL segments it does not cover. A torn tail of the newest segment is cut with a warning; any
-  // other damage fails with DataLoss naming file and offset; a file of a newer format fails with
-  // FailedPrecondition. Takes an exclusive lock on the directory.
+  // WAL segments it does not cover. A newest snapshot that does not load is renamed aside and the
+  // previous one (or the whole log) with the segments after it is used, with a warning. A torn
+  // tail of the newest segment is cut with a warning; any other damage fails with DataLoss naming
+  // file and offset; a file of a newer format fails with FailedPrecondition. Takes an exclusive
+  // lock on the directory.
   [[nodiscard]] static StatusOr<std::unique_ptr<FingerprintStore>> Open(const std::string& dir,
                                                                         StoreOptions options = {});
   // Syncs what is pending (logging an error if that fails) and closes.
@@ -149,8 +178,9 @@ class FingerprintStore {
   uint64_t DurableWatermark(std::string_view robot) const;
   std::vector<RobotWatermark> DurableWatermarks() const;
 
-  // Writes a snapshot of everything stored, then deletes the WAL segments and older snapshots it
-  // covers. Puts and queries continue while it is written.
+  // Writes a snapshot of everything stored, reads it back, and then deletes what it and the
+  // previous snapshot both cover (the store keeps the previous snapshot and the segments after
+  // it, so that recovery has something to fall back to). Puts and queries continue meanwhile.
   [[nodiscard]] Status Snapshot();
 
   // --- Queries ---
@@ -188,7 +218,9 @@ class FingerprintStore {
   Status CheckWritable() const;  // mu_ held.
   // The robot's index, registering (and logging) it if new. mu_ held.
   uint32_t RobotIndexLocked(std::string_view robot);
-  void AppendRecordLocked(const Record& record);  // Frames it into pending_. mu_ held.
+  // Frames it into pending_; InvalidArgument (pending_ unchanged) for a record over the limit.
+  // mu_ held.
+  [[nodiscard]] Status AppendRecordLocked(const Record& record);
   // Moves pending records into the log and syncs. With `rotate_after`, also starts the next
   // segment and reports its number. sync_mu_ held.
   // What a snapshot covers: the table sizes when its segment was closed.
@@ -204,7 +236,9 @@ class FingerprintStore {
   void SyncLoop();
   void SnapshotLoop();
   Status WriteSnapshotFile(const std::string& path, uint64_t number, const SnapshotCut& cut);
-  Status DeleteCoveredFiles(uint64_t snapshot_number);
+  // Deletes what two snapshots cover: the snapshots older than the one before
+  // `newest_snapshot`, and the WAL segments below that one.
+  Status ApplyRetention(uint64_t newest_snapshot);
 
   const std::string dir_;
   const StoreOptions options_;
@@ -215,7 +249,13 @@ class FingerprintStore {
   CandidateSearch search_;
   std::string pending_;            // Framed records not yet handed to the log.
   std::vector<uint64_t> durable_;  // Watermark per robot index.
-  Status failure_;                 // Sticky: after a failed write or sync nothing more is accepted.
+  // After a failed write or sync: the log is cut back to its synced length and the group written
+  // again, every retry_interval_ms, until it succeeds.
+  bool degraded_ = false;
+  bool needs_rewind_ = false;
+  uint64_t write_failures_ = 0;
+  uint64_t rotation_failures_ = 0;
+  Status last_write_error_;
   bool closed_ = false;
   bool stop_ = false;
   std::condition_variable wake_;

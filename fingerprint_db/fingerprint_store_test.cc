@@ -36,56 +36,11 @@ std::unique_ptr<FingerprintStore> OpenOrDie(const std::string& dir, StoreOptions
   return s.ok() ? std::move(s).value() : nullptr;
 }
 
-// Robot `robot` sends odometry on odd and inquiries on even seqs 1..n; every inquiry from the
-// second on closes a two-inquiry window.
 void WriteRobot(FingerprintStore& store, const std::string& robot, uint64_t n) {
-  for (uint64_t seq = 1; seq <= n; ++seq) {
-    StatusOr<PutOutcome> put = seq % 2 == 1 ? store.PutOdometry(seq, OdometryFor(robot, seq))
-                                            : store.PutInquiry(seq, InquiryFor(robot, seq, kTags));
-    ASSERT_TRUE(put.ok()) << put.status().ToString();
-    ASSERT_EQ(*put, PutOutcome::kInserted);
-    if (seq % 2 == 0 && seq >= 4) {
-      const slam::CombinedFingerprint c = CombinedOf(
-          {FingerprintFor(robot, seq - 2, kTags), FingerprintFor(robot, seq, kTags)}, seq - 2, seq);
-      StatusOr<PutOutcome> pc = store.PutCombined(robot, c);
-      ASSERT_TRUE(pc.ok()) << pc.status().ToString();
-      ASSERT_EQ(*pc, PutOutcome::kInserted);
-    }
-  }
+  testing::WriteRobot(store, robot, n, kTags);
 }
-
-// Everything WriteRobot stored, checked through the read API.
 void ExpectRobot(const FingerprintStore& store, const std::string& robot, uint64_t n) {
-  std::vector<uint64_t> inquiry_seqs;
-  store.VisitInquiries(robot, [&](uint64_t seq, const slam::Inquiry& q) {
-    inquiry_seqs.push_back(seq);
-    EXPECT_EQ(q, InquiryFor(robot, seq, kTags));
-  });
-  std::vector<uint64_t> odometry_seqs;
-  store.VisitOdometry(robot, [&](uint64_t seq, const slam::OdometrySample& o) {
-    odometry_seqs.push_back(seq);
-    const slam::OdometrySample want = OdometryFor(robot, seq);
-    EXPECT_EQ(o.stamp_s, want.stamp_s);
-    EXPECT_EQ(o.pose.x_m, want.pose.x_m);
-    EXPECT_EQ(o.pose.y_m, want.pose.y_m);
-    EXPECT_EQ(o.pose.theta_rad, want.pose.theta_rad);
-  });
-  size_t combined = 0;
-  store.VisitCombined(
-      robot, [&](const slam::CombinedFingerprint& c, std::span<const uint64_t> window) {
-        ++combined;
-        const uint64_t seq = c.newest_seq;
-        EXPECT_EQ(c, CombinedOf(
-                         {FingerprintFor(robot, seq - 2, kTags), FingerprintFor(robot, seq, kTags)},
-                         seq - 2, seq));
-        EXPECT_EQ(std::vector<uint64_t>(window.begin(), window.end()),
-                  (std::vector<uint64_t>{seq - 2, seq}));
-      });
-  std::vector<uint64_t> want_inquiries, want_odometry;
-  for (uint64_t s = 1; s <= n; ++s) (s % 2 ? want_odometry : want_inquiries).push_back(s);
-  EXPECT_EQ(inquiry_seqs, want_inquiries);
-  EXPECT_EQ(odometry_seqs, want_odometry);
-  EXPECT_EQ(combined, n >= 4 ? n / 2 - 1 : 0);
+  testing::ExpectRobot(store, robot, n, kTags);
 }
 
 TEST(FingerprintStoreTest, StoresAndRecoversEverything) {
@@ -197,7 +152,26 @@ TEST(FingerprintStoreTest, BackgroundGroupCommitAdvancesWatermarksAndNotifies) {
   EXPECT_GE(store->Stats().syncs, 6u);
 }
 
-TEST(FingerprintStoreTest, SnapshotDeletesCoveredSegmentsAndRecovers) {
+// Snapshot and segment numbers present, ascending.
+struct DbListing {
+  std::vector<uint64_t> snapshots;
+  std::vector<uint64_t> segments;
+};
+DbListing ListDb(const std::string& dir) {
+  StatusOr<std::vector<std::string>> names = ListFiles(dir);
+  EXPECT_TRUE(names.ok());
+  DbListing l;
+  for (const std::string& n : names.ok() ? *names : std::vector<std::string>{}) {
+    const DbFileName f = ParseDbFileName(n);
+    if (f.type == DbFileType::kSnapshot) l.snapshots.push_back(f.number);
+    if (f.type == DbFileType::kWalSegment) l.segments.push_back(f.number);
+  }
+  return l;
+}
+
+// Retention keeps the previous snapshot and the segments after it: what recovery falls back to
+// when the newest snapshot does not load.
+TEST(FingerprintStoreTest, SnapshotsKeepThePreviousOneAndRecover) {
   TempDir dir;
   StoreOptions o = ManualSync();
   o.segment_bytes = 512;  // Many small segments.
@@ -217,18 +191,12 @@ TEST(FingerprintStoreTest, SnapshotDeletesCoveredSegmentsAndRecovers) {
     }
     ASSERT_TRUE(store->Close().ok());
   }
-  StatusOr<std::vector<std::string>> names = ListFiles(dir.path());
-  ASSERT_TRUE(names.ok());
-  uint64_t snapshot = 0;
-  std::vector<uint64_t> segments;
-  for (const std::string& n : *names) {
-    const DbFileName f = ParseDbFileName(n);
-    if (f.type == DbFileType::kSnapshot) snapshot = f.number;
-    if (f.type == DbFileType::kWalSegment) segments.push_back(f.number);
-  }
+  const DbListing first = ListDb(dir.path());
+  ASSERT_EQ(first.snapshots.size(), 1u);
+  const uint64_t snapshot = first.snapshots[0];
   ASSERT_GT(snapshot, 1u);
-  ASSERT_FALSE(segments.empty());
-  EXPECT_GE(segments.front(), snapshot) << "segments below the snapshot must be gone";
+  ASSERT_FALSE(first.segments.empty());
+  EXPECT_EQ(first.segments.front(), 1u) << "no previous snapshot: the whole log stays";
   auto store = OpenOrDie(dir.path(), o);
   EXPECT_EQ(store->recovery_report().snapshot_number, snapshot);
   EXPECT_EQ(store->recovery_report().duplicate_records, 0u);
@@ -240,13 +208,24 @@ TEST(FingerprintStoreTest, SnapshotDeletesCoveredSegmentsAndRecovers) {
   ASSERT_EQ(seqs.size(), 80u);
   EXPECT_EQ(seqs.back(), 80u);
   EXPECT_EQ(store->DurableWatermark("a"), 80u);
-  // A second snapshot on top of the first, then recovery from it alone.
+  // A second snapshot on top of the first: what only the first covered goes, the first stays.
   ASSERT_TRUE(store->Snapshot().ok());
   ASSERT_TRUE(store->Close().ok());
+  const DbListing second = ListDb(dir.path());
+  ASSERT_EQ(second.snapshots.size(), 2u);
+  EXPECT_EQ(second.snapshots[0], snapshot);
+  EXPECT_EQ(second.segments.front(), snapshot) << "segments below the previous snapshot go";
   auto again = OpenOrDie(dir.path(), o);
-  EXPECT_GT(again->recovery_report().snapshot_number, snapshot);
+  EXPECT_EQ(again->recovery_report().snapshot_number, second.snapshots[1]);
   EXPECT_EQ(again->recovery_report().records_replayed, 1u) << "only the snapshot marker";
   EXPECT_EQ(again->Stats().inquiries, 80u);
+  // A third: the first snapshot is now covered twice and goes.
+  ASSERT_TRUE(again->Snapshot().ok());
+  ASSERT_TRUE(again->Close().ok());
+  const DbListing third = ListDb(dir.path());
+  ASSERT_EQ(third.snapshots.size(), 2u);
+  EXPECT_EQ(third.snapshots[0], second.snapshots[1]);
+  EXPECT_EQ(third.segments.front(), second.snapshots[1]);
 }
 
 TEST(FingerprintStoreTest, AutomaticSnapshotsBoundTheLogToReplay) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cassert>
+#include <limits>
 #include <thread>
 
 #include "fingerprint_db/gentle_growth.h"
@@ -167,22 +168,32 @@ bool FingerprintTables::BulkHasMessage(uint32_t robot, uint64_t seq) const {
 }
 
 Status FingerprintTables::LoadPostings(uint32_t index, size_t antenna, slam::TagIndex tag,
-                                       std::string_view bytes, uint32_t postings,
-                                       uint32_t last_doc) {
+                                       std::string_view bytes, uint32_t postings, uint32_t last_doc,
+                                       bool continued) {
   if (!bulk_ || !snapshot_postings_) return InvalidArgumentError("posting lists out of place");
-  if (postings == 0 && bytes.empty()) return Status::Ok();  // Nothing to install.
+  if (postings == 0 && bytes.empty() && !continued) return Status::Ok();  // Nothing to install.
+  const std::string where = "posting list for index " + std::to_string(index) + ", antenna " +
+                            std::to_string(antenna) + ", tag " + std::to_string(tag);
   if (index > 1 || antenna >= num_antennas_ || tag >= tags_.size()) {
-    return InvalidArgumentError("posting list for index " + std::to_string(index) + ", antenna " +
-                                std::to_string(antenna) + ", tag " + std::to_string(tag) +
-                                ", which do not exist");
+    return InvalidArgumentError(where + ", which do not exist");
   }
+  InvertedIndex& ix = index == 0 ? inquiry_index_ : combined_index_;
   const size_t docs = index == 0 ? inquiries_.size() : combined_.size();
-  // Each posting is at least two bytes; the lists' own content is covered by the record CRC.
-  if ((postings > 0 && last_doc >= docs) || bytes.size() < 2 * size_t{postings} ||
-      bytes.size() > 20 * size_t{postings}) {
-    return InvalidArgumentError("posting list inconsistent with the snapshot's documents");
+  const InvertedIndex::ListCut so_far = ix.ListState(antenna, tag);
+  if (continued != (so_far.postings > 0)) {
+    return InvalidArgumentError(
+        where + (continued ? ": a continued piece of a list never begun" : ": loaded twice"));
   }
-  (index == 0 ? inquiry_index_ : combined_index_).LoadList(antenna, tag, bytes, postings, last_doc);
+  if (postings == 0 ||
+      uint64_t{so_far.bytes} + bytes.size() > std::numeric_limits<uint32_t>::max() ||
+      !ValidPostingList(bytes, postings, last_doc, !continued, so_far.last_doc, docs)) {
+    return InvalidArgumentError(where + " inconsistent with the snapshot's documents");
+  }
+  if (continued) {
+    ix.AppendListPiece(antenna, tag, bytes, postings, last_doc);
+  } else {
+    ix.LoadList(antenna, tag, bytes, postings, last_doc);
+  }
   return Status::Ok();
 }
 

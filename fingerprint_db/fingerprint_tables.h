@@ -107,8 +107,11 @@ class FingerprintTables {
   // EndSnapshotPostings are not indexed again, and LoadPostings installs their lists
   // (index 0: raw inquiries, 1: combined fingerprints).
   void BeginSnapshotPostings() { snapshot_postings_ = true; }
+  // `continued`: the bytes are the next piece of a list split over several snapshot chunks.
+  // Every list is checked (ValidPostingList) before it is installed.
   [[nodiscard]] Status LoadPostings(uint32_t index, size_t antenna, slam::TagIndex tag,
-                                    std::string_view bytes, uint32_t postings, uint32_t last_doc);
+                                    std::string_view bytes, uint32_t postings, uint32_t last_doc,
+                                    bool continued = false);
   void EndSnapshotPostings();
 
   // --- Robot messages (inquiries and odometry share one seq space per robot) ---

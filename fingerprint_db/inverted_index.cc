@@ -95,6 +95,45 @@ void InvertedIndex::LoadList(size_t antenna, slam::TagIndex tag, std::string_vie
   num_postings_ += postings;
 }
 
+void InvertedIndex::AppendListPiece(size_t antenna, slam::TagIndex tag, std::string_view bytes,
+                                    uint32_t postings, uint32_t last_doc) {
+  PostingList& list = List(antenna, tag);
+  assert(list.size > 0);
+  // Pieces arrive one after another: grow geometrically, ShrinkToFit after the load trims.
+  const uint64_t need = uint64_t{list.size} + bytes.size() + 10;
+  if (need > list.capacity) {
+    list.Reserve(static_cast<uint32_t>(
+        std::min<uint64_t>(UINT32_MAX, std::max<uint64_t>(need, uint64_t{list.capacity} * 3 / 2))));
+  }
+  std::memcpy(list.data.get() + list.size, bytes.data(), bytes.size());
+  list.size += static_cast<uint32_t>(bytes.size());
+  list.postings += postings;
+  list.last_doc = last_doc;
+  num_postings_ += postings;
+}
+
+InvertedIndex::ListCut InvertedIndex::ListState(size_t antenna, slam::TagIndex tag) const {
+  if (antenna >= lists_.size() || tag >= lists_[antenna].size()) return {};
+  const PostingList& l = lists_[antenna][tag];
+  return {l.size, l.postings, l.last_doc};
+}
+
+bool ValidPostingList(std::string_view bytes, uint32_t postings, uint32_t last_doc, bool fresh,
+                      uint32_t after_doc, size_t docs) {
+  const auto* p = reinterpret_cast<const uint8_t*>(bytes.data());
+  const uint8_t* end = p + bytes.size();
+  uint64_t doc = after_doc;
+  for (uint32_t i = 0; i < postings; ++i) {
+    uint32_t gap = 0;
+    uint32_t count = 0;
+    if (!ReadVarint32Bounded(p, end, &gap) || !ReadVarint32Bounded(p, end, &count)) return false;
+    if (count == 0 || (gap == 0 && !(fresh && i == 0))) return false;
+    doc += gap;
+    if (doc >= docs) return false;
+  }
+  return p == end && (postings == 0 || doc == last_doc);
+}
+
 size_t InvertedIndex::PostingCount(size_t antenna, slam::TagIndex tag) const {
   size_t n = 0;
   ForEachPosting(antenna, tag, [&n](uint32_t, uint32_t) { ++n; });

@@ -16,6 +16,12 @@ namespace tagfleet::db {
 // Postings per (antenna, tag): the documents (dense ids, added in increasing order) whose counts
 // on that antenna include the tag, each with its count. A posting is two varints, the gap to the
 // previous document id and the count, usually two bytes in all.
+// Checks bytes from a file before they become (part of) a posting list: exactly `postings`
+// well-formed postings, documents strictly increasing from `after_doc` (a fresh list, `fresh`,
+// may start at document 0), every count >= 1, the last document `last_doc` and below `docs`.
+bool ValidPostingList(std::string_view bytes, uint32_t postings, uint32_t last_doc, bool fresh,
+                      uint32_t after_doc, size_t docs);
+
 class InvertedIndex {
  public:
   // Adds document `doc` with per-antenna counts. Ids must increase from document to document.
@@ -57,6 +63,12 @@ class InvertedIndex {
   std::string_view ListBytes(size_t antenna, slam::TagIndex tag, uint32_t bytes) const;
   void LoadList(size_t antenna, slam::TagIndex tag, std::string_view bytes, uint32_t postings,
                 uint32_t last_doc);
+  // Appends the next piece of a list split over several snapshot chunks; the piece's first gap
+  // counts from the list's current last document.
+  void AppendListPiece(size_t antenna, slam::TagIndex tag, std::string_view bytes,
+                       uint32_t postings, uint32_t last_doc);
+  // Postings (count, last document) of (antenna, tag) so far; zeros for a list never added to.
+  ListCut ListState(size_t antenna, slam::TagIndex tag) const;
   // AddAntenna for bulk building: different antennas may be filled from different threads
   // concurrently (after ReserveCounted; nothing else may run meanwhile). Returns the postings
   // added; pass their total to AddBulkPostingCount when all threads are done.

@@ -11,15 +11,36 @@
 #include "common/status.h"
 
 // Thin RAII wrappers over the POSIX calls the log needs: every failure becomes a Status naming the
-// file and the errno text.
+// file and the errno text. Reads use pread(2), not a memory map, so that a read error is an error
+// (EIO) and not a SIGBUS.
 namespace tagfleet::db {
+
+// The system calls the store makes on files, behind one seam so that tests can make them fail the
+// way a full or failing disk does (ENOSPC, EIO, a failed fdatasync). Each returns 0 or an errno
+// value; the defaults call the kernel.
+class FileSystem {
+ public:
+  virtual ~FileSystem() = default;
+  // The kernel's; what every store uses unless StoreOptions::file_system says otherwise.
+  static FileSystem* Posix();
+
+  virtual int Open(const std::string& path, int flags, unsigned mode, int* fd);
+  virtual int Write(int fd, const char* data, size_t n, size_t* written);
+  virtual int Pread(int fd, char* data, size_t n, uint64_t offset, size_t* read);
+  virtual int Fdatasync(int fd);
+  virtual int Fsync(int fd);  // Of a directory.
+  virtual int Ftruncate(int fd, uint64_t size);
+  virtual int Rename(const std::string& from, const std::string& to);
+  virtual int Unlink(const std::string& path);
+  virtual int Close(int fd);
+};
 
 // An owned file descriptor. Move-only; the destructor closes without reporting errors, so callers
 // that care about durability call Sync() and Close() explicitly.
 class FileHandle {
  public:
   FileHandle() = default;
-  explicit FileHandle(int fd, std::string path) : fd_(fd), path_(std::move(path)) {}
+  FileHandle(FileSystem* fs, int fd, std::string path) : fs_(fs), fd_(fd), path_(std::move(path)) {}
   FileHandle(FileHandle&& other) noexcept;
   FileHandle& operator=(FileHandle&& other) noexcept;
   FileHandle(const FileHandle&) = delete;
@@ -27,39 +48,52 @@ class FileHandle {
   ~FileHandle();
 
   // Creates a new file (fails if it exists) for appending.
-  [[nodiscard]] static StatusOr<FileHandle> CreateNew(const std::string& path);
+  [[nodiscard]] static StatusOr<FileHandle> CreateNew(const std::string& path,
+                                                      FileSystem* fs = FileSystem::Posix());
   // Opens an existing file for writing at its end.
-  [[nodiscard]] static StatusOr<FileHandle> OpenForAppend(const std::string& path);
+  [[nodiscard]] static StatusOr<FileHandle> OpenForAppend(const std::string& path,
+                                                          FileSystem* fs = FileSystem::Posix());
 
   [[nodiscard]] Status Append(std::string_view bytes);
   // fdatasync(2): the data and the size are on stable storage when this returns OK.
   [[nodiscard]] Status Sync();
+  // ftruncate(2) to `size`, then fdatasync(2); appends continue at the new end.
+  [[nodiscard]] Status Truncate(uint64_t size);
   [[nodiscard]] Status Close();
 
   bool is_open() const { return fd_ >= 0; }
   const std::string& path() const { return path_; }
 
  private:
+  FileSystem* fs_ = FileSystem::Posix();
   int fd_ = -1;
   std::string path_;
 };
 
-// A read-only memory map of a whole file (an empty file maps to an empty view).
-class MappedFile {
+// A file opened for reading with pread(2).
+class ReadableFile {
  public:
-  MappedFile() = default;
-  MappedFile(MappedFile&& other) noexcept;
-  MappedFile& operator=(MappedFile&& other) noexcept;
-  MappedFile(const MappedFile&) = delete;
-  MappedFile& operator=(const MappedFile&) = delete;
-  ~MappedFile();
+  ReadableFile() = default;
+  ReadableFile(ReadableFile&& other) noexcept;
+  ReadableFile& operator=(ReadableFile&& other) noexcept;
+  ReadableFile(const ReadableFile&) = delete;
+  ReadableFile& operator=(const ReadableFile&) = delete;
+  ~ReadableFile();
 
-  [[nodiscard]] static StatusOr<MappedFile> Open(const std::string& path);
-  std::string_view data() const { return {static_cast<const char*>(addr_), size_}; }
+  [[nodiscard]] static StatusOr<ReadableFile> Open(const std::string& path,
+                                                   FileSystem* fs = FileSystem::Posix());
+  // Exactly `n` bytes at `offset` into *out; an error (naming the file and offset) if the file
+  // is shorter or the read fails.
+  [[nodiscard]] Status ReadAt(uint64_t offset, size_t n, std::string* out) const;
+  // The size when the file was opened.
+  uint64_t size() const { return size_; }
+  const std::string& path() const { return path_; }
 
  private:
-  void* addr_ = nullptr;
-  size_t size_ = 0;
+  FileSystem* fs_ = FileSystem::Posix();
+  int fd_ = -1;
+  uint64_t size_ = 0;
+  std::string path_;
 };
 
 // An exclusive advisory lock (flock) on dir/LOCK, held while the object lives. The kernel drops it
@@ -81,11 +115,13 @@ class DirectoryLock {
 };
 
 // fsync(2) on a directory, so that created, renamed and removed entries are durable.
-[[nodiscard]] Status SyncDirectory(const std::string& dir);
+[[nodiscard]] Status SyncDirectory(const std::string& dir, FileSystem* fs = FileSystem::Posix());
 // Truncates `path` to `size` bytes and syncs it.
-[[nodiscard]] Status TruncateFile(const std::string& path, uint64_t size);
-[[nodiscard]] Status RemoveFile(const std::string& path);
-[[nodiscard]] Status RenameFile(const std::string& from, const std::string& to);
+[[nodiscard]] Status TruncateFile(const std::string& path, uint64_t size,
+                                  FileSystem* fs = FileSystem::Posix());
+[[nodiscard]] Status RemoveFile(const std::string& path, FileSystem* fs = FileSystem::Posix());
+[[nodiscard]] Status RenameFile(const std::string& from, const std::string& to,
+                                FileSystem* fs = FileSystem::Posix());
 [[nodiscard]] Status CreateDirectories(const std::string& dir);
 // Names (not paths) of the regular files in `dir`, sorted.
 [[nodiscard]] StatusOr<std::vector<std::string>> ListFiles(const std::string& dir);

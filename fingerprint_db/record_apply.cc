@@ -315,10 +315,16 @@ Status RecordApplier::ApplyPostingChunk(const PostingChunk& chunk) {
   if (chunk.postings_size() != chunk.lists_size() || chunk.last_doc_size() != chunk.lists_size()) {
     return InvalidArgumentError("posting chunk with inconsistent column lengths");
   }
+  if (chunk.lists_size() == 0) return InvalidArgumentError("posting chunk without lists");
+  if (uint64_t{chunk.first_tag()} + static_cast<uint64_t>(chunk.lists_size()) >
+      tables_.tags().size()) {
+    return InvalidArgumentError("posting chunk lists run past the dictionary");
+  }
   for (int i = 0; i < chunk.lists_size(); ++i) {
     TAGFLEET_RETURN_IF_ERROR(tables_.LoadPostings(
         chunk.index(), chunk.antenna(), chunk.first_tag() + static_cast<uint32_t>(i),
-        chunk.lists(i), chunk.postings(i), chunk.last_doc(i)));
+        chunk.lists(i), chunk.postings(i), chunk.last_doc(i),
+        /*continued=*/i == 0 && chunk.first_list_continued()));
   }
   return Status::Ok();
 }
@@ -334,6 +340,12 @@ Status RecordApplier::ApplySnapshotRecord(const Record& record) {
       snapshot_begun_ = true;
       snapshot_number_ = record.snapshot_begin().snapshot_number();
       snapshot_antennas_ = record.snapshot_begin().num_antennas();
+      // Sizes every per-inquiry column below: validated before anything is allocated by it.
+      if (snapshot_antennas_ > kMaxStoredAntennas) {
+        return InvalidArgumentError("snapshot begin record declares " + Str(snapshot_antennas_) +
+                                    " antennas, at most " + Str(kMaxStoredAntennas) +
+                                    " are stored");
+      }
       snapshot_postings_ = record.snapshot_begin().postings_included();
       if (snapshot_postings_) tables_.BeginSnapshotPostings();
       return Status::Ok();

@@ -44,6 +44,11 @@ Status ValidateCounts(const slam::SparseCounts& counts, size_t num_tags) {
 
 Status ValidateFingerprint(const slam::Fingerprint& fp, size_t expected_antennas, size_t num_tags) {
   if (fp.num_antennas() == 0) return InvalidArgumentError("fingerprint without antennas");
+  if (fp.num_antennas() > kMaxStoredAntennas) {
+    return InvalidArgumentError("fingerprint has " + std::to_string(fp.num_antennas()) +
+                                " antennas, at most " + std::to_string(kMaxStoredAntennas) +
+                                " are stored");
+  }
   if (expected_antennas != 0 && fp.num_antennas() != expected_antennas) {
     return InvalidArgumentError("fingerprint has " + std::to_string(fp.num_antennas()) +
                                 " antennas, the store holds " + std::to_string(expected_antennas));
@@ -58,6 +63,11 @@ Status ValidateFingerprint(const slam::Fingerprint& fp, size_t expected_antennas
 Status ValidateCombined(const slam::CombinedFingerprint& c, size_t expected_antennas,
                         size_t num_tags, bool check_scalars) {
   if (c.num_antennas() == 0) return InvalidArgumentError("combined fingerprint without antennas");
+  if (c.num_antennas() > kMaxStoredAntennas) {
+    return InvalidArgumentError("combined fingerprint has " + std::to_string(c.num_antennas()) +
+                                " antennas, at most " + std::to_string(kMaxStoredAntennas) +
+                                " are stored");
+  }
   if (expected_antennas != 0 && c.num_antennas() != expected_antennas) {
     return InvalidArgumentError("combined fingerprint has " + std::to_string(c.num_antennas()) +
                                 " antennas, the store holds " + std::to_string(expected_antennas));

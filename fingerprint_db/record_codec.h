@@ -15,6 +15,10 @@
 // passes. The checks return InvalidArgument; recovery turns them into DataLoss with file context.
 namespace tagfleet::db {
 
+// Antennas per stored fingerprint. Readers carry two or four; the wire allows 16. Bounding it here
+// bounds what a record's antenna count can make a reader allocate.
+inline constexpr size_t kMaxStoredAntennas = 64;
+
 void CountsToProto(const slam::SparseCounts& counts, AntennaCounts* out);
 // Requires equal lengths, strictly increasing tags < num_tags and counts > 0.
 [[nodiscard]] Status CountsFromProto(const AntennaCounts& in, size_t num_tags,
@@ -23,7 +27,8 @@ void CountsToProto(const slam::SparseCounts& counts, AntennaCounts* out);
 // Canonical (slam::IsCanonical) with every tag < num_tags.
 [[nodiscard]] Status ValidateCounts(const slam::SparseCounts& counts, size_t num_tags);
 
-// At least one antenna, `expected_antennas` of them unless that is 0, each valid.
+// At least one antenna and at most kMaxStoredAntennas, `expected_antennas` of them unless that is
+// 0, each valid.
 [[nodiscard]] Status ValidateFingerprint(const slam::Fingerprint& fp, size_t expected_antennas,
                                          size_t num_tags);
 

@@ -20,7 +20,8 @@ TestFile MakeFile(int num_records) {
   f.bytes = EncodeFileHeader({kFormatVersion, FileKind::kWalSegment, 1});
   for (int i = 0; i < num_records; ++i) {
     f.frame_offsets.push_back(f.bytes.size());
-    AppendFrame("record number " + std::to_string(i) + std::string(i % 13, 'x'), f.bytes);
+    EXPECT_TRUE(
+        AppendFrame("record number " + std::to_string(i) + std::string(i % 13, 'x'), f.bytes).ok());
   }
   return f;
 }

@@ -1,6 +1,5 @@
 #include "fingerprint_db/record_format.h"
 
-#include <cassert>
 #include <cstring>
 
 #include "fingerprint_db/crc32c.h"
@@ -83,8 +82,9 @@ StatusOr<FileHeader> DecodeFileHeader(std::string_view bytes, FileKind expected_
   if (GetFixed32(bytes.data() + 28) != Crc32c(bytes.data(), 28)) {
     return DataLossError(file + ": file header checksum mismatch at offset 0");
   }
-  if (h.format_version == 0) {
-    return DataLossError(file + ": invalid format version 0 at offset 8");
+  if (h.format_version < kOldestReadableFormatVersion) {
+    return DataLossError(file + ": invalid format version " + std::to_string(h.format_version) +
+                         " at offset 8");
   }
   const uint32_t kind = GetFixed32(bytes.data() + 12);
   if (kind != static_cast<uint32_t>(FileKind::kWalSegment) &&
@@ -106,14 +106,28 @@ bool IsPlausibleHeaderPrefix(std::string_view bytes) {
   return std::memcmp(bytes.data(), kMagic, n) == 0;
 }
 
-void AppendFrame(std::string_view payload, std::string& out) {
-  assert(!payload.empty() && payload.size() <= kMaxPayloadBytes);
+Status AppendFrame(std::string_view payload, std::string& out) {
+  if (payload.empty() || payload.size() > kMaxPayloadBytes) {
+    return InvalidArgumentError("record of " + std::to_string(payload.size()) +
+                                " bytes: a record holds 1 to " + std::to_string(kMaxPayloadBytes) +
+                                " bytes");
+  }
   char header[kFrameHeaderBytes];
   PutFixed32(static_cast<uint32_t>(payload.size()), header);
   PutFixed32(Crc32c(payload), header + 4);
   PutFixed32(Crc32c(header, 8), header + 8);
   out.append(header, kFrameHeaderBytes);
   out.append(payload);
+  return Status::Ok();
+}
+
+bool ParseFrameHeader(const char* header, uint32_t* length) {
+  *length = GetFixed32(header);
+  return GetFixed32(header + 8) == Crc32c(header, 8) && *length > 0 && *length <= kMaxPayloadBytes;
+}
+
+bool PayloadMatches(const char* header, std::string_view payload) {
+  return GetFixed32(header + 4) == Crc32c(payload);
 }
 
 FrameView ParseFrame(std::string_view data) {
@@ -122,9 +136,8 @@ FrameView ParseFrame(std::string_view data) {
     v.status = FrameStatus::kTruncatedHeader;
     return v;
   }
-  const uint32_t length = GetFixed32(data.data());
-  if (GetFixed32(data.data() + 8) != Crc32c(data.data(), 8) || length == 0 ||
-      length > kMaxPayloadBytes) {
+  uint32_t length = 0;
+  if (!ParseFrameHeader(data.data(), &length)) {
     v.status = FrameStatus::kBadHeader;
     return v;
   }
@@ -133,7 +146,7 @@ FrameView ParseFrame(std::string_view data) {
     return v;
   }
   const std::string_view payload = data.substr(kFrameHeaderBytes, length);
-  if (GetFixed32(data.data() + 4) != Crc32c(payload)) {
+  if (!PayloadMatches(data.data(), payload)) {
     v.status = FrameStatus::kBadPayload;
     return v;
   }

@@ -31,7 +31,11 @@
 namespace tagfleet::db {
 
 inline constexpr char kMagic[8] = {'T', 'F', 'L', 'E', 'E', 'T', 'D', 'B'};
-inline constexpr uint32_t kFormatVersion = 1;
+// Version 2: a snapshot may split one posting list over several PostingChunks
+// (PostingChunk.first_list_continued), which a version-1 reader would misread. Readers accept
+// every version from kOldestReadableFormatVersion on.
+inline constexpr uint32_t kFormatVersion = 2;
+inline constexpr uint32_t kOldestReadableFormatVersion = 1;
 inline constexpr size_t kFileHeaderBytes = 32;
 inline constexpr size_t kFrameHeaderBytes = 12;
 inline constexpr uint32_t kMaxPayloadBytes = 64u << 20;
@@ -65,8 +69,10 @@ std::string EncodeFileHeader(const FileHeader& header);
 // or a prefix of the magic followed by anything. Used to recognise a crash during file creation.
 bool IsPlausibleHeaderPrefix(std::string_view bytes);
 
-// Appends the frame of `payload` to `out`. Requires 1 <= payload.size() <= kMaxPayloadBytes.
-void AppendFrame(std::string_view payload, std::string& out);
+// Appends the frame of `payload` to `out`. A payload outside 1..kMaxPayloadBytes is refused with
+// InvalidArgument and leaves `out` unchanged, in every build type: a frame declaring more would
+// make every reader take the file for corrupt.
+[[nodiscard]] Status AppendFrame(std::string_view payload, std::string& out);
 
 // What is found at one offset of a record stream.
 enum class FrameStatus {
@@ -86,6 +92,11 @@ struct FrameView {
 
 // Examines the frame starting at `data[0]`.
 FrameView ParseFrame(std::string_view data);
+// The header part of ParseFrame: true, with the payload length, if the kFrameHeaderBytes at
+// `header` have a valid checksum and a length in 1..kMaxPayloadBytes.
+bool ParseFrameHeader(const char* header, uint32_t* length);
+// Whether `payload` matches the payload checksum of a valid frame header.
+bool PayloadMatches(const char* header, std::string_view payload);
 
 // Byte helpers for the little-endian layout.
 void PutFixed32(uint32_t v, char* out);

@@ -64,7 +64,7 @@ TEST(RecordFormatTest, PlausibleHeaderPrefix) {
 
 TEST(RecordFormatTest, FrameRoundTripAndEachDamageKind) {
   std::string stream;
-  AppendFrame("hello", stream);
+  ASSERT_TRUE(AppendFrame("hello", stream).ok());
   ASSERT_EQ(stream.size(), kFrameHeaderBytes + 5);
   FrameView v = ParseFrame(stream);
   ASSERT_EQ(v.status, FrameStatus::kOk);
@@ -81,6 +81,28 @@ TEST(RecordFormatTest, FrameRoundTripAndEachDamageKind) {
   EXPECT_EQ(ParseFrame(bad_payload).status, FrameStatus::kBadPayload);
   // A zero-filled region (what some file systems leave after a crash) is never a valid frame.
   EXPECT_EQ(ParseFrame(std::string(64, '\0')).status, FrameStatus::kBadHeader);
+}
+
+}  // namespace
+}  // namespace tagfleet::db
+
+namespace tagfleet::db {
+namespace {
+
+TEST(RecordFormatTest, OversizedAndEmptyPayloadsAreRefusedInEveryBuild) {
+  std::string stream = "prefix";
+  const std::string big(size_t{kMaxPayloadBytes} + 1, 'x');
+  const Status s = AppendFrame(big, stream);
+  EXPECT_EQ(s.code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(s.message().find("record of " + std::to_string(big.size()) + " bytes"),
+            std::string::npos)
+      << s.message();
+  EXPECT_EQ(AppendFrame("", stream).code(), StatusCode::kInvalidArgument);
+  EXPECT_EQ(stream, "prefix");
+  // The largest allowed payload still frames and parses.
+  const std::string max(kMaxPayloadBytes, 'y');
+  ASSERT_TRUE(AppendFrame(max, stream).ok());
+  EXPECT_EQ(ParseFrame(std::string_view(stream).substr(6)).status, FrameStatus::kOk);
 }
 
 }  // namespace

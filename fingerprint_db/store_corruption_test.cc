@@ -134,6 +134,42 @@ TEST(StoreCorruptionTest, TornFrameHeaderAtTheTailIsCutToo) {
   EXPECT_EQ(StoredSeqs(**store).size(), 9u);
 }
 
+// A zero-filled tail is what a file system leaves for an extension whose data never reached the
+// disk: never completed, cut like a torn write.
+TEST(StoreCorruptionTest, ZeroFilledTailIsCut) {
+  TempDir dir;
+  const std::string segment = WriteInquiries(dir.path(), 10);
+  WriteAll(segment, ReadAll(segment) + std::string(100, '\0'));
+  auto store = FingerprintStore::Open(dir.path(), ManualSync());
+  ASSERT_TRUE(store.ok()) << store.status().ToString();
+  EXPECT_TRUE((*store)->recovery_report().torn_tail_cut);
+  EXPECT_EQ(StoredSeqs(**store).size(), 10u);
+}
+
+// A last record that is all there but fails its checksum was damaged after it was written, and
+// may have been synced and acknowledged: reported, and cut only when the operator asks.
+TEST(StoreCorruptionTest, ACompleteButDamagedLastRecordIsDataLossUntilTheOperatorDropsIt) {
+  TempDir dir;
+  const std::string segment = WriteInquiries(dir.path(), 30);
+  std::string bytes = ReadAll(segment);
+  const size_t last = FrameOffsets(bytes).back();
+  bytes[bytes.size() - 2] = static_cast<char>(bytes[bytes.size() - 2] ^ 0x40);
+  WriteAll(segment, bytes);
+  auto store = FingerprintStore::Open(dir.path(), ManualSync());
+  ASSERT_FALSE(store.ok());
+  EXPECT_EQ(store.status().code(), StatusCode::kDataLoss);
+  EXPECT_NE(store.status().message().find(segment), std::string::npos);
+  EXPECT_NE(store.status().message().find("at offset " + std::to_string(last)), std::string::npos)
+      << store.status().message();
+  EXPECT_NE(store.status().message().find("--drop-damaged-tail"), std::string::npos);
+  StoreOptions drop = ManualSync();
+  drop.drop_damaged_tail = true;
+  store = FingerprintStore::Open(dir.path(), drop);
+  ASSERT_TRUE(store.ok()) << store.status().ToString();
+  EXPECT_TRUE((*store)->recovery_report().torn_tail_cut);
+  EXPECT_EQ(StoredSeqs(**store).size(), 29u);
+}
+
 TEST(StoreCorruptionTest, FlippedByteMidFileIsDataLossNamingFileAndOffset) {
   TempDir dir;
   const std::string segment = WriteInquiries(dir.path(), 30);
@@ -228,7 +264,9 @@ TEST(StoreCorruptionTest, FutureFormatVersionIsRefusedWithAClearMessage) {
   EXPECT_NE(store.status().message().find(segment), std::string::npos);
 }
 
-TEST(StoreCorruptionTest, SnapshotDamageIsDataLossAndAFutureSnapshotIsRefused) {
+// With nothing to fall back to (no older snapshot, the log below it gone, as a store written
+// before the previous snapshot was kept leaves it); snapshot_fallback_test.cc has the fallback.
+TEST(StoreCorruptionTest, SnapshotDamageWithoutFallbackIsDataLossAndAFutureSnapshotIsRefused) {
   TempDir dir;
   {
     auto store = FingerprintStore::Open(dir.path(), ManualSync());
@@ -240,12 +278,20 @@ TEST(StoreCorruptionTest, SnapshotDamageIsDataLossAndAFutureSnapshotIsRefused) {
     ASSERT_TRUE((*store)->Snapshot().ok());
   }
   std::string snapshot;
+  uint64_t snapshot_number = 0;
   for (const auto& e : std::filesystem::directory_iterator(dir.path())) {
-    if (ParseDbFileName(e.path().filename().string()).type == DbFileType::kSnapshot) {
+    const DbFileName f = ParseDbFileName(e.path().filename().string());
+    if (f.type == DbFileType::kSnapshot) {
       snapshot = e.path().string();
+      snapshot_number = f.number;
     }
   }
   ASSERT_FALSE(snapshot.empty());
+  for (uint64_t s : Segments(dir.path())) {
+    if (s < snapshot_number) {
+      ASSERT_TRUE(RemoveFile(dir.Sub(WalSegmentFileName(s))).ok());
+    }
+  }
   const std::string good = ReadAll(snapshot);
 
   std::string flipped = good;

@@ -28,8 +28,9 @@ inline size_t VarintSize(uint64_t v) {
   return n;
 }
 
-// Reads one varint at p and advances p. The arenas are written by EncodeVarint only, so the input
-// is trusted: no bounds check.
+// Reads one varint at p and advances p. The arenas are written by EncodeVarint only, and posting
+// lists from a snapshot pass ValidPostingList first, so the input is trusted: no bounds check.
+// Anything read from a file goes through ReadVarintBounded.
 inline uint64_t ReadVarint(const uint8_t*& p) {
   uint64_t v = *p & 0x7F;
   if (*p++ < 0x80) return v;
@@ -40,6 +41,23 @@ inline uint64_t ReadVarint(const uint8_t*& p) {
     if (b < 0x80) return v;
     shift += 7;
   }
+}
+
+// Reads one varint of at most 32 bits from [p, end) and advances p. False, with p unspecified, if
+// the bytes end first or the value does not fit 32 bits.
+inline bool ReadVarint32Bounded(const uint8_t*& p, const uint8_t* end, uint32_t* out) {
+  uint64_t v = 0;
+  for (int shift = 0; shift < 35; shift += 7) {
+    if (p >= end) return false;
+    const uint8_t b = *p++;
+    v |= static_cast<uint64_t>(b & 0x7F) << shift;
+    if (b < 0x80) {
+      if (v > UINT32_MAX) return false;
+      *out = static_cast<uint32_t>(v);
+      return true;
+    }
+  }
+  return false;
 }
 
 }  // namespace tagfleet::db

@@ -18,12 +18,16 @@ class WalWriter {
 
   // Creates segment `number` in `dir` with a synced header and directory entry.
   [[nodiscard]] static StatusOr<WalWriter> Create(const std::string& dir, uint64_t number,
-                                                  uint64_t segment_bytes);
+                                                  uint64_t segment_bytes,
+                                                  FileSystem* fs = FileSystem::Posix());
 
   // Appends whole frames to the current segment (to the page cache; Sync makes them durable).
   [[nodiscard]] Status Write(std::string_view frames) { return file_.AppendFrames(frames); }
   [[nodiscard]] Status Sync() { return file_.Sync(); }
-  // Closes the current segment, which the caller has synced, and starts the next number.
+  // Cuts the current segment back to what its last successful Sync made durable.
+  [[nodiscard]] Status Rewind() { return file_.Rewind(); }
+  // Starts the next segment and then closes the current one, which the caller has synced. If the
+  // next cannot be created (a full disk) the current one stays open and in use.
   [[nodiscard]] Status Rotate();
 
   // The current segment has reached the rotation size.
@@ -37,6 +41,7 @@ class WalWriter {
   std::string dir_;
   uint64_t number_ = 0;
   uint64_t segment_bytes_ = 0;
+  FileSystem* fs_ = FileSystem::Posix();
   RecordFileWriter file_;
 };
 
