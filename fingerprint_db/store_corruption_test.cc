@@ -321,6 +321,42 @@ TEST(StoreCorruptionTest, SnapshotDamageWithoutFallbackIsDataLossAndAFutureSnaps
   EXPECT_EQ(StoredSeqs(**store).size(), 20u);
 }
 
+// Stores written before format 2 (no split posting lists) open as they are.
+TEST(StoreCorruptionTest, FilesOfFormatVersionOneStillOpen) {
+  TempDir dir;
+  {
+    auto store = FingerprintStore::Open(dir.path(), ManualSync());
+    ASSERT_TRUE(store.ok());
+    InternTags(**store, kTags);
+    for (uint64_t seq = 1; seq <= 20; ++seq) {
+      ASSERT_TRUE((*store)->PutInquiry(seq, InquiryFor("r", seq, kTags)).ok());
+    }
+    ASSERT_TRUE((*store)->Snapshot().ok());
+    for (uint64_t seq = 21; seq <= 30; ++seq) {
+      ASSERT_TRUE((*store)->PutInquiry(seq, InquiryFor("r", seq, kTags)).ok());
+    }
+    ASSERT_TRUE((*store)->Close().ok());
+  }
+  int rewritten = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir.path())) {
+    const DbFileType type = ParseDbFileName(e.path().filename().string()).type;
+    if (type != DbFileType::kWalSegment && type != DbFileType::kSnapshot) continue;
+    std::string bytes = ReadAll(e.path().string());
+    StatusOr<FileHeader> h = DecodeFileHeader(
+        bytes, type == DbFileType::kSnapshot ? FileKind::kSnapshot : FileKind::kWalSegment,
+        e.path().string());
+    ASSERT_TRUE(h.ok());
+    h->format_version = 1;
+    WriteAll(e.path().string(), EncodeFileHeader(*h) + bytes.substr(kFileHeaderBytes));
+    ++rewritten;
+  }
+  ASSERT_GE(rewritten, 3);
+  auto store = FingerprintStore::Open(dir.path(), ManualSync());
+  ASSERT_TRUE(store.ok()) << store.status().ToString();
+  EXPECT_GT((*store)->recovery_report().snapshot_number, 0u);
+  EXPECT_EQ(StoredSeqs(**store).size(), 30u);
+}
+
 TEST(StoreCorruptionTest, AMissingSegmentIsDataLoss) {
   TempDir dir;
   WriteInquiries(dir.path(), 4);
