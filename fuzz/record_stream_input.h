@@ -41,7 +41,8 @@ inline std::string JoinPayloads(const std::vector<std::string>& payloads) {
 inline std::string RecordFile(const std::vector<std::string_view>& payloads, db::FileKind kind,
                               uint64_t file_number) {
   std::string out = db::EncodeFileHeader(db::FileHeader{db::kFormatVersion, kind, file_number});
-  for (std::string_view p : payloads) db::AppendFrame(p, out);
+  // A payload no writer may frame (empty, or over the record limit) is left out.
+  for (std::string_view p : payloads) (void)db::AppendFrame(p, out);
   return out;
 }
 
