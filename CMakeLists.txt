@@ -13,15 +13,25 @@ endif()
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 option(TAGFLEET_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(TAGFLEET_TSAN "Build with ThreadSanitizer" OFF)
 option(TAGFLEET_WERROR "Treat warnings as errors" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wno-unused-parameter)
 if(TAGFLEET_WERROR)
   add_compile_options(-Werror)
 endif()
+# docs/sanitizers.md: scripts/sanitize.sh configures, builds and runs these.
+if(TAGFLEET_SANITIZE AND TAGFLEET_TSAN)
+  message(FATAL_ERROR "TAGFLEET_SANITIZE and TAGFLEET_TSAN exclude each other: ThreadSanitizer "
+    "cannot share a process with AddressSanitizer")
+endif()
 if(TAGFLEET_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(TAGFLEET_TSAN)
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
