@@ -103,7 +103,8 @@ StatusOr<FileHeader> DecodeFileHeader(std::string_view bytes, FileKind expected_
 bool IsPlausibleHeaderPrefix(std::string_view bytes) {
   if (bytes.size() >= kFileHeaderBytes) return false;
   const size_t n = std::min(bytes.size(), sizeof(kMagic));
-  return std::memcmp(bytes.data(), kMagic, n) == 0;
+  // An empty file maps to a null data(), and memcmp's pointers must not be null even for n = 0.
+  return n == 0 || std::memcmp(bytes.data(), kMagic, n) == 0;
 }
 
 void AppendFrame(std::string_view payload, std::string& out) {

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <string>
+#include <string_view>
 
 namespace tagfleet::db {
 namespace {
@@ -56,6 +57,7 @@ TEST(RecordFormatTest, HeaderErrorsSayWhatIsWrong) {
 TEST(RecordFormatTest, PlausibleHeaderPrefix) {
   const std::string good = EncodeFileHeader({kFormatVersion, FileKind::kWalSegment, 1});
   EXPECT_TRUE(IsPlausibleHeaderPrefix(""));
+  EXPECT_TRUE(IsPlausibleHeaderPrefix(std::string_view()));  // An empty mapped file's view.
   EXPECT_TRUE(IsPlausibleHeaderPrefix(good.substr(0, 5)));
   EXPECT_TRUE(IsPlausibleHeaderPrefix(good.substr(0, 31)));
   EXPECT_FALSE(IsPlausibleHeaderPrefix(good));
