@@ -70,6 +70,14 @@ if command -v ccache >/dev/null 2>&1; then
 fi
 
 seconds() { date +%s; }
+# Sets cpu to the CPU seconds (user + system) of the finished child processes so far: on a
+# shared machine the wall time depends on the load, this does not. Not called in a subshell,
+# whose `times` would count none of them.
+cpu_seconds() {
+  times >"$build/times.txt"
+  cpu=$(awk 'NR == 2 { split($0, f, /[ ms]+/); print int(f[1] * 60 + f[2] + f[3] * 60 + f[4]) }' \
+    "$build/times.txt")
+}
 
 t0=$(seconds)
 cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo "$option" "$other" \
@@ -89,6 +97,8 @@ rm -rf "$logs"
 mkdir -p "$logs"
 cmake --build "$build" -j "$jobs" --target "${targets[@]}"
 t1=$(seconds)
+cpu_seconds
+c1=$cpu
 
 # The tests of exactly these binaries (a binary built by an earlier run with another set keeps
 # its tests registered): ctest -I with explicit test numbers, read from ctest -N -V.
@@ -106,20 +116,34 @@ fi
 status=0
 (cd "$build" && ctest "${ctest_args[@]}") | tee "$build/ctest.log" || status=1
 t2=$(seconds)
+cpu_seconds
+c2=$cpu
 
+# Reports are counted twice over: the report files, and the first line of every report in the
+# output of all tests (ctest's LastTest.log). GCC's UBSan, linked beside ASan, ignores log_path
+# and writes to stderr only; a test that fails because of a report shows it in both.
 reports=$(find "$logs" -type f | sort)
-count=0
+files=0
 if [ -n "$reports" ]; then
-  count=$(printf '%s\n' "$reports" | wc -l)
+  files=$(printf '%s\n' "$reports" | wc -l)
   for f in $reports; do
     echo "==== $f"
     cat "$f"
   done
   status=1
 fi
+report_re='runtime error:|ERROR: (AddressSanitizer|LeakSanitizer|ThreadSanitizer)|WARNING: ThreadSanitizer'
+in_output=$(grep -c -E "$report_re" "$build/Testing/Temporary/LastTest.log" 2>/dev/null || true)
+in_output=${in_output:-0}
+if [ "$in_output" -gt 0 ]; then
+  echo "==== reports in the tests' output ($build/Testing/Temporary/LastTest.log):"
+  grep -E "$report_re|^[0-9]+/[0-9]+ Testing: " "$build/Testing/Temporary/LastTest.log" |
+    grep -B1 -E "$report_re"
+  status=1
+fi
 summary=$(grep -E '^[0-9]+% tests passed' "$build/ctest.log" || echo "no ctest summary")
 printf 'sanitize: %s on %s (%s), %s UTC\n' "$mode" "$(git -C "$root" rev-parse --short HEAD)" \
   "$(git -C "$root" diff --quiet HEAD && echo clean || echo modified)" "$(date -u '+%Y-%m-%d %H:%M')"
-printf 'sanitize: build %d s, tests %d s; %s; %d sanitizer report file(s)\n' \
-  $((t1 - t0)) $((t2 - t1)) "$summary" "$count"
+printf 'sanitize: build %d s wall (%d s CPU), tests %d s wall (%d s CPU); %s; sanitizer reports: %d file(s), %d in the output\n' \
+  $((t1 - t0)) "$c1" $((t2 - t1)) $((c2 - c1)) "$summary" "$files" "$in_output"
 exit $status
