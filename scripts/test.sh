@@ -10,3 +10,9 @@ export TAGFLEET_BIN_DIR="$build/bin"
 bash "$root/scripts/build.sh"
 cd "$build"
 ctest --output-on-failure -j "${TAGFLEET_JOBS:-$(nproc)}"
+# CI's sanitizer step (docs/sanitizers.md): ASan+UBSan over the unit tests that fit CI's time,
+# in build-asan/ beside the normal build. .ci/run sets TAGFLEET_CI_SANITIZE=1.
+if [ "${TAGFLEET_CI_SANITIZE:-0}" = 1 ]; then
+  TAGFLEET_SANITIZE_TARGETS='^tagfleet_(slam_[a-z_]+|io|fingerprint_db)_test$' \
+    bash "$root/scripts/sanitize.sh" asan
+fi
