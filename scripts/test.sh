@@ -16,3 +16,9 @@ if [ "${TAGFLEET_FUZZ_SMOKE:-1}" != 0 ]; then
   cd "$root"
   bash "$root/scripts/fuzz.sh" all "${TAGFLEET_FUZZ_SMOKE_SECONDS:-5}"
 fi
+# CI's sanitizer step (docs/sanitizers.md): ASan+UBSan over the unit tests that fit CI's time,
+# in build-asan/ beside the normal build. .ci/run sets TAGFLEET_CI_SANITIZE=1.
+if [ "${TAGFLEET_CI_SANITIZE:-0}" = 1 ]; then
+  TAGFLEET_SANITIZE_TARGETS='^tagfleet_(slam_[a-z_]+|io|fingerprint_db)_test$' \
+    bash "$root/scripts/sanitize.sh" asan
+fi
