@@ -1,9 +1,13 @@
 #include "io/calibration_file.h"
 
+#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <fstream>
 #include <sstream>
 
+#include "io/number_format.h"
+#include "io/text_file.h"
+#include "io/value_ranges.h"
 #include "proto/calibration.pb.h"
 
 namespace tagfleet::io {
@@ -34,6 +38,55 @@ bool AllFinite(const google::protobuf::RepeatedField<double>& v) {
   for (double x : v)
     if (!std::isfinite(x)) return false;
   return true;
+}
+
+// Bounds of the file's numbers beyond the value ranges every format shares (value_ranges.h).
+constexpr double kMaxVariance = 1e6;        // Motion noise, m^2 or rad^2 per m or rad.
+constexpr double kMaxSigma = 1e6;           // Sigma floors, m or rad.
+constexpr double kMaxCountOrLength = 1e12;  // Rates per m, concentrations.
+constexpr double kMinBinWidth = 1e-3;       // At most 1000 similarity bins.
+constexpr int kMaxDetectionCellsPerSide = 4096;
+constexpr int kMaxDetectionCount = 1000;   // Detections per inquiry (the wire's bound).
+constexpr int kMaxDetectionAntennas = 16;  // The wire's MAX_ANTENNAS.
+constexpr double kMaxDetectionTableEntries = double{1 << 26};  // 256 MiB of floats.
+
+// Range checks of named fields; messages read "<file>: field \"<name>\": <value> is not ...".
+struct FieldCheck {
+  const std::string& where;
+
+  Status Error(const std::string& field, const std::string& message) const {
+    return InvalidArgumentError(where + ": field \"" + field + "\": " + message);
+  }
+  // Finite, > 0 and <= max.
+  Status Positive(const std::string& field, double v, double max) const {
+    if (v > 0.0 && v <= max) return Status::Ok();
+    return Error(field, FormatDouble(v) + " is not in (0, " + FormatDouble(max) + "]");
+  }
+  // Finite, >= 0 and <= max.
+  Status NonNegative(const std::string& field, double v, double max) const {
+    if (v >= 0.0 && v <= max) return Status::Ok();
+    return Error(field, FormatDouble(v) + " is not in [0, " + FormatDouble(max) + "]");
+  }
+  // A standard deviation floor: sigma > 0, so that every covariance stays positive definite.
+  Status Sigma(const std::string& field, double v) const {
+    if (v > 0.0 && v <= kMaxSigma) return Status::Ok();
+    return Error(field, FormatDouble(v) + " is not a standard deviation in (0, " +
+                            FormatDouble(kMaxSigma) + "]");
+  }
+  Status Count(const std::string& field, int64_t v) const {
+    if (v >= 0) return Status::Ok();
+    return Error(field, std::to_string(v) + " is negative");
+  }
+};
+
+// E[delta delta^T]: symmetric, positive semi-definite and bounded.
+bool IsSecondMoment(const Eigen::Matrix3d& m) {
+  if (!(m.cwiseAbs().maxCoeff() <= kMaxAbsInformation)) return false;
+  if (!m.isApprox(m.transpose(), 1e-9) && (m - m.transpose()).cwiseAbs().maxCoeff() > 1e-12)
+    return false;
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(m);
+  if (eigen.info() != Eigen::Success) return false;
+  return eigen.eigenvalues().minCoeff() >= -1e-9 * std::max(1.0, m.cwiseAbs().maxCoeff());
 }
 
 }  // namespace
@@ -135,13 +188,13 @@ Status WriteCalibrationFile(const CalibrationSet& set, const std::filesystem::pa
   return Status::Ok();
 }
 
-StatusOr<CalibrationSet> ReadCalibrationFile(const std::filesystem::path& path) {
-  const std::string where = path.string();
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return NotFoundError(where + ": cannot open calibration file");
-  std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+StatusOr<CalibrationSet> ParseCalibrationBytes(std::string_view data, const std::string& where) {
   if (data.size() < sizeof(kMagic) || data.compare(0, sizeof(kMagic), kMagic, sizeof(kMagic)) != 0)
     return InvalidArgumentError(where + ": not a tagfleet calibration file (bad magic)");
+  if (data.size() - sizeof(kMagic) > kMaxCalibrationBytes)
+    return InvalidArgumentError(where + ": " + std::to_string(data.size()) +
+                                " bytes, more than the limit of " +
+                                std::to_string(kMaxCalibrationBytes) + " for a calibration file");
   calib::CalibrationFile file;
   if (!file.ParseFromArray(data.data() + sizeof(kMagic),
                            static_cast<int>(data.size() - sizeof(kMagic))))
@@ -152,9 +205,12 @@ StatusOr<CalibrationSet> ReadCalibrationFile(const std::filesystem::path& path) 
                                 std::to_string(kCalibrationFormatVersion) + ")");
   if (file.format_version() == 0) return DataLossError(where + ": format_version missing");
 
+  const FieldCheck check{where};
   CalibrationSet set;
   set.training_dataset = file.training_dataset();
   set.min_inquiries_per_m = file.min_inquiries_per_m();
+  TAGFLEET_RETURN_IF_ERROR(
+      check.NonNegative("min_inquiries_per_m", set.min_inquiries_per_m, kMaxCountOrLength));
   if (file.has_motion_noise()) {
     const auto& mn = file.motion_noise();
     set.motion_noise.forward_var_per_m = mn.forward_var_per_m();
@@ -164,9 +220,20 @@ StatusOr<CalibrationSet> ReadCalibrationFile(const std::filesystem::path& path) 
     set.motion_noise.min_sigma_m = mn.min_sigma_m();
     set.motion_noise.min_sigma_rad = mn.min_sigma_rad();
   }
+  const slam::MotionNoiseModel& noise = set.motion_noise;
+  TAGFLEET_RETURN_IF_ERROR(
+      check.NonNegative("motion_noise.forward_var_per_m", noise.forward_var_per_m, kMaxVariance));
+  TAGFLEET_RETURN_IF_ERROR(
+      check.NonNegative("motion_noise.lateral_var_per_m", noise.lateral_var_per_m, kMaxVariance));
+  TAGFLEET_RETURN_IF_ERROR(check.NonNegative("motion_noise.heading_var_per_rad",
+                                             noise.heading_var_per_rad, kMaxVariance));
+  TAGFLEET_RETURN_IF_ERROR(
+      check.NonNegative("motion_noise.heading_var_per_m", noise.heading_var_per_m, kMaxVariance));
+  TAGFLEET_RETURN_IF_ERROR(check.Sigma("motion_noise.min_sigma_m", noise.min_sigma_m));
+  TAGFLEET_RETURN_IF_ERROR(check.Sigma("motion_noise.min_sigma_rad", noise.min_sigma_rad));
   for (int mi = 0; mi < file.models_size(); ++mi) {
     const auto& pm = file.models(mi);
-    const std::string model_where = where + ": model " + std::to_string(mi);
+    const std::string model = "models[" + std::to_string(mi) + "].";
     CalibrationModel m;
     switch (pm.measure()) {
       case calib::MEASURE_SINGLE:
@@ -179,7 +246,7 @@ StatusOr<CalibrationSet> ReadCalibrationFile(const std::filesystem::path& path) 
         m.measure = slam::SimilarityMeasure::kTerm;
         break;
       default:
-        return DataLossError(model_where + ": unknown measure " + std::to_string(pm.measure()));
+        return check.Error(model + "measure", "unknown measure " + std::to_string(pm.measure()));
     }
     m.theta_d_m = pm.theta_d_m();
     m.bin_width = pm.bin_width();
@@ -187,15 +254,48 @@ StatusOr<CalibrationSet> ReadCalibrationFile(const std::filesystem::path& path) 
     m.num_fingerprints = pm.num_fingerprints();
     m.num_pairs = pm.num_pairs();
     m.exclusion_m = pm.exclusion_m();
-    if (!(m.theta_d_m > 0.0) || !(m.bin_width > 0.0 && m.bin_width <= 1.0))
-      return DataLossError(model_where + ": theta_d_m or bin_width out of range");
+    TAGFLEET_RETURN_IF_ERROR(check.Positive(model + "theta_d_m", m.theta_d_m, kMaxAbsCoordinateM));
+    if (!(m.bin_width >= kMinBinWidth && m.bin_width <= 1.0))
+      return check.Error(model + "bin_width", FormatDouble(m.bin_width) + " is not in [0.001, 1]");
+    TAGFLEET_RETURN_IF_ERROR(
+        check.NonNegative(model + "exclusion_m", m.exclusion_m, kMaxAbsCoordinateM));
+    TAGFLEET_RETURN_IF_ERROR(check.Count(model + "min_pairs_per_bin", m.min_pairs_per_bin));
+    TAGFLEET_RETURN_IF_ERROR(check.Count(model + "num_fingerprints", m.num_fingerprints));
+    TAGFLEET_RETURN_IF_ERROR(check.Count(model + "num_pairs", m.num_pairs));
+    TAGFLEET_RETURN_IF_ERROR(check.Sigma(model + "min_sigma_m", pm.min_sigma_m()));
+    TAGFLEET_RETURN_IF_ERROR(check.Sigma(model + "min_sigma_rad", pm.min_sigma_rad()));
+    // Lookups find a bin by arithmetic on the width (SimilarityCalibration::BinOf), so the bins
+    // must be the grid [b w, min(1, (b + 1) w)) for b = 0, 1, ... up to 1.
+    const int expected_bins = static_cast<int>(std::ceil(1.0 / m.bin_width - 1e-9));
+    if (pm.bins_size() != 0 && pm.bins_size() != expected_bins)
+      return check.Error(model + "bins", std::to_string(pm.bins_size()) + " bins, expected " +
+                                             std::to_string(expected_bins) + " of width " +
+                                             FormatDouble(m.bin_width));
     std::vector<slam::CalibrationBin> bins;
     for (int bi = 0; bi < pm.bins_size(); ++bi) {
       const auto& pb = pm.bins(bi);
-      if (pb.mean_size() != 3 || pb.second_moment().values_size() != 9 || !AllFinite(pb.mean()) ||
-          !AllFinite(pb.second_moment().values()))
-        return DataLossError(model_where + ": bin " + std::to_string(bi) +
-                             " has a malformed mean or second moment");
+      const std::string bin = model + "bins[" + std::to_string(bi) + "].";
+      const double lo = bi * m.bin_width;
+      const double hi = std::min(1.0, (bi + 1) * m.bin_width);
+      if (!(std::abs(pb.lo() - lo) <= 1e-9))
+        return check.Error(bin + "lo", FormatDouble(pb.lo()) + " is not " + FormatDouble(lo) +
+                                           " (bins of width " + FormatDouble(m.bin_width) +
+                                           " in order from 0)");
+      if (!(std::abs(pb.hi() - hi) <= 1e-9))
+        return check.Error(bin + "hi", FormatDouble(pb.hi()) + " is not " + FormatDouble(hi) +
+                                           " (bins of width " + FormatDouble(m.bin_width) +
+                                           " in order up to 1)");
+      if (!(pb.pooled_lo() >= 0.0 && pb.pooled_lo() <= pb.lo() && pb.pooled_hi() >= pb.hi() &&
+            pb.pooled_hi() <= 1.0))
+        return check.Error(bin + "pooled_lo", "[" + FormatDouble(pb.pooled_lo()) + ", " +
+                                                  FormatDouble(pb.pooled_hi()) +
+                                                  ") does not hold the bin within [0, 1]");
+      TAGFLEET_RETURN_IF_ERROR(check.Count(bin + "count", pb.count()));
+      TAGFLEET_RETURN_IF_ERROR(check.Count(bin + "pooled_count", pb.pooled_count()));
+      if (pb.mean_size() != 3 || !AllFinite(pb.mean()))
+        return check.Error(bin + "mean", "expected 3 finite values");
+      if (pb.second_moment().values_size() != 9 || !AllFinite(pb.second_moment().values()))
+        return check.Error(bin + "second_moment", "expected 9 finite values");
       slam::CalibrationBin b;
       b.lo = pb.lo();
       b.hi = pb.hi();
@@ -208,6 +308,10 @@ StatusOr<CalibrationSet> ReadCalibrationFile(const std::filesystem::path& path) 
       for (int i = 0; i < 3; ++i) b.mean[i] = pb.mean(i);
       for (int r = 0; r < 3; ++r)
         for (int c = 0; c < 3; ++c) b.second_moment(r, c) = pb.second_moment().values(3 * r + c);
+      if (!IsSecondMoment(b.second_moment))
+        return check.Error(
+            bin + "second_moment",
+            "not a symmetric positive semi-definite matrix with entries within 1e12");
       bins.push_back(b);
     }
     m.calibration =
@@ -216,58 +320,91 @@ StatusOr<CalibrationSet> ReadCalibrationFile(const std::filesystem::path& path) 
   }
   if (file.has_detection_model()) {
     const auto& pd = file.detection_model();
-    const double side = pd.half_extent_m() > 0.0 && pd.cell_m() > 0.0
-                            ? std::round(2.0 * pd.half_extent_m() / pd.cell_m())
-                            : 0.0;
-    if (!(side >= 1.0 && side <= 4096.0) || pd.max_count() < 1 || pd.antennas_size() < 1)
-      return DataLossError(where + ": detection model has a malformed grid");
-    if (!(pd.concentration() >= 0.0 && std::isfinite(pd.concentration())))
-      return DataLossError(where + ": detection model concentration is not a finite value >= 0");
+    TAGFLEET_RETURN_IF_ERROR(
+        check.Positive("detection_model.cell_m", pd.cell_m(), kMaxAbsCoordinateM));
+    TAGFLEET_RETURN_IF_ERROR(
+        check.Positive("detection_model.half_extent_m", pd.half_extent_m(), kMaxAbsCoordinateM));
+    const double side = std::round(2.0 * pd.half_extent_m() / pd.cell_m());
+    if (!(side >= 1.0 && side <= kMaxDetectionCellsPerSide))
+      return check.Error("detection_model.cell_m", "grid of " + FormatDouble(side) +
+                                                       " cells per side, expected 1 to " +
+                                                       std::to_string(kMaxDetectionCellsPerSide));
+    if (pd.max_count() < 1 || pd.max_count() > kMaxDetectionCount)
+      return check.Error("detection_model.max_count", std::to_string(pd.max_count()) +
+                                                          " is not in [1, " +
+                                                          std::to_string(kMaxDetectionCount) + "]");
+    if (pd.antennas_size() < 1 || pd.antennas_size() > kMaxDetectionAntennas)
+      return check.Error("detection_model.antennas", std::to_string(pd.antennas_size()) +
+                                                         " antennas, expected 1 to " +
+                                                         std::to_string(kMaxDetectionAntennas));
+    // The model tabulates log P(count) per cell, count and grid (pooled and each gain class).
+    const double table_entries = static_cast<double>(pd.antennas_size()) * side * side *
+                                 (pd.max_count() + 1.0) * (1.0 + pd.gain_classes_size());
+    if (table_entries > kMaxDetectionTableEntries)
+      return check.Error("detection_model", "its likelihood tables would hold " +
+                                                FormatDouble(table_entries) +
+                                                " entries, more than the limit of " +
+                                                FormatDouble(kMaxDetectionTableEntries));
+    if (!(pd.far_rate() >= 0.0 && pd.far_rate() <= 1.0))
+      return check.Error("detection_model.far_rate",
+                         FormatDouble(pd.far_rate()) + " is not a rate in [0, 1]");
+    TAGFLEET_RETURN_IF_ERROR(
+        check.NonNegative("detection_model.concentration", pd.concentration(), kMaxCountOrLength));
+    TAGFLEET_RETURN_IF_ERROR(
+        check.NonNegative("detection_model.path_prior_m", pd.path_prior_m(), kMaxAbsCoordinateM));
+    TAGFLEET_RETURN_IF_ERROR(check.Count("detection_model.num_inquiries", pd.num_inquiries()));
     // The rate grids of one model (pooled or one gain class).
-    auto read_grids = [&](const auto& antennas, std::vector<std::vector<float>>& rates) -> Status {
+    auto read_grids = [&](const auto& antennas, const std::string& field,
+                          std::vector<std::vector<float>>& rates) -> Status {
       if (antennas.size() != pd.antennas_size())
-        return DataLossError(where + ": detection model gain class has " +
-                             std::to_string(antennas.size()) + " antennas, expected " +
-                             std::to_string(pd.antennas_size()));
+        return check.Error(field, std::to_string(antennas.size()) + " antennas, expected " +
+                                      std::to_string(pd.antennas_size()));
       for (int a = 0; a < antennas.size(); ++a) {
+        const std::string grid = field + "[" + std::to_string(a) + "].rate";
         const auto& r = antennas.Get(a).rate();
         if (r.size() != static_cast<int>(side * side))
-          return DataLossError(where + ": detection model antenna " + std::to_string(a) + " has " +
-                               std::to_string(r.size()) + " cells, expected " +
-                               std::to_string(static_cast<int>(side * side)));
-        for (float q : r)
-          if (!(q >= 0.0f && q <= 1.0f))
-            return DataLossError(where + ": detection model rate outside [0, 1]");
+          return check.Error(grid, std::to_string(r.size()) + " cells, expected " +
+                                       std::to_string(static_cast<int>(side * side)));
+        for (int i = 0; i < r.size(); ++i)
+          if (!(r[i] >= 0.0f && r[i] <= 1.0f))
+            return check.Error(grid, "cell " + std::to_string(i) + ": " + FormatDouble(r[i]) +
+                                         " is not a rate in [0, 1]");
         rates.emplace_back(r.begin(), r.end());
       }
       return Status::Ok();
     };
     std::vector<std::vector<float>> rates;
-    if (Status st = read_grids(pd.antennas(), rates); !st.ok()) return st;
+    TAGFLEET_RETURN_IF_ERROR(read_grids(pd.antennas(), "detection_model.antennas", rates));
     set.detection_model =
         slam::DetectionModel(pd.antennas_size(), pd.cell_m(), pd.half_extent_m(), pd.max_count(),
                              std::move(rates), pd.far_rate(), pd.concentration());
     std::vector<slam::DetectionModel> classes;
     std::vector<double> weights;
-    for (const auto& pc : pd.gain_classes()) {
-      if (!(pc.weight() > 0.0 && std::isfinite(pc.weight())) ||
-          !(pc.concentration() >= 0.0 && std::isfinite(pc.concentration())))
-        return DataLossError(where + ": detection model gain class with a bad weight");
+    for (int ci = 0; ci < pd.gain_classes_size(); ++ci) {
+      const auto& pc = pd.gain_classes(ci);
+      const std::string gain_class = "detection_model.gain_classes[" + std::to_string(ci) + "].";
+      TAGFLEET_RETURN_IF_ERROR(
+          check.Positive(gain_class + "weight", pc.weight(), kMaxCountOrLength));
+      TAGFLEET_RETURN_IF_ERROR(
+          check.NonNegative(gain_class + "concentration", pc.concentration(), kMaxCountOrLength));
       std::vector<std::vector<float>> class_rates;
-      if (Status st = read_grids(pc.antennas(), class_rates); !st.ok()) return st;
+      TAGFLEET_RETURN_IF_ERROR(read_grids(pc.antennas(), gain_class + "antennas", class_rates));
       classes.emplace_back(pd.antennas_size(), pd.cell_m(), pd.half_extent_m(), pd.max_count(),
                            std::move(class_rates), pd.far_rate(), pc.concentration());
       weights.push_back(pc.weight());
     }
     if (!classes.empty())
       set.detection_model.SetGainClasses(std::move(classes), std::move(weights));
-    if (!(pd.path_prior_m() >= 0.0 && std::isfinite(pd.path_prior_m())))
-      return DataLossError(where + ": detection model path prior " +
-                           std::to_string(pd.path_prior_m()) + " m is not a distance");
     set.detection_model.set_path_prior_m(pd.path_prior_m());
     set.detection_model_inquiries = pd.num_inquiries();
   }
   return set;
+}
+
+StatusOr<CalibrationSet> ReadCalibrationFile(const std::filesystem::path& path) {
+  StatusOr<std::string> data = ReadTextFile(path);
+  if (!data.ok()) return data.status();
+  return ParseCalibrationBytes(*data, path.string());
 }
 
 }  // namespace tagfleet::io

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "common/status.h"
@@ -47,7 +48,16 @@ struct CalibrationSet {
 
 [[nodiscard]] Status WriteCalibrationFile(const CalibrationSet& set,
                                           const std::filesystem::path& path);
+// Every number is checked against its domain (docs/evaluation.md, "Calibration file"): finite,
+// sigmas > 0, rates in [0, 1], bins in order. kInvalidArgument names the file and the field
+// ("<file>: field \"detection_model.far_rate\": nan is not a rate in [0, 1]"); kDataLoss if the
+// bytes do not parse.
 [[nodiscard]] StatusOr<CalibrationSet> ReadCalibrationFile(const std::filesystem::path& path);
+// The same from the file's bytes; `where` names it in messages.
+[[nodiscard]] StatusOr<CalibrationSet> ParseCalibrationBytes(std::string_view bytes,
+                                                             const std::string& where);
+// Larger files are refused before they are parsed.
+inline constexpr size_t kMaxCalibrationBytes = size_t{256} << 20;
 
 }  // namespace tagfleet::io
 

@@ -78,6 +78,7 @@ Status CsvReader::ReadHeader(const std::vector<std::string>& required_columns) {
     return LineError(file_name_, std::max(cursor_.line_number(), 1),
                      "missing header row (expected columns " + JoinNames(required_columns) + ")");
   }
+  TAGFLEET_RETURN_IF_ERROR(CheckLineLength(file_name_, cursor_.line_number(), cursor_.line()));
   std::vector<std::string> header;
   const std::string split_error = SplitCsvLine(cursor_.line(), header);
   if (!split_error.empty()) return LineError(file_name_, cursor_.line_number(), split_error);
@@ -104,6 +105,7 @@ Status CsvReader::ReadHeader(const std::vector<std::string>& required_columns) {
 
 StatusOr<bool> CsvReader::NextRow() {
   if (!cursor_.NextContentLine()) return false;
+  TAGFLEET_RETURN_IF_ERROR(CheckLineLength(file_name_, cursor_.line_number(), cursor_.line()));
   const std::string split_error = SplitCsvLine(cursor_.line(), fields_);
   if (!split_error.empty()) return LineError(file_name_, cursor_.line_number(), split_error);
   if (fields_.size() != header_field_count_) {
@@ -135,6 +137,14 @@ StatusOr<double> CsvReader::FiniteDouble(size_t index) const {
     return Error(index, DescribeNumberError(parsed.error, text));
   }
   return parsed.value;
+}
+
+StatusOr<double> CsvReader::RangedDouble(size_t index, ValueKind kind) const {
+  StatusOr<double> value = FiniteDouble(index);
+  if (!value.ok()) return value.status();
+  const std::string range_error = CheckValueRange(*value, kind);
+  if (!range_error.empty()) return Error(index, range_error);
+  return value;
 }
 
 Status CsvReader::Error(size_t index, std::string_view message) const {

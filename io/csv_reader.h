@@ -7,6 +7,7 @@
 
 #include "common/status.h"
 #include "io/text_file.h"
+#include "io/value_ranges.h"
 
 namespace tagfleet::io {
 
@@ -16,8 +17,9 @@ namespace tagfleet::io {
 std::string SplitCsvLine(std::string_view line, std::vector<std::string>& fields);
 
 // Reads a CSV text whose first content line is a header. Columns are found by name, so files
-// with extra or reordered columns work; blank lines and '#' comment lines are skipped. Every
-// error names the file, the line and, where there is one, the field.
+// with extra or reordered columns work; blank lines and '#' comment lines are skipped. A line
+// longer than kMaxLineBytes is refused before it is split. Every error names the file, the line
+// and, where there is one, the field.
 class CsvReader {
  public:
   // `text` must outlive the reader. `file_name` is used in messages only.
@@ -36,6 +38,8 @@ class CsvReader {
   const std::string& ColumnName(size_t index) const { return required_columns_[index]; }
   // The field parsed as a finite number, or an error naming it.
   [[nodiscard]] StatusOr<double> FiniteDouble(size_t index) const;
+  // The field parsed as a finite number within the range of `kind` (value_ranges.h).
+  [[nodiscard]] StatusOr<double> RangedDouble(size_t index, ValueKind kind) const;
   // An error about required column `index` on the current line.
   Status Error(size_t index, std::string_view message) const;
 

@@ -140,7 +140,8 @@ TEST(DatasetFuzzTest, DeeplyNestedJsonIsRejected) {
   const std::string nested = std::string(100000, '[') + std::string(100000, ']');
   const StatusOr<RfidLog> log = ParseRfidJsonl(nested, "deep.jsonl", tags);
   EXPECT_FALSE(log.ok());
-  EXPECT_EQ(log.status().message(), "deep.jsonl:1: expected a JSON object, got array");
+  EXPECT_EQ(log.status().message(),
+            "deep.jsonl:1: JSON nested deeper than 8 levels (an inquiry needs 3)");
 }
 
 }  // namespace

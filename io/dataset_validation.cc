@@ -11,6 +11,7 @@
 #include "io/identifier.h"
 #include "io/number_format.h"
 #include "io/parse_error.h"
+#include "io/value_ranges.h"
 
 namespace tagfleet::io {
 namespace {
@@ -55,9 +56,14 @@ std::unordered_map<std::string, Span> SpansOf(const std::vector<slam::StampedPos
   return spans;
 }
 
-Status CheckFinite(std::string_view prefix, std::string_view field, double value) {
-  if (std::isfinite(value)) return Status::Ok();
-  return InvalidArgumentError(std::string(prefix) + std::string(field) + " is not finite");
+// The reader's range (value_ranges.h), so that nothing written fails to read back.
+Status CheckRange(std::string_view prefix, std::string_view field, double value, ValueKind kind) {
+  if (!std::isfinite(value)) {
+    return InvalidArgumentError(std::string(prefix) + std::string(field) + " is not finite");
+  }
+  const std::string range_error = CheckValueRange(value, kind);
+  if (range_error.empty()) return Status::Ok();
+  return InvalidArgumentError(std::string(prefix) + std::string(field) + " " + range_error);
 }
 
 Status ValidateInquiries(const Dataset& d) {
@@ -66,7 +72,7 @@ Status ValidateInquiries(const Dataset& d) {
   for (const auto& q : d.inquiries) {
     TAGFLEET_RETURN_IF_ERROR(CheckRobotId(kRfidFile, q.robot));
     const std::string where = At(kRfidFile, q.robot, q.stamp_s);
-    TAGFLEET_RETURN_IF_ERROR(CheckFinite(where, "t", q.stamp_s));
+    TAGFLEET_RETURN_IF_ERROR(CheckRange(where, "t", q.stamp_s, ValueKind::kStamp));
     stamps[q.robot].push_back(q.stamp_s);
     const auto span = spans.find(q.robot);
     if (span == spans.end()) return InvalidArgumentError(where + "robot has no odometry");
@@ -102,10 +108,10 @@ Status ValidateStampedPoses(const std::vector<slam::StampedPose>& poses,
   for (const auto& p : poses) {
     TAGFLEET_RETURN_IF_ERROR(CheckRobotId(file_name, p.robot));
     const std::string where = At(file_name, p.robot, p.stamp_s);
-    TAGFLEET_RETURN_IF_ERROR(CheckFinite(where, "t", p.stamp_s));
-    TAGFLEET_RETURN_IF_ERROR(CheckFinite(where, "x", p.pose.x_m));
-    TAGFLEET_RETURN_IF_ERROR(CheckFinite(where, "y", p.pose.y_m));
-    TAGFLEET_RETURN_IF_ERROR(CheckFinite(where, "theta", p.pose.theta_rad));
+    TAGFLEET_RETURN_IF_ERROR(CheckRange(where, "t", p.stamp_s, ValueKind::kStamp));
+    TAGFLEET_RETURN_IF_ERROR(CheckRange(where, "x", p.pose.x_m, ValueKind::kCoordinate));
+    TAGFLEET_RETURN_IF_ERROR(CheckRange(where, "y", p.pose.y_m, ValueKind::kCoordinate));
+    TAGFLEET_RETURN_IF_ERROR(CheckRange(where, "theta", p.pose.theta_rad, ValueKind::kAngle));
     stamps[p.robot].push_back(p.stamp_s);
   }
   return CheckDistinctStamps(file_name, stamps);
@@ -139,8 +145,8 @@ Status ValidateDataset(const Dataset& d) {
   std::unordered_set<slam::Epc, slam::EpcHash> epcs;
   for (const auto& t : d.tag_truth) {
     const std::string where = std::string(kTagsFile) + ": EPC " + t.epc.ToString() + ": ";
-    TAGFLEET_RETURN_IF_ERROR(CheckFinite(where, "x", t.x_m));
-    TAGFLEET_RETURN_IF_ERROR(CheckFinite(where, "y", t.y_m));
+    TAGFLEET_RETURN_IF_ERROR(CheckRange(where, "x", t.x_m, ValueKind::kCoordinate));
+    TAGFLEET_RETURN_IF_ERROR(CheckRange(where, "y", t.y_m, ValueKind::kCoordinate));
     if (!epcs.insert(t.epc).second) return InvalidArgumentError(where + "listed twice");
   }
   for (size_t i = 0; i < d.layout.size(); ++i) {
@@ -150,10 +156,10 @@ Status ValidateDataset(const Dataset& d) {
       return InvalidArgumentError(where + QuoteForMessage(r.kind) +
                                   " is not a layout kind ([A-Za-z0-9_.-]{1,64})");
     }
-    TAGFLEET_RETURN_IF_ERROR(CheckFinite(where, "x0", r.x0_m));
-    TAGFLEET_RETURN_IF_ERROR(CheckFinite(where, "y0", r.y0_m));
-    TAGFLEET_RETURN_IF_ERROR(CheckFinite(where, "x1", r.x1_m));
-    TAGFLEET_RETURN_IF_ERROR(CheckFinite(where, "y1", r.y1_m));
+    TAGFLEET_RETURN_IF_ERROR(CheckRange(where, "x0", r.x0_m, ValueKind::kCoordinate));
+    TAGFLEET_RETURN_IF_ERROR(CheckRange(where, "y0", r.y0_m, ValueKind::kCoordinate));
+    TAGFLEET_RETURN_IF_ERROR(CheckRange(where, "x1", r.x1_m, ValueKind::kCoordinate));
+    TAGFLEET_RETURN_IF_ERROR(CheckRange(where, "y1", r.y1_m, ValueKind::kCoordinate));
   }
   return Status::Ok();
 }

@@ -10,8 +10,9 @@
 
 namespace tagfleet::io {
 
-// Robot ids valid, all numbers finite, no stamp repeated within a robot (order of `poses` does
-// not matter). Messages name `file_name`, the robot and the stamp.
+// Robot ids valid, all numbers within the readers' ranges (value_ranges.h), no stamp repeated
+// within a robot (order of `poses` does not matter). Messages name `file_name`, the robot and the
+// stamp.
 [[nodiscard]] Status ValidateStampedPoses(const std::vector<slam::StampedPose>& poses,
                                           std::string_view file_name);
 

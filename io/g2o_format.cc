@@ -9,10 +9,12 @@
 #include <fstream>
 #include <limits>
 #include <span>
-#include <sstream>
 #include <unordered_map>
 #include <vector>
 
+#include "io/parse_error.h"
+#include "io/text_file.h"
+#include "io/value_ranges.h"
 #include "slam/graph/edge_error.h"
 #include "slam/graph/initialization.h"
 
@@ -37,10 +39,14 @@ struct EdgeRecord {
   size_t line;
 };
 
+// The most fields a record has (EDGE_SE2: tag and 11); splitting stops after one more, so that a
+// line of millions of fields costs neither memory nor time.
+constexpr size_t kMaxRecordFields = 12;
+
 std::vector<std::string_view> SplitFields(std::string_view line) {
   std::vector<std::string_view> fields;
   size_t i = 0;
-  while (i < line.size()) {
+  while (i < line.size() && fields.size() <= kMaxRecordFields) {
     while (i < line.size() && (line[i] == ' ' || line[i] == '\t' || line[i] == '\r')) ++i;
     const size_t start = i;
     while (i < line.size() && line[i] != ' ' && line[i] != '\t' && line[i] != '\r') ++i;
@@ -59,6 +65,10 @@ class FieldReader {
   std::string_view where() const { return where_; }
 
   Status CheckCount() const {
+    if (fields_.size() > kMaxRecordFields) {
+      return InvalidArgumentError(fmt::format("{}: {} needs {} fields after the tag, found more",
+                                              where_, tag_, names_.size()));
+    }
     if (fields_.size() - 1 != names_.size()) {
       return InvalidArgumentError(fmt::format("{}: {} needs {} fields after the tag, found {}",
                                               where_, tag_, names_.size(), fields_.size() - 1));
@@ -72,22 +82,27 @@ class FieldReader {
     const auto [end, ec] = std::from_chars(f.data(), f.data() + f.size(), v);
     if (ec != std::errc() || end != f.data() + f.size() ||
         v > std::numeric_limits<uint32_t>::max()) {
-      return InvalidArgumentError(fmt::format("{}: field {} ({}) of {}: '{}' is not a vertex id",
-                                              where_, k + 1, names_[k], tag_, f));
+      return InvalidArgumentError(fmt::format("{}: field {} ({}) of {}: {} is not a vertex id",
+                                              where_, k + 1, names_[k], tag_, QuoteForMessage(f)));
     }
     out = static_cast<uint32_t>(v);
     return Status::Ok();
   }
 
-  Status Number(size_t k, double& out) const {
+  // A finite number within the range of `kind` (value_ranges.h).
+  Status Number(size_t k, ValueKind kind, double& out) const {
     const std::string_view f = fields_[k + 1];
     const char* first = f.data();
     if (!f.empty() && f.front() == '+') ++first;
     const auto [end, ec] = std::from_chars(first, f.data() + f.size(), out);
     if (ec != std::errc() || end != f.data() + f.size() || !std::isfinite(out)) {
+      return InvalidArgumentError(fmt::format("{}: field {} ({}) of {}: {} is not a finite number",
+                                              where_, k + 1, names_[k], tag_, QuoteForMessage(f)));
+    }
+    const std::string range_error = CheckValueRange(out, kind);
+    if (!range_error.empty()) {
       return InvalidArgumentError(
-          fmt::format("{}: field {} ({}) of {}: '{}' is not a finite number", where_, k + 1,
-                      names_[k], tag_, f));
+          fmt::format("{}: field {} ({}) of {}: {}", where_, k + 1, names_[k], tag_, range_error));
     }
     return Status::Ok();
   }
@@ -119,9 +134,9 @@ Status ParseVertex(const FieldReader& r, size_t line, VertexRecord& out) {
   TAGFLEET_RETURN_IF_ERROR(r.CheckCount());
   out.line = line;
   TAGFLEET_RETURN_IF_ERROR(r.Id(0, out.id));
-  TAGFLEET_RETURN_IF_ERROR(r.Number(1, out.pose.x_m));
-  TAGFLEET_RETURN_IF_ERROR(r.Number(2, out.pose.y_m));
-  return r.Number(3, out.pose.theta_rad);
+  TAGFLEET_RETURN_IF_ERROR(r.Number(1, ValueKind::kCoordinate, out.pose.x_m));
+  TAGFLEET_RETURN_IF_ERROR(r.Number(2, ValueKind::kCoordinate, out.pose.y_m));
+  return r.Number(3, ValueKind::kAngle, out.pose.theta_rad);
 }
 
 // `order` maps file positions of the six information entries to (row, col).
@@ -129,7 +144,7 @@ Status ParseInformation(const FieldReader& r, size_t first,
                         const std::array<std::pair<int, int>, 6>& order, Eigen::Matrix3d& out) {
   for (size_t k = 0; k < 6; ++k) {
     double v = 0.0;
-    TAGFLEET_RETURN_IF_ERROR(r.Number(first + k, v));
+    TAGFLEET_RETURN_IF_ERROR(r.Number(first + k, ValueKind::kInformation, v));
     out(order[k].first, order[k].second) = v;
     out(order[k].second, order[k].first) = v;
   }
@@ -147,9 +162,9 @@ Status ParseEdge(const FieldReader& r, size_t line, bool toro, EdgeRecord& out) 
   out.prior = false;
   TAGFLEET_RETURN_IF_ERROR(r.Id(0, out.from));
   TAGFLEET_RETURN_IF_ERROR(r.Id(1, out.to));
-  TAGFLEET_RETURN_IF_ERROR(r.Number(2, out.measurement.x_m));
-  TAGFLEET_RETURN_IF_ERROR(r.Number(3, out.measurement.y_m));
-  TAGFLEET_RETURN_IF_ERROR(r.Number(4, out.measurement.theta_rad));
+  TAGFLEET_RETURN_IF_ERROR(r.Number(2, ValueKind::kCoordinate, out.measurement.x_m));
+  TAGFLEET_RETURN_IF_ERROR(r.Number(3, ValueKind::kCoordinate, out.measurement.y_m));
+  TAGFLEET_RETURN_IF_ERROR(r.Number(4, ValueKind::kAngle, out.measurement.theta_rad));
   TAGFLEET_RETURN_IF_ERROR(ParseInformation(r, 5, toro ? kToroOrder : kG2oOrder, out.information));
   if (out.from == out.to) {
     return InvalidArgumentError(
@@ -164,9 +179,9 @@ Status ParsePrior(const FieldReader& r, size_t line, EdgeRecord& out) {
   out.prior = true;
   TAGFLEET_RETURN_IF_ERROR(r.Id(0, out.from));
   out.to = out.from;
-  TAGFLEET_RETURN_IF_ERROR(r.Number(1, out.measurement.x_m));
-  TAGFLEET_RETURN_IF_ERROR(r.Number(2, out.measurement.y_m));
-  TAGFLEET_RETURN_IF_ERROR(r.Number(3, out.measurement.theta_rad));
+  TAGFLEET_RETURN_IF_ERROR(r.Number(1, ValueKind::kCoordinate, out.measurement.x_m));
+  TAGFLEET_RETURN_IF_ERROR(r.Number(2, ValueKind::kCoordinate, out.measurement.y_m));
+  TAGFLEET_RETURN_IF_ERROR(r.Number(3, ValueKind::kAngle, out.measurement.theta_rad));
   TAGFLEET_RETURN_IF_ERROR(ParseInformation(r, 4, kG2oOrder, out.information));
   return CheckPositiveDefinite(r, out.information);
 }
@@ -193,6 +208,8 @@ StatusOr<PoseGraphFile> ParsePoseGraph(std::string_view text, std::string_view s
   std::unordered_map<uint32_t, size_t> vertex_line;
   bool saw_g2o = false, saw_toro = false;
   size_t fix_count = 0;
+  uint32_t fix_id = 0;
+  size_t fix_line = 0;
 
   size_t line_no = 0;
   size_t pos = 0;
@@ -202,6 +219,7 @@ StatusOr<PoseGraphFile> ParsePoseGraph(std::string_view text, std::string_view s
     const std::string_view line = text.substr(pos, eol - pos);
     pos = eol + 1;
     ++line_no;
+    TAGFLEET_RETURN_IF_ERROR(CheckLineLength(source_name, static_cast<int>(line_no), line));
     const std::vector<std::string_view> fields = SplitFields(line);
     if (fields.empty() || fields[0].front() == '#') continue;
     const std::string where = fmt::format("{}:{}", source_name, line_no);
@@ -236,6 +254,8 @@ StatusOr<PoseGraphFile> ParsePoseGraph(std::string_view text, std::string_view s
       const FieldReader r(where, tag, fields, kFixFields);
       TAGFLEET_RETURN_IF_ERROR(r.CheckCount());
       TAGFLEET_RETURN_IF_ERROR(r.Id(0, id));
+      fix_id = id;
+      fix_line = line_no;
       if (++fix_count > 1) {
         return InvalidArgumentError(
             where +
@@ -243,7 +263,8 @@ StatusOr<PoseGraphFile> ParsePoseGraph(std::string_view text, std::string_view s
             "connected component)");
       }
     } else {
-      return InvalidArgumentError(fmt::format("{}: unsupported record type '{}'", where, tag));
+      return InvalidArgumentError(
+          fmt::format("{}: unsupported record type {}", where, QuoteForMessage(tag)));
     }
   }
   if (vertices.empty() && edges.empty()) {
@@ -286,17 +307,19 @@ StatusOr<PoseGraphFile> ParsePoseGraph(std::string_view text, std::string_view s
                       NodeKey{0, e.from}, NodeKey{0, e.to}, e.measurement, e.information);
     if (!status.ok()) return status.WithContext(where);
   }
+  if (fix_count > 0 && !file.graph.FindNode(NodeKey{0, fix_id})) {
+    return InvalidArgumentError(
+        fmt::format("{}:{}: FIX names vertex {}, which the file does not define", source_name,
+                    fix_line, fix_id));
+  }
   if (file.num_file_vertices == 0) slam::InitializeByOdometry(file.graph);
   return file;
 }
 
 StatusOr<PoseGraphFile> ReadPoseGraphFile(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return NotFoundError(path.string() + ": cannot open");
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  if (in.bad()) return UnavailableError(path.string() + ": read failed");
-  return ParsePoseGraph(buffer.str(), path.string());
+  StatusOr<std::string> text = ReadTextFile(path);
+  if (!text.ok()) return text.status();
+  return ParsePoseGraph(*text, path.string());
 }
 
 std::vector<uint64_t> FileVertexIds(const slam::PoseGraph& graph) {

@@ -82,7 +82,7 @@ TEST(G2oFormatTest, EdgesOnlyFilesAreInitialisedByComposingOdometry) {
 TEST(G2oFormatTest, MalformedFilesNameFileLineAndProblem) {
   const std::string v = "VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 0 0\n";
   EXPECT_EQ(ParseError(v + "EDGE_SE2 0 1 1 0 zero 1 0 0 1 0 1\n"),
-            "bad.g2o:3: field 5 (dtheta) of EDGE_SE2: 'zero' is not a finite number");
+            "bad.g2o:3: field 5 (dtheta) of EDGE_SE2: \"zero\" is not a finite number");
   EXPECT_EQ(ParseError(v + "EDGE_SE2 0 1 1 0 0 1 0 0 1 0\n"),
             "bad.g2o:3: EDGE_SE2 needs 11 fields after the tag, found 10");
   EXPECT_EQ(ParseError(v + "VERTEX_SE2 1 5 5 5\n"),
@@ -96,10 +96,11 @@ TEST(G2oFormatTest, MalformedFilesNameFileLineAndProblem) {
   EXPECT_EQ(ParseError(v + "EDGE_SE2 1 1 1 0 0 1 0 0 1 0 1\n"),
             "bad.g2o:3: edge from vertex 1 to itself");
   EXPECT_EQ(ParseError("VERTEX_SE2 -1 0 0 0\n"),
-            "bad.g2o:1: field 1 (id) of VERTEX_SE2: '-1' is not a vertex id");
+            "bad.g2o:1: field 1 (id) of VERTEX_SE2: \"-1\" is not a vertex id");
   EXPECT_EQ(ParseError("VERTEX_SE2 0 nan 0 0\n"),
-            "bad.g2o:1: field 2 (x) of VERTEX_SE2: 'nan' is not a finite number");
-  EXPECT_EQ(ParseError(v + "VERTEX_XY 2 1 1\n"), "bad.g2o:3: unsupported record type 'VERTEX_XY'");
+            "bad.g2o:1: field 2 (x) of VERTEX_SE2: \"nan\" is not a finite number");
+  EXPECT_EQ(ParseError(v + "VERTEX_XY 2 1 1\n"),
+            "bad.g2o:3: unsupported record type \"VERTEX_XY\"");
   EXPECT_EQ(ParseError(v + "FIX 0\nFIX 1\n"),
             "bad.g2o:4: FIX of more than one vertex is not supported (the gauge is one anchor "
             "per connected component)");

@@ -29,7 +29,7 @@ StatusOr<std::vector<LayoutRect>> ParseLayoutCsv(std::string_view text,
     }
     double* targets[] = {&rect.x0_m, &rect.y0_m, &rect.x1_m, &rect.y1_m};
     for (size_t c = kX0; c <= kY1; ++c) {
-      StatusOr<double> value = reader.FiniteDouble(c);
+      StatusOr<double> value = reader.RangedDouble(c, ValueKind::kCoordinate);
       if (!value.ok()) return value.status();
       *targets[c - kX0] = *value;
     }

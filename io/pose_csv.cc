@@ -47,8 +47,10 @@ StatusOr<std::vector<slam::StampedPose>> ParsePoseCsv(std::string_view text,
           kRobot, QuoteForMessage(pose.robot) + " is not a robot id ([A-Za-z0-9_.-]{1,64})");
     }
     double* targets[] = {&pose.stamp_s, &pose.pose.x_m, &pose.pose.y_m, &pose.pose.theta_rad};
+    constexpr ValueKind kKinds[] = {ValueKind::kStamp, ValueKind::kCoordinate,
+                                    ValueKind::kCoordinate, ValueKind::kAngle};
     for (size_t c = kT; c <= kTheta; ++c) {
-      StatusOr<double> value = reader.FiniteDouble(c);
+      StatusOr<double> value = reader.RangedDouble(c, kKinds[c - kT]);
       if (!value.ok()) return value.status();
       *targets[c - kT] = *value;
     }

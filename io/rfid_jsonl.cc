@@ -13,6 +13,7 @@
 #include "io/number_format.h"
 #include "io/parse_error.h"
 #include "io/text_file.h"
+#include "io/value_ranges.h"
 #include "slam/core/epc.h"
 
 namespace tagfleet::io {
@@ -25,12 +26,16 @@ struct LastStamp {
   int line;
 };
 
+// Thrown from the parser callback to stop at the first value nested deeper than kMaxJsonDepth,
+// before the parser has built (or allocated) anything below it.
+struct TooDeep {};
+
 // Parses one line, reporting the first key that repeats inside an object: nlohmann keeps only
 // the last value of a repeated key, which would silently drop reads.
 std::string ParseJsonLine(std::string_view line, json& out, std::string& duplicate_key) {
   std::vector<std::unordered_set<std::string>> open_objects;
-  const json::parser_callback_t on_event = [&](int /*depth*/, json::parse_event_t event,
-                                               json& parsed) {
+  const json::parser_callback_t on_event = [&](int depth, json::parse_event_t event, json& parsed) {
+    if (depth > kMaxJsonDepth) throw TooDeep{};
     switch (event) {
       case json::parse_event_t::object_start:
         open_objects.emplace_back();
@@ -51,6 +56,9 @@ std::string ParseJsonLine(std::string_view line, json& out, std::string& duplica
   };
   try {
     out = json::parse(line.begin(), line.end(), on_event);
+  } catch (const TooDeep&) {
+    return "JSON nested deeper than " + std::to_string(kMaxJsonDepth) +
+           " levels (an inquiry needs 3)";
   } catch (const json::exception& e) {
     std::string what = e.what();
     // "[json.exception.parse_error.101] parse error at line 1, column 5: ..." -> "column 5: ...".
@@ -59,7 +67,8 @@ std::string ParseJsonLine(std::string_view line, json& out, std::string& duplica
     const std::string kLine1 = "at line 1, column";
     const size_t at = what.find(kLine1);
     if (at != std::string::npos) what.replace(at, kLine1.size(), "at column");
-    return "invalid JSON: " + what;
+    // The parser quotes the bytes it stopped at; keep them from reaching a terminal raw.
+    return "invalid JSON: " + EscapeForMessage(what, 200);
   }
   return {};
 }
@@ -113,6 +122,7 @@ class LineParser {
 
   Status Parse(std::string_view text, int line) {
     line_ = line;
+    TAGFLEET_RETURN_IF_ERROR(CheckLineLength(file_name_, line_, text));
     json object;
     std::string duplicate_key;
     const std::string syntax_error = ParseJsonLine(text, object, duplicate_key);
@@ -159,7 +169,8 @@ class LineParser {
       return Error("t", std::string("expected a number, got ") + it->type_name());
     }
     stamp_s = it->get<double>();
-    if (!std::isfinite(stamp_s)) return Error("t", it->dump() + " is not finite");
+    const std::string range_error = CheckValueRange(stamp_s, ValueKind::kStamp);
+    if (!range_error.empty()) return Error("t", range_error);
     auto [last, first] = last_stamp_.try_emplace(robot, LastStamp{stamp_s, line_});
     if (!first) {
       if (stamp_s <= last->second.stamp_s) {

@@ -24,13 +24,22 @@ TEST(StartPoseTest, RefusesMalformedTextSayingWhy) {
     const StatusOr<StartPose> p = ParseStartPose(bad);
     ASSERT_FALSE(p.ok()) << bad;
     EXPECT_EQ(p.status().code(), StatusCode::kInvalidArgument) << bad;
-    EXPECT_NE(p.status().message().find(std::string("'") + bad + "'"), std::string::npos)
+    EXPECT_NE(p.status().message().find(std::string("\"") + bad + "\""), std::string::npos)
         << p.status().message();
   }
-  EXPECT_NE(ParseStartPose("r1=1,2,x").status().message().find("'x' is not a finite number"),
+  EXPECT_NE(ParseStartPose("r1=1,2,x").status().message().find("\"x\" is not a finite number"),
             std::string::npos);
-  EXPECT_NE(ParseStartPose("r 1=1,2,3").status().message().find("robot id 'r 1' is not valid"),
+  EXPECT_NE(ParseStartPose("r 1=1,2,3").status().message().find("robot id \"r 1\" is not valid"),
             std::string::npos);
+}
+
+TEST(StartPoseTest, RefusesValuesOutsideTheRangesAndEscapesBytes) {
+  EXPECT_EQ(ParseStartPose("r1=1e308,0,0").status().message(),
+            "start pose \"r1=1e308,0,0\": 1e+308 is outside [-1e6, 1e6] m");
+  EXPECT_EQ(ParseStartPose("r1=0,0,1e300").status().message(),
+            "start pose \"r1=0,0,1e300\": 1e+300 is outside [-1e6, 1e6] rad");
+  EXPECT_EQ(ParseStartPose("r1=0,0,\x1b[2J").status().message(),
+            "start pose \"r1=0,0,\\x1b[2J\": \"\\x1b[2J\" is not a finite number");
 }
 
 }  // namespace

@@ -35,9 +35,9 @@ StatusOr<std::vector<TagTruth>> ParseTagsCsv(std::string_view text, const std::s
     }
     TagTruth tag;
     tag.epc = *epc;
-    StatusOr<double> x = reader.FiniteDouble(kX);
+    StatusOr<double> x = reader.RangedDouble(kX, ValueKind::kCoordinate);
     if (!x.ok()) return x.status();
-    StatusOr<double> y = reader.FiniteDouble(kY);
+    StatusOr<double> y = reader.RangedDouble(kY, ValueKind::kCoordinate);
     if (!y.ok()) return y.status();
     tag.x_m = *x;
     tag.y_m = *y;
