@@ -48,7 +48,8 @@ constexpr double kMinBinWidth = 1e-3;       // At most 1000 similarity bins.
 constexpr int kMaxDetectionCellsPerSide = 4096;
 constexpr int kMaxDetectionCount = 1000;   // Detections per inquiry (the wire's bound).
 constexpr int kMaxDetectionAntennas = 16;  // The wire's MAX_ANTENNAS.
-constexpr double kMaxDetectionTableEntries = double{1 << 26};  // 256 MiB of floats.
+// A trained model holds about 3e5 (2 antennas, 64 x 64 cells, max_count 8, 3 gain classes).
+constexpr double kMaxDetectionTableEntries = double{1 << 24};  // 64 MiB of floats.
 
 // Range checks of named fields; messages read "<file>: field \"<name>\": <value> is not ...".
 struct FieldCheck {

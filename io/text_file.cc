@@ -25,10 +25,22 @@ StatusOr<std::string> ReadTextFile(const std::filesystem::path& path) {
   if (!in) {
     return UnavailableError(path.string() + ": cannot open: " + std::strerror(errno));
   }
-  std::ostringstream content;
-  content << in.rdbuf();
+  // Read into a string of the file's size: one copy of the bytes in memory, not two.
+  std::string content;
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (!ec) {
+    content.resize(static_cast<size_t>(size));
+    in.read(content.data(), static_cast<std::streamsize>(content.size()));
+    content.resize(static_cast<size_t>(in.gcount()));
+  }
+  if (in.good() && in.peek() != std::ifstream::traits_type::eof()) {
+    // Not a regular file, or it grew while being read.
+    std::ostringstream rest;
+    rest << in.rdbuf();
+    content += rest.str();
+  }
   if (in.bad()) return UnavailableError(path.string() + ": read failed");
-  return content.str();
+  return content;
 }
 
 Status WriteTextFileAtomically(const std::filesystem::path& path, std::string_view content) {

@@ -9,7 +9,8 @@
 
 namespace tagfleet::io {
 
-// The whole file as bytes. A missing file is kNotFound; other failures kUnavailable.
+// The whole file as bytes, held once in memory. A missing file is kNotFound; other failures
+// kUnavailable.
 [[nodiscard]] StatusOr<std::string> ReadTextFile(const std::filesystem::path& path);
 
 // Writes `content` to a temporary sibling and renames it over `path`, so that readers never see
