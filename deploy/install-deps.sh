@@ -12,6 +12,8 @@ packages=(
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   libcli11-dev nlohmann-json3-dev
   iproute2 clang-format
+  # clang and libFuzzer (libclang-rt-14-dev) for the fuzz targets, scripts/fuzz.sh
+  clang libclang-rt-14-dev
 )
 
 missing=()

@@ -10,3 +10,9 @@ export TAGFLEET_BIN_DIR="$build/bin"
 bash "$root/scripts/build.sh"
 cd "$build"
 ctest --output-on-failure -j "${TAGFLEET_JOBS:-$(nproc)}"
+# Every fuzz target briefly, starting from its seeds (which hold every fixed crash):
+# docs/fuzzing.md. TAGFLEET_FUZZ_SMOKE=0 skips it.
+if [ "${TAGFLEET_FUZZ_SMOKE:-1}" != 0 ]; then
+  cd "$root"
+  bash "$root/scripts/fuzz.sh" all "${TAGFLEET_FUZZ_SMOKE_SECONDS:-5}"
+fi

@@ -1,0 +1,20 @@
+// Dataset CSV files (docs/dataset-format.md): odometry/ground truth, tags and layout, one
+// parser each over the same bytes.
+#include <cstddef>
+#include <cstdint>
+#include <string_view>
+
+#include "io/layout_csv.h"
+#include "io/pose_csv.h"
+#include "io/tags_csv.h"
+#include "slam/core/tag_dictionary.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  const std::string_view text(reinterpret_cast<const char*>(data), size);
+  std::vector<int> lines;
+  (void)tagfleet::io::ParsePoseCsv(text, "odometry.csv", &lines);
+  tagfleet::slam::TagDictionary tags;
+  (void)tagfleet::io::ParseTagsCsv(text, "tags.csv", tags);
+  (void)tagfleet::io::ParseLayoutCsv(text, "layout.csv");
+  return 0;
+}
