@@ -45,6 +45,16 @@ inline std::string RecordFile(const std::vector<std::string_view>& payloads, db:
   return out;
 }
 
+// The file a record fuzzer scans: with first byte 'R' the rest as it is (a raw file, checksums
+// and all; empty if shorter than a header, which callers reject before scanning), otherwise
+// the input's payloads framed into a file of `kind`.
+inline std::string FileFromInput(std::string_view in, db::FileKind kind) {
+  if (!in.empty() && in[0] == 'R') {
+    return in.size() - 1 >= db::kFileHeaderBytes ? std::string(in.substr(1)) : std::string();
+  }
+  return RecordFile(SplitPayloads(in), kind, 1);
+}
+
 }  // namespace tagfleet::fuzz
 
 #endif  // TAGFLEET_FUZZ_RECORD_STREAM_INPUT_H_

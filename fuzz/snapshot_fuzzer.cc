@@ -7,6 +7,7 @@
 #include "fingerprint_db/fingerprint_tables.h"
 #include "fingerprint_db/record_apply.h"
 #include "fingerprint_db/record_file_reader.h"
+#include "fuzz/protobuf_logs.h"
 #include "fuzz/record_stream_input.h"
 #include "proto/fingerprint_db.pb.h"
 
@@ -32,14 +33,15 @@ void Load(std::string_view file) {
 
 }  // namespace
 
+extern "C" int LLVMFuzzerInitialize(int*, char***) {
+  tagfleet::fuzz::SilenceProtobufLogs();
+  return 0;
+}
+
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  const std::string_view in(reinterpret_cast<const char*>(data), size);
-  if (in.empty()) return 0;
-  // First byte 'R': the rest is a raw snapshot file (header and frames, checksums and all).
-  if (in[0] == 'R') {
-    if (in.size() - 1 >= db::kFileHeaderBytes) Load(in.substr(1));
-    return 0;
-  }
-  Load(fuzz::RecordFile(fuzz::SplitPayloads(in), db::FileKind::kSnapshot, 1));
+  const std::string file =
+      tagfleet::fuzz::FileFromInput(std::string_view(reinterpret_cast<const char*>(data), size),
+                                    tagfleet::db::FileKind::kSnapshot);
+  if (!file.empty()) Load(file);
   return 0;
 }

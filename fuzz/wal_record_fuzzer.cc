@@ -7,6 +7,7 @@
 #include "fingerprint_db/fingerprint_tables.h"
 #include "fingerprint_db/record_apply.h"
 #include "fingerprint_db/record_file_reader.h"
+#include "fuzz/protobuf_logs.h"
 #include "fuzz/record_stream_input.h"
 #include "proto/fingerprint_db.pb.h"
 
@@ -32,14 +33,15 @@ void Replay(std::string_view file, bool may_have_torn_tail) {
 
 }  // namespace
 
+extern "C" int LLVMFuzzerInitialize(int*, char***) {
+  tagfleet::fuzz::SilenceProtobufLogs();
+  return 0;
+}
+
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  const std::string_view in(reinterpret_cast<const char*>(data), size);
-  if (in.empty()) return 0;
-  // First byte 'R': the rest is a raw segment (header and frames as on disk, checksums and all).
-  if (in[0] == 'R') {
-    if (in.size() - 1 >= db::kFileHeaderBytes) Replay(in.substr(1), true);
-    return 0;
-  }
-  Replay(fuzz::RecordFile(fuzz::SplitPayloads(in), db::FileKind::kWalSegment, 1), true);
+  const std::string file =
+      tagfleet::fuzz::FileFromInput(std::string_view(reinterpret_cast<const char*>(data), size),
+                                    tagfleet::db::FileKind::kWalSegment);
+  if (!file.empty()) Replay(file, /*may_have_torn_tail=*/true);
   return 0;
 }

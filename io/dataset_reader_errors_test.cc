@@ -5,11 +5,14 @@
 
 #include "io/dataset.h"
 #include "io/dataset_test_util.h"
+#include "io/dataset_validation.h"
+#include "io/value_ranges.h"
 
 namespace tagfleet::io {
 namespace {
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 using testing::ScopedTempDir;
 using testing::WriteFile;
 
@@ -314,6 +317,91 @@ TEST_F(DatasetErrorTest, BadLayoutKindAndValue) {
 TEST_F(DatasetErrorTest, UnterminatedQuote) {
   Write("tags.csv", "epc,x,y\n\"E20000000000000000000001,1,2\n");
   EXPECT_THAT(Error(), HasSubstr(At("tags.csv", 2) + " field 1: unterminated quote"));
+}
+
+// Values outside the documented ranges (value_ranges.h) and oversized input; snippets of bad
+// bytes come back escaped.
+
+TEST_F(DatasetErrorTest, HugeOdometryCoordinate) {
+  Write("odometry.csv",
+        "robot,t,x,y,theta\nr1,0,0,0,0\nr1,1,1e308,0,0\nr1,2,2,0,0\nr2,0,0,0,0\nr2,2,0,0,0\n");
+  EXPECT_EQ(Error(), At("odometry.csv", 3) + " field \"x\": 1e+308 is outside [-1e6, 1e6] m");
+}
+
+TEST_F(DatasetErrorTest, CoordinateAtTheBoundIsAccepted) {
+  Write("odometry.csv",
+        "robot,t,x,y,theta\nr1,0,-1e6,0,0\nr1,1,1e6,1e6,-1e6\nr1,2,2,0,0\nr2,0,0,0,0\nr2,2,0,0,"
+        "1e6\n");
+  EXPECT_TRUE(ReadDataset(dir_.path()).ok());
+}
+
+TEST_F(DatasetErrorTest, HugeGroundTruthCoordinate) {
+  Write("ground_truth.csv", "robot,t,x,y,theta\nr1,0,0,-2e6,0\n");
+  EXPECT_EQ(Error(), At("ground_truth.csv", 2) + " field \"y\": -2e+06 is outside [-1e6, 1e6] m");
+}
+
+TEST_F(DatasetErrorTest, HugeAngle) {
+  Write("odometry.csv", "robot,t,x,y,theta\nr1,0,0,0,1e300\nr1,2,2,0,0\n");
+  EXPECT_EQ(Error(), At("odometry.csv", 2) + " field \"theta\": 1e+300 is outside [-1e6, 1e6] rad");
+}
+
+TEST_F(DatasetErrorTest, HugeStampInRfid) {
+  Write("rfid.jsonl", Inquiry("r1", "1e300", "", ""));
+  EXPECT_EQ(Error(), At("rfid.jsonl", 1) + " field \"t\": 1e+300 is outside [-1e12, 1e12] s");
+}
+
+TEST_F(DatasetErrorTest, HugeTagAndLayoutCoordinates) {
+  Write("tags.csv", std::string("epc,x,y\n") + kEpc1 + ",1e300,0\n");
+  EXPECT_EQ(Error(), At("tags.csv", 2) + " field \"x\": 1e+300 is outside [-1e6, 1e6] m");
+  Write("tags.csv", std::string("epc,x,y\n") + kEpc1 + ",1,2\n");
+  Write("layout.csv", "kind,x0,y0,x1,y1\nrack,0,0,1,5e6\n");
+  EXPECT_EQ(Error(), At("layout.csv", 2) + " field \"y1\": 5e+06 is outside [-1e6, 1e6] m");
+}
+
+TEST_F(DatasetErrorTest, WriterRefusesWhatTheReaderRefuses) {
+  StatusOr<Dataset> d = ReadDataset(dir_.path());
+  ASSERT_TRUE(d.ok()) << d.status().message();
+  d->odometry[1].pose.x_m = 1e308;  // r1 at t 1
+  const Status status = ValidateDataset(*d);
+  EXPECT_EQ(status.code(), StatusCode::kInvalidArgument);
+  EXPECT_THAT(status.message(),
+              HasSubstr("odometry.csv: robot \"r1\" at t 1: x 1e+308 is outside"));
+}
+
+TEST_F(DatasetErrorTest, OverlongCsvLineIsRefusedBeforeSplitting) {
+  Write("odometry.csv", "robot,t,x,y,theta\nr1,0,0,0,0" + std::string(kMaxLineBytes, ',') + "\n");
+  EXPECT_EQ(Error(), At("odometry.csv", 2) +
+                         " line is 1048586 bytes long, more than the limit of " + "1048576 bytes");
+}
+
+TEST_F(DatasetErrorTest, OverlongJsonLineIsRefusedBeforeParsing) {
+  Write("rfid.jsonl", std::string(2 * kMaxLineBytes, '['));
+  EXPECT_EQ(Error(), At("rfid.jsonl", 1) +
+                         " line is 2097152 bytes long, more than the limit of 1048576 bytes");
+}
+
+TEST_F(DatasetErrorTest, DeeplyNestedJsonIsRefusedWhileParsing) {
+  Write("rfid.jsonl", std::string(100000, '['));
+  EXPECT_EQ(Error(),
+            At("rfid.jsonl", 1) + " JSON nested deeper than 8 levels (an inquiry needs 3)");
+  std::string objects;
+  for (int i = 0; i < 50000; ++i) objects += "{\"a\":";
+  Write("rfid.jsonl", objects);
+  EXPECT_EQ(Error(),
+            At("rfid.jsonl", 1) + " JSON nested deeper than 8 levels (an inquiry needs 3)");
+}
+
+TEST_F(DatasetErrorTest, BadBytesInMessagesAreEscaped) {
+  Write("rfid.jsonl", "{\"robot\":\"r1\",\"t\":\x1b[2J\x9b\xff}\n");
+  const std::string error = Error();
+  EXPECT_THAT(error, HasSubstr(At("rfid.jsonl", 1) + " invalid JSON: "));
+  EXPECT_THAT(error, Not(HasSubstr("\x1b")));
+  EXPECT_THAT(error, Not(HasSubstr("\x9b")));
+  // JSON's own escape puts the control byte into the robot id.
+  Write("rfid.jsonl", "{\"robot\":\"r\\u001b[31m\",\"t\":1,\"reads\":{\"left\":{}}}\n");
+  EXPECT_EQ(Error(),
+            At("rfid.jsonl", 1) +
+                " field \"robot\": \"r\\x1b[31m\" is not a robot id ([A-Za-z0-9_.-]{1,64})");
 }
 
 TEST(DatasetFilesTest, MissingRequiredFilesAndFolder) {
