@@ -1,5 +1,8 @@
 #include "common/status.h"
 
+#include <cstdio>
+#include <cstdlib>
+
 namespace tagfleet {
 
 const char* StatusCodeName(StatusCode code) {
@@ -28,6 +31,16 @@ std::string Status::ToString() const {
   if (ok()) return "OK";
   return std::string(StatusCodeName(code_)) + ": " + message_;
 }
+
+namespace internal {
+
+void DieOnBadStatusOrAccess(const Status& status) {
+  std::fprintf(stderr, "fatal: value of a StatusOr that holds an error: %s\n",
+               status.ToString().c_str());
+  std::abort();
+}
+
+}  // namespace internal
 
 Status Status::WithContext(const std::string& context) const {
   if (ok()) return *this;

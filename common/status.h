@@ -55,7 +55,14 @@ inline Status UnavailableError(std::string m) {
 }
 inline Status InternalError(std::string m) { return Status(StatusCode::kInternal, std::move(m)); }
 
-// A value or an error status. Accessing the value of an error is a programmer error.
+namespace internal {
+// Prints the status to stderr and aborts: the value of an error StatusOr was taken. In every
+// build type, since reading an empty optional would be undefined behaviour.
+[[noreturn]] void DieOnBadStatusOrAccess(const Status& status);
+}  // namespace internal
+
+// A value or an error status. Accessing the value of an error is a programmer error: it aborts
+// with the status on stderr.
 template <typename T>
 class [[nodiscard]] StatusOr {
  public:
@@ -69,15 +76,15 @@ class [[nodiscard]] StatusOr {
   const Status& status() const { return status_; }
 
   T& value() & {
-    assert(ok());
+    CheckHasValue();
     return *value_;
   }
   const T& value() const& {
-    assert(ok());
+    CheckHasValue();
     return *value_;
   }
   T&& value() && {
-    assert(ok());
+    CheckHasValue();
     return std::move(*value_);
   }
   T& operator*() & { return value(); }
@@ -86,6 +93,10 @@ class [[nodiscard]] StatusOr {
   const T* operator->() const { return &value(); }
 
  private:
+  void CheckHasValue() const {
+    if (!value_.has_value()) internal::DieOnBadStatusOrAccess(status_);
+  }
+
   Status status_;
   std::optional<T> value_;
 };
@@ -97,5 +108,17 @@ class [[nodiscard]] StatusOr {
     ::tagfleet::Status tagfleet_status_ = (expr);  \
     if (!tagfleet_status_.ok()) return tagfleet_status_; \
   } while (0)
+
+// TAGFLEET_ASSIGN_OR_RETURN(auto x, ReadThing()); declares x as the value of a StatusOr, or
+// returns its error status from the enclosing function (which returns Status or StatusOr).
+#define TAGFLEET_ASSIGN_OR_RETURN(lhs, ...)                                                   \
+  TAGFLEET_ASSIGN_OR_RETURN_IMPL_(TAGFLEET_STATUS_CONCAT_(tagfleet_statusor_, __LINE__), lhs, \
+                                  __VA_ARGS__)
+#define TAGFLEET_ASSIGN_OR_RETURN_IMPL_(statusor, lhs, ...) \
+  auto statusor = (__VA_ARGS__);                            \
+  if (!statusor.ok()) return statusor.status();             \
+  lhs = std::move(statusor).value()
+#define TAGFLEET_STATUS_CONCAT_(a, b) TAGFLEET_STATUS_CONCAT_INNER_(a, b)
+#define TAGFLEET_STATUS_CONCAT_INNER_(a, b) a##b
 
 #endif  // TAGFLEET_COMMON_STATUS_H_
