@@ -22,15 +22,13 @@ endif()
 
 # Test helpers for tests/fleet_*_test.sh: tagfleet-bad-publisher (malformed samples),
 # tagfleet-status-probe (a node's heartbeat counters), tagfleet-fleet-check (judges a run from
-# its files; shares the demo's summary code).
+# its files with method/'s fleet-run summaries, as the demo does).
 foreach(_name bad_publisher status_probe fleet_check)
   string(REPLACE "_" "-" _exe "tagfleet-${_name}")
   add_executable(${_exe} ${_d}/testing/${_name}.cc)
   target_link_libraries(${_exe} PRIVATE tagfleet_agent CLI11::CLI11)
 endforeach()
-target_sources(tagfleet-fleet-check PRIVATE ${PROJECT_SOURCE_DIR}/tools/demo_report.cc
-  ${PROJECT_SOURCE_DIR}/tools/trajectory_inputs.cc)
-target_link_libraries(tagfleet-fleet-check PRIVATE tagfleet_slam_eval)
+target_link_libraries(tagfleet-fleet-check PRIVATE tagfleet_method)
 
 # `tagfleet demo` (tools/demo_*.cc) watches the fleet's heartbeats over DDS: give the CLI the
 # agent library (and with it transport) when DDS is there. tools/ is configured before agents/,

@@ -1,16 +1,7 @@
 # Services: each a small library (unit-tested) and a thin executable over it.
 
-# The method library of `tagfleet evaluate` (tools/method) holds the option -> PipelineOptions
-# mapping and the solve the mapper shares with the offline commands. tools/ normally adds it;
-# if it has not (yet), add it here.
-if(NOT TARGET tagfleet_method AND EXISTS ${PROJECT_SOURCE_DIR}/tools/method/CMakeLists.txt)
-  add_subdirectory(${PROJECT_SOURCE_DIR}/tools/method ${CMAKE_BINARY_DIR}/tools/method)
-endif()
-
-# The tag-mapping pass (tools/tagmap) writes DATA/tags_estimated.csv at shutdown, if present.
-if(NOT TARGET tagfleet_tagmap_tools AND EXISTS ${PROJECT_SOURCE_DIR}/tools/tagmap/CMakeLists.txt)
-  add_subdirectory(${PROJECT_SOURCE_DIR}/tools/tagmap ${CMAKE_BINARY_DIR}/tools/tagmap)
-endif()
+# The mapper runs the method of `tagfleet evaluate` (method/: configuration, pipeline, solve, tag
+# mapping), which sits below both.
 
 # --- mapper (docs/mapper.md) ---
 set(_mapper ${CMAKE_CURRENT_SOURCE_DIR}/mapper)
@@ -22,11 +13,6 @@ target_include_directories(tagfleet_mapper PUBLIC ${PROJECT_SOURCE_DIR} ${PROJEC
 target_link_libraries(tagfleet_mapper PUBLIC tagfleet_transport tagfleet_fingerprint_db
   tagfleet_slam tagfleet_io tagfleet_method CLI11::CLI11 nlohmann_json::nlohmann_json
   spdlog::spdlog Threads::Threads)
-
-if(TARGET tagfleet_tagmap_tools)
-  target_link_libraries(tagfleet_mapper PUBLIC tagfleet_tagmap_tools)
-  target_compile_definitions(tagfleet_mapper PRIVATE TAGFLEET_MAPPER_TAGS=1)
-endif()
 
 add_executable(tagfleet-mapper ${_mapper}/main.cc)
 target_link_libraries(tagfleet-mapper PRIVATE tagfleet_mapper)

@@ -50,9 +50,8 @@ Status ValidateOptions(const SimulationOptions& o) {
 }
 
 StatusOr<SimulationResult> Simulate(const SimulationOptions& options) {
-  StatusOr<ScenarioConfig> config = ScenarioByName(options.scenario);
-  if (!config.ok()) return config.status();
-  return SimulateScenario(*config, options);
+  TAGFLEET_ASSIGN_OR_RETURN(ScenarioConfig config, ScenarioByName(options.scenario));
+  return SimulateScenario(config, options);
 }
 
 StatusOr<SimulationResult> SimulateScenario(const ScenarioConfig& config,

@@ -11,9 +11,5 @@ foreach(_lib tagfleet_fingerprint_db tagfleet_proto)
     target_link_libraries(tagfleet PRIVATE ${_lib})
   endif()
 endforeach()
-# The method end to end (calibrate, evaluate, sweep) as a library the mapper service can reuse.
-add_subdirectory(method)
+# The method end to end (calibrate, evaluate, sweep, map-tags), shared with the mapper service.
 target_link_libraries(tagfleet PRIVATE tagfleet_method)
-# The second mapping pass (tag positions) on dataset folders.
-add_subdirectory(tagmap)
-target_link_libraries(tagfleet PRIVATE tagfleet_tagmap_tools)

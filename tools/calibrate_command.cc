@@ -13,11 +13,11 @@
 #include "io/calibration_file.h"
 #include "io/dataset.h"
 #include "io/text_file.h"
+#include "method/calibration_figure.h"
+#include "method/calibration_training.h"
+#include "method/method_config.h"
+#include "method/tag_mapping.h"
 #include "tools/command_registry.h"
-#include "tools/method/calibration_figure.h"
-#include "tools/method/calibration_training.h"
-#include "tools/method/method_config.h"
-#include "tools/tagmap/tag_mapping_run.h"
 
 namespace tagfleet::tools {
 namespace {
@@ -110,7 +110,7 @@ int Run(const CalibrateCommandOptions& o) {
   if (!tags_from.tag_truth.empty()) {
     fmt::print(stderr, "learning the RFID detection model for tag mapping from {}...\n",
                tags_from_dir);
-    StatusOr<slam::DetectionModel> detection = TrainDetectionModel(tags_from);
+    StatusOr<slam::DetectionModel> detection = method::TrainDetectionModel(tags_from);
     if (!detection.ok()) {
       fmt::print(stderr, "calibrate: {}: {}\n", tags_from_dir, detection.status().message());
       return 1;

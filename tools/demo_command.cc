@@ -21,14 +21,14 @@
 
 #include "io/dataset.h"
 #include "io/text_file.h"
+#include "method/fleet_run_summary.h"
+#include "method/method_config.h"
+#include "method/trajectory_inputs.h"
 #include "sim/simulator.h"
 #include "tools/command_registry.h"
 #include "tools/demo_inventory.h"
 #include "tools/demo_monitor.h"
 #include "tools/demo_process.h"
-#include "tools/demo_report.h"
-#include "tools/method/method_config.h"
-#include "tools/trajectory_inputs.h"
 #ifdef TAGFLEET_HAVE_INVENTORY
 #include "services/inventory/inventory_client.h"
 #include "transport/participant.h"
@@ -88,9 +88,8 @@ Status RunStep(const fs::path& tagfleet, const std::string& name,
                const std::vector<std::string>& args, const fs::path& log) {
   std::vector<std::string> argv = {tagfleet.string()};
   argv.insert(argv.end(), args.begin(), args.end());
-  StatusOr<ChildProcess> child = ChildProcess::Spawn(name, argv, {}, log);
-  if (!child.ok()) return child.status();
-  const std::optional<int> code = child->Wait(milliseconds(30 * 60 * 1000));
+  TAGFLEET_ASSIGN_OR_RETURN(ChildProcess child, ChildProcess::Spawn(name, argv, {}, log));
+  const std::optional<int> code = child.Wait(milliseconds(30 * 60 * 1000));
   if (code.value_or(1) != 0) {
     return InternalError(fmt::format("{} failed (exit {}); end of {}:\n{}", name, code.value_or(-1),
                                      log.string(), TailOfFile(log, 15)));
@@ -214,10 +213,10 @@ int AskInventory(const DemoOptions& o, const io::Dataset& dataset, const fs::pat
   if (!client.ok()) return Fail("inventory: " + client.status().ToString());
   auto ask = [&](transport::InventoryRequestMsg request,
                  const std::string& text) -> StatusOr<transport::InventoryReplyMsg> {
-    StatusOr<transport::InventoryReplyMsg> reply = client->Query(request, milliseconds(20000));
-    if (!reply.ok()) return reply.status();
-    if (reply->status != transport::ReplyStatus::kOk)
-      return UnavailableError(text + ": " + reply->message);
+    TAGFLEET_ASSIGN_OR_RETURN(transport::InventoryReplyMsg reply,
+                              client->Query(request, milliseconds(20000)));
+    if (reply.status != transport::ReplyStatus::kOk)
+      return UnavailableError(text + ": " + reply.message);
     return reply;
   };
   fmt::print("{:<34} {:>15} {:>15} {:>7} {:>8} {:>6}  {}\n", "query", "answer (x, y)",
@@ -273,7 +272,7 @@ int AskInventory(const DemoOptions& o, const io::Dataset& dataset, const fs::pat
       "{} of {} answers within their 95 % radius of the truth (truth moved into the map frame by "
       "the trajectory's joint alignment)\n",
       inside, asked);
-  const TagErrorMetrics whole = CompareTagMap(*tag_map, dataset, truth_to_map.Inverse());
+  const method::TagErrorMetrics whole = CompareTagMap(*tag_map, dataset, truth_to_map.Inverse());
   fmt::print(
       "the whole tag map ({}): {} tags, error mean {:.2f} m, median {:.2f} m, p90 {:.2f} m; "
       "inside the 95 % ellipse {:.1f} %\n",
@@ -493,15 +492,16 @@ int RunDemo(const DemoOptions& o) {
   }
   const double final_s = Seconds(Clock::now() - t_stop);
   StatusOr<std::vector<slam::RobotTrajectory>> estimates =
-      ReadEstimatedTrajectories(data / "estimated.csv");
+      method::ReadEstimatedTrajectories(data / "estimated.csv");
   if (!estimates.ok()) return Fail(estimates.status().message());
 
-  const FleetRunSummary summary = SummarizeFleetRun(dataset, *estimates);
+  const method::FleetRunSummary summary = method::SummarizeFleetRun(dataset, *estimates);
   const fs::path svg = out / "merged-map.svg";
   if (const Status s = io::WriteTextFileAtomically(
-          svg, RenderMergedMap(dataset, *estimates, summary,
-                               fmt::format("tagfleet demo: {} robots, {} seed {}, merged map",
-                                           robots.size(), o.scenario, o.seed)));
+          svg,
+          method::RenderMergedMap(dataset, *estimates, summary,
+                                  fmt::format("tagfleet demo: {} robots, {} seed {}, merged map",
+                                              robots.size(), o.scenario, o.seed)));
       !s.ok()) {
     return Fail(s.ToString());
   }
@@ -511,7 +511,7 @@ int RunDemo(const DemoOptions& o) {
   fmt::print("{:<8} {:>9} {:>7} {:>10}  {:>13} {:>13} {:>13}\n", "robot", "inquiries", "nodes",
              "exact-once", "odometry_m", "estimate_m", "in_joint_map_m");
   for (size_t i = 0; i < summary.ingestion.size(); ++i) {
-    const IngestionCheck& c = summary.ingestion[i];
+    const method::IngestionCheck& c = summary.ingestion[i];
     double odo = 0.0, est = 0.0, joint = 0.0;
     for (const auto& r : summary.odometry.robots) {
       if (r.robot == c.robot) odo = r.stats.mean_m;

@@ -12,9 +12,8 @@
 namespace tagfleet::tools {
 
 StatusOr<std::vector<transport::TagMapEntryMsg>> ReadTagMap(const std::filesystem::path& tags_csv) {
-  StatusOr<std::string> text = io::ReadTextFile(tags_csv);
-  if (!text.ok()) return text.status();
-  return inventory::ParseTagMapCsv(*text, tags_csv.string(), {});
+  TAGFLEET_ASSIGN_OR_RETURN(std::string text, io::ReadTextFile(tags_csv));
+  return inventory::ParseTagMapCsv(text, tags_csv.string(), {});
 }
 
 std::vector<transport::TagMapEntryMsg> PickDemoTags(std::vector<transport::TagMapEntryMsg> all,
@@ -49,12 +48,12 @@ StatusOr<DemoQueryCheck> CheckAgainstTruth(const std::string& query,
   return c;
 }
 
-TagErrorMetrics CompareTagMap(const std::vector<transport::TagMapEntryMsg>& entries,
-                              const io::Dataset& dataset, const slam::Pose2& map_to_truth) {
-  std::vector<TagRow> rows;
+method::TagErrorMetrics CompareTagMap(const std::vector<transport::TagMapEntryMsg>& entries,
+                                      const io::Dataset& dataset, const slam::Pose2& map_to_truth) {
+  std::vector<method::TagRow> rows;
   rows.reserve(entries.size());
   for (const transport::TagMapEntryMsg& e : entries) {
-    TagRow r;
+    method::TagRow r;
     r.epc = e.epc;
     r.x_m = e.x_m;
     r.y_m = e.y_m;
@@ -64,7 +63,7 @@ TagErrorMetrics CompareTagMap(const std::vector<transport::TagMapEntryMsg>& entr
     r.n_reads = e.n_reads;
     rows.push_back(r);
   }
-  return EvaluateTags(rows, dataset, map_to_truth);
+  return method::EvaluateTags(rows, dataset, map_to_truth);
 }
 
 }  // namespace tagfleet::tools

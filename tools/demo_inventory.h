@@ -7,8 +7,8 @@
 
 #include "common/status.h"
 #include "io/dataset.h"
+#include "method/tag_mapping.h"
 #include "slam/core/pose2.h"
-#include "tools/tagmap/tag_mapping_run.h"
 #include "transport/messages.h"
 
 namespace tagfleet::tools {
@@ -39,10 +39,10 @@ std::vector<transport::TagMapEntryMsg> PickDemoTags(std::vector<transport::TagMa
                                                          const io::Dataset& dataset,
                                                          const slam::Pose2& truth_to_map);
 
-// The whole tag map against tags.csv (tools::EvaluateTags: error statistics and the share inside
+// The whole tag map against tags.csv (method::EvaluateTags: error statistics and the share inside
 // the 95 % ellipse), the map moved by `map_to_truth`.
-TagErrorMetrics CompareTagMap(const std::vector<transport::TagMapEntryMsg>& entries,
-                              const io::Dataset& dataset, const slam::Pose2& map_to_truth);
+method::TagErrorMetrics CompareTagMap(const std::vector<transport::TagMapEntryMsg>& entries,
+                                      const io::Dataset& dataset, const slam::Pose2& map_to_truth);
 
 }  // namespace tagfleet::tools
 

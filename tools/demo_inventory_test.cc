@@ -65,7 +65,7 @@ TEST(DemoInventoryTest, PicksTheMostReadTagsThenTheMedianAndComparesTheWholeMap)
     d.tag_truth.push_back({*slam::Epc::Parse("30000000000000000000000" + std::to_string(i)),
                            static_cast<double>(i), i < 7 ? 0.1 : 1.0});
   // Inside the 95 % ellipse (radius sqrt(5.991 * 0.01) = 0.245 m here): the seven 0.1 m off.
-  const TagErrorMetrics stats = CompareTagMap(*entries, d, slam::Pose2());
+  const method::TagErrorMetrics stats = CompareTagMap(*entries, d, slam::Pose2());
   EXPECT_EQ(stats.num_compared, 9u);
   EXPECT_NEAR(stats.mean_m, (7 * 0.1 + 2 * 1.0) / 9, 1e-9);
   EXPECT_NEAR(stats.median_m, 0.1, 1e-9);

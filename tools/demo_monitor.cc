@@ -5,12 +5,10 @@
 namespace tagfleet::tools {
 
 StatusOr<std::unique_ptr<StatusMonitor>> StatusMonitor::Create(dds_domainid_t domain) {
-  StatusOr<transport::Participant> p = transport::Participant::Create(domain);
-  if (!p.ok()) return p.status();
-  StatusOr<transport::Subscriber<transport::StatusMsg>> s =
-      transport::Subscriber<transport::StatusMsg>::Create(*p);
-  if (!s.ok()) return s.status();
-  return std::unique_ptr<StatusMonitor>(new StatusMonitor(std::move(*p), std::move(*s)));
+  TAGFLEET_ASSIGN_OR_RETURN(transport::Participant p, transport::Participant::Create(domain));
+  TAGFLEET_ASSIGN_OR_RETURN(transport::Subscriber<transport::StatusMsg> s,
+                            transport::Subscriber<transport::StatusMsg>::Create(p));
+  return std::unique_ptr<StatusMonitor>(new StatusMonitor(std::move(p), std::move(s)));
 }
 
 void StatusMonitor::Poll() {

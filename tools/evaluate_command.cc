@@ -17,11 +17,12 @@
 #include "io/calibration_file.h"
 #include "io/dataset.h"
 #include "io/text_file.h"
+#include "method/evaluation.h"
+#include "method/evaluation_output.h"
+#include "method/method_config.h"
+#include "method/site_plan_reader.h"
+#include "method/tag_mapping.h"
 #include "tools/command_registry.h"
-#include "tools/method/evaluation.h"
-#include "tools/method/evaluation_output.h"
-#include "tools/method/method_config.h"
-#include "tools/tagmap/tag_mapping_run.h"
 
 namespace tagfleet::tools {
 namespace {
@@ -73,7 +74,7 @@ int Run(EvaluateCommandOptions& o) {
   // fails at once.
   std::shared_ptr<const slam::SitePlan> plan;
   if (!o.site_plan.empty()) {
-    StatusOr<slam::SitePlan> read = ReadSitePlan(o.site_plan);
+    StatusOr<slam::SitePlan> read = method::ReadSitePlan(o.site_plan);
     if (!read.ok()) {
       fmt::print(stderr, "evaluate: --site-plan: {}\n", read.status().message());
       return 1;
@@ -169,8 +170,8 @@ int Run(EvaluateCommandOptions& o) {
   for (const auto& r : result->estimates) trajectories[r.robot] = r.trajectory;
   slam::TagMapOptions tag_options;
   if (plan_start) {
-    if (const Status s =
-            MoveToPlanFrame(*plan_start, dataset->OdometryOf(plan_start->robot), trajectories);
+    if (const Status s = method::MoveToPlanFrame(
+            *plan_start, dataset->OdometryOf(plan_start->robot), trajectories);
         !s.ok()) {
       fmt::print(stderr, "evaluate: --start-pose: {}\n", s.message());
       return 2;
@@ -178,21 +179,23 @@ int Run(EvaluateCommandOptions& o) {
   }
   if (plan) tag_options.posterior.site_plan = plan;
   if (!o.quiet) fmt::print(stderr, "mapping {} tags along the estimate...\n", dataset->tags.size());
-  StatusOr<std::vector<TagRow>> rows = MapTags(*dataset, trajectories, detection, tag_options);
+  StatusOr<std::vector<method::TagRow>> rows =
+      method::MapTags(*dataset, trajectories, detection, tag_options);
   if (!rows.ok()) {
     fmt::print(stderr, "evaluate: tag map: {}\n", rows.status().message());
     return 1;
   }
   const std::filesystem::path tags_file = std::filesystem::path(o.out) / "tags_estimated.csv";
-  if (const Status w = WriteTagsCsv(tags_file, *rows); !w.ok()) {
+  if (const Status w = method::WriteTagsCsv(tags_file, *rows); !w.ok()) {
     fmt::print(stderr, "evaluate: {}\n", w.message());
     return 1;
   }
   fmt::print("wrote {} ({} tags)\n", tags_file.string(), rows->size());
   if (dataset->tag_truth.empty()) return 0;
   // An estimated map's frame is arbitrary: the tags move with the trajectory's rigid alignment.
-  const auto align = JointAlignment(*dataset, trajectories);
-  const TagErrorMetrics m = EvaluateTags(*rows, *dataset, align.value_or(slam::Pose2()));
+  const auto align = method::JointAlignment(*dataset, trajectories);
+  const method::TagErrorMetrics m =
+      method::EvaluateTags(*rows, *dataset, align.value_or(slam::Pose2()));
   nlohmann::json metrics = method::MetricsJson(*result, inputs);
   metrics["tags"] = {{"estimated", m.num_estimated},
                      {"compared", m.num_compared},

@@ -8,10 +8,10 @@
 #include <string>
 
 #include "io/dataset.h"
+#include "method/trajectory_inputs.h"
 #include "slam/eval/trajectory_evaluation.h"
 #include "tools/command_registry.h"
 #include "tools/json_output.h"
-#include "tools/trajectory_inputs.h"
 
 namespace tagfleet::tools {
 namespace {
@@ -107,9 +107,10 @@ int Run(const EvaluateTrajectoryOptions& o) {
   const bool odometry = o.estimated.empty();
   std::vector<slam::RobotTrajectory> estimates;
   if (odometry) {
-    estimates = OdometryAtInquiries(*dataset);
+    estimates = method::OdometryAtInquiries(*dataset);
   } else {
-    StatusOr<std::vector<slam::RobotTrajectory>> read = ReadEstimatedTrajectories(o.estimated);
+    StatusOr<std::vector<slam::RobotTrajectory>> read =
+        method::ReadEstimatedTrajectories(o.estimated);
     if (!read.ok()) {
       fmt::print(stderr, "evaluate-trajectory: {}\n", read.status().message());
       return 1;
@@ -117,7 +118,7 @@ int Run(const EvaluateTrajectoryOptions& o) {
     estimates = std::move(*read);
   }
   const slam::FleetEvaluation e =
-      slam::EvaluateTrajectories(estimates, GroundTruthTrajectories(*dataset));
+      slam::EvaluateTrajectories(estimates, method::GroundTruthTrajectories(*dataset));
   const SkippedNodes skipped = CountSkipped(e);
   for (const auto& r : e.robots) {
     if (!r.has_ground_truth) {

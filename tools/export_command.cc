@@ -5,10 +5,11 @@
 #include <memory>
 #include <string>
 
+#include "method/site_plan_reader.h"
+#include "method/tag_mapping.h"
 #include "services/mapper/data_dir.h"
 #include "services/mapper/mapper_core.h"
 #include "tools/command_registry.h"
-#include "tools/tagmap/tag_mapping_run.h"
 
 namespace tagfleet::tools {
 namespace {
@@ -56,7 +57,7 @@ int RunExport(const ExportOptions& o) {
                      "is not the plan's\n");
         return 2;
       }
-      StatusOr<slam::SitePlan> plan = ReadSitePlan(o.site_plan);
+      StatusOr<slam::SitePlan> plan = method::ReadSitePlan(o.site_plan);
       if (!plan.ok()) {
         std::fprintf(stderr, "export: --site-plan: %s\n", plan.status().message().c_str());
         return 1;

@@ -7,8 +7,9 @@
 #include "io/calibration_file.h"
 #include "io/dataset.h"
 #include "io/pose_csv.h"
+#include "method/site_plan_reader.h"
+#include "method/tag_mapping.h"
 #include "tools/command_registry.h"
-#include "tools/tagmap/tag_mapping_run.h"
 
 namespace tagfleet::tools {
 namespace {
@@ -49,7 +50,7 @@ int RunMapTags(const MapTagsOptions& o) {
     slam::DetectionModelOptions dm;
     dm.fit_overdispersion = !o.binomial;
     dm.gain_classes = o.gain_classes;
-    auto model = TrainDetectionModel(*training, dm);
+    auto model = method::TrainDetectionModel(*training, dm);
     if (!model.ok()) {
       std::fprintf(stderr, "map-tags: %s\n", model.status().message().c_str());
       return 1;
@@ -87,16 +88,16 @@ int RunMapTags(const MapTagsOptions& o) {
   slam::TagMapOptions map = o.map;
   if (!o.start_pose.empty()) {
     StatusOr<io::StartPose> start = io::ParseStartPose(o.start_pose);
-    Status moved = start.ok()
-                       ? MoveToPlanFrame(*start, dataset->OdometryOf(start->robot), trajectories)
-                       : start.status();
+    Status moved = start.ok() ? method::MoveToPlanFrame(*start, dataset->OdometryOf(start->robot),
+                                                        trajectories)
+                              : start.status();
     if (!moved.ok()) {
       std::fprintf(stderr, "map-tags: --start-pose: %s\n", moved.message().c_str());
       return 2;
     }
   }
   if (!o.site_plan.empty()) {
-    StatusOr<slam::SitePlan> plan = ReadSitePlan(o.site_plan);
+    StatusOr<slam::SitePlan> plan = method::ReadSitePlan(o.site_plan);
     if (!plan.ok()) {
       std::fprintf(stderr, "map-tags: --site-plan: %s\n", plan.status().message().c_str());
       return 1;
@@ -110,19 +111,19 @@ int RunMapTags(const MapTagsOptions& o) {
                           : o.summary == "peak"   ? slam::TagSummary::kPeak
                           : o.summary == "median" ? slam::TagSummary::kMedian
                                                   : slam::TagSummary::kMainMode;
-  auto rows = MapTags(*dataset, trajectories, calib->detection_model, map);
+  auto rows = method::MapTags(*dataset, trajectories, calib->detection_model, map);
   if (!rows.ok()) {
     std::fprintf(stderr, "map-tags: %s\n", rows.status().message().c_str());
     return 1;
   }
-  if (const Status s = WriteTagsCsv(o.out, *rows); !s.ok()) {
+  if (const Status s = method::WriteTagsCsv(o.out, *rows); !s.ok()) {
     std::fprintf(stderr, "map-tags: %s\n", s.message().c_str());
     return 1;
   }
-  const slam::Pose2 align = o.ground_truth
-                                ? slam::Pose2()
-                                : JointAlignment(*dataset, trajectories).value_or(slam::Pose2());
-  const TagErrorMetrics m = EvaluateTags(*rows, *dataset, align);
+  const slam::Pose2 align =
+      o.ground_truth ? slam::Pose2()
+                     : method::JointAlignment(*dataset, trajectories).value_or(slam::Pose2());
+  const method::TagErrorMetrics m = method::EvaluateTags(*rows, *dataset, align);
   if (o.json) {
     std::printf(
         "{\"tags_estimated\":%zu,\"tags_compared\":%zu,\"tags_true\":%zu,\"mean_m\":%.4f,"

@@ -13,9 +13,9 @@
 #include "io/dataset.h"
 #include "io/text_file.h"
 #include "io/trajectory_plot.h"
+#include "method/trajectory_inputs.h"
 #include "slam/eval/trajectory_evaluation.h"
 #include "tools/command_registry.h"
-#include "tools/trajectory_inputs.h"
 
 namespace tagfleet::tools {
 namespace {
@@ -65,9 +65,9 @@ int Run(const PlotOptions& o) {
   if (!o.robots.empty()) robots = o.robots;
 
   const bool has_truth = dataset->has_ground_truth();
-  const auto truth = GroundTruthTrajectories(*dataset);
-  const auto odometry = OdometryTrajectories(*dataset);
-  const auto nodes = OdometryAtInquiries(*dataset);
+  const auto truth = method::GroundTruthTrajectories(*dataset);
+  const auto odometry = method::OdometryTrajectories(*dataset);
+  const auto nodes = method::OdometryAtInquiries(*dataset);
 
   io::TrajectoryPlot plot;
   plot.title = o.title.empty() ? o.dataset : o.title;
@@ -95,7 +95,8 @@ int Run(const PlotOptions& o) {
   }
 
   if (!o.estimated.empty()) {
-    StatusOr<std::vector<slam::RobotTrajectory>> estimates = ReadEstimatedTrajectories(o.estimated);
+    StatusOr<std::vector<slam::RobotTrajectory>> estimates =
+        method::ReadEstimatedTrajectories(o.estimated);
     if (!estimates.ok()) {
       fmt::print(stderr, "plot: {}\n", estimates.status().message());
       return 1;

@@ -17,15 +17,15 @@
 
 #include "io/calibration_file.h"
 #include "io/text_file.h"
+#include "method/evaluation.h"
+#include "method/method_config.h"
+#include "method/progress_bar.h"
+#include "method/sweep.h"
+#include "method/sweep_figures.h"
+#include "method/sweep_summary.h"
+#include "method/sweep_tables.h"
 #include "sim/simulator.h"
 #include "tools/command_registry.h"
-#include "tools/method/evaluation.h"
-#include "tools/method/method_config.h"
-#include "tools/method/progress_bar.h"
-#include "tools/method/sweep.h"
-#include "tools/method/sweep_figures.h"
-#include "tools/method/sweep_summary.h"
-#include "tools/method/sweep_tables.h"
 
 namespace tagfleet::tools {
 namespace {

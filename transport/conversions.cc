@@ -74,10 +74,9 @@ Status TagMapEntryToWire(const TagMapEntryMsg& msg, tagfleet_wire_TagMapEntry* o
 }
 
 StatusOr<TagMapEntryMsg> TagMapEntryFromWire(const tagfleet_wire_TagMapEntry& s) {
-  StatusOr<slam::Epc> epc = ParseWireEpc(s.epc);
-  if (!epc.ok()) return epc.status();
+  TAGFLEET_ASSIGN_OR_RETURN(slam::Epc epc, ParseWireEpc(s.epc));
   TagMapEntryMsg msg;
-  msg.epc = *epc;
+  msg.epc = epc;
   msg.x_m = s.x_m;
   msg.y_m = s.y_m;
   msg.cov_xx_m2 = s.cov_xx_m2;
@@ -259,9 +258,8 @@ StatusOr<InquiryMsg> FromWire(const tagfleet_wire_Inquiry& s,
     seen[index] = true;
     parsed[index].reserve(antenna.reads._length);
     for (uint32_t i = 0; i < antenna.reads._length; ++i) {
-      StatusOr<slam::Epc> epc = ParseWireEpc(antenna.reads._buffer[i].epc);
-      if (!epc.ok()) return epc.status();
-      parsed[index].emplace_back(*epc, antenna.reads._buffer[i].count);
+      TAGFLEET_ASSIGN_OR_RETURN(slam::Epc epc, ParseWireEpc(antenna.reads._buffer[i].epc));
+      parsed[index].emplace_back(epc, antenna.reads._buffer[i].count);
     }
   }
   InquiryMsg msg;
@@ -388,9 +386,8 @@ StatusOr<InventoryRequestMsg> FromWire(const tagfleet_wire_InventoryRequest& s) 
   msg.request_id = s.request_id;
   msg.kind = *kind;
   if (*kind == QueryKind::kWhere) {
-    StatusOr<slam::Epc> epc = ParseWireEpc(s.epc);
-    if (!epc.ok()) return epc.status();
-    msg.epc = *epc;
+    TAGFLEET_ASSIGN_OR_RETURN(slam::Epc epc, ParseWireEpc(s.epc));
+    msg.epc = epc;
   }
   msg.x_m = s.x_m;
   msg.y_m = s.y_m;
@@ -432,9 +429,8 @@ StatusOr<InventoryReplyMsg> FromWire(const tagfleet_wire_InventoryReply& s) {
   msg.map_version = s.map_version;
   msg.results.reserve(s.results._length);
   for (uint32_t i = 0; i < s.results._length; ++i) {
-    StatusOr<TagMapEntryMsg> entry = TagMapEntryFromWire(s.results._buffer[i]);
-    if (!entry.ok()) return entry.status();
-    msg.results.push_back(std::move(*entry));
+    TAGFLEET_ASSIGN_OR_RETURN(TagMapEntryMsg entry, TagMapEntryFromWire(s.results._buffer[i]));
+    msg.results.push_back(std::move(entry));
   }
   return msg;
 }

@@ -13,10 +13,10 @@ StatusOr<Participant> Participant::Create(dds_domainid_t domain_id) {
         "CYCLONEDDS_URI is not set: Cyclone DDS will use multicast on its default interface; "
         "set it to a file under deploy/cyclonedds/");
   }
-  StatusOr<DdsEntity> entity = DdsEntity::FromCreate(
-      dds_create_participant(domain_id, nullptr, nullptr), "dds_create_participant");
-  if (!entity.ok()) return entity.status();
-  return Participant(std::move(*entity));
+  TAGFLEET_ASSIGN_OR_RETURN(
+      DdsEntity entity, DdsEntity::FromCreate(dds_create_participant(domain_id, nullptr, nullptr),
+                                              "dds_create_participant"));
+  return Participant(std::move(entity));
 }
 
 }  // namespace tagfleet::transport

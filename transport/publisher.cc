@@ -15,10 +15,10 @@ StatusOr<Publisher<Msg>> Publisher<Msg>::Create(const Participant& participant,
       return InvalidArgumentError("an inquiry publisher needs PublisherOptions::dictionary");
     }
   }
-  StatusOr<WriterEndpoint> endpoint =
-      WriterEndpoint::Create(participant, C::Descriptor(), C::kTopic, C::Qos(), options.partition);
-  if (!endpoint.ok()) return endpoint.status();
-  return Publisher(std::move(*endpoint), std::move(options));
+  TAGFLEET_ASSIGN_OR_RETURN(
+      WriterEndpoint endpoint,
+      WriterEndpoint::Create(participant, C::Descriptor(), C::kTopic, C::Qos(), options.partition));
+  return Publisher(std::move(endpoint), std::move(options));
 }
 
 template <typename Msg>

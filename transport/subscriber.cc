@@ -53,10 +53,10 @@ StatusOr<Subscriber<Msg>> Subscriber<Msg>::Create(const Participant& participant
   if constexpr (std::is_same_v<Msg, InquiryMsg>) {
     TAGFLEET_RETURN_IF_ERROR(CheckInquiryOptions(options));
   }
-  StatusOr<ReaderEndpoint> endpoint =
-      ReaderEndpoint::Create(participant, C::Descriptor(), C::kTopic, C::Qos(), options.partition);
-  if (!endpoint.ok()) return endpoint.status();
-  return Subscriber(std::move(*endpoint), std::make_unique<ReceiveState>(std::move(options)));
+  TAGFLEET_ASSIGN_OR_RETURN(
+      ReaderEndpoint endpoint,
+      ReaderEndpoint::Create(participant, C::Descriptor(), C::kTopic, C::Qos(), options.partition));
+  return Subscriber(std::move(endpoint), std::make_unique<ReceiveState>(std::move(options)));
 }
 
 template <typename Msg>

@@ -15,28 +15,30 @@ StatusOr<ReaderEndpoint> ReaderEndpoint::Create(const Participant& participant,
   const std::string& name = endpoint.topic_name_;
   QosPtr dds_qos = MakeQos(qos, partition);
 
-  StatusOr<DdsEntity> topic_entity = DdsEntity::FromCreate(
-      dds_create_topic(participant.handle(), &descriptor, name.c_str(), dds_qos.get(), nullptr),
-      fmt::format("dds_create_topic({})", name));
-  if (!topic_entity.ok()) return topic_entity.status();
-  endpoint.topic_ = std::move(*topic_entity);
+  TAGFLEET_ASSIGN_OR_RETURN(
+      DdsEntity topic_entity,
+      DdsEntity::FromCreate(
+          dds_create_topic(participant.handle(), &descriptor, name.c_str(), dds_qos.get(), nullptr),
+          fmt::format("dds_create_topic({})", name)));
+  endpoint.topic_ = std::move(topic_entity);
 
-  StatusOr<DdsEntity> reader = DdsEntity::FromCreate(
-      dds_create_reader(participant.handle(), endpoint.topic_.get(), dds_qos.get(), nullptr),
-      fmt::format("dds_create_reader({})", name));
-  if (!reader.ok()) return reader.status();
-  endpoint.reader_ = std::move(*reader);
+  TAGFLEET_ASSIGN_OR_RETURN(
+      DdsEntity reader,
+      DdsEntity::FromCreate(
+          dds_create_reader(participant.handle(), endpoint.topic_.get(), dds_qos.get(), nullptr),
+          fmt::format("dds_create_reader({})", name)));
+  endpoint.reader_ = std::move(reader);
 
-  StatusOr<DdsEntity> condition =
+  TAGFLEET_ASSIGN_OR_RETURN(
+      DdsEntity condition,
       DdsEntity::FromCreate(dds_create_readcondition(endpoint.reader_.get(), DDS_ANY_STATE),
-                            fmt::format("dds_create_readcondition({})", name));
-  if (!condition.ok()) return condition.status();
-  endpoint.read_condition_ = std::move(*condition);
+                            fmt::format("dds_create_readcondition({})", name)));
+  endpoint.read_condition_ = std::move(condition);
 
-  StatusOr<DdsEntity> waitset =
-      DdsEntity::FromCreate(dds_create_waitset(participant.handle()), "dds_create_waitset");
-  if (!waitset.ok()) return waitset.status();
-  endpoint.waitset_ = std::move(*waitset);
+  TAGFLEET_ASSIGN_OR_RETURN(
+      DdsEntity waitset,
+      DdsEntity::FromCreate(dds_create_waitset(participant.handle()), "dds_create_waitset"));
+  endpoint.waitset_ = std::move(waitset);
   TAGFLEET_RETURN_IF_ERROR(
       DdsCheck(dds_waitset_attach(endpoint.waitset_.get(), endpoint.read_condition_.get(), 0),
                "dds_waitset_attach(" + name + ")"));
@@ -59,12 +61,11 @@ StatusOr<uint32_t> ReaderEndpoint::MatchedWriters() const {
 Status ReaderEndpoint::WaitForWriters(uint32_t count, std::chrono::milliseconds timeout) const {
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   while (true) {
-    StatusOr<uint32_t> matched = MatchedWriters();
-    if (!matched.ok()) return matched.status();
-    if (*matched >= count) return Status::Ok();
+    TAGFLEET_ASSIGN_OR_RETURN(uint32_t matched, MatchedWriters());
+    if (matched >= count) return Status::Ok();
     if (std::chrono::steady_clock::now() >= deadline) {
       return UnavailableError(fmt::format("{}: {} of {} writers matched after {} ms", topic_name_,
-                                          *matched, count, timeout.count()));
+                                          matched, count, timeout.count()));
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }

@@ -109,10 +109,10 @@ class TypedReader {
                                                     const dds_topic_descriptor_t& descriptor,
                                                     std::string_view topic, const QosProfile& qos,
                                                     std::string_view partition = {}) {
-    StatusOr<ReaderEndpoint> endpoint =
-        ReaderEndpoint::Create(participant, descriptor, topic, qos, partition);
-    if (!endpoint.ok()) return endpoint.status();
-    return TypedReader(std::move(*endpoint));
+    TAGFLEET_ASSIGN_OR_RETURN(
+        ReaderEndpoint endpoint,
+        ReaderEndpoint::Create(participant, descriptor, topic, qos, partition));
+    return TypedReader(std::move(endpoint));
   }
 
   // fn(const Wire& sample, const dds_sample_info_t& info); see ReaderEndpoint::TakeRaw.

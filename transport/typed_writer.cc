@@ -12,15 +12,17 @@ StatusOr<WriterEndpoint> WriterEndpoint::Create(const Participant& participant,
                                                 std::string_view partition) {
   const std::string name(topic);
   QosPtr dds_qos = MakeQos(qos, partition);
-  StatusOr<DdsEntity> topic_entity = DdsEntity::FromCreate(
-      dds_create_topic(participant.handle(), &descriptor, name.c_str(), dds_qos.get(), nullptr),
-      fmt::format("dds_create_topic({})", name));
-  if (!topic_entity.ok()) return topic_entity.status();
-  StatusOr<DdsEntity> writer = DdsEntity::FromCreate(
-      dds_create_writer(participant.handle(), topic_entity->get(), dds_qos.get(), nullptr),
-      fmt::format("dds_create_writer({})", name));
-  if (!writer.ok()) return writer.status();
-  return WriterEndpoint(name, std::move(*topic_entity), std::move(*writer));
+  TAGFLEET_ASSIGN_OR_RETURN(
+      DdsEntity topic_entity,
+      DdsEntity::FromCreate(
+          dds_create_topic(participant.handle(), &descriptor, name.c_str(), dds_qos.get(), nullptr),
+          fmt::format("dds_create_topic({})", name)));
+  TAGFLEET_ASSIGN_OR_RETURN(
+      DdsEntity writer,
+      DdsEntity::FromCreate(
+          dds_create_writer(participant.handle(), topic_entity.get(), dds_qos.get(), nullptr),
+          fmt::format("dds_create_writer({})", name)));
+  return WriterEndpoint(name, std::move(topic_entity), std::move(writer));
 }
 
 Status WriterEndpoint::WriteRaw(const void* sample) {
@@ -42,12 +44,11 @@ StatusOr<uint32_t> WriterEndpoint::MatchedReaders() const {
 Status WriterEndpoint::WaitForReaders(uint32_t count, std::chrono::milliseconds timeout) const {
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   while (true) {
-    StatusOr<uint32_t> matched = MatchedReaders();
-    if (!matched.ok()) return matched.status();
-    if (*matched >= count) return Status::Ok();
+    TAGFLEET_ASSIGN_OR_RETURN(uint32_t matched, MatchedReaders());
+    if (matched >= count) return Status::Ok();
     if (std::chrono::steady_clock::now() >= deadline) {
       return UnavailableError(fmt::format("{}: {} of {} readers matched after {} ms", topic_name_,
-                                          *matched, count, timeout.count()));
+                                          matched, count, timeout.count()));
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }

@@ -65,10 +65,10 @@ class TypedWriter {
                                                     const dds_topic_descriptor_t& descriptor,
                                                     std::string_view topic, const QosProfile& qos,
                                                     std::string_view partition = {}) {
-    StatusOr<WriterEndpoint> endpoint =
-        WriterEndpoint::Create(participant, descriptor, topic, qos, partition);
-    if (!endpoint.ok()) return endpoint.status();
-    return TypedWriter(std::move(*endpoint));
+    TAGFLEET_ASSIGN_OR_RETURN(
+        WriterEndpoint endpoint,
+        WriterEndpoint::Create(participant, descriptor, topic, qos, partition));
+    return TypedWriter(std::move(endpoint));
   }
 
   [[nodiscard]] Status Write(const Wire& sample) { return endpoint_.WriteRaw(&sample); }

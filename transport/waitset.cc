@@ -3,15 +3,15 @@
 namespace tagfleet::transport {
 
 StatusOr<WaitSet> WaitSet::Create(const Participant& participant) {
-  StatusOr<DdsEntity> waitset =
-      DdsEntity::FromCreate(dds_create_waitset(participant.handle()), "dds_create_waitset");
-  if (!waitset.ok()) return waitset.status();
-  StatusOr<DdsEntity> guard = DdsEntity::FromCreate(dds_create_guardcondition(participant.handle()),
-                                                    "dds_create_guardcondition");
-  if (!guard.ok()) return guard.status();
+  TAGFLEET_ASSIGN_OR_RETURN(
+      DdsEntity waitset,
+      DdsEntity::FromCreate(dds_create_waitset(participant.handle()), "dds_create_waitset"));
+  TAGFLEET_ASSIGN_OR_RETURN(DdsEntity guard,
+                            DdsEntity::FromCreate(dds_create_guardcondition(participant.handle()),
+                                                  "dds_create_guardcondition"));
   TAGFLEET_RETURN_IF_ERROR(
-      DdsCheck(dds_waitset_attach(waitset->get(), guard->get(), 0), "dds_waitset_attach"));
-  return WaitSet(std::move(*waitset), std::move(*guard));
+      DdsCheck(dds_waitset_attach(waitset.get(), guard.get(), 0), "dds_waitset_attach"));
+  return WaitSet(std::move(waitset), std::move(guard));
 }
 
 Status WaitSet::Attach(dds_entity_t condition) {

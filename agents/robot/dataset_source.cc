@@ -71,12 +71,12 @@ StatusOr<std::unique_ptr<DatasetSource>> DatasetSource::Create(io::Dataset datas
 
 StatusOr<std::unique_ptr<EventSource>> OpenReplaySource(const std::filesystem::path& dataset_dir,
                                                         const std::string& robot) {
-  StatusOr<io::Dataset> dataset = io::ReadDataset(dataset_dir);
-  if (!dataset.ok()) return dataset.status();
-  StatusOr<std::unique_ptr<DatasetSource>> source = DatasetSource::Create(
-      std::move(*dataset), robot, "replay:" + dataset_dir.string() + " (robot " + robot + ")");
-  if (!source.ok()) return source.status();
-  return std::unique_ptr<EventSource>(std::move(*source));
+  TAGFLEET_ASSIGN_OR_RETURN(io::Dataset dataset, io::ReadDataset(dataset_dir));
+  TAGFLEET_ASSIGN_OR_RETURN(
+      std::unique_ptr<DatasetSource> source,
+      DatasetSource::Create(std::move(dataset), robot,
+                            "replay:" + dataset_dir.string() + " (robot " + robot + ")"));
+  return std::unique_ptr<EventSource>(std::move(source));
 }
 
 StatusOr<std::unique_ptr<EventSource>> OpenSimSource(const std::string& scenario, uint64_t seed,
@@ -92,14 +92,12 @@ StatusOr<std::unique_ptr<EventSource>> OpenSimSource(const std::string& scenario
   // simulating r1..r_k is enough and gives the same r_k as the whole fleet.
   options.robots = number;
   if (const Status s = sim::ValidateOptions(options); !s.ok()) return s;
-  StatusOr<sim::SimulationResult> result = sim::Simulate(options);
-  if (!result.ok()) return result.status();
-  StatusOr<std::unique_ptr<DatasetSource>> source =
-      DatasetSource::Create(std::move(result->dataset), robot,
-                            "sim:" + scenario + ":" + std::to_string(seed) + " (robot " + robot +
-                                ")");
-  if (!source.ok()) return source.status();
-  return std::unique_ptr<EventSource>(std::move(*source));
+  TAGFLEET_ASSIGN_OR_RETURN(sim::SimulationResult result, sim::Simulate(options));
+  TAGFLEET_ASSIGN_OR_RETURN(std::unique_ptr<DatasetSource> source,
+                            DatasetSource::Create(std::move(result.dataset), robot,
+                                                  "sim:" + scenario + ":" + std::to_string(seed) +
+                                                      " (robot " + robot + ")"));
+  return std::unique_ptr<EventSource>(std::move(source));
 }
 
 }  // namespace tagfleet::agent

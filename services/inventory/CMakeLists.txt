@@ -43,7 +43,7 @@ if(EXISTS ${PROJECT_SOURCE_DIR}/tools/demo_inventory_test.cc)
     ${PROJECT_SOURCE_DIR}/tools/demo_inventory.cc)
   target_compile_definitions(tagfleet_demo_inventory_test PRIVATE TAGFLEET_HAVE_INVENTORY=1)
   target_link_libraries(tagfleet_demo_inventory_test PRIVATE tagfleet_inventory tagfleet_io
-    tagfleet_tagmap_tools
+    tagfleet_method
     GTest::gtest_main)
   gtest_discover_tests(tagfleet_demo_inventory_test DISCOVERY_TIMEOUT 60)
 endif()

@@ -91,11 +91,9 @@ StatusOr<InventoryReplyMsg> InventoryClient::Query(InventoryRequestMsg request,
       const milliseconds wait =
           unavailable ? Remaining(give_up_at)
                       : std::min(Remaining(give_up_at), Remaining(resend_at)) + milliseconds(1);
-      StatusOr<bool> ready = replies_.WaitForData(wait);
-      if (!ready.ok()) return ready.status();
-      StatusOr<std::vector<InventoryReplyMsg>> batch = replies_.Take();
-      if (!batch.ok()) return batch.status();
-      for (InventoryReplyMsg& r : *batch) {
+      TAGFLEET_ASSIGN_OR_RETURN(bool ready, replies_.WaitForData(wait));
+      TAGFLEET_ASSIGN_OR_RETURN(std::vector<InventoryReplyMsg> batch, replies_.Take());
+      for (InventoryReplyMsg& r : batch) {
         // Replies to earlier requests (late duplicates from other replicas) are skipped.
         if (r.request_id != request.request_id) continue;
         if (r.status != ReplyStatus::kUnavailable || !options_.retry_unavailable) return r;

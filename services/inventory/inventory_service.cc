@@ -69,43 +69,42 @@ Status InventoryServiceOptions::Validate() const {
 StatusOr<std::unique_ptr<InventoryService>> InventoryService::Create(
     InventoryServiceOptions options) {
   TAGFLEET_RETURN_IF_ERROR(options.Validate());
-  StatusOr<transport::Participant> participant = transport::Participant::Create(options.domain);
-  if (!participant.ok()) return participant.status();
+  TAGFLEET_ASSIGN_OR_RETURN(transport::Participant participant,
+                            transport::Participant::Create(options.domain));
 
   transport::SubscriberOptions map_options;
   map_options.partition = options.partition;
-  auto tag_map = transport::Subscriber<TagMapEntryMsg>::Create(*participant, map_options);
+  auto tag_map = transport::Subscriber<TagMapEntryMsg>::Create(participant, map_options);
   if (!tag_map.ok()) return tag_map.status().WithContext("tag map subscriber");
 
   const std::string query_partition = options.query_partition.value_or(options.partition);
   transport::SubscriberOptions request_options;
   request_options.partition = query_partition;
   request_options.limits.max_query_results = options.limits.max_limit;
-  auto requests = transport::Subscriber<InventoryRequestMsg>::Create(*participant, request_options);
+  auto requests = transport::Subscriber<InventoryRequestMsg>::Create(participant, request_options);
   if (!requests.ok()) return requests.status().WithContext("request subscriber");
 
   transport::PublisherOptions reply_options;
   reply_options.partition = query_partition;
-  auto replies = transport::Publisher<InventoryReplyMsg>::Create(*participant, reply_options);
+  auto replies = transport::Publisher<InventoryReplyMsg>::Create(participant, reply_options);
   if (!replies.ok()) return replies.status().WithContext("reply publisher");
 
   std::optional<transport::Publisher<transport::StatusMsg>> status;
   if (options.status_period.count() > 0) {
     transport::PublisherOptions status_options;
     status_options.partition = options.partition;
-    auto s = transport::Publisher<transport::StatusMsg>::Create(*participant, status_options);
+    auto s = transport::Publisher<transport::StatusMsg>::Create(participant, status_options);
     if (!s.ok()) return s.status().WithContext("status publisher");
     status.emplace(std::move(*s));
   }
 
-  auto waitset = transport::WaitSet::Create(*participant);
-  if (!waitset.ok()) return waitset.status();
-  TAGFLEET_RETURN_IF_ERROR(waitset->Attach(tag_map->read_condition()));
-  TAGFLEET_RETURN_IF_ERROR(waitset->Attach(requests->read_condition()));
+  TAGFLEET_ASSIGN_OR_RETURN(auto waitset, transport::WaitSet::Create(participant));
+  TAGFLEET_RETURN_IF_ERROR(waitset.Attach(tag_map->read_condition()));
+  TAGFLEET_RETURN_IF_ERROR(waitset.Attach(requests->read_condition()));
 
   return std::unique_ptr<InventoryService>(new InventoryService(
-      std::move(options), std::move(*participant), std::move(*tag_map), std::move(*requests),
-      std::move(*replies), std::move(status), std::move(*waitset)));
+      std::move(options), std::move(participant), std::move(*tag_map), std::move(*requests),
+      std::move(*replies), std::move(status), std::move(waitset)));
 }
 
 InventoryService::InventoryService(InventoryServiceOptions options,

@@ -60,22 +60,20 @@ StatusOr<DataDirSetup> PrepareDataDir(const MapperOptions& options) {
           setup.dir.string()));
     StatusOr<std::string> bytes = io::ReadTextFile(options.calibration_path);
     if (!bytes.ok()) return bytes.status().WithContext("--calibration");
-    StatusOr<io::CalibrationSet> set = ReadCalibration(options.calibration_path, options.config);
-    if (!set.ok()) return set.status();
+    TAGFLEET_ASSIGN_OR_RETURN(io::CalibrationSet set,
+                              ReadCalibration(options.calibration_path, options.config));
     TAGFLEET_RETURN_IF_ERROR(io::WriteTextFileAtomically(calib_copy, *bytes));
     TAGFLEET_RETURN_IF_ERROR(
         io::WriteTextFileAtomically(json_path, MapperConfigToJson(options.config)));
     setup.config = options.config;
-    setup.calibration = std::move(set).value();
+    setup.calibration = std::move(set);
     return setup;
   }
 
-  StatusOr<std::string> json = io::ReadTextFile(json_path);
-  if (!json.ok()) return json.status();
-  StatusOr<MapperConfig> stored = MapperConfigFromJson(*json, json_path.string());
-  if (!stored.ok()) return stored.status();
-  const MapperConfig effective = Merge(*stored, options.config, options.given);
-  std::vector<std::string> diffs = ConfigDifferences(*stored, effective);
+  TAGFLEET_ASSIGN_OR_RETURN(std::string json, io::ReadTextFile(json_path));
+  TAGFLEET_ASSIGN_OR_RETURN(MapperConfig stored, MapperConfigFromJson(json, json_path.string()));
+  const MapperConfig effective = Merge(stored, options.config, options.given);
+  std::vector<std::string> diffs = ConfigDifferences(stored, effective);
 
   bool replace_calibration = false;
   if (!options.calibration_path.empty()) {
@@ -98,19 +96,17 @@ StatusOr<DataDirSetup> PrepareDataDir(const MapperOptions& options) {
     return FailedPreconditionError(message);
   }
   const fs::path calib_path = replace_calibration ? fs::path(options.calibration_path) : calib_copy;
-  StatusOr<io::CalibrationSet> set = ReadCalibration(calib_path, effective);
-  if (!set.ok()) return set.status();
+  TAGFLEET_ASSIGN_OR_RETURN(io::CalibrationSet set, ReadCalibration(calib_path, effective));
   if (!diffs.empty()) {
     if (replace_calibration) {
-      StatusOr<std::string> bytes = io::ReadTextFile(options.calibration_path);
-      if (!bytes.ok()) return bytes.status();
-      TAGFLEET_RETURN_IF_ERROR(io::WriteTextFileAtomically(calib_copy, *bytes));
+      TAGFLEET_ASSIGN_OR_RETURN(std::string bytes, io::ReadTextFile(options.calibration_path));
+      TAGFLEET_RETURN_IF_ERROR(io::WriteTextFileAtomically(calib_copy, bytes));
     }
     TAGFLEET_RETURN_IF_ERROR(io::WriteTextFileAtomically(json_path, MapperConfigToJson(effective)));
     for (const std::string& d : diffs) setup.notes.push_back("--force: changed " + d);
   }
   setup.config = effective;
-  setup.calibration = std::move(set).value();
+  setup.calibration = std::move(set);
   return setup;
 }
 
@@ -122,14 +118,12 @@ StatusOr<DataDirSetup> LoadDataDir(const fs::path& dir) {
     return NotFoundError(fmt::format(
         "{} is not a mapper data directory (no {}): start tagfleet-mapper on it first",
         dir.string(), kConfigFile));
-  StatusOr<std::string> json = io::ReadTextFile(json_path);
-  if (!json.ok()) return json.status();
-  StatusOr<MapperConfig> config = MapperConfigFromJson(*json, json_path.string());
-  if (!config.ok()) return config.status();
-  StatusOr<io::CalibrationSet> set = ReadCalibration(dir / kCalibrationCopy, *config);
-  if (!set.ok()) return set.status();
-  setup.config = std::move(config).value();
-  setup.calibration = std::move(set).value();
+  TAGFLEET_ASSIGN_OR_RETURN(std::string json, io::ReadTextFile(json_path));
+  TAGFLEET_ASSIGN_OR_RETURN(MapperConfig config, MapperConfigFromJson(json, json_path.string()));
+  TAGFLEET_ASSIGN_OR_RETURN(io::CalibrationSet set,
+                            ReadCalibration(dir / kCalibrationCopy, config));
+  setup.config = std::move(config);
+  setup.calibration = std::move(set);
   return setup;
 }
 

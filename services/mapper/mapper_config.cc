@@ -169,17 +169,17 @@ std::vector<std::string> ConfigDifferences(const MapperConfig& a, const MapperCo
 StatusOr<std::unique_ptr<slam::MappingPipeline>> MakePipeline(
     const MapperConfig& config, const io::CalibrationSet& calibration) {
   TAGFLEET_RETURN_IF_ERROR(config.Validate());
-  StatusOr<const io::CalibrationModel*> model = method::FindModel(calibration, config.method);
-  if (!model.ok()) return model.status();
-  auto pipeline =
+  TAGFLEET_ASSIGN_OR_RETURN(const io::CalibrationModel* model,
+                            method::FindModel(calibration, config.method));
+  TAGFLEET_ASSIGN_OR_RETURN(
+      auto pipeline,
       slam::MappingPipeline::Create(method::PipelineOptionsFor(config.method, calibration),
-                                    (*model)->calibration, config.antennas.size());
-  if (!pipeline.ok()) return pipeline.status();
+                                    (model)->calibration, config.antennas.size()));
   Eigen::Matrix3d information = Eigen::Matrix3d::Zero();
   information(0, 0) = information(1, 1) = 1.0 / (config.start_sigma_m * config.start_sigma_m);
   information(2, 2) = 1.0 / (config.start_sigma_rad * config.start_sigma_rad);
   for (const StartPose& s : config.start_poses)
-    TAGFLEET_RETURN_IF_ERROR((*pipeline)->SetStartPose(s.robot, s.pose, information));
+    TAGFLEET_RETURN_IF_ERROR((pipeline)->SetStartPose(s.robot, s.pose, information));
   return pipeline;
 }
 

@@ -9,9 +9,9 @@
 #include "common/status.h"
 #include "io/calibration_file.h"
 #include "io/start_pose.h"
+#include "method/method_config.h"
 #include "slam/core/pose2.h"
 #include "slam/pipeline/mapping_pipeline.h"
-#include "tools/method/method_config.h"
 
 // What determines the mapper's results, as recorded in DATA/mapper.json at the first start so that
 // restarts and `tagfleet export` rebuild the same pipeline (docs/mapper.md, "Data directory").

@@ -10,11 +10,9 @@
 #include <unordered_set>
 
 #include "io/pose_csv.h"
-#include "tools/method/evaluation.h"
+#include "method/evaluation.h"
+#include "method/tag_mapping.h"
 #include "transport/rate_limited_log.h"
-#ifdef TAGFLEET_MAPPER_TAGS
-#include "tools/tagmap/tag_mapping_run.h"
-#endif
 
 namespace tagfleet::mapper {
 namespace {
@@ -79,9 +77,8 @@ StatusOr<std::unique_ptr<MapperCore>> MapperCore::Open(const DataDirSetup& setup
     return FailedPreconditionError(
         fmt::format("the store in {} holds fingerprints with {} antennas, but {} are configured",
                     setup.store_dir().string(), stored_antennas, setup.config.antennas.size()));
-  auto pipeline = MakePipeline(setup.config, setup.calibration);
-  if (!pipeline.ok()) return pipeline.status();
-  core->pipeline_ = std::move(pipeline).value();
+  TAGFLEET_ASSIGN_OR_RETURN(auto pipeline, MakePipeline(setup.config, setup.calibration));
+  core->pipeline_ = std::move(pipeline);
   TAGFLEET_RETURN_IF_ERROR(core->Replay());
   return core;
 }
@@ -367,9 +364,8 @@ StatusOr<slam::OptimizerSummary> MapperCore::FinalOptimize(std::optional<double>
     // from there can settle in another minimum. Rebuilt from the store in evaluate's order and
     // solved from its start, the final result is `tagfleet evaluate`'s on the same data.
     const auto start = std::chrono::steady_clock::now();
-    auto pipeline = MakePipeline(setup_.config, setup_.calibration);
-    if (!pipeline.ok()) return pipeline.status();
-    pipeline_ = std::move(pipeline).value();
+    TAGFLEET_ASSIGN_OR_RETURN(auto pipeline, MakePipeline(setup_.config, setup_.calibration));
+    pipeline_ = std::move(pipeline);
     ++pipeline_generation_;
     latest_odometry_.clear();
     const uint64_t errors_before = pipeline_errors_;
@@ -387,15 +383,15 @@ StatusOr<slam::OptimizerSummary> MapperCore::FinalOptimize(std::optional<double>
   BumpChangeCounterLocked();
   slam::OptimizerOptions options = pipeline_->options().optimizer;
   options.max_seconds = max_seconds;
-  StatusOr<slam::SolveResult> solved =
-      method::SolveGraph(pipeline_->graph(), setup_.config.method.init, options);
-  if (!solved.ok()) return solved.status();
-  if (!solved->summary.usable)
+  TAGFLEET_ASSIGN_OR_RETURN(
+      slam::SolveResult solved,
+      method::SolveGraph(pipeline_->graph(), setup_.config.method.init, options));
+  if (!solved.summary.usable)
     return InternalError("the final optimisation found no usable solution: " +
-                         solved->summary.message);
-  pipeline_->ApplySolution(solved->estimates);
+                         solved.summary.message);
+  pipeline_->ApplySolution(solved.estimates);
   graph_version_.fetch_add(1, std::memory_order_acq_rel);
-  return solved->summary;
+  return solved.summary;
 }
 
 bool MapperCore::InMapFrameLocked(uint32_t robot_id) const {
@@ -473,7 +469,6 @@ Status MapperCore::WriteEstimatedCsv(const std::filesystem::path& path) const {
 
 Status MapperCore::WriteTagsCsv(const std::filesystem::path& path,
                                 const slam::TagMapOptions& options) const {
-#ifdef TAGFLEET_MAPPER_TAGS
   const slam::DetectionModel& model = setup_.calibration.detection_model;
   if (model.empty())
     return FailedPreconditionError(
@@ -500,14 +495,9 @@ Status MapperCore::WriteTagsCsv(const std::filesystem::path& path,
   for (const auto& [robot, t] : trajectories)
     store_->VisitInquiries(robot,
                            [&](uint64_t, const slam::Inquiry& q) { data.inquiries.push_back(q); });
-  StatusOr<std::vector<tools::TagRow>> rows = tools::MapTags(data, trajectories, model, options);
-  if (!rows.ok()) return rows.status();
-  return tools::WriteTagsCsv(path, *rows);
-#else
-  (void)path;
-  (void)options;
-  return FailedPreconditionError("this build has no tag mapping (tools/tagmap)");
-#endif
+  TAGFLEET_ASSIGN_OR_RETURN(std::vector<method::TagRow> rows,
+                            method::MapTags(data, trajectories, model, options));
+  return method::WriteTagsCsv(path, rows);
 }
 
 MapperCore::TagMapFeed MapperCore::TagMapFeedSince(

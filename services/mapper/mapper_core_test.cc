@@ -8,14 +8,14 @@
 #include <tuple>
 
 #include "io/pose_csv.h"
+#include "method/dataset_runs.h"
+#include "method/evaluation.h"
 #include "services/mapper/data_dir.h"
 #include "services/mapper/optimizer_loop.h"
 #include "services/mapper/testing/feed.h"
 #include "services/mapper/testing/synthetic_fleet.h"
 #include "services/mapper/testing/test_dirs.h"
 #include "slam/eval/trajectory_evaluation.h"
-#include "tools/method/dataset_runs.h"
-#include "tools/method/evaluation.h"
 
 namespace tagfleet::mapper {
 namespace {

@@ -167,9 +167,8 @@ Status FinishMapperOptions(const MapperCli& cli, MapperOptions* o) {
   for (std::string a; std::getline(ss, a, ',');) c.antennas.push_back(a);
   c.start_poses.clear();
   for (const std::string& text : cli.start_pose_texts) {
-    StatusOr<StartPose> s = ParseStartPose(text);
-    if (!s.ok()) return s.status();
-    c.start_poses.push_back(*s);
+    TAGFLEET_ASSIGN_OR_RETURN(StartPose s, ParseStartPose(text));
+    c.start_poses.push_back(s);
   }
   const std::pair<CLI::Option*, const char*> keys[] = {{cli.measure, "measure"},
                                                        {cli.theta_s, "theta_s"},

@@ -6,9 +6,7 @@
 #include <chrono>
 #include <random>
 
-#ifdef TAGFLEET_MAPPER_TAGS
-#include "tools/tagmap/tag_mapping_run.h"
-#endif
+#include "method/site_plan_reader.h"
 
 namespace tagfleet::mapper {
 namespace {
@@ -40,29 +38,27 @@ StatusOr<std::unique_ptr<MapperService>> MapperService::Create(const MapperOptio
 
 Status MapperService::Init() {
   incarnation_ = NewIncarnation();
-  StatusOr<DataDirSetup> setup = PrepareDataDir(options_);
-  if (!setup.ok()) return setup.status();
-  for (const std::string& note : setup->notes) spdlog::warn("mapper: {}", note);
+  TAGFLEET_ASSIGN_OR_RETURN(DataDirSetup setup, PrepareDataDir(options_));
+  for (const std::string& note : setup.notes) spdlog::warn("mapper: {}", note);
 
   StatusOr<transport::Participant> participant = transport::Participant::Create(
       options_.dds_domain < 0 ? DDS_DOMAIN_DEFAULT
                               : static_cast<dds_domainid_t>(options_.dds_domain));
   if (!participant.ok()) return participant.status().WithContext("DDS participant");
   participant_.emplace(std::move(participant).value());
-  StatusOr<transport::WaitSet> waitset = transport::WaitSet::Create(*participant_);
-  if (!waitset.ok()) return waitset.status();
-  waitset_.emplace(std::move(waitset).value());
+  TAGFLEET_ASSIGN_OR_RETURN(transport::WaitSet waitset, transport::WaitSet::Create(*participant_));
+  waitset_.emplace(std::move(waitset));
   waitset_ready_ = true;
 
   transport::PublisherOptions pub;
   pub.partition = options_.partition;
-  auto status_pub = transport::Publisher<transport::StatusMsg>::Create(*participant_, pub);
-  if (!status_pub.ok()) return status_pub.status();
-  status_pub_.emplace(std::move(status_pub).value());
+  TAGFLEET_ASSIGN_OR_RETURN(auto status_pub,
+                            transport::Publisher<transport::StatusMsg>::Create(*participant_, pub));
+  status_pub_.emplace(std::move(status_pub));
   PublishStatus(transport::NodeState::kStarting);
 
-  spdlog::info("mapper: data {}{}, incarnation {:016x}, {}", setup->dir.string(),
-               setup->first_start ? " (new)" : "", incarnation_, setup->config.Describe());
+  spdlog::info("mapper: data {}{}, incarnation {:016x}, {}", setup.dir.string(),
+               setup.first_start ? " (new)" : "", incarnation_, setup.config.Describe());
   CoreOptions core_options;
   core_options.ingest.max_held_per_robot = options_.reorder_buffer;
   core_options.ingest.max_robots = options_.max_robots;
@@ -71,17 +67,18 @@ Status MapperService::Init() {
   // behind them would wait that long for its latest pose. Detection runs when no input waits.
   core_options.defer_detection = true;
   core_options.on_durable = [this](const std::vector<db::RobotWatermark>& w) { OnDurable(w); };
-  StatusOr<std::unique_ptr<MapperCore>> core = MapperCore::Open(*setup, std::move(core_options));
-  if (!core.ok()) return core.status();
-  core_ = std::move(core).value();
+  TAGFLEET_ASSIGN_OR_RETURN(std::unique_ptr<MapperCore> core,
+                            MapperCore::Open(setup, std::move(core_options)));
+  core_ = std::move(core);
   spdlog::info("mapper: {}", core_->recovery().ToString());
 
-  auto ack_pub = transport::Publisher<transport::AckMsg>::Create(*participant_, pub);
-  if (!ack_pub.ok()) return ack_pub.status();
-  ack_pub_.emplace(std::move(ack_pub).value());
-  auto trajectory_pub = transport::Publisher<transport::TrajectoryMsg>::Create(*participant_, pub);
-  if (!trajectory_pub.ok()) return trajectory_pub.status();
-  trajectory_pub_.emplace(std::move(trajectory_pub).value());
+  TAGFLEET_ASSIGN_OR_RETURN(auto ack_pub,
+                            transport::Publisher<transport::AckMsg>::Create(*participant_, pub));
+  ack_pub_.emplace(std::move(ack_pub));
+  TAGFLEET_ASSIGN_OR_RETURN(
+      auto trajectory_pub,
+      transport::Publisher<transport::TrajectoryMsg>::Create(*participant_, pub));
+  trajectory_pub_.emplace(std::move(trajectory_pub));
 
   transport::SubscriberOptions sub;
   sub.partition = options_.partition;
@@ -92,14 +89,14 @@ Status MapperService::Init() {
   sub.pass_backwards_seq = true;
   sub.limits = options_.limits;
   sub.limits.max_tracked_sources = static_cast<uint32_t>(options_.max_robots);
-  auto inquiry_sub = transport::Subscriber<transport::InquiryMsg>::Create(*participant_, sub);
-  if (!inquiry_sub.ok()) return inquiry_sub.status();
-  inquiry_sub_.emplace(std::move(inquiry_sub).value());
+  TAGFLEET_ASSIGN_OR_RETURN(
+      auto inquiry_sub, transport::Subscriber<transport::InquiryMsg>::Create(*participant_, sub));
+  inquiry_sub_.emplace(std::move(inquiry_sub));
   sub.dictionary = nullptr;
   sub.known_antennas.clear();
-  auto odometry_sub = transport::Subscriber<transport::OdometryMsg>::Create(*participant_, sub);
-  if (!odometry_sub.ok()) return odometry_sub.status();
-  odometry_sub_.emplace(std::move(odometry_sub).value());
+  TAGFLEET_ASSIGN_OR_RETURN(
+      auto odometry_sub, transport::Subscriber<transport::OdometryMsg>::Create(*participant_, sub));
+  odometry_sub_.emplace(std::move(odometry_sub));
   TAGFLEET_RETURN_IF_ERROR(waitset_->Attach(inquiry_sub_->read_condition()));
   TAGFLEET_RETURN_IF_ERROR(waitset_->Attach(odometry_sub_->read_condition()));
 
@@ -122,15 +119,11 @@ Status MapperService::Init() {
       return InvalidArgumentError(
           "--site-plan: the plan is in the site's frame, so the map frame must be too: give "
           "--start-pose for at least one robot");
-#ifdef TAGFLEET_MAPPER_TAGS
-    StatusOr<slam::SitePlan> plan = tools::ReadSitePlan(options_.site_plan);
+    StatusOr<slam::SitePlan> plan = method::ReadSitePlan(options_.site_plan);
     if (!plan.ok()) return plan.status().WithContext("--site-plan");
     spdlog::info("mapper: tag map with the site plan {} ({} storage areas)", options_.site_plan,
                  plan->size());
     site_plan = std::make_shared<const slam::SitePlan>(std::move(plan).value());
-#else
-    return FailedPreconditionError("--site-plan: this build has no tag mapping (tools/tagmap)");
-#endif
   }
   const slam::DetectionModel& model = core_->setup().calibration.detection_model;
   if (options_.no_tags) {
@@ -143,9 +136,10 @@ Status MapperService::Init() {
     spdlog::warn("mapper: no tag map: the detection model has {} antennas, the mapper {}",
                  model.num_antennas(), core_->setup().config.antennas.size());
   } else {
-    auto tag_map_pub = transport::Publisher<transport::TagMapEntryMsg>::Create(*participant_, pub);
-    if (!tag_map_pub.ok()) return tag_map_pub.status();
-    tag_map_pub_.emplace(std::move(tag_map_pub).value());
+    TAGFLEET_ASSIGN_OR_RETURN(
+        auto tag_map_pub,
+        transport::Publisher<transport::TagMapEntryMsg>::Create(*participant_, pub));
+    tag_map_pub_.emplace(std::move(tag_map_pub));
     TagMapLoopOptions tag_loop;
     tag_loop.period = std::chrono::duration_cast<std::chrono::milliseconds>(
         std::chrono::duration<double>(options_.tag_map_period_s));

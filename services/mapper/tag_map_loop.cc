@@ -7,7 +7,7 @@
 
 #include <algorithm>
 
-#include "tools/tagmap/tag_mapping_run.h"
+#include "method/tag_mapping.h"
 
 namespace tagfleet::mapper {
 
@@ -124,7 +124,7 @@ std::vector<transport::TagMapEntryMsg> TagMapLoop::Entries() const {
 
 Status TagMapLoop::WriteCsv(const std::filesystem::path& path) const {
   std::lock_guard<std::mutex> lock(map_mu_);
-  return tools::WriteTagsCsv(path, tools::TagRows(map_, core_.tag_dictionary(), robots_));
+  return method::WriteTagsCsv(path, method::TagRows(map_, core_.tag_dictionary(), robots_));
 }
 
 void TagMapLoop::Loop() {

@@ -10,12 +10,12 @@
 #include <string>
 
 #include "io/calibration_file.h"
+#include "method/tag_mapping.h"
 #include "services/mapper/data_dir.h"
 #include "services/mapper/optimizer_loop.h"
 #include "services/mapper/testing/feed.h"
 #include "services/mapper/testing/synthetic_fleet.h"
 #include "services/mapper/testing/test_dirs.h"
-#include "tools/tagmap/tag_mapping_run.h"
 
 namespace tagfleet::mapper {
 namespace {
@@ -41,7 +41,7 @@ class TagMapLoopTest : public ::testing::Test {
   // (true) map frame from the start.
   std::unique_ptr<MapperCore> OpenCore(size_t with_start_pose = SIZE_MAX) {
     io::CalibrationSet calibration = testing::SyntheticCalibration();
-    auto model = tools::TrainDetectionModel(fleet_.ToDataset());
+    auto model = method::TrainDetectionModel(fleet_.ToDataset());
     EXPECT_TRUE(model.ok()) << model.status().ToString();
     if (!model.ok()) return nullptr;
     calibration.detection_model = *model;
@@ -120,7 +120,7 @@ TEST_F(TagMapLoopTest, PublishesEveryMappedTagThenOnlyWhatChanged) {
     trajectories[t.robot] = t.nodes;
   ASSERT_EQ(trajectories.size(), 2u);
   auto batch =
-      tools::MapTags(fleet_.ToDataset(), trajectories, core->setup().calibration.detection_model);
+      method::MapTags(fleet_.ToDataset(), trajectories, core->setup().calibration.detection_model);
   ASSERT_TRUE(batch.ok()) << batch.status().ToString();
   ASSERT_EQ(batch->size(), all.size());
   std::vector<double> errors;
@@ -135,7 +135,7 @@ TEST_F(TagMapLoopTest, PublishesEveryMappedTagThenOnlyWhatChanged) {
     EXPECT_GT(e.cov_yy_m2, 0.0);
     EXPECT_GE(e.n_reads, 1u);
     EXPECT_TRUE(e.last_robot == "r1" || e.last_robot == "r2") << e.last_robot;
-    const tools::TagRow& b = (*batch)[i];
+    const method::TagRow& b = (*batch)[i];
     ASSERT_EQ(b.epc, e.epc);
     EXPECT_EQ(b.n_reads, e.n_reads);
     worst_vs_batch = std::max(worst_vs_batch, std::hypot(b.x_m - e.x_m, b.y_m - e.y_m));

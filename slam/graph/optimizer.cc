@@ -171,10 +171,9 @@ StatusOr<SolveResult> Solve(const PoseGraph& graph, const OptimizerOptions& opti
 }
 
 StatusOr<OptimizerSummary> Optimize(PoseGraph& graph, const OptimizerOptions& options) {
-  StatusOr<SolveResult> result = Solve(graph, options);
-  if (!result.ok()) return result.status();
-  if (result->summary.usable) graph.SetEstimates(result->estimates);
-  return result->summary;
+  TAGFLEET_ASSIGN_OR_RETURN(SolveResult result, Solve(graph, options));
+  if (result.summary.usable) graph.SetEstimates(result.estimates);
+  return result.summary;
 }
 
 }  // namespace tagfleet::slam

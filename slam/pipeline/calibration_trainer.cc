@@ -9,9 +9,9 @@ namespace tagfleet::slam {
 StatusOr<TrainingResult> AccumulateCalibrationPairs(const std::vector<TrainingRun>& runs,
                                                     size_t num_antennas,
                                                     const TrainingOptions& options) {
-  auto history_or = FingerprintHistory::Create(options.combine, num_antennas);
-  if (!history_or.ok()) return history_or.status();
-  FingerprintHistory& history = *history_or;
+  TAGFLEET_ASSIGN_OR_RETURN(auto history_or,
+                            FingerprintHistory::Create(options.combine, num_antennas));
+  FingerprintHistory& history = history_or;
   TrainingResult result;
   result.accumulator = CalibrationAccumulator(options.bin_width);
 
@@ -23,17 +23,16 @@ StatusOr<TrainingResult> AccumulateCalibrationPairs(const std::vector<TrainingRu
                                   ": inquiries, odometry and truth differ in length");
     const uint32_t robot = history.RobotId(run.robot);
     for (size_t i = 0; i < run.inquiries.size(); ++i) {
-      auto key = history.Add(robot, run.inquiries[i], run.odometry[i]);
-      if (!key.ok()) return key.status();
-      if (!history.node(*key).combined) continue;
+      TAGFLEET_ASSIGN_OR_RETURN(auto key, history.Add(robot, run.inquiries[i], run.odometry[i]));
+      if (!history.node(key).combined) continue;
       ++result.num_fingerprints;
       const Pose2& newer = run.truth[i];
       result.num_pairs += history.ScoreCandidates(
-          *key, options.measure, options.exclusion_m, [&](const NodeKey& cand, double s) {
+          key, options.measure, options.exclusion_m, [&](const NodeKey& cand, double s) {
             const Pose2& older = runs[cand.robot].truth[cand.index];
             result.accumulator.Add(s, older.Between(newer).ToVector());
           });
-      history.MakeCandidate(*key);
+      history.MakeCandidate(key);
     }
   }
   return result;

@@ -46,8 +46,7 @@ StatusOr<NodeKey> FingerprintHistory::Add(uint32_t robot, const Inquiry& inquiry
                                 " antennas, expected " + std::to_string(num_antennas_));
   std::vector<Node>& nodes = robots_[robot];
   const uint32_t index = static_cast<uint32_t>(nodes.size());
-  auto step = builders_[robot].Add(index, inquiry, odom);
-  if (!step.ok()) return step.status();
+  TAGFLEET_ASSIGN_OR_RETURN(auto step, builders_[robot].Add(index, inquiry, odom));
   Node node;
   node.stamp_s = inquiry.stamp_s;
   node.odom = odom;
@@ -55,10 +54,10 @@ StatusOr<NodeKey> FingerprintHistory::Add(uint32_t robot, const Inquiry& inquiry
     const Node& prev = nodes.back();
     node.path_m = prev.path_m + std::hypot(odom.x_m - prev.odom.x_m, odom.y_m - prev.odom.y_m);
   }
-  node.moving = step->moving();
+  node.moving = step.moving();
   node.fingerprint = inquiry.fingerprint;
   node.squared_norms = AntennaSquaredNorms(node.fingerprint);
-  node.combined = std::move(step->combined);
+  node.combined = std::move(step.combined);
   nodes.push_back(std::move(node));
   return NodeKey{robot, index};
 }

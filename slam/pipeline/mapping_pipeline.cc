@@ -26,10 +26,10 @@ StatusOr<std::unique_ptr<MappingPipeline>> MappingPipeline::Create(
     std::unique_ptr<CandidateIndex> index) {
   TAGFLEET_RETURN_IF_ERROR(options.Validate());
   if (calibration.bins().empty()) return InvalidArgumentError("calibration has no bins");
-  auto history = FingerprintHistory::Create(options.combine, num_antennas, std::move(index));
-  if (!history.ok()) return history.status();
+  TAGFLEET_ASSIGN_OR_RETURN(
+      auto history, FingerprintHistory::Create(options.combine, num_antennas, std::move(index)));
   return std::unique_ptr<MappingPipeline>(
-      new MappingPipeline(options, std::move(calibration), std::move(history).value()));
+      new MappingPipeline(options, std::move(calibration), std::move(history)));
 }
 
 MappingPipeline::MappingPipeline(const PipelineOptions& options, SimilarityCalibration calibration,
@@ -142,39 +142,37 @@ Status MappingPipeline::DetectAndAddCandidate(const NodeKey& query) {
 Status MappingPipeline::ProcessInquiry(uint32_t robot_id, const Inquiry& inquiry) {
   Robot& robot = RobotState(robot_id);
   const Pose2 odom = robot.odometry.At(inquiry.stamp_s);
-  auto key = history_.Add(robot_id, inquiry, odom);
-  if (!key.ok()) return key.status();
+  TAGFLEET_ASSIGN_OR_RETURN(auto key, history_.Add(robot_id, inquiry, odom));
   const auto& nodes = history_.nodes(robot_id);
 
   Pose2 initial = odom;
   Pose2 delta;
   std::optional<Pose2> start_prior;
-  if (key->index == 0 && robot.start_pose) {
+  if (key.index == 0 && robot.start_pose) {
     start_prior = *robot.start_pose * robot.odometry.poses.front().Between(odom);
     initial = *start_prior;
   }
-  if (key->index > 0) {
-    delta = nodes[key->index - 1].odom.Between(odom);
+  if (key.index > 0) {
+    delta = nodes[key.index - 1].odom.Between(odom);
     // New nodes continue from the corrected estimate, so online solves start near the optimum.
     initial = graph_.node(robot.graph_ids.back()).estimate * delta;
   }
-  auto added = graph_.AddNode(*key, initial);
-  if (!added.ok()) return added.status();
-  robot.graph_ids.push_back(*added);
+  TAGFLEET_ASSIGN_OR_RETURN(auto added, graph_.AddNode(key, initial));
+  robot.graph_ids.push_back(added);
   if (start_prior)
-    TAGFLEET_RETURN_IF_ERROR(graph_.AddPrior(*key, *start_prior, robot.start_information));
-  if (key->index > 0) {
+    TAGFLEET_RETURN_IF_ERROR(graph_.AddPrior(key, *start_prior, robot.start_information));
+  if (key.index > 0) {
     const Eigen::Matrix3d cov = OdometryCovariance(delta, options_.motion);
-    TAGFLEET_RETURN_IF_ERROR(graph_.AddEdge(EdgeKind::kOdometry, NodeKey{robot_id, key->index - 1},
-                                            *key, delta, cov.inverse()));
+    TAGFLEET_RETURN_IF_ERROR(graph_.AddEdge(EdgeKind::kOdometry, NodeKey{robot_id, key.index - 1},
+                                            key, delta, cov.inverse()));
   }
   ++stats_.inquiries;
   if (nodes.back().combined) {
     ++stats_.combined;
     if (defer_detection_) {
-      pending_detections_.push_back(*key);
+      pending_detections_.push_back(key);
     } else {
-      TAGFLEET_RETURN_IF_ERROR(DetectAndAddCandidate(*key));
+      TAGFLEET_RETURN_IF_ERROR(DetectAndAddCandidate(key));
     }
   }
   return Status::Ok();

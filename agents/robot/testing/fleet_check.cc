@@ -17,9 +17,9 @@
 #include <vector>
 
 #include "io/dataset.h"
+#include "method/fleet_run_summary.h"
+#include "method/trajectory_inputs.h"
 #include "slam/eval/rigid_alignment.h"
-#include "tools/demo_report.h"
-#include "tools/trajectory_inputs.h"
 
 namespace {
 
@@ -85,13 +85,13 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "fleet-check: %s\n", dataset.status().ToString().c_str());
     return 1;
   }
-  auto est = tagfleet::tools::ReadEstimatedTrajectories(estimated);
+  auto est = tagfleet::method::ReadEstimatedTrajectories(estimated);
   if (!est.ok()) {
     std::fprintf(stderr, "fleet-check: %s\n", est.status().ToString().c_str());
     return 1;
   }
   bool pass = true;
-  const tagfleet::tools::FleetRunSummary s = tagfleet::tools::SummarizeFleetRun(*dataset, *est);
+  const tagfleet::method::FleetRunSummary s = tagfleet::method::SummarizeFleetRun(*dataset, *est);
   for (const auto& c : s.ingestion) {
     fmt::print("ingestion {}: inquiries {}, nodes {}, missing {}, unexpected {}: {}\n", c.robot,
                c.inquiries, c.nodes, c.missing, c.unexpected,
@@ -111,12 +111,12 @@ int main(int argc, char** argv) {
   }
   pass = pass && better;
   if (!reference.empty()) {
-    auto ref = tagfleet::tools::ReadEstimatedTrajectories(reference);
+    auto ref = tagfleet::method::ReadEstimatedTrajectories(reference);
     if (!ref.ok()) {
       std::fprintf(stderr, "fleet-check: %s\n", ref.status().ToString().c_str());
       return 1;
     }
-    const tagfleet::tools::FleetRunSummary r = tagfleet::tools::SummarizeFleetRun(*dataset, *ref);
+    const tagfleet::method::FleetRunSummary r = tagfleet::method::SummarizeFleetRun(*dataset, *ref);
     const Agreement g = Compare(*est, *ref);
     const double diff = std::abs(r.estimate.joint.mean_m - joint);
     const bool agree = g.matched > 0 && diff <= tolerance_m && g.rms_m <= tolerance_m;

@@ -8,27 +8,27 @@ StatusOr<std::unique_ptr<FleetClient>> FleetClient::Create(int domain,
                                                            std::vector<std::string> antennas) {
   std::unique_ptr<FleetClient> c(new FleetClient());
   c->antennas_ = std::move(antennas);
-  auto p = transport::Participant::Create(domain < 0 ? DDS_DOMAIN_DEFAULT
-                                                     : static_cast<dds_domainid_t>(domain));
-  if (!p.ok()) return p.status();
-  c->participant_.emplace(std::move(p).value());
+  TAGFLEET_ASSIGN_OR_RETURN(
+      auto p, transport::Participant::Create(domain < 0 ? DDS_DOMAIN_DEFAULT
+                                                        : static_cast<dds_domainid_t>(domain)));
+  c->participant_.emplace(std::move(p));
   transport::PublisherOptions pub;
   pub.partition = partition;
-  auto odo = transport::Publisher<transport::OdometryMsg>::Create(*c->participant_, pub);
-  if (!odo.ok()) return odo.status();
-  c->odometry_.emplace(std::move(odo).value());
+  TAGFLEET_ASSIGN_OR_RETURN(
+      auto odo, transport::Publisher<transport::OdometryMsg>::Create(*c->participant_, pub));
+  c->odometry_.emplace(std::move(odo));
   pub.dictionary = tags;
-  auto inq = transport::Publisher<transport::InquiryMsg>::Create(*c->participant_, pub);
-  if (!inq.ok()) return inq.status();
-  c->inquiries_.emplace(std::move(inq).value());
+  TAGFLEET_ASSIGN_OR_RETURN(
+      auto inq, transport::Publisher<transport::InquiryMsg>::Create(*c->participant_, pub));
+  c->inquiries_.emplace(std::move(inq));
   transport::SubscriberOptions sub;
   sub.partition = partition;
-  auto acks = transport::Subscriber<transport::AckMsg>::Create(*c->participant_, sub);
-  if (!acks.ok()) return acks.status();
-  c->acks_.emplace(std::move(acks).value());
-  auto traj = transport::Subscriber<transport::TrajectoryMsg>::Create(*c->participant_, sub);
-  if (!traj.ok()) return traj.status();
-  c->trajectory_.emplace(std::move(traj).value());
+  TAGFLEET_ASSIGN_OR_RETURN(
+      auto acks, transport::Subscriber<transport::AckMsg>::Create(*c->participant_, sub));
+  c->acks_.emplace(std::move(acks));
+  TAGFLEET_ASSIGN_OR_RETURN(
+      auto traj, transport::Subscriber<transport::TrajectoryMsg>::Create(*c->participant_, sub));
+  c->trajectory_.emplace(std::move(traj));
   return c;
 }
 

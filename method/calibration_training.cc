@@ -1,0 +1,121 @@
+#include "method/calibration_training.h"
+
+#include <fmt/format.h>
+
+#include <atomic>
+#include <chrono>
+#include <mutex>
+#include <optional>
+#include <thread>
+
+#include "method/dataset_runs.h"
+#include "slam/pipeline/calibration_trainer.h"
+
+namespace tagfleet::method {
+
+std::vector<ModelSpec> PaperModelSpecs() {
+  std::vector<ModelSpec> specs;
+  for (slam::SimilarityMeasure m : slam::kAllSimilarityMeasures)
+    for (double d : {1.0, 2.0, 3.0}) specs.push_back({m, d});
+  return specs;
+}
+
+StatusOr<io::CalibrationSet> CalibrateDataset(const io::Dataset& training,
+                                              const std::vector<ModelSpec>& specs,
+                                              const CalibrateOptions& options,
+                                              const CalibrateProgress& progress) {
+  if (specs.empty()) return InvalidArgumentError("no model to calibrate");
+  if (!(options.exclusion_m >= 0.0)) return InvalidArgumentError("exclusion must be >= 0");
+  if (options.threads < 1) return InvalidArgumentError("threads must be >= 1");
+  if (training.antenna_names.empty())
+    return InvalidArgumentError("the training dataset names no antenna");
+  TAGFLEET_ASSIGN_OR_RETURN(TrainingRuns runs, TrainingRunsFromDataset(training));
+  for (const ModelSpec& spec : specs) {
+    slam::CombinedFingerprintOptions combine;
+    combine.window_distance_m = spec.theta_d_m;
+    combine.min_inquiries_per_m = options.min_inquiries_per_m;
+    TAGFLEET_RETURN_IF_ERROR(combine.Validate());
+  }
+
+  io::CalibrationSet set;
+  set.training_dataset = options.training_dataset;
+  set.min_inquiries_per_m = options.min_inquiries_per_m;
+  set.motion_noise = slam::EstimateMotionNoise(runs.runs, slam::MotionNoiseModel{});
+  set.motion_noise.relaxation = slam::MotionNoiseModel{}.relaxation;
+
+  std::vector<std::optional<StatusOr<io::CalibrationModel>>> results(specs.size());
+  std::atomic<size_t> next{0};
+  std::mutex mu;
+  size_t done = 0;
+  auto worker = [&]() {
+    for (size_t i = next++; i < specs.size(); i = next++) {
+      const auto start = std::chrono::steady_clock::now();
+      slam::TrainingOptions t;
+      t.measure = specs[i].measure;
+      t.combine.window_distance_m = specs[i].theta_d_m;
+      t.combine.min_inquiries_per_m = options.min_inquiries_per_m;
+      t.exclusion_m = options.exclusion_m;
+      t.bin_width = options.fit.bin_width;
+      StatusOr<slam::TrainingResult> trained =
+          slam::AccumulateCalibrationPairs(runs.runs, training.antenna_names.size(), t);
+      std::optional<StatusOr<io::CalibrationModel>> result;
+      if (!trained.ok()) {
+        result.emplace(trained.status());
+      } else {
+        io::CalibrationModel m;
+        m.measure = specs[i].measure;
+        m.theta_d_m = specs[i].theta_d_m;
+        m.bin_width = options.fit.bin_width;
+        m.min_pairs_per_bin = options.fit.min_pairs_per_bin;
+        m.num_fingerprints = trained->num_fingerprints;
+        m.num_pairs = trained->num_pairs;
+        m.exclusion_m = options.exclusion_m;
+        m.calibration = slam::SimilarityCalibration::Fit(trained->accumulator, options.fit);
+        result.emplace(std::move(m));
+      }
+      const double seconds =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      std::lock_guard<std::mutex> lock(mu);
+      results[i] = std::move(result);
+      ++done;
+      if (progress) progress({i, done, specs.size(), seconds});
+    }
+  };
+  const int n = std::min<int>(options.threads, static_cast<int>(specs.size()));
+  std::vector<std::thread> pool;
+  for (int k = 1; k < n; ++k) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+
+  for (size_t i = 0; i < specs.size(); ++i) {
+    if (!results[i]->ok())
+      return results[i]->status().WithContext(fmt::format(
+          "{} at theta_D {} m", slam::SimilarityMeasureName(specs[i].measure), specs[i].theta_d_m));
+    set.models.push_back(std::move(*results[i]).value());
+  }
+  return set;
+}
+
+std::string FormatModelTable(const io::CalibrationModel& model) {
+  std::string out = fmt::format(
+      "{} at theta_D = {} m: {} fingerprints, {} pairs (exclusion {} m, bins of {}, at least {} "
+      "pairs per bin)\n",
+      slam::SimilarityMeasureName(model.measure), model.theta_d_m, model.num_fingerprints,
+      model.num_pairs, model.exclusion_m, model.bin_width, model.min_pairs_per_bin);
+  out += "  bin          pairs   sigma_dist_m  sigma_angle_rad  status\n";
+  for (const slam::CalibrationBin& b : model.calibration.bins()) {
+    std::string status = "own";
+    if (!b.usable)
+      status = "unusable (too few pairs even pooled)";
+    else if (b.merged)
+      status = fmt::format("merged: pairs of [{:.1f}, {:.1f}), {} in all", b.pooled_lo, b.pooled_hi,
+                           b.pooled_count);
+    const bool has_moment = b.pooled_count > 0;
+    out += fmt::format("  [{:.1f}, {:.1f})  {:>9}  {:>12}  {:>15}  {}\n", b.lo, b.hi, b.count,
+                       has_moment ? fmt::format("{:.3f}", b.sigma_distance_m()) : "-",
+                       has_moment ? fmt::format("{:.3f}", b.sigma_angle_rad()) : "-", status);
+  }
+  return out;
+}
+
+}  // namespace tagfleet::method

@@ -1,0 +1,208 @@
+#include "method/evaluation.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <set>
+#include <unordered_map>
+
+#include "slam/graph/initialization.h"
+
+namespace tagfleet::method {
+namespace {
+
+double SecondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+}  // namespace
+
+std::optional<double> TruthScores::mean_constraint_error_m() const {
+  if (closures_with_truth == 0) return std::nullopt;
+  return constraint_error_sum_m / static_cast<double>(closures_with_truth);
+}
+
+double Median(std::vector<double> values) {
+  if (values.empty()) return 0.0;
+  const size_t mid = values.size() / 2;
+  std::nth_element(values.begin(), values.begin() + mid, values.end());
+  if (values.size() % 2 == 1) return values[mid];
+  const double upper = values[mid];
+  return 0.5 * (*std::max_element(values.begin(), values.begin() + mid) + upper);
+}
+
+double Quantile(std::vector<double> values, double q) {
+  if (values.empty()) return 0.0;
+  const double rank = std::ceil(std::clamp(q, 0.0, 1.0) * static_cast<double>(values.size()));
+  const size_t k = std::max<size_t>(1, static_cast<size_t>(rank)) - 1;
+  std::nth_element(values.begin(), values.begin() + k, values.end());
+  return values[k];
+}
+
+double Max(std::span<const double> values) {
+  return values.empty() ? 0.0 : *std::max_element(values.begin(), values.end());
+}
+
+std::vector<slam::RobotTrajectory> OdometryTrajectories(const slam::MappingPipeline& pipeline) {
+  std::vector<slam::RobotTrajectory> out;
+  for (const std::string& robot : pipeline.robots()) {
+    slam::RobotTrajectory r{robot, {}};
+    for (const slam::StampedPose& p : pipeline.OdometryAtNodes(robot)) {
+      r.trajectory.stamps_s.push_back(p.stamp_s);
+      r.trajectory.poses.push_back(p.pose);
+    }
+    if (!r.trajectory.empty()) out.push_back(std::move(r));
+  }
+  return out;
+}
+
+std::vector<slam::RobotTrajectory> EstimateTrajectories(const slam::MappingPipeline& pipeline,
+                                                        const slam::PoseGraph& graph,
+                                                        std::span<const slam::Pose2> estimates) {
+  std::vector<slam::RobotTrajectory> out;
+  const auto& robots = pipeline.robots();
+  for (uint32_t id = 0; id < robots.size(); ++id) {
+    slam::RobotTrajectory r{robots[id], {}};
+    const auto& nodes = pipeline.history().nodes(id);
+    for (uint32_t i = 0; i < nodes.size(); ++i) {
+      const auto n = graph.FindNode({id, i});
+      if (!n || *n >= estimates.size()) continue;
+      r.trajectory.stamps_s.push_back(nodes[i].stamp_s);
+      r.trajectory.poses.push_back(estimates[*n]);
+    }
+    if (!r.trajectory.empty()) out.push_back(std::move(r));
+  }
+  return out;
+}
+
+std::vector<ClosureReport> ReportClosures(const slam::MappingPipeline& pipeline,
+                                          std::span<const size_t> which,
+                                          const io::Dataset& dataset) {
+  std::unordered_map<std::string, slam::Trajectory> truth;
+  if (dataset.has_ground_truth())
+    for (const std::string& robot : pipeline.robots()) truth[robot] = dataset.GroundTruthOf(robot);
+  auto true_position = [&](const std::string& robot,
+                           double stamp_s) -> std::optional<Eigen::Vector2d> {
+    const auto it = truth.find(robot);
+    if (it == truth.end() || !it->second.Covers(stamp_s)) return std::nullopt;
+    return it->second.At(stamp_s).translation();
+  };
+  std::vector<ClosureReport> out;
+  const auto& records = pipeline.loop_closures();
+  const auto& robots = pipeline.robots();
+  for (const size_t k : which) {
+    const slam::LoopClosureRecord& rec = records[k];
+    ClosureReport r;
+    r.query_robot = robots[rec.query.robot];
+    r.query_stamp_s = rec.query_stamp_s;
+    r.match_robot = robots[rec.match.robot];
+    r.match_stamp_s = rec.match_stamp_s;
+    r.similarity = rec.similarity;
+    r.bin = rec.bin;
+    const auto a = true_position(r.query_robot, r.query_stamp_s);
+    const auto b = true_position(r.match_robot, r.match_stamp_s);
+    if (a && b) r.true_distance_m = (*a - *b).norm();
+    out.push_back(std::move(r));
+  }
+  return out;
+}
+
+TruthScores ScoreAgainstTruth(const io::Dataset& dataset,
+                              std::span<const slam::RobotTrajectory> odometry,
+                              std::span<const slam::RobotTrajectory> estimates,
+                              std::span<const ClosureReport> closures) {
+  TruthScores s;
+  s.has_ground_truth = dataset.has_ground_truth();
+  if (!s.has_ground_truth) return s;
+  std::vector<slam::RobotTrajectory> truth;
+  for (const auto& r : estimates) truth.push_back({r.robot, dataset.GroundTruthOf(r.robot)});
+  s.odometry = slam::EvaluateTrajectories(odometry, truth);
+  s.estimate = slam::EvaluateTrajectories(estimates, truth);
+  for (const ClosureReport& c : closures) {
+    if (!c.true_distance_m) continue;
+    ++s.closures_with_truth;
+    s.constraint_error_sum_m += *c.true_distance_m;
+  }
+  return s;
+}
+
+StatusOr<slam::SolveResult> SolveGraph(const slam::PoseGraph& graph, slam::InitMethod init,
+                                       const slam::OptimizerOptions& options) {
+  slam::PoseGraph copy = graph;
+  TAGFLEET_RETURN_IF_ERROR(slam::Initialize(copy, init));
+  return slam::Solve(copy, options);
+}
+
+StatusOr<std::unique_ptr<slam::MappingPipeline>> RunDetection(const io::Dataset& dataset,
+                                                              const io::CalibrationSet& calibration,
+                                                              const MethodConfig& config,
+                                                              const FeedProgress& progress,
+                                                              FeedCpuTimes* cpu_times) {
+  TAGFLEET_RETURN_IF_ERROR(config.Validate());
+  TAGFLEET_ASSIGN_OR_RETURN(const io::CalibrationModel* model, FindModel(calibration, config));
+  if (dataset.antenna_names.empty())
+    return InvalidArgumentError("the dataset names no antenna (rfid.jsonl has no reads)");
+  if (dataset.inquiries.empty()) return InvalidArgumentError("the dataset has no inquiries");
+  TAGFLEET_ASSIGN_OR_RETURN(auto pipeline, slam::MappingPipeline::Create(
+                                               PipelineOptionsFor(config, calibration),
+                                               model->calibration, dataset.antenna_names.size()));
+  TAGFLEET_RETURN_IF_ERROR(FeedDataset(dataset, *pipeline, progress, cpu_times));
+  return pipeline;
+}
+
+StatusOr<EvaluationResult> Evaluate(const io::Dataset& dataset,
+                                    const io::CalibrationSet& calibration,
+                                    const MethodConfig& config, const EvaluateProgress& progress) {
+  const auto start = std::chrono::steady_clock::now();
+  EvaluationResult result;
+  result.config = config;
+  FeedCpuTimes cpu;
+  TAGFLEET_ASSIGN_OR_RETURN(auto pipeline_or,
+                            RunDetection(dataset, calibration, config, progress.feed, &cpu));
+  slam::MappingPipeline& pipeline = *pipeline_or;
+  result.timings.feed_s = SecondsSince(start);
+
+  const auto solve_start = std::chrono::steady_clock::now();
+  slam::OptimizerOptions optimizer = pipeline.options().optimizer;
+  optimizer.progress = progress.optimizer;
+  TAGFLEET_ASSIGN_OR_RETURN(slam::SolveResult solved,
+                            SolveGraph(pipeline.graph(), config.init, optimizer));
+  result.optimizer = solved.summary;
+  if (!solved.summary.usable)
+    return InternalError("the optimiser found no usable solution: " + solved.summary.message);
+  pipeline.ApplySolution(solved.estimates);
+  result.timings.optimization_s = SecondsSince(solve_start);
+
+  const slam::PoseGraph& graph = pipeline.graph();
+  result.odometry = OdometryTrajectories(pipeline);
+  result.estimates = EstimateTrajectories(pipeline, graph, graph.Estimates());
+  for (const auto& r : result.estimates) result.robots.push_back(r.robot);
+  std::vector<size_t> all(pipeline.loop_closures().size());
+  for (size_t k = 0; k < all.size(); ++k) all[k] = k;
+  result.closures = ReportClosures(pipeline, all, dataset);
+  result.scores = ScoreAgainstTruth(dataset, result.odometry, result.estimates, result.closures);
+  result.stats = pipeline.stats();
+  result.nodes = graph.num_nodes();
+  std::set<size_t> frames;
+  for (const auto& robot : result.robots) {
+    const auto id = pipeline.RobotIndex(robot);
+    if (const auto n = graph.FindNode({*id, 0})) frames.insert(graph.ComponentOf(*n));
+  }
+  result.frames = frames.size();
+
+  const auto& det = result.stats.detection_seconds;
+  result.timings.detection_median_s = Median(det);
+  result.timings.detection_p99_s = Quantile(det, 0.99);
+  result.timings.detection_max_s = Max(det);
+  for (double d : det) {
+    result.timings.detection_total_s += d;
+    result.timings.detection_over_10ms += d > 0.010 ? 1 : 0;
+  }
+  result.timings.query_cpu_median_s = Median(cpu.query_cpu_s);
+  result.timings.query_cpu_p99_s = Quantile(cpu.query_cpu_s, 0.99);
+  result.timings.query_cpu_max_s = Max(cpu.query_cpu_s);
+  result.timings.total_s = SecondsSince(start);
+  return result;
+}
+
+}  // namespace tagfleet::method

@@ -1,0 +1,124 @@
+#ifndef TAGFLEET_METHOD_EVALUATION_H_
+#define TAGFLEET_METHOD_EVALUATION_H_
+
+#include <functional>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "common/status.h"
+#include "io/calibration_file.h"
+#include "io/dataset.h"
+#include "method/dataset_runs.h"
+#include "method/method_config.h"
+#include "slam/eval/trajectory_evaluation.h"
+#include "slam/graph/optimizer.h"
+#include "slam/pipeline/mapping_pipeline.h"
+
+namespace tagfleet::method {
+
+// One loop-closure constraint as reported: both nodes by robot and stamp, and how far apart the
+// robot truly was (Fig. 5's quantity: the error a zero-displacement edge introduces).
+struct ClosureReport {
+  std::string query_robot;
+  double query_stamp_s = 0.0;
+  std::string match_robot;
+  double match_stamp_s = 0.0;
+  double similarity = 0.0;
+  int bin = -1;
+  std::optional<double> true_distance_m;  // Both stamps within their robots' ground truth.
+};
+
+// Scores of one solved graph against ground truth (Sect. V-B: mean Cartesian residual per node
+// after rigid alignment).
+struct TruthScores {
+  bool has_ground_truth = false;
+  // Odometry at the nodes, each robot aligned on its own (its frame is unrelated to the others).
+  slam::FleetEvaluation odometry;
+  // The estimate per robot, pooled, and jointly (one alignment for the fleet).
+  slam::FleetEvaluation estimate;
+  size_t closures_with_truth = 0;
+  double constraint_error_sum_m = 0.0;
+  // Mean true distance between linked nodes; nullopt without closures with truth.
+  std::optional<double> mean_constraint_error_m() const;
+};
+
+// Every robot's nodes at their odometry poses (own frame).
+std::vector<slam::RobotTrajectory> OdometryTrajectories(const slam::MappingPipeline& pipeline);
+// Every robot's nodes at `estimates` (indexed like `graph`'s nodes, whose keys are the
+// pipeline's).
+std::vector<slam::RobotTrajectory> EstimateTrajectories(const slam::MappingPipeline& pipeline,
+                                                        const slam::PoseGraph& graph,
+                                                        std::span<const slam::Pose2> estimates);
+// Reports of the pipeline's loop closures `which` (indices into loop_closures()).
+std::vector<ClosureReport> ReportClosures(const slam::MappingPipeline& pipeline,
+                                          std::span<const size_t> which,
+                                          const io::Dataset& dataset);
+TruthScores ScoreAgainstTruth(const io::Dataset& dataset,
+                              std::span<const slam::RobotTrajectory> odometry,
+                              std::span<const slam::RobotTrajectory> estimates,
+                              std::span<const ClosureReport> closures);
+
+// Solves a copy of `graph`, first initialised by `init`.
+[[nodiscard]] StatusOr<slam::SolveResult> SolveGraph(const slam::PoseGraph& graph,
+                                                     slam::InitMethod init,
+                                                     const slam::OptimizerOptions& options);
+
+// The pipeline for `config` with the calibration's matching model, fed the whole dataset.
+// Fails with a clear message if the calibration lacks the model or the data are unusable.
+[[nodiscard]] StatusOr<std::unique_ptr<slam::MappingPipeline>> RunDetection(
+    const io::Dataset& dataset, const io::CalibrationSet& calibration, const MethodConfig& config,
+    const FeedProgress& progress = {}, FeedCpuTimes* cpu_times = nullptr);
+
+struct EvaluationTimings {
+  double feed_s = 0.0;              // Building the graph: fingerprints, detection, edges.
+  double detection_median_s = 0.0;  // Per combined fingerprint (query).
+  double detection_p99_s = 0.0;
+  double detection_max_s = 0.0;
+  double detection_total_s = 0.0;
+  // Queries slower than the paper's bound ("less than 10 ms", Sect. VI).
+  size_t detection_over_10ms = 0;
+  // Thread CPU time per new fingerprint (FeedCpuTimes): immune to preemption.
+  double query_cpu_median_s = 0.0;
+  double query_cpu_p99_s = 0.0;
+  double query_cpu_max_s = 0.0;
+  double optimization_s = 0.0;  // Initialisation and solve.
+  double total_s = 0.0;
+};
+
+struct EvaluationResult {
+  MethodConfig config;
+  std::vector<std::string> robots;  // Robots with nodes, dataset order.
+  std::vector<slam::RobotTrajectory> odometry;
+  std::vector<slam::RobotTrajectory> estimates;
+  std::vector<ClosureReport> closures;
+  TruthScores scores;
+  slam::PipelineStats stats;
+  slam::OptimizerSummary optimizer;
+  size_t nodes = 0;
+  // Separate frames among the robots: robots no loop closure links stay in their own frame.
+  size_t frames = 0;
+  EvaluationTimings timings;
+};
+
+struct EvaluateProgress {
+  FeedProgress feed;
+  std::function<void(const slam::OptimizerProgress&)> optimizer;
+};
+
+// `tagfleet evaluate`: detection over the dataset, optimisation, and (with ground truth) scores.
+[[nodiscard]] StatusOr<EvaluationResult> Evaluate(const io::Dataset& dataset,
+                                                  const io::CalibrationSet& calibration,
+                                                  const MethodConfig& config,
+                                                  const EvaluateProgress& progress = {});
+
+// Median, q-quantile (nearest rank, q in [0, 1]) and maximum of a sample (0 for an empty one).
+double Median(std::vector<double> values);
+double Quantile(std::vector<double> values, double q);
+double Max(std::span<const double> values);
+
+}  // namespace tagfleet::method
+
+#endif  // TAGFLEET_METHOD_EVALUATION_H_

@@ -1,0 +1,53 @@
+#ifndef TAGFLEET_METHOD_METHOD_CONFIG_H_
+#define TAGFLEET_METHOD_METHOD_CONFIG_H_
+
+#include <string>
+
+#include "common/status.h"
+#include "io/calibration_file.h"
+#include "slam/graph/initialization.h"
+#include "slam/graph/optimizer.h"
+#include "slam/pipeline/mapping_pipeline.h"
+#include "slam/similarity/similarity_measure.h"
+
+namespace tagfleet::method {
+
+// The run-time choices of the method: what the paper varies (measure, ϑ_S, ϑ_D, the relaxation
+// of motion constraints) and how the graph is solved. Everything else comes from the calibration.
+struct MethodConfig {
+  slam::SimilarityMeasure measure = slam::SimilarityMeasure::kSeq;
+  double theta_s = 0.5;
+  double theta_d_m = 1.0;
+  // Multiplies every odometry covariance (Sect. V-B: "we relaxed motion constraints by
+  // increasing their covariances").
+  double relaxation = 4.0;
+  // Same-robot fingerprints closer than this along the path are no candidates; calibration
+  // must have used the same value.
+  double exclusion_m = 10.0;
+  // Beyond the paper: a robust loss on loop closures (none = the paper's least squares).
+  slam::RobustLoss loop_closure_loss;
+  // Initial guess for the solver; as-given is the pipeline's odometry chain (the paper's TORO
+  // also starts from odometry).
+  slam::InitMethod init = slam::InitMethod::kAsGiven;
+  int max_iterations = 100;
+
+  [[nodiscard]] Status Validate() const;
+  // "term, theta_S 0.5, theta_D 1 m, relaxation 4" plus any non-paper option.
+  std::string Describe() const;
+};
+
+// The configuration the sweep recommends (docs/method.md, "Pipeline defaults"): `tagfleet
+// evaluate` runs it unless told otherwise.
+MethodConfig RecommendedConfig();
+
+// The calibrated model for the configuration's measure and ϑ_D; NotFound with a message naming
+// what the file holds and how to calibrate the missing model.
+[[nodiscard]] StatusOr<const io::CalibrationModel*> FindModel(const io::CalibrationSet& set,
+                                                              const MethodConfig& config);
+
+// Pipeline options for `config` with the calibration's combination density and motion noise.
+slam::PipelineOptions PipelineOptionsFor(const MethodConfig& config, const io::CalibrationSet& set);
+
+}  // namespace tagfleet::method
+
+#endif  // TAGFLEET_METHOD_METHOD_CONFIG_H_

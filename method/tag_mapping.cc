@@ -1,0 +1,188 @@
+#include "method/tag_mapping.h"
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+#include "io/layout_csv.h"
+#include "io/number_format.h"
+#include "io/text_file.h"
+#include "slam/eval/rigid_alignment.h"
+
+namespace tagfleet::method {
+namespace {
+
+std::vector<Eigen::Vector2d> TruthByTag(const io::Dataset& dataset) {
+  std::vector<Eigen::Vector2d> pos(
+      dataset.tags.size(), Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN()));
+  for (const auto& t : dataset.tag_truth) {
+    auto idx = dataset.tags.Find(t.epc);
+    if (idx) pos[*idx] = {t.x_m, t.y_m};
+  }
+  return pos;
+}
+
+}  // namespace
+
+StatusOr<slam::DetectionModel> TrainDetectionModel(const io::Dataset& training,
+                                                   const slam::DetectionModelOptions& options) {
+  if (!training.has_ground_truth())
+    return InvalidArgumentError("detection model training needs ground_truth.csv");
+  if (training.tag_truth.empty())
+    return InvalidArgumentError("detection model training needs tags.csv");
+  const auto truth = TruthByTag(training);
+  slam::DetectionModelTrainer trainer(static_cast<int>(training.antenna_names.size()), options);
+  for (const std::string& robot : training.Robots()) {
+    const slam::Trajectory gt = training.GroundTruthOf(robot);
+    if (gt.empty()) continue;
+    for (const slam::Inquiry* q : training.InquiriesOf(robot)) {
+      if (!gt.Covers(q->stamp_s)) continue;
+      trainer.Add(gt.At(q->stamp_s), q->fingerprint, truth);
+    }
+  }
+  if (trainer.num_inquiries() == 0)
+    return InvalidArgumentError("no inquiry of the training set lies within its ground truth");
+  return trainer.Fit();
+}
+
+StatusOr<std::vector<TagRow>> MapTags(const io::Dataset& dataset,
+                                      const std::map<std::string, slam::Trajectory>& trajectories,
+                                      const slam::DetectionModel& model,
+                                      const slam::TagMapOptions& options) {
+  if (model.empty()) return InvalidArgumentError("no detection model (calibrate with tags.csv)");
+  if (model.num_antennas() != static_cast<int>(dataset.antenna_names.size()))
+    return InvalidArgumentError("detection model has " + std::to_string(model.num_antennas()) +
+                                " antennas, dataset " +
+                                std::to_string(dataset.antenna_names.size()));
+  slam::TagMap map(model, options);
+  const auto robots = dataset.Robots();
+  for (uint32_t r = 0; r < robots.size(); ++r) {
+    auto it = trajectories.find(robots[r]);
+    if (it == trajectories.end() || it->second.empty()) continue;
+    uint32_t i = 0;
+    for (const slam::Inquiry* q : dataset.InquiriesOf(robots[r])) {
+      map.AddInquiry({r, i++}, q->stamp_s, q->fingerprint, it->second.At(q->stamp_s));
+    }
+  }
+  map.Recompute();
+  return TagRows(map, dataset.tags, robots);
+}
+
+std::vector<TagRow> TagRows(const slam::TagMap& map, const slam::TagDictionary& tags,
+                            const std::vector<std::string>& robots) {
+  std::vector<TagRow> rows;
+  for (const auto& [tag, e] : map.entries()) {
+    if (!e.estimate.valid || tag >= tags.size()) continue;
+    TagRow row;
+    row.epc = tags.epc(tag);
+    row.x_m = e.estimate.mean.x();
+    row.y_m = e.estimate.mean.y();
+    row.cov_xx = e.estimate.covariance(0, 0);
+    row.cov_xy = e.estimate.covariance(0, 1);
+    row.cov_yy = e.estimate.covariance(1, 1);
+    row.n_reads = e.num_reads;
+    row.last_seen_s = e.last_seen_s;
+    row.last_robot = e.last_robot < robots.size() ? robots[e.last_robot] : "";
+    row.num_modes = e.estimate.num_modes;
+    rows.push_back(row);
+  }
+  std::sort(rows.begin(), rows.end(),
+            [](const TagRow& a, const TagRow& b) { return a.epc < b.epc; });
+  return rows;
+}
+
+Status WriteTagsCsv(const std::filesystem::path& path, const std::vector<TagRow>& rows) {
+  std::ostringstream out;
+  out << "epc,x,y,cov_xx,cov_xy,cov_yy,n_reads,last_seen,robot,modes\n";
+  for (const auto& r : rows) {
+    out << r.epc.ToString() << ',' << io::FormatDouble(r.x_m) << ',' << io::FormatDouble(r.y_m)
+        << ',' << io::FormatDouble(r.cov_xx) << ',' << io::FormatDouble(r.cov_xy) << ','
+        << io::FormatDouble(r.cov_yy) << ',' << r.n_reads << ',' << io::FormatDouble(r.last_seen_s)
+        << ',' << r.last_robot << ',' << r.num_modes << '\n';
+  }
+  const std::filesystem::path tmp = path.string() + ".tmp";
+  {
+    std::ofstream f(tmp, std::ios::trunc);
+    if (!f) return UnavailableError("cannot create " + tmp.string());
+    f << out.str();
+    f.flush();
+    if (!f) return UnavailableError("cannot write " + tmp.string());
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) return UnavailableError("cannot rename " + tmp.string() + ": " + ec.message());
+  return Status::Ok();
+}
+
+TagErrorMetrics EvaluateTags(const std::vector<TagRow>& rows, const io::Dataset& dataset,
+                             const slam::Pose2& map_to_truth) {
+  TagErrorMetrics m;
+  m.num_estimated = rows.size();
+  m.num_true_tags = dataset.tag_truth.size();
+  std::map<slam::Epc, Eigen::Vector2d> truth;
+  for (const auto& t : dataset.tag_truth) truth[t.epc] = {t.x_m, t.y_m};
+  const Eigen::Matrix2d rot = map_to_truth.rotation();
+  std::vector<double> errors;
+  size_t inside = 0;
+  for (const auto& r : rows) {
+    auto it = truth.find(r.epc);
+    if (it == truth.end()) continue;
+    const Eigen::Vector2d p = map_to_truth.TransformPoint({r.x_m, r.y_m});
+    Eigen::Matrix2d cov;
+    cov << r.cov_xx, r.cov_xy, r.cov_xy, r.cov_yy;
+    cov = rot * cov * rot.transpose();
+    const Eigen::Vector2d err = it->second - p;
+    errors.push_back(err.norm());
+    if (cov.determinant() > 0.0 && err.dot(cov.inverse() * err) <= 5.991) ++inside;
+    m.multimodal += r.num_modes > 1;
+  }
+  m.num_compared = errors.size();
+  if (errors.empty()) return m;
+  std::sort(errors.begin(), errors.end());
+  double sum = 0.0;
+  for (double e : errors) sum += e;
+  m.mean_m = sum / errors.size();
+  m.median_m = errors[errors.size() / 2];
+  m.p90_m = errors[std::min(errors.size() - 1, static_cast<size_t>(0.9 * errors.size()))];
+  m.max_m = errors.back();
+  m.inside_95 = static_cast<double>(inside) / errors.size();
+  return m;
+}
+
+std::optional<slam::Pose2> JointAlignment(
+    const io::Dataset& dataset, const std::map<std::string, slam::Trajectory>& trajectories) {
+  std::vector<Eigen::Vector2d> src, dst;
+  for (const auto& [robot, traj] : trajectories) {
+    const slam::Trajectory gt = dataset.GroundTruthOf(robot);
+    if (gt.empty() || traj.empty()) continue;
+    for (size_t i = 0; i < traj.size(); ++i) {
+      if (!gt.Covers(traj.stamps_s[i])) continue;
+      src.push_back(traj.poses[i].translation());
+      dst.push_back(gt.At(traj.stamps_s[i]).translation());
+    }
+  }
+  if (src.empty()) return std::nullopt;
+  return slam::AlignRigid2d(src, dst);
+}
+
+Status MoveToPlanFrame(const io::StartPose& start, const slam::Trajectory& odometry,
+                       std::map<std::string, slam::Trajectory>& trajectories) {
+  const auto it = trajectories.find(start.robot);
+  if (it == trajectories.end() || it->second.poses.empty())
+    return InvalidArgumentError("start pose: robot '" + start.robot + "' has no trajectory");
+  if (odometry.empty())
+    return InvalidArgumentError("start pose: robot '" + start.robot + "' has no odometry");
+  const slam::Trajectory& own = it->second;
+  const double first = own.stamps_s.empty() ? odometry.stamps_s.front() : own.stamps_s.front();
+  const slam::Pose2 planned = start.pose * odometry.poses.front().Between(odometry.At(first));
+  const slam::Pose2 move = planned * own.poses.front().Inverse();
+  for (auto& [robot, t] : trajectories)
+    for (slam::Pose2& p : t.poses) p = move * p;
+  return Status::Ok();
+}
+
+}  // namespace tagfleet::method
