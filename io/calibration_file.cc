@@ -4,6 +4,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "io/text_file.h"
 #include "proto/calibration.pb.h"
 
 namespace tagfleet::io {
@@ -120,19 +121,7 @@ Status WriteCalibrationFile(const CalibrationSet& set, const std::filesystem::pa
   std::string bytes;
   if (!file.SerializeToString(&bytes)) return InternalError("cannot serialize calibration");
   // Written beside the target and renamed, so a crash never leaves a half-written file.
-  const std::filesystem::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) return UnavailableError("cannot create " + tmp.string());
-    out.write(kMagic, sizeof(kMagic));
-    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    out.flush();
-    if (!out) return UnavailableError("cannot write " + tmp.string());
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) return UnavailableError("cannot rename " + tmp.string() + ": " + ec.message());
-  return Status::Ok();
+  return WriteTextFileAtomically(path, std::string(kMagic, sizeof(kMagic)) + bytes);
 }
 
 StatusOr<CalibrationSet> ReadCalibrationFile(const std::filesystem::path& path) {

@@ -13,6 +13,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "io/text_file.h"
 #include "slam/graph/edge_error.h"
 #include "slam/graph/initialization.h"
 
@@ -174,15 +175,6 @@ Status ParsePrior(const FieldReader& r, size_t line, EdgeRecord& out) {
 void AppendInformationG2o(std::string& out, const Eigen::Matrix3d& m) {
   fmt::format_to(std::back_inserter(out), " {} {} {} {} {} {}", m(0, 0), m(0, 1), m(0, 2), m(1, 1),
                  m(1, 2), m(2, 2));
-}
-
-Status WriteText(const std::string& text, const std::filesystem::path& path) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) return UnavailableError(path.string() + ": cannot open for writing");
-  out << text;
-  out.flush();
-  if (!out) return UnavailableError(path.string() + ": write failed");
-  return Status::Ok();
 }
 
 }  // namespace
@@ -361,13 +353,7 @@ StatusOr<std::string> FormatToro(const slam::PoseGraph& graph) {
 }
 
 Status WriteG2o(const slam::PoseGraph& graph, const std::filesystem::path& path) {
-  return WriteText(FormatG2o(graph), path);
-}
-
-Status WriteToro(const slam::PoseGraph& graph, const std::filesystem::path& path) {
-  StatusOr<std::string> text = FormatToro(graph);
-  if (!text.ok()) return text.status().WithContext(path.string());
-  return WriteText(*text, path);
+  return WriteTextFileAtomically(path, FormatG2o(graph));
 }
 
 }  // namespace tagfleet::io

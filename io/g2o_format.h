@@ -42,7 +42,6 @@ std::string FormatG2o(const slam::PoseGraph& graph);
 // TORO has no prior record: fails if the graph has priors.
 [[nodiscard]] StatusOr<std::string> FormatToro(const slam::PoseGraph& graph);
 [[nodiscard]] Status WriteG2o(const slam::PoseGraph& graph, const std::filesystem::path& path);
-[[nodiscard]] Status WriteToro(const slam::PoseGraph& graph, const std::filesystem::path& path);
 
 }  // namespace tagfleet::io
 
