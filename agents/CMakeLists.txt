@@ -20,10 +20,10 @@ if(_tests)
     PROPERTIES ENVIRONMENT "TAGFLEET_SOURCE_DIR=${PROJECT_SOURCE_DIR};TAGFLEET_BIN_DIR=${CMAKE_BINARY_DIR}/bin;CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds/loopback.xml")
 endif()
 
-# Test helpers for tests/fleet_*_test.sh: tagfleet-bad-publisher (malformed samples),
+# Test helpers for tests/fleet_*_test.sh (tagfleet-bad-publisher is transport/testing/'s):
 # tagfleet-status-probe (a node's heartbeat counters), tagfleet-fleet-check (judges a run from
 # its files with method/'s fleet-run summaries, as the demo does).
-foreach(_name bad_publisher status_probe fleet_check)
+foreach(_name status_probe fleet_check)
   string(REPLACE "_" "-" _exe "tagfleet-${_name}")
   add_executable(${_exe} ${_d}/testing/${_name}.cc)
   target_link_libraries(${_exe} PRIVATE tagfleet_agent CLI11::CLI11)

@@ -8,7 +8,7 @@
 #include <unordered_map>
 #include <unordered_set>
 
-#include "io/identifier.h"
+#include "common/identifier.h"
 #include "io/number_format.h"
 #include "io/parse_error.h"
 
@@ -25,7 +25,7 @@ std::string At(std::string_view file, const std::string& robot, double stamp_s) 
 }
 
 Status CheckRobotId(std::string_view file, const std::string& robot) {
-  if (IsValidIdentifier(robot)) return Status::Ok();
+  if (IsValidId(robot, IdKind::kRobot)) return Status::Ok();
   return InvalidArgumentError(std::string(file) + ": " + QuoteForMessage(robot) +
                               " is not a robot id ([A-Za-z0-9_.-]{1,64})");
 }
@@ -114,9 +114,10 @@ Status ValidateStampedPoses(const std::vector<slam::StampedPose>& poses,
 Status ValidateDataset(const Dataset& d) {
   std::set<std::string> antennas;
   for (const auto& name : d.antenna_names) {
-    if (!IsValidIdentifier(name)) {
+    if (!IsValidId(name, IdKind::kAntenna)) {
       return InvalidArgumentError(std::string(kRfidFile) + ": " + QuoteForMessage(name) +
-                                  " is not an antenna name ([A-Za-z0-9_.-]{1,64})");
+                                  " is not an antenna name (" + IdRule(IdKind::kAntenna) +
+                                  ", the wire's bound)");
     }
     if (!antennas.insert(name).second) {
       return InvalidArgumentError(std::string(kRfidFile) + ": antenna \"" + name +
@@ -146,7 +147,7 @@ Status ValidateDataset(const Dataset& d) {
   for (size_t i = 0; i < d.layout.size(); ++i) {
     const LayoutRect& r = d.layout[i];
     const std::string where = std::string(kLayoutFile) + ": rectangle " + std::to_string(i) + ": ";
-    if (!IsValidIdentifier(r.kind)) {
+    if (!IsValidId(r.kind, IdKind::kName)) {
       return InvalidArgumentError(where + QuoteForMessage(r.kind) +
                                   " is not a layout kind ([A-Za-z0-9_.-]{1,64})");
     }

@@ -1,7 +1,7 @@
 #include "io/layout_csv.h"
 
+#include "common/identifier.h"
 #include "io/csv_reader.h"
-#include "io/identifier.h"
 #include "io/number_format.h"
 #include "io/parse_error.h"
 
@@ -23,7 +23,7 @@ StatusOr<std::vector<LayoutRect>> ParseLayoutCsv(std::string_view text,
     if (!*more) break;
     LayoutRect rect;
     rect.kind = reader.Field(kKind);
-    if (!IsValidIdentifier(rect.kind)) {
+    if (!IsValidId(rect.kind, IdKind::kName)) {
       return reader.Error(
           kKind, QuoteForMessage(rect.kind) + " is not a layout kind ([A-Za-z0-9_.-]{1,64})");
     }

@@ -2,9 +2,9 @@
 
 #include <unordered_map>
 
+#include "common/identifier.h"
 #include "io/csv_reader.h"
 #include "io/dataset_validation.h"
-#include "io/identifier.h"
 #include "io/number_format.h"
 #include "io/parse_error.h"
 #include "io/robot_order.h"
@@ -42,7 +42,7 @@ StatusOr<std::vector<slam::StampedPose>> ParsePoseCsv(std::string_view text,
     if (!*more) break;
     slam::StampedPose pose;
     pose.robot = reader.Field(kRobot);
-    if (!IsValidIdentifier(pose.robot)) {
+    if (!IsValidId(pose.robot, IdKind::kRobot)) {
       return reader.Error(
           kRobot, QuoteForMessage(pose.robot) + " is not a robot id ([A-Za-z0-9_.-]{1,64})");
     }

@@ -9,7 +9,7 @@
 #include <unordered_set>
 #include <utility>
 
-#include "io/identifier.h"
+#include "common/identifier.h"
 #include "io/number_format.h"
 #include "io/parse_error.h"
 #include "io/text_file.h"
@@ -146,7 +146,7 @@ class LineParser {
       return Error("robot", std::string("expected a string, got ") + it->type_name());
     }
     robot = it->get<std::string>();
-    if (!IsValidIdentifier(robot)) {
+    if (!IsValidId(robot, IdKind::kRobot)) {
       return Error("robot", QuoteForMessage(robot) + " is not a robot id ([A-Za-z0-9_.-]{1,64})");
     }
     return Status::Ok();
@@ -185,9 +185,9 @@ class LineParser {
     if (reads->empty()) return Error("reads", "no antenna (list every antenna, also when empty)");
     std::vector<std::string> names;
     for (const auto& [name, counts] : reads->items()) {
-      if (!IsValidIdentifier(name)) {
-        return Error("reads",
-                     QuoteForMessage(name) + " is not an antenna name ([A-Za-z0-9_.-]{1,64})");
+      if (!IsValidId(name, IdKind::kAntenna)) {
+        return Error("reads", QuoteForMessage(name) + " is not an antenna name (" +
+                                  IdRule(IdKind::kAntenna) + ", the wire's bound)");
       }
       names.push_back(name);
     }

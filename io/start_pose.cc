@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "io/identifier.h"
+#include "common/identifier.h"
 
 namespace tagfleet::io {
 
@@ -16,7 +16,7 @@ StatusOr<StartPose> ParseStartPose(std::string_view text) {
   if (eq == std::string_view::npos) return malformed();
   StartPose out;
   out.robot = std::string(text.substr(0, eq));
-  if (!IsValidIdentifier(out.robot))
+  if (!IsValidId(out.robot, IdKind::kRobot))
     return InvalidArgumentError(
         fmt::format("start pose '{}': robot id '{}' is not valid", text, out.robot));
   std::string_view rest = text.substr(eq + 1);

@@ -16,7 +16,7 @@ struct StartPose {
   slam::Pose2 pose;
 };
 
-// "ROBOT=X,Y,THETA" (metres, metres, radians): a valid robot id (IsValidIdentifier) and three
+// "ROBOT=X,Y,THETA" (metres, metres, radians): a valid robot id (common/identifier.h) and three
 // finite numbers; errors quote the text and say what is wrong.
 [[nodiscard]] StatusOr<StartPose> ParseStartPose(std::string_view text);
 std::string FormatStartPose(const StartPose& start);

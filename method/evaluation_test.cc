@@ -96,6 +96,7 @@ MethodConfig SeqAt1m() {
   c.measure = slam::SimilarityMeasure::kSeq;
   c.theta_d_m = 1.0;
   c.theta_s = 0.6;
+  c.loop_closure_loss = {};  // The paper's least squares.
   return c;
 }
 

@@ -31,17 +31,7 @@ std::string MethodConfig::Describe() const {
   return s;
 }
 
-MethodConfig RecommendedConfig() {
-  MethodConfig c;
-  // docs/results.md: lowest worst-scenario mean error of the extended sweep (supermarket 0.120 m,
-  // sparse 0.115 m), and within 0.03 m of that for every theta_S from 0.1 to 0.5.
-  c.measure = slam::SimilarityMeasure::kSingle;
-  c.theta_s = 0.2;
-  c.theta_d_m = 1.0;
-  c.relaxation = 4.0;
-  c.loop_closure_loss = {slam::LossKind::kCauchy, 1.0};
-  return c;
-}
+MethodConfig RecommendedConfig() { return MethodConfig{}; }
 
 StatusOr<const io::CalibrationModel*> FindModel(const io::CalibrationSet& set,
                                                 const MethodConfig& config) {

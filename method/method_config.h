@@ -14,9 +14,13 @@ namespace tagfleet::method {
 
 // The run-time choices of the method: what the paper varies (measure, ϑ_S, ϑ_D, the relaxation
 // of motion constraints) and how the graph is solved. Everything else comes from the calibration.
+// The defaults are the configuration the sweep recommends (docs/results.md: the lowest
+// worst-scenario mean error of the extended sweep, supermarket 0.120 m, sparse 0.115 m, and
+// within 0.03 m of that for every theta_S from 0.1 to 0.5); fields, flags and mapper.json keys:
+// method_config_schema.h.
 struct MethodConfig {
-  slam::SimilarityMeasure measure = slam::SimilarityMeasure::kSeq;
-  double theta_s = 0.5;
+  slam::SimilarityMeasure measure = slam::SimilarityMeasure::kSingle;
+  double theta_s = 0.2;  // a similarity, in [0, 1]
   double theta_d_m = 1.0;
   // Multiplies every odometry covariance (Sect. V-B: "we relaxed motion constraints by
   // increasing their covariances").
@@ -24,8 +28,9 @@ struct MethodConfig {
   // Same-robot fingerprints closer than this along the path are no candidates; calibration
   // must have used the same value.
   double exclusion_m = 10.0;
-  // Beyond the paper: a robust loss on loop closures (none = the paper's least squares).
-  slam::RobustLoss loop_closure_loss;
+  // Beyond the paper: a robust loss on loop closures (none = the paper's least squares); scale
+  // in standard deviations.
+  slam::RobustLoss loop_closure_loss{slam::LossKind::kCauchy, 1.0};
   // Initial guess for the solver; as-given is the pipeline's odometry chain (the paper's TORO
   // also starts from odometry).
   slam::InitMethod init = slam::InitMethod::kAsGiven;
@@ -36,8 +41,8 @@ struct MethodConfig {
   std::string Describe() const;
 };
 
-// The configuration the sweep recommends (docs/method.md, "Pipeline defaults"): `tagfleet
-// evaluate` runs it unless told otherwise.
+// The configuration the sweep recommends (docs/method.md, "Pipeline defaults"), i.e.
+// MethodConfig{}: `tagfleet evaluate` and the mapper run it unless told otherwise.
 MethodConfig RecommendedConfig();
 
 // The calibrated model for the configuration's measure and ϑ_D; NotFound with a message naming

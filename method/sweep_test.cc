@@ -57,6 +57,7 @@ TEST_F(SweepTest, RowsEqualEvaluateRunsOfTheSameConfiguration) {
     c.theta_d_m = row.theta_d_m;
     c.theta_s = row.theta_s;
     c.relaxation = row.relaxation;
+    c.loop_closure_loss = row.loss;
     StatusOr<EvaluationResult> eval = Evaluate(data.dataset, *calib_, c);
     ASSERT_TRUE(eval.ok()) << eval.status().ToString();
     EXPECT_EQ(row.constraints, eval->closures.size());

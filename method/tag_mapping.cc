@@ -49,10 +49,9 @@ StatusOr<slam::DetectionModel> TrainDetectionModel(const io::Dataset& training,
   return trainer.Fit();
 }
 
-StatusOr<std::vector<TagRow>> MapTags(const io::Dataset& dataset,
-                                      const std::map<std::string, slam::Trajectory>& trajectories,
-                                      const slam::DetectionModel& model,
-                                      const slam::TagMapOptions& options) {
+StatusOr<std::vector<io::TagMapRow>> MapTags(
+    const io::Dataset& dataset, const std::map<std::string, slam::Trajectory>& trajectories,
+    const slam::DetectionModel& model, const slam::TagMapOptions& options) {
   if (model.empty()) return InvalidArgumentError("no detection model (calibrate with tags.csv)");
   if (model.num_antennas() != static_cast<int>(dataset.antenna_names.size()))
     return InvalidArgumentError("detection model has " + std::to_string(model.num_antennas()) +
@@ -72,18 +71,18 @@ StatusOr<std::vector<TagRow>> MapTags(const io::Dataset& dataset,
   return TagRows(map, dataset.tags, robots);
 }
 
-std::vector<TagRow> TagRows(const slam::TagMap& map, const slam::TagDictionary& tags,
-                            const std::vector<std::string>& robots) {
-  std::vector<TagRow> rows;
+std::vector<io::TagMapRow> TagRows(const slam::TagMap& map, const slam::TagDictionary& tags,
+                                   const std::vector<std::string>& robots) {
+  std::vector<io::TagMapRow> rows;
   for (const auto& [tag, e] : map.entries()) {
     if (!e.estimate.valid || tag >= tags.size()) continue;
-    TagRow row;
+    io::TagMapRow row;
     row.epc = tags.epc(tag);
     row.x_m = e.estimate.mean.x();
     row.y_m = e.estimate.mean.y();
-    row.cov_xx = e.estimate.covariance(0, 0);
-    row.cov_xy = e.estimate.covariance(0, 1);
-    row.cov_yy = e.estimate.covariance(1, 1);
+    row.cov_xx_m2 = e.estimate.covariance(0, 0);
+    row.cov_xy_m2 = e.estimate.covariance(0, 1);
+    row.cov_yy_m2 = e.estimate.covariance(1, 1);
     row.n_reads = e.num_reads;
     row.last_seen_s = e.last_seen_s;
     row.last_robot = e.last_robot < robots.size() ? robots[e.last_robot] : "";
@@ -91,34 +90,11 @@ std::vector<TagRow> TagRows(const slam::TagMap& map, const slam::TagDictionary& 
     rows.push_back(row);
   }
   std::sort(rows.begin(), rows.end(),
-            [](const TagRow& a, const TagRow& b) { return a.epc < b.epc; });
+            [](const io::TagMapRow& a, const io::TagMapRow& b) { return a.epc < b.epc; });
   return rows;
 }
 
-Status WriteTagsCsv(const std::filesystem::path& path, const std::vector<TagRow>& rows) {
-  std::ostringstream out;
-  out << "epc,x,y,cov_xx,cov_xy,cov_yy,n_reads,last_seen,robot,modes\n";
-  for (const auto& r : rows) {
-    out << r.epc.ToString() << ',' << io::FormatDouble(r.x_m) << ',' << io::FormatDouble(r.y_m)
-        << ',' << io::FormatDouble(r.cov_xx) << ',' << io::FormatDouble(r.cov_xy) << ','
-        << io::FormatDouble(r.cov_yy) << ',' << r.n_reads << ',' << io::FormatDouble(r.last_seen_s)
-        << ',' << r.last_robot << ',' << r.num_modes << '\n';
-  }
-  const std::filesystem::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::trunc);
-    if (!f) return UnavailableError("cannot create " + tmp.string());
-    f << out.str();
-    f.flush();
-    if (!f) return UnavailableError("cannot write " + tmp.string());
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) return UnavailableError("cannot rename " + tmp.string() + ": " + ec.message());
-  return Status::Ok();
-}
-
-TagErrorMetrics EvaluateTags(const std::vector<TagRow>& rows, const io::Dataset& dataset,
+TagErrorMetrics EvaluateTags(const std::vector<io::TagMapRow>& rows, const io::Dataset& dataset,
                              const slam::Pose2& map_to_truth) {
   TagErrorMetrics m;
   m.num_estimated = rows.size();
@@ -133,7 +109,7 @@ TagErrorMetrics EvaluateTags(const std::vector<TagRow>& rows, const io::Dataset&
     if (it == truth.end()) continue;
     const Eigen::Vector2d p = map_to_truth.TransformPoint({r.x_m, r.y_m});
     Eigen::Matrix2d cov;
-    cov << r.cov_xx, r.cov_xy, r.cov_xy, r.cov_yy;
+    cov << r.cov_xx_m2, r.cov_xy_m2, r.cov_xy_m2, r.cov_yy_m2;
     cov = rot * cov * rot.transpose();
     const Eigen::Vector2d err = it->second - p;
     errors.push_back(err.norm());

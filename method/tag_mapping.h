@@ -10,6 +10,7 @@
 #include "common/status.h"
 #include "io/dataset.h"
 #include "io/start_pose.h"
+#include "io/tag_map_csv.h"
 #include "slam/core/odometry.h"
 #include "slam/tagmap/detection_model.h"
 #include "slam/tagmap/site_plan.h"
@@ -21,30 +22,15 @@ namespace tagfleet::method {
 [[nodiscard]] StatusOr<slam::DetectionModel> TrainDetectionModel(
     const io::Dataset& training, const slam::DetectionModelOptions& options = {});
 
-// One row of tags_estimated.csv.
-struct TagRow {
-  slam::Epc epc;
-  double x_m = 0.0, y_m = 0.0;
-  double cov_xx = 0.0, cov_xy = 0.0, cov_yy = 0.0;
-  int64_t n_reads = 0;
-  double last_seen_s = 0.0;
-  std::string last_robot;
-  int num_modes = 1;
-};
-
 // Tag positions along `trajectories` (per robot, map frame; nodes at the inquiry stamps, poses
 // interpolated). Rows sorted by EPC.
-[[nodiscard]] StatusOr<std::vector<TagRow>> MapTags(
+[[nodiscard]] StatusOr<std::vector<io::TagMapRow>> MapTags(
     const io::Dataset& dataset, const std::map<std::string, slam::Trajectory>& trajectories,
     const slam::DetectionModel& model, const slam::TagMapOptions& options = {});
 
 // Converts a tag map's entries to rows (EPCs from `tags`, robot names from `robots`).
-std::vector<TagRow> TagRows(const slam::TagMap& map, const slam::TagDictionary& tags,
-                            const std::vector<std::string>& robots);
-
-// epc,x,y,cov_xx,cov_xy,cov_yy,n_reads,last_seen,robot,modes; written atomically.
-[[nodiscard]] Status WriteTagsCsv(const std::filesystem::path& path,
-                                  const std::vector<TagRow>& rows);
+std::vector<io::TagMapRow> TagRows(const slam::TagMap& map, const slam::TagDictionary& tags,
+                                   const std::vector<std::string>& robots);
 
 struct TagErrorMetrics {
   size_t num_estimated = 0;
@@ -59,7 +45,7 @@ struct TagErrorMetrics {
 
 // Compares rows with tags.csv after moving them by `map_to_truth` (the rigid alignment of the
 // trajectory the tags were mapped along, since an estimated map's frame is arbitrary).
-TagErrorMetrics EvaluateTags(const std::vector<TagRow>& rows, const io::Dataset& dataset,
+TagErrorMetrics EvaluateTags(const std::vector<io::TagMapRow>& rows, const io::Dataset& dataset,
                              const slam::Pose2& map_to_truth = slam::Pose2());
 
 // The one rigid motion that best maps all robots' `trajectories` onto the dataset's ground truth

@@ -18,6 +18,7 @@ std::unique_ptr<slam::MappingPipeline> Detect(const io::Dataset& data,
   c.theta_d_m = 1.0;
   c.theta_s = theta_s;
   c.relaxation = relaxation;
+  c.loop_closure_loss = {};  // The paper's least squares.
   auto p = RunDetection(data, calib, c);
   EXPECT_TRUE(p.ok()) << p.status().ToString();
   return p.ok() ? std::move(p).value() : nullptr;

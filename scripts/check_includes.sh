@@ -25,6 +25,11 @@ declare -A allowed=(
   [fuzz]="any"
 )
 
+# What tests (*_test.cc, *test_util.h, testing/) may include beyond their folder's list.
+declare -A test_allowed=(
+  [method]="sim"
+)
+
 failures=0
 fail() {
   echo "check_includes: $1" >&2
@@ -46,6 +51,12 @@ for folder in "${!allowed[@]}"; do
       [[ $folder == transport || $folder == idl ]] || fail "$where: only transport/ sees DDS and the generated wire types"
       continue
     fi
+    # transport/'s headers that name DDS or generated types are its own.
+    if [[ $name =~ ^transport/(codecs|conversions|validation|typed_reader|typed_writer|qos_profiles|topics)\.h$ &&
+          $folder != transport ]]; then
+      fail "$where: $name is internal to transport/ (it names DDS or generated wire types)"
+      continue
+    fi
     if [[ $target == \"* ]]; then
       # tools/ is the top floor: nothing outside it includes it.
       if [[ $top == tools && $folder != tools ]]; then
@@ -53,8 +64,12 @@ for folder in "${!allowed[@]}"; do
         continue
       fi
       [[ ${allowed[$folder]} == any || $name != */* ]] && continue
-      [[ " ${allowed[$folder]} " == *" $top "* ]] ||
-        fail "$where: $folder/ may include only ${allowed[$folder]// /, }"
+      [[ " ${allowed[$folder]} " == *" $top "* ]] && continue
+      if [[ $file == *_test.cc || $file == *test_util.h || $file == */testing/* ]] &&
+        [[ " ${test_allowed[$folder]:-} " == *" $top "* ]]; then
+        continue
+      fi
+      fail "$where: $folder/ may include only ${allowed[$folder]// /, }"
     elif [[ $folder == slam ]]; then
       # slam/ is pure algorithms: the standard library, Eigen and Ceres (and GoogleTest in tests).
       case $name in

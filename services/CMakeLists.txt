@@ -25,6 +25,7 @@ target_link_libraries(tagfleet_mapper_testing PUBLIC tagfleet_mapper)
 if(_mapper_tests)
   add_executable(tagfleet_mapper_test ${_mapper_tests})
   target_link_libraries(tagfleet_mapper_test PRIVATE tagfleet_mapper tagfleet_mapper_testing
+    tagfleet_transport_testing
     GTest::gmock GTest::gtest_main)
   add_dependencies(tagfleet_mapper_test tagfleet-mapper)
   gtest_discover_tests(tagfleet_mapper_test DISCOVERY_TIMEOUT 60

@@ -16,6 +16,7 @@
 #include "method/calibration_figure.h"
 #include "method/calibration_training.h"
 #include "method/method_config.h"
+#include "method/method_config_schema.h"
 #include "method/tag_mapping.h"
 #include "tools/command_registry.h"
 
@@ -170,7 +171,7 @@ const CommandRegistration kReg("calibrate", [](CLI::App& app) {
                  "Learn the tag detection model from this dataset (ground truth and tags.csv, "
                  "e.g. a calibration drive at the site) instead of --dataset");
   app.add_option("--measure", opts->measure, "Only this measure: single|seq|term")
-      ->check(CLI::IsMember({"single", "seq", "term"}));
+      ->check(method::MethodConfigField("measure").check);
   app.add_option("--theta-d", opts->theta_d, "Only this window distance theta_D in metres")
       ->check(CLI::Range(0.01, 100.0));
   app.add_option("--figure", opts->figure,

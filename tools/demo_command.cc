@@ -206,8 +206,7 @@ int AskInventory(const DemoOptions& o, const io::Dataset& dataset, const fs::pat
   if (!tag_map.ok()) return Fail("inventory: " + tag_map.status().message());
   if (tag_map->empty()) return Fail("inventory: " + tags_csv.string() + ": no tags");
   const std::vector<transport::TagMapEntryMsg> picked = PickDemoTags(*tag_map, 3, 2);
-  auto participant = transport::Participant::Create(
-      o.domain >= 0 ? static_cast<dds_domainid_t>(o.domain) : DDS_DOMAIN_DEFAULT);
+  auto participant = transport::Participant::Create(transport::Domain::FromFlag(o.domain));
   if (!participant.ok()) return Fail("inventory: " + participant.status().ToString());
   StatusOr<inventory::InventoryClient> client = inventory::InventoryClient::Create(*participant);
   if (!client.ok()) return Fail("inventory: " + client.status().ToString());
@@ -339,8 +338,7 @@ int RunDemo(const DemoOptions& o) {
              dataset_dir.string(), simulated->summary.robots.size(), dataset.inquiries.size(),
              duration_s, o.rate > 0 ? duration_s / o.rate : 0.0, o.rate);
 
-  const dds_domainid_t domain =
-      o.domain >= 0 ? static_cast<dds_domainid_t>(o.domain) : DDS_DOMAIN_DEFAULT;
+  const transport::Domain domain = transport::Domain::FromFlag(o.domain);
   StatusOr<std::unique_ptr<StatusMonitor>> monitor = StatusMonitor::Create(domain);
   if (!monitor.ok()) return Fail("status monitor: " + monitor.status().ToString());
 
@@ -423,21 +421,24 @@ int RunDemo(const DemoOptions& o) {
       lines.push_back(fmt::format(
           "t={:5.1f}s  mapper: {} inquiries, {} nodes, {} loop closures, {} frame(s), graph v{}, "
           "rejected {}",
-          Seconds(now - t_stream), FormatCount(StatusMonitor::CounterOr0(m, "inquiries_applied")),
-          FormatCount(StatusMonitor::CounterOr0(m, "nodes")),
-          StatusMonitor::CounterOr0(m, "loop_closures"), StatusMonitor::CounterOr0(m, "frames"),
-          StatusMonitor::CounterOr0(m, "graph_version"),
-          StatusMonitor::CounterOr0(m, "rejected_total")));
+          Seconds(now - t_stream),
+          FormatCount(StatusMonitor::CounterOr0(m, transport::counters::kInquiriesApplied)),
+          FormatCount(StatusMonitor::CounterOr0(m, transport::counters::kNodes)),
+          StatusMonitor::CounterOr0(m, transport::counters::kLoopClosures),
+          StatusMonitor::CounterOr0(m, transport::counters::kFrames),
+          StatusMonitor::CounterOr0(m, transport::counters::kGraphVersion),
+          StatusMonitor::CounterOr0(m, transport::counters::kRejectedTotal)));
       lines.push_back(fmt::format("  {:<6} {:>15} {:>8} {:>7}  {:<9}  {}", "robot", "sent/total",
                                   "acked", "resent", "state", "correction (map - odometry)"));
       for (const std::string& robot : robots) {
         const transport::StatusMsg* a = (*monitor)->Latest("agent-" + robot);
-        lines.push_back(fmt::format("  {:<6} {:>15} {:>8} {:>7}  {:<9}  {}", robot,
-                                    fmt::format("{}/{}", StatusMonitor::CounterOr0(a, "sent_seq"),
-                                                StatusMonitor::CounterOr0(a, "total_messages")),
-                                    StatusMonitor::CounterOr0(a, "acked_seq"),
-                                    StatusMonitor::CounterOr0(a, "resends"),
-                                    a ? StateName(a->state) : "waiting", CorrectionOf(a)));
+        lines.push_back(fmt::format(
+            "  {:<6} {:>15} {:>8} {:>7}  {:<9}  {}", robot,
+            fmt::format("{}/{}", StatusMonitor::CounterOr0(a, transport::counters::kSentSeq),
+                        StatusMonitor::CounterOr0(a, transport::counters::kTotalMessages)),
+            StatusMonitor::CounterOr0(a, transport::counters::kAckedSeq),
+            StatusMonitor::CounterOr0(a, transport::counters::kResends),
+            a ? StateName(a->state) : "waiting", CorrectionOf(a)));
       }
       table.Draw(lines);
       next_draw = now + period;
@@ -472,8 +473,9 @@ int RunDemo(const DemoOptions& o) {
   }
   const double stream_s = Seconds(t_all_acked.value_or(Clock::now()) - t_stream);
   const transport::StatusMsg* final_status = (*monitor)->Latest("mapper");
-  const uint64_t closures = StatusMonitor::CounterOr0(final_status, "loop_closures");
-  const uint64_t frames = StatusMonitor::CounterOr0(final_status, "frames");
+  const uint64_t closures =
+      StatusMonitor::CounterOr0(final_status, transport::counters::kLoopClosures);
+  const uint64_t frames = StatusMonitor::CounterOr0(final_status, transport::counters::kFrames);
 
   fmt::print("\nstopping the mapper (SIGTERM: final optimisation, {}{})...\n",
              (data / "estimated.csv").string(),

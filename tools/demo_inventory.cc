@@ -5,15 +5,16 @@
 #include <algorithm>
 #include <cmath>
 
+#include "io/tag_map_csv.h"
 #include "io/text_file.h"
 #include "services/inventory/query_engine.h"
-#include "services/inventory/tag_map_csv.h"
+#include "services/inventory/tag_map_entries.h"
 
 namespace tagfleet::tools {
 
 StatusOr<std::vector<transport::TagMapEntryMsg>> ReadTagMap(const std::filesystem::path& tags_csv) {
-  TAGFLEET_ASSIGN_OR_RETURN(std::string text, io::ReadTextFile(tags_csv));
-  return inventory::ParseTagMapCsv(text, tags_csv.string(), {});
+  TAGFLEET_ASSIGN_OR_RETURN(const std::vector<io::TagMapRow> rows, io::ReadTagMapCsv(tags_csv));
+  return inventory::ToTagMapEntries(rows, 1);
 }
 
 std::vector<transport::TagMapEntryMsg> PickDemoTags(std::vector<transport::TagMapEntryMsg> all,
@@ -50,19 +51,9 @@ StatusOr<DemoQueryCheck> CheckAgainstTruth(const std::string& query,
 
 method::TagErrorMetrics CompareTagMap(const std::vector<transport::TagMapEntryMsg>& entries,
                                       const io::Dataset& dataset, const slam::Pose2& map_to_truth) {
-  std::vector<method::TagRow> rows;
+  std::vector<io::TagMapRow> rows;
   rows.reserve(entries.size());
-  for (const transport::TagMapEntryMsg& e : entries) {
-    method::TagRow r;
-    r.epc = e.epc;
-    r.x_m = e.x_m;
-    r.y_m = e.y_m;
-    r.cov_xx = e.cov_xx_m2;
-    r.cov_xy = e.cov_xy_m2;
-    r.cov_yy = e.cov_yy_m2;
-    r.n_reads = e.n_reads;
-    rows.push_back(r);
-  }
+  for (const transport::TagMapEntryMsg& e : entries) rows.push_back(inventory::ToTagMapRow(e));
   return method::EvaluateTags(rows, dataset, map_to_truth);
 }
 

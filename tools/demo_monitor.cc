@@ -4,7 +4,7 @@
 
 namespace tagfleet::tools {
 
-StatusOr<std::unique_ptr<StatusMonitor>> StatusMonitor::Create(dds_domainid_t domain) {
+StatusOr<std::unique_ptr<StatusMonitor>> StatusMonitor::Create(transport::Domain domain) {
   TAGFLEET_ASSIGN_OR_RETURN(transport::Participant p, transport::Participant::Create(domain));
   TAGFLEET_ASSIGN_OR_RETURN(transport::Subscriber<transport::StatusMsg> s,
                             transport::Subscriber<transport::StatusMsg>::Create(p));
@@ -24,17 +24,10 @@ const transport::StatusMsg* StatusMonitor::Latest(const std::string& node) const
   return it == latest_.end() ? nullptr : &it->second;
 }
 
-std::optional<uint64_t> StatusMonitor::Counter(const transport::StatusMsg& msg,
-                                               const std::string& name) {
-  for (const auto& [n, v] : msg.counters) {
-    if (n == name) return v;
-  }
-  return std::nullopt;
-}
-
-uint64_t StatusMonitor::CounterOr0(const transport::StatusMsg* msg, const std::string& name) {
+uint64_t StatusMonitor::CounterOr0(const transport::StatusMsg* msg,
+                                   const transport::CounterSpec& counter) {
   if (msg == nullptr) return 0;
-  return Counter(*msg, name).value_or(0);
+  return transport::CounterValue(*msg, counter).value_or(0);
 }
 
 }  // namespace tagfleet::tools

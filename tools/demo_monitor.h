@@ -11,6 +11,7 @@
 
 #include "common/status.h"
 #include "transport/participant.h"
+#include "transport/status_counters.h"
 #include "transport/subscriber.h"
 
 namespace tagfleet::tools {
@@ -19,15 +20,15 @@ namespace tagfleet::tools {
 // window onto its children, which it otherwise only knows by pid and log file.
 class StatusMonitor {
  public:
-  [[nodiscard]] static StatusOr<std::unique_ptr<StatusMonitor>> Create(dds_domainid_t domain);
+  [[nodiscard]] static StatusOr<std::unique_ptr<StatusMonitor>> Create(transport::Domain domain);
 
   // Takes whatever arrived; does not block.
   void Poll();
   const transport::StatusMsg* Latest(const std::string& node) const;
 
-  static std::optional<uint64_t> Counter(const transport::StatusMsg& msg, const std::string& name);
   // Counter or 0, for display.
-  static uint64_t CounterOr0(const transport::StatusMsg* msg, const std::string& name);
+  static uint64_t CounterOr0(const transport::StatusMsg* msg,
+                             const transport::CounterSpec& counter);
 
  private:
   StatusMonitor(transport::Participant p, transport::Subscriber<transport::StatusMsg> s)

@@ -16,10 +16,12 @@
 
 #include "io/calibration_file.h"
 #include "io/dataset.h"
+#include "io/tag_map_csv.h"
 #include "io/text_file.h"
 #include "method/evaluation.h"
 #include "method/evaluation_output.h"
 #include "method/method_config.h"
+#include "method/method_config_schema.h"
 #include "method/site_plan_reader.h"
 #include "method/tag_mapping.h"
 #include "tools/command_registry.h"
@@ -31,9 +33,6 @@ struct EvaluateCommandOptions {
   std::string dataset;
   std::string calibration;
   std::string out;
-  std::string measure{slam::SimilarityMeasureName(method::RecommendedConfig().measure)};
-  std::string loss{slam::LossKindName(method::RecommendedConfig().loop_closure_loss.kind)};
-  std::string init{slam::InitMethodName(method::RecommendedConfig().init)};
   method::MethodConfig config = method::RecommendedConfig();
   bool quiet = false;
   bool no_tags = false;
@@ -47,9 +46,6 @@ double SecondsSince(std::chrono::steady_clock::time_point start) {
 
 int Run(EvaluateCommandOptions& o) {
   method::MethodConfig& config = o.config;
-  config.measure = *slam::ParseSimilarityMeasure(o.measure);
-  config.loop_closure_loss.kind = *slam::ParseLossKind(o.loss);
-  config.init = *slam::ParseInitMethod(o.init);
   if (const Status v = config.Validate(); !v.ok()) {
     fmt::print(stderr, "evaluate: {}\n", v.message());
     return 2;
@@ -179,14 +175,14 @@ int Run(EvaluateCommandOptions& o) {
   }
   if (plan) tag_options.posterior.site_plan = plan;
   if (!o.quiet) fmt::print(stderr, "mapping {} tags along the estimate...\n", dataset->tags.size());
-  StatusOr<std::vector<method::TagRow>> rows =
+  StatusOr<std::vector<io::TagMapRow>> rows =
       method::MapTags(*dataset, trajectories, detection, tag_options);
   if (!rows.ok()) {
     fmt::print(stderr, "evaluate: tag map: {}\n", rows.status().message());
     return 1;
   }
   const std::filesystem::path tags_file = std::filesystem::path(o.out) / "tags_estimated.csv";
-  if (const Status w = method::WriteTagsCsv(tags_file, *rows); !w.ok()) {
+  if (const Status w = io::WriteTagMapCsv(tags_file, *rows); !w.ok()) {
     fmt::print(stderr, "evaluate: {}\n", w.message());
     return 1;
   }
@@ -226,40 +222,13 @@ const CommandRegistration kReg("evaluate", [](CLI::App& app) {
       "closure and write OUT/estimated.csv, OUT/loop_closures.csv and OUT/metrics.json. "
       "Defaults are the configuration the sweep recommends (docs/method.md).");
   auto opts = std::make_shared<EvaluateCommandOptions>();
-  method::MethodConfig& c = opts->config;
   app.add_option("--dataset", opts->dataset, "Dataset folder")->required();
   app.add_option("--calibration", opts->calibration, "Calibration file (tagfleet calibrate)")
       ->required();
   app.add_option("--out", opts->out, "Output folder (created if missing)")->required();
-  app.add_option("--measure", opts->measure, "Similarity measure: single|seq|term")
-      ->check(CLI::IsMember({"single", "seq", "term"}))
-      ->capture_default_str();
-  app.add_option("--theta-s", c.theta_s, "Similarity threshold theta_S for a loop closure")
-      ->check(CLI::Range(0.0, 1.0))
-      ->capture_default_str();
-  app.add_option("--theta-d", c.theta_d_m, "Window distance theta_D in metres")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
-  app.add_option("--relaxation", c.relaxation, "Factor on every odometry covariance")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
-  app.add_option("--exclusion", c.exclusion_m,
-                 "A robot's own fingerprints this close along its path (m) are no candidates")
-      ->check(CLI::NonNegativeNumber)
-      ->capture_default_str();
-  app.add_option("--loop-closure-loss", opts->loss,
-                 "Robust loss on loop closures (beyond the paper): none|huber|cauchy")
-      ->check(CLI::IsMember({"none", "huber", "cauchy"}))
-      ->capture_default_str();
-  app.add_option("--loss-scale", c.loop_closure_loss.scale,
-                 "Robust loss scale in standard deviations")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
-  app.add_option("--init", opts->init,
-                 "Initial guess: as-given (odometry chain), odometry, spanning-tree, "
-                 "orientation-first")
-      ->check(CLI::IsMember({"as-given", "odometry", "spanning-tree", "orientation-first"}))
-      ->capture_default_str();
+  // The method's flags as the mapper has them, but for the loss flag's historical name.
+  method::AddedFlags method_flags;
+  method::AddMethodFlags(app, opts->config, method_flags, "--loop-closure-loss");
   app.add_flag("--no-tags", opts->no_tags,
                "Skip the tag map (it takes minutes on datasets with thousands of tags)");
   app.add_option("--site-plan", opts->site_plan,
@@ -271,9 +240,6 @@ const CommandRegistration kReg("evaluate", [](CLI::App& app) {
                  "ROBOT=X,Y,THETA: the robot's pose at its first odometry sample in the site "
                  "plan's frame (its dock); the tag map (tags_estimated.csv) is made and written in "
                  "that frame, estimated.csv stays in the estimate's own");
-  app.add_option("--max-iterations", c.max_iterations, "Solver iterations")
-      ->check(CLI::NonNegativeNumber)
-      ->capture_default_str();
   app.add_flag("--quiet", opts->quiet, "No progress on stderr");
   return [opts]() -> int { return Run(*opts); };
 });

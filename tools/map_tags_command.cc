@@ -7,6 +7,7 @@
 #include "io/calibration_file.h"
 #include "io/dataset.h"
 #include "io/pose_csv.h"
+#include "io/tag_map_csv.h"
 #include "method/site_plan_reader.h"
 #include "method/tag_mapping.h"
 #include "tools/command_registry.h"
@@ -116,7 +117,7 @@ int RunMapTags(const MapTagsOptions& o) {
     std::fprintf(stderr, "map-tags: %s\n", rows.status().message().c_str());
     return 1;
   }
-  if (const Status s = method::WriteTagsCsv(o.out, *rows); !s.ok()) {
+  if (const Status s = io::WriteTagMapCsv(o.out, *rows); !s.ok()) {
     std::fprintf(stderr, "map-tags: %s\n", s.message().c_str());
     return 1;
   }

@@ -169,8 +169,8 @@ int Run(QueryKind kind, const QueryOptions& o) {
     return Fail(o, query, "invalid_argument", valid.message(), 1);
   }
 
-  StatusOr<transport::Participant> participant = transport::Participant::Create(
-      o.domain >= 0 ? static_cast<dds_domainid_t>(o.domain) : DDS_DOMAIN_DEFAULT);
+  StatusOr<transport::Participant> participant =
+      transport::Participant::Create(transport::Domain::FromFlag(o.domain));
   if (!participant.ok()) return Fail(o, query, "internal", participant.status().ToString(), 1);
   inventory::InventoryClientOptions client_options;
   client_options.client_id = o.client_id;

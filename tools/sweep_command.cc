@@ -19,6 +19,7 @@
 #include "io/text_file.h"
 #include "method/evaluation.h"
 #include "method/method_config.h"
+#include "method/method_config_schema.h"
 #include "method/progress_bar.h"
 #include "method/sweep.h"
 #include "method/sweep_figures.h"
@@ -281,32 +282,25 @@ const CommandRegistration kReg("sweep", [](CLI::App& app) {
   app.add_option("--sparse-seeds", opts->sparse_seeds, "Sparse trajectories (seeds 1..N)")
       ->check(CLI::Range(0, 1000))
       ->capture_default_str();
-  app.add_option("--measures", opts->measures, "Comma-separated: single,seq,term")
-      ->delimiter(',')
-      ->check(CLI::IsMember({"single", "seq", "term"}))
-      ->capture_default_str();
-  app.add_option("--theta-d", opts->theta_d, "Comma-separated window distances in metres")
-      ->delimiter(',')
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
-  app.add_option("--theta-s", opts->theta_s, "Comma-separated similarity thresholds")
-      ->delimiter(',')
-      ->check(CLI::Range(0.0, 1.0))
-      ->capture_default_str();
-  app.add_option("--relaxation", opts->relaxation,
-                 "Comma-separated factors on the odometry covariances")
-      ->delimiter(',')
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
+  // Each grid is a comma-separated list of one method field's values (method_config_schema.h).
+  auto grid = [&](const char* flag, const char* key, auto& values) {
+    const auto& field = method::MethodConfigField(key);
+    return app.add_option(flag, values, "Comma-separated: " + field.help)
+        ->delimiter(',')
+        ->check(field.check)
+        ->capture_default_str();
+  };
+  grid("--measures", "measure", opts->measures);
+  grid("--theta-d", "theta_d_m", opts->theta_d);
+  grid("--theta-s", "theta_s", opts->theta_s);
+  grid("--relaxation", "relaxation", opts->relaxation);
   app.add_option("--loss", opts->losses,
                  "Comma-separated loop-closure losses (beyond the paper): none, huber[:SCALE], "
                  "cauchy[:SCALE]")
       ->delimiter(',')
       ->capture_default_str();
-  app.add_option("--init", opts->init,
-                 "Initial guess: as-given, odometry, spanning-tree, orientation-first")
-      ->check(CLI::IsMember({"as-given", "odometry", "spanning-tree", "orientation-first"}))
-      ->capture_default_str();
+  const auto& init = method::MethodConfigField("init");
+  app.add_option("--init", opts->init, init.help)->check(init.check)->capture_default_str();
   app.add_option("--threads", opts->threads, "Worker threads")
       ->check(CLI::Range(1, 256))
       ->capture_default_str();

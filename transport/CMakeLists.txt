@@ -1,4 +1,19 @@
 # RAII over the Cyclone DDS C API, topics and QoS, conversions and validation: the only code that
-# sees the generated wire types.
+# sees the generated wire types. Cyclone and the generated types are private: the headers that
+# agents, services and tools include (participant.h, publisher.h, subscriber.h, waitset.h,
+# messages.h, ...) name no DDS type, so the generated tagfleet.h does not compile outside
+# transport/, and scripts/check_includes.sh refuses <dds/dds.h> there.
 tagfleet_library(tagfleet_transport ${CMAKE_CURRENT_SOURCE_DIR}
-  DEPS tagfleet_idl tagfleet_slam_core tagfleet_common CycloneDDS::ddsc spdlog::spdlog fmt::fmt)
+  DEPS tagfleet_slam_core tagfleet_common spdlog::spdlog fmt::fmt
+  TEST_DEPS tagfleet_idl CycloneDDS::ddsc)
+target_link_libraries(tagfleet_transport PRIVATE tagfleet_idl CycloneDDS::ddsc)
+
+# Test-only writers of malformed wire samples, for tests of what receivers do with what a
+# well-behaved sender never sends: RawSampleWriter (library) and tagfleet-bad-publisher
+# (tests/fleet_bad_input_test.sh).
+add_library(tagfleet_transport_testing STATIC ${CMAKE_CURRENT_SOURCE_DIR}/testing/raw_sample_writer.cc)
+target_link_libraries(tagfleet_transport_testing PUBLIC tagfleet_transport
+  PRIVATE tagfleet_idl CycloneDDS::ddsc)
+add_executable(tagfleet-bad-publisher ${CMAKE_CURRENT_SOURCE_DIR}/testing/bad_publisher.cc)
+target_link_libraries(tagfleet-bad-publisher PRIVATE tagfleet_transport tagfleet_idl
+  CycloneDDS::ddsc CLI11::CLI11)

@@ -1,13 +1,12 @@
 #ifndef TAGFLEET_TRANSPORT_DDS_ENTITY_H_
 #define TAGFLEET_TRANSPORT_DDS_ENTITY_H_
 
-#include <dds/dds.h>
-
 #include <string_view>
 #include <utility>
 
 #include "common/status.h"
 #include "transport/dds_error.h"
+#include "transport/entity_handle.h"
 
 namespace tagfleet::transport {
 
@@ -18,7 +17,7 @@ namespace tagfleet::transport {
 class DdsEntity {
  public:
   DdsEntity() = default;
-  explicit DdsEntity(dds_entity_t handle) : handle_(handle > 0 ? handle : 0) {}
+  explicit DdsEntity(EntityHandle handle) : handle_(handle > 0 ? handle : 0) {}
   ~DdsEntity() { Reset(); }
 
   DdsEntity(DdsEntity&& other) noexcept : handle_(std::exchange(other.handle_, 0)) {}
@@ -33,21 +32,25 @@ class DdsEntity {
   DdsEntity& operator=(const DdsEntity&) = delete;
 
   // Wraps the result of a dds_create_* call; a negative result is the error it reports.
-  [[nodiscard]] static StatusOr<DdsEntity> FromCreate(dds_entity_t rc, std::string_view what) {
+  [[nodiscard]] static StatusOr<DdsEntity> FromCreate(EntityHandle rc, std::string_view what) {
     if (rc < 0) return DdsError(rc, what);
     return DdsEntity(rc);
   }
 
-  dds_entity_t get() const { return handle_; }
+  EntityHandle get() const { return handle_; }
   bool valid() const { return handle_ > 0; }
 
   void Reset() noexcept {
-    if (handle_ > 0) (void)dds_delete(handle_);
+    if (handle_ > 0) Delete(handle_);
     handle_ = 0;
   }
+  // Gives up ownership.
+  EntityHandle Release() noexcept { return std::exchange(handle_, 0); }
 
  private:
-  dds_entity_t handle_ = 0;
+  static void Delete(EntityHandle handle) noexcept;  // dds_delete, errors ignored
+
+  EntityHandle handle_ = 0;
 };
 
 }  // namespace tagfleet::transport

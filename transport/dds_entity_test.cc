@@ -1,5 +1,6 @@
 #include "transport/dds_entity.h"
 
+#include <dds/dds.h>
 #include <gtest/gtest.h>
 
 #include <utility>

@@ -1,10 +1,15 @@
 #include "transport/dds_error.h"
 
+#include <dds/dds.h>
+
 #include <string>
+#include <type_traits>
 
 namespace tagfleet::transport {
 
-Status DdsError(dds_return_t rc, std::string_view what) {
+static_assert(std::is_same_v<dds_return_t, DdsReturnCode>);
+
+Status DdsError(DdsReturnCode rc, std::string_view what) {
   std::string message = std::string(what) + ": " + dds_strretcode(rc);
   switch (rc) {
     case DDS_RETCODE_TIMEOUT:

@@ -1,11 +1,10 @@
 #ifndef TAGFLEET_TRANSPORT_DDS_ERROR_H_
 #define TAGFLEET_TRANSPORT_DDS_ERROR_H_
 
-#include <dds/dds.h>
-
 #include <string_view>
 
 #include "common/status.h"
+#include "transport/entity_handle.h"
 
 namespace tagfleet::transport {
 
@@ -13,10 +12,10 @@ namespace tagfleet::transport {
 // timeouts and exhausted resources are kUnavailable (a reliable writer blocked by a full
 // reader history, for instance), bad parameters kInvalidArgument, the rest kInternal.
 // `rc` must be negative.
-[[nodiscard]] Status DdsError(dds_return_t rc, std::string_view what);
+[[nodiscard]] Status DdsError(DdsReturnCode rc, std::string_view what);
 
 // Status::Ok() for rc >= 0, else DdsError(rc, what).
-[[nodiscard]] inline Status DdsCheck(dds_return_t rc, std::string_view what) {
+[[nodiscard]] inline Status DdsCheck(DdsReturnCode rc, std::string_view what) {
   return rc >= 0 ? Status::Ok() : DdsError(rc, what);
 }
 

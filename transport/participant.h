@@ -1,10 +1,10 @@
 #ifndef TAGFLEET_TRANSPORT_PARTICIPANT_H_
 #define TAGFLEET_TRANSPORT_PARTICIPANT_H_
 
-#include <dds/dds.h>
-
 #include "common/status.h"
 #include "transport/dds_entity.h"
+#include "transport/domain.h"
+#include "transport/entity_handle.h"
 
 namespace tagfleet::transport {
 
@@ -13,9 +13,9 @@ namespace tagfleet::transport {
 // Cyclone multicasts on the first interface, so Create logs a warning when it is unset.
 class Participant {
  public:
-  [[nodiscard]] static StatusOr<Participant> Create(dds_domainid_t domain_id = DDS_DOMAIN_DEFAULT);
+  [[nodiscard]] static StatusOr<Participant> Create(Domain domain = {});
 
-  dds_entity_t handle() const { return entity_.get(); }
+  EntityHandle handle() const { return entity_.get(); }
 
  private:
   explicit Participant(DdsEntity entity) : entity_(std::move(entity)) {}

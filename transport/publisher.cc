@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "transport/codecs.h"
+#include "transport/typed_writer.h"
 
 namespace tagfleet::transport {
 
@@ -18,22 +19,41 @@ StatusOr<Publisher<Msg>> Publisher<Msg>::Create(const Participant& participant,
   TAGFLEET_ASSIGN_OR_RETURN(
       WriterEndpoint endpoint,
       WriterEndpoint::Create(participant, C::Descriptor(), C::kTopic, C::Qos(), options.partition));
-  return Publisher(std::move(endpoint), std::move(options));
+  return Publisher(std::make_unique<WriterEndpoint>(std::move(endpoint)), std::move(options));
+}
+
+template <typename Msg>
+Publisher<Msg>::Publisher(std::unique_ptr<WriterEndpoint> endpoint, PublisherOptions options)
+    : options_(std::move(options)), endpoint_(std::move(endpoint)) {}
+template <typename Msg>
+Publisher<Msg>::~Publisher() = default;
+template <typename Msg>
+Publisher<Msg>::Publisher(Publisher&&) noexcept = default;
+template <typename Msg>
+Publisher<Msg>& Publisher<Msg>::operator=(Publisher&&) noexcept = default;
+
+template <typename Msg>
+StatusOr<uint32_t> Publisher<Msg>::MatchedSubscribers() const {
+  return endpoint_->MatchedReaders();
+}
+template <typename Msg>
+Status Publisher<Msg>::WaitForSubscribers(uint32_t count, std::chrono::milliseconds timeout) const {
+  return endpoint_->WaitForReaders(count, timeout);
 }
 
 template <typename Msg>
 Status Publisher<Msg>::Write(const Msg& msg) {
   using C = Codec<Msg>;
   typename C::Holder holder;
-  TAGFLEET_RETURN_IF_ERROR(C::Encode(msg, options_, &holder).WithContext(endpoint_.topic_name()));
+  TAGFLEET_RETURN_IF_ERROR(C::Encode(msg, options_, &holder).WithContext(endpoint_->topic_name()));
   if (CheckResult rejection = C::Check(holder.sample, nullptr, ValidationLimits{})) {
     return InvalidArgumentError(
-        fmt::format("{}: receivers would drop this message: {} ({})", endpoint_.topic_name(),
+        fmt::format("{}: receivers would drop this message: {} ({})", endpoint_->topic_name(),
                     RejectReasonName(rejection->reason), rejection->detail));
   }
-  TAGFLEET_RETURN_IF_ERROR(endpoint_.WriteRaw(&holder.sample));
+  TAGFLEET_RETURN_IF_ERROR(endpoint_->WriteRaw(&holder.sample));
   if constexpr (C::kUnregisterAfterWrite) {
-    TAGFLEET_RETURN_IF_ERROR(endpoint_.UnregisterRaw(&holder.sample));
+    TAGFLEET_RETURN_IF_ERROR(endpoint_->UnregisterRaw(&holder.sample));
   }
   return Status::Ok();
 }

@@ -3,14 +3,16 @@
 
 #include <chrono>
 #include <cstdint>
+#include <memory>
 
 #include "common/status.h"
 #include "transport/endpoint_options.h"
 #include "transport/messages.h"
 #include "transport/participant.h"
-#include "transport/typed_writer.h"
 
 namespace tagfleet::transport {
+
+class WriterEndpoint;
 
 // Publishes one message type of messages.h on its topic (topics.h) with the topic's QoS.
 // Instantiated for InquiryMsg, OdometryMsg, AckMsg, TrajectoryMsg, TagMapEntryMsg,
@@ -29,17 +31,19 @@ class Publisher {
   // side keeps an instance per request.
   [[nodiscard]] Status Write(const Msg& msg);
 
-  [[nodiscard]] StatusOr<uint32_t> MatchedSubscribers() const { return endpoint_.MatchedReaders(); }
-  [[nodiscard]] Status WaitForSubscribers(uint32_t count, std::chrono::milliseconds timeout) const {
-    return endpoint_.WaitForReaders(count, timeout);
-  }
+  [[nodiscard]] StatusOr<uint32_t> MatchedSubscribers() const;
+  [[nodiscard]] Status WaitForSubscribers(uint32_t count, std::chrono::milliseconds timeout) const;
+
+  ~Publisher();
+  Publisher(Publisher&&) noexcept;
+  Publisher& operator=(Publisher&&) noexcept;
 
  private:
-  Publisher(WriterEndpoint endpoint, PublisherOptions options)
-      : options_(std::move(options)), endpoint_(std::move(endpoint)) {}
+  Publisher(std::unique_ptr<WriterEndpoint> endpoint, PublisherOptions options);
 
   PublisherOptions options_;
-  WriterEndpoint endpoint_;
+  // Behind a pointer so that this header needs no DDS type (typed_writer.h).
+  std::unique_ptr<WriterEndpoint> endpoint_;
 };
 
 extern template class Publisher<InquiryMsg>;

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "transport/codecs.h"
+#include "transport/typed_reader.h"
 
 namespace tagfleet::transport {
 namespace {
@@ -33,9 +34,7 @@ Status CheckInquiryOptions(const SubscriberOptions& options) {
   }
   for (size_t i = 0; i < options.known_antennas.size(); ++i) {
     const std::string& name = options.known_antennas[i];
-    if (!IsValidId(name, tagfleet_wire_ANTENNA_NAME_MAX_LENGTH)) {
-      return InvalidArgumentError(fmt::format("antenna name '{}' is not valid", name));
-    }
+    TAGFLEET_RETURN_IF_ERROR(CheckId(name, IdKind::kAntenna));
     if (std::find(options.known_antennas.begin(), options.known_antennas.begin() + i, name) !=
         options.known_antennas.begin() + i) {
       return InvalidArgumentError(fmt::format("antenna name '{}' listed twice", name));
@@ -56,7 +55,36 @@ StatusOr<Subscriber<Msg>> Subscriber<Msg>::Create(const Participant& participant
   TAGFLEET_ASSIGN_OR_RETURN(
       ReaderEndpoint endpoint,
       ReaderEndpoint::Create(participant, C::Descriptor(), C::kTopic, C::Qos(), options.partition));
-  return Subscriber(std::move(endpoint), std::make_unique<ReceiveState>(std::move(options)));
+  return Subscriber(std::make_unique<ReaderEndpoint>(std::move(endpoint)),
+                    std::make_unique<ReceiveState>(std::move(options)));
+}
+
+template <typename Msg>
+Subscriber<Msg>::Subscriber(std::unique_ptr<ReaderEndpoint> endpoint,
+                            std::unique_ptr<ReceiveState> state)
+    : endpoint_(std::move(endpoint)), state_(std::move(state)) {}
+template <typename Msg>
+Subscriber<Msg>::~Subscriber() = default;
+template <typename Msg>
+Subscriber<Msg>::Subscriber(Subscriber&&) noexcept = default;
+template <typename Msg>
+Subscriber<Msg>& Subscriber<Msg>::operator=(Subscriber&&) noexcept = default;
+
+template <typename Msg>
+StatusOr<bool> Subscriber<Msg>::WaitForData(std::chrono::milliseconds timeout) const {
+  return endpoint_->WaitForData(timeout);
+}
+template <typename Msg>
+StatusOr<uint32_t> Subscriber<Msg>::MatchedPublishers() const {
+  return endpoint_->MatchedWriters();
+}
+template <typename Msg>
+Status Subscriber<Msg>::WaitForPublishers(uint32_t count, std::chrono::milliseconds timeout) const {
+  return endpoint_->WaitForWriters(count, timeout);
+}
+template <typename Msg>
+EntityHandle Subscriber<Msg>::read_condition() const {
+  return endpoint_->read_condition();
 }
 
 template <typename Msg>
@@ -64,7 +92,7 @@ StatusOr<std::vector<Msg>> Subscriber<Msg>::Take(size_t max_samples) {
   using C = Codec<Msg>;
   using Wire = typename C::Wire;
   ReceiveState& state = *state_;
-  const std::string& topic = endpoint_.topic_name();
+  const std::string& topic = endpoint_->topic_name();
   std::vector<Msg> out;
 
   auto drop = [&](std::string_view source, const Rejection& rejection) {
@@ -78,7 +106,7 @@ StatusOr<std::vector<Msg>> Subscriber<Msg>::Take(size_t max_samples) {
   };
 
   StatusOr<size_t> taken =
-      endpoint_.TakeRaw(max_samples, [&](const void* raw, const dds_sample_info_t& info) {
+      endpoint_->TakeRaw(max_samples, [&](const void* raw, const dds_sample_info_t& info) {
         if (!info.valid_data) return;
         const Wire& wire = *static_cast<const Wire*>(raw);
         if constexpr (kHasClientId<Msg>) {

@@ -1,8 +1,6 @@
 #ifndef TAGFLEET_TRANSPORT_SUBSCRIBER_H_
 #define TAGFLEET_TRANSPORT_SUBSCRIBER_H_
 
-#include <dds/dds.h>
-
 #include <atomic>
 #include <chrono>
 #include <cstddef>
@@ -13,14 +11,16 @@
 
 #include "common/status.h"
 #include "transport/endpoint_options.h"
+#include "transport/entity_handle.h"
 #include "transport/messages.h"
 #include "transport/participant.h"
 #include "transport/rate_limited_log.h"
 #include "transport/rejection.h"
 #include "transport/sequence_tracker.h"
-#include "transport/typed_reader.h"
 
 namespace tagfleet::transport {
+
+class ReaderEndpoint;
 
 // What a subscriber remembers between takes. Behind a pointer so that the subscriber stays
 // movable while the counters stay put for threads that read them.
@@ -55,13 +55,9 @@ class Subscriber {
   [[nodiscard]] StatusOr<std::vector<Msg>> Take(size_t max_samples = 256);
 
   // Blocks until a sample is waiting or the timeout passes; true if one is waiting.
-  [[nodiscard]] StatusOr<bool> WaitForData(std::chrono::milliseconds timeout) const {
-    return endpoint_.WaitForData(timeout);
-  }
-  [[nodiscard]] StatusOr<uint32_t> MatchedPublishers() const { return endpoint_.MatchedWriters(); }
-  [[nodiscard]] Status WaitForPublishers(uint32_t count, std::chrono::milliseconds timeout) const {
-    return endpoint_.WaitForWriters(count, timeout);
-  }
+  [[nodiscard]] StatusOr<bool> WaitForData(std::chrono::milliseconds timeout) const;
+  [[nodiscard]] StatusOr<uint32_t> MatchedPublishers() const;
+  [[nodiscard]] Status WaitForPublishers(uint32_t count, std::chrono::milliseconds timeout) const;
 
   // Inquiry and odometry: sets the last accepted seq and stamp of `robot`, e.g. from the
   // mapper's log after a restart, so that resends at or below it come out as kStaleSeq drops
@@ -77,13 +73,17 @@ class Subscriber {
     return state_->passed_backwards.load(std::memory_order_relaxed);
   }
   // For WaitSet::Attach.
-  dds_entity_t read_condition() const { return endpoint_.read_condition(); }
+  EntityHandle read_condition() const;
+
+  ~Subscriber();
+  Subscriber(Subscriber&&) noexcept;
+  Subscriber& operator=(Subscriber&&) noexcept;
 
  private:
-  Subscriber(ReaderEndpoint endpoint, std::unique_ptr<ReceiveState> state)
-      : endpoint_(std::move(endpoint)), state_(std::move(state)) {}
+  Subscriber(std::unique_ptr<ReaderEndpoint> endpoint, std::unique_ptr<ReceiveState> state);
 
-  ReaderEndpoint endpoint_;
+  // Behind a pointer so that this header needs no DDS type (typed_reader.h).
+  std::unique_ptr<ReaderEndpoint> endpoint_;
   std::unique_ptr<ReceiveState> state_;
 };
 

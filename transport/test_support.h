@@ -18,7 +18,7 @@
 // pid and each test a partition of its own.
 namespace tagfleet::transport::testing {
 
-inline dds_domainid_t TestDomain() { return static_cast<dds_domainid_t>(1 + getpid() % 200); }
+inline Domain TestDomain() { return Domain::FromFlag(1 + getpid() % 200); }
 
 inline std::string TestPartition() {
   const ::testing::TestInfo* info = ::testing::UnitTest::GetInstance()->current_test_info();

@@ -21,17 +21,14 @@ static_assert(ValidationLimits{}.max_counters == tagfleet_wire_MAX_COUNTERS);
 
 Rejection Reject(RejectReason reason, std::string detail) { return {reason, std::move(detail)}; }
 
-bool IsIdChar(char c) {
-  return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
-         c == '.' || c == '-';
-}
-
-template <size_t N>
+// The field's bound is that of its kind of identifier (wire_limits.cc checks every field).
+template <IdKind kKind, size_t N>
 CheckResult CheckId(const char (&field)[N], const char* what) {
+  static_assert(N - 1 == MaxIdLength(kKind));
   bool terminated = false;
   std::string_view id = WireString(field, &terminated);
   if (!terminated) return Reject(RejectReason::kBadText, fmt::format("{} unterminated", what));
-  if (!IsValidId(id, N - 1)) return Reject(RejectReason::kBadId, fmt::format("{} syntax", what));
+  if (!IsValidId(id, kKind)) return Reject(RejectReason::kBadId, fmt::format("{} syntax", what));
   return std::nullopt;
 }
 
@@ -110,14 +107,10 @@ CheckResult CheckListSize(uint32_t length, uint32_t limit, const char* what) {
 
 }  // namespace
 
-bool IsValidId(std::string_view id, size_t max_length) {
-  return !id.empty() && id.size() <= max_length && std::all_of(id.begin(), id.end(), IsIdChar);
-}
-
 CheckResult CheckInquiry(const tagfleet_wire_Inquiry& s,
                          const std::vector<std::string>* known_antennas,
                          const ValidationLimits& limits) {
-  if (auto r = CheckId(s.robot, "robot")) return r;
+  if (auto r = CheckId<IdKind::kRobot>(s.robot, "robot")) return r;
   if (s.seq == 0) return Reject(RejectReason::kOutOfRange, "seq 0 (sequences start at 1)");
   if (auto r = CheckStamp(s.stamp_s, "stamp_s")) return r;
   if (auto r = CheckListSize(s.antennas._length, limits.max_antennas, "antennas")) return r;
@@ -125,7 +118,7 @@ CheckResult CheckInquiry(const tagfleet_wire_Inquiry& s,
   std::vector<slam::Epc> epcs;
   for (uint32_t a = 0; a < s.antennas._length; ++a) {
     const tagfleet_wire_AntennaReads& antenna = s.antennas._buffer[a];
-    if (auto r = CheckId(antenna.name, "antenna name")) return r;
+    if (auto r = CheckId<IdKind::kAntenna>(antenna.name, "antenna name")) return r;
     const std::string_view name = WireString(antenna.name);
     if (known_antennas != nullptr &&
         std::find(known_antennas->begin(), known_antennas->end(), name) == known_antennas->end()) {
@@ -160,7 +153,7 @@ CheckResult CheckInquiry(const tagfleet_wire_Inquiry& s,
 }
 
 CheckResult CheckOdometry(const tagfleet_wire_Odometry& s, const ValidationLimits& limits) {
-  if (auto r = CheckId(s.robot, "robot")) return r;
+  if (auto r = CheckId<IdKind::kRobot>(s.robot, "robot")) return r;
   if (s.seq == 0) return Reject(RejectReason::kOutOfRange, "seq 0 (sequences start at 1)");
   if (auto r = CheckStamp(s.stamp_s, "stamp_s")) return r;
   if (auto r = CheckPoint(s.x_m, s.y_m, limits, "pose")) return r;
@@ -168,13 +161,13 @@ CheckResult CheckOdometry(const tagfleet_wire_Odometry& s, const ValidationLimit
 }
 
 CheckResult CheckAck(const tagfleet_wire_Ack& s, const ValidationLimits& /*limits*/) {
-  if (auto r = CheckId(s.robot, "robot")) return r;
+  if (auto r = CheckId<IdKind::kRobot>(s.robot, "robot")) return r;
   if (s.mapper_incarnation == 0) return Reject(RejectReason::kOutOfRange, "incarnation 0");
   return std::nullopt;
 }
 
 CheckResult CheckTrajectory(const tagfleet_wire_Trajectory& s, const ValidationLimits& limits) {
-  if (auto r = CheckId(s.robot, "robot")) return r;
+  if (auto r = CheckId<IdKind::kRobot>(s.robot, "robot")) return r;
   if (auto r = CheckPose(s.latest, limits, "latest pose")) return r;
   if (auto r = CheckListSize(s.nodes._length, limits.max_trajectory_nodes, "nodes")) return r;
   for (uint32_t i = 0; i < s.nodes._length; ++i) {
@@ -203,12 +196,12 @@ CheckResult CheckTagMapEntry(const tagfleet_wire_TagMapEntry& s, const Validatio
   }
   if (s.n_reads == 0) return Reject(RejectReason::kBadCount, "n_reads 0");
   if (auto r = CheckStamp(s.last_seen_s, "last_seen_s")) return r;
-  return CheckId(s.last_robot, "last_robot");
+  return CheckId<IdKind::kRobot>(s.last_robot, "last_robot");
 }
 
 CheckResult CheckInventoryRequest(const tagfleet_wire_InventoryRequest& s,
                                   const ValidationLimits& limits) {
-  if (auto r = CheckId(s.client_id, "client_id")) return r;
+  if (auto r = CheckId<IdKind::kClient>(s.client_id, "client_id")) return r;
   if (auto r = CheckFinite({s.x_m, s.y_m, s.radius_m, s.x0_m, s.y0_m, s.x1_m, s.y1_m},
                            "query coordinates")) {
     return r;
@@ -243,7 +236,7 @@ CheckResult CheckInventoryRequest(const tagfleet_wire_InventoryRequest& s,
 
 CheckResult CheckInventoryReply(const tagfleet_wire_InventoryReply& s,
                                 const ValidationLimits& limits) {
-  if (auto r = CheckId(s.client_id, "client_id")) return r;
+  if (auto r = CheckId<IdKind::kClient>(s.client_id, "client_id")) return r;
   if (!EnumInRange(RawEnum(s.status), tagfleet_wire_REPLY_OK, tagfleet_wire_REPLY_INTERNAL)) {
     return Reject(RejectReason::kOutOfRange, "unknown reply status");
   }
@@ -259,7 +252,7 @@ CheckResult CheckInventoryReply(const tagfleet_wire_InventoryReply& s,
 }
 
 CheckResult CheckNodeStatus(const tagfleet_wire_NodeStatus& s, const ValidationLimits& limits) {
-  if (auto r = CheckId(s.node, "node")) return r;
+  if (auto r = CheckId<IdKind::kNode>(s.node, "node")) return r;
   if (!EnumInRange(RawEnum(s.kind), tagfleet_wire_NODE_AGENT, tagfleet_wire_NODE_TOOL)) {
     return Reject(RejectReason::kOutOfRange, "unknown node kind");
   }
@@ -271,7 +264,7 @@ CheckResult CheckNodeStatus(const tagfleet_wire_NodeStatus& s, const ValidationL
   if (auto r = CheckListSize(s.counters._length, limits.max_counters, "counters")) return r;
   std::vector<std::string_view> names;
   for (uint32_t i = 0; i < s.counters._length; ++i) {
-    if (auto r = CheckId(s.counters._buffer[i].name, "counter name")) return r;
+    if (auto r = CheckId<IdKind::kCounter>(s.counters._buffer[i].name, "counter name")) return r;
     const std::string_view name = WireString(s.counters._buffer[i].name);
     if (std::find(names.begin(), names.end(), name) != names.end()) {
       return Reject(RejectReason::kDuplicateEntry, fmt::format("counter '{}' twice", name));

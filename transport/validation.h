@@ -6,6 +6,7 @@
 #include <string_view>
 #include <vector>
 
+#include "common/identifier.h"
 #include "tagfleet.h"
 #include "transport/rejection.h"
 
@@ -13,9 +14,6 @@
 // sequence_tracker.h. Publishers run the same checks before writing, so a well-behaved sender
 // never emits what a receiver would drop. Rules and reasons: docs/wire-protocol.md.
 namespace tagfleet::transport {
-
-// [A-Za-z0-9_.-]{1,max_length}
-bool IsValidId(std::string_view id, size_t max_length = tagfleet_wire_ID_MAX_LENGTH);
 
 // The text of a bounded wire string up to its terminator. An array without one (Cyclone's
 // deserializer guarantees one; this is defence) gives an empty view and *terminated = false.

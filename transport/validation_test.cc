@@ -84,14 +84,14 @@ struct InquiryFixture {
 };
 
 TEST(IdSyntaxTest, AcceptsOnlyTheDocumentedAlphabetAndLength) {
-  EXPECT_TRUE(IsValidId("robot-1"));
-  EXPECT_TRUE(IsValidId("A.b_C-9"));
-  EXPECT_TRUE(IsValidId(std::string(64, 'x')));
-  EXPECT_FALSE(IsValidId(std::string(65, 'x')));
-  EXPECT_FALSE(IsValidId(""));
-  EXPECT_FALSE(IsValidId("robot 1"));
-  EXPECT_FALSE(IsValidId("robot/1"));
-  EXPECT_FALSE(IsValidId("r\xc3\xb6"));
+  EXPECT_TRUE(IsValidId("robot-1", IdKind::kRobot));
+  EXPECT_TRUE(IsValidId("A.b_C-9", IdKind::kRobot));
+  EXPECT_TRUE(IsValidId(std::string(64, 'x'), IdKind::kRobot));
+  EXPECT_FALSE(IsValidId(std::string(65, 'x'), IdKind::kRobot));
+  EXPECT_FALSE(IsValidId("", IdKind::kRobot));
+  EXPECT_FALSE(IsValidId("robot 1", IdKind::kRobot));
+  EXPECT_FALSE(IsValidId("robot/1", IdKind::kRobot));
+  EXPECT_FALSE(IsValidId("r\xc3\xb6", IdKind::kRobot));
 }
 
 TEST(InquiryCheckTest, ValidInquiryPasses) {

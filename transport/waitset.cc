@@ -1,5 +1,7 @@
 #include "transport/waitset.h"
 
+#include <dds/dds.h>
+
 namespace tagfleet::transport {
 
 StatusOr<WaitSet> WaitSet::Create(const Participant& participant) {
@@ -14,7 +16,7 @@ StatusOr<WaitSet> WaitSet::Create(const Participant& participant) {
   return WaitSet(std::move(waitset), std::move(guard));
 }
 
-Status WaitSet::Attach(dds_entity_t condition) {
+Status WaitSet::Attach(EntityHandle condition) {
   return DdsCheck(dds_waitset_attach(waitset_.get(), condition, 0), "dds_waitset_attach");
 }
 

@@ -1,12 +1,11 @@
 #ifndef TAGFLEET_TRANSPORT_WAITSET_H_
 #define TAGFLEET_TRANSPORT_WAITSET_H_
 
-#include <dds/dds.h>
-
 #include <chrono>
 
 #include "common/status.h"
 #include "transport/dds_entity.h"
+#include "transport/entity_handle.h"
 #include "transport/participant.h"
 
 namespace tagfleet::transport {
@@ -18,7 +17,7 @@ class WaitSet {
   [[nodiscard]] static StatusOr<WaitSet> Create(const Participant& participant);
 
   // `condition` must outlive its attachment or be deleted first (Cyclone then detaches it).
-  [[nodiscard]] Status Attach(dds_entity_t condition);
+  [[nodiscard]] Status Attach(EntityHandle condition);
 
   // Blocks until an attached condition triggers, Wake() is called, or the timeout passes.
   // True unless the timeout passed. A Wake() is consumed by the Wait it ends.

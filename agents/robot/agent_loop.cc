@@ -7,7 +7,9 @@
 #include <thread>
 #include <utility>
 
-#include "transport/validation.h"
+#include "common/identifier.h"
+#include "transport/status_counters.h"
+#include "transport/wire_limits.h"
 
 namespace tagfleet::agent {
 namespace {
@@ -42,12 +44,12 @@ double WallClockSeconds() {
 
 std::string AgentLoop::NodeName(const std::string& robot) {
   std::string name = "agent-" + robot;
-  return name.size() <= 64 ? name : robot;
+  return name.size() <= kMaxNodeIdLength ? name : robot;
 }
 
 StatusOr<std::unique_ptr<AgentLoop>> AgentLoop::Create(AgentOptions options,
                                                        std::unique_ptr<EventSource> source) {
-  if (!transport::IsValidId(options.robot)) {
+  if (!IsValidId(options.robot, IdKind::kRobot)) {
     return InvalidArgumentError("--robot \"" + options.robot +
                                 "\": robot ids are 1-64 characters of A-Z a-z 0-9 _ . -");
   }
@@ -258,6 +260,7 @@ bool AgentLoop::SendSome(Clock::time_point now, size_t budget) {
 }
 
 void AgentLoop::PublishStatus(Clock::time_point now, transport::NodeState state) {
+  using namespace transport;
   const Outbox::Counters& c = outbox_.counters();
   transport::StatusMsg msg;
   msg.node = NodeName(options_.robot);
@@ -265,32 +268,30 @@ void AgentLoop::PublishStatus(Clock::time_point now, transport::NodeState state)
   msg.state = state;
   msg.stamp_s = WallClockSeconds();
   msg.detail = Progress();
-  if (msg.detail.size() > 255) msg.detail.resize(255);
-  msg.counters = {
-      {"total_messages", source_->total_odometry() + source_->total_inquiries()},
-      {"total_inquiries", source_->total_inquiries()},
-      {"generated_odometry", generated_odometry_},
-      {"generated_inquiries", generated_inquiries_},
-      {"last_seq", outbox_.last_seq()},
-      {"sent_seq", outbox_.max_sent_seq()},
-      {"acked_seq", outbox_.watermark()},
-      {"outbox", outbox_.size()},
-      {"in_flight", outbox_.in_flight()},
-      {"first_sends", c.first_sends},
-      {"resends", c.resends},
-      {"rewinds_reconnect", c.rewinds_reconnect},
-      {"rewinds_incarnation", c.rewinds_incarnation},
-      {"rewinds_stall", c.rewinds_stall},
-      {"already_acknowledged", c.already_acknowledged},
-      {"reconnects", reconnects_},
-      {"write_unavailable", write_unavailable_},
-      {"trajectories", trajectories_},
-      {"graph_version", graph_version_},
-      {"connected", connected_ ? 1u : 0u},
-  };
+  if (msg.detail.size() > kMaxMessageLength) msg.detail.resize(kMaxMessageLength);
+  AddCounter(msg, counters::kTotalMessages, source_->total_odometry() + source_->total_inquiries());
+  AddCounter(msg, counters::kTotalInquiries, source_->total_inquiries());
+  AddCounter(msg, counters::kGeneratedOdometry, generated_odometry_);
+  AddCounter(msg, counters::kGeneratedInquiries, generated_inquiries_);
+  AddCounter(msg, counters::kLastSeq, outbox_.last_seq());
+  AddCounter(msg, counters::kSentSeq, outbox_.max_sent_seq());
+  AddCounter(msg, counters::kAckedSeq, outbox_.watermark());
+  AddCounter(msg, counters::kOutbox, outbox_.size());
+  AddCounter(msg, counters::kInFlight, outbox_.in_flight());
+  AddCounter(msg, counters::kFirstSends, c.first_sends);
+  AddCounter(msg, counters::kResends, c.resends);
+  AddCounter(msg, counters::kRewindsReconnect, c.rewinds_reconnect);
+  AddCounter(msg, counters::kRewindsIncarnation, c.rewinds_incarnation);
+  AddCounter(msg, counters::kRewindsStall, c.rewinds_stall);
+  AddCounter(msg, counters::kAlreadyAcknowledged, c.already_acknowledged);
+  AddCounter(msg, counters::kReconnects, reconnects_);
+  AddCounter(msg, counters::kWriteUnavailable, write_unavailable_);
+  AddCounter(msg, counters::kTrajectories, trajectories_);
+  AddCounter(msg, counters::kAgentGraphVersion, graph_version_);
+  AddCounter(msg, counters::kConnected, connected_ ? 1u : 0u);
   if (correction_.has_value()) {
-    msg.counters.push_back(
-        {"correction_mm", static_cast<uint64_t>(correction_->distance_m() * 1000.0 + 0.5)});
+    AddCounter(msg, counters::kCorrectionMm,
+               static_cast<uint64_t>(correction_->distance_m() * 1000.0 + 0.5));
   }
   if (const Status s = status_pub_.Write(msg); !s.ok()) {
     spdlog::debug("status heartbeat: {}", s.ToString());

@@ -1,8 +1,6 @@
 #ifndef TAGFLEET_AGENTS_ROBOT_AGENT_LOOP_H_
 #define TAGFLEET_AGENTS_ROBOT_AGENT_LOOP_H_
 
-#include <dds/dds.h>
-
 #include <atomic>
 #include <chrono>
 #include <cstdint>
@@ -15,6 +13,7 @@
 #include "agents/robot/outbox.h"
 #include "agents/robot/pacer.h"
 #include "common/status.h"
+#include "transport/domain.h"
 #include "transport/participant.h"
 #include "transport/publisher.h"
 #include "transport/subscriber.h"
@@ -38,7 +37,7 @@ struct AgentOptions {
   // At most one info line about corrections per interval (the rest go to debug).
   std::chrono::milliseconds correction_log_interval{2000};
   std::string partition;
-  dds_domainid_t domain = DDS_DOMAIN_DEFAULT;
+  transport::Domain domain;
 };
 
 enum class AgentExit {

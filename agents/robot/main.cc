@@ -90,7 +90,7 @@ int main(int argc, char** argv) {
   options.linger = seconds(linger_s);
   options.outbox.stall_timeout = seconds(resend_after_s);
   options.status_period = seconds(status_period_s);
-  if (domain >= 0) options.domain = static_cast<dds_domainid_t>(domain);
+  options.domain = tagfleet::transport::Domain::FromFlag(domain);
 
   auto source = tagfleet::agent::OpenSource(*spec, options.robot);
   if (!source.ok()) {

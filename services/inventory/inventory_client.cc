@@ -9,7 +9,7 @@
 #include <random>
 #include <vector>
 
-#include "services/inventory/id_syntax.h"
+#include "common/identifier.h"
 
 namespace tagfleet::inventory {
 namespace {
@@ -46,7 +46,7 @@ std::string MakeClientId() {
 StatusOr<InventoryClient> InventoryClient::Create(const transport::Participant& participant,
                                                   InventoryClientOptions options) {
   if (options.client_id.empty()) options.client_id = MakeClientId();
-  if (!IsValidId(options.client_id)) {
+  if (!IsValidId(options.client_id, IdKind::kClient)) {
     return InvalidArgumentError(
         fmt::format("client id '{}' must be 1-64 of A-Z a-z 0-9 _ . -", options.client_id));
   }

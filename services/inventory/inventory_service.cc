@@ -7,7 +7,8 @@
 #include <utility>
 #include <vector>
 
-#include "services/inventory/id_syntax.h"
+#include "common/identifier.h"
+#include "transport/status_counters.h"
 
 namespace tagfleet::inventory {
 namespace {
@@ -40,7 +41,7 @@ double NowS() {
 }  // namespace
 
 Status InventoryServiceOptions::Validate() const {
-  if (!IsValidId(name)) {
+  if (!IsValidId(name, IdKind::kNode)) {
     return InvalidArgumentError(
         fmt::format("service name '{}' must be 1-64 of A-Z a-z 0-9 _ . -", name));
   }
@@ -337,19 +338,19 @@ void InventoryService::PublishStatus(NodeState state) {
   msg.state = state;
   msg.stamp_s = NowS();
   msg.detail = fmt::format("{} tags, map version {}", s.tags, s.map_version);
-  msg.counters = {{"tags", s.tags},
-                  {"tag_updates", s.tag_updates},
-                  {"tag_map_refused", s.tag_map_refused},
-                  {"tag_map_dropped", s.tag_map_dropped},
-                  {"requests", s.requests},
-                  {"requests_dropped", s.requests_dropped},
-                  {"answered_ok", s.answered_ok},
-                  {"not_found", s.not_found},
-                  {"invalid", s.invalid},
-                  {"unavailable", s.unavailable},
-                  {"busy", s.busy},
-                  {"shed", s.shed},
-                  {"reply_failures", s.reply_failures}};
+  AddCounter(msg, transport::counters::kTags, s.tags);
+  AddCounter(msg, transport::counters::kTagUpdates, s.tag_updates);
+  AddCounter(msg, transport::counters::kTagMapRefused, s.tag_map_refused);
+  AddCounter(msg, transport::counters::kTagMapDropped, s.tag_map_dropped);
+  AddCounter(msg, transport::counters::kRequests, s.requests);
+  AddCounter(msg, transport::counters::kRequestsDropped, s.requests_dropped);
+  AddCounter(msg, transport::counters::kAnsweredOk, s.answered_ok);
+  AddCounter(msg, transport::counters::kNotFound, s.not_found);
+  AddCounter(msg, transport::counters::kInvalid, s.invalid);
+  AddCounter(msg, transport::counters::kUnavailable, s.unavailable);
+  AddCounter(msg, transport::counters::kBusy, s.busy);
+  AddCounter(msg, transport::counters::kShed, s.shed);
+  AddCounter(msg, transport::counters::kReplyFailures, s.reply_failures);
   if (const Status w = status_->Write(msg); !w.ok()) {
     log_.Log(kLogStatusFailed, spdlog::level::warn, "inventory {}: heartbeat not sent: {}",
              options_.name, w.ToString());

@@ -1,8 +1,6 @@
 #ifndef TAGFLEET_SERVICES_INVENTORY_INVENTORY_SERVICE_H_
 #define TAGFLEET_SERVICES_INVENTORY_INVENTORY_SERVICE_H_
 
-#include <dds/dds.h>
-
 #include <atomic>
 #include <chrono>
 #include <cstddef>
@@ -18,6 +16,7 @@
 #include "services/inventory/map_readiness.h"
 #include "services/inventory/query_engine.h"
 #include "services/inventory/tag_store.h"
+#include "transport/domain.h"
 #include "transport/messages.h"
 #include "transport/participant.h"
 #include "transport/publisher.h"
@@ -36,7 +35,7 @@ struct InventoryServiceOptions {
   // answer every request (the client takes the first reply), which keeps queries answered while
   // any replica lives; replicas with partitions of their own split the clients between them.
   std::optional<std::string> query_partition;
-  dds_domainid_t domain = DDS_DOMAIN_DEFAULT;
+  transport::Domain domain;
   // Grid cell of the spatial index, m: about the radius of a typical near query.
   double cell_size_m = 2.0;
   QueryLimits limits;

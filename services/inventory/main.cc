@@ -80,7 +80,7 @@ int main(int argc, char** argv) {
   spdlog::set_level(spdlog::level::from_str(log_level));
   spdlog::set_pattern("[%H:%M:%S.%e] [%^%l%$] %v");
   if (!query_partition.empty()) options.query_partition = query_partition;
-  if (domain >= 0) options.domain = static_cast<dds_domainid_t>(domain);
+  options.domain = transport::Domain::FromFlag(domain);
   const auto ms = [](double s) {
     return std::chrono::milliseconds(static_cast<int64_t>(s * 1000.0 + 0.5));
   };

@@ -11,28 +11,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// The recorded configuration with every field the command line gave replaced.
-MapperConfig Merge(const MapperConfig& stored, const MapperConfig& cli,
-                   const std::set<std::string>& given) {
-  MapperConfig c = stored;
-  auto has = [&](const char* key) { return given.count(key) != 0; };
-  if (has("measure")) c.method.measure = cli.method.measure;
-  if (has("theta_s")) c.method.theta_s = cli.method.theta_s;
-  if (has("theta_d_m")) c.method.theta_d_m = cli.method.theta_d_m;
-  if (has("relaxation")) c.method.relaxation = cli.method.relaxation;
-  if (has("exclusion_m")) c.method.exclusion_m = cli.method.exclusion_m;
-  if (has("loop_closure_loss")) c.method.loop_closure_loss.kind = cli.method.loop_closure_loss.kind;
-  if (has("loop_closure_loss_scale"))
-    c.method.loop_closure_loss.scale = cli.method.loop_closure_loss.scale;
-  if (has("init")) c.method.init = cli.method.init;
-  if (has("max_iterations")) c.method.max_iterations = cli.method.max_iterations;
-  if (has("antennas")) c.antennas = cli.antennas;
-  if (has("start_poses")) c.start_poses = cli.start_poses;
-  if (has("start_sigma_m")) c.start_sigma_m = cli.start_sigma_m;
-  if (has("start_sigma_rad")) c.start_sigma_rad = cli.start_sigma_rad;
-  return c;
-}
-
 StatusOr<io::CalibrationSet> ReadCalibration(const fs::path& path, const MapperConfig& config) {
   StatusOr<io::CalibrationSet> set = io::ReadCalibrationFile(path);
   if (!set.ok()) return set.status().WithContext("calibration " + path.string());
@@ -72,7 +50,7 @@ StatusOr<DataDirSetup> PrepareDataDir(const MapperOptions& options) {
 
   TAGFLEET_ASSIGN_OR_RETURN(std::string json, io::ReadTextFile(json_path));
   TAGFLEET_ASSIGN_OR_RETURN(MapperConfig stored, MapperConfigFromJson(json, json_path.string()));
-  const MapperConfig effective = Merge(stored, options.config, options.given);
+  const MapperConfig effective = MergeGivenFields(stored, options.config, options.given);
   std::vector<std::string> diffs = ConfigDifferences(stored, effective);
 
   bool replace_calibration = false;

@@ -2,6 +2,7 @@
 #define TAGFLEET_SERVICES_MAPPER_MAPPER_CONFIG_H_
 
 #include <memory>
+#include <set>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -9,6 +10,7 @@
 #include "common/status.h"
 #include "io/calibration_file.h"
 #include "io/start_pose.h"
+#include "method/config_schema.h"
 #include "method/method_config.h"
 #include "slam/core/pose2.h"
 #include "slam/pipeline/mapping_pipeline.h"
@@ -23,7 +25,7 @@ using io::StartPose;
 
 struct MapperConfig {
   // measure, ϑ_S, ϑ_D, relaxation, exclusion, loss, init, iterations: the same choices and the
-  // same mapping onto PipelineOptions as `tagfleet evaluate` (tools/method/method_config.h).
+  // same mapping onto PipelineOptions as `tagfleet evaluate` (method/method_config.h).
   method::MethodConfig method = method::RecommendedConfig();
   // The antennas inquiries may carry, in the order of the fingerprints' count lists.
   std::vector<std::string> antennas = {"left", "right"};
@@ -36,12 +38,19 @@ struct MapperConfig {
   std::string Describe() const;
 };
 
+// Every field of MapperConfig once: its mapper.json key, its tagfleet-mapper flag and how it
+// reads and writes. JSON, differences, merging and flags derive from it.
+const method::ConfigSchema<MapperConfig>& MapperConfigSchema();
+
 // JSON of DATA/mapper.json (format version 1).
 std::string MapperConfigToJson(const MapperConfig& config);
 [[nodiscard]] StatusOr<MapperConfig> MapperConfigFromJson(std::string_view json,
                                                           const std::string& file_name);
 // Human-readable differences ("theta_s: 0.5 (stored) vs 0.3 (given)"); empty if equal.
 std::vector<std::string> ConfigDifferences(const MapperConfig& stored, const MapperConfig& given);
+// `stored` with the fields whose keys are in `given` taken from `given_config` (the command line).
+MapperConfig MergeGivenFields(const MapperConfig& stored, const MapperConfig& given_config,
+                              const std::set<std::string>& given);
 
 // The method pipeline for `config` with the calibration's model for its measure and ϑ_D (NotFound
 // naming what the file holds otherwise), with every start pose set.

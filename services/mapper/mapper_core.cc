@@ -10,6 +10,7 @@
 #include <unordered_set>
 
 #include "io/pose_csv.h"
+#include "io/tag_map_csv.h"
 #include "method/evaluation.h"
 #include "method/tag_mapping.h"
 #include "transport/rate_limited_log.h"
@@ -495,9 +496,9 @@ Status MapperCore::WriteTagsCsv(const std::filesystem::path& path,
   for (const auto& [robot, t] : trajectories)
     store_->VisitInquiries(robot,
                            [&](uint64_t, const slam::Inquiry& q) { data.inquiries.push_back(q); });
-  TAGFLEET_ASSIGN_OR_RETURN(std::vector<method::TagRow> rows,
+  TAGFLEET_ASSIGN_OR_RETURN(std::vector<io::TagMapRow> rows,
                             method::MapTags(data, trajectories, model, options));
-  return method::WriteTagsCsv(path, rows);
+  return io::WriteTagMapCsv(path, rows);
 }
 
 MapperCore::TagMapFeed MapperCore::TagMapFeedSince(

@@ -7,7 +7,9 @@
 #include <string>
 
 #include "common/status.h"
+#include "method/config_schema.h"
 #include "services/mapper/mapper_config.h"
+#include "transport/domain.h"
 #include "transport/rejection.h"
 
 namespace tagfleet::mapper {
@@ -67,24 +69,7 @@ struct MapperOptions {
 // Adds every option of `tagfleet-mapper` to `app`, writing into `options`. After app.parse(),
 // call FinishMapperOptions to fill `given` and validate.
 struct MapperCli {
-  CLI::Option* measure = nullptr;
-  CLI::Option* theta_s = nullptr;
-  CLI::Option* theta_d = nullptr;
-  CLI::Option* relaxation = nullptr;
-  CLI::Option* exclusion = nullptr;
-  CLI::Option* loss = nullptr;
-  CLI::Option* loss_scale = nullptr;
-  CLI::Option* init = nullptr;
-  CLI::Option* max_iterations = nullptr;
-  CLI::Option* antennas = nullptr;
-  CLI::Option* start_poses = nullptr;
-  CLI::Option* start_sigma_m = nullptr;
-  CLI::Option* start_sigma_rad = nullptr;
-  std::string measure_text;
-  std::string loss_text = "none";
-  std::string init_text = "as-given";
-  std::string antennas_text = "left,right";
-  std::vector<std::string> start_pose_texts;
+  method::AddedFlags flags;  // The flags of MapperConfigSchema, by key.
 };
 void AddMapperOptions(CLI::App& app, MapperOptions* options, MapperCli* cli);
 [[nodiscard]] Status FinishMapperOptions(const MapperCli& cli, MapperOptions* options);

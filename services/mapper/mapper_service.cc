@@ -7,6 +7,7 @@
 #include <random>
 
 #include "method/site_plan_reader.h"
+#include "transport/status_counters.h"
 
 namespace tagfleet::mapper {
 namespace {
@@ -41,9 +42,8 @@ Status MapperService::Init() {
   TAGFLEET_ASSIGN_OR_RETURN(DataDirSetup setup, PrepareDataDir(options_));
   for (const std::string& note : setup.notes) spdlog::warn("mapper: {}", note);
 
-  StatusOr<transport::Participant> participant = transport::Participant::Create(
-      options_.dds_domain < 0 ? DDS_DOMAIN_DEFAULT
-                              : static_cast<dds_domainid_t>(options_.dds_domain));
+  StatusOr<transport::Participant> participant =
+      transport::Participant::Create(transport::Domain::FromFlag(options_.dds_domain));
   if (!participant.ok()) return participant.status().WithContext("DDS participant");
   participant_.emplace(std::move(participant).value());
   TAGFLEET_ASSIGN_OR_RETURN(transport::WaitSet waitset, transport::WaitSet::Create(*participant_));
@@ -354,41 +354,37 @@ void MapperService::PublishStatus(transport::NodeState state) {
     msg.detail =
         fmt::format("robots {}, nodes {}, closures {}, frames {}, graph v{}", s.core.robots,
                     s.core.nodes, s.core.loop_closures, s.core.frames, s.core.graph_version);
-    auto add = [&](const char* name, uint64_t v) { msg.counters.emplace_back(name, v); };
-    add("inquiries_received", s.inquiries_received);
-    add("odometry_received", s.odometry_received);
-    add("inquiries_applied", s.core.inquiries_applied);
-    add("odometry_applied", s.core.odometry_applied);
-    add("duplicates", s.ingest.duplicates);
-    add("held", s.ingest.held);
-    add("reordered", s.ingest.reordered);
-    add("held_now", s.held_now);
-    add("dropped_buffer_full", s.ingest.dropped_full);
-    add("dropped_robot_limit", s.ingest.robot_limit);
-    add("passed_backwards", s.passed_backwards);
-    for (size_t r = 0; r < transport::kNumRejectReasons; ++r)
-      add(fmt::format("rejected_{}",
-                      transport::RejectReasonName(static_cast<transport::RejectReason>(r)))
-              .c_str(),
-          s.rejected[r]);
-    // add() copies the name into the message; the temporary above is gone afterwards.
-    add("rejected_total", s.rejected_total);
-    add("store_errors", s.core.store_errors);
-    add("pipeline_errors", s.core.pipeline_errors);
-    add("robots", s.core.robots);
-    add("nodes", s.core.nodes);
-    add("loop_closures", s.core.loop_closures);
-    add("frames", s.core.frames);
-    add("graph_version", s.core.graph_version);
-    add("optimizer_rounds", s.optimizer.rounds);
-    add("optimizer_discarded", s.optimizer.discarded);
-    add("acks_published", s.acks_published);
-    add("trajectories_published", s.trajectories_published);
-    add("tag_map_rounds", s.tag_map.rounds);
-    add("tags_mapped", s.tag_map.tags);
-    add("tag_entries_published", s.tag_map.entries_published);
-    add("tag_map_inquiries", s.tag_map.inquiries);
-    add("tag_map_version", s.tag_map.map_version);
+    using namespace transport;
+    AddCounter(msg, counters::kInquiriesReceived, s.inquiries_received);
+    AddCounter(msg, counters::kOdometryReceived, s.odometry_received);
+    AddCounter(msg, counters::kInquiriesApplied, s.core.inquiries_applied);
+    AddCounter(msg, counters::kOdometryApplied, s.core.odometry_applied);
+    AddCounter(msg, counters::kDuplicates, s.ingest.duplicates);
+    AddCounter(msg, counters::kHeld, s.ingest.held);
+    AddCounter(msg, counters::kReordered, s.ingest.reordered);
+    AddCounter(msg, counters::kHeldNow, s.held_now);
+    AddCounter(msg, counters::kDroppedBufferFull, s.ingest.dropped_full);
+    AddCounter(msg, counters::kDroppedRobotLimit, s.ingest.robot_limit);
+    AddCounter(msg, counters::kPassedBackwards, s.passed_backwards);
+    for (size_t r = 0; r < kNumRejectReasons; ++r)
+      msg.counters.emplace_back(RejectedCounterName(static_cast<RejectReason>(r)), s.rejected[r]);
+    AddCounter(msg, counters::kRejectedTotal, s.rejected_total);
+    AddCounter(msg, counters::kStoreErrors, s.core.store_errors);
+    AddCounter(msg, counters::kPipelineErrors, s.core.pipeline_errors);
+    AddCounter(msg, counters::kRobots, s.core.robots);
+    AddCounter(msg, counters::kNodes, s.core.nodes);
+    AddCounter(msg, counters::kLoopClosures, s.core.loop_closures);
+    AddCounter(msg, counters::kFrames, s.core.frames);
+    AddCounter(msg, counters::kGraphVersion, s.core.graph_version);
+    AddCounter(msg, counters::kOptimizerRounds, s.optimizer.rounds);
+    AddCounter(msg, counters::kOptimizerDiscarded, s.optimizer.discarded);
+    AddCounter(msg, counters::kAcksPublished, s.acks_published);
+    AddCounter(msg, counters::kTrajectoriesPublished, s.trajectories_published);
+    AddCounter(msg, counters::kTagMapRounds, s.tag_map.rounds);
+    AddCounter(msg, counters::kTagsMapped, s.tag_map.tags);
+    AddCounter(msg, counters::kTagEntriesPublished, s.tag_map.entries_published);
+    AddCounter(msg, counters::kTagMapInquiries, s.tag_map.inquiries);
+    AddCounter(msg, counters::kTagMapVersion, s.tag_map.map_version);
   }
   msg.state = state;
   const Status st = status_pub_->Write(msg);

@@ -14,8 +14,7 @@
 #include "services/mapper/testing/fleet_client.h"
 #include "services/mapper/testing/synthetic_fleet.h"
 #include "services/mapper/testing/test_dirs.h"
-#include "transport/codecs.h"
-#include "transport/typed_writer.h"
+#include "transport/testing/raw_sample_writer.h"
 
 namespace tagfleet::mapper {
 namespace {
@@ -187,53 +186,20 @@ TEST_F(MapperServiceTest, CorrectedTrajectoriesArePublished) {
   ASSERT_TRUE(service->Stop(true).ok());
 }
 
-// A raw inquiry sample with one antenna and `n` reads, for what a well-behaved publisher refuses
-// to send.
-struct RawInquiry {
-  RawInquiry(const char* robot, uint64_t seq, double stamp, const char* antenna, size_t n,
-             uint32_t count = 3, const char* epc = nullptr) {
-    std::snprintf(sample.robot, sizeof sample.robot, "%s", robot);
-    sample.seq = seq;
-    sample.stamp_s = stamp;
-    reads.resize(n);
-    for (size_t i = 0; i < n; ++i) {
-      std::snprintf(reads[i].epc, sizeof reads[i].epc, "3034F87DE4000000%08zX", i);
-      if (epc) std::snprintf(reads[i].epc, sizeof reads[i].epc, "%s", epc);
-      reads[i].count = count;
-    }
-    std::snprintf(antenna_reads.name, sizeof antenna_reads.name, "%s", antenna);
-    antenna_reads.reads = {static_cast<uint32_t>(n), static_cast<uint32_t>(n), reads.data(), false};
-    sample.antennas = {1, 1, &antenna_reads, false};
-  }
-  RawInquiry(const RawInquiry&) = delete;
-  std::vector<tagfleet_wire_TagRead> reads;
-  tagfleet_wire_AntennaReads antenna_reads{};
-  tagfleet_wire_Inquiry sample{};
-};
-
 TEST_F(MapperServiceTest, BadSamplesAreRejectedAndCountedWhileAGoodRobotIsServed) {
   auto service = StartService();
   ASSERT_NE(service, nullptr);
   auto client = Client();
   ASSERT_NE(client, nullptr);
-  using Inq = transport::Codec<transport::InquiryMsg>;
-  using Odo = transport::Codec<transport::OdometryMsg>;
-  auto raw_inq = transport::TypedWriter<Inq::Wire>::Create(
-      client->participant(), Inq::Descriptor(), Inq::kTopic, Inq::Qos(), options_.partition);
-  auto raw_odo = transport::TypedWriter<Odo::Wire>::Create(
-      client->participant(), Odo::Descriptor(), Odo::kTopic, Odo::Qos(), options_.partition);
-  ASSERT_TRUE(raw_inq.ok() && raw_odo.ok());
-  ASSERT_TRUE(raw_inq->WaitForReaders(1, kTimeout).ok());
-  ASSERT_TRUE(raw_odo->WaitForReaders(1, kTimeout).ok());
+  using transport::testing::RawInquiry;
+  using transport::testing::RawOdometry;
+  auto raw = transport::testing::RawSampleWriter::Create(client->participant(), options_.partition);
+  ASSERT_TRUE(raw.ok()) << raw.status().ToString();
+  ASSERT_TRUE((*raw)->WaitForReaders(1, kTimeout).ok());
   auto odo = [&](const char* robot, uint64_t seq, double stamp, double x) {
-    tagfleet_wire_Odometry s{};
-    std::snprintf(s.robot, sizeof s.robot, "%s", robot);
-    s.seq = seq;
-    s.stamp_s = stamp;
-    s.x_m = x;
-    ASSERT_TRUE(raw_odo->Write(s).ok());
+    ASSERT_TRUE((*raw)->Write(RawOdometry{robot, seq, stamp, x}).ok());
   };
-  auto inq = [&](RawInquiry&& r) { ASSERT_TRUE(raw_inq->Write(r.sample).ok()); };
+  auto inq = [&](const RawInquiry& r) { ASSERT_TRUE((*raw)->Write(r).ok()); };
   const double nan = std::numeric_limits<double>::quiet_NaN();
 
   const auto& good = robot(0);
@@ -241,17 +207,17 @@ TEST_F(MapperServiceTest, BadSamplesAreRejectedAndCountedWhileAGoodRobotIsServed
   for (size_t i = 0; i < half; ++i) ASSERT_TRUE(client->Publish(good.messages[i]).ok());
   // The bad robot's stream: two good messages, then garbage of every kind.
   odo("bad", 1, 1.0, 0.0);
-  inq(RawInquiry("bad", 2, 1.0, "left", 3));
+  inq({"bad", 2, 1.0, "left", 3});
   // Stored before the garbage (the two topics are not ordered with respect to each other).
   ASSERT_TRUE(client->WaitForAck("bad", 2, service->incarnation(), kTimeout));
   odo("bad", 3, 2.0, nan);                       // NaN pose
   odo("bad", 3, 2.0, 1e9);                       // off the map
   odo("bad robot", 3, 2.0, 0.0);                 // bad robot id
   odo("bad", 0, 2.0, 0.0);                       // seq 0
-  inq(RawInquiry("bad", 3, 2.0, "left", 65));    // oversized list (receiver limit 64)
-  inq(RawInquiry("bad", 3, 2.0, "mast", 3));     // unknown antenna
-  inq(RawInquiry("bad", 3, 2.0, "left", 3, 0));  // zero count
-  inq(RawInquiry("bad", 3, 2.0, "left", 1, 3, "3034F87DE4000000000000ZZ"));  // malformed EPC
+  inq({"bad", 3, 2.0, "left", 65});              // oversized list (receiver limit 64)
+  inq({"bad", 3, 2.0, "mast", 3});               // unknown antenna
+  inq({"bad", 3, 2.0, "left", 3, 0});            // zero count
+  inq({"bad", 3, 2.0, "left", 1, 3, "3034F87DE4000000000000ZZ"});  // malformed EPC
   odo("bad", 2, 1.0, 0.0);  // seq backwards: a resend of a stored seq
   odo("bad", 5, 0.5, 0.0);  // stamp backwards
   for (size_t i = half; i < good.messages.size(); ++i)

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 
+#include "io/tag_map_csv.h"
 #include "method/tag_mapping.h"
 
 namespace tagfleet::mapper {
@@ -124,7 +125,7 @@ std::vector<transport::TagMapEntryMsg> TagMapLoop::Entries() const {
 
 Status TagMapLoop::WriteCsv(const std::filesystem::path& path) const {
   std::lock_guard<std::mutex> lock(map_mu_);
-  return method::WriteTagsCsv(path, method::TagRows(map_, core_.tag_dictionary(), robots_));
+  return io::WriteTagMapCsv(path, method::TagRows(map_, core_.tag_dictionary(), robots_));
 }
 
 void TagMapLoop::Loop() {

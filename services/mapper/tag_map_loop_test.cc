@@ -135,7 +135,7 @@ TEST_F(TagMapLoopTest, PublishesEveryMappedTagThenOnlyWhatChanged) {
     EXPECT_GT(e.cov_yy_m2, 0.0);
     EXPECT_GE(e.n_reads, 1u);
     EXPECT_TRUE(e.last_robot == "r1" || e.last_robot == "r2") << e.last_robot;
-    const method::TagRow& b = (*batch)[i];
+    const io::TagMapRow& b = (*batch)[i];
     ASSERT_EQ(b.epc, e.epc);
     EXPECT_EQ(b.n_reads, e.n_reads);
     worst_vs_batch = std::max(worst_vs_batch, std::hypot(b.x_m - e.x_m, b.y_m - e.y_m));

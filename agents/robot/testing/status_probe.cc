@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "transport/participant.h"
+#include "transport/status_counters.h"
 #include "transport/subscriber.h"
 
 namespace {
@@ -27,14 +28,13 @@ struct Condition {
 };
 
 bool Holds(const Condition& c, const tagfleet::transport::StatusMsg& m) {
-  for (const auto& [name, v] : m.counters) {
-    if (name != c.counter) continue;
-    if (c.op == ">=") return v >= c.value;
-    if (c.op == "<=") return v <= c.value;
-    if (c.op == "==") return v == c.value;
-    if (c.op == ">") return v > c.value;
-    if (c.op == "<") return v < c.value;
-  }
+  const std::optional<uint64_t> v = tagfleet::transport::CounterValue(m, c.counter);
+  if (!v) return false;
+  if (c.op == ">=") return *v >= c.value;
+  if (c.op == "<=") return *v <= c.value;
+  if (c.op == "==") return *v == c.value;
+  if (c.op == ">") return *v > c.value;
+  if (c.op == "<") return *v < c.value;
   return false;
 }
 
@@ -65,8 +65,7 @@ int main(int argc, char** argv) {
     conditions.push_back({m[1], m[2], std::stoull(m[3])});
   }
   namespace tt = tagfleet::transport;
-  auto participant =
-      tt::Participant::Create(domain >= 0 ? static_cast<dds_domainid_t>(domain) : DDS_DOMAIN_DEFAULT);
+  auto participant = tt::Participant::Create(tt::Domain::FromFlag(domain));
   if (!participant.ok()) {
     std::fprintf(stderr, "status-probe: %s\n", participant.status().ToString().c_str());
     return 1;
@@ -88,6 +87,15 @@ int main(int argc, char** argv) {
     if (!batch.ok()) continue;
     for (tt::StatusMsg& m : *batch) {
       if (m.node != node) continue;
+      // A condition on a counter this kind of node does not have would wait in vain.
+      for (const Condition& c : conditions) {
+        if (tt::FindCounter(m.kind, c.counter) == nullptr) {
+          std::fprintf(stderr,
+                       "status-probe: \"%s\" has no counter \"%s\" (transport/status_counters.h)\n",
+                       node.c_str(), c.counter.c_str());
+          return 2;
+        }
+      }
       last = std::move(m);
       ok = true;
       for (const Condition& c : conditions) ok = ok && Holds(c, *last);

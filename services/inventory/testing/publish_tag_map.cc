@@ -12,8 +12,9 @@
 #include <cstdio>
 #include <string>
 
+#include "io/tag_map_csv.h"
 #include "io/text_file.h"
-#include "services/inventory/tag_map_csv.h"
+#include "services/inventory/tag_map_entries.h"
 #include "transport/participant.h"
 #include "transport/publisher.h"
 
@@ -26,7 +27,8 @@ int main(int argc, char** argv) {
       "Exit status: 0 done, 1 file or DDS failure, 2 bad usage."};
   std::string csv;
   std::string partition;
-  inventory::TagMapCsvOptions csv_options;
+  io::TagMapCsvOptions csv_options;
+  uint64_t map_version = 1;
   int domain = -1;
   double duration_s = 0.0;
   app.add_option("--csv", csv, "Tag map CSV")->required();
@@ -36,8 +38,7 @@ int main(int argc, char** argv) {
   app.add_option("--robot", csv_options.default_robot,
                  "last_robot of every entry when the CSV has no robot column")
       ->capture_default_str();
-  app.add_option("--map-version", csv_options.map_version, "map_version of every entry")
-      ->capture_default_str();
+  app.add_option("--map-version", map_version, "map_version of every entry")->capture_default_str();
   app.add_option("--duration-s", duration_s, "Exit after this long (0: wait for a signal)")
       ->check(CLI::Range(0.0, 1.0e6));
   try {
@@ -51,11 +52,13 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "tagfleet-publish-tag-map: %s\n", text.status().message().c_str());
     return 1;
   }
-  auto entries = inventory::ParseTagMapCsv(*text, csv, csv_options);
-  if (!entries.ok()) {
-    std::fprintf(stderr, "tagfleet-publish-tag-map: %s\n", entries.status().message().c_str());
+  auto rows = io::ParseTagMapCsv(*text, csv, csv_options);
+  if (!rows.ok()) {
+    std::fprintf(stderr, "tagfleet-publish-tag-map: %s\n", rows.status().message().c_str());
     return 1;
   }
+  const std::vector<transport::TagMapEntryMsg> entries =
+      inventory::ToTagMapEntries(*rows, map_version);
 
   sigset_t signals;
   sigemptyset(&signals);
@@ -63,8 +66,7 @@ int main(int argc, char** argv) {
   sigaddset(&signals, SIGINT);
   pthread_sigmask(SIG_BLOCK, &signals, nullptr);
 
-  auto participant = transport::Participant::Create(
-      domain >= 0 ? static_cast<dds_domainid_t>(domain) : DDS_DOMAIN_DEFAULT);
+  auto participant = transport::Participant::Create(transport::Domain::FromFlag(domain));
   if (!participant.ok()) {
     std::fprintf(stderr, "tagfleet-publish-tag-map: %s\n", participant.status().ToString().c_str());
     return 1;
@@ -76,14 +78,14 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "tagfleet-publish-tag-map: %s\n", publisher.status().ToString().c_str());
     return 1;
   }
-  for (const transport::TagMapEntryMsg& e : *entries) {
+  for (const transport::TagMapEntryMsg& e : entries) {
     if (const Status s = publisher->Write(e); !s.ok()) {
       std::fprintf(stderr, "tagfleet-publish-tag-map: %s: %s\n", e.epc.ToString().c_str(),
                    s.ToString().c_str());
       return 1;
     }
   }
-  std::printf("published %zu\n", entries->size());
+  std::printf("published %zu\n", entries.size());
   std::fflush(stdout);
 
   if (duration_s > 0.0) {

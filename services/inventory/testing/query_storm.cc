@@ -49,8 +49,7 @@ int main(int argc, char** argv) {
     }
   }
 
-  auto participant = transport::Participant::Create(
-      domain >= 0 ? static_cast<dds_domainid_t>(domain) : DDS_DOMAIN_DEFAULT);
+  auto participant = transport::Participant::Create(transport::Domain::FromFlag(domain));
   if (!participant.ok()) {
     std::fprintf(stderr, "tagfleet-query-storm: %s\n", participant.status().ToString().c_str());
     return 1;

@@ -8,9 +8,8 @@ StatusOr<std::unique_ptr<FleetClient>> FleetClient::Create(int domain,
                                                            std::vector<std::string> antennas) {
   std::unique_ptr<FleetClient> c(new FleetClient());
   c->antennas_ = std::move(antennas);
-  TAGFLEET_ASSIGN_OR_RETURN(
-      auto p, transport::Participant::Create(domain < 0 ? DDS_DOMAIN_DEFAULT
-                                                        : static_cast<dds_domainid_t>(domain)));
+  TAGFLEET_ASSIGN_OR_RETURN(auto p,
+                            transport::Participant::Create(transport::Domain::FromFlag(domain)));
   c->participant_.emplace(std::move(p));
   transport::PublisherOptions pub;
   pub.partition = partition;

@@ -1,7 +1,7 @@
 // tagfleet-bad-publisher: a test tool that writes malformed inquiry and odometry samples
 // straight onto the wire (generated IDL types, no Publisher-side checks), for
-// tests/fleet_bad_input_test.sh. Test-only; the one place outside transport/ that includes the
-// generated header, because its whole point is to send what Publisher<Msg> refuses to.
+// tests/fleet_bad_input_test.sh. Test-only, and in transport/ because it needs the generated
+// wire types: its whole point is to send what Publisher<Msg> refuses to.
 //
 // Kinds (each sent --count times):
 //   nan_pose         odometry of --robot with x = NaN                    -> non_finite
@@ -125,8 +125,7 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   spdlog::set_pattern("[%H:%M:%S.%e] [bad-publisher] [%^%l%$] %v");
 
-  auto participant =
-      Participant::Create(domain >= 0 ? static_cast<dds_domainid_t>(domain) : DDS_DOMAIN_DEFAULT);
+  auto participant = Participant::Create(tagfleet::transport::Domain::FromFlag(domain));
   if (!participant.ok()) {
     std::fprintf(stderr, "bad-publisher: %s\n", participant.status().ToString().c_str());
     return 1;

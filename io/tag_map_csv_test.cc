@@ -1,11 +1,11 @@
-#include "services/inventory/tag_map_csv.h"
+#include "io/tag_map_csv.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <string>
 
-namespace tagfleet::inventory {
+namespace tagfleet::io {
 namespace {
 
 using ::testing::HasSubstr;
@@ -18,21 +18,20 @@ TEST(TagMapCsvTest, ReadsTheMapperFormatWithAndWithoutRobot) {
                               "3034f87de40000000000000a,1.5,-2,0.04,0.001,0.05,12,1000.25\n";
   TagMapCsvOptions options;
   options.default_robot = "r9";
-  options.map_version = 4;
   auto a = ParseTagMapCsv(without, "t.csv", options);
   ASSERT_TRUE(a.ok()) << a.status().ToString();
   ASSERT_EQ(a->size(), 1u);
-  const transport::TagMapEntryMsg& e = (*a)[0];
+  const TagMapRow& e = (*a)[0];
   EXPECT_EQ(e.epc.ToString(), "3034F87DE40000000000000A");
   EXPECT_EQ(e.x_m, 1.5);
   EXPECT_EQ(e.y_m, -2.0);
   EXPECT_EQ(e.cov_xx_m2, 0.04);
   EXPECT_EQ(e.cov_xy_m2, 0.001);
   EXPECT_EQ(e.cov_yy_m2, 0.05);
-  EXPECT_EQ(e.n_reads, 12u);
+  EXPECT_EQ(e.n_reads, 12);
   EXPECT_EQ(e.last_seen_s, 1000.25);
   EXPECT_EQ(e.last_robot, "r9");
-  EXPECT_EQ(e.map_version, 4u);
+  EXPECT_EQ(e.num_modes, 1);
 
   // Reordered columns with a robot column: the round trip is exact.
   auto b = ParseTagMapCsv(FormatTagMapCsv(*a), "t2.csv", options);
@@ -48,7 +47,7 @@ TEST(TagMapCsvTest, ReadsTheMapperFormatWithAndWithoutRobot) {
   EXPECT_EQ((*c)[0].cov_xx_m2, 0.2);
 }
 
-TEST(TagMapCsvTest, ReadsWhatTheMapperWritesIgnoringItsModesColumn) {
+TEST(TagMapCsvTest, ReadsWhatTheMapperWritesWithItsModesColumn) {
   auto r = ParseTagMapCsv(
       "epc,x,y,cov_xx,cov_xy,cov_yy,n_reads,last_seen,robot,modes\n"
       "3034F87DE40000000000000C,12.25,3.5,0.0625,-0.01,0.09,41,1718.5,r3,2\n",
@@ -57,8 +56,12 @@ TEST(TagMapCsvTest, ReadsWhatTheMapperWritesIgnoringItsModesColumn) {
   ASSERT_EQ(r->size(), 1u);
   EXPECT_EQ((*r)[0].x_m, 12.25);
   EXPECT_EQ((*r)[0].cov_xy_m2, -0.01);
-  EXPECT_EQ((*r)[0].n_reads, 41u);
+  EXPECT_EQ((*r)[0].n_reads, 41);
   EXPECT_EQ((*r)[0].last_robot, "r3");
+  EXPECT_EQ((*r)[0].num_modes, 2);
+  EXPECT_EQ(FormatTagMapCsv(*r),
+            "epc,x,y,cov_xx,cov_xy,cov_yy,n_reads,last_seen,robot,modes\n"
+            "3034F87DE40000000000000C,12.25,3.5,0.0625,-0.01,0.09,41,1718.5,r3,2\n");
 }
 
 TEST(TagMapCsvTest, ErrorsNameFileLineAndField) {
@@ -76,6 +79,7 @@ TEST(TagMapCsvTest, ErrorsNameFileLineAndField) {
       {"3034F87DE40000000000000A,1,2,0.1,0,0.1,2.5,0,r1", "whole number"},
       {"3034F87DE40000000000000A,1,2,0.1,0,0.1,1,-3,r1", "stamp is negative"},
       {"3034F87DE40000000000000A,1,2,0.1,0,0.1,1,0,bad robot", "not a robot id"},
+      {"3034F87DE40000000000000A,1,2,0.1,0,0.1,1,0," + std::string(65, 'r'), "not a robot id"},
   };
   for (const Case& c : cases) {
     auto r = ParseTagMapCsv(h + c.row + "\n", "t.csv");
@@ -89,7 +93,13 @@ TEST(TagMapCsvTest, ErrorsNameFileLineAndField) {
   EXPECT_THAT(dup.status().message(), HasSubstr("t.csv:3"));
   EXPECT_THAT(dup.status().message(), HasSubstr("already listed on line 2"));
   EXPECT_FALSE(ParseTagMapCsv("epc,x,y\n", "t.csv").ok());  // Columns missing.
+  EXPECT_THAT(ParseTagMapCsv(std::string(kHeader) + ",modes\n" +
+                                 "3034F87DE40000000000000A,1,2,0.1,0,0.1,1,0,0\n",
+                             "t.csv")
+                  .status()
+                  .message(),
+              HasSubstr("field \"modes\""));
 }
 
 }  // namespace
-}  // namespace tagfleet::inventory
+}  // namespace tagfleet::io

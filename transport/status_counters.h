@@ -1,0 +1,162 @@
+#ifndef TAGFLEET_TRANSPORT_STATUS_COUNTERS_H_
+#define TAGFLEET_TRANSPORT_STATUS_COUNTERS_H_
+
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string_view>
+
+#include "transport/messages.h"
+#include "transport/rejection.h"
+
+// The counters of the status heartbeats (tagfleet/status) as one typed table: each counter's
+// wire name, what it counts and its unit. Nodes publish and readers (tagfleet demo, the fleet
+// tests' status probe) read them through these definitions, so a misspelt counter fails to
+// compile (or, given on tagfleet-status-probe's command line, is refused) instead of reading 0.
+namespace tagfleet::transport {
+
+struct CounterSpec {
+  std::string_view name;  // A counter name (common/identifier.h), each once per node kind.
+  std::string_view meaning;
+  std::string_view unit;
+};
+
+namespace counters {
+
+// tagfleet-mapper
+inline constexpr CounterSpec kInquiriesReceived{
+    "inquiries_received", "inquiry samples that passed validation", "samples"};
+inline constexpr CounterSpec kOdometryReceived{
+    "odometry_received", "odometry samples that passed validation", "samples"};
+inline constexpr CounterSpec kInquiriesApplied{
+    "inquiries_applied", "inquiries stored and fed to the pipeline, each once", "inquiries"};
+inline constexpr CounterSpec kOdometryApplied{
+    "odometry_applied", "odometry samples stored and fed to the pipeline, each once", "samples"};
+inline constexpr CounterSpec kDuplicates{"duplicates", "messages received again (resends)",
+                                         "messages"};
+inline constexpr CounterSpec kHeld{"held", "messages held ahead of a seq gap, in total",
+                                   "messages"};
+inline constexpr CounterSpec kReordered{"reordered", "held messages applied once the gap closed",
+                                        "messages"};
+inline constexpr CounterSpec kHeldNow{"held_now", "messages held ahead of a gap now", "messages"};
+inline constexpr CounterSpec kDroppedBufferFull{
+    "dropped_buffer_full", "messages dropped because a robot's reorder buffer was full",
+    "messages"};
+inline constexpr CounterSpec kDroppedRobotLimit{
+    "dropped_robot_limit", "messages of robots beyond --max-robots", "messages"};
+inline constexpr CounterSpec kPassedBackwards{
+    "passed_backwards", "received samples whose seq is not above their topic's last (resends)",
+    "samples"};
+inline constexpr CounterSpec kRejectedTotal{"rejected_total", "samples the validation refused",
+                                            "samples"};
+inline constexpr CounterSpec kStoreErrors{"store_errors", "failed writes to the store", "errors"};
+inline constexpr CounterSpec kPipelineErrors{"pipeline_errors",
+                                             "messages the mapping pipeline refused", "errors"};
+inline constexpr CounterSpec kRobots{"robots", "robots with data", "robots"};
+inline constexpr CounterSpec kNodes{"nodes", "pose-graph nodes", "nodes"};
+inline constexpr CounterSpec kLoopClosures{"loop_closures", "loop-closure constraints",
+                                           "constraints"};
+inline constexpr CounterSpec kFrames{"frames", "separate frames among the robots", "frames"};
+inline constexpr CounterSpec kGraphVersion{"graph_version", "version of the published estimate",
+                                           "version"};
+inline constexpr CounterSpec kOptimizerRounds{"optimizer_rounds", "background optimisation rounds",
+                                              "rounds"};
+inline constexpr CounterSpec kOptimizerDiscarded{
+    "optimizer_discarded", "solutions dropped because components merged during the solve",
+    "rounds"};
+inline constexpr CounterSpec kAcksPublished{"acks_published", "acknowledgements written",
+                                            "samples"};
+inline constexpr CounterSpec kTrajectoriesPublished{"trajectories_published",
+                                                    "corrected trajectories written", "samples"};
+inline constexpr CounterSpec kTagMapRounds{"tag_map_rounds", "rounds of the running tag map",
+                                           "rounds"};
+inline constexpr CounterSpec kTagsMapped{"tags_mapped",
+                                         "tags with an estimate in the running tag map", "tags"};
+inline constexpr CounterSpec kTagEntriesPublished{"tag_entries_published",
+                                                  "tag map entries written", "samples"};
+inline constexpr CounterSpec kTagMapInquiries{"tag_map_inquiries",
+                                              "inquiries in the running tag map", "inquiries"};
+inline constexpr CounterSpec kTagMapVersion{
+    "tag_map_version", "graph version of the last tag map round's trajectories", "version"};
+
+// tagfleet-agent
+inline constexpr CounterSpec kTotalMessages{
+    "total_messages", "odometry and inquiries of the whole stream", "messages"};
+inline constexpr CounterSpec kTotalInquiries{"total_inquiries", "inquiries of the whole stream",
+                                             "inquiries"};
+inline constexpr CounterSpec kGeneratedOdometry{"generated_odometry",
+                                                "odometry samples produced so far", "samples"};
+inline constexpr CounterSpec kGeneratedInquiries{"generated_inquiries", "inquiries produced so far",
+                                                 "inquiries"};
+inline constexpr CounterSpec kLastSeq{"last_seq", "seq of the newest message", "seq"};
+inline constexpr CounterSpec kSentSeq{"sent_seq", "highest seq written to DDS", "seq"};
+inline constexpr CounterSpec kAckedSeq{"acked_seq", "watermark the mapper acknowledged", "seq"};
+inline constexpr CounterSpec kOutbox{"outbox", "messages kept until acknowledged", "messages"};
+inline constexpr CounterSpec kInFlight{"in_flight", "messages sent and not yet acknowledged",
+                                       "messages"};
+inline constexpr CounterSpec kFirstSends{"first_sends", "messages written the first time",
+                                         "messages"};
+inline constexpr CounterSpec kResends{"resends", "writes of a seq that had been written before",
+                                      "messages"};
+inline constexpr CounterSpec kRewindsReconnect{
+    "rewinds_reconnect", "resends from the watermark after the mapper came back", "rewinds"};
+inline constexpr CounterSpec kRewindsIncarnation{
+    "rewinds_incarnation", "resends from the watermark after a mapper restart", "rewinds"};
+inline constexpr CounterSpec kRewindsStall{
+    "rewinds_stall", "resends from the watermark after acknowledgements stalled", "rewinds"};
+inline constexpr CounterSpec kAlreadyAcknowledged{
+    "already_acknowledged", "messages added at or below the acknowledged watermark", "messages"};
+inline constexpr CounterSpec kReconnects{
+    "reconnects", "times the mapper was matched again after a loss", "reconnects"};
+inline constexpr CounterSpec kWriteUnavailable{
+    "write_unavailable", "writes refused by flow control (retried)", "writes"};
+inline constexpr CounterSpec kTrajectories{"trajectories", "corrected trajectories received",
+                                           "samples"};
+inline constexpr CounterSpec kAgentGraphVersion{
+    "graph_version", "version of the newest corrected trajectory", "version"};
+inline constexpr CounterSpec kConnected{"connected", "1 while the mapper is matched", "flag"};
+inline constexpr CounterSpec kCorrectionMm{
+    "correction_mm", "distance between the corrected and the odometry pose", "mm"};
+
+// tagfleet-inventory
+inline constexpr CounterSpec kTags{"tags", "tags served", "tags"};
+inline constexpr CounterSpec kTagUpdates{"tag_updates", "tag map samples that changed the store",
+                                         "samples"};
+inline constexpr CounterSpec kTagMapRefused{"tag_map_refused", "tag map samples the store refused",
+                                            "samples"};
+inline constexpr CounterSpec kTagMapDropped{
+    "tag_map_dropped", "tag map samples the transport dropped as invalid", "samples"};
+inline constexpr CounterSpec kRequests{"requests", "valid requests received", "requests"};
+inline constexpr CounterSpec kRequestsDropped{
+    "requests_dropped", "request samples the transport dropped as invalid", "samples"};
+inline constexpr CounterSpec kAnsweredOk{"answered_ok", "requests answered with results",
+                                         "requests"};
+inline constexpr CounterSpec kNotFound{"not_found", "requests answered not found", "requests"};
+inline constexpr CounterSpec kInvalid{"invalid", "requests answered invalid", "requests"};
+inline constexpr CounterSpec kUnavailable{
+    "unavailable", "requests answered unavailable (no complete tag map yet)", "requests"};
+inline constexpr CounterSpec kBusy{"busy", "requests the fair queue refused, told busy",
+                                   "requests"};
+inline constexpr CounterSpec kShed{
+    "shed", "requests refused beyond the round's busy replies, unanswered", "requests"};
+inline constexpr CounterSpec kReplyFailures{"reply_failures", "replies DDS refused", "replies"};
+
+}  // namespace counters
+
+// Every counter of a node kind, in publishing order; the mapper's rejected_<reason> counters
+// (one per RejectReason, "samples the validation refused for that reason") follow
+// kPassedBackwards.
+std::span<const CounterSpec> CountersOf(NodeKind kind);
+// "rejected_bad_id", ...
+std::string_view RejectedCounterName(RejectReason reason);
+// The spec of counter `name` of node kind `kind`, or nullptr.
+const CounterSpec* FindCounter(NodeKind kind, std::string_view name);
+
+// Publishing and reading through the definitions.
+void AddCounter(StatusMsg& msg, const CounterSpec& spec, uint64_t value);
+std::optional<uint64_t> CounterValue(const StatusMsg& msg, const CounterSpec& spec);
+std::optional<uint64_t> CounterValue(const StatusMsg& msg, std::string_view name);
+
+}  // namespace tagfleet::transport
+
+#endif  // TAGFLEET_TRANSPORT_STATUS_COUNTERS_H_
