@@ -191,15 +191,6 @@ void AppendInformationG2o(std::string& out, const Eigen::Matrix3d& m) {
                  m(1, 2), m(2, 2));
 }
 
-Status WriteText(const std::string& text, const std::filesystem::path& path) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) return UnavailableError(path.string() + ": cannot open for writing");
-  out << text;
-  out.flush();
-  if (!out) return UnavailableError(path.string() + ": write failed");
-  return Status::Ok();
-}
-
 }  // namespace
 
 StatusOr<PoseGraphFile> ParsePoseGraph(std::string_view text, std::string_view source_name) {
@@ -384,13 +375,7 @@ StatusOr<std::string> FormatToro(const slam::PoseGraph& graph) {
 }
 
 Status WriteG2o(const slam::PoseGraph& graph, const std::filesystem::path& path) {
-  return WriteText(FormatG2o(graph), path);
-}
-
-Status WriteToro(const slam::PoseGraph& graph, const std::filesystem::path& path) {
-  StatusOr<std::string> text = FormatToro(graph);
-  if (!text.ok()) return text.status().WithContext(path.string());
-  return WriteText(*text, path);
+  return WriteTextFileAtomically(path, FormatG2o(graph));
 }
 
 }  // namespace tagfleet::io

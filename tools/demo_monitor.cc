@@ -4,13 +4,11 @@
 
 namespace tagfleet::tools {
 
-StatusOr<std::unique_ptr<StatusMonitor>> StatusMonitor::Create(dds_domainid_t domain) {
-  StatusOr<transport::Participant> p = transport::Participant::Create(domain);
-  if (!p.ok()) return p.status();
-  StatusOr<transport::Subscriber<transport::StatusMsg>> s =
-      transport::Subscriber<transport::StatusMsg>::Create(*p);
-  if (!s.ok()) return s.status();
-  return std::unique_ptr<StatusMonitor>(new StatusMonitor(std::move(*p), std::move(*s)));
+StatusOr<std::unique_ptr<StatusMonitor>> StatusMonitor::Create(transport::Domain domain) {
+  TAGFLEET_ASSIGN_OR_RETURN(transport::Participant p, transport::Participant::Create(domain));
+  TAGFLEET_ASSIGN_OR_RETURN(transport::Subscriber<transport::StatusMsg> s,
+                            transport::Subscriber<transport::StatusMsg>::Create(p));
+  return std::unique_ptr<StatusMonitor>(new StatusMonitor(std::move(p), std::move(s)));
 }
 
 void StatusMonitor::Poll() {
@@ -26,17 +24,10 @@ const transport::StatusMsg* StatusMonitor::Latest(const std::string& node) const
   return it == latest_.end() ? nullptr : &it->second;
 }
 
-std::optional<uint64_t> StatusMonitor::Counter(const transport::StatusMsg& msg,
-                                               const std::string& name) {
-  for (const auto& [n, v] : msg.counters) {
-    if (n == name) return v;
-  }
-  return std::nullopt;
-}
-
-uint64_t StatusMonitor::CounterOr0(const transport::StatusMsg* msg, const std::string& name) {
+uint64_t StatusMonitor::CounterOr0(const transport::StatusMsg* msg,
+                                   const transport::CounterSpec& counter) {
   if (msg == nullptr) return 0;
-  return Counter(*msg, name).value_or(0);
+  return transport::CounterValue(*msg, counter).value_or(0);
 }
 
 }  // namespace tagfleet::tools

@@ -9,7 +9,7 @@
 #include <random>
 #include <vector>
 
-#include "services/inventory/id_syntax.h"
+#include "common/identifier.h"
 
 namespace tagfleet::inventory {
 namespace {
@@ -46,7 +46,7 @@ std::string MakeClientId() {
 StatusOr<InventoryClient> InventoryClient::Create(const transport::Participant& participant,
                                                   InventoryClientOptions options) {
   if (options.client_id.empty()) options.client_id = MakeClientId();
-  if (!IsValidId(options.client_id)) {
+  if (!IsValidId(options.client_id, IdKind::kClient)) {
     return InvalidArgumentError(
         fmt::format("client id '{}' must be 1-64 of A-Z a-z 0-9 _ . -", options.client_id));
   }
@@ -91,11 +91,9 @@ StatusOr<InventoryReplyMsg> InventoryClient::Query(InventoryRequestMsg request,
       const milliseconds wait =
           unavailable ? Remaining(give_up_at)
                       : std::min(Remaining(give_up_at), Remaining(resend_at)) + milliseconds(1);
-      StatusOr<bool> ready = replies_.WaitForData(wait);
-      if (!ready.ok()) return ready.status();
-      StatusOr<std::vector<InventoryReplyMsg>> batch = replies_.Take();
-      if (!batch.ok()) return batch.status();
-      for (InventoryReplyMsg& r : *batch) {
+      TAGFLEET_ASSIGN_OR_RETURN(bool ready, replies_.WaitForData(wait));
+      TAGFLEET_ASSIGN_OR_RETURN(std::vector<InventoryReplyMsg> batch, replies_.Take());
+      for (InventoryReplyMsg& r : batch) {
         // Replies to earlier requests (late duplicates from other replicas) are skipped.
         if (r.request_id != request.request_id) continue;
         if (r.status != ReplyStatus::kUnavailable || !options_.retry_unavailable) return r;

@@ -7,7 +7,8 @@
 #include <utility>
 #include <vector>
 
-#include "services/inventory/id_syntax.h"
+#include "common/identifier.h"
+#include "transport/status_counters.h"
 
 namespace tagfleet::inventory {
 namespace {
@@ -40,7 +41,7 @@ double NowS() {
 }  // namespace
 
 Status InventoryServiceOptions::Validate() const {
-  if (!IsValidId(name)) {
+  if (!IsValidId(name, IdKind::kNode)) {
     return InvalidArgumentError(
         fmt::format("service name '{}' must be 1-64 of A-Z a-z 0-9 _ . -", name));
   }
@@ -69,43 +70,42 @@ Status InventoryServiceOptions::Validate() const {
 StatusOr<std::unique_ptr<InventoryService>> InventoryService::Create(
     InventoryServiceOptions options) {
   TAGFLEET_RETURN_IF_ERROR(options.Validate());
-  StatusOr<transport::Participant> participant = transport::Participant::Create(options.domain);
-  if (!participant.ok()) return participant.status();
+  TAGFLEET_ASSIGN_OR_RETURN(transport::Participant participant,
+                            transport::Participant::Create(options.domain));
 
   transport::SubscriberOptions map_options;
   map_options.partition = options.partition;
-  auto tag_map = transport::Subscriber<TagMapEntryMsg>::Create(*participant, map_options);
+  auto tag_map = transport::Subscriber<TagMapEntryMsg>::Create(participant, map_options);
   if (!tag_map.ok()) return tag_map.status().WithContext("tag map subscriber");
 
   const std::string query_partition = options.query_partition.value_or(options.partition);
   transport::SubscriberOptions request_options;
   request_options.partition = query_partition;
   request_options.limits.max_query_results = options.limits.max_limit;
-  auto requests = transport::Subscriber<InventoryRequestMsg>::Create(*participant, request_options);
+  auto requests = transport::Subscriber<InventoryRequestMsg>::Create(participant, request_options);
   if (!requests.ok()) return requests.status().WithContext("request subscriber");
 
   transport::PublisherOptions reply_options;
   reply_options.partition = query_partition;
-  auto replies = transport::Publisher<InventoryReplyMsg>::Create(*participant, reply_options);
+  auto replies = transport::Publisher<InventoryReplyMsg>::Create(participant, reply_options);
   if (!replies.ok()) return replies.status().WithContext("reply publisher");
 
   std::optional<transport::Publisher<transport::StatusMsg>> status;
   if (options.status_period.count() > 0) {
     transport::PublisherOptions status_options;
     status_options.partition = options.partition;
-    auto s = transport::Publisher<transport::StatusMsg>::Create(*participant, status_options);
+    auto s = transport::Publisher<transport::StatusMsg>::Create(participant, status_options);
     if (!s.ok()) return s.status().WithContext("status publisher");
     status.emplace(std::move(*s));
   }
 
-  auto waitset = transport::WaitSet::Create(*participant);
-  if (!waitset.ok()) return waitset.status();
-  TAGFLEET_RETURN_IF_ERROR(waitset->Attach(tag_map->read_condition()));
-  TAGFLEET_RETURN_IF_ERROR(waitset->Attach(requests->read_condition()));
+  TAGFLEET_ASSIGN_OR_RETURN(auto waitset, transport::WaitSet::Create(participant));
+  TAGFLEET_RETURN_IF_ERROR(waitset.Attach(tag_map->read_condition()));
+  TAGFLEET_RETURN_IF_ERROR(waitset.Attach(requests->read_condition()));
 
   return std::unique_ptr<InventoryService>(new InventoryService(
-      std::move(options), std::move(*participant), std::move(*tag_map), std::move(*requests),
-      std::move(*replies), std::move(status), std::move(*waitset)));
+      std::move(options), std::move(participant), std::move(*tag_map), std::move(*requests),
+      std::move(*replies), std::move(status), std::move(waitset)));
 }
 
 InventoryService::InventoryService(InventoryServiceOptions options,
@@ -338,19 +338,19 @@ void InventoryService::PublishStatus(NodeState state) {
   msg.state = state;
   msg.stamp_s = NowS();
   msg.detail = fmt::format("{} tags, map version {}", s.tags, s.map_version);
-  msg.counters = {{"tags", s.tags},
-                  {"tag_updates", s.tag_updates},
-                  {"tag_map_refused", s.tag_map_refused},
-                  {"tag_map_dropped", s.tag_map_dropped},
-                  {"requests", s.requests},
-                  {"requests_dropped", s.requests_dropped},
-                  {"answered_ok", s.answered_ok},
-                  {"not_found", s.not_found},
-                  {"invalid", s.invalid},
-                  {"unavailable", s.unavailable},
-                  {"busy", s.busy},
-                  {"shed", s.shed},
-                  {"reply_failures", s.reply_failures}};
+  AddCounter(msg, transport::counters::kTags, s.tags);
+  AddCounter(msg, transport::counters::kTagUpdates, s.tag_updates);
+  AddCounter(msg, transport::counters::kTagMapRefused, s.tag_map_refused);
+  AddCounter(msg, transport::counters::kTagMapDropped, s.tag_map_dropped);
+  AddCounter(msg, transport::counters::kRequests, s.requests);
+  AddCounter(msg, transport::counters::kRequestsDropped, s.requests_dropped);
+  AddCounter(msg, transport::counters::kAnsweredOk, s.answered_ok);
+  AddCounter(msg, transport::counters::kNotFound, s.not_found);
+  AddCounter(msg, transport::counters::kInvalid, s.invalid);
+  AddCounter(msg, transport::counters::kUnavailable, s.unavailable);
+  AddCounter(msg, transport::counters::kBusy, s.busy);
+  AddCounter(msg, transport::counters::kShed, s.shed);
+  AddCounter(msg, transport::counters::kReplyFailures, s.reply_failures);
   if (const Status w = status_->Write(msg); !w.ok()) {
     log_.Log(kLogStatusFailed, spdlog::level::warn, "inventory {}: heartbeat not sent: {}",
              options_.name, w.ToString());

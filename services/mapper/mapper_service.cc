@@ -6,9 +6,8 @@
 #include <chrono>
 #include <random>
 
-#ifdef TAGFLEET_MAPPER_TAGS
-#include "tools/tagmap/tag_mapping_run.h"
-#endif
+#include "method/site_plan_reader.h"
+#include "transport/status_counters.h"
 
 namespace tagfleet::mapper {
 namespace {
@@ -40,29 +39,26 @@ StatusOr<std::unique_ptr<MapperService>> MapperService::Create(const MapperOptio
 
 Status MapperService::Init() {
   incarnation_ = NewIncarnation();
-  StatusOr<DataDirSetup> setup = PrepareDataDir(options_);
-  if (!setup.ok()) return setup.status();
-  for (const std::string& note : setup->notes) spdlog::warn("mapper: {}", note);
+  TAGFLEET_ASSIGN_OR_RETURN(DataDirSetup setup, PrepareDataDir(options_));
+  for (const std::string& note : setup.notes) spdlog::warn("mapper: {}", note);
 
-  StatusOr<transport::Participant> participant = transport::Participant::Create(
-      options_.dds_domain < 0 ? DDS_DOMAIN_DEFAULT
-                              : static_cast<dds_domainid_t>(options_.dds_domain));
+  StatusOr<transport::Participant> participant =
+      transport::Participant::Create(transport::Domain::FromFlag(options_.dds_domain));
   if (!participant.ok()) return participant.status().WithContext("DDS participant");
   participant_.emplace(std::move(participant).value());
-  StatusOr<transport::WaitSet> waitset = transport::WaitSet::Create(*participant_);
-  if (!waitset.ok()) return waitset.status();
-  waitset_.emplace(std::move(waitset).value());
+  TAGFLEET_ASSIGN_OR_RETURN(transport::WaitSet waitset, transport::WaitSet::Create(*participant_));
+  waitset_.emplace(std::move(waitset));
   waitset_ready_ = true;
 
   transport::PublisherOptions pub;
   pub.partition = options_.partition;
-  auto status_pub = transport::Publisher<transport::StatusMsg>::Create(*participant_, pub);
-  if (!status_pub.ok()) return status_pub.status();
-  status_pub_.emplace(std::move(status_pub).value());
+  TAGFLEET_ASSIGN_OR_RETURN(auto status_pub,
+                            transport::Publisher<transport::StatusMsg>::Create(*participant_, pub));
+  status_pub_.emplace(std::move(status_pub));
   PublishStatus(transport::NodeState::kStarting);
 
-  spdlog::info("mapper: data {}{}, incarnation {:016x}, {}", setup->dir.string(),
-               setup->first_start ? " (new)" : "", incarnation_, setup->config.Describe());
+  spdlog::info("mapper: data {}{}, incarnation {:016x}, {}", setup.dir.string(),
+               setup.first_start ? " (new)" : "", incarnation_, setup.config.Describe());
   CoreOptions core_options;
   core_options.ingest.max_held_per_robot = options_.reorder_buffer;
   core_options.ingest.max_robots = options_.max_robots;
@@ -71,17 +67,18 @@ Status MapperService::Init() {
   // behind them would wait that long for its latest pose. Detection runs when no input waits.
   core_options.defer_detection = true;
   core_options.on_durable = [this](const std::vector<db::RobotWatermark>& w) { OnDurable(w); };
-  StatusOr<std::unique_ptr<MapperCore>> core = MapperCore::Open(*setup, std::move(core_options));
-  if (!core.ok()) return core.status();
-  core_ = std::move(core).value();
+  TAGFLEET_ASSIGN_OR_RETURN(std::unique_ptr<MapperCore> core,
+                            MapperCore::Open(setup, std::move(core_options)));
+  core_ = std::move(core);
   spdlog::info("mapper: {}", core_->recovery().ToString());
 
-  auto ack_pub = transport::Publisher<transport::AckMsg>::Create(*participant_, pub);
-  if (!ack_pub.ok()) return ack_pub.status();
-  ack_pub_.emplace(std::move(ack_pub).value());
-  auto trajectory_pub = transport::Publisher<transport::TrajectoryMsg>::Create(*participant_, pub);
-  if (!trajectory_pub.ok()) return trajectory_pub.status();
-  trajectory_pub_.emplace(std::move(trajectory_pub).value());
+  TAGFLEET_ASSIGN_OR_RETURN(auto ack_pub,
+                            transport::Publisher<transport::AckMsg>::Create(*participant_, pub));
+  ack_pub_.emplace(std::move(ack_pub));
+  TAGFLEET_ASSIGN_OR_RETURN(
+      auto trajectory_pub,
+      transport::Publisher<transport::TrajectoryMsg>::Create(*participant_, pub));
+  trajectory_pub_.emplace(std::move(trajectory_pub));
 
   transport::SubscriberOptions sub;
   sub.partition = options_.partition;
@@ -92,14 +89,14 @@ Status MapperService::Init() {
   sub.pass_backwards_seq = true;
   sub.limits = options_.limits;
   sub.limits.max_tracked_sources = static_cast<uint32_t>(options_.max_robots);
-  auto inquiry_sub = transport::Subscriber<transport::InquiryMsg>::Create(*participant_, sub);
-  if (!inquiry_sub.ok()) return inquiry_sub.status();
-  inquiry_sub_.emplace(std::move(inquiry_sub).value());
+  TAGFLEET_ASSIGN_OR_RETURN(
+      auto inquiry_sub, transport::Subscriber<transport::InquiryMsg>::Create(*participant_, sub));
+  inquiry_sub_.emplace(std::move(inquiry_sub));
   sub.dictionary = nullptr;
   sub.known_antennas.clear();
-  auto odometry_sub = transport::Subscriber<transport::OdometryMsg>::Create(*participant_, sub);
-  if (!odometry_sub.ok()) return odometry_sub.status();
-  odometry_sub_.emplace(std::move(odometry_sub).value());
+  TAGFLEET_ASSIGN_OR_RETURN(
+      auto odometry_sub, transport::Subscriber<transport::OdometryMsg>::Create(*participant_, sub));
+  odometry_sub_.emplace(std::move(odometry_sub));
   TAGFLEET_RETURN_IF_ERROR(waitset_->Attach(inquiry_sub_->read_condition()));
   TAGFLEET_RETURN_IF_ERROR(waitset_->Attach(odometry_sub_->read_condition()));
 
@@ -122,15 +119,11 @@ Status MapperService::Init() {
       return InvalidArgumentError(
           "--site-plan: the plan is in the site's frame, so the map frame must be too: give "
           "--start-pose for at least one robot");
-#ifdef TAGFLEET_MAPPER_TAGS
-    StatusOr<slam::SitePlan> plan = tools::ReadSitePlan(options_.site_plan);
+    StatusOr<slam::SitePlan> plan = method::ReadSitePlan(options_.site_plan);
     if (!plan.ok()) return plan.status().WithContext("--site-plan");
     spdlog::info("mapper: tag map with the site plan {} ({} storage areas)", options_.site_plan,
                  plan->size());
     site_plan = std::make_shared<const slam::SitePlan>(std::move(plan).value());
-#else
-    return FailedPreconditionError("--site-plan: this build has no tag mapping (tools/tagmap)");
-#endif
   }
   const slam::DetectionModel& model = core_->setup().calibration.detection_model;
   if (options_.no_tags) {
@@ -143,9 +136,10 @@ Status MapperService::Init() {
     spdlog::warn("mapper: no tag map: the detection model has {} antennas, the mapper {}",
                  model.num_antennas(), core_->setup().config.antennas.size());
   } else {
-    auto tag_map_pub = transport::Publisher<transport::TagMapEntryMsg>::Create(*participant_, pub);
-    if (!tag_map_pub.ok()) return tag_map_pub.status();
-    tag_map_pub_.emplace(std::move(tag_map_pub).value());
+    TAGFLEET_ASSIGN_OR_RETURN(
+        auto tag_map_pub,
+        transport::Publisher<transport::TagMapEntryMsg>::Create(*participant_, pub));
+    tag_map_pub_.emplace(std::move(tag_map_pub));
     TagMapLoopOptions tag_loop;
     tag_loop.period = std::chrono::duration_cast<std::chrono::milliseconds>(
         std::chrono::duration<double>(options_.tag_map_period_s));
@@ -360,41 +354,37 @@ void MapperService::PublishStatus(transport::NodeState state) {
     msg.detail =
         fmt::format("robots {}, nodes {}, closures {}, frames {}, graph v{}", s.core.robots,
                     s.core.nodes, s.core.loop_closures, s.core.frames, s.core.graph_version);
-    auto add = [&](const char* name, uint64_t v) { msg.counters.emplace_back(name, v); };
-    add("inquiries_received", s.inquiries_received);
-    add("odometry_received", s.odometry_received);
-    add("inquiries_applied", s.core.inquiries_applied);
-    add("odometry_applied", s.core.odometry_applied);
-    add("duplicates", s.ingest.duplicates);
-    add("held", s.ingest.held);
-    add("reordered", s.ingest.reordered);
-    add("held_now", s.held_now);
-    add("dropped_buffer_full", s.ingest.dropped_full);
-    add("dropped_robot_limit", s.ingest.robot_limit);
-    add("passed_backwards", s.passed_backwards);
-    for (size_t r = 0; r < transport::kNumRejectReasons; ++r)
-      add(fmt::format("rejected_{}",
-                      transport::RejectReasonName(static_cast<transport::RejectReason>(r)))
-              .c_str(),
-          s.rejected[r]);
-    // add() copies the name into the message; the temporary above is gone afterwards.
-    add("rejected_total", s.rejected_total);
-    add("store_errors", s.core.store_errors);
-    add("pipeline_errors", s.core.pipeline_errors);
-    add("robots", s.core.robots);
-    add("nodes", s.core.nodes);
-    add("loop_closures", s.core.loop_closures);
-    add("frames", s.core.frames);
-    add("graph_version", s.core.graph_version);
-    add("optimizer_rounds", s.optimizer.rounds);
-    add("optimizer_discarded", s.optimizer.discarded);
-    add("acks_published", s.acks_published);
-    add("trajectories_published", s.trajectories_published);
-    add("tag_map_rounds", s.tag_map.rounds);
-    add("tags_mapped", s.tag_map.tags);
-    add("tag_entries_published", s.tag_map.entries_published);
-    add("tag_map_inquiries", s.tag_map.inquiries);
-    add("tag_map_version", s.tag_map.map_version);
+    using namespace transport;
+    AddCounter(msg, counters::kInquiriesReceived, s.inquiries_received);
+    AddCounter(msg, counters::kOdometryReceived, s.odometry_received);
+    AddCounter(msg, counters::kInquiriesApplied, s.core.inquiries_applied);
+    AddCounter(msg, counters::kOdometryApplied, s.core.odometry_applied);
+    AddCounter(msg, counters::kDuplicates, s.ingest.duplicates);
+    AddCounter(msg, counters::kHeld, s.ingest.held);
+    AddCounter(msg, counters::kReordered, s.ingest.reordered);
+    AddCounter(msg, counters::kHeldNow, s.held_now);
+    AddCounter(msg, counters::kDroppedBufferFull, s.ingest.dropped_full);
+    AddCounter(msg, counters::kDroppedRobotLimit, s.ingest.robot_limit);
+    AddCounter(msg, counters::kPassedBackwards, s.passed_backwards);
+    for (size_t r = 0; r < kNumRejectReasons; ++r)
+      msg.counters.emplace_back(RejectedCounterName(static_cast<RejectReason>(r)), s.rejected[r]);
+    AddCounter(msg, counters::kRejectedTotal, s.rejected_total);
+    AddCounter(msg, counters::kStoreErrors, s.core.store_errors);
+    AddCounter(msg, counters::kPipelineErrors, s.core.pipeline_errors);
+    AddCounter(msg, counters::kRobots, s.core.robots);
+    AddCounter(msg, counters::kNodes, s.core.nodes);
+    AddCounter(msg, counters::kLoopClosures, s.core.loop_closures);
+    AddCounter(msg, counters::kFrames, s.core.frames);
+    AddCounter(msg, counters::kGraphVersion, s.core.graph_version);
+    AddCounter(msg, counters::kOptimizerRounds, s.optimizer.rounds);
+    AddCounter(msg, counters::kOptimizerDiscarded, s.optimizer.discarded);
+    AddCounter(msg, counters::kAcksPublished, s.acks_published);
+    AddCounter(msg, counters::kTrajectoriesPublished, s.trajectories_published);
+    AddCounter(msg, counters::kTagMapRounds, s.tag_map.rounds);
+    AddCounter(msg, counters::kTagsMapped, s.tag_map.tags);
+    AddCounter(msg, counters::kTagEntriesPublished, s.tag_map.entries_published);
+    AddCounter(msg, counters::kTagMapInquiries, s.tag_map.inquiries);
+    AddCounter(msg, counters::kTagMapVersion, s.tag_map.map_version);
   }
   msg.state = state;
   const Status st = status_pub_->Write(msg);
