@@ -884,6 +884,11 @@ std::optional<slam::CombinedFingerprint> FingerprintStore::GetCombined(std::stri
   return c;
 }
 
+StoreHealth FingerprintStore::Health() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return StoreHealth{degraded_, write_failures_, pending_.size()};
+}
+
 StoreStats FingerprintStore::Stats() const {
   std::lock_guard<std::mutex> lock(mu_);
   StoreStats s;

@@ -99,6 +99,13 @@ struct RecoveryReport {
   double index_seconds = 0.0;  // Of `seconds`: building the inverted indexes.
 };
 
+// The store's write health, cheap to read often (StoreStats also sums the tables' memory).
+struct StoreHealth {
+  bool degraded = false;  // As StoreStats::degraded.
+  uint64_t write_failures = 0;
+  uint64_t pending_bytes = 0;
+};
+
 struct StoreStats {
   uint64_t robots = 0;
   uint64_t tags = 0;
@@ -209,6 +216,7 @@ class FingerprintStore {
 
   const RecoveryReport& recovery_report() const { return report_; }
   StoreStats Stats() const;
+  StoreHealth Health() const;
   const std::string& dir() const { return dir_; }
 
  private:

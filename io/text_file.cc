@@ -1,5 +1,8 @@
 #include "io/text_file.h"
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <cerrno>
 #include <cstring>
 #include <fstream>
@@ -46,21 +49,45 @@ StatusOr<std::string> ReadTextFile(const std::filesystem::path& path) {
 Status WriteTextFileAtomically(const std::filesystem::path& path, std::string_view content) {
   std::filesystem::path tmp = path;
   tmp += ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) {
-      return UnavailableError(tmp.string() + ": cannot create: " + std::strerror(errno));
+  auto failed = [&](const std::string& what, int err) {
+    std::error_code ec;
+    std::filesystem::remove(tmp, ec);
+    return UnavailableError(tmp.string() + ": " + what + ": " + std::strerror(err));
+  };
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) return UnavailableError(tmp.string() + ": cannot create: " + std::strerror(errno));
+  for (size_t done = 0; done < content.size();) {
+    const ssize_t n = ::write(fd, content.data() + done, content.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) {
+      const int err = errno;
+      ::close(fd);
+      return failed("write failed", err);
     }
-    out.write(content.data(), static_cast<std::streamsize>(content.size()));
-    out.flush();
-    if (!out) return UnavailableError(tmp.string() + ": write failed");
+    done += static_cast<size_t>(n);
   }
+  // Durable before it replaces anything: after a crash the file holds the old or the new content.
+  if (::fdatasync(fd) != 0) {
+    const int err = errno;
+    ::close(fd);
+    return failed("fdatasync failed", err);
+  }
+  if (::close(fd) != 0) return failed("close failed", errno);
   std::error_code ec;
   std::filesystem::rename(tmp, path, ec);
   if (ec) {
     std::filesystem::remove(tmp, ec);
     return UnavailableError(path.string() + ": cannot replace: " + ec.message());
   }
+  // The rename itself is durable only once the directory is.
+  std::filesystem::path dir = path.parent_path();
+  if (dir.empty()) dir = ".";
+  const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (dfd < 0) return UnavailableError(dir.string() + ": cannot open: " + std::strerror(errno));
+  const int rc = ::fsync(dfd);
+  const int err = errno;
+  ::close(dfd);
+  if (rc != 0) return UnavailableError(dir.string() + ": fsync failed: " + std::strerror(err));
   return Status::Ok();
 }
 

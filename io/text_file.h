@@ -13,8 +13,9 @@ namespace tagfleet::io {
 // kUnavailable.
 [[nodiscard]] StatusOr<std::string> ReadTextFile(const std::filesystem::path& path);
 
-// Writes `content` to a temporary sibling and renames it over `path`, so that readers never see
-// a half-written file.
+// Writes `content` to a temporary sibling, fdatasyncs it, renames it over `path` and fsyncs the
+// directory, so that readers never see a half-written file and a crash leaves the old or the new
+// content (mapper.json, the calibration copy, every CSV and graph output).
 [[nodiscard]] Status WriteTextFileAtomically(const std::filesystem::path& path,
                                              std::string_view content);
 

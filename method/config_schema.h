@@ -5,7 +5,9 @@
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <set>
+#include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -96,6 +98,28 @@ void AddFlags(CLI::App& app, const ConfigSchema<Config>& schema, Config& config,
   }
 }
 
+// The value of `j` as a T, refusing (std::invalid_argument naming `key`) a JSON value of another
+// type or out of T's range: nlohmann's get<int>() of 1e300 would be an undefined conversion.
+template <typename T>
+T JsonValue(const nlohmann::json& j, const std::string& key) {
+  if constexpr (std::is_same_v<T, bool>) {
+    if (!j.is_boolean()) throw std::invalid_argument(key + " must be true or false");
+    return j.get<bool>();
+  } else if constexpr (std::is_integral_v<T>) {
+    if (!j.is_number_integer()) throw std::invalid_argument(key + " must be an integer");
+    const bool in_range = j.is_number_unsigned() ? std::in_range<T>(j.get<uint64_t>())
+                                                 : std::in_range<T>(j.get<int64_t>());
+    if (!in_range) throw std::invalid_argument(key + " is out of range");
+    return j.is_number_unsigned() ? static_cast<T>(j.get<uint64_t>())
+                                  : static_cast<T>(j.get<int64_t>());
+  } else if constexpr (std::is_floating_point_v<T>) {
+    if (!j.is_number()) throw std::invalid_argument(key + " must be a number");
+    return j.get<T>();
+  } else {
+    return j.get<T>();
+  }
+}
+
 // Field makers; `ref` gives the member inside a configuration.
 template <typename Config, typename T>
 ConfigField<Config> ValueField(std::string key, std::string flag, std::string help,
@@ -108,7 +132,9 @@ ConfigField<Config> ValueField(std::string key, std::string flag, std::string he
   f.to_json = [ref](const Config& c) {
     return nlohmann::ordered_json(ref(const_cast<Config&>(c)));
   };
-  f.from_json = [ref](const nlohmann::json& j, Config& c) { ref(c) = j.get<T>(); };
+  f.from_json = [ref, key = f.key](const nlohmann::json& j, Config& c) {
+    ref(c) = JsonValue<T>(j, key);
+  };
   f.add_flag = [ref, help = f.help, check](CLI::App& app, const std::string& name, Config& c) {
     return app.add_option(name, ref(c), help)->check(check)->capture_default_str();
   };

@@ -101,7 +101,18 @@ tagfleet_wire_QueryKind KindToWire(QueryKind kind) {
   return tagfleet_wire_QUERY_WHERE;
 }
 
-std::optional<QueryKind> KindFromWire(tagfleet_wire_QueryKind kind) {
+// A wire enum's bits as an integer: a sample that skipped deserialization (an in-process write of
+// an unchecked struct) may hold a value outside the enumeration, and loading that as the enum
+// type is undefined behaviour in C++.
+template <typename E>
+int32_t RawEnum(const E& e) {
+  static_assert(sizeof(E) == sizeof(int32_t));
+  int32_t v = 0;
+  std::memcpy(&v, &e, sizeof(v));
+  return v;
+}
+
+std::optional<QueryKind> KindFromWire(int32_t kind) {
   switch (kind) {
     case tagfleet_wire_QUERY_WHERE:
       return QueryKind::kWhere;
@@ -129,7 +140,7 @@ tagfleet_wire_ReplyStatus ReplyStatusToWire(ReplyStatus status) {
   return tagfleet_wire_REPLY_INTERNAL;
 }
 
-std::optional<ReplyStatus> ReplyStatusFromWire(tagfleet_wire_ReplyStatus status) {
+std::optional<ReplyStatus> ReplyStatusFromWire(int32_t status) {
   switch (status) {
     case tagfleet_wire_REPLY_OK:
       return ReplyStatus::kOk;
@@ -159,7 +170,7 @@ tagfleet_wire_NodeKind NodeKindToWire(NodeKind kind) {
   return tagfleet_wire_NODE_TOOL;
 }
 
-std::optional<NodeKind> NodeKindFromWire(tagfleet_wire_NodeKind kind) {
+std::optional<NodeKind> NodeKindFromWire(int32_t kind) {
   switch (kind) {
     case tagfleet_wire_NODE_AGENT:
       return NodeKind::kAgent;
@@ -187,7 +198,7 @@ tagfleet_wire_NodeState NodeStateToWire(NodeState state) {
   return tagfleet_wire_STATE_DEGRADED;
 }
 
-std::optional<NodeState> NodeStateFromWire(tagfleet_wire_NodeState state) {
+std::optional<NodeState> NodeStateFromWire(int32_t state) {
   switch (state) {
     case tagfleet_wire_STATE_STARTING:
       return NodeState::kStarting;
@@ -379,7 +390,7 @@ Status ToWire(const InventoryRequestMsg& msg, InventoryRequestWire* out) {
 }
 
 StatusOr<InventoryRequestMsg> FromWire(const tagfleet_wire_InventoryRequest& s) {
-  std::optional<QueryKind> kind = KindFromWire(s.kind);
+  std::optional<QueryKind> kind = KindFromWire(RawEnum(s.kind));
   if (!kind) return InvalidArgumentError("unknown query kind");
   InventoryRequestMsg msg;
   msg.client_id = ToStdString(s.client_id);
@@ -419,7 +430,7 @@ Status ToWire(const InventoryReplyMsg& msg, InventoryReplyWire* out) {
 }
 
 StatusOr<InventoryReplyMsg> FromWire(const tagfleet_wire_InventoryReply& s) {
-  std::optional<ReplyStatus> status = ReplyStatusFromWire(s.status);
+  std::optional<ReplyStatus> status = ReplyStatusFromWire(RawEnum(s.status));
   if (!status) return InvalidArgumentError("unknown reply status");
   InventoryReplyMsg msg;
   msg.client_id = ToStdString(s.client_id);
@@ -456,8 +467,8 @@ Status ToWire(const StatusMsg& msg, NodeStatusWire* out) {
 }
 
 StatusOr<StatusMsg> FromWire(const tagfleet_wire_NodeStatus& s) {
-  std::optional<NodeKind> kind = NodeKindFromWire(s.kind);
-  std::optional<NodeState> state = NodeStateFromWire(s.state);
+  std::optional<NodeKind> kind = NodeKindFromWire(RawEnum(s.kind));
+  std::optional<NodeState> state = NodeStateFromWire(RawEnum(s.state));
   if (!kind || !state) return InvalidArgumentError("unknown node kind or state");
   StatusMsg msg;
   msg.node = ToStdString(s.node);

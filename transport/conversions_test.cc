@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <string>
 
 #include "transport/validation.h"
@@ -245,6 +246,18 @@ TEST(ConversionsTest, StatusRoundTrip) {
   StatusOr<StatusMsg> back = FromWire(wire.sample);
   ASSERT_TRUE(back.ok());
   EXPECT_EQ(*back, msg);
+}
+
+// A sample that never went through deserialization may carry an enum value outside its
+// enumeration: refused, read as an integer (loading it as the enum type would be undefined).
+TEST(ConversionsTest, StatusWithAnEnumValueOutsideItsEnumerationIsRefused) {
+  StatusMsg msg;
+  msg.node = "mapper-0";
+  NodeStatusWire wire;
+  ASSERT_TRUE(ToWire(msg, &wire).ok());
+  const int32_t bogus = 1552339885;
+  std::memcpy(&wire.sample.state, &bogus, sizeof(bogus));
+  EXPECT_FALSE(FromWire(wire.sample).ok());
 }
 
 TEST(ConversionsTest, WireStringStopsAtTerminatorAndFlagsItsAbsence) {

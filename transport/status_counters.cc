@@ -51,6 +51,8 @@ constexpr std::array kMapper = {
     kRejected[10],
     kRejectedTotal,
     kStoreErrors,
+    kStoreDegraded,
+    kStoreWriteFailures,
     kPipelineErrors,
     kRobots,
     kNodes,

@@ -50,6 +50,10 @@ inline constexpr CounterSpec kPassedBackwards{
 inline constexpr CounterSpec kRejectedTotal{"rejected_total", "samples the validation refused",
                                             "samples"};
 inline constexpr CounterSpec kStoreErrors{"store_errors", "failed writes to the store", "errors"};
+inline constexpr CounterSpec kStoreDegraded{
+    "store_degraded", "1 while the store cannot write its log and retries (node DEGRADED)", "flag"};
+inline constexpr CounterSpec kStoreWriteFailures{
+    "store_write_failures", "failed log writes or syncs since start (each retried)", "failures"};
 inline constexpr CounterSpec kPipelineErrors{"pipeline_errors",
                                              "messages the mapping pipeline refused", "errors"};
 inline constexpr CounterSpec kRobots{"robots", "robots with data", "robots"};

@@ -33,9 +33,9 @@ StatusOr<DataDirSetup> PrepareDataDir(const MapperOptions& options) {
   if (!fs::exists(json_path)) {
     setup.first_start = true;
     if (options.calibration_path.empty())
-      return InvalidArgumentError(fmt::format(
-          "{} is a new data directory: --calibration is required at the first start",
-          setup.dir.string()));
+      return InvalidArgumentError(
+          fmt::format("{} is a new data directory: --calibration is required at the first start",
+                      setup.dir.string()));
     StatusOr<std::string> bytes = io::ReadTextFile(options.calibration_path);
     if (!bytes.ok()) return bytes.status().WithContext("--calibration");
     TAGFLEET_ASSIGN_OR_RETURN(io::CalibrationSet set,
@@ -93,9 +93,9 @@ StatusOr<DataDirSetup> LoadDataDir(const fs::path& dir) {
   setup.dir = dir;
   const fs::path json_path = dir / kConfigFile;
   if (!fs::exists(json_path))
-    return NotFoundError(fmt::format(
-        "{} is not a mapper data directory (no {}): start tagfleet-mapper on it first",
-        dir.string(), kConfigFile));
+    return NotFoundError(
+        fmt::format("{} is not a mapper data directory (no {}): start tagfleet-mapper on it first",
+                    dir.string(), kConfigFile));
   TAGFLEET_ASSIGN_OR_RETURN(std::string json, io::ReadTextFile(json_path));
   TAGFLEET_ASSIGN_OR_RETURN(MapperConfig config, MapperConfigFromJson(json, json_path.string()));
   TAGFLEET_ASSIGN_OR_RETURN(io::CalibrationSet set,

@@ -7,7 +7,8 @@ namespace tagfleet::mapper {
 void IngestSequencer::Seed(const std::string& robot, uint64_t last_applied) {
   Robot& r = robots_[robot];
   r.next = std::max(r.next, last_applied + 1);
-  while (!r.waiting.empty() && r.waiting.begin()->first < r.next) r.waiting.erase(r.waiting.begin());
+  while (!r.waiting.empty() && r.waiting.begin()->first < r.next)
+    r.waiting.erase(r.waiting.begin());
   while (!r.was_held.empty() && r.was_held.front() < r.next) {
     r.was_held.erase(r.was_held.begin());
     --total_held_;

@@ -92,7 +92,7 @@ class IngestSequencer {
   struct Robot {
     uint64_t next = 1;
     std::map<uint64_t, RobotMessage> waiting;  // Keys >= next.
-    std::vector<uint64_t> was_held;             // Seqs (sorted) that waited for a gap.
+    std::vector<uint64_t> was_held;            // Seqs (sorted) that waited for a gap.
   };
   Options options_;
   std::map<std::string, Robot, std::less<>> robots_;

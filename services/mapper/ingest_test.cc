@@ -82,7 +82,7 @@ TEST(IngestSequencerTest, FullBufferDropsTheNewest) {
   EXPECT_EQ(s.held("r1"), 3u);
   EXPECT_EQ(s.Offer(Odo("r1", 1)), OfferOutcome::kReady);  // The next seq is always taken.
   EXPECT_EQ(s.Offer(Odo("r1", 2)), OfferOutcome::kHeld);   // Not yet: 1 is still unapplied.
-  EXPECT_EQ(s.counters().dropped_full, 3u);                 // ... so 5 made room for it.
+  EXPECT_EQ(s.counters().dropped_full, 3u);                // ... so 5 made room for it.
   EXPECT_EQ(Drain(s, "r1"), (std::vector<uint64_t>{1, 2, 3, 4}));
   // 5, 7 and 9 were dropped: the agent resends them since they were never acknowledged.
   EXPECT_EQ(s.next_expected("r1"), 5u);
@@ -91,7 +91,7 @@ TEST(IngestSequencerTest, FullBufferDropsTheNewest) {
 
 TEST(IngestSequencerTest, RobotsAreIndependent) {
   IngestSequencer s;
-  EXPECT_EQ(s.Offer(Inq("bad", 5)), OfferOutcome::kHeld);  // A robot stuck at a gap ...
+  EXPECT_EQ(s.Offer(Inq("bad", 5)), OfferOutcome::kHeld);    // A robot stuck at a gap ...
   EXPECT_EQ(s.Offer(Odo("good", 1)), OfferOutcome::kReady);  // ... does not stop another.
   EXPECT_EQ(Drain(s, "good"), (std::vector<uint64_t>{1}));
   EXPECT_EQ(Drain(s, "bad"), (std::vector<uint64_t>{}));

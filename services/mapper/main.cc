@@ -1,10 +1,10 @@
 // tagfleet-mapper: the central mapping service (docs/mapper.md).
 #include <pthread.h>
 #include <signal.h>
+#include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
-#include <spdlog/spdlog.h>
 
 #include "services/mapper/mapper_options.h"
 #include "services/mapper/mapper_service.h"

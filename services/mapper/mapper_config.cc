@@ -145,10 +145,18 @@ std::string MapperConfigToJson(const MapperConfig& c) {
 }
 
 StatusOr<MapperConfig> MapperConfigFromJson(std::string_view text, const std::string& file_name) {
+  // mapper.json is a few hundred bytes; the bound keeps a damaged or hostile file from costing
+  // more than a small constant to refuse.
+  constexpr size_t kMaxConfigBytes = size_t{1} << 20;
+  if (text.size() > kMaxConfigBytes) {
+    return InvalidArgumentError(
+        fmt::format("{}: {} bytes, more than the {} a configuration may have", file_name,
+                    text.size(), kMaxConfigBytes));
+  }
   MapperConfig c;
   try {
     const nlohmann::json j = nlohmann::json::parse(text);
-    const int version = j.at("format_version").get<int>();
+    const int version = method::JsonValue<int>(j.at("format_version"), "format_version");
     if (version > kConfigFormatVersion)
       return FailedPreconditionError(
           fmt::format("{}: format version {} is newer than this build's {}", file_name, version,

@@ -230,7 +230,8 @@ ApplyResult MapperCore::ApplyReady(std::span<const std::string> robots,
       }
       if (!put.ok()) {
         // Not stored, so not applied: the robot waits here (its ack does not advance) and the
-        // agent resends. A failed sync leaves the store refusing everything (reopen it).
+        // agent resends. A store waiting for its disk refuses puts once its pending bound is full
+        // and accepts them again by itself when the log can be written.
         ++store_errors_;
         ErrorLog().Log(2, spdlog::level::err, "mapper: storing seq {} of robot {} failed: {}",
                        next->seq, robot, put.status().ToString());
@@ -268,6 +269,9 @@ CoreStats MapperCore::Stats() const {
   s.inquiries_applied = inquiries_applied_;
   s.odometry_applied = odometry_applied_;
   s.store_errors = store_errors_;
+  const db::StoreHealth health = store_->Health();
+  s.store_degraded = health.degraded;
+  s.store_write_failures = health.write_failures;
   s.pipeline_errors = pipeline_errors_;
   s.graph_version = graph_version();
   s.pending_detections = pipeline_->pending_detections();

@@ -62,7 +62,11 @@ struct CoreStats {
   size_t frames = 0;               // Connected components among the robots' first nodes.
   uint64_t inquiries_applied = 0;  // Stored and fed live (replay not counted).
   uint64_t odometry_applied = 0;
-  uint64_t store_errors = 0;     // Puts that failed: the message was not applied.
+  uint64_t store_errors = 0;  // Puts that failed: the message was not applied.
+  // The store cannot write its log now (full disk, I/O error) and retries; nothing is
+  // acknowledged meanwhile (docs/fingerprint-db.md, "When the disk fails").
+  bool store_degraded = false;
+  uint64_t store_write_failures = 0;
   uint64_t pipeline_errors = 0;  // Stored messages the pipeline refused (e.g. time going back).
   uint64_t graph_version = 0;
   size_t pending_detections = 0;  // Deferred loop-closure detections not run yet.

@@ -4,8 +4,12 @@
 
 #include <algorithm>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <set>
+#include <string>
 #include <tuple>
+#include <utility>
+#include <vector>
 
 #include "io/pose_csv.h"
 #include "method/dataset_runs.h"
@@ -483,6 +487,31 @@ TEST(MapperConfigTest, JsonRoundTripAndStartPoseParsing) {
   MapperConfig dup;
   dup.antennas = {"left", "left"};
   EXPECT_FALSE(dup.Validate().ok());
+}
+
+// Numbers out of a field's range or of the wrong JSON type are refused, not converted (a double
+// of 1e300 converted to int is undefined behaviour).
+TEST(MapperConfigTest, JsonNumbersOutOfRangeOrOfTheWrongTypeAreRefused) {
+  const std::string good = MapperConfigToJson(MapperConfig{});
+  ASSERT_TRUE(MapperConfigFromJson(good, "mapper.json").ok());
+  auto replaced = [&](const std::string& key, const std::string& value) {
+    nlohmann::json j = nlohmann::json::parse(good);
+    j[key] = nlohmann::json::parse(value);
+    return j.dump();
+  };
+  for (const auto& [key, value] :
+       std::vector<std::pair<std::string, std::string>>{{"format_version", "1e300"},
+                                                        {"format_version", "1.5"},
+                                                        {"format_version", "\"1\""},
+                                                        {"format_version", "99999999999"},
+                                                        {"max_iterations", "1e300"},
+                                                        {"max_iterations", "-99999999999"},
+                                                        {"theta_s", "\"x\""}}) {
+    auto bad = MapperConfigFromJson(replaced(key, value), "mapper.json");
+    ASSERT_FALSE(bad.ok()) << key << " = " << value;
+    EXPECT_NE(bad.status().message().find(key), std::string::npos) << bad.status().message();
+  }
+  EXPECT_FALSE(MapperConfigFromJson(std::string(2 << 20, '['), "mapper.json").ok());
 }
 
 }  // namespace

@@ -349,7 +349,7 @@ void MapperService::PublishStatus(transport::NodeState state) {
   msg.stamp_s = WallSeconds();
   if (core_) {
     const MapperServiceStats s = Stats();
-    if (state == transport::NodeState::kRunning && s.core.store_errors > 0)
+    if (state == transport::NodeState::kRunning && s.core.store_degraded)
       state = transport::NodeState::kDegraded;
     msg.detail =
         fmt::format("robots {}, nodes {}, closures {}, frames {}, graph v{}", s.core.robots,
@@ -370,6 +370,8 @@ void MapperService::PublishStatus(transport::NodeState state) {
       msg.counters.emplace_back(RejectedCounterName(static_cast<RejectReason>(r)), s.rejected[r]);
     AddCounter(msg, counters::kRejectedTotal, s.rejected_total);
     AddCounter(msg, counters::kStoreErrors, s.core.store_errors);
+    AddCounter(msg, counters::kStoreDegraded, s.core.store_degraded ? 1 : 0);
+    AddCounter(msg, counters::kStoreWriteFailures, s.core.store_write_failures);
     AddCounter(msg, counters::kPipelineErrors, s.core.pipeline_errors);
     AddCounter(msg, counters::kRobots, s.core.robots);
     AddCounter(msg, counters::kNodes, s.core.nodes);
