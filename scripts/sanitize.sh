@@ -79,6 +79,7 @@ cpu_seconds() {
     "$build/times.txt")
 }
 
+bash "$root/deploy/install-deps.sh"
 t0=$(seconds)
 cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo "$option" "$other" \
   "${launcher[@]}" >"$build.configure.log" 2>&1 || { cat "$build.configure.log" >&2; exit 1; }
