@@ -51,9 +51,10 @@ for folder in "${!allowed[@]}"; do
       [[ $folder == transport || $folder == idl ]] || fail "$where: only transport/ sees DDS and the generated wire types"
       continue
     fi
-    # transport/'s headers that name DDS or generated types are its own.
+    # transport/'s headers that name DDS or generated types are its own, and its fuzz targets'
+    # (fuzz/dds_sample_fuzzer.cc feeds raw samples to its decoders and validators).
     if [[ $name =~ ^transport/(codecs|conversions|validation|typed_reader|typed_writer|qos_profiles|topics)\.h$ &&
-          $folder != transport ]]; then
+          $folder != transport && $folder != fuzz ]]; then
       fail "$where: $name is internal to transport/ (it names DDS or generated wire types)"
       continue
     fi
