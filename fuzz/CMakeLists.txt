@@ -19,28 +19,25 @@ tagfleet_fuzzer(g2o_fuzzer tagfleet_io)
 tagfleet_fuzzer(calibration_fuzzer tagfleet_io)
 tagfleet_fuzzer(wal_record_fuzzer tagfleet_fingerprint_db)
 tagfleet_fuzzer(snapshot_fuzzer tagfleet_fingerprint_db)
-tagfleet_fuzzer(dds_sample_fuzzer tagfleet_transport)
+# The fuzzer feeds raw wire samples to transport's decoders, so it sees the generated types too.
+tagfleet_fuzzer(dds_sample_fuzzer tagfleet_transport tagfleet_idl)
 
 # The inventory's query logic and tag-map CSV, without its DDS service loop.
 set(_inv ${PROJECT_SOURCE_DIR}/services/inventory)
 add_library(tagfleet_fuzz_inventory STATIC ${_inv}/query_engine.cc ${_inv}/tag_store.cc
-  ${_inv}/spatial_index.cc ${_inv}/tag_map_csv.cc)
+  ${_inv}/spatial_index.cc ${_inv}/tag_map_entries.cc)
 target_include_directories(tagfleet_fuzz_inventory PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
 target_link_libraries(tagfleet_fuzz_inventory PUBLIC tagfleet_io tagfleet_slam_core fmt::fmt)
 tagfleet_fuzzer(inventory_query_fuzzer tagfleet_fuzz_inventory)
 
-# DATA/mapper.json: the mapper's config codec and the method choices it embeds.
-set(_method_config "")
-foreach(_dir tools/method method)
-  if(NOT _method_config AND EXISTS ${PROJECT_SOURCE_DIR}/${_dir}/method_config.cc)
-    set(_method_config ${PROJECT_SOURCE_DIR}/${_dir}/method_config.cc)
-  endif()
-endforeach()
+# DATA/mapper.json: the mapper's config codec and the method configuration schema it embeds.
+set(_m ${PROJECT_SOURCE_DIR}/method)
 add_library(tagfleet_fuzz_mapper_config STATIC
-  ${PROJECT_SOURCE_DIR}/services/mapper/mapper_config.cc ${_method_config})
+  ${PROJECT_SOURCE_DIR}/services/mapper/mapper_config.cc ${_m}/method_config.cc
+  ${_m}/method_config_schema.cc ${_m}/config_schema.cc)
 target_include_directories(tagfleet_fuzz_mapper_config PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
 target_link_libraries(tagfleet_fuzz_mapper_config PUBLIC tagfleet_slam tagfleet_io
-  nlohmann_json::nlohmann_json fmt::fmt)
+  nlohmann_json::nlohmann_json fmt::fmt CLI11::CLI11)
 tagfleet_fuzzer(mapper_config_fuzzer tagfleet_fuzz_mapper_config)
 
 # Seeds for the record fuzzers from a real store (fuzz/corpus/{wal_record,snapshot}).

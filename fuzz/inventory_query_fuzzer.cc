@@ -7,8 +7,9 @@
 #include <cstdlib>
 #include <string>
 
+#include "io/tag_map_csv.h"
 #include "services/inventory/query_engine.h"
-#include "services/inventory/tag_map_csv.h"
+#include "services/inventory/tag_map_entries.h"
 #include "services/inventory/tag_store.h"
 
 namespace {
@@ -45,11 +46,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
 
   const std::string csv = in.ConsumeRemainingBytesAsString();
   inventory::TagStore store;
-  StatusOr<std::vector<transport::TagMapEntryMsg>> entries =
-      inventory::ParseTagMapCsv(csv, "tag_map.csv");
-  if (entries.ok()) {
-    for (const auto& e : *entries) (void)store.Upsert(e);
-    (void)inventory::FormatTagMapCsv(*entries);
+  StatusOr<std::vector<io::TagMapRow>> rows = io::ParseTagMapCsv(csv, "tag_map.csv");
+  if (rows.ok()) {
+    for (const auto& e : inventory::ToTagMapEntries(*rows, 1)) (void)store.Upsert(e);
+    (void)io::FormatTagMapCsv(*rows);
   }
   const transport::InventoryReplyMsg reply = inventory::Answer(store, request, limits);
   if (reply.status == transport::ReplyStatus::kOk && reply.results.size() > request.limit) {
