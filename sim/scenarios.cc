@@ -126,10 +126,21 @@ ScenarioConfig Warehouse() {
   return c;
 }
 
+// The warehouse with every loop driven in either sense with equal probability, so that a revisit
+// of an aisle is in the opposite direction half of the time (2 p (1 - p) = 0.5), as when robots
+// take whichever way is shorter. The share is fixed by the scenario, not tuned.
+ScenarioConfig WarehouseBothWays() {
+  ScenarioConfig c = Warehouse();
+  c.name = "warehouse-both-ways";
+  c.epc_code = 0x05;
+  c.loops.same_direction_probability = 0.5;
+  return c;
+}
+
 }  // namespace
 
 std::vector<std::string> ScenarioNames() {
-  return {"corridor", "sparse", "supermarket", "warehouse"};
+  return {"corridor", "sparse", "supermarket", "warehouse", "warehouse-both-ways"};
 }
 
 StatusOr<ScenarioConfig> ScenarioByName(std::string_view name) {
@@ -139,6 +150,7 @@ StatusOr<ScenarioConfig> ScenarioByName(std::string_view name) {
   if (name == "sparse") return Supermarket("sparse", 0x02, 120);
   if (name == "corridor") return Corridor();
   if (name == "warehouse") return Warehouse();
+  if (name == "warehouse-both-ways") return WarehouseBothWays();
   std::string known;
   for (const auto& n : ScenarioNames()) known += (known.empty() ? "" : ", ") + n;
   return InvalidArgumentError("unknown scenario '" + std::string(name) + "' (known: " + known +

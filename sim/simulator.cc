@@ -46,6 +46,11 @@ Status ValidateOptions(const SimulationOptions& o) {
     return InvalidArgumentError("--length must be between 1 and " +
                                 std::to_string(static_cast<int>(kMaxLengthM)) + " m");
   }
+  if (o.same_direction_probability.has_value() &&
+      !(*o.same_direction_probability >= 0.0 && *o.same_direction_probability <= 1.0)) {
+    return InvalidArgumentError("--same-direction-probability must lie in [0, 1], got " +
+                                std::to_string(*o.same_direction_probability));
+  }
   return Status::Ok();
 }
 
@@ -117,6 +122,8 @@ StatusOr<SimulationResult> SimulateScenario(const ScenarioConfig& config,
                             : static_cast<int>(UniformIndex(route_rng, layout.graph.size()));
       LoopRouteSpec spec = config.loops;
       spec.length_m = length;
+      if (options.same_direction_probability)
+        spec.same_direction_probability = *options.same_direction_probability;
       route = PlanLoopRoute(layout.graph, start, spec, route_rng);
     }
     if (route.runs.empty()) return InternalError("no route for robot " + robot);

@@ -20,6 +20,9 @@ struct SimulationOptions {
   std::optional<int> robots;         // default: the scenario's
   std::optional<double> length_m;    // driving length per robot; default: drawn per robot
   bool noise_free_odometry = false;  // odometry = ground truth in the odom frame
+  // Loop routes: probability that a loop is driven in the robot's dominant sense of rotation
+  // (so that an aisle is passed in its usual direction); default: the scenario's.
+  std::optional<double> same_direction_probability;
 };
 
 struct RobotSummary {

@@ -20,6 +20,7 @@ struct SimulateOptions {
   int robots = 0;         // 0: the scenario's default
   double length_m = 0.0;  // 0: drawn per robot
   bool noise_free_odometry = false;
+  double same_direction_probability = -1.0;  // < 0: the scenario's
 };
 
 int RunSimulate(const SimulateOptions& o) {
@@ -29,6 +30,8 @@ int RunSimulate(const SimulateOptions& o) {
   if (o.robots != 0) options.robots = o.robots;
   if (o.length_m != 0.0) options.length_m = o.length_m;
   options.noise_free_odometry = o.noise_free_odometry;
+  if (o.same_direction_probability >= 0.0)
+    options.same_direction_probability = o.same_direction_probability;
   if (const Status s = sim::ValidateOptions(options); !s.ok()) {
     std::fprintf(stderr, "simulate: %s\n", s.message().c_str());
     return 2;
@@ -79,6 +82,11 @@ const CommandRegistration kReg("simulate", [](CLI::App& app) {
       ->check(CLI::Range(1.0, 100000.0));
   app.add_flag("--noise-free-odometry", opts->noise_free_odometry,
                "Odometry without noise or bias (equals ground truth in the odom frame)");
+  app.add_option("--same-direction-probability", opts->same_direction_probability,
+                 "Loop routes: probability that a loop is driven in the robot's usual sense, so "
+                 "that aisles are passed in their usual direction (default: 0.8, "
+                 "warehouse-both-ways 0.5; a revisit is opposite with probability 2p(1-p))")
+      ->check(CLI::Range(0.0, 1.0));
   return [opts]() -> int { return RunSimulate(*opts); };
 });
 

@@ -33,6 +33,7 @@ CalibrationAccumulator::CalibrationAccumulator(double bin_width) : bin_width_(bi
   count_.assign(n, 0);
   sum_.assign(n, Eigen::Vector3d::Zero());
   sum_outer_.assign(n, Eigen::Matrix3d::Zero());
+  agrees_.assign(n, 0);
 }
 
 int CalibrationAccumulator::BinOf(double similarity) const {
@@ -44,6 +45,7 @@ void CalibrationAccumulator::Add(double similarity, const Eigen::Vector3d& delta
   ++count_[b];
   sum_[b] += delta;
   sum_outer_[b].noalias() += delta * delta.transpose();
+  if (std::abs(delta.z()) < 0.5 * M_PI) ++agrees_[b];
 }
 
 void CalibrationAccumulator::Merge(const CalibrationAccumulator& other) {
@@ -52,11 +54,12 @@ void CalibrationAccumulator::Merge(const CalibrationAccumulator& other) {
     count_[b] += other.count_[b];
     sum_[b] += other.sum_[b];
     sum_outer_[b] += other.sum_outer_[b];
+    agrees_[b] += other.agrees_[b];
   }
 }
 
 SimilarityCalibration SimilarityCalibration::Fit(const CalibrationAccumulator& acc,
-                                                 const CalibrationOptions& options) {
+                                                 const CalibrationOptions& options, bool mirrored) {
   const int n = acc.num_bins();
   std::vector<CalibrationBin> bins(n);
   for (int b = 0; b < n; ++b) {
@@ -64,6 +67,7 @@ SimilarityCalibration SimilarityCalibration::Fit(const CalibrationAccumulator& a
     bin.lo = b * acc.bin_width();
     bin.hi = std::min(1.0, (b + 1) * acc.bin_width());
     bin.count = acc.count(b);
+    bin.heading_agrees = acc.heading_agrees(b);
 
     // Grow [lo_b, hi_b] around b, lower neighbour first, until enough pairs are pooled.
     int lo_b = b, hi_b = b;
@@ -93,7 +97,8 @@ SimilarityCalibration SimilarityCalibration::Fit(const CalibrationAccumulator& a
       bin.second_moment = outer / static_cast<double>(pooled);
     }
   }
-  return SimilarityCalibration(std::move(bins), options.min_sigma_m, options.min_sigma_rad);
+  return SimilarityCalibration(std::move(bins), options.min_sigma_m, options.min_sigma_rad,
+                               mirrored);
 }
 
 int SimilarityCalibration::BinOf(double similarity) const {
@@ -110,6 +115,27 @@ std::optional<Eigen::Matrix3d> SimilarityCalibration::CovarianceFor(double simil
   cov(1, 1) += min_sigma_m_ * min_sigma_m_;
   cov(2, 2) += min_sigma_rad_ * min_sigma_rad_;
   return cov;
+}
+
+std::optional<ClosureConstraint> SimilarityCalibration::ConstraintFor(double similarity) const {
+  const auto second_moment = CovarianceFor(similarity);
+  if (!second_moment) return std::nullopt;
+  ClosureConstraint c;
+  c.covariance = *second_moment;
+  if (mirrored_) {
+    const CalibrationBin& bin = bins_[BinOf(similarity)];
+    // E[(d - m)(d - m)^T] = E[d d^T] - m m^T for m = (mean x, mean y, 0); the floors stay.
+    const Eigen::Vector3d m(bin.mean.x(), bin.mean.y(), 0.0);
+    c.covariance -= m * bin.mean.transpose() + bin.mean * m.transpose() - m * m.transpose();
+    c.delta = Eigen::Vector3d(bin.mean.x(), bin.mean.y(), M_PI);
+  }
+  return c;
+}
+
+Eigen::Vector3d RelativeToMirrored(const Eigen::Vector3d& delta) {
+  double t = std::remainder(delta.z() - M_PI, 2.0 * M_PI);
+  if (t <= -M_PI) t += 2.0 * M_PI;
+  return Eigen::Vector3d(delta.x(), delta.y(), t);
 }
 
 }  // namespace tagfleet::slam

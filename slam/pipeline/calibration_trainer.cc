@@ -12,8 +12,10 @@ StatusOr<TrainingResult> AccumulateCalibrationPairs(const std::vector<TrainingRu
   TAGFLEET_ASSIGN_OR_RETURN(auto history_or,
                             FingerprintHistory::Create(options.combine, num_antennas));
   FingerprintHistory& history = history_or;
+  TAGFLEET_RETURN_IF_ERROR(history.SetMirror(options.mirror));
   TrainingResult result;
   result.accumulator = CalibrationAccumulator(options.bin_width);
+  result.mirrored_accumulator = CalibrationAccumulator(options.bin_width);
 
   // Robots are taken one after the other; cross-robot pairs still form since every earlier
   // robot's fingerprints are candidates.
@@ -28,9 +30,15 @@ StatusOr<TrainingResult> AccumulateCalibrationPairs(const std::vector<TrainingRu
       ++result.num_fingerprints;
       const Pose2& newer = run.truth[i];
       result.num_pairs += history.ScoreCandidates(
-          key, options.measure, options.exclusion_m, [&](const NodeKey& cand, double s) {
+          key, options.measure, options.exclusion_m, [&](const NodeKey& cand, double s, double m) {
             const Pose2& older = runs[cand.robot].truth[cand.index];
-            result.accumulator.Add(s, older.Between(newer).ToVector());
+            const Eigen::Vector3d delta = older.Between(newer).ToVector();
+            if (m > s) {
+              result.mirrored_accumulator.Add(m, RelativeToMirrored(delta));
+              ++result.num_mirrored_pairs;
+            } else {
+              result.accumulator.Add(s, delta);
+            }
           });
       history.MakeCandidate(key);
     }

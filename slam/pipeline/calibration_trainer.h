@@ -10,6 +10,7 @@
 #include "slam/core/pose2.h"
 #include "slam/loop_closure/motion_model.h"
 #include "slam/loop_closure/similarity_calibration.h"
+#include "slam/similarity/antenna_mirror.h"
 #include "slam/similarity/combined_fingerprint_builder.h"
 #include "slam/similarity/similarity_measure.h"
 
@@ -30,10 +31,17 @@ struct TrainingOptions {
   // Same-robot pairs closer than this along the path are skipped, as at run time.
   double exclusion_m = 10.0;
   double bin_width = 0.1;
+  // With a mirror every pair is also scored with the query's antennas mirrored and is binned
+  // under the hypothesis (as-is or mirrored) that scored higher, as run time picks it.
+  AntennaMirror mirror;
 };
 
 struct TrainingResult {
   CalibrationAccumulator accumulator{0.1};
+  // Pairs whose mirrored score won, headings relative to pi (RelativeToMirrored); empty without
+  // a mirror.
+  CalibrationAccumulator mirrored_accumulator{0.1};
+  int64_t num_mirrored_pairs = 0;
   int64_t num_fingerprints = 0;
   // Pairs scored: every (newer, older) pair of combined fingerprints that shares a tag and is not
   // excluded. Pairs sharing no tag score 0 under every measure; they are left out, so bin 0 holds

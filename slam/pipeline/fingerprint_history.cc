@@ -1,5 +1,6 @@
 #include "slam/pipeline/fingerprint_history.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "slam/similarity/seq_similarity.h"
@@ -75,37 +76,72 @@ void FingerprintHistory::WindowOf(uint32_t robot, const CombinedFingerprint& cf)
   }
 }
 
-double FingerprintHistory::Score(const Node& query, const NodeKey& candidate,
+Status FingerprintHistory::SetMirror(AntennaMirror mirror) {
+  if (!mirror.empty() && mirror.size() != num_antennas_)
+    return InvalidArgumentError("the antenna mirror covers " + std::to_string(mirror.size()) +
+                                " antennas, the fingerprints have " +
+                                std::to_string(num_antennas_));
+  for (const auto& nodes : robots_)
+    if (!nodes.empty())
+      return FailedPreconditionError("the mirror is set before the first inquiry");
+  mirror_ = std::move(mirror);
+  return Status::Ok();
+}
+
+double FingerprintHistory::Score(const QueryView& query, const NodeKey& candidate,
                                  SimilarityMeasure measure) {
   const Node& c = node(candidate);
   switch (measure) {
     case SimilarityMeasure::kSingle:
-      return SingleSimilarity(query.fingerprint, query.squared_norms, c.fingerprint,
+      return SingleSimilarity(*query.fingerprint, *query.squared_norms, c.fingerprint,
                               c.squared_norms);
     case SimilarityMeasure::kSeq:
       return SeqSimilarity(*query.combined, *c.combined);
     case SimilarityMeasure::kTerm:
       WindowOf(candidate.robot, *c.combined);
-      return TermSimilarity(weights_, window_);
+      return TermSimilarity(*query.weights, window_);
   }
   return 0.0;
 }
 
-int64_t FingerprintHistory::ScoreCandidates(
-    const NodeKey& query_key, SimilarityMeasure measure, double exclusion_m,
-    const std::function<void(const NodeKey&, double)>& visit) {
+namespace {
+uint64_t Packed(const NodeKey& k) { return (uint64_t{k.robot} << 32) | k.index; }
+}  // namespace
+
+int64_t FingerprintHistory::ScoreCandidates(const NodeKey& query_key, SimilarityMeasure measure,
+                                            double exclusion_m, const Visit& visit) {
   const Node& query = node(query_key);
   if (!query.combined) return 0;
   candidates_.clear();
   index_->Candidates(*query.combined, candidates_);
   if (measure == SimilarityMeasure::kTerm) weights_.Reset(*query.combined);
+  const QueryView same{&query.fingerprint, &query.squared_norms, &*query.combined, &weights_};
+  QueryView mirrored;
+  if (!mirror_.empty()) {
+    mirrored_fingerprint_ = mirror_.Apply(query.fingerprint);
+    mirrored_norms_ = mirror_.Apply(query.squared_norms);
+    mirrored_combined_ = mirror_.Apply(*query.combined);
+    if (measure == SimilarityMeasure::kTerm) mirrored_weights_.Reset(mirrored_combined_);
+    mirrored = {&mirrored_fingerprint_, &mirrored_norms_, &mirrored_combined_, &mirrored_weights_};
+    // Candidates of the mirrored query that the query itself did not find, in insertion order
+    // after the others.
+    mirrored_candidates_.clear();
+    index_->Candidates(mirrored_combined_, mirrored_candidates_);
+    seen_.clear();
+    for (const NodeKey& k : candidates_) seen_.push_back(Packed(k));
+    std::sort(seen_.begin(), seen_.end());
+    for (const NodeKey& k : mirrored_candidates_)
+      if (!std::binary_search(seen_.begin(), seen_.end(), Packed(k))) candidates_.push_back(k);
+  }
   int64_t scored = 0;
   for (const NodeKey& cand : candidates_) {
     if (cand == query_key) continue;
     if (cand.robot == query_key.robot && std::abs(query.path_m - node(cand).path_m) < exclusion_m)
       continue;
     ++scored;
-    visit(cand, Score(query, cand, measure));
+    const double s = Score(same, cand, measure);
+    const double m = mirror_.empty() ? 0.0 : Score(mirrored, cand, measure);
+    visit(cand, s, m);
   }
   return scored;
 }
@@ -115,9 +151,12 @@ std::optional<FingerprintHistory::Match> FingerprintHistory::BestMatch(const Nod
                                                                        double exclusion_m,
                                                                        int64_t* scored) {
   std::optional<Match> best;
-  const int64_t n = ScoreCandidates(query, measure, exclusion_m, [&](const NodeKey& k, double s) {
-    if (!best || s > best->similarity) best = Match{k, s};
-  });
+  const int64_t n =
+      ScoreCandidates(query, measure, exclusion_m, [&](const NodeKey& k, double s, double m) {
+        const bool mirrored = m > s;
+        const double v = mirrored ? m : s;
+        if (!best || v > best->similarity) best = Match{k, v, mirrored};
+      });
   if (scored) *scored += n;
   return best;
 }

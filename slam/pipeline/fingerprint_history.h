@@ -14,6 +14,7 @@
 #include "slam/core/pose2.h"
 #include "slam/graph/node_key.h"
 #include "slam/pipeline/candidate_index.h"
+#include "slam/similarity/antenna_mirror.h"
 #include "slam/similarity/combined_fingerprint_builder.h"
 #include "slam/similarity/similarity_measure.h"
 #include "slam/similarity/term_similarity.h"
@@ -38,7 +39,12 @@ class FingerprintHistory {
   struct Match {
     NodeKey key;
     double similarity = 0.0;
+    // The better score came with the query's antennas mirrored: the robot passed the place the
+    // other way round.
+    bool mirrored = false;
   };
+  // A candidate's scores as-is and with the query's antennas mirrored (0 without a mirror).
+  using Visit = std::function<void(const NodeKey&, double same, double mirrored)>;
 
   // `index` may be null: an in-memory inverted index is used.
   static StatusOr<FingerprintHistory> Create(const CombinedFingerprintOptions& options,
@@ -56,12 +62,19 @@ class FingerprintHistory {
   [[nodiscard]] StatusOr<NodeKey> Add(uint32_t robot, const Inquiry& inquiry, const Pose2& odom);
   void MakeCandidate(const NodeKey& key);
 
-  // Calls `visit(candidate, similarity)` for every candidate of `query` (which must have a
-  // combined fingerprint) sharing a tag with it, except the same robot's nodes less than
-  // `exclusion_m` back along its path. Returns the number of candidates scored.
+  // Opposite-direction matching: every candidate is also scored against the query with its
+  // antennas mirrored. Before the first Add; the mirror must cover num_antennas().
+  [[nodiscard]] Status SetMirror(AntennaMirror mirror);
+  const AntennaMirror& mirror() const { return mirror_; }
+
+  // Calls `visit(candidate, same, mirrored)` for every candidate of `query` (which must have a
+  // combined fingerprint) sharing a tag with it (or, with a mirror, with the mirrored query),
+  // except the same robot's nodes less than `exclusion_m` back along its path. Returns the
+  // number of candidates scored.
   int64_t ScoreCandidates(const NodeKey& query, SimilarityMeasure measure, double exclusion_m,
-                          const std::function<void(const NodeKey&, double)>& visit);
-  // The best candidate (first inserted wins ties), or nullopt if there is none.
+                          const Visit& visit);
+  // The best candidate and hypothesis (first inserted wins ties, as-is wins a tie with
+  // mirrored), or nullopt if there is none.
   std::optional<Match> BestMatch(const NodeKey& query, SimilarityMeasure measure,
                                  double exclusion_m, int64_t* scored = nullptr);
 
@@ -73,7 +86,14 @@ class FingerprintHistory {
  private:
   FingerprintHistory(const CombinedFingerprintOptions& options, size_t num_antennas,
                      std::unique_ptr<CandidateIndex> index);
-  double Score(const Node& query, const NodeKey& candidate, SimilarityMeasure measure);
+  // The query's side of a comparison, as-is or mirrored.
+  struct QueryView {
+    const Fingerprint* fingerprint = nullptr;
+    const std::vector<double>* squared_norms = nullptr;
+    const CombinedFingerprint* combined = nullptr;
+    const TermWeights* weights = nullptr;
+  };
+  double Score(const QueryView& query, const NodeKey& candidate, SimilarityMeasure measure);
   void WindowOf(uint32_t robot, const CombinedFingerprint& cf);
 
   CombinedFingerprintOptions options_;
@@ -87,6 +107,13 @@ class FingerprintHistory {
   std::vector<NodeKey> candidates_;
   std::vector<const Fingerprint*> window_;
   TermWeights weights_;
+  AntennaMirror mirror_;
+  Fingerprint mirrored_fingerprint_;
+  std::vector<double> mirrored_norms_;
+  CombinedFingerprint mirrored_combined_;
+  TermWeights mirrored_weights_;
+  std::vector<NodeKey> mirrored_candidates_;
+  std::vector<uint64_t> seen_;  // Packed keys of this query's candidates, sorted.
 };
 
 }  // namespace tagfleet::slam

@@ -36,6 +36,16 @@ MappingPipeline::MappingPipeline(const PipelineOptions& options, SimilarityCalib
                                  FingerprintHistory history)
     : options_(options), calibration_(std::move(calibration)), history_(std::move(history)) {}
 
+Status MappingPipeline::EnableMirroredMatching(AntennaMirror mirror,
+                                               SimilarityCalibration mirrored) {
+  if (mirror.empty()) return InvalidArgumentError("mirrored matching needs an antenna mirror");
+  if (mirrored.bins().empty() || !mirrored.mirrored())
+    return InvalidArgumentError("mirrored matching needs a model calibrated on mirrored pairs");
+  TAGFLEET_RETURN_IF_ERROR(history_.SetMirror(std::move(mirror)));
+  mirrored_calibration_ = std::move(mirrored);
+  return Status::Ok();
+}
+
 MappingPipeline::Robot& MappingPipeline::RobotState(uint32_t id) {
   if (robots_.size() <= id) robots_.resize(id + 1);
   return robots_[id];
@@ -188,22 +198,26 @@ Status MappingPipeline::DetectLoopClosure(const NodeKey& query_key) {
     ++stats_.below_threshold;
     return Status::Ok();
   }
-  const auto cov = calibration_.CovarianceFor(best->similarity);
-  if (!cov) {
+  const SimilarityCalibration& model = best->mirrored ? mirrored_calibration_ : calibration_;
+  const auto constraint = model.ConstraintFor(best->similarity);
+  if (!constraint) {
     ++stats_.unusable_bin;
     return Status::Ok();
   }
   TAGFLEET_RETURN_IF_ERROR(graph_.AddEdge(EdgeKind::kLoopClosure, best->key, query_key,
-                                          Pose2::Identity(), cov->inverse()));
+                                          Pose2::FromVector(constraint->delta),
+                                          constraint->covariance.inverse()));
   LoopClosureRecord rec;
   rec.query = query_key;
   rec.match = best->key;
   rec.query_stamp_s = history_.node(query_key).stamp_s;
   rec.match_stamp_s = history_.node(best->key).stamp_s;
   rec.similarity = best->similarity;
-  rec.bin = calibration_.BinOf(best->similarity);
+  rec.bin = model.BinOf(best->similarity);
+  rec.mirrored = best->mirrored;
   closures_.push_back(rec);
   ++stats_.loop_closures;
+  if (best->mirrored) ++stats_.mirrored_closures;
   return Status::Ok();
 }
 

@@ -47,6 +47,9 @@ struct LoopClosureRecord {
   double match_stamp_s = 0.0;
   double similarity = 0.0;
   int bin = -1;  // Calibration bin whose covariance the constraint carries.
+  // Matched with the query's antennas mirrored: the robots passed the place in opposite
+  // directions, and the constraint's heading is pi (SimilarityCalibration::ConstraintFor).
+  bool mirrored = false;
 };
 
 struct PipelineStats {
@@ -56,6 +59,7 @@ struct PipelineStats {
   int64_t below_threshold = 0;  // Queries whose best similarity stayed under ϑ_S.
   int64_t unusable_bin = 0;     // Matches dropped because their calibration bin is unusable.
   int64_t loop_closures = 0;
+  int64_t mirrored_closures = 0;          // Of loop_closures.
   std::vector<double> detection_seconds;  // Per query: candidates + scoring.
 };
 
@@ -74,6 +78,13 @@ class MappingPipeline {
   static StatusOr<std::unique_ptr<MappingPipeline>> Create(
       const PipelineOptions& options, SimilarityCalibration calibration, size_t num_antennas,
       std::unique_ptr<CandidateIndex> index = nullptr);
+
+  // Opposite-direction matching (beyond the paper, whose places are "revisited with similar
+  // orientations"): each candidate is scored as-is and with the query's antennas mirrored, and a
+  // mirrored best match adds the constraint of `mirrored` (a model calibrated on mirrored pairs).
+  // Before the first inquiry.
+  [[nodiscard]] Status EnableMirroredMatching(AntennaMirror mirror, SimilarityCalibration mirrored);
+  bool mirrored_matching() const { return !history_.mirror().empty(); }
 
   // Odometry of a robot in its own odom frame, in stamp order.
   [[nodiscard]] Status AddOdometry(const std::string& robot, double stamp_s, const Pose2& pose);
@@ -148,6 +159,7 @@ class MappingPipeline {
 
   PipelineOptions options_;
   SimilarityCalibration calibration_;
+  SimilarityCalibration mirrored_calibration_;
   FingerprintHistory history_;
   PoseGraph graph_;
   std::vector<Robot> robots_;

@@ -69,13 +69,23 @@ struct Drive {
 
 // Drives `laps` laps at 0.4 m/s starting at arc length s0, with odometry that over-reads
 // rotation by 3 %, in a frame whose origin is the start pose.
-Drive MakeDrive(double laps, double s0) {
+// direction -1 drives the loop clockwise, facing the other way.
+Pose2 DrivePose(double s, int direction) {
+  if (direction > 0) return LoopWorld::PathPose(s);
+  Pose2 p = LoopWorld::PathPose(std::fmod(s + 400.0, 40.0));
+  p.theta_rad += M_PI;
+  return p;
+}
+
+Drive MakeDrive(double laps, double s0, int direction = 1) {
   Drive d;
   const double dt = 0.1, v = 0.4;
   Pose2 odo;
-  Pose2 prev_truth = LoopWorld::PathPose(s0);
-  for (double t = 0.0, s = s0; s <= s0 + 40.0 * laps; t += dt, s += v * dt) {
-    const Pose2 truth = LoopWorld::PathPose(s);
+  Pose2 prev_truth = DrivePose(s0, direction);
+  const double end = s0 + direction * 40.0 * laps;
+  for (double t = 0.0, s = s0; direction > 0 ? s <= end : s >= end;
+       t += dt, s += direction * v * dt) {
+    const Pose2 truth = DrivePose(s, direction);
     Pose2 inc = prev_truth.Between(truth);
     inc.theta_rad *= 1.03;
     inc.x_m *= 1.01;
@@ -331,6 +341,95 @@ TEST(MappingPipelineTest, InquiriesWaitForOdometryAndBadInputIsRejected) {
   PipelineOptions bad = TestOptions(SimilarityMeasure::kSeq);
   bad.theta_s = 1.5;
   EXPECT_FALSE(MappingPipeline::Create(bad, TrainedCalibration(SimilarityMeasure::kSeq), 2).ok());
+}
+
+// Training drives both ways round the loop (two robots, other seed): same-direction and mirrored
+// pairs, each binned under the hypothesis that scored higher.
+TrainingResult TrainedBothWays(SimilarityMeasure m, const AntennaMirror& mirror) {
+  LoopWorld world(98);
+  std::vector<TrainingRun> runs;
+  for (const int direction : {1, -1}) {
+    const Drive d = MakeDrive(2.0, 5.0, direction);
+    TrainingRun run;
+    run.robot = direction > 0 ? "cw" : "ccw";
+    for (size_t i = 3; i < d.stamps.size(); i += 7) {
+      run.inquiries.push_back({run.robot, d.stamps[i], world.Read(d.truth[i])});
+      run.odometry.push_back(d.odom[i]);
+      run.truth.push_back(d.truth[i]);
+    }
+    runs.push_back(std::move(run));
+  }
+  TrainingOptions opt;
+  opt.measure = m;
+  opt.combine = TestOptions(m).combine;
+  opt.mirror = mirror;
+  auto result = AccumulateCalibrationPairs(runs, 2, opt);
+  EXPECT_TRUE(result.ok()) << result.status().ToString();
+  return *std::move(result);
+}
+
+TEST(MappingPipelineTest, OppositePassesMatchMirroredWithHeadingPi) {
+  const SimilarityMeasure m = SimilarityMeasure::kSeq;
+  auto mirror = AntennaMirror::Create({1, 0});
+  ASSERT_TRUE(mirror.ok());
+  const TrainingResult training = TrainedBothWays(m, *mirror);
+  EXPECT_GT(training.num_mirrored_pairs, 100);
+  const auto same = SimilarityCalibration::Fit(training.accumulator, CalibrationOptions{});
+  const auto mirrored =
+      SimilarityCalibration::Fit(training.mirrored_accumulator, CalibrationOptions{}, true);
+  // High mirrored bins hold opposite passes: their hypothesis is right.
+  const CalibrationBin& top = mirrored.bins().back();
+  ASSERT_GT(top.count, 0);
+  EXPECT_GT(static_cast<double>(top.heading_agrees) / static_cast<double>(top.count), 0.9);
+
+  // Robot a drives counter-clockwise, robot b clockwise over the same loop.
+  const Drive a = MakeDrive(1.0, 0.0, 1), b = MakeDrive(1.0, 20.0, -1);
+  for (const bool with_mirror : {false, true}) {
+    SCOPED_TRACE(with_mirror ? "mirrored matching" : "as in the paper");
+    LoopWorld world(7);
+    auto p = MappingPipeline::Create(TestOptions(m), same, 2);
+    ASSERT_TRUE(p.ok());
+    if (with_mirror) ASSERT_TRUE((*p)->EnableMirroredMatching(*mirror, mirrored).ok());
+    Feed(**p, "a", a, world);
+    Feed(**p, "b", b, world);
+    ASSERT_TRUE((*p)->Flush().ok());
+    size_t cross = 0;
+    for (const auto& c : (*p)->loop_closures()) {
+      if (c.query.robot == c.match.robot) continue;
+      ++cross;
+      EXPECT_TRUE(c.mirrored);
+      const Pose2 qa = b.truth[std::lround(c.query_stamp_s / 0.1)];
+      const Pose2 ma = a.truth[std::lround(c.match_stamp_s / 0.1)];
+      EXPECT_LT(std::hypot(qa.x_m - ma.x_m, qa.y_m - ma.y_m), 2.5);
+      // The constraint carries heading pi: the edge's measurement, not zero.
+      const auto from = (*p)->graph().FindNode(c.match);
+      const auto to = (*p)->graph().FindNode(c.query);
+      ASSERT_TRUE(from && to);
+      for (const auto& e : (*p)->graph().edges()) {
+        if (e.kind == EdgeKind::kLoopClosure && e.from == *from && e.to == *to)
+          EXPECT_NEAR(std::abs(WrapAngle(e.measurement.theta_rad)), M_PI, 1e-9);
+      }
+    }
+    if (with_mirror) {
+      EXPECT_GT(cross, 5u);
+      EXPECT_EQ((*p)->stats().mirrored_closures, static_cast<int64_t>(cross));
+    } else {
+      EXPECT_EQ(cross, 0u) << "opposite passes matched as-is";
+    }
+  }
+}
+
+TEST(MappingPipelineTest, MirroredMatchingNeedsAMirroredModel) {
+  auto p = MappingPipeline::Create(TestOptions(SimilarityMeasure::kSeq),
+                                   TrainedCalibration(SimilarityMeasure::kSeq), 2);
+  ASSERT_TRUE(p.ok());
+  auto mirror = AntennaMirror::Create({1, 0});
+  ASSERT_TRUE(mirror.ok());
+  EXPECT_FALSE(
+      (*p)->EnableMirroredMatching(*mirror, TrainedCalibration(SimilarityMeasure::kSeq)).ok());
+  EXPECT_FALSE(AntennaMirror::Create({0, 0}).ok());
+  EXPECT_FALSE(AntennaMirror::Create({0, 1}).ok());  // Identity: no direction to tell.
+  EXPECT_FALSE(AntennaMirror::Create({1, 2}).ok());
 }
 
 }  // namespace
