@@ -9,6 +9,7 @@
 #include "io/text_file.h"
 #include "io/value_ranges.h"
 #include "proto/calibration.pb.h"
+#include "slam/similarity/antenna_mirror.h"
 
 namespace tagfleet::io {
 namespace {
@@ -90,6 +91,84 @@ bool IsSecondMoment(const Eigen::Matrix3d& m) {
   return eigen.eigenvalues().minCoeff() >= -1e-9 * std::max(1.0, m.cwiseAbs().maxCoeff());
 }
 
+void WriteBins(const slam::SimilarityCalibration& calibration,
+               google::protobuf::RepeatedPtrField<calib::Bin>* out) {
+  for (const auto& b : calibration.bins()) {
+    auto* pb = out->Add();
+    pb->set_lo(b.lo);
+    pb->set_hi(b.hi);
+    pb->set_count(b.count);
+    pb->set_pooled_count(b.pooled_count);
+    pb->set_heading_agrees(b.heading_agrees);
+    pb->set_usable(b.usable);
+    pb->set_merged(b.merged);
+    pb->set_pooled_lo(b.pooled_lo);
+    pb->set_pooled_hi(b.pooled_hi);
+    for (int i = 0; i < 3; ++i) pb->add_mean(b.mean[i]);
+    ToProto(b.second_moment, pb->mutable_second_moment());
+  }
+}
+
+StatusOr<std::vector<slam::CalibrationBin>> ReadBins(
+    const FieldCheck& check, const std::string& field,
+    const google::protobuf::RepeatedPtrField<calib::Bin>& pbins, double bin_width) {
+  // Lookups find a bin by arithmetic on the width (SimilarityCalibration::BinOf), so the bins
+  // must be the grid [b w, min(1, (b + 1) w)) for b = 0, 1, ... up to 1.
+  const int expected_bins = static_cast<int>(std::ceil(1.0 / bin_width - 1e-9));
+  if (pbins.size() != 0 && pbins.size() != expected_bins)
+    return check.Error(field, std::to_string(pbins.size()) + " bins, expected " +
+                                  std::to_string(expected_bins) + " of width " +
+                                  FormatDouble(bin_width));
+  std::vector<slam::CalibrationBin> bins;
+  for (int bi = 0; bi < pbins.size(); ++bi) {
+    const auto& pb = pbins[bi];
+    const std::string bin = field + "[" + std::to_string(bi) + "].";
+    const double lo = bi * bin_width;
+    const double hi = std::min(1.0, (bi + 1) * bin_width);
+    if (!(std::abs(pb.lo() - lo) <= 1e-9))
+      return check.Error(bin + "lo", FormatDouble(pb.lo()) + " is not " + FormatDouble(lo) +
+                                         " (bins of width " + FormatDouble(bin_width) +
+                                         " in order from 0)");
+    if (!(std::abs(pb.hi() - hi) <= 1e-9))
+      return check.Error(bin + "hi", FormatDouble(pb.hi()) + " is not " + FormatDouble(hi) +
+                                         " (bins of width " + FormatDouble(bin_width) +
+                                         " in order up to 1)");
+    if (!(pb.pooled_lo() >= 0.0 && pb.pooled_lo() <= pb.lo() && pb.pooled_hi() >= pb.hi() &&
+          pb.pooled_hi() <= 1.0))
+      return check.Error(bin + "pooled_lo", "[" + FormatDouble(pb.pooled_lo()) + ", " +
+                                                FormatDouble(pb.pooled_hi()) +
+                                                ") does not hold the bin within [0, 1]");
+    TAGFLEET_RETURN_IF_ERROR(check.Count(bin + "count", pb.count()));
+    TAGFLEET_RETURN_IF_ERROR(check.Count(bin + "pooled_count", pb.pooled_count()));
+    if (!(pb.heading_agrees() >= 0 && pb.heading_agrees() <= pb.count()))
+      return check.Error(bin + "heading_agrees", std::to_string(pb.heading_agrees()) +
+                                                     " is not in [0, count " +
+                                                     std::to_string(pb.count()) + "]");
+    if (pb.mean_size() != 3 || !AllFinite(pb.mean()))
+      return check.Error(bin + "mean", "expected 3 finite values");
+    if (pb.second_moment().values_size() != 9 || !AllFinite(pb.second_moment().values()))
+      return check.Error(bin + "second_moment", "expected 9 finite values");
+    slam::CalibrationBin b;
+    b.lo = pb.lo();
+    b.hi = pb.hi();
+    b.count = pb.count();
+    b.pooled_count = pb.pooled_count();
+    b.heading_agrees = pb.heading_agrees();
+    b.usable = pb.usable();
+    b.merged = pb.merged();
+    b.pooled_lo = pb.pooled_lo();
+    b.pooled_hi = pb.pooled_hi();
+    for (int i = 0; i < 3; ++i) b.mean[i] = pb.mean(i);
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) b.second_moment(r, c) = pb.second_moment().values(3 * r + c);
+    if (!IsSecondMoment(b.second_moment))
+      return check.Error(bin + "second_moment",
+                         "not a symmetric positive semi-definite matrix with entries within 1e12");
+    bins.push_back(b);
+  }
+  return bins;
+}
+
 }  // namespace
 
 const CalibrationModel* CalibrationSet::Find(slam::SimilarityMeasure measure,
@@ -133,20 +212,11 @@ Status WriteCalibrationFile(const CalibrationSet& set, const std::filesystem::pa
     pm->set_num_fingerprints(m.num_fingerprints);
     pm->set_num_pairs(m.num_pairs);
     pm->set_exclusion_m(m.exclusion_m);
-    for (const auto& b : m.calibration.bins()) {
-      auto* pb = pm->add_bins();
-      pb->set_lo(b.lo);
-      pb->set_hi(b.hi);
-      pb->set_count(b.count);
-      pb->set_pooled_count(b.pooled_count);
-      pb->set_usable(b.usable);
-      pb->set_merged(b.merged);
-      pb->set_pooled_lo(b.pooled_lo);
-      pb->set_pooled_hi(b.pooled_hi);
-      for (int i = 0; i < 3; ++i) pb->add_mean(b.mean[i]);
-      ToProto(b.second_moment, pb->mutable_second_moment());
-    }
+    WriteBins(m.calibration, pm->mutable_bins());
+    if (m.mirrored) WriteBins(*m.mirrored, pm->mutable_mirrored_bins());
   }
+  for (const auto& a : set.antennas) file.add_antennas(a);
+  for (const uint32_t p : set.mirror_partner) file.add_mirror_partner(p);
   if (!set.detection_model.empty()) {
     const slam::DetectionModel& dm = set.detection_model;
     auto* pd = file.mutable_detection_model();
@@ -253,60 +323,31 @@ StatusOr<CalibrationSet> ParseCalibrationBytes(std::string_view data, const std:
     TAGFLEET_RETURN_IF_ERROR(check.Count(model + "num_pairs", m.num_pairs));
     TAGFLEET_RETURN_IF_ERROR(check.Sigma(model + "min_sigma_m", pm.min_sigma_m()));
     TAGFLEET_RETURN_IF_ERROR(check.Sigma(model + "min_sigma_rad", pm.min_sigma_rad()));
-    // Lookups find a bin by arithmetic on the width (SimilarityCalibration::BinOf), so the bins
-    // must be the grid [b w, min(1, (b + 1) w)) for b = 0, 1, ... up to 1.
-    const int expected_bins = static_cast<int>(std::ceil(1.0 / m.bin_width - 1e-9));
-    if (pm.bins_size() != 0 && pm.bins_size() != expected_bins)
-      return check.Error(model + "bins", std::to_string(pm.bins_size()) + " bins, expected " +
-                                             std::to_string(expected_bins) + " of width " +
-                                             FormatDouble(m.bin_width));
-    std::vector<slam::CalibrationBin> bins;
-    for (int bi = 0; bi < pm.bins_size(); ++bi) {
-      const auto& pb = pm.bins(bi);
-      const std::string bin = model + "bins[" + std::to_string(bi) + "].";
-      const double lo = bi * m.bin_width;
-      const double hi = std::min(1.0, (bi + 1) * m.bin_width);
-      if (!(std::abs(pb.lo() - lo) <= 1e-9))
-        return check.Error(bin + "lo", FormatDouble(pb.lo()) + " is not " + FormatDouble(lo) +
-                                           " (bins of width " + FormatDouble(m.bin_width) +
-                                           " in order from 0)");
-      if (!(std::abs(pb.hi() - hi) <= 1e-9))
-        return check.Error(bin + "hi", FormatDouble(pb.hi()) + " is not " + FormatDouble(hi) +
-                                           " (bins of width " + FormatDouble(m.bin_width) +
-                                           " in order up to 1)");
-      if (!(pb.pooled_lo() >= 0.0 && pb.pooled_lo() <= pb.lo() && pb.pooled_hi() >= pb.hi() &&
-            pb.pooled_hi() <= 1.0))
-        return check.Error(bin + "pooled_lo", "[" + FormatDouble(pb.pooled_lo()) + ", " +
-                                                  FormatDouble(pb.pooled_hi()) +
-                                                  ") does not hold the bin within [0, 1]");
-      TAGFLEET_RETURN_IF_ERROR(check.Count(bin + "count", pb.count()));
-      TAGFLEET_RETURN_IF_ERROR(check.Count(bin + "pooled_count", pb.pooled_count()));
-      if (pb.mean_size() != 3 || !AllFinite(pb.mean()))
-        return check.Error(bin + "mean", "expected 3 finite values");
-      if (pb.second_moment().values_size() != 9 || !AllFinite(pb.second_moment().values()))
-        return check.Error(bin + "second_moment", "expected 9 finite values");
-      slam::CalibrationBin b;
-      b.lo = pb.lo();
-      b.hi = pb.hi();
-      b.count = pb.count();
-      b.pooled_count = pb.pooled_count();
-      b.usable = pb.usable();
-      b.merged = pb.merged();
-      b.pooled_lo = pb.pooled_lo();
-      b.pooled_hi = pb.pooled_hi();
-      for (int i = 0; i < 3; ++i) b.mean[i] = pb.mean(i);
-      for (int r = 0; r < 3; ++r)
-        for (int c = 0; c < 3; ++c) b.second_moment(r, c) = pb.second_moment().values(3 * r + c);
-      if (!IsSecondMoment(b.second_moment))
-        return check.Error(
-            bin + "second_moment",
-            "not a symmetric positive semi-definite matrix with entries within 1e12");
-      bins.push_back(b);
-    }
+    TAGFLEET_ASSIGN_OR_RETURN(auto bins, ReadBins(check, model + "bins", pm.bins(), m.bin_width));
     m.calibration =
         slam::SimilarityCalibration(std::move(bins), pm.min_sigma_m(), pm.min_sigma_rad());
+    if (pm.mirrored_bins_size() > 0) {
+      TAGFLEET_ASSIGN_OR_RETURN(
+          auto mirrored, ReadBins(check, model + "mirrored_bins", pm.mirrored_bins(), m.bin_width));
+      m.mirrored = slam::SimilarityCalibration(std::move(mirrored), pm.min_sigma_m(),
+                                               pm.min_sigma_rad(), /*mirrored=*/true);
+    }
     set.models.push_back(std::move(m));
   }
+  set.antennas.assign(file.antennas().begin(), file.antennas().end());
+  set.mirror_partner.assign(file.mirror_partner().begin(), file.mirror_partner().end());
+  if (!set.mirror_partner.empty()) {
+    if (set.mirror_partner.size() != set.antennas.size())
+      return check.Error("mirror_partner", std::to_string(set.mirror_partner.size()) +
+                                               " entries for " +
+                                               std::to_string(set.antennas.size()) + " antennas");
+    if (const Status s = slam::AntennaMirror::Validate(set.mirror_partner); !s.ok())
+      return check.Error("mirror_partner", s.message());
+  }
+  for (size_t mi = 0; mi < set.models.size(); ++mi)
+    if (set.models[mi].mirrored && set.mirror_partner.empty())
+      return check.Error("models[" + std::to_string(mi) + "].mirrored_bins",
+                         "mirrored bins without mirror_partner");
   if (file.has_detection_model()) {
     const auto& pd = file.detection_model();
     TAGFLEET_RETURN_IF_ERROR(

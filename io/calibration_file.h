@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -16,7 +17,8 @@
 namespace tagfleet::io {
 
 // Format version written by this build; files with a newer one are refused.
-inline constexpr uint32_t kCalibrationFormatVersion = 1;
+// Format 2 added the antenna set, its mirror and the mirrored bins; format 1 files still read.
+inline constexpr uint32_t kCalibrationFormatVersion = 2;
 
 // One calibrated loop-closure model: a measure at one window distance theta_D.
 struct CalibrationModel {
@@ -28,11 +30,17 @@ struct CalibrationModel {
   int64_t num_pairs = 0;
   double exclusion_m = 0.0;
   slam::SimilarityCalibration calibration;
+  // Opposite-direction pairs (format 2, trained with an antenna mirror); nullopt otherwise.
+  std::optional<slam::SimilarityCalibration> mirrored;
 };
 
 // Everything `tagfleet calibrate` learns from a training dataset.
 struct CalibrationSet {
   std::string training_dataset;
+  // The training dataset's antennas, and per antenna the index of its mirror; both empty in
+  // format-1 files, mirror_partner empty when trained without a mirror.
+  std::vector<std::string> antennas;
+  std::vector<uint32_t> mirror_partner;
   double min_inquiries_per_m = 3.0;
   slam::MotionNoiseModel motion_noise;  // `relaxation` is a run-time option, not stored.
   std::vector<CalibrationModel> models;

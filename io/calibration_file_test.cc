@@ -81,7 +81,69 @@ TEST(CalibrationFileTest, RejectsWrongMagicNewerVersionAndMissingFile) {
   std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
   r = ReadCalibrationFile(path);
   EXPECT_EQ(r.status().code(), StatusCode::kInvalidArgument);
-  EXPECT_NE(r.status().message().find("newer tagfleet (format 99 > 1)"), std::string::npos)
+  EXPECT_NE(r.status().message().find("newer tagfleet (format 99 > " +
+                                      std::to_string(kCalibrationFormatVersion) + ")"),
+            std::string::npos)
+      << r.status().message();
+}
+
+TEST(CalibrationFileTest, MirroredBinsAndAntennaMirrorRoundTrip) {
+  CalibrationSet set = MakeSet();
+  set.antennas = {"left", "right"};
+  set.mirror_partner = {1, 0};
+  std::vector<slam::CalibrationBin> bins = set.models.front().calibration.bins();
+  for (auto& b : bins) {
+    b.mean = Eigen::Vector3d(2.5, -0.1, 0.02);
+    b.heading_agrees = b.count;
+  }
+  set.models.front().mirrored = slam::SimilarityCalibration(bins, 0.01, 0.005, true);
+  const auto path = TempPath("mirrored.calib");
+  ASSERT_TRUE(WriteCalibrationFile(set, path).ok());
+  auto r = ReadCalibrationFile(path);
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  EXPECT_EQ(r->antennas, set.antennas);
+  EXPECT_EQ(r->mirror_partner, set.mirror_partner);
+  ASSERT_TRUE(r->models.front().mirrored.has_value());
+  const auto& m = *r->models.front().mirrored;
+  EXPECT_TRUE(m.mirrored());
+  ASSERT_EQ(m.bins().size(), bins.size());
+  EXPECT_EQ(m.bins().back().heading_agrees, bins.back().heading_agrees);
+  // A mirrored constraint: heading pi and the learned offset.
+  const auto c = m.ConstraintFor(0.95);
+  if (bins.back().usable) {
+    ASSERT_TRUE(c.has_value());
+    EXPECT_DOUBLE_EQ(c->delta.z(), M_PI);
+    EXPECT_DOUBLE_EQ(c->delta.x(), 2.5);
+  }
+  EXPECT_FALSE(r->models.front().calibration.mirrored());
+}
+
+TEST(CalibrationFileTest, FormatOneFilesStillOpenWithoutMirror) {
+  const auto path = TempPath("v1.calib");
+  ASSERT_TRUE(WriteCalibrationFile(MakeSet(), path).ok());
+  std::string bytes;
+  {
+    std::ifstream in(path, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  ASSERT_EQ(static_cast<unsigned char>(bytes[8]), 0x08);
+  bytes[9] = 1;
+  std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+  auto r = ReadCalibrationFile(path);
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  EXPECT_TRUE(r->mirror_partner.empty());
+  EXPECT_FALSE(r->models.front().mirrored.has_value());
+}
+
+TEST(CalibrationFileTest, RejectsAMirrorThatIsNotMutual) {
+  CalibrationSet set = MakeSet();
+  set.antennas = {"a", "b", "c"};
+  set.mirror_partner = {1, 2, 0};
+  const auto path = TempPath("badmirror.calib");
+  ASSERT_TRUE(WriteCalibrationFile(set, path).ok());
+  auto r = ReadCalibrationFile(path);
+  EXPECT_EQ(r.status().code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(r.status().message().find("field \"mirror_partner\""), std::string::npos)
       << r.status().message();
 }
 

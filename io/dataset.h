@@ -21,6 +21,7 @@ inline constexpr char kRfidFile[] = "rfid.jsonl";
 inline constexpr char kGroundTruthFile[] = "ground_truth.csv";
 inline constexpr char kTagsFile[] = "tags.csv";
 inline constexpr char kLayoutFile[] = "layout.csv";
+inline constexpr char kAntennasFile[] = "antennas.csv";
 
 // A true tag position (tags.csv).
 struct TagTruth {
@@ -38,6 +39,16 @@ struct LayoutRect {
   bool operator==(const LayoutRect&) const = default;
 };
 
+// How one antenna (pair) is mounted (antennas.csv, optional): its position and boresight in the
+// robot frame (x forward, y left) and the antenna that sees, on a pass the other way round, what
+// this one sees (left <-> right; its own name for an antenna on the axis).
+struct AntennaMount {
+  std::string antenna;
+  double x_m = 0.0, y_m = 0.0, yaw_rad = 0.0;
+  std::string mirror;
+  bool operator==(const AntennaMount&) const = default;
+};
+
 // A dataset folder in memory (docs/dataset-format.md). One dataset may hold several robots.
 struct Dataset {
   // Antenna names shared by every robot and inquiry, sorted; Fingerprint::antennas[i] belongs to
@@ -52,6 +63,8 @@ struct Dataset {
   std::vector<slam::StampedPose> ground_truth;  // Empty if ground_truth.csv is absent.
   std::vector<TagTruth> tag_truth;              // Empty if tags.csv is absent.
   std::vector<LayoutRect> layout;               // Empty if layout.csv is absent.
+  // One per antenna in antenna_names order; empty if antennas.csv is absent.
+  std::vector<AntennaMount> antenna_mounts;
 
   // Robot ids in order of first appearance in odometry.
   std::vector<std::string> Robots() const;

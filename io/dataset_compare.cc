@@ -91,6 +91,8 @@ std::string DatasetDifference(const Dataset& a, const Dataset& b) {
   if (!diff.empty()) return diff;
   if (a.tag_truth != b.tag_truth) return std::string(kTagsFile) + ": tag positions differ";
   if (a.layout != b.layout) return std::string(kLayoutFile) + ": layout differs";
+  if (a.antenna_mounts != b.antenna_mounts)
+    return std::string(kAntennasFile) + ": antenna mounts differ";
   return {};
 }
 

@@ -2,6 +2,7 @@
 #include <system_error>
 #include <unordered_map>
 
+#include "io/antennas_csv.h"
 #include "io/dataset.h"
 #include "io/layout_csv.h"
 #include "io/number_format.h"
@@ -124,6 +125,15 @@ StatusOr<Dataset> ReadDataset(const std::filesystem::path& dir) {
     StatusOr<std::vector<LayoutRect>> layout = ParseLayoutCsv(**layout_text, layout_file);
     if (!layout.ok()) return layout.status();
     d.layout = std::move(*layout);
+  }
+
+  const std::string antennas_file = (dir / kAntennasFile).string();
+  TAGFLEET_ASSIGN_OR_RETURN(const std::optional<std::string> antennas_text,
+                            ReadOptionalFile(antennas_file));
+  if (antennas_text.has_value()) {
+    TAGFLEET_ASSIGN_OR_RETURN(auto mounts, ParseAntennasCsv(*antennas_text, antennas_file));
+    TAGFLEET_ASSIGN_OR_RETURN(
+        d.antenna_mounts, MatchAntennaMounts(std::move(mounts), d.antenna_names, antennas_file));
   }
   return d;
 }

@@ -9,6 +9,7 @@
 #include <unordered_set>
 
 #include "common/identifier.h"
+#include "io/antennas_csv.h"
 #include "io/number_format.h"
 #include "io/parse_error.h"
 #include "io/value_ranges.h"
@@ -161,6 +162,19 @@ Status ValidateDataset(const Dataset& d) {
     TAGFLEET_RETURN_IF_ERROR(CheckRange(where, "y0", r.y0_m, ValueKind::kCoordinate));
     TAGFLEET_RETURN_IF_ERROR(CheckRange(where, "x1", r.x1_m, ValueKind::kCoordinate));
     TAGFLEET_RETURN_IF_ERROR(CheckRange(where, "y1", r.y1_m, ValueKind::kCoordinate));
+  }
+  if (!d.antenna_mounts.empty()) {
+    TAGFLEET_ASSIGN_OR_RETURN(const auto sorted,
+                              MatchAntennaMounts(d.antenna_mounts, d.antenna_names, kAntennasFile));
+    if (sorted != d.antenna_mounts)
+      return InvalidArgumentError(std::string(kAntennasFile) +
+                                  ": mounts are not in the order of the antenna names");
+    for (const AntennaMount& m : d.antenna_mounts) {
+      const std::string where = std::string(kAntennasFile) + ": antenna " + m.antenna + ": ";
+      TAGFLEET_RETURN_IF_ERROR(CheckRange(where, "x", m.x_m, ValueKind::kCoordinate));
+      TAGFLEET_RETURN_IF_ERROR(CheckRange(where, "y", m.y_m, ValueKind::kCoordinate));
+      TAGFLEET_RETURN_IF_ERROR(CheckRange(where, "yaw", m.yaw_rad, ValueKind::kAngle));
+    }
   }
   return Status::Ok();
 }

@@ -1,5 +1,6 @@
 #include <system_error>
 
+#include "io/antennas_csv.h"
 #include "io/dataset.h"
 #include "io/dataset_validation.h"
 #include "io/layout_csv.h"
@@ -48,6 +49,8 @@ Status WriteDataset(const Dataset& dataset, const std::filesystem::path& dir) {
       WriteOrRemove(dir / kTagsFile, !dataset.tag_truth.empty(), FormatTagsCsv(dataset.tag_truth)));
   TAGFLEET_RETURN_IF_ERROR(
       WriteOrRemove(dir / kLayoutFile, !dataset.layout.empty(), FormatLayoutCsv(dataset.layout)));
+  TAGFLEET_RETURN_IF_ERROR(WriteOrRemove(dir / kAntennasFile, !dataset.antenna_mounts.empty(),
+                                         FormatAntennasCsv(dataset.antenna_mounts)));
   return Status::Ok();
 }
 

@@ -74,6 +74,27 @@ StatusOr<SimulationResult> SimulateScenario(const ScenarioConfig& config,
   io::Dataset& ds = result.dataset;
   SimulationSummary& summary = result.summary;
   ds.antenna_names = {"left", "right"};
+  // Each fingerprint antenna is a pair of patches: its mount is their mean; the reader is
+  // symmetric about the robot's axis, so left and right mirror each other.
+  for (int pair = 0; pair < 2; ++pair) {
+    io::AntennaMount m;
+    m.antenna = ds.antenna_names[pair];
+    m.mirror = ds.antenna_names[1 - pair];
+    int n = 0;
+    for (const AntennaMount& a : config.rfid.antennas) {
+      if (a.pair != pair) continue;
+      m.x_m += a.x_m;
+      m.y_m += a.y_m;
+      m.yaw_rad += a.yaw_rad;
+      ++n;
+    }
+    if (n > 0) {
+      m.x_m /= n;
+      m.y_m /= n;
+      m.yaw_rad /= n;
+    }
+    ds.antenna_mounts.push_back(m);
+  }
   for (const SimTag& t : tags) {
     ds.tags.Intern(t.epc);
     ds.tag_truth.push_back({t.epc, t.position_m.x(), t.position_m.y()});
