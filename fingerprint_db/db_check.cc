@@ -94,20 +94,19 @@ DbFileReport CheckSnapshot(const std::string& dir, const std::string& name, uint
 
 // The directory's files, each checked on its own, in name order.
 StatusOr<std::vector<DbFileReport>> CheckFiles(const std::string& dir) {
-  StatusOr<std::vector<std::string>> names = ListFiles(dir);
-  if (!names.ok()) return names.status();
-  const uint64_t newest_segment = NewestSegment(*names);
+  TAGFLEET_ASSIGN_OR_RETURN(std::vector<std::string> names, ListFiles(dir));
+  const uint64_t newest_segment = NewestSegment(names);
   // The retention rule (FingerprintStore::ApplyRetention): below the snapshot before the newest,
   // everything is covered twice.
   std::vector<uint64_t> snapshots;
-  for (const std::string& name : *names) {
+  for (const std::string& name : names) {
     const DbFileName f = ParseDbFileName(name);
     if (f.type == DbFileType::kSnapshot) snapshots.push_back(f.number);
   }
   std::sort(snapshots.begin(), snapshots.end());
   const uint64_t kept_from = snapshots.size() >= 2 ? snapshots[snapshots.size() - 2] : 0;
   std::vector<DbFileReport> out;
-  for (const std::string& name : *names) {
+  for (const std::string& name : names) {
     const DbFileName f = ParseDbFileName(name);
     switch (f.type) {
       case DbFileType::kWalSegment:
@@ -147,17 +146,16 @@ Status CopyFile(const std::string& from, const std::string& to) {
   std::ifstream in(from, std::ios::binary);
   if (!in) return NotFoundError(from + ": cannot be opened for reading");
   if (std::filesystem::exists(to)) TAGFLEET_RETURN_IF_ERROR(RemoveFile(to));
-  StatusOr<FileHandle> out = FileHandle::CreateNew(to);
-  if (!out.ok()) return out.status();
+  TAGFLEET_ASSIGN_OR_RETURN(FileHandle out, FileHandle::CreateNew(to));
   std::string buffer(size_t{1} << 20, '\0');
   while (in) {
     in.read(buffer.data(), static_cast<std::streamsize>(buffer.size()));
     const auto n = static_cast<size_t>(in.gcount());
-    if (n > 0) TAGFLEET_RETURN_IF_ERROR(out->Append(std::string_view(buffer.data(), n)));
+    if (n > 0) TAGFLEET_RETURN_IF_ERROR(out.Append(std::string_view(buffer.data(), n)));
   }
   if (in.bad()) return DataLossError(from + ": read error while copying");
-  TAGFLEET_RETURN_IF_ERROR(out->Sync());
-  return out->Close();
+  TAGFLEET_RETURN_IF_ERROR(out.Sync());
+  return out.Close();
 }
 
 }  // namespace
@@ -171,9 +169,7 @@ size_t DbCheckReport::problems() const {
 StatusOr<DbCheckReport> CheckDatabase(const std::string& dir) {
   if (!std::filesystem::is_directory(dir)) return NotFoundError(dir + ": no such directory");
   DbCheckReport report;
-  StatusOr<std::vector<DbFileReport>> files = CheckFiles(dir);
-  if (!files.ok()) return files.status();
-  report.files = std::move(files).value();
+  TAGFLEET_ASSIGN_OR_RETURN(report.files, CheckFiles(dir));
   StoreOptions options;
   options.read_only = true;
   StatusOr<std::unique_ptr<FingerprintStore>> store = FingerprintStore::Open(dir, options);
@@ -189,28 +185,27 @@ StatusOr<DbCheckReport> CheckDatabase(const std::string& dir) {
 }
 
 StatusOr<DbCheckReport> RepairDatabase(const std::string& dir, const RepairOptions& repair) {
-  StatusOr<DbCheckReport> before = CheckDatabase(dir);
-  if (!before.ok()) return before.status();
+  TAGFLEET_ASSIGN_OR_RETURN(DbCheckReport before, CheckDatabase(dir));
   StoreOptions options;
   options.sync_interval_ms = 0;
   options.auto_snapshot_wal_bytes = 0;
   options.drop_damaged_tail = repair.drop_damaged_tail;
-  if (!before->opens && repair.drop_damaged_tail) {
+  if (!before.opens && repair.drop_damaged_tail) {
     StoreOptions probe = options;
     probe.read_only = true;
-    before->opens = FingerprintStore::Open(dir, probe).ok();
+    before.opens = FingerprintStore::Open(dir, probe).ok();
   }
-  if (!before->opens) {
+  if (!before.opens) {
     return FailedPreconditionError("cannot repair " + dir +
-                                   " without losing acknowledged data: " + before->open_error);
+                                   " without losing acknowledged data: " + before.open_error);
   }
   uint64_t in_use = 0;
   {
-    StatusOr<std::unique_ptr<FingerprintStore>> store = FingerprintStore::Open(dir, options);
-    if (!store.ok()) return store.status();
-    in_use = (*store)->recovery_report().snapshot_number;
+    TAGFLEET_ASSIGN_OR_RETURN(std::unique_ptr<FingerprintStore> store,
+                              FingerprintStore::Open(dir, options));
+    in_use = store->recovery_report().snapshot_number;
     // Damaged files below the snapshot in use are no fallback any more: set them aside.
-    for (const DbFileReport& f : before->files) {
+    for (const DbFileReport& f : before.files) {
       const DbFileName name = ParseDbFileName(f.name);
       const bool below = (name.type == DbFileType::kWalSegment && name.number < in_use) ||
                          (name.type == DbFileType::kSnapshot && name.number < in_use);
@@ -220,12 +215,11 @@ StatusOr<DbCheckReport> RepairDatabase(const std::string& dir, const RepairOptio
       }
     }
     TAGFLEET_RETURN_IF_ERROR(SyncDirectory(dir));
-    TAGFLEET_RETURN_IF_ERROR((*store)->Close());
+    TAGFLEET_RETURN_IF_ERROR(store->Close());
   }
-  StatusOr<DbCheckReport> after = CheckDatabase(dir);
-  if (!after.ok()) return after.status();
+  TAGFLEET_ASSIGN_OR_RETURN(DbCheckReport after, CheckDatabase(dir));
   // What the writable open changed is what the read-only open before had announced.
-  after->recovery.warnings = before->recovery.warnings;
+  after.recovery.warnings = before.recovery.warnings;
   return after;
 }
 
@@ -238,11 +232,10 @@ StatusOr<DbCheckReport> BackupDatabase(const std::string& dir, const std::string
   std::set<std::string> sealed;  // Copied and never to change again.
   constexpr int kMaxPasses = 100;
   for (int pass = 0; pass < kMaxPasses; ++pass) {
-    StatusOr<std::vector<std::string>> names = ListFiles(dir);
-    if (!names.ok()) return names.status();
-    const uint64_t newest = NewestSegment(*names);
+    TAGFLEET_ASSIGN_OR_RETURN(std::vector<std::string> names, ListFiles(dir));
+    const uint64_t newest = NewestSegment(names);
     bool vanished = false;
-    for (const std::string& name : *names) {
+    for (const std::string& name : names) {
       const DbFileName f = ParseDbFileName(name);
       const bool db_file = f.type == DbFileType::kWalSegment || f.type == DbFileType::kSnapshot;
       if (!db_file || sealed.count(name)) continue;
@@ -258,9 +251,8 @@ StatusOr<DbCheckReport> BackupDatabase(const std::string& dir, const std::string
       if (!(f.type == DbFileType::kWalSegment && f.number == newest)) sealed.insert(name);
     }
     // The copy of the newest segment is complete up to some write if no later segment appeared.
-    StatusOr<std::vector<std::string>> again = ListFiles(dir);
-    if (!again.ok()) return again.status();
-    if (!vanished && NewestSegment(*again) == newest) {
+    TAGFLEET_ASSIGN_OR_RETURN(std::vector<std::string> again, ListFiles(dir));
+    if (!vanished && NewestSegment(again) == newest) {
       TAGFLEET_RETURN_IF_ERROR(SyncDirectory(dest));
       return CheckDatabase(dest);
     }

@@ -62,9 +62,7 @@ StatusOr<std::unique_ptr<FingerprintStore>> FingerprintStore::Open(const std::st
       TAGFLEET_RETURN_IF_ERROR(
           SyncDirectory(path.parent_path().string(), store->options_.file_system));
     }
-    StatusOr<DirectoryLock> lock = DirectoryLock::Acquire(dir);
-    if (!lock.ok()) return lock.status();
-    store->lock_ = std::move(lock).value();
+    TAGFLEET_ASSIGN_OR_RETURN(store->lock_, DirectoryLock::Acquire(dir));
   }
   const auto start = std::chrono::steady_clock::now();
   TAGFLEET_RETURN_IF_ERROR(store->Recover());
@@ -111,8 +109,7 @@ Status FingerprintStore::Close() {
 // Recovery
 
 Status FingerprintStore::Recover() {
-  StatusOr<std::vector<std::string>> names = ListFiles(dir_);
-  if (!names.ok()) return names.status();
+  TAGFLEET_ASSIGN_OR_RETURN(std::vector<std::string> names, ListFiles(dir_));
   auto warn = [this](std::string message) {
     if (!options_.read_only) spdlog::warn("fingerprint store {}: {}", dir_, message);
     report_.warnings.push_back(std::move(message));
@@ -128,7 +125,7 @@ Status FingerprintStore::Recover() {
 
   std::vector<uint64_t> segments;
   std::vector<uint64_t> snapshots;
-  for (const std::string& name : *names) {
+  for (const std::string& name : names) {
     const DbFileName f = ParseDbFileName(name);
     switch (f.type) {
       case DbFileType::kWalSegment:
@@ -237,17 +234,16 @@ Status FingerprintStore::Recover() {
   // ever logged to it, so it is removed.
   if (!live.empty()) {
     const std::string path = dir_ + "/" + WalSegmentFileName(live.back());
-    StatusOr<ReadableFile> file = ReadableFile::Open(path, options_.file_system);
-    if (!file.ok()) return file.status();
-    if (file->size() < kFileHeaderBytes) {
+    TAGFLEET_ASSIGN_OR_RETURN(ReadableFile file, ReadableFile::Open(path, options_.file_system));
+    if (file.size() < kFileHeaderBytes) {
       std::string bytes;
-      TAGFLEET_RETURN_IF_ERROR(file->ReadAt(0, file->size(), &bytes));
+      TAGFLEET_RETURN_IF_ERROR(file.ReadAt(0, file.size(), &bytes));
       if (!IsPlausibleHeaderPrefix(bytes)) {
         return DataLossError(path + ": truncated header (" + Str(bytes.size()) +
                              " bytes) that is not the start of a tagfleet header");
       }
       TAGFLEET_RETURN_IF_ERROR(
-          change("removed " + WalSegmentFileName(live.back()) + ": " + Str(file->size()) +
+          change("removed " + WalSegmentFileName(live.back()) + ": " + Str(file.size()) +
                      "-byte header left by a crash during segment creation",
                  [&]() -> Status {
                    TAGFLEET_RETURN_IF_ERROR(RemoveFile(path, options_.file_system));
@@ -262,43 +258,41 @@ Status FingerprintStore::Recover() {
   for (size_t i = 0; i < live.size(); ++i) {
     const bool newest = i + 1 == live.size();
     const std::string path = dir_ + "/" + WalSegmentFileName(live[i]);
-    StatusOr<RecordFileScan> scan = ScanRecordFile(
-        path, FileKind::kWalSegment, newest,
-        [&](std::string_view payload, uint64_t) -> Status {
-          if (!record.ParseFromArray(payload.data(), static_cast<int>(payload.size()))) {
-            return DataLossError("record does not parse as tagfleet.db.Record");
-          }
-          Status s = applier.ApplyWalRecord(record);
-          if (!s.ok()) return DataLossError(s.message());
-          return Status::Ok();
-        },
-        options_.file_system);
-    if (!scan.ok()) return scan.status();
-    if (scan->header.file_number != live[i]) {
-      return DataLossError(path + ": header names segment " + Str(scan->header.file_number));
+    auto apply = [&](std::string_view payload, uint64_t) -> Status {
+      if (!record.ParseFromArray(payload.data(), static_cast<int>(payload.size()))) {
+        return DataLossError("record does not parse as tagfleet.db.Record");
+      }
+      Status s = applier.ApplyWalRecord(record);
+      if (!s.ok()) return DataLossError(s.message());
+      return Status::Ok();
+    };
+    TAGFLEET_ASSIGN_OR_RETURN(
+        RecordFileScan scan,
+        ScanRecordFile(path, FileKind::kWalSegment, newest, apply, options_.file_system));
+    if (scan.header.file_number != live[i]) {
+      return DataLossError(path + ": header names segment " + Str(scan.header.file_number));
     }
-    if (scan->torn_tail && scan->tail_written && !options_.drop_damaged_tail) {
+    if (scan.torn_tail && scan.tail_written && !options_.drop_damaged_tail) {
       return DataLossError(
-          path + ": the last record (" + scan->torn_reason +
+          path + ": the last record (" + scan.torn_reason +
           ") was written completely and damaged afterwards, so it may have been synced and "
           "acknowledged; `tagfleet db repair --drop-damaged-tail` cuts it (" +
-          Str(scan->file_bytes - scan->valid_end) + " bytes)");
+          Str(scan.file_bytes - scan.valid_end) + " bytes)");
     }
-    if (scan->torn_tail) {
-      TAGFLEET_RETURN_IF_ERROR(
-          change("torn tail of " + path + " cut at offset " + Str(scan->valid_end) + " (" +
-                     scan->torn_reason + ", " + Str(scan->file_bytes - scan->valid_end) +
-                     " bytes dropped)",
-                 [&] { return TruncateFile(path, scan->valid_end, options_.file_system); }));
+    if (scan.torn_tail) {
+      TAGFLEET_RETURN_IF_ERROR(change(
+          "torn tail of " + path + " cut at offset " + Str(scan.valid_end) + " (" +
+              scan.torn_reason + ", " + Str(scan.file_bytes - scan.valid_end) + " bytes dropped)",
+          [&] { return TruncateFile(path, scan.valid_end, options_.file_system); }));
       report_.torn_tail_cut = true;
       report_.torn_tail_file = path;
-      report_.torn_tail_offset = scan->valid_end;
+      report_.torn_tail_offset = scan.valid_end;
     } else if (newest && write) {
       // What a killed process wrote may still sit in the page cache only; everything recovered
       // counts as durable, so make it so.
-      StatusOr<FileHandle> f = FileHandle::OpenForAppend(path, options_.file_system);
-      if (!f.ok()) return f.status();
-      TAGFLEET_RETURN_IF_ERROR(f->Sync());
+      TAGFLEET_ASSIGN_OR_RETURN(FileHandle f,
+                                FileHandle::OpenForAppend(path, options_.file_system));
+      TAGFLEET_RETURN_IF_ERROR(f.Sync());
     }
     ++report_.segments_replayed;
   }
@@ -319,10 +313,8 @@ Status FingerprintStore::Recover() {
   }
   // Each open writes a fresh segment, so a segment only ever grows within one process lifetime.
   const uint64_t next = live.empty() ? first_live : live.back() + 1;
-  StatusOr<WalWriter> wal =
-      WalWriter::Create(dir_, next, options_.segment_bytes, options_.file_system);
-  if (!wal.ok()) return wal.status();
-  wal_ = std::move(wal).value();
+  TAGFLEET_ASSIGN_OR_RETURN(
+      wal_, WalWriter::Create(dir_, next, options_.segment_bytes, options_.file_system));
   current_segment_ = wal_.segment_number();
   tables_.ShrinkToFit();  // Growth slack of the entry vectors; posting lists are exact already.
   return Status::Ok();
@@ -386,8 +378,7 @@ StatusOr<slam::TagIndex> FingerprintStore::InternTag(const slam::Epc& epc) {
   const Status appended = AppendRecordLocked(tag_record_);
   assert(appended.ok());  // 12 bytes of EPC and an index.
   (void)appended;
-  StatusOr<PutOutcome> put = FinishPut(lock);
-  if (!put.ok()) return put.status();
+  TAGFLEET_RETURN_IF_ERROR(FinishPut(lock).status());
   return index;
 }
 
@@ -693,11 +684,10 @@ Status FingerprintStore::Snapshot() {
 
 Status FingerprintStore::WriteSnapshotFile(const std::string& path, uint64_t number,
                                            const SnapshotCut& cut) {
-  StatusOr<RecordFileWriter> file =
+  TAGFLEET_ASSIGN_OR_RETURN(
+      RecordFileWriter w,
       RecordFileWriter::Create(path, FileHeader{kFormatVersion, FileKind::kSnapshot, number},
-                               /*sync_now=*/false, options_.file_system);
-  if (!file.ok()) return file.status();
-  RecordFileWriter& w = *file;
+                               /*sync_now=*/false, options_.file_system));
   std::string payload;
   EncodeSnapshotBegin(number, cut.num_antennas, /*postings_included=*/true, &payload);
   TAGFLEET_RETURN_IF_ERROR(w.AppendRecord(payload));
@@ -748,19 +738,18 @@ Status FingerprintStore::WriteSnapshotFile(const std::string& path, uint64_t num
 }
 
 Status FingerprintStore::ApplyRetention(uint64_t newest_snapshot) {
-  StatusOr<std::vector<std::string>> names = ListFiles(dir_);
-  if (!names.ok()) return names.status();
+  TAGFLEET_ASSIGN_OR_RETURN(std::vector<std::string> names, ListFiles(dir_));
   // The snapshot before the newest, with the segments after it, is what recovery falls back to
   // if the newest does not load; everything older is covered twice and goes.
   uint64_t previous = 0;
-  for (const std::string& name : *names) {
+  for (const std::string& name : names) {
     const DbFileName f = ParseDbFileName(name);
     if (f.type == DbFileType::kSnapshot && f.number < newest_snapshot) {
       previous = std::max(previous, f.number);
     }
   }
   bool removed = false;
-  for (const std::string& name : *names) {
+  for (const std::string& name : names) {
     const DbFileName f = ParseDbFileName(name);
     if ((f.type == DbFileType::kWalSegment || f.type == DbFileType::kSnapshot) &&
         f.number < previous) {

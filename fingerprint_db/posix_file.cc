@@ -229,10 +229,9 @@ Status SyncDirectory(const std::string& dir, FileSystem* fs) {
 }
 
 Status TruncateFile(const std::string& path, uint64_t size, FileSystem* fs) {
-  StatusOr<FileHandle> f = FileHandle::OpenForAppend(path, fs);
-  if (!f.ok()) return f.status();
-  TAGFLEET_RETURN_IF_ERROR(f->Truncate(size));
-  return f->Close();
+  TAGFLEET_ASSIGN_OR_RETURN(FileHandle f, FileHandle::OpenForAppend(path, fs));
+  TAGFLEET_RETURN_IF_ERROR(f.Truncate(size));
+  return f.Close();
 }
 
 Status RemoveFile(const std::string& path, FileSystem* fs) {

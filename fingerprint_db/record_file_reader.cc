@@ -56,10 +56,9 @@ StatusOr<Frame> ReadFrame(ByteSource& source, uint64_t offset) {
     f.status = FrameStatus::kTruncatedHeader;
     return f;
   }
-  StatusOr<std::string_view> head = source.Read(offset, kFrameHeaderBytes);
-  if (!head.ok()) return head.status();
+  TAGFLEET_ASSIGN_OR_RETURN(std::string_view head, source.Read(offset, kFrameHeaderBytes));
   char header[kFrameHeaderBytes];
-  std::copy(head->begin(), head->end(), header);
+  std::copy(head.begin(), head.end(), header);
   uint32_t length = 0;
   if (!ParseFrameHeader(header, &length)) {
     f.status = FrameStatus::kBadHeader;
@@ -69,13 +68,13 @@ StatusOr<Frame> ReadFrame(ByteSource& source, uint64_t offset) {
     f.status = FrameStatus::kTruncatedPayload;
     return f;
   }
-  StatusOr<std::string_view> payload = source.Read(offset + kFrameHeaderBytes, length);
-  if (!payload.ok()) return payload.status();
-  if (!PayloadMatches(header, *payload)) {
+  TAGFLEET_ASSIGN_OR_RETURN(std::string_view payload,
+                            source.Read(offset + kFrameHeaderBytes, length));
+  if (!PayloadMatches(header, payload)) {
     f.status = FrameStatus::kBadPayload;
     return f;
   }
-  f.payload = *payload;
+  f.payload = payload;
   f.frame_bytes = kFrameHeaderBytes + length;
   return f;
 }
@@ -88,15 +87,13 @@ StatusOr<std::optional<uint64_t>> FindIntactFrame(ByteSource& source, uint64_t f
   std::string window;
   for (uint64_t start = from; start + kFrameHeaderBytes <= source.size();) {
     const uint64_t n = std::min<uint64_t>(kWindow + kFrameHeaderBytes - 1, source.size() - start);
-    StatusOr<std::string_view> bytes = source.Read(start, n);
-    if (!bytes.ok()) return bytes.status();
-    window.assign(bytes->data(), bytes->size());
+    TAGFLEET_ASSIGN_OR_RETURN(std::string_view bytes, source.Read(start, n));
+    window.assign(bytes.data(), bytes.size());
     for (uint64_t i = 0; i + kFrameHeaderBytes <= window.size(); ++i) {
       uint32_t length = 0;
       if (!ParseFrameHeader(window.data() + i, &length)) continue;
-      StatusOr<Frame> frame = ReadFrame(source, start + i);
-      if (!frame.ok()) return frame.status();
-      if (frame->status == FrameStatus::kOk) return std::optional<uint64_t>(start + i);
+      TAGFLEET_ASSIGN_OR_RETURN(Frame frame, ReadFrame(source, start + i));
+      if (frame.status == FrameStatus::kOk) return std::optional<uint64_t>(start + i);
     }
     start += window.size() - (kFrameHeaderBytes - 1);
   }
@@ -107,9 +104,9 @@ StatusOr<std::optional<uint64_t>> FindIntactFrame(ByteSource& source, uint64_t f
 StatusOr<bool> AllZero(ByteSource& source, uint64_t from) {
   constexpr uint64_t kPiece = uint64_t{1} << 20;
   for (uint64_t o = from; o < source.size(); o += kPiece) {
-    StatusOr<std::string_view> bytes = source.Read(o, std::min(kPiece, source.size() - o));
-    if (!bytes.ok()) return bytes.status();
-    if (std::any_of(bytes->begin(), bytes->end(), [](char c) { return c != 0; })) return false;
+    TAGFLEET_ASSIGN_OR_RETURN(std::string_view bytes,
+                              source.Read(o, std::min(kPiece, source.size() - o)));
+    if (std::any_of(bytes.begin(), bytes.end(), [](char c) { return c != 0; })) return false;
   }
   return true;
 }
@@ -118,25 +115,20 @@ StatusOr<RecordFileScan> Scan(ByteSource& source, const std::string& path, FileK
                               bool may_have_torn_tail, const RecordVisitor& visit) {
   RecordFileScan scan;
   scan.file_bytes = source.size();
-  StatusOr<std::string_view> head =
-      source.Read(0, std::min<uint64_t>(kFileHeaderBytes, source.size()));
-  if (!head.ok()) return head.status();
-  StatusOr<FileHeader> header = DecodeFileHeader(*head, kind, path);
-  if (!header.ok()) return header.status();
-  scan.header = *header;
+  TAGFLEET_ASSIGN_OR_RETURN(std::string_view head,
+                            source.Read(0, std::min<uint64_t>(kFileHeaderBytes, source.size())));
+  TAGFLEET_ASSIGN_OR_RETURN(scan.header, DecodeFileHeader(head, kind, path));
 
   uint64_t offset = kFileHeaderBytes;
   while (offset < source.size()) {
-    StatusOr<Frame> frame = ReadFrame(source, offset);
-    if (!frame.ok()) return frame.status();
-    if (frame->status != FrameStatus::kOk) {
+    TAGFLEET_ASSIGN_OR_RETURN(Frame frame, ReadFrame(source, offset));
+    if (frame.status != FrameStatus::kOk) {
       const std::string what =
-          std::string(FrameStatusName(frame->status)) + " at offset " + std::to_string(offset);
-      StatusOr<std::optional<uint64_t>> next = FindIntactFrame(source, offset + 1);
-      if (!next.ok()) return next.status();
-      if (next->has_value()) {
+          std::string(FrameStatusName(frame.status)) + " at offset " + std::to_string(offset);
+      TAGFLEET_ASSIGN_OR_RETURN(std::optional<uint64_t> next, FindIntactFrame(source, offset + 1));
+      if (next.has_value()) {
         return DataLossError(path + ": corrupt record: " + what +
-                             ", followed by an intact record at offset " + std::to_string(**next));
+                             ", followed by an intact record at offset " + std::to_string(*next));
       }
       if (!may_have_torn_tail) {
         return DataLossError(path + ": corrupt record: " + what + " (" +
@@ -146,24 +138,23 @@ StatusOr<RecordFileScan> Scan(ByteSource& source, const std::string& path, FileK
       scan.torn_tail = true;
       scan.torn_reason = what;
       scan.valid_end = offset;
-      if (frame->status == FrameStatus::kBadPayload) {
+      if (frame.status == FrameStatus::kBadPayload) {
         scan.tail_written = true;
-      } else if (frame->status == FrameStatus::kBadHeader) {
-        StatusOr<bool> zeros = AllZero(source, offset);
-        if (!zeros.ok()) return zeros.status();
-        scan.tail_written = !*zeros;
+      } else if (frame.status == FrameStatus::kBadHeader) {
+        TAGFLEET_ASSIGN_OR_RETURN(bool zeros, AllZero(source, offset));
+        scan.tail_written = !zeros;
       }
       return scan;
     }
     if (visit) {
-      const Status s = visit(frame->payload, offset);
+      const Status s = visit(frame.payload, offset);
       if (!s.ok()) {
         return Status(s.code(),
                       path + ": record at offset " + std::to_string(offset) + ": " + s.message());
       }
     }
     ++scan.records;
-    offset += frame->frame_bytes;
+    offset += frame.frame_bytes;
   }
   scan.valid_end = offset;
   return scan;
@@ -181,9 +172,8 @@ StatusOr<RecordFileScan> ScanRecordBytes(std::string_view bytes, const std::stri
 StatusOr<RecordFileScan> ScanRecordFile(const std::string& path, FileKind kind,
                                         bool may_have_torn_tail, const RecordVisitor& visit,
                                         FileSystem* fs) {
-  StatusOr<ReadableFile> file = ReadableFile::Open(path, fs);
-  if (!file.ok()) return file.status();
-  FileSource source(std::move(file).value());
+  TAGFLEET_ASSIGN_OR_RETURN(ReadableFile file, ReadableFile::Open(path, fs));
+  FileSource source(std::move(file));
   return Scan(source, path, kind, may_have_torn_tail, visit);
 }
 

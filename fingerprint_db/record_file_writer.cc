@@ -7,10 +7,9 @@ namespace tagfleet::db {
 StatusOr<RecordFileWriter> RecordFileWriter::Create(const std::string& path,
                                                     const FileHeader& header, bool sync_now,
                                                     FileSystem* fs) {
-  StatusOr<FileHandle> file = FileHandle::CreateNew(path, fs);
-  if (!file.ok()) return file.status();
+  TAGFLEET_ASSIGN_OR_RETURN(FileHandle file, FileHandle::CreateNew(path, fs));
   RecordFileWriter w;
-  w.file_ = std::move(file).value();
+  w.file_ = std::move(file);
   Status s = w.file_.Append(EncodeFileHeader(header));
   if (s.ok() && sync_now) {
     s = w.file_.Sync();

@@ -245,29 +245,28 @@ StatusOr<SnapshotLoad> LoadSnapshot(const std::string& path, FingerprintTables& 
                                     FileSystem* fs) {
   RecordApplier applier(tables);
   Record record;
-  StatusOr<RecordFileScan> scan = ScanRecordFile(
-      path, FileKind::kSnapshot, /*may_have_torn_tail=*/false,
-      [&](std::string_view payload, uint64_t) -> Status {
-        if (!record.ParseFromArray(payload.data(), static_cast<int>(payload.size()))) {
-          return DataLossError("record does not parse as tagfleet.db.Record");
-        }
-        Status s = applier.ApplySnapshotRecord(record);
-        if (!s.ok()) return DataLossError(s.message());
-        return Status::Ok();
-      },
-      fs);
-  if (!scan.ok()) return scan.status();
+  auto apply = [&](std::string_view payload, uint64_t) -> Status {
+    if (!record.ParseFromArray(payload.data(), static_cast<int>(payload.size()))) {
+      return DataLossError("record does not parse as tagfleet.db.Record");
+    }
+    Status s = applier.ApplySnapshotRecord(record);
+    if (!s.ok()) return DataLossError(s.message());
+    return Status::Ok();
+  };
+  TAGFLEET_ASSIGN_OR_RETURN(
+      RecordFileScan scan,
+      ScanRecordFile(path, FileKind::kSnapshot, /*may_have_torn_tail=*/false, apply, fs));
   Status finished = applier.FinishSnapshot();
   if (!finished.ok()) {
-    return DataLossError(path + ": at offset " + std::to_string(scan->valid_end) + ": " +
+    return DataLossError(path + ": at offset " + std::to_string(scan.valid_end) + ": " +
                          finished.message());
   }
-  if (applier.snapshot_number() != scan->header.file_number) {
+  if (applier.snapshot_number() != scan.header.file_number) {
     return DataLossError(path + ": begin record names snapshot " +
                          std::to_string(applier.snapshot_number()) + ", header " +
-                         std::to_string(scan->header.file_number));
+                         std::to_string(scan.header.file_number));
   }
-  return SnapshotLoad{applier.snapshot_number(), applier.records(), scan->file_bytes};
+  return SnapshotLoad{applier.snapshot_number(), applier.records(), scan.file_bytes};
 }
 
 }  // namespace tagfleet::db
@@ -281,73 +280,72 @@ Status VerifySnapshot(const std::string& path, uint64_t snapshot_number,
   SnapshotExtent seen;
   bool begun = false;
   bool ended = false;
-  StatusOr<RecordFileScan> scan = ScanRecordFile(
-      path, FileKind::kSnapshot, /*may_have_torn_tail=*/false,
-      [&](std::string_view payload, uint64_t) -> Status {
-        if (!record.ParseFromArray(payload.data(), static_cast<int>(payload.size()))) {
-          return DataLossError("record does not parse as tagfleet.db.Record");
+  auto check = [&](std::string_view payload, uint64_t) -> Status {
+    if (!record.ParseFromArray(payload.data(), static_cast<int>(payload.size()))) {
+      return DataLossError("record does not parse as tagfleet.db.Record");
+    }
+    if (ended) return DataLossError("record after the snapshot's end record");
+    if (!begun && record.kind_case() != Record::kSnapshotBegin) {
+      return DataLossError("snapshot does not start with its begin record");
+    }
+    switch (record.kind_case()) {
+      case Record::kSnapshotBegin:
+        if (begun) return DataLossError("second snapshot begin record");
+        if (record.snapshot_begin().snapshot_number() != snapshot_number) {
+          return DataLossError("begin record names snapshot " +
+                               std::to_string(record.snapshot_begin().snapshot_number()));
         }
-        if (ended) return DataLossError("record after the snapshot's end record");
-        if (!begun && record.kind_case() != Record::kSnapshotBegin) {
-          return DataLossError("snapshot does not start with its begin record");
+        begun = true;
+        return Status::Ok();
+      case Record::kRobotRegistered:
+        ++seen.robots;
+        return Status::Ok();
+      case Record::kTagChunk:
+        seen.tags += record.tag_chunk().epcs().size() / 12;
+        return Status::Ok();
+      case Record::kInquiryChunk:
+        seen.inquiries += static_cast<uint64_t>(record.inquiry_chunk().seq_size());
+        return Status::Ok();
+      case Record::kOdometryChunk:
+        seen.odometry += static_cast<uint64_t>(record.odometry_chunk().seq_size());
+        return Status::Ok();
+      case Record::kCombinedChunk:
+        seen.combined += static_cast<uint64_t>(record.combined_chunk().newest_seq_size());
+        return Status::Ok();
+      case Record::kPostingChunk:
+        return Status::Ok();
+      case Record::kSnapshotEnd: {
+        const SnapshotEnd& e = record.snapshot_end();
+        const SnapshotExtent said{e.num_robots(), e.num_tags(), e.num_inquiries(), e.num_odometry(),
+                                  e.num_combined()};
+        auto same = [](const SnapshotExtent& a, const SnapshotExtent& b) {
+          return a.robots == b.robots && a.tags == b.tags && a.inquiries == b.inquiries &&
+                 a.odometry == b.odometry && a.combined == b.combined;
+        };
+        const SnapshotExtent& extent = expected ? *expected : said;
+        if (!same(said, extent) || !same(seen, extent)) {
+          return DataLossError("snapshot holds " + std::to_string(seen.inquiries) + " inquiries, " +
+                               std::to_string(seen.odometry) + " odometry samples and " +
+                               std::to_string(seen.combined) + " combined fingerprints, expected " +
+                               std::to_string(extent.inquiries) + ", " +
+                               std::to_string(extent.odometry) + " and " +
+                               std::to_string(extent.combined));
         }
-        switch (record.kind_case()) {
-          case Record::kSnapshotBegin:
-            if (begun) return DataLossError("second snapshot begin record");
-            if (record.snapshot_begin().snapshot_number() != snapshot_number) {
-              return DataLossError("begin record names snapshot " +
-                                   std::to_string(record.snapshot_begin().snapshot_number()));
-            }
-            begun = true;
-            return Status::Ok();
-          case Record::kRobotRegistered:
-            ++seen.robots;
-            return Status::Ok();
-          case Record::kTagChunk:
-            seen.tags += record.tag_chunk().epcs().size() / 12;
-            return Status::Ok();
-          case Record::kInquiryChunk:
-            seen.inquiries += static_cast<uint64_t>(record.inquiry_chunk().seq_size());
-            return Status::Ok();
-          case Record::kOdometryChunk:
-            seen.odometry += static_cast<uint64_t>(record.odometry_chunk().seq_size());
-            return Status::Ok();
-          case Record::kCombinedChunk:
-            seen.combined += static_cast<uint64_t>(record.combined_chunk().newest_seq_size());
-            return Status::Ok();
-          case Record::kPostingChunk:
-            return Status::Ok();
-          case Record::kSnapshotEnd: {
-            const SnapshotEnd& e = record.snapshot_end();
-            const SnapshotExtent said{e.num_robots(), e.num_tags(), e.num_inquiries(),
-                                      e.num_odometry(), e.num_combined()};
-            auto same = [](const SnapshotExtent& a, const SnapshotExtent& b) {
-              return a.robots == b.robots && a.tags == b.tags && a.inquiries == b.inquiries &&
-                     a.odometry == b.odometry && a.combined == b.combined;
-            };
-            const SnapshotExtent& extent = expected ? *expected : said;
-            if (!same(said, extent) || !same(seen, extent)) {
-              return DataLossError(
-                  "snapshot holds " + std::to_string(seen.inquiries) + " inquiries, " +
-                  std::to_string(seen.odometry) + " odometry samples and " +
-                  std::to_string(seen.combined) + " combined fingerprints, expected " +
-                  std::to_string(extent.inquiries) + ", " + std::to_string(extent.odometry) +
-                  " and " + std::to_string(extent.combined));
-            }
-            ended = true;
-            return Status::Ok();
-          }
-          default:
-            return DataLossError("record kind " + std::to_string(record.kind_case()) +
-                                 " does not belong in a snapshot");
-        }
-      },
-      fs);
-  if (!scan.ok()) return scan.status();
-  if (records) *records = scan->records;
-  if (scan->header.file_number != snapshot_number) {
+        ended = true;
+        return Status::Ok();
+      }
+      default:
+        return DataLossError("record kind " + std::to_string(record.kind_case()) +
+                             " does not belong in a snapshot");
+    }
+  };
+  TAGFLEET_ASSIGN_OR_RETURN(
+      RecordFileScan scan,
+      ScanRecordFile(path, FileKind::kSnapshot, /*may_have_torn_tail=*/false, check, fs));
+  if (records) *records = scan.records;
+  if (scan.header.file_number != snapshot_number) {
     return DataLossError(path + ": header names snapshot " +
-                         std::to_string(scan->header.file_number));
+                         std::to_string(scan.header.file_number));
   }
   if (!ended) return DataLossError(path + ": snapshot ends before its end record");
   return Status::Ok();

@@ -391,9 +391,8 @@ StatusOr<CalibrationSet> ParseCalibrationBytes(std::string_view data, const std:
 }
 
 StatusOr<CalibrationSet> ReadCalibrationFile(const std::filesystem::path& path) {
-  StatusOr<std::string> data = ReadTextFile(path);
-  if (!data.ok()) return data.status();
-  return ParseCalibrationBytes(*data, path.string());
+  TAGFLEET_ASSIGN_OR_RETURN(std::string data, ReadTextFile(path));
+  return ParseCalibrationBytes(data, path.string());
 }
 
 }  // namespace tagfleet::io

@@ -140,9 +140,8 @@ StatusOr<double> CsvReader::FiniteDouble(size_t index) const {
 }
 
 StatusOr<double> CsvReader::RangedDouble(size_t index, ValueKind kind) const {
-  StatusOr<double> value = FiniteDouble(index);
-  if (!value.ok()) return value.status();
-  const std::string range_error = CheckValueRange(*value, kind);
+  TAGFLEET_ASSIGN_OR_RETURN(double value, FiniteDouble(index));
+  const std::string range_error = CheckValueRange(value, kind);
   if (!range_error.empty()) return Error(index, range_error);
   return value;
 }

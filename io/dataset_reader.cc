@@ -24,9 +24,8 @@ struct Span {
 StatusOr<std::optional<std::string>> ReadOptionalFile(const std::filesystem::path& path) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) return std::optional<std::string>();
-  StatusOr<std::string> text = ReadTextFile(path);
-  if (!text.ok()) return text.status();
-  return std::optional<std::string>(std::move(*text));
+  TAGFLEET_ASSIGN_OR_RETURN(std::string text, ReadTextFile(path));
+  return std::optional<std::string>(std::move(text));
 }
 
 std::unordered_map<std::string, Span> OdometrySpans(const std::vector<slam::StampedPose>& odo) {
@@ -71,59 +70,47 @@ StatusOr<Dataset> ReadDataset(const std::filesystem::path& dir) {
   Dataset d;
 
   const std::string odometry_file = (dir / kOdometryFile).string();
-  StatusOr<std::string> odometry_text = ReadTextFile(odometry_file);
-  if (!odometry_text.ok()) return odometry_text.status();
-  StatusOr<std::vector<slam::StampedPose>> odometry = ParsePoseCsv(*odometry_text, odometry_file);
-  if (!odometry.ok()) return odometry.status();
-  d.odometry = std::move(*odometry);
+  TAGFLEET_ASSIGN_OR_RETURN(std::string odometry_text, ReadTextFile(odometry_file));
+  TAGFLEET_ASSIGN_OR_RETURN(d.odometry, ParsePoseCsv(odometry_text, odometry_file));
   const std::vector<std::string> robots = RobotsInOrder(d.odometry);
   const auto spans = OdometrySpans(d.odometry);
 
   // tags.csv first, so that tag index i is tag_truth[i] for every listed tag.
   const std::string tags_file = (dir / kTagsFile).string();
-  StatusOr<std::optional<std::string>> tags_text = ReadOptionalFile(tags_file);
-  if (!tags_text.ok()) return tags_text.status();
-  if (tags_text->has_value()) {
-    StatusOr<std::vector<TagTruth>> truth = ParseTagsCsv(**tags_text, tags_file, d.tags);
-    if (!truth.ok()) return truth.status();
-    d.tag_truth = std::move(*truth);
+  TAGFLEET_ASSIGN_OR_RETURN(std::optional<std::string> tags_text, ReadOptionalFile(tags_file));
+  if (tags_text.has_value()) {
+    TAGFLEET_ASSIGN_OR_RETURN(d.tag_truth, ParseTagsCsv(*tags_text, tags_file, d.tags));
   }
 
   const std::string rfid_file = (dir / kRfidFile).string();
-  StatusOr<std::string> rfid_text = ReadTextFile(rfid_file);
-  if (!rfid_text.ok()) return rfid_text.status();
-  StatusOr<RfidLog> log = ParseRfidJsonl(*rfid_text, rfid_file, d.tags);
-  if (!log.ok()) return log.status();
-  TAGFLEET_RETURN_IF_ERROR(CheckInquiriesAgainstOdometry(*log, rfid_file, spans));
-  d.antenna_names = std::move(log->antenna_names);
-  d.inquiries = std::move(log->inquiries);
+  TAGFLEET_ASSIGN_OR_RETURN(std::string rfid_text, ReadTextFile(rfid_file));
+  TAGFLEET_ASSIGN_OR_RETURN(RfidLog log, ParseRfidJsonl(rfid_text, rfid_file, d.tags));
+  TAGFLEET_RETURN_IF_ERROR(CheckInquiriesAgainstOdometry(log, rfid_file, spans));
+  d.antenna_names = std::move(log.antenna_names);
+  d.inquiries = std::move(log.inquiries);
   SortByRobotThenStamp(d.inquiries, robots);
 
   const std::string truth_file = (dir / kGroundTruthFile).string();
-  StatusOr<std::optional<std::string>> truth_text = ReadOptionalFile(truth_file);
-  if (!truth_text.ok()) return truth_text.status();
-  if (truth_text->has_value()) {
+  TAGFLEET_ASSIGN_OR_RETURN(std::optional<std::string> truth_text, ReadOptionalFile(truth_file));
+  if (truth_text.has_value()) {
     std::vector<int> lines;
-    StatusOr<std::vector<slam::StampedPose>> truth = ParsePoseCsv(**truth_text, truth_file, &lines);
-    if (!truth.ok()) return truth.status();
-    for (size_t i = 0; i < truth->size(); ++i) {
-      const std::string& robot = (*truth)[i].robot;
+    TAGFLEET_ASSIGN_OR_RETURN(std::vector<slam::StampedPose> truth,
+                              ParsePoseCsv(*truth_text, truth_file, &lines));
+    for (size_t i = 0; i < truth.size(); ++i) {
+      const std::string& robot = truth[i].robot;
       if (!spans.contains(robot)) {
         return FieldError(truth_file, lines[i], "robot",
                           "robot \"" + robot + "\" has no odometry in " + kOdometryFile);
       }
     }
-    d.ground_truth = std::move(*truth);
+    d.ground_truth = std::move(truth);
     SortByRobotThenStamp(d.ground_truth, robots);
   }
 
   const std::string layout_file = (dir / kLayoutFile).string();
-  StatusOr<std::optional<std::string>> layout_text = ReadOptionalFile(layout_file);
-  if (!layout_text.ok()) return layout_text.status();
-  if (layout_text->has_value()) {
-    StatusOr<std::vector<LayoutRect>> layout = ParseLayoutCsv(**layout_text, layout_file);
-    if (!layout.ok()) return layout.status();
-    d.layout = std::move(*layout);
+  TAGFLEET_ASSIGN_OR_RETURN(std::optional<std::string> layout_text, ReadOptionalFile(layout_file));
+  if (layout_text.has_value()) {
+    TAGFLEET_ASSIGN_OR_RETURN(d.layout, ParseLayoutCsv(*layout_text, layout_file));
   }
   return d;
 }

@@ -308,9 +308,8 @@ StatusOr<PoseGraphFile> ParsePoseGraph(std::string_view text, std::string_view s
 }
 
 StatusOr<PoseGraphFile> ReadPoseGraphFile(const std::filesystem::path& path) {
-  StatusOr<std::string> text = ReadTextFile(path);
-  if (!text.ok()) return text.status();
-  return ParsePoseGraph(*text, path.string());
+  TAGFLEET_ASSIGN_OR_RETURN(std::string text, ReadTextFile(path));
+  return ParsePoseGraph(text, path.string());
 }
 
 std::vector<uint64_t> FileVertexIds(const slam::PoseGraph& graph) {

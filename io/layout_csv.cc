@@ -18,9 +18,8 @@ StatusOr<std::vector<LayoutRect>> ParseLayoutCsv(std::string_view text,
   TAGFLEET_RETURN_IF_ERROR(reader.ReadHeader({"kind", "x0", "y0", "x1", "y1"}));
   std::vector<LayoutRect> layout;
   while (true) {
-    StatusOr<bool> more = reader.NextRow();
-    if (!more.ok()) return more.status();
-    if (!*more) break;
+    TAGFLEET_ASSIGN_OR_RETURN(bool more, reader.NextRow());
+    if (!more) break;
     LayoutRect rect;
     rect.kind = reader.Field(kKind);
     if (!IsValidId(rect.kind, IdKind::kName)) {
@@ -29,9 +28,7 @@ StatusOr<std::vector<LayoutRect>> ParseLayoutCsv(std::string_view text,
     }
     double* targets[] = {&rect.x0_m, &rect.y0_m, &rect.x1_m, &rect.y1_m};
     for (size_t c = kX0; c <= kY1; ++c) {
-      StatusOr<double> value = reader.RangedDouble(c, ValueKind::kCoordinate);
-      if (!value.ok()) return value.status();
-      *targets[c - kX0] = *value;
+      TAGFLEET_ASSIGN_OR_RETURN(*targets[c - kX0], reader.RangedDouble(c, ValueKind::kCoordinate));
     }
     layout.push_back(std::move(rect));
   }

@@ -37,9 +37,8 @@ StatusOr<std::vector<slam::StampedPose>> ParsePoseCsv(std::string_view text,
   std::vector<int> pose_lines;
   std::unordered_map<std::string, LastStamp> last;
   while (true) {
-    StatusOr<bool> more = reader.NextRow();
-    if (!more.ok()) return more.status();
-    if (!*more) break;
+    TAGFLEET_ASSIGN_OR_RETURN(bool more, reader.NextRow());
+    if (!more) break;
     slam::StampedPose pose;
     pose.robot = reader.Field(kRobot);
     if (!IsValidId(pose.robot, IdKind::kRobot)) {
@@ -50,9 +49,7 @@ StatusOr<std::vector<slam::StampedPose>> ParsePoseCsv(std::string_view text,
     constexpr ValueKind kKinds[] = {ValueKind::kStamp, ValueKind::kCoordinate,
                                     ValueKind::kCoordinate, ValueKind::kAngle};
     for (size_t c = kT; c <= kTheta; ++c) {
-      StatusOr<double> value = reader.RangedDouble(c, kKinds[c - kT]);
-      if (!value.ok()) return value.status();
-      *targets[c - kT] = *value;
+      TAGFLEET_ASSIGN_OR_RETURN(*targets[c - kT], reader.RangedDouble(c, kKinds[c - kT]));
     }
     auto [it, first] = last.try_emplace(pose.robot, LastStamp{pose.stamp_s, reader.line()});
     if (!first) {
@@ -98,9 +95,8 @@ std::string FormatPoseCsv(const std::vector<slam::StampedPose>& poses) {
 }
 
 StatusOr<std::vector<slam::StampedPose>> ReadPoseCsvFile(const std::filesystem::path& path) {
-  StatusOr<std::string> text = ReadTextFile(path);
-  if (!text.ok()) return text.status();
-  return ParsePoseCsv(*text, path.string());
+  TAGFLEET_ASSIGN_OR_RETURN(std::string text, ReadTextFile(path));
+  return ParsePoseCsv(text, path.string());
 }
 
 Status WritePoseCsvFile(const std::filesystem::path& path, std::vector<slam::StampedPose> poses) {

@@ -20,9 +20,8 @@ StatusOr<std::vector<TagTruth>> ParseTagsCsv(std::string_view text, const std::s
   std::vector<TagTruth> truth;
   std::unordered_map<slam::Epc, int, slam::EpcHash> first_line;
   while (true) {
-    StatusOr<bool> more = reader.NextRow();
-    if (!more.ok()) return more.status();
-    if (!*more) break;
+    TAGFLEET_ASSIGN_OR_RETURN(bool more, reader.NextRow());
+    if (!more) break;
     const std::optional<slam::Epc> epc = slam::Epc::Parse(reader.Field(kEpc));
     if (!epc) {
       return reader.Error(
@@ -35,12 +34,8 @@ StatusOr<std::vector<TagTruth>> ParseTagsCsv(std::string_view text, const std::s
     }
     TagTruth tag;
     tag.epc = *epc;
-    StatusOr<double> x = reader.RangedDouble(kX, ValueKind::kCoordinate);
-    if (!x.ok()) return x.status();
-    StatusOr<double> y = reader.RangedDouble(kY, ValueKind::kCoordinate);
-    if (!y.ok()) return y.status();
-    tag.x_m = *x;
-    tag.y_m = *y;
+    TAGFLEET_ASSIGN_OR_RETURN(tag.x_m, reader.RangedDouble(kX, ValueKind::kCoordinate));
+    TAGFLEET_ASSIGN_OR_RETURN(tag.y_m, reader.RangedDouble(kY, ValueKind::kCoordinate));
     tags.Intern(tag.epc);
     truth.push_back(tag);
   }
