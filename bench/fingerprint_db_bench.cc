@@ -138,7 +138,7 @@ std::string g_dir_base;
 
 StoreOptions BenchOptions() {
   StoreOptions o;
-  o.sync_interval_ms = 10;
+  o.sync_interval_s = 0.010;
   return o;
 }
 

@@ -70,7 +70,7 @@ IngestResult RunIngest(const testing::SyntheticFleet& fleet, bool optimize) {
     std::exit(1);
   }
   CoreOptions core_options;
-  core_options.sync_interval_ms = 10;
+  core_options.sync_interval_s = 0.010;
   auto core = MapperCore::Open(*setup, core_options);
   if (!core.ok()) std::exit(1);
   OptimizerLoop loop(**core, OptimizerLoopOptions{}, nullptr);

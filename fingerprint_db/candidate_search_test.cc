@@ -325,7 +325,7 @@ TEST(CandidateSearchTest, StoreQueriesSurviveReopen) {
   std::vector<slam::CombinedFingerprint> queries;
   std::vector<std::vector<QueryMatch>> before;
   StoreOptions options;
-  options.sync_interval_ms = 0;
+  options.sync_interval_s = 0.0;
   auto run_queries = [&](FingerprintStore& store) {
     std::vector<std::vector<QueryMatch>> out;
     for (const slam::CombinedFingerprint& c : queries) {

@@ -251,7 +251,7 @@ void RunCrashCampaign(const CrashCampaign& campaign) {
     for (const auto& [robot, seq] : run.acked) acked[robot] = std::max(acked[robot], seq);
 
     StoreOptions options;
-    options.sync_interval_ms = 0;
+    options.sync_interval_s = 0.0;
     auto store = FingerprintStore::Open(dir.path(), options);
     if (!store.ok()) {
       std::string listing;

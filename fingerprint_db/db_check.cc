@@ -187,7 +187,7 @@ StatusOr<DbCheckReport> CheckDatabase(const std::string& dir) {
 StatusOr<DbCheckReport> RepairDatabase(const std::string& dir, const RepairOptions& repair) {
   TAGFLEET_ASSIGN_OR_RETURN(DbCheckReport before, CheckDatabase(dir));
   StoreOptions options;
-  options.sync_interval_ms = 0;
+  options.sync_interval_s = 0.0;
   options.auto_snapshot_wal_bytes = 0;
   options.drop_damaged_tail = repair.drop_damaged_tail;
   if (!before.opens && repair.drop_damaged_tail) {

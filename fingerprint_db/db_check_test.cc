@@ -122,7 +122,7 @@ TEST(DbCheckTest, BackupOfALiveStoreOpensWithEverythingDurableAtTheEnd) {
   TempDir dir;
   TempDir out;
   StoreOptions o;
-  o.sync_interval_ms = 1;
+  o.sync_interval_s = 0.001;
   o.segment_bytes = 2048;  // Rotations while the backup copies.
   o.auto_snapshot_wal_bytes = 16 << 10;
   auto store = FingerprintStore::Open(dir.path(), o);

@@ -35,8 +35,8 @@ struct Acks {
 
 StoreOptions Options(FaultyFileSystem* fs, Acks* acks) {
   StoreOptions o;
-  o.sync_interval_ms = 2;
-  o.retry_interval_ms = 5;
+  o.sync_interval_s = 0.002;
+  o.retry_interval_s = 0.005;
   o.auto_snapshot_wal_bytes = 0;
   o.file_system = fs;
   o.on_durable = [acks](const std::vector<RobotWatermark>& advanced) {
@@ -60,7 +60,7 @@ bool WaitFor(const std::function<bool()>& done, int seconds = 20) {
 // once, and that recovery found nothing damaged.
 void ExpectStoredOnce(const std::string& dir, uint64_t n) {
   StoreOptions o;
-  o.sync_interval_ms = 0;
+  o.sync_interval_s = 0.0;
   auto store = FingerprintStore::Open(dir, o);
   ASSERT_TRUE(store.ok()) << store.status().ToString();
   EXPECT_FALSE((*store)->recovery_report().torn_tail_cut);
@@ -131,7 +131,7 @@ TEST(FaultInjectionTest, AFailedFdatasyncAcknowledgesNothingAndTheGroupIsRewritt
   FaultyFileSystem fs;
   Acks acks;
   StoreOptions o = Options(&fs, &acks);
-  o.sync_interval_ms = 0;  // Syncs only when asked, so the failure hits a known group.
+  o.sync_interval_s = 0.0;  // Syncs only when asked, so the failure hits a known group.
   {
     auto store = FingerprintStore::Open(dir.path(), o);
     ASSERT_TRUE(store.ok());
@@ -220,7 +220,7 @@ TEST(FaultInjectionTest, AReadErrorDuringRecoveryIsAnErrorNamingTheFileOrAFallba
   TempDir dir;
   {
     StoreOptions o;
-    o.sync_interval_ms = 0;
+    o.sync_interval_s = 0.0;
     auto store = FingerprintStore::Open(dir.path(), o);
     ASSERT_TRUE(store.ok());
     for (uint64_t seq = 1; seq <= 60; ++seq) {

@@ -30,10 +30,12 @@ Status CheckFinite(double v, const char* what) {
 }  // namespace
 
 Status StoreOptions::Validate() const {
-  if (sync_interval_ms < 0) return InvalidArgumentError("sync_interval_ms must be >= 0");
+  if (!(sync_interval_s >= 0.0) || !std::isfinite(sync_interval_s))
+    return InvalidArgumentError("sync_interval_s must be >= 0 seconds");
   if (segment_bytes == 0) return InvalidArgumentError("segment_bytes must be > 0");
   if (max_pending_bytes == 0) return InvalidArgumentError("max_pending_bytes must be > 0");
-  if (retry_interval_ms <= 0) return InvalidArgumentError("retry_interval_ms must be > 0");
+  if (!(retry_interval_s > 0.0) || !std::isfinite(retry_interval_s))
+    return InvalidArgumentError("retry_interval_s must be > 0 seconds");
   if (snapshot_chunk_bytes < kMinSnapshotChunkBytes ||
       snapshot_chunk_bytes > kMaxSnapshotChunkBytes) {
     return InvalidArgumentError("snapshot_chunk_bytes must be in " + Str(kMinSnapshotChunkBytes) +
@@ -69,7 +71,7 @@ StatusOr<std::unique_ptr<FingerprintStore>> FingerprintStore::Open(const std::st
   store->report_.seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (store->options_.read_only) return store;
-  if (store->options_.sync_interval_ms > 0) {
+  if (store->options_.sync_interval_s > 0.0) {
     store->sync_thread_ = std::thread([s = store.get()] { s->SyncLoop(); });
   }
   if (store->options_.auto_snapshot_wal_bytes > 0) {
@@ -533,9 +535,9 @@ Status FingerprintStore::FlushLocked(bool rotate_after, uint64_t* new_segment,
     needs_rewind_ = true;
     if (!degraded_) {
       spdlog::error(
-          "fingerprint store {}: write-ahead log write failed; retrying every {} ms "
+          "fingerprint store {}: write-ahead log write failed; retrying every {:g} ms "
           "until it succeeds, nothing written since the last sync is acknowledged: {}",
-          dir_, options_.retry_interval_ms, s.ToString());
+          dir_, 1e3 * options_.retry_interval_s, s.ToString());
     }
     degraded_ = true;
     ++write_failures_;
@@ -591,12 +593,15 @@ Status FingerprintStore::Sync() {
 }
 
 void FingerprintStore::SyncLoop() {
-  const auto interval = std::chrono::milliseconds(options_.sync_interval_ms);
+  using Duration = std::chrono::steady_clock::duration;
+  const auto interval =
+      std::chrono::duration_cast<Duration>(std::chrono::duration<double>(options_.sync_interval_s));
+  const auto retry = std::chrono::duration_cast<Duration>(
+      std::chrono::duration<double>(options_.retry_interval_s));
   while (true) {
     {
       std::unique_lock<std::mutex> lock(mu_);
-      const auto wait =
-          degraded_ ? std::chrono::milliseconds(options_.retry_interval_ms) : interval;
+      const Duration wait = degraded_ ? retry : interval;
       if (wake_.wait_for(lock, wait, [this] { return stop_; })) return;
       if (pending_.empty() && !needs_rewind_) continue;
     }

@@ -38,9 +38,9 @@ struct RobotWatermark {
 
 struct StoreOptions {
   // Group commit: a background thread writes and fdatasyncs the pending records every this many
-  // milliseconds (measured from the end of the previous sync). 0 runs no thread; records then
-  // become durable in Sync(), Snapshot(), Close() or when max_pending_bytes is reached.
-  int sync_interval_ms = 10;
+  // seconds (measured from the end of the previous sync). 0 runs no thread; records then become
+  // durable in Sync(), Snapshot(), Close() or when max_pending_bytes is reached.
+  double sync_interval_s = 0.010;
   // After a sync leaves the current segment at least this large, the next segment is started.
   uint64_t segment_bytes = uint64_t{64} << 20;
   // A put that finds this many bytes waiting syncs them itself before returning, which bounds
@@ -49,8 +49,9 @@ struct StoreOptions {
   // Once this much WAL has been written since the last snapshot, a background thread takes one,
   // so that recovery replays at most about this much log. 0: only explicit Snapshot() calls.
   uint64_t auto_snapshot_wal_bytes = uint64_t{256} << 20;
-  // While the log cannot be written (full disk, I/O error) the sync thread retries this often.
-  int retry_interval_ms = 200;
+  // While the log cannot be written (full disk, I/O error) the sync thread retries this often
+  // (seconds).
+  double retry_interval_s = 0.2;
   // Recovery cuts a damaged last record of the newest segment that was written completely
   // (RecordFileScan::tail_written) instead of failing: it may have been acknowledged, so only an
   // operator asks for this (`tagfleet db repair --drop-damaged-tail`).
@@ -258,7 +259,7 @@ class FingerprintStore {
   std::string pending_;            // Framed records not yet handed to the log.
   std::vector<uint64_t> durable_;  // Watermark per robot index.
   // After a failed write or sync: the log is cut back to its synced length and the group written
-  // again, every retry_interval_ms, until it succeeds.
+  // again, every retry_interval_s, until it succeeds.
   bool degraded_ = false;
   bool needs_rewind_ = false;
   uint64_t write_failures_ = 0;

@@ -26,7 +26,7 @@ constexpr uint32_t kTags = 30;
 
 StoreOptions ManualSync() {
   StoreOptions o;
-  o.sync_interval_ms = 0;
+  o.sync_interval_s = 0.0;
   return o;
 }
 
@@ -123,7 +123,7 @@ TEST(FingerprintStoreTest, BackgroundGroupCommitAdvancesWatermarksAndNotifies) {
   std::mutex mu;
   std::map<std::string, std::vector<uint64_t>> notified;
   StoreOptions o;
-  o.sync_interval_ms = 2;
+  o.sync_interval_s = 0.002;
   o.on_durable = [&](const std::vector<RobotWatermark>& w) {
     std::lock_guard<std::mutex> lock(mu);
     for (const RobotWatermark& r : w) notified[r.robot].push_back(r.seq);
@@ -231,7 +231,7 @@ TEST(FingerprintStoreTest, SnapshotsKeepThePreviousOneAndRecover) {
 TEST(FingerprintStoreTest, AutomaticSnapshotsBoundTheLogToReplay) {
   TempDir dir;
   StoreOptions o;
-  o.sync_interval_ms = 2;
+  o.sync_interval_s = 0.002;
   o.auto_snapshot_wal_bytes = 16 << 10;
   o.segment_bytes = 4 << 10;
   {
@@ -335,7 +335,7 @@ TEST(FingerprintStoreTest, ASecondOpenOfTheSameDirectoryFails) {
 TEST(FingerprintStoreTest, RejectsBadOptions) {
   TempDir dir;
   StoreOptions o;
-  o.sync_interval_ms = -1;
+  o.sync_interval_s = -0.001;
   EXPECT_EQ(FingerprintStore::Open(dir.path(), o).status().code(), StatusCode::kInvalidArgument);
   o = StoreOptions{};
   o.segment_bytes = 0;

@@ -42,7 +42,7 @@ slam::Inquiry InquiryAt(int robot, uint64_t seq) {
 TEST(SnapshotScaleTest, PostingListsBeyondOneRecordReopenWithEveryMessage) {
   TempDir dir;
   StoreOptions options;
-  options.sync_interval_ms = 0;
+  options.sync_interval_s = 0.0;
   options.auto_snapshot_wal_bytes = 0;
   {
     auto store = FingerprintStore::Open(dir.path(), options);

@@ -78,7 +78,7 @@ std::vector<std::vector<QueryMatch>> Queries(FingerprintStore& store) {
 TEST(SnapshotSplitTest, SmallChunksSplitListsAndReloadTheSameIndex) {
   TempDir dir;
   StoreOptions o;
-  o.sync_interval_ms = 0;
+  o.sync_interval_s = 0.0;
   o.auto_snapshot_wal_bytes = 0;
   o.snapshot_chunk_bytes = kMinSnapshotChunkBytes;
   std::vector<std::vector<QueryMatch>> before;

@@ -27,7 +27,7 @@ constexpr uint32_t kTags = 20;
 
 StoreOptions ManualSync() {
   StoreOptions o;
-  o.sync_interval_ms = 0;
+  o.sync_interval_s = 0.0;
   return o;
 }
 

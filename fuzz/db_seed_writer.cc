@@ -44,7 +44,7 @@ StatusOr<std::vector<std::string>> Payloads(const std::string& path, db::FileKin
 Status Run(const std::string& wal_dir, const std::string& snapshot_dir) {
   db::testing::TempDir tmp;
   db::StoreOptions options;
-  options.sync_interval_ms = 0;
+  options.sync_interval_s = 0.0;
   options.auto_snapshot_wal_bytes = 0;
   StatusOr<std::unique_ptr<db::FingerprintStore>> store =
       db::FingerprintStore::Open(tmp.path(), options);

@@ -30,7 +30,7 @@ int RunExport(const ExportOptions& o) {
     return setup.status().code() == StatusCode::kNotFound ? 2 : 1;
   }
   mapper::CoreOptions options;
-  options.sync_interval_ms = 0;  // Nothing is written to the store.
+  options.sync_interval_s = 0.0;  // Nothing is written to the store.
   StatusOr<std::unique_ptr<mapper::MapperCore>> core = mapper::MapperCore::Open(*setup, options);
   if (!core.ok()) {
     // The mapper holds the store's lock while it runs.

@@ -473,7 +473,7 @@ TEST_F(PubSubTest, SequenceBeyondItsWireBoundIsRefusedByCyclone) {
 TEST_F(PubSubTest, FullKeepAllReaderMakesWriteUnavailable) {
   // The inquiry profile in miniature: keep-all, two unread samples at most.
   QosProfile tiny = LosslessStreamProfile(2, 4, 8);
-  tiny.max_blocking_time_ms = 20;
+  tiny.max_blocking_time_s = 0.020;
   using C = Codec<OdometryMsg>;
   auto writer = TypedWriter<C::Wire>::Create(pub_participant_, C::Descriptor(), "tagfleet/flow",
                                              tiny, TestPartition());

@@ -1,13 +1,15 @@
 #include "transport/qos_profiles.h"
 
+#include <cmath>
 #include <string>
 
 namespace tagfleet::transport {
 
 QosPtr MakeQos(const QosProfile& profile, std::string_view partition) {
   QosPtr qos(dds_create_qos());
-  dds_qset_reliability(qos.get(), DDS_RELIABILITY_RELIABLE,
-                       DDS_MSECS(profile.max_blocking_time_ms));
+  dds_qset_reliability(
+      qos.get(), DDS_RELIABILITY_RELIABLE,
+      static_cast<dds_duration_t>(std::llround(profile.max_blocking_time_s * DDS_NSECS_IN_SEC)));
   dds_qset_durability(qos.get(), profile.durability == Durability::kTransientLocal
                                      ? DDS_DURABILITY_TRANSIENT_LOCAL
                                      : DDS_DURABILITY_VOLATILE);

@@ -29,8 +29,9 @@ struct QosProfile {
   int32_t max_samples = DDS_LENGTH_UNLIMITED;
   int32_t max_instances = DDS_LENGTH_UNLIMITED;
   int32_t max_samples_per_instance = DDS_LENGTH_UNLIMITED;
-  // How long a write may block on a full reader history before it fails as kUnavailable.
-  int64_t max_blocking_time_ms = 100;
+  // How long a write may block on a full reader history before it fails as kUnavailable, in
+  // seconds.
+  double max_blocking_time_s = 0.1;
 
   bool operator==(const QosProfile&) const = default;
 };

@@ -90,7 +90,7 @@ inline void ExpectRobot(const FingerprintStore& store, const std::string& robot,
 // Options for tests that sync and snapshot only when they say so.
 inline StoreOptions ManualSyncOptions() {
   StoreOptions o;
-  o.sync_interval_ms = 0;
+  o.sync_interval_s = 0.0;
   o.auto_snapshot_wal_bytes = 0;
   return o;
 }

@@ -115,7 +115,7 @@ int main(int argc, char** argv) {
   const double max_rate = argc > 4 ? std::atof(argv[4]) : 20000.0;
 
   StoreOptions options;
-  options.sync_interval_ms = 2;
+  options.sync_interval_s = 0.002;
   options.segment_bytes = 16 << 10;  // Rotate often, so kills land around rotations too.
   options.on_durable = [](const std::vector<RobotWatermark>& advanced) {
     for (const RobotWatermark& w : advanced) Emit("D " + w.robot + " " + std::to_string(w.seq));

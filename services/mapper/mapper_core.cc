@@ -68,7 +68,7 @@ StatusOr<std::unique_ptr<MapperCore>> MapperCore::Open(const DataDirSetup& setup
                                                        CoreOptions options) {
   std::unique_ptr<MapperCore> core(new MapperCore(setup, std::move(options)));
   db::StoreOptions store_options;
-  store_options.sync_interval_ms = core->options_.sync_interval_ms;
+  store_options.sync_interval_s = core->options_.sync_interval_s;
   store_options.on_durable = core->options_.on_durable;
   auto store = db::FingerprintStore::Open(setup.store_dir().string(), std::move(store_options));
   if (!store.ok()) return store.status().WithContext("opening the store");

@@ -29,8 +29,8 @@ namespace tagfleet::mapper {
 
 struct CoreOptions {
   IngestSequencer::Options ingest;
-  // Group commit of the store; 0 runs no sync thread (export: nothing is written).
-  int sync_interval_ms = 10;
+  // Group commit of the store, in seconds; 0 runs no sync thread (export: nothing is written).
+  double sync_interval_s = 0.010;
   // Live ingest: ApplyReady adds nodes but leaves their loop-closure detection queued for
   // DetectNext, so that the caller can publish latest poses first (MappingPipeline::
   // SetDeferDetection: the same loop closures for the same apply order). Off, ApplyReady detects

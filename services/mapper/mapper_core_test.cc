@@ -39,7 +39,7 @@ StatusOr<DataDirSetup> MakeSetup(const std::filesystem::path& dir, MapperConfig 
 
 std::unique_ptr<MapperCore> Open(const DataDirSetup& setup) {
   CoreOptions options;
-  options.sync_interval_ms = 5;
+  options.sync_interval_s = 0.005;
   auto core = MapperCore::Open(setup, options);
   EXPECT_TRUE(core.ok()) << core.status().ToString();
   return core.ok() ? std::move(core).value() : nullptr;
@@ -213,7 +213,7 @@ TEST_F(MapperCoreTest, DeferredDetectionFindsWhatInlineDetectionFinds) {
   auto inline_core = Open(*setup);
   ASSERT_NE(inline_core, nullptr);
   CoreOptions options;
-  options.sync_interval_ms = 5;
+  options.sync_interval_s = 0.005;
   options.defer_detection = true;
   auto opened = MapperCore::Open(*deferred_setup, options);
   ASSERT_TRUE(opened.ok()) << opened.status().ToString();
@@ -281,7 +281,7 @@ TEST_F(MapperCoreTest, FinalOptimizeRunsDeferredDetections) {
   auto setup = MakeSetup(dir_.path());
   ASSERT_TRUE(setup.ok()) << setup.status().ToString();
   CoreOptions options;
-  options.sync_interval_ms = 5;
+  options.sync_interval_s = 0.005;
   options.defer_detection = true;
   auto core = MapperCore::Open(*setup, options);
   ASSERT_TRUE(core.ok()) << core.status().ToString();

@@ -5,6 +5,12 @@
 #include <cmath>
 
 namespace tagfleet::mapper {
+namespace {
+
+int SecondsToMs(double s) { return static_cast<int>(std::lround(s * 1e3)); }
+double MsToSeconds(int ms) { return ms / 1e3; }
+
+}  // namespace
 
 Status MapperOptions::Validate() const {
   if (data_dir.empty()) return InvalidArgumentError("--data is required");
@@ -14,8 +20,10 @@ Status MapperOptions::Validate() const {
   if (reorder_buffer == 0) return InvalidArgumentError("--reorder-buffer must be > 0");
   if (max_robots == 0 || max_robots > 4096)
     return InvalidArgumentError("--max-robots must lie in 1..4096");
-  if (sync_interval_ms <= 0) return InvalidArgumentError("--sync-interval-ms must be > 0");
-  if (optimize_period_ms < 0) return InvalidArgumentError("--optimize-period-ms must be >= 0");
+  if (!(sync_interval_s > 0.0) || !std::isfinite(sync_interval_s))
+    return InvalidArgumentError("--sync-interval-ms must be > 0 ms");
+  if (!(optimize_period_s >= 0.0) || !std::isfinite(optimize_period_s))
+    return InvalidArgumentError("--optimize-period-ms must be >= 0 ms");
   if (!(optimize_budget_s > 0.0) || !std::isfinite(optimize_budget_s))
     return InvalidArgumentError("--optimize-budget-s must be > 0");
   if (optimize_iterations <= 0) return InvalidArgumentError("--optimize-iterations must be > 0");
@@ -23,7 +31,8 @@ Status MapperOptions::Validate() const {
     return InvalidArgumentError("--tag-map-period-s must be >= 0.05");
   if (!(final_budget_s >= 0.0) || !std::isfinite(final_budget_s))
     return InvalidArgumentError("--final-budget-s must be >= 0");
-  if (status_period_ms <= 0) return InvalidArgumentError("--status-period-ms must be > 0");
+  if (!(status_period_s > 0.0) || !std::isfinite(status_period_s))
+    return InvalidArgumentError("--status-period-ms must be > 0 ms");
   if (!(log_period_s > 0.0)) return InvalidArgumentError("--log-period-s must be > 0");
   if (!(snapshot_interval_s >= 0.0))
     return InvalidArgumentError("--snapshot-interval-s must be >= 0");
@@ -57,11 +66,15 @@ void AddMapperOptions(CLI::App& app, MapperOptions* o, MapperCli* cli) {
                  "Messages held per robot ahead of a seq gap")
       ->capture_default_str();
   app.add_option("--max-robots", o->max_robots, "Robots served at most")->capture_default_str();
-  app.add_option("--sync-interval-ms", o->sync_interval_ms,
-                 "Group commit interval of the store (acks follow each sync)")
+  // The options hold seconds; these flags take milliseconds (FinishMapperOptions converts).
+  cli->sync_interval_ms = SecondsToMs(o->sync_interval_s);
+  cli->optimize_period_ms = SecondsToMs(o->optimize_period_s);
+  cli->status_period_ms = SecondsToMs(o->status_period_s);
+  app.add_option("--sync-interval-ms", cli->sync_interval_ms,
+                 "Group commit interval of the store in milliseconds (acks follow each sync)")
       ->capture_default_str();
-  app.add_option("--optimize-period-ms", o->optimize_period_ms,
-                 "Pause between background optimisation rounds")
+  app.add_option("--optimize-period-ms", cli->optimize_period_ms,
+                 "Pause between background optimisation rounds in milliseconds")
       ->capture_default_str();
   app.add_option("--optimize-budget-s", o->optimize_budget_s,
                  "Wall-clock budget of one background round")
@@ -91,7 +104,8 @@ void AddMapperOptions(CLI::App& app, MapperOptions* o, MapperCli* cli) {
                  "kind but wall holds goods) in the map frame, which --start-pose fixes: tags are "
                  "taken to lie on or next to it")
       ->check(CLI::ExistingFile);
-  app.add_option("--status-period-ms", o->status_period_ms, "Status heartbeat period")
+  app.add_option("--status-period-ms", cli->status_period_ms,
+                 "Status heartbeat period in milliseconds")
       ->capture_default_str();
   app.add_option("--log-period-s", o->log_period_s, "Progress log period")->capture_default_str();
   app.add_option("--snapshot-interval-s", o->snapshot_interval_s,
@@ -101,6 +115,9 @@ void AddMapperOptions(CLI::App& app, MapperOptions* o, MapperCli* cli) {
 
 Status FinishMapperOptions(const MapperCli& cli, MapperOptions* o) {
   o->given = cli.flags.Given();
+  o->sync_interval_s = MsToSeconds(cli.sync_interval_ms);
+  o->optimize_period_s = MsToSeconds(cli.optimize_period_ms);
+  o->status_period_s = MsToSeconds(cli.status_period_ms);
   return o->Validate();
 }
 

@@ -36,10 +36,10 @@ struct MapperOptions {
   // Ingest
   size_t reorder_buffer = 2048;  // Messages held ahead of a gap, per robot.
   size_t max_robots = 1024;
-  int sync_interval_ms = 10;  // Group commit of the store; acks follow each sync.
+  double sync_interval_s = 0.010;  // Group commit of the store; acks follow each sync.
 
   // Background optimisation
-  int optimize_period_ms = 200;    // At least this long from the end of one round to the next.
+  double optimize_period_s = 0.2;  // At least this long from the end of one round to the next.
   double optimize_budget_s = 0.5;  // Ceres wall-clock budget per round.
   int optimize_iterations = 20;    // Iterations per round at most.
   double final_budget_s = 0.0;     // Final optimisation at shutdown; 0: no time limit.
@@ -59,7 +59,7 @@ struct MapperOptions {
   std::string site_plan;
 
   // Housekeeping
-  int status_period_ms = 1000;
+  double status_period_s = 1.0;
   double log_period_s = 5.0;
   double snapshot_interval_s = 300.0;  // Store snapshot; 0: never.
 
@@ -70,6 +70,10 @@ struct MapperOptions {
 // call FinishMapperOptions to fill `given` and validate.
 struct MapperCli {
   method::AddedFlags flags;  // The flags of MapperConfigSchema, by key.
+  // The flags given in milliseconds; FinishMapperOptions converts them to the options' seconds.
+  int sync_interval_ms = 0;
+  int optimize_period_ms = 0;
+  int status_period_ms = 0;
 };
 void AddMapperOptions(CLI::App& app, MapperOptions* options, MapperCli* cli);
 [[nodiscard]] Status FinishMapperOptions(const MapperCli& cli, MapperOptions* options);

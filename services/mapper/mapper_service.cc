@@ -62,7 +62,7 @@ Status MapperService::Init() {
   CoreOptions core_options;
   core_options.ingest.max_held_per_robot = options_.reorder_buffer;
   core_options.ingest.max_robots = options_.max_robots;
-  core_options.sync_interval_ms = options_.sync_interval_ms;
+  core_options.sync_interval_s = options_.sync_interval_s;
   // A single detection can take tens of milliseconds of CPU and a batch's hundreds; every robot
   // behind them would wait that long for its latest pose. Detection runs when no input waits.
   core_options.defer_detection = true;
@@ -106,7 +106,8 @@ Status MapperService::Init() {
   PublishAcks(acks);
 
   OptimizerLoopOptions loop;
-  loop.period = std::chrono::milliseconds(options_.optimize_period_ms);
+  loop.period = std::chrono::round<std::chrono::milliseconds>(
+      std::chrono::duration<double>(options_.optimize_period_s));
   loop.budget_s = options_.optimize_budget_s;
   loop.max_iterations = options_.optimize_iterations;
   optimizer_ =
@@ -498,7 +499,8 @@ void MapperService::IngestLoop() {
     const auto t = Clock::now();
     if (t >= next_status_) {
       PublishStatus(transport::NodeState::kRunning);
-      next_status_ = t + std::chrono::milliseconds(options_.status_period_ms);
+      next_status_ = t + std::chrono::duration_cast<Clock::duration>(
+                             std::chrono::duration<double>(options_.status_period_s));
     }
     if (t >= next_log_) {
       LogProgress();

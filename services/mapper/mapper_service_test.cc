@@ -57,10 +57,10 @@ class MapperServiceTest : public ::testing::Test {
     options_.calibration_path = testing::WriteSyntheticCalibration(dir_.path());
     options_.dds_domain = TestDomain();
     options_.partition = TestPartition();
-    options_.sync_interval_ms = 5;
-    options_.optimize_period_ms = 50;
+    options_.sync_interval_s = 0.005;
+    options_.optimize_period_s = 0.050;
     options_.optimize_budget_s = 0.2;
-    options_.status_period_ms = 100;
+    options_.status_period_s = 0.100;
     options_.snapshot_interval_s = 0;
     options_.limits.max_reads_per_antenna = 64;
   }

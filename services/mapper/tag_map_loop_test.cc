@@ -56,7 +56,7 @@ class TagMapLoopTest : public ::testing::Test {
     EXPECT_TRUE(setup.ok()) << setup.status().ToString();
     if (!setup.ok()) return nullptr;
     CoreOptions core_options;
-    core_options.sync_interval_ms = 5;
+    core_options.sync_interval_s = 0.005;
     auto core = MapperCore::Open(*setup, core_options);
     EXPECT_TRUE(core.ok()) << core.status().ToString();
     return core.ok() ? std::move(core).value() : nullptr;

@@ -187,7 +187,7 @@ TEST(MapperKillTest, AcknowledgedDataSurviveSigkill) {
   auto setup = LoadDataDir(data);
   ASSERT_TRUE(setup.ok()) << setup.status().ToString();
   CoreOptions options;
-  options.sync_interval_ms = 0;
+  options.sync_interval_s = 0.0;
   auto core = MapperCore::Open(*setup, options);
   ASSERT_TRUE(core.ok()) << core.status().ToString();
   EXPECT_EQ((*core)->recovery().inquiries, fleet.inquiries());
