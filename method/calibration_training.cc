@@ -2,14 +2,18 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <mutex>
 #include <optional>
 #include <thread>
 
+#include "io/antennas_csv.h"
 #include "method/dataset_runs.h"
 #include "slam/pipeline/calibration_trainer.h"
+#include "slam/similarity/antenna_mirror.h"
 
 namespace tagfleet::method {
 
@@ -42,6 +46,14 @@ StatusOr<io::CalibrationSet> CalibrateDataset(const io::Dataset& training,
   set.min_inquiries_per_m = options.min_inquiries_per_m;
   set.motion_noise = slam::EstimateMotionNoise(runs.runs, slam::MotionNoiseModel{});
   set.motion_noise.relaxation = slam::MotionNoiseModel{}.relaxation;
+  set.antennas = training.antenna_names;
+  // Opposite-direction pairs are calibrated when the dataset declares its antennas' mirror.
+  slam::AntennaMirror mirror;
+  if (!training.antenna_mounts.empty()) {
+    TAGFLEET_ASSIGN_OR_RETURN(set.mirror_partner,
+                              io::MirrorPartners(training.antenna_mounts, training.antenna_names));
+    TAGFLEET_ASSIGN_OR_RETURN(mirror, slam::AntennaMirror::Create(set.mirror_partner));
+  }
 
   std::vector<std::optional<StatusOr<io::CalibrationModel>>> results(specs.size());
   std::atomic<size_t> next{0};
@@ -56,6 +68,7 @@ StatusOr<io::CalibrationSet> CalibrateDataset(const io::Dataset& training,
       t.combine.min_inquiries_per_m = options.min_inquiries_per_m;
       t.exclusion_m = options.exclusion_m;
       t.bin_width = options.fit.bin_width;
+      t.mirror = mirror;
       StatusOr<slam::TrainingResult> trained =
           slam::AccumulateCalibrationPairs(runs.runs, training.antenna_names.size(), t);
       std::optional<StatusOr<io::CalibrationModel>> result;
@@ -71,6 +84,9 @@ StatusOr<io::CalibrationSet> CalibrateDataset(const io::Dataset& training,
         m.num_pairs = trained->num_pairs;
         m.exclusion_m = options.exclusion_m;
         m.calibration = slam::SimilarityCalibration::Fit(trained->accumulator, options.fit);
+        if (!mirror.empty())
+          m.mirrored = slam::SimilarityCalibration::Fit(trained->mirrored_accumulator, options.fit,
+                                                        /*mirrored=*/true);
         result.emplace(std::move(m));
       }
       const double seconds =
@@ -96,14 +112,12 @@ StatusOr<io::CalibrationSet> CalibrateDataset(const io::Dataset& training,
   return set;
 }
 
-std::string FormatModelTable(const io::CalibrationModel& model) {
-  std::string out = fmt::format(
-      "{} at theta_D = {} m: {} fingerprints, {} pairs (exclusion {} m, bins of {}, at least {} "
-      "pairs per bin)\n",
-      slam::SimilarityMeasureName(model.measure), model.theta_d_m, model.num_fingerprints,
-      model.num_pairs, model.exclusion_m, model.bin_width, model.min_pairs_per_bin);
-  out += "  bin          pairs   sigma_dist_m  sigma_angle_rad  status\n";
-  for (const slam::CalibrationBin& b : model.calibration.bins()) {
+namespace {
+
+std::string BinTable(const slam::SimilarityCalibration& calibration) {
+  std::string out;
+  out += "  bin          pairs   sigma_dist_m  sigma_angle_rad  heading_ok  mean_dx_m  status\n";
+  for (const slam::CalibrationBin& b : calibration.bins()) {
     std::string status = "own";
     if (!b.usable)
       status = "unusable (too few pairs even pooled)";
@@ -111,9 +125,36 @@ std::string FormatModelTable(const io::CalibrationModel& model) {
       status = fmt::format("merged: pairs of [{:.1f}, {:.1f}), {} in all", b.pooled_lo, b.pooled_hi,
                            b.pooled_count);
     const bool has_moment = b.pooled_count > 0;
-    out += fmt::format("  [{:.1f}, {:.1f})  {:>9}  {:>12}  {:>15}  {}\n", b.lo, b.hi, b.count,
-                       has_moment ? fmt::format("{:.3f}", b.sigma_distance_m()) : "-",
-                       has_moment ? fmt::format("{:.3f}", b.sigma_angle_rad()) : "-", status);
+    // The spread a constraint carries: about zero (same direction) or about the mean offset.
+    double sd = b.sigma_distance_m();
+    double sa = b.sigma_angle_rad();
+    if (calibration.mirrored() && has_moment) {
+      sd = std::sqrt(std::max(0.0, sd * sd - b.mean.x() * b.mean.x() - b.mean.y() * b.mean.y()));
+    }
+    const std::string ok =
+        b.count > 0 ? fmt::format("{:.1f}%", 100.0 * static_cast<double>(b.heading_agrees) /
+                                                 static_cast<double>(b.count))
+                    : "-";
+    out += fmt::format("  [{:.1f}, {:.1f})  {:>9}  {:>12}  {:>15}  {:>10}  {:>9}  {}\n", b.lo, b.hi,
+                       b.count, has_moment ? fmt::format("{:.3f}", sd) : "-",
+                       has_moment ? fmt::format("{:.3f}", sa) : "-", ok,
+                       has_moment ? fmt::format("{:.2f}", b.mean.x()) : "-", status);
+  }
+  return out;
+}
+
+}  // namespace
+
+std::string FormatModelTable(const io::CalibrationModel& model) {
+  std::string out = fmt::format(
+      "{} at theta_D = {} m: {} fingerprints, {} pairs (exclusion {} m, bins of {}, at least {} "
+      "pairs per bin)\n",
+      slam::SimilarityMeasureName(model.measure), model.theta_d_m, model.num_fingerprints,
+      model.num_pairs, model.exclusion_m, model.bin_width, model.min_pairs_per_bin);
+  out += BinTable(model.calibration);
+  if (model.mirrored) {
+    out += "  mirrored pairs (opposite passes, constraint heading pi at the mean offset):\n";
+    out += BinTable(*model.mirrored);
   }
   return out;
 }

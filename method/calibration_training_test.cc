@@ -61,6 +61,10 @@ TEST_F(CalibrateDatasetTest, ModelsInSpecOrderWithEveryPairBinned) {
       EXPECT_EQ(b.usable, b.pooled_count >= m.min_pairs_per_bin);
       EXPECT_EQ(b.merged, b.pooled_count != b.count);
     }
+    // With an antenna mirror (the simulator writes antennas.csv) each pair is binned once, under
+    // the hypothesis that scored higher.
+    ASSERT_TRUE(m.mirrored.has_value());
+    for (const slam::CalibrationBin& b : m.mirrored->bins()) pairs += b.count;
     EXPECT_EQ(pairs, m.num_pairs);
     EXPECT_FALSE(FormatModelTable(m).empty());
   }

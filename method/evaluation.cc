@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <set>
 #include <unordered_map>
 
@@ -99,6 +100,7 @@ std::vector<ClosureReport> ReportClosures(const slam::MappingPipeline& pipeline,
     r.match_stamp_s = rec.match_stamp_s;
     r.similarity = rec.similarity;
     r.bin = rec.bin;
+    r.mirrored = rec.mirrored;
     const auto a = true_position(r.query_robot, r.query_stamp_s);
     const auto b = true_position(r.match_robot, r.match_stamp_s);
     if (a && b) r.true_distance_m = (*a - *b).norm();
@@ -133,11 +135,32 @@ StatusOr<slam::SolveResult> SolveGraph(const slam::PoseGraph& graph, slam::InitM
   return slam::Solve(copy, options);
 }
 
-StatusOr<std::unique_ptr<slam::MappingPipeline>> RunDetection(const io::Dataset& dataset,
-                                                              const io::CalibrationSet& calibration,
-                                                              const MethodConfig& config,
-                                                              const FeedProgress& progress,
-                                                              FeedCpuTimes* cpu_times) {
+StatusOr<slam::SolveResult> SolveGraphGuarded(const slam::PoseGraph& graph, slam::InitMethod init,
+                                              const slam::OptimizerOptions& options, bool guard,
+                                              ClosureGuardReport* report) {
+  slam::PoseGraph copy = graph;
+  TAGFLEET_RETURN_IF_ERROR(slam::Initialize(copy, init));
+  if (!guard) {
+    if (report) *report = {{}, {}, 1};
+    return slam::Solve(copy, options);
+  }
+  TAGFLEET_ASSIGN_OR_RETURN(auto guarded, slam::SolveWithClosureGuard(copy, options));
+  if (report) {
+    std::vector<size_t> closure_of(copy.num_edges(), 0);
+    size_t k = 0;
+    for (size_t e = 0; e < copy.num_edges(); ++e)
+      if (copy.edges()[e].kind == slam::EdgeKind::kLoopClosure) closure_of[e] = k++;
+    report->dropped.clear();
+    for (const size_t e : guarded.dropped) report->dropped.push_back(closure_of[e]);
+    report->chi2 = guarded.dropped_chi2;
+    report->rounds = guarded.rounds;
+  }
+  return std::move(guarded.solve);
+}
+
+StatusOr<std::unique_ptr<slam::MappingPipeline>> RunDetection(
+    const io::Dataset& dataset, const io::CalibrationSet& calibration, const MethodConfig& config,
+    const FeedProgress& progress, FeedCpuTimes* cpu_times, MirrorSetup* mirror) {
   TAGFLEET_RETURN_IF_ERROR(config.Validate());
   TAGFLEET_ASSIGN_OR_RETURN(const io::CalibrationModel* model, FindModel(calibration, config));
   if (dataset.antenna_names.empty())
@@ -146,6 +169,10 @@ StatusOr<std::unique_ptr<slam::MappingPipeline>> RunDetection(const io::Dataset&
   TAGFLEET_ASSIGN_OR_RETURN(auto pipeline, slam::MappingPipeline::Create(
                                                PipelineOptionsFor(config, calibration),
                                                model->calibration, dataset.antenna_names.size()));
+  TAGFLEET_ASSIGN_OR_RETURN(const MirrorSetup setup,
+                            SetUpOppositeDirection(*pipeline, calibration, *model,
+                                                   dataset.antenna_names, dataset.antenna_mounts));
+  if (mirror) *mirror = setup;
   TAGFLEET_RETURN_IF_ERROR(FeedDataset(dataset, *pipeline, progress, cpu_times));
   return pipeline;
 }
@@ -157,8 +184,8 @@ StatusOr<EvaluationResult> Evaluate(const io::Dataset& dataset,
   EvaluationResult result;
   result.config = config;
   FeedCpuTimes cpu;
-  TAGFLEET_ASSIGN_OR_RETURN(auto pipeline_or,
-                            RunDetection(dataset, calibration, config, progress.feed, &cpu));
+  TAGFLEET_ASSIGN_OR_RETURN(auto pipeline_or, RunDetection(dataset, calibration, config,
+                                                           progress.feed, &cpu, &result.mirror));
   slam::MappingPipeline& pipeline = *pipeline_or;
   result.timings.feed_s = SecondsSince(start);
 
@@ -166,7 +193,8 @@ StatusOr<EvaluationResult> Evaluate(const io::Dataset& dataset,
   slam::OptimizerOptions optimizer = pipeline.options().optimizer;
   optimizer.progress = progress.optimizer;
   TAGFLEET_ASSIGN_OR_RETURN(slam::SolveResult solved,
-                            SolveGraph(pipeline.graph(), config.init, optimizer));
+                            SolveGraphGuarded(pipeline.graph(), config.init, optimizer,
+                                              config.closure_guard, &result.guard));
   result.optimizer = solved.summary;
   if (!solved.summary.usable)
     return InternalError("the optimiser found no usable solution: " + solved.summary.message);
@@ -180,6 +208,12 @@ StatusOr<EvaluationResult> Evaluate(const io::Dataset& dataset,
   std::vector<size_t> all(pipeline.loop_closures().size());
   for (size_t k = 0; k < all.size(); ++k) all[k] = k;
   result.closures = ReportClosures(pipeline, all, dataset);
+  for (size_t k = 0; k < result.guard.dropped.size(); ++k) {
+    char reason[96];
+    std::snprintf(reason, sizeof(reason), "chi2 %.1f > %.2f after the solve", result.guard.chi2[k],
+                  slam::ClosureGuardOptions{}.chi2_bound);
+    result.closures[result.guard.dropped[k]].rejected_reason = reason;
+  }
   result.scores = ScoreAgainstTruth(dataset, result.odometry, result.estimates, result.closures);
   result.stats = pipeline.stats();
   result.nodes = graph.num_nodes();

@@ -13,7 +13,9 @@
 #include "io/dataset.h"
 #include "method/dataset_runs.h"
 #include "method/method_config.h"
+#include "method/opposite_direction.h"
 #include "slam/eval/trajectory_evaluation.h"
+#include "slam/graph/closure_guard.h"
 #include "slam/graph/optimizer.h"
 #include "slam/pipeline/mapping_pipeline.h"
 
@@ -29,6 +31,9 @@ struct ClosureReport {
   double similarity = 0.0;
   int bin = -1;
   std::optional<double> true_distance_m;  // Both stamps within their robots' ground truth.
+  bool mirrored = false;                  // Heading hypothesis: opposite passes (pi).
+  // Why the closure guard dropped it after the solve; empty if kept.
+  std::string rejected_reason;
 };
 
 // Scores of one solved graph against ground truth (Sect. V-B: mean Cartesian residual per node
@@ -70,7 +75,22 @@ TruthScores ScoreAgainstTruth(const io::Dataset& dataset,
 // Fails with a clear message if the calibration lacks the model or the data are unusable.
 [[nodiscard]] StatusOr<std::unique_ptr<slam::MappingPipeline>> RunDetection(
     const io::Dataset& dataset, const io::CalibrationSet& calibration, const MethodConfig& config,
-    const FeedProgress& progress = {}, FeedCpuTimes* cpu_times = nullptr);
+    const FeedProgress& progress = {}, FeedCpuTimes* cpu_times = nullptr,
+    MirrorSetup* mirror = nullptr);
+
+// What the closure guard did to the final solve.
+struct ClosureGuardReport {
+  std::vector<size_t> dropped;  // Indices into the pipeline's loop_closures().
+  std::vector<double> chi2;     // Each one's χ² when it was dropped.
+  int rounds = 0;               // Solves run (1: nothing was dropped).
+};
+
+// SolveGraph, then slam::SolveWithClosureGuard from its solution when `guard` is set; closures
+// are reported by their index in the graph's loop-closure edges (the pipeline's record order).
+[[nodiscard]] StatusOr<slam::SolveResult> SolveGraphGuarded(const slam::PoseGraph& graph,
+                                                            slam::InitMethod init,
+                                                            const slam::OptimizerOptions& options,
+                                                            bool guard, ClosureGuardReport* report);
 
 struct EvaluationTimings {
   double feed_s = 0.0;              // Building the graph: fingerprints, detection, edges.
@@ -101,6 +121,8 @@ struct EvaluationResult {
   // Separate frames among the robots: robots no loop closure links stay in their own frame.
   size_t frames = 0;
   EvaluationTimings timings;
+  MirrorSetup mirror;  // Whether opposite-direction passes were matched, and if not why.
+  ClosureGuardReport guard;
 };
 
 struct EvaluateProgress {

@@ -36,7 +36,8 @@ nlohmann::json FleetJson(const slam::FleetEvaluation& f, bool with_joint) {
 }  // namespace
 
 std::string FormatLoopClosuresCsv(const std::vector<ClosureReport>& closures) {
-  std::string out = "query_robot,query_t,match_robot,match_t,similarity,bin,true_distance_m\n";
+  std::string out =
+      "query_robot,query_t,match_robot,match_t,similarity,bin,true_distance_m,heading,status\n";
   for (const ClosureReport& c : closures) {
     out += c.query_robot + ",";
     io::AppendDouble(out, c.query_stamp_s);
@@ -46,6 +47,8 @@ std::string FormatLoopClosuresCsv(const std::vector<ClosureReport>& closures) {
     io::AppendDouble(out, c.similarity);
     out += "," + std::to_string(c.bin) + ",";
     if (c.true_distance_m) io::AppendDouble(out, *c.true_distance_m);
+    out += c.mirrored ? ",mirrored," : ",same,";
+    out += c.rejected_reason.empty() ? "kept" : "dropped: " + c.rejected_reason;
     out += "\n";
   }
   return out;
@@ -73,6 +76,10 @@ nlohmann::json MetricsJson(const EvaluationResult& r, const EvaluationInputs& in
   j["constraints"] = r.closures.size();
   j["queries_below_threshold"] = r.stats.below_threshold;
   j["matches_in_unusable_bins"] = r.stats.unusable_bin;
+  j["opposite_direction_matching"] = r.mirror.enabled;
+  j["mirrored_constraints"] = r.stats.mirrored_closures;
+  j["closures_dropped"] = r.guard.dropped.size();
+  j["closure_guard_rounds"] = r.guard.rounds;
   j["frames"] = r.frames;
   j["robots_in_one_frame"] = r.frames <= 1;
   j["has_ground_truth"] = r.scores.has_ground_truth;
@@ -141,6 +148,10 @@ std::string FormatEvaluationSummary(const EvaluationResult& r) {
   } else {
     s += "no ground truth: no residuals\n";
   }
+  s += fmt::format("opposite-direction constraints: {} of {}{}; dropped after the solve: {}\n",
+                   r.stats.mirrored_closures, r.closures.size(),
+                   r.mirror.enabled ? "" : " (not matched: no mirrored model)",
+                   r.guard.dropped.size());
   s += fmt::format(
       "detection per new fingerprint (wall): median {:.3f} ms, 99% {:.3f} ms, max {:.3f} ms ({} of "
       "{} over 10 ms)\n",

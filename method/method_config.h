@@ -35,6 +35,9 @@ struct MethodConfig {
   // also starts from odometry).
   slam::InitMethod init = slam::InitMethod::kAsGiven;
   int max_iterations = 100;
+  // Beyond the paper: after the solve, drop loop closures inconsistent with their calibrated
+  // covariance and solve again (slam::SolveWithClosureGuard). Not a stored mapper setting.
+  bool closure_guard = true;
 
   [[nodiscard]] Status Validate() const;
   // "term, theta_S 0.5, theta_D 1 m, relaxation 4" plus any non-paper option.

@@ -53,8 +53,9 @@ StatusOr<std::vector<SweepRow>> RunJob(const SweepDataset& data,
       for (const slam::RobustLoss& loss : grid.losses) {
         slam::OptimizerOptions options = pipeline.options().optimizer;
         options.loop_closure_loss = loss;
-        TAGFLEET_ASSIGN_OR_RETURN(slam::SolveResult solved,
-                                  SolveGraph(tg.graph, grid.init, options));
+        TAGFLEET_ASSIGN_OR_RETURN(
+            slam::SolveResult solved,
+            SolveGraphGuarded(tg.graph, grid.init, options, grid.closure_guard, nullptr));
         SweepRow row;
         row.scenario = data.scenario;
         row.seed = data.seed;

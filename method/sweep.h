@@ -36,6 +36,8 @@ struct SweepGrid {
   slam::InitMethod init = slam::InitMethod::kAsGiven;
   double exclusion_m = 10.0;
   int max_iterations = 100;
+  // As evaluate: drop closures inconsistent with their calibrated covariance after the solve.
+  bool closure_guard = true;
 
   [[nodiscard]] Status Validate() const;
   // Optimisations per dataset: |measures| · |ϑ_D| · |ϑ_S| · |relaxation| · |losses|.

@@ -35,6 +35,7 @@ struct EvaluateCommandOptions {
   std::string out;
   method::MethodConfig config = method::RecommendedConfig();
   bool quiet = false;
+  bool no_closure_guard = false;
   bool no_tags = false;
   std::string site_plan;
   std::string start_pose;
@@ -138,12 +139,15 @@ int Run(EvaluateCommandOptions& o) {
                  t);
     };
   }
+  config.closure_guard = !o.no_closure_guard;
   StatusOr<method::EvaluationResult> result =
       method::Evaluate(*dataset, *calibration, config, progress);
   if (!result.ok()) {
     fmt::print(stderr, "evaluate: {}: {}\n", o.dataset, result.status().message());
     return 1;
   }
+  if (!result->mirror.warning.empty())
+    fmt::print(stderr, "evaluate: warning: {}\n", result->mirror.warning);
   const method::EvaluationInputs inputs{o.dataset, o.calibration, dataset->antenna_names};
   if (const Status w = method::WriteEvaluation(*result, inputs, o.out); !w.ok()) {
     fmt::print(stderr, "evaluate: {}\n", w.message());
@@ -240,6 +244,9 @@ const CommandRegistration kReg("evaluate", [](CLI::App& app) {
                  "ROBOT=X,Y,THETA: the robot's pose at its first odometry sample in the site "
                  "plan's frame (its dock); the tag map (tags_estimated.csv) is made and written in "
                  "that frame, estimated.csv stays in the estimate's own");
+  app.add_flag("--no-closure-guard", opts->no_closure_guard,
+               "Keep every loop closure after the solve, also those inconsistent with their "
+               "calibrated covariance (the paper's method has no such check)");
   app.add_flag("--quiet", opts->quiet, "No progress on stderr");
   return [opts]() -> int { return Run(*opts); };
 });

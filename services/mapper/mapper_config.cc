@@ -1,6 +1,7 @@
 #include "services/mapper/mapper_config.h"
 
 #include <fmt/format.h>
+#include <spdlog/spdlog.h>
 
 #include <cmath>
 #include <nlohmann/json.hpp>
@@ -9,6 +10,7 @@
 
 #include "common/identifier.h"
 #include "method/method_config_schema.h"
+#include "method/opposite_direction.h"
 
 namespace tagfleet::mapper {
 namespace {
@@ -188,6 +190,11 @@ StatusOr<std::unique_ptr<slam::MappingPipeline>> MakePipeline(
       auto pipeline,
       slam::MappingPipeline::Create(method::PipelineOptionsFor(config.method, calibration),
                                     model->calibration, config.antennas.size()));
+  // The robots' mounting is the one the calibration was trained with (it records the mirror).
+  TAGFLEET_ASSIGN_OR_RETURN(
+      const method::MirrorSetup mirror,
+      method::SetUpOppositeDirection(*pipeline, calibration, *model, config.antennas, {}));
+  if (!mirror.warning.empty()) spdlog::warn("{}", mirror.warning);
   Eigen::Matrix3d information = Eigen::Matrix3d::Zero();
   information(0, 0) = information(1, 1) = 1.0 / (config.start_sigma_m * config.start_sigma_m);
   information(2, 2) = 1.0 / (config.start_sigma_rad * config.start_sigma_rad);

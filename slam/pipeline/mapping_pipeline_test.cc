@@ -389,7 +389,9 @@ TEST(MappingPipelineTest, OppositePassesMatchMirroredWithHeadingPi) {
     LoopWorld world(7);
     auto p = MappingPipeline::Create(TestOptions(m), same, 2);
     ASSERT_TRUE(p.ok());
-    if (with_mirror) ASSERT_TRUE((*p)->EnableMirroredMatching(*mirror, mirrored).ok());
+    if (with_mirror) {
+      ASSERT_TRUE((*p)->EnableMirroredMatching(*mirror, mirrored).ok());
+    }
     Feed(**p, "a", a, world);
     Feed(**p, "b", b, world);
     ASSERT_TRUE((*p)->Flush().ok());
@@ -406,8 +408,9 @@ TEST(MappingPipelineTest, OppositePassesMatchMirroredWithHeadingPi) {
       const auto to = (*p)->graph().FindNode(c.query);
       ASSERT_TRUE(from && to);
       for (const auto& e : (*p)->graph().edges()) {
-        if (e.kind == EdgeKind::kLoopClosure && e.from == *from && e.to == *to)
+        if (e.kind == EdgeKind::kLoopClosure && e.from == *from && e.to == *to) {
           EXPECT_NEAR(std::abs(WrapAngle(e.measurement.theta_rad)), M_PI, 1e-9);
+        }
       }
     }
     if (with_mirror) {
