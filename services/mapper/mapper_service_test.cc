@@ -207,16 +207,16 @@ TEST_F(MapperServiceTest, BadSamplesAreRejectedAndCountedWhileAGoodRobotIsServed
   for (size_t i = 0; i < half; ++i) ASSERT_TRUE(client->Publish(good.messages[i]).ok());
   // The bad robot's stream: two good messages, then garbage of every kind.
   odo("bad", 1, 1.0, 0.0);
-  inq({"bad", 2, 1.0, "left", 3});
+  inq({"bad", 2, 1.0, "left", 3, 3, {}});
   // Stored before the garbage (the two topics are not ordered with respect to each other).
   ASSERT_TRUE(client->WaitForAck("bad", 2, service->incarnation(), kTimeout));
-  odo("bad", 3, 2.0, nan);             // NaN pose
-  odo("bad", 3, 2.0, 1e9);             // off the map
-  odo("bad robot", 3, 2.0, 0.0);       // bad robot id
-  odo("bad", 0, 2.0, 0.0);             // seq 0
-  inq({"bad", 3, 2.0, "left", 65});    // oversized list (receiver limit 64)
-  inq({"bad", 3, 2.0, "mast", 3});     // unknown antenna
-  inq({"bad", 3, 2.0, "left", 3, 0});  // zero count
+  odo("bad", 3, 2.0, nan);                  // NaN pose
+  odo("bad", 3, 2.0, 1e9);                  // off the map
+  odo("bad robot", 3, 2.0, 0.0);            // bad robot id
+  odo("bad", 0, 2.0, 0.0);                  // seq 0
+  inq({"bad", 3, 2.0, "left", 65, 3, {}});  // oversized list (receiver limit 64)
+  inq({"bad", 3, 2.0, "mast", 3, 3, {}});   // unknown antenna
+  inq({"bad", 3, 2.0, "left", 3, 0, {}});   // zero count
   inq({"bad", 3, 2.0, "left", 1, 3, "3034F87DE4000000000000ZZ"});  // malformed EPC
   odo("bad", 2, 1.0, 0.0);  // seq backwards: a resend of a stored seq
   odo("bad", 5, 0.5, 0.0);  // stamp backwards
