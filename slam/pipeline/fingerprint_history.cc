@@ -83,7 +83,7 @@ Status FingerprintHistory::SetMirror(AntennaMirror mirror) {
                                 std::to_string(num_antennas_));
   for (const auto& nodes : robots_)
     if (!nodes.empty())
-      return FailedPreconditionError("the mirror is set before the first inquiry");
+      return FailedPreconditionError("the antenna mirror must be set before the first inquiry");
   mirror_ = std::move(mirror);
   return Status::Ok();
 }
@@ -97,8 +97,7 @@ double FingerprintHistory::Score(const QueryView& query, const NodeKey& candidat
                               c.squared_norms);
     case SimilarityMeasure::kSeq:
       return SeqSimilarity(*query.combined, *c.combined);
-    case SimilarityMeasure::kTerm:
-      WindowOf(candidate.robot, *c.combined);
+    case SimilarityMeasure::kTerm:  // window_ holds the candidate's window (ScoreCandidates).
       return TermSimilarity(*query.weights, window_);
   }
   return 0.0;
@@ -139,6 +138,8 @@ int64_t FingerprintHistory::ScoreCandidates(const NodeKey& query_key, Similarity
     if (cand.robot == query_key.robot && std::abs(query.path_m - node(cand).path_m) < exclusion_m)
       continue;
     ++scored;
+    // Both hypotheses score the same candidate inquiries: build its window once.
+    if (measure == SimilarityMeasure::kTerm) WindowOf(cand.robot, *node(cand).combined);
     const double s = Score(same, cand, measure);
     const double m = mirror_.empty() ? 0.0 : Score(mirrored, cand, measure);
     visit(cand, s, m);

@@ -93,6 +93,7 @@ class FingerprintHistory {
     const CombinedFingerprint* combined = nullptr;
     const TermWeights* weights = nullptr;
   };
+  // For S_term, window_ must hold the candidate's window (WindowOf).
   double Score(const QueryView& query, const NodeKey& candidate, SimilarityMeasure measure);
   void WindowOf(uint32_t robot, const CombinedFingerprint& cf);
 
