@@ -129,8 +129,13 @@ TEST(DbCheckTest, BackupOfALiveStoreOpensWithEverythingDurableAtTheEnd) {
   ASSERT_TRUE(store.ok());
   InternTags(**store, kTags);
   std::atomic<bool> stop{false};
+  // The writer stops at a cap as well: where the backup copies slowly (sanitizer builds) an
+  // unbounded writer with 2 KiB segments and frequent snapshots fills the disk before the
+  // backup's passes settle. 20000 records are several hundred rotations, far more than one
+  // backup takes in an optimised build.
+  constexpr uint64_t kMaxRecords = 20000;
   std::thread writer([&] {
-    for (uint64_t seq = 1; !stop; ++seq) {
+    for (uint64_t seq = 1; !stop && seq <= kMaxRecords; ++seq) {
       if (!(*store)->PutOdometry(seq, testing::OdometryFor("a", seq)).ok()) return;
     }
   });
