@@ -31,6 +31,9 @@ struct ConfigField {
   std::function<CLI::Option*(CLI::App&, const std::string& name, Config&)> add_flag;
   // The value as messages show it; empty: derived from to_json.
   std::function<std::string(const Config&)> text;
+  // May be absent from a stored file (written before the field existed); the default then stays,
+  // which must be what those files' writers did.
+  bool optional_in_file = false;
 };
 
 template <typename Config>
@@ -50,10 +53,13 @@ void WriteJsonFields(const ConfigSchema<Config>& schema, const Config& config,
   for (const auto& f : schema) out[f.key] = f.to_json(config);
 }
 
-// Every field must be present; throws like from_json.
+// Every field must be present, except those optional in a file; throws like from_json.
 template <typename Config>
 void ReadJsonFields(const ConfigSchema<Config>& schema, const nlohmann::json& in, Config& config) {
-  for (const auto& f : schema) f.from_json(in.at(f.key), config);
+  for (const auto& f : schema) {
+    if (f.optional_in_file && !in.contains(f.key)) continue;
+    f.from_json(in.at(f.key), config);
+  }
 }
 
 // "theta_s: 0.5 (stored) vs 0.3 (given)" for every field that differs; empty if none does.
@@ -181,6 +187,7 @@ ConfigSchema<Outer> NestedFields(const ConfigSchema<Inner>& schema, Inner& (*inn
     g.help = f.help;
     g.check = f.check;
     g.choices = f.choices;
+    g.optional_in_file = f.optional_in_file;
     g.to_json = [f, inner](const Outer& o) { return f.to_json(inner(const_cast<Outer&>(o))); };
     g.from_json = [f, inner](const nlohmann::json& j, Outer& o) { f.from_json(j, inner(o)); };
     if (f.add_flag)

@@ -160,21 +160,19 @@ StatusOr<slam::SolveResult> SolveGraphGuarded(const slam::PoseGraph& graph, slam
 
 StatusOr<std::unique_ptr<slam::MappingPipeline>> RunDetection(
     const io::Dataset& dataset, const io::CalibrationSet& calibration, const MethodConfig& config,
-    const FeedProgress& progress, FeedCpuTimes* cpu_times, MirrorSetup* mirror) {
+    const FeedProgress& progress, FeedCpuTimes* cpu_times, MirrorSetup* mirror,
+    ThetaSChoice* theta_s) {
   TAGFLEET_RETURN_IF_ERROR(config.Validate());
-  TAGFLEET_ASSIGN_OR_RETURN(const io::CalibrationModel* model, FindModel(calibration, config));
   if (dataset.antenna_names.empty())
     return InvalidArgumentError("the dataset names no antenna (rfid.jsonl has no reads)");
   if (dataset.inquiries.empty()) return InvalidArgumentError("the dataset has no inquiries");
-  TAGFLEET_ASSIGN_OR_RETURN(auto pipeline, slam::MappingPipeline::Create(
-                                               PipelineOptionsFor(config, calibration),
-                                               model->calibration, dataset.antenna_names.size()));
-  TAGFLEET_ASSIGN_OR_RETURN(const MirrorSetup setup,
-                            SetUpOppositeDirection(*pipeline, calibration, *model,
-                                                   dataset.antenna_names, dataset.antenna_mounts));
-  if (mirror) *mirror = setup;
-  TAGFLEET_RETURN_IF_ERROR(FeedDataset(dataset, *pipeline, progress, cpu_times));
-  return pipeline;
+  TAGFLEET_ASSIGN_OR_RETURN(
+      MethodPipeline made,
+      MakeMethodPipeline(config, calibration, dataset.antenna_names, dataset.antenna_mounts));
+  if (mirror) *mirror = made.mirror;
+  if (theta_s) *theta_s = made.theta_s;
+  TAGFLEET_RETURN_IF_ERROR(FeedDataset(dataset, *made.pipeline, progress, cpu_times));
+  return std::move(made.pipeline);
 }
 
 StatusOr<EvaluationResult> Evaluate(const io::Dataset& dataset,
@@ -184,17 +182,20 @@ StatusOr<EvaluationResult> Evaluate(const io::Dataset& dataset,
   EvaluationResult result;
   result.config = config;
   FeedCpuTimes cpu;
-  TAGFLEET_ASSIGN_OR_RETURN(auto pipeline_or, RunDetection(dataset, calibration, config,
-                                                           progress.feed, &cpu, &result.mirror));
+  TAGFLEET_ASSIGN_OR_RETURN(auto pipeline_or,
+                            RunDetection(dataset, calibration, config, progress.feed, &cpu,
+                                         &result.mirror, &result.theta_s));
   slam::MappingPipeline& pipeline = *pipeline_or;
   result.timings.feed_s = SecondsSince(start);
 
   const auto solve_start = std::chrono::steady_clock::now();
   slam::OptimizerOptions optimizer = pipeline.options().optimizer;
   optimizer.progress = progress.optimizer;
-  TAGFLEET_ASSIGN_OR_RETURN(slam::SolveResult solved,
-                            SolveGraphGuarded(pipeline.graph(), config.init, optimizer,
-                                              config.closure_guard, &result.guard));
+  TAGFLEET_ASSIGN_OR_RETURN(
+      slam::SolveResult solved,
+      SolveGraphGuarded(pipeline.graph(), config.init, optimizer,
+                        config.closure_guard && config.variant == MethodVariant::kExtended,
+                        &result.guard));
   result.optimizer = solved.summary;
   if (!solved.summary.usable)
     return InternalError("the optimiser found no usable solution: " + solved.summary.message);

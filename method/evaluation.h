@@ -13,6 +13,7 @@
 #include "io/dataset.h"
 #include "method/dataset_runs.h"
 #include "method/method_config.h"
+#include "method/method_pipeline.h"
 #include "method/opposite_direction.h"
 #include "slam/eval/trajectory_evaluation.h"
 #include "slam/graph/closure_guard.h"
@@ -76,7 +77,7 @@ TruthScores ScoreAgainstTruth(const io::Dataset& dataset,
 [[nodiscard]] StatusOr<std::unique_ptr<slam::MappingPipeline>> RunDetection(
     const io::Dataset& dataset, const io::CalibrationSet& calibration, const MethodConfig& config,
     const FeedProgress& progress = {}, FeedCpuTimes* cpu_times = nullptr,
-    MirrorSetup* mirror = nullptr);
+    MirrorSetup* mirror = nullptr, ThetaSChoice* theta_s = nullptr);
 
 // What the closure guard did to the final solve.
 struct ClosureGuardReport {
@@ -121,7 +122,8 @@ struct EvaluationResult {
   // Separate frames among the robots: robots no loop closure links stay in their own frame.
   size_t frames = 0;
   EvaluationTimings timings;
-  MirrorSetup mirror;  // Whether opposite-direction passes were matched, and if not why.
+  MirrorSetup mirror;    // Whether opposite-direction passes were matched, and if not why.
+  ThetaSChoice theta_s;  // The threshold the run used.
   ClosureGuardReport guard;
 };
 

@@ -59,8 +59,10 @@ nlohmann::json MetricsJson(const EvaluationResult& r, const EvaluationInputs& in
   nlohmann::json j;
   j["dataset"] = inputs.dataset;
   j["calibration"] = inputs.calibration;
-  j["config"] = {{"measure", slam::SimilarityMeasureName(c.measure)},
-                 {"theta_s", c.theta_s},
+  j["config"] = {{"method", MethodVariantName(c.variant)},
+                 {"measure", slam::SimilarityMeasureName(c.measure)},
+                 {"theta_s", r.theta_s.theta_s},
+                 {"theta_s_automatic", r.theta_s.automatic},
                  {"theta_d_m", c.theta_d_m},
                  {"relaxation", c.relaxation},
                  {"exclusion_m", c.exclusion_m},
@@ -131,6 +133,7 @@ Status WriteEvaluation(const EvaluationResult& result, const EvaluationInputs& i
 
 std::string FormatEvaluationSummary(const EvaluationResult& r) {
   std::string s = fmt::format("{}\n", r.config.Describe());
+  if (r.theta_s.automatic) s += fmt::format("theta_S {}\n", r.theta_s.Describe());
   s += fmt::format("{} robot(s), {} nodes, {} combined fingerprints, {} loop closures",
                    r.robots.size(), r.nodes, r.stats.combined, r.closures.size());
   if (r.robots.size() > 1)
@@ -148,10 +151,13 @@ std::string FormatEvaluationSummary(const EvaluationResult& r) {
   } else {
     s += "no ground truth: no residuals\n";
   }
-  s += fmt::format("opposite-direction constraints: {} of {}{}; dropped after the solve: {}\n",
-                   r.stats.mirrored_closures, r.closures.size(),
-                   r.mirror.enabled ? "" : " (not matched: no mirrored model)",
-                   r.guard.dropped.size());
+  s +=
+      fmt::format("opposite-direction constraints: {} of {}{}; dropped after the solve: {}\n",
+                  r.stats.mirrored_closures, r.closures.size(),
+                  r.mirror.enabled                            ? ""
+                  : r.config.variant == MethodVariant::kPaper ? " (not matched: the paper's method)"
+                                                              : " (not matched: no mirrored model)",
+                  r.guard.dropped.size());
   s += fmt::format(
       "detection per new fingerprint (wall): median {:.3f} ms, 99% {:.3f} ms, max {:.3f} ms ({} of "
       "{} over 10 ms)\n",

@@ -2,13 +2,35 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
+
+#include "slam/loop_closure/automatic_threshold.h"
 
 namespace tagfleet::method {
 
+std::string MethodVariantName(MethodVariant v) {
+  return v == MethodVariant::kPaper ? "paper" : "extended";
+}
+
+std::optional<MethodVariant> ParseMethodVariant(std::string_view name) {
+  if (name == "paper") return MethodVariant::kPaper;
+  if (name == "extended") return MethodVariant::kExtended;
+  return std::nullopt;
+}
+
 Status MethodConfig::Validate() const {
-  if (!(theta_s >= 0.0 && theta_s <= 1.0))
-    return InvalidArgumentError(fmt::format("theta_S must lie in [0, 1], got {}", theta_s));
+  if (theta_s && !(*theta_s >= 0.0 && *theta_s <= 1.0))
+    return InvalidArgumentError(fmt::format("theta_S must lie in [0, 1], got {}", *theta_s));
+  if (variant == MethodVariant::kPaper) {
+    if (!theta_s)
+      return InvalidArgumentError(
+          "the paper's method uses a fixed theta_S: give a number, not auto, with --method paper");
+    if (loop_closure_loss.kind != slam::LossKind::kNone)
+      return InvalidArgumentError(
+          "the paper's method solves by least squares: the loop-closure loss must be none with "
+          "--method paper");
+  }
   if (!(theta_d_m > 0.0) || !std::isfinite(theta_d_m))
     return InvalidArgumentError(fmt::format("theta_D must be > 0 m, got {}", theta_d_m));
   if (!(relaxation > 0.0) || !std::isfinite(relaxation))
@@ -22,8 +44,10 @@ Status MethodConfig::Validate() const {
 }
 
 std::string MethodConfig::Describe() const {
-  std::string s = fmt::format("{}, theta_S {}, theta_D {} m, relaxation {}",
-                              slam::SimilarityMeasureName(measure), theta_s, theta_d_m, relaxation);
+  std::string s = fmt::format(
+      "{}, theta_S {}, theta_D {} m, relaxation {}", slam::SimilarityMeasureName(measure),
+      theta_s ? fmt::format("{}", *theta_s) : std::string("auto"), theta_d_m, relaxation);
+  if (variant == MethodVariant::kPaper) s = "the paper's method: " + s;
   if (loop_closure_loss.kind != slam::LossKind::kNone)
     s += fmt::format(", {} loss {} on loop closures", slam::LossKindName(loop_closure_loss.kind),
                      loop_closure_loss.scale);
@@ -32,6 +56,42 @@ std::string MethodConfig::Describe() const {
 }
 
 MethodConfig RecommendedConfig() { return MethodConfig{}; }
+
+void ApplyVariantDefaults(MethodConfig& config, std::set<std::string>& given) {
+  if (config.variant != MethodVariant::kPaper) return;
+  if (given.insert("loop_closure_loss").second)
+    config.loop_closure_loss.kind = slam::LossKind::kNone;
+  if (given.insert("theta_s").second && !config.theta_s) config.theta_s = kPaperThetaS;
+  config.closure_guard = false;
+}
+
+std::string ThetaSChoice::Describe() const {
+  if (!automatic) return fmt::format("{}", theta_s);
+  return fmt::format("{} (automatic: heading precision {:.2f} % of the training pairs above it)",
+                     theta_s, 100.0 * heading_precision);
+}
+
+bool MatchesOppositeDirections(const MethodConfig& config, const io::CalibrationSet& set,
+                               const io::CalibrationModel& model) {
+  return config.variant == MethodVariant::kExtended && !set.mirror_partner.empty() &&
+         model.mirrored.has_value();
+}
+
+StatusOr<ThetaSChoice> ChooseThetaS(const MethodConfig& config, const io::CalibrationSet& set) {
+  if (config.theta_s) return ThetaSChoice{*config.theta_s, false, 0.0};
+  TAGFLEET_ASSIGN_OR_RETURN(const io::CalibrationModel* model, FindModel(set, config));
+  const bool mirrored = MatchesOppositeDirections(config, set, *model);
+  StatusOr<slam::AutomaticThreshold> same = slam::ChooseThreshold(model->calibration);
+  if (!same.ok()) return same.status().WithContext("automatic theta_S");
+  ThetaSChoice choice{same->theta_s, true, same->heading_precision};
+  if (mirrored) {
+    StatusOr<slam::AutomaticThreshold> m = slam::ChooseThreshold(*model->mirrored);
+    if (!m.ok()) return m.status().WithContext("automatic theta_S of the mirrored pairs");
+    choice.theta_s = std::max(choice.theta_s, m->theta_s);
+    choice.heading_precision = std::min(choice.heading_precision, m->heading_precision);
+  }
+  return choice;
+}
 
 StatusOr<const io::CalibrationModel*> FindModel(const io::CalibrationSet& set,
                                                 const MethodConfig& config) {
@@ -45,11 +105,11 @@ StatusOr<const io::CalibrationModel*> FindModel(const io::CalibrationSet& set,
   return model;
 }
 
-slam::PipelineOptions PipelineOptionsFor(const MethodConfig& config,
-                                         const io::CalibrationSet& set) {
+slam::PipelineOptions PipelineOptionsFor(const MethodConfig& config, const io::CalibrationSet& set,
+                                         double theta_s) {
   slam::PipelineOptions o;
   o.measure = config.measure;
-  o.theta_s = config.theta_s;
+  o.theta_s = theta_s;
   o.combine.window_distance_m = config.theta_d_m;
   o.combine.min_inquiries_per_m = set.min_inquiries_per_m;
   o.exclusion_m = config.exclusion_m;

@@ -1,7 +1,10 @@
 #ifndef TAGFLEET_METHOD_METHOD_CONFIG_H_
 #define TAGFLEET_METHOD_METHOD_CONFIG_H_
 
+#include <optional>
+#include <set>
 #include <string>
+#include <string_view>
 
 #include "common/status.h"
 #include "io/calibration_file.h"
@@ -12,6 +15,17 @@
 
 namespace tagfleet::method {
 
+// kPaper: the method as published (its measures, a fixed theta_S, least squares, no closure
+// rejection, no opposite-direction matching), kept so that the paper's experiment stays
+// reproducible. kExtended: this project's additions on top (docs/method.md).
+enum class MethodVariant { kExtended, kPaper };
+std::string MethodVariantName(MethodVariant v);
+std::optional<MethodVariant> ParseMethodVariant(std::string_view name);
+
+// The fixed threshold `--method paper` uses unless told otherwise: the sweep's recommendation
+// before the automatic choice existed (docs/results.md).
+inline constexpr double kPaperThetaS = 0.2;
+
 // The run-time choices of the method: what the paper varies (measure, ϑ_S, ϑ_D, the relaxation
 // of motion constraints) and how the graph is solved. Everything else comes from the calibration.
 // The defaults are the configuration the sweep recommends (docs/results.md: the lowest
@@ -19,8 +33,11 @@ namespace tagfleet::method {
 // within 0.03 m of that for every theta_S from 0.1 to 0.5); fields, flags and mapper.json keys:
 // method_config_schema.h.
 struct MethodConfig {
+  MethodVariant variant = MethodVariant::kExtended;
   slam::SimilarityMeasure measure = slam::SimilarityMeasure::kSingle;
-  double theta_s = 0.2;  // a similarity, in [0, 1]
+  // A similarity in [0, 1]; nullopt: chosen per site from the calibration's training pairs
+  // (ChooseThetaS).
+  std::optional<double> theta_s;
   double theta_d_m = 1.0;
   // Multiplies every odometry covariance (Sect. V-B: "we relaxed motion constraints by
   // increasing their covariances").
@@ -44,6 +61,31 @@ struct MethodConfig {
   std::string Describe() const;
 };
 
+// What `--method paper` implies for the fields not given on the command line (`given`: schema
+// keys, to which the keys set here are added): least squares, theta_S kPaperThetaS, no closure
+// guard. Validate then refuses a paper run with a robust loss or an automatic threshold.
+void ApplyVariantDefaults(MethodConfig& config, std::set<std::string>& given);
+
+// The threshold a run uses and where it came from.
+struct ThetaSChoice {
+  double theta_s = 0.0;
+  bool automatic = false;
+  // Automatic only: heading precision of the training pairs at or above theta_s, the lower of
+  // the same-direction and (when matched) the mirrored model's.
+  double heading_precision = 0.0;
+  std::string Describe() const;  // "0.1 (automatic: heading precision 99.98 %)"
+};
+
+// Whether a run of `config` matches places passed the other way round: the extended method, with
+// a calibration trained with an antenna mirror that holds mirrored bins for `model`.
+bool MatchesOppositeDirections(const MethodConfig& config, const io::CalibrationSet& set,
+                               const io::CalibrationModel& model);
+
+// config.theta_s if fixed; otherwise slam::ChooseThreshold on the model's same-direction bins
+// and, if opposite passes are matched, its mirrored bins: the higher of the two.
+[[nodiscard]] StatusOr<ThetaSChoice> ChooseThetaS(const MethodConfig& config,
+                                                  const io::CalibrationSet& set);
+
 // The configuration the sweep recommends (docs/method.md, "Pipeline defaults"), i.e.
 // MethodConfig{}: `tagfleet evaluate` and the mapper run it unless told otherwise.
 MethodConfig RecommendedConfig();
@@ -53,8 +95,10 @@ MethodConfig RecommendedConfig();
 [[nodiscard]] StatusOr<const io::CalibrationModel*> FindModel(const io::CalibrationSet& set,
                                                               const MethodConfig& config);
 
-// Pipeline options for `config` with the calibration's combination density and motion noise.
-slam::PipelineOptions PipelineOptionsFor(const MethodConfig& config, const io::CalibrationSet& set);
+// Pipeline options for `config` at threshold `theta_s` (ChooseThetaS) with the calibration's
+// combination density and motion noise.
+slam::PipelineOptions PipelineOptionsFor(const MethodConfig& config, const io::CalibrationSet& set,
+                                         double theta_s);
 
 }  // namespace tagfleet::method
 

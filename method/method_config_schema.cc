@@ -1,6 +1,9 @@
 #include "method/method_config_schema.h"
 
 #include <cstdlib>
+#include <optional>
+#include <stdexcept>
+#include <string>
 
 #include "slam/graph/initialization.h"
 #include "slam/graph/optimizer.h"
@@ -32,16 +35,82 @@ bool ParseInit(const std::string& text, slam::InitMethod* out) {
   return m.has_value();
 }
 
+std::string VariantName(MethodVariant v) { return MethodVariantName(v); }
+bool ParseVariant(const std::string& text, MethodVariant* out) {
+  const auto v = ParseMethodVariant(text);
+  if (v) *out = *v;
+  return v.has_value();
+}
+
+constexpr char kAuto[] = "auto";
+
+// "auto" or a similarity in [0, 1].
+std::optional<std::optional<double>> ParseThreshold(const std::string& text) {
+  if (text == kAuto) return std::optional<double>();
+  size_t used = 0;
+  double v = 0.0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+  if (used != text.size() || !(v >= 0.0 && v <= 1.0)) return std::nullopt;
+  return std::optional<double>(v);
+}
+
+// theta_S: a number, or "auto" for the choice from the training pairs (mapper.json files written
+// before the automatic choice hold a number, which stays what they ran).
+ConfigField<MethodConfig> ThresholdField() {
+  using C = MethodConfig;
+  ConfigField<C> f;
+  f.key = "theta_s";
+  f.flag = "--theta-s";
+  f.help =
+      "Similarity threshold theta_S of a loop closure: a number in [0, 1], or auto (chosen from "
+      "the calibration's training pairs, docs/method.md)";
+  f.check = CLI::Validator(
+      [](std::string& text) -> std::string {
+        return ParseThreshold(text) ? "" : "must be auto or a number in [0, 1], got " + text;
+      },
+      "auto|[0,1]");
+  f.to_json = [](const C& c) {
+    return c.theta_s ? nlohmann::ordered_json(*c.theta_s) : nlohmann::ordered_json(kAuto);
+  };
+  f.from_json = [](const nlohmann::json& j, C& c) {
+    if (j.is_string()) {
+      if (j.get<std::string>() != kAuto)
+        throw std::invalid_argument("theta_s must be auto or a number");
+      c.theta_s.reset();
+      return;
+    }
+    c.theta_s = JsonValue<double>(j, "theta_s");
+  };
+  f.add_flag = [help = f.help, check = f.check](CLI::App& app, const std::string& name, C& c) {
+    return app
+        .add_option_function<std::string>(
+            name, [&c](const std::string& v) { c.theta_s = *ParseThreshold(v); }, help)
+        ->check(check)
+        ->default_str(c.theta_s ? std::to_string(*c.theta_s) : std::string(kAuto));
+  };
+  return f;
+}
+
 ConfigSchema<MethodConfig> MakeSchema() {
   using C = MethodConfig;
   ConfigSchema<C> s;
+  ConfigField<C> variant = EnumField<C, MethodVariant>(
+      "method", "--method",
+      "extended (default: opposite-direction matching, robust loss, closure guard, automatic "
+      "theta_S) or paper (the published method: fixed theta_S, least squares, no rejection)",
+      +[](C& c) -> MethodVariant& { return c.variant; }, {"extended", "paper"}, VariantName,
+      ParseVariant);
+  variant.optional_in_file = true;
+  s.push_back(std::move(variant));
   s.push_back(EnumField<C, slam::SimilarityMeasure>(
       "measure", "--measure", "Similarity measure: single|seq|term",
       +[](C& c) -> slam::SimilarityMeasure& { return c.measure; }, {"single", "seq", "term"},
       MeasureName, ParseMeasure));
-  s.push_back(ValueField<C, double>(
-      "theta_s", "--theta-s", "Similarity threshold theta_S of a loop closure, in [0, 1]",
-      +[](C& c) -> double& { return c.theta_s; }, CLI::Range(0.0, 1.0)));
+  s.push_back(ThresholdField());
   s.push_back(ValueField<C, double>(
       "theta_d_m", "--theta-d", "Combined-fingerprint window theta_D in metres",
       +[](C& c) -> double& { return c.theta_d_m; }, CLI::PositiveNumber));

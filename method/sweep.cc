@@ -1,10 +1,14 @@
 #include "method/sweep.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #include "method/evaluation.h"
@@ -18,6 +22,7 @@ struct Job {
   size_t dataset = 0;
   slam::SimilarityMeasure measure = slam::SimilarityMeasure::kSeq;
   double theta_d_m = 0.0;
+  std::optional<double> automatic;  // This model's automatic threshold, if asked for.
 };
 
 StatusOr<std::vector<SweepRow>> RunJob(const SweepDataset& data,
@@ -26,7 +31,12 @@ StatusOr<std::vector<SweepRow>> RunJob(const SweepDataset& data,
   MethodConfig config;
   config.measure = job.measure;
   config.theta_d_m = job.theta_d_m;
-  config.theta_s = *std::min_element(grid.theta_s.begin(), grid.theta_s.end());
+  std::vector<double> thresholds = grid.theta_s;
+  if (job.automatic && std::none_of(thresholds.begin(), thresholds.end(),
+                                    [&](double t) { return std::abs(t - *job.automatic) < 1e-9; }))
+    thresholds.push_back(*job.automatic);
+  std::sort(thresholds.begin(), thresholds.end());
+  config.theta_s = thresholds.front();
   config.relaxation = grid.relaxation.front();
   config.exclusion_m = grid.exclusion_m;
   config.init = grid.init;
@@ -45,7 +55,7 @@ StatusOr<std::vector<SweepRow>> RunJob(const SweepDataset& data,
   constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
   std::vector<SweepRow> rows;
-  for (const double theta_s : grid.theta_s) {
+  for (const double theta_s : thresholds) {
     for (const double relaxation : grid.relaxation) {
       TAGFLEET_ASSIGN_OR_RETURN(ThresholdGraph tg, GraphAtThreshold(pipeline, theta_s, relaxation));
       const std::vector<ClosureReport> closures =
@@ -62,6 +72,7 @@ StatusOr<std::vector<SweepRow>> RunJob(const SweepDataset& data,
         row.measure = job.measure;
         row.theta_d_m = job.theta_d_m;
         row.theta_s = theta_s;
+        row.automatic = job.automatic && std::abs(theta_s - *job.automatic) < 1e-9;
         row.relaxation = relaxation;
         row.loss = loss;
         row.usable = solved.summary.usable;
@@ -124,21 +135,42 @@ StatusOr<std::vector<SweepRow>> RunSweep(const std::vector<SweepDataset>& datase
                                          const SweepProgress& progress) {
   TAGFLEET_RETURN_IF_ERROR(grid.Validate());
   if (threads < 1) return InvalidArgumentError("threads must be >= 1");
-  // Fail before any work if a model is missing.
+  // Fail before any work if a model is missing; the automatic thresholds depend only on the model.
+  std::map<std::pair<int, double>, std::optional<double>> automatic;
   for (const auto m : grid.measures) {
     for (const double d : grid.theta_d_m) {
       MethodConfig c;
       c.measure = m;
       c.theta_d_m = d;
       TAGFLEET_RETURN_IF_ERROR(FindModel(calibration, c).status());
+      if (!grid.automatic_threshold) continue;
+      // A model without one (no threshold meets the heading bound) gets no automatic rows; a
+      // file without heading statistics is refused, so that the omission is not silent.
+      StatusOr<ThetaSChoice> choice = ChooseThetaS(c, calibration);
+      if (choice.ok()) {
+        automatic[{static_cast<int>(m), d}] = choice->theta_s;
+      } else if (choice.status().code() != StatusCode::kNotFound) {
+        return choice.status().WithContext(
+            fmt::format("{} at theta_D {} m (sweep without the automatic threshold to skip it)",
+                        slam::SimilarityMeasureName(m), d));
+      }
     }
   }
   std::vector<Job> jobs;
+  size_t total = 0;
   for (size_t d = 0; d < datasets.size(); ++d)
     for (const auto m : grid.measures)
-      for (const double theta_d : grid.theta_d_m) jobs.push_back({d, m, theta_d});
+      for (const double theta_d : grid.theta_d_m) {
+        Job job{d, m, theta_d, automatic[{static_cast<int>(m), theta_d}]};
+        size_t thresholds = grid.theta_s.size();
+        if (job.automatic && std::none_of(grid.theta_s.begin(), grid.theta_s.end(), [&](double t) {
+              return std::abs(t - *job.automatic) < 1e-9;
+            }))
+          ++thresholds;
+        total += thresholds * grid.relaxation.size() * grid.losses.size();
+        jobs.push_back(job);
+      }
 
-  const size_t total = datasets.size() * grid.RunsPerDataset();
   std::vector<std::optional<StatusOr<std::vector<SweepRow>>>> results(jobs.size());
   std::atomic<size_t> next{0};
   std::atomic<bool> failed{false};

@@ -38,9 +38,13 @@ struct SweepGrid {
   int max_iterations = 100;
   // As evaluate: drop closures inconsistent with their calibrated covariance after the solve.
   bool closure_guard = true;
+  // Also run every (measure, ϑ_D) at its automatic ϑ_S (ChooseThetaS) if the grid lacks it, and
+  // flag those rows, so that the automatic choice stands beside the best fixed one.
+  bool automatic_threshold = true;
 
   [[nodiscard]] Status Validate() const;
-  // Optimisations per dataset: |measures| · |ϑ_D| · |ϑ_S| · |relaxation| · |losses|.
+  // Optimisations per dataset: |measures| · |ϑ_D| · |ϑ_S| · |relaxation| · |losses|, without the
+  // automatic thresholds the grid lacks.
   size_t RunsPerDataset() const;
 };
 
@@ -51,6 +55,7 @@ struct SweepRow {
   slam::SimilarityMeasure measure = slam::SimilarityMeasure::kSeq;
   double theta_d_m = 0.0;
   double theta_s = 0.0;
+  bool automatic = false;  // theta_s is this (measure, ϑ_D)'s automatic choice.
   double relaxation = 0.0;
   slam::RobustLoss loss;
   double odometry_error_m = 0.0;  // Mean residual per node, NaN without ground truth.

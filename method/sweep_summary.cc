@@ -41,6 +41,7 @@ std::vector<SummaryRow> Summarize(const std::vector<SweepRow>& rows) {
       s.measure = r.measure;
       s.theta_d_m = r.theta_d_m;
       s.theta_s = r.theta_s;
+      s.automatic = r.automatic;
       s.relaxation = r.relaxation;
       s.loss = r.loss;
       out.push_back(s);

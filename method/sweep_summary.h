@@ -15,6 +15,7 @@ struct SummaryRow {
   slam::SimilarityMeasure measure = slam::SimilarityMeasure::kSeq;
   double theta_d_m = 0.0;
   double theta_s = 0.0;
+  bool automatic = false;  // theta_s is the automatic choice of this (measure, ϑ_D).
   double relaxation = 0.0;
   slam::RobustLoss loss;
   size_t runs = 0;

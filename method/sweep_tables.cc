@@ -120,4 +120,40 @@ std::string FormatRelaxationTable(const std::vector<SummaryRow>& summary,
   return out;
 }
 
+std::string FormatAutomaticTable(const std::vector<SummaryRow>& summary,
+                                 const std::string& scenario) {
+  struct Group {
+    const SummaryRow* automatic = nullptr;
+    const SummaryRow* best = nullptr;
+  };
+  std::map<std::tuple<int, double, double, int, double>, Group> groups;
+  for (const SummaryRow& s : summary) {
+    if (s.scenario != scenario) continue;
+    Group& g = groups[{static_cast<int>(s.measure), s.theta_d_m, s.relaxation,
+                       static_cast<int>(s.loss.kind), s.loss.scale}];
+    if (s.automatic) g.automatic = &s;
+    g.best = Better(g.best, s);
+  }
+  const auto cell = [](const SummaryRow& s) {
+    return fmt::format("{} | {:.3f} ± {:.3f} | {:.3f}", s.theta_s, s.estimate_error_mean_m,
+                       s.estimate_error_std_m, s.estimate_error_max_m);
+  };
+  std::string rows;
+  for (const auto& [key, g] : groups) {
+    if (g.automatic == nullptr) continue;
+    const SummaryRow& a = *g.automatic;
+    rows += fmt::format("| S_{} | {} m | {} | {} | {:.3f} | {} | {} | {:+.3f} |\n",
+                        slam::SimilarityMeasureName(a.measure), a.theta_d_m, a.relaxation,
+                        LossName(a.loss), a.odometry_error_mean_m, cell(a), cell(*g.best),
+                        a.estimate_error_mean_m - g.best->estimate_error_mean_m);
+  }
+  if (rows.empty()) return "";
+  return fmt::format(
+             "| {} | theta_D | relaxation | loss | odometry [m] | automatic theta_S | mean ± std "
+             "[m] | worst seed [m] | best theta_S | mean ± std [m] | worst seed [m] | automatic "
+             "- best [m] |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+             scenario) +
+         rows;
+}
+
 }  // namespace tagfleet::method

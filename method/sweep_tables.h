@@ -26,6 +26,12 @@ std::string FormatThresholdTable(const std::vector<SummaryRow>& summary, const F
 std::string FormatRelaxationTable(const std::vector<SummaryRow>& summary,
                                   const std::string& scenario);
 
+// Per (measure, ϑ_D, relaxation, loss) on `scenario`: the automatic ϑ_S beside the best fixed
+// one (the lowest mean error of the grid), each with mean, std and worst seed; empty if the
+// sweep ran no automatic threshold.
+std::string FormatAutomaticTable(const std::vector<SummaryRow>& summary,
+                                 const std::string& scenario);
+
 }  // namespace tagfleet::method
 
 #endif  // TAGFLEET_METHOD_SWEEP_TABLES_H_

@@ -53,5 +53,19 @@ TEST(SweepTablesTest, ThresholdTableHasOneColumnPerThreshold) {
   EXPECT_EQ(Count(e, " - |"), 3u) << e;  // No constraint errors in these rows.
 }
 
+TEST(SweepTablesTest, AutomaticThresholdBesideTheBestFixedOne) {
+  std::vector<SummaryRow> s = {Row(slam::SimilarityMeasure::kSingle, 1.0, 0.1, 0.26),
+                               Row(slam::SimilarityMeasure::kSingle, 1.0, 0.2, 0.25),
+                               Row(slam::SimilarityMeasure::kSeq, 1.0, 0.3, 0.5)};
+  EXPECT_EQ(FormatAutomaticTable(s, "supermarket"), "") << "no automatic rows, no table";
+  s[0].automatic = true;
+  const std::string t = FormatAutomaticTable(s, "supermarket");
+  EXPECT_EQ(Count(t, "\n"), 3u);  // Header, rule, the single row; seq had no automatic row.
+  EXPECT_NE(t.find("| S_single | 1 m | 4 | none | 0.000 | 0.1 | 0.260 ± 0.026 | 0.000 | 0.2 | "
+                   "0.250 ± 0.025 | 0.000 | +0.010 |"),
+            std::string::npos)
+      << t;
+}
+
 }  // namespace
 }  // namespace tagfleet::method

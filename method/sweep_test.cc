@@ -97,6 +97,31 @@ TEST_F(SweepTest, MissingModelFailsBeforeAnyWork) {
   EXPECT_EQ(calls, 0u);
 }
 
+TEST(SweepAutomaticTest, RunsEachModelAtItsAutomaticThresholdAndFlagsThoseRows) {
+  const io::CalibrationSet calib =
+      testing::CorridorCalibration({{slam::SimilarityMeasure::kSingle, 1.0}});
+  const auto choice = ChooseThetaS(MethodConfig{}, calib);
+  ASSERT_TRUE(choice.ok()) << choice.status().ToString();
+  std::vector<SweepDataset> datasets;
+  datasets.push_back({"supermarket", 1, testing::Simulated("supermarket", 1, 40.0)});
+  SweepGrid grid;
+  grid.measures = {slam::SimilarityMeasure::kSingle};
+  grid.theta_d_m = {1.0};
+  grid.theta_s = {0.95};  // Above any automatic choice: that one is added.
+  auto rows = RunSweep(datasets, calib, grid, 1);
+  ASSERT_TRUE(rows.ok()) << rows.status().ToString();
+  ASSERT_EQ(rows->size(), 2u);
+  EXPECT_DOUBLE_EQ((*rows)[0].theta_s, choice->theta_s);
+  EXPECT_TRUE((*rows)[0].automatic);
+  EXPECT_FALSE((*rows)[1].automatic);
+
+  grid.automatic_threshold = false;
+  auto fixed = RunSweep(datasets, calib, grid, 1);
+  ASSERT_TRUE(fixed.ok());
+  ASSERT_EQ(fixed->size(), 1u);
+  EXPECT_FALSE(fixed->front().automatic);
+}
+
 TEST(SweepGridTest, ValidateRejectsEmptyAndOutOfRangeDimensions) {
   SweepGrid g;
   EXPECT_TRUE(g.Validate().ok());

@@ -11,6 +11,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -34,6 +35,7 @@ struct EvaluateCommandOptions {
   std::string calibration;
   std::string out;
   method::MethodConfig config = method::RecommendedConfig();
+  method::AddedFlags method_flags;
   bool quiet = false;
   bool no_closure_guard = false;
   bool no_tags = false;
@@ -47,6 +49,9 @@ double SecondsSince(std::chrono::steady_clock::time_point start) {
 
 int Run(EvaluateCommandOptions& o) {
   method::MethodConfig& config = o.config;
+  std::set<std::string> given = o.method_flags.Given();
+  method::ApplyVariantDefaults(config, given);
+  if (o.no_closure_guard) config.closure_guard = false;
   if (const Status v = config.Validate(); !v.ok()) {
     fmt::print(stderr, "evaluate: {}\n", v.message());
     return 2;
@@ -139,7 +144,6 @@ int Run(EvaluateCommandOptions& o) {
                  t);
     };
   }
-  config.closure_guard = !o.no_closure_guard;
   StatusOr<method::EvaluationResult> result =
       method::Evaluate(*dataset, *calibration, config, progress);
   if (!result.ok()) {
@@ -231,8 +235,7 @@ const CommandRegistration kReg("evaluate", [](CLI::App& app) {
       ->required();
   app.add_option("--out", opts->out, "Output folder (created if missing)")->required();
   // The method's flags as the mapper has them, but for the loss flag's historical name.
-  method::AddedFlags method_flags;
-  method::AddMethodFlags(app, opts->config, method_flags, "--loop-closure-loss");
+  method::AddMethodFlags(app, opts->config, opts->method_flags, "--loop-closure-loss");
   app.add_flag("--no-tags", opts->no_tags,
                "Skip the tag map (it takes minutes on datasets with thousands of tags)");
   app.add_option("--site-plan", opts->site_plan,

@@ -1,12 +1,13 @@
 // `tagfleet sweep`: the experiment of Sect. V-B: measures × ϑ_D × ϑ_S (× relaxation, × robust
-// loss) over simulated supermarket and sparse trajectories; writes the runs, their summary over
-// seeds, Figs. 3-5 and the recommended configuration.
+// loss) over simulated supermarket, sparse and warehouse-both-ways trajectories; writes the runs,
+// their summary over seeds, Figs. 3-5 and the recommended configuration.
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
+#include <iterator>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -36,6 +37,8 @@ struct SweepCommandOptions {
   std::string out;
   int supermarket_seeds = 10;
   int sparse_seeds = 6;
+  int both_ways_seeds = 10;
+  bool no_automatic = false;
   std::vector<std::string> measures = {"single", "seq", "term"};
   std::vector<double> theta_d = {1.0, 2.0, 3.0};
   std::vector<double> theta_s = {0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9};
@@ -44,6 +47,10 @@ struct SweepCommandOptions {
   std::string init{slam::InitMethodName(method::RecommendedConfig().init)};
   int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 };
+
+// The scenarios of the sweep: the paper's two (one-way routes) and a warehouse whose aisles are
+// driven both ways (docs/simulator.md).
+constexpr const char* kScenarios[] = {"supermarket", "sparse", "warehouse-both-ways"};
 
 // "none", "huber:1.5", "cauchy:2" (scale in standard deviations, default 1).
 std::optional<slam::RobustLoss> ParseLoss(const std::string& text) {
@@ -70,9 +77,12 @@ Status WriteText(const std::filesystem::path& path, const std::string& text) {
 std::string Tables(const std::vector<method::SummaryRow>& summary,
                    const std::vector<method::SweepRow>& rows, method::FigureSlice slice) {
   std::string out;
-  for (const std::string scenario : {"supermarket", "sparse"}) {
+  for (const std::string scenario : kScenarios) {
+    if (method::Recommend(summary, scenario) == nullptr) continue;
     out += "## " + scenario + ": best configuration per measure and theta_D\n\n" +
            method::FormatBestTable(summary, scenario) + "\n";
+    if (const std::string a = method::FormatAutomaticTable(summary, scenario); !a.empty())
+      out += "## " + scenario + ": automatic theta_S against the best fixed one\n\n" + a + "\n";
     out += "## " + scenario + ": best configuration per relaxation and loss\n\n" +
            method::FormatRelaxationTable(summary, scenario) + "\n";
     slice.scenario = scenario;
@@ -111,7 +121,8 @@ std::string Tables(const std::vector<method::SummaryRow>& summary,
 // Whether evaluate's defaults already are the sweep's recommendation.
 bool SameAsDefaults(const method::SummaryRow& best) {
   const method::MethodConfig c = method::RecommendedConfig();
-  return best.measure == c.measure && best.theta_d_m == c.theta_d_m && best.theta_s == c.theta_s &&
+  const bool same_threshold = c.theta_s ? best.theta_s == *c.theta_s : best.automatic;
+  return best.measure == c.measure && best.theta_d_m == c.theta_d_m && same_threshold &&
          best.relaxation == c.relaxation && best.loss.kind == c.loop_closure_loss.kind &&
          (best.loss.kind == slam::LossKind::kNone || best.loss.scale == c.loop_closure_loss.scale);
 }
@@ -135,6 +146,7 @@ int Run(const SweepCommandOptions& o) {
     grid.losses.push_back(*loss);
   }
   grid.init = *slam::ParseInitMethod(o.init);
+  grid.automatic_threshold = !o.no_automatic;
   if (const Status v = grid.Validate(); !v.ok()) {
     fmt::print(stderr, "sweep: {}\n", v.message());
     return 2;
@@ -146,10 +158,13 @@ int Run(const SweepCommandOptions& o) {
   }
 
   std::vector<method::SweepDataset> datasets;
-  fmt::print(stderr, "simulating {} supermarket and {} sparse trajectories\n", o.supermarket_seeds,
-             o.sparse_seeds);
-  for (const auto& [scenario, seeds] : {std::pair{std::string("supermarket"), o.supermarket_seeds},
-                                        std::pair{std::string("sparse"), o.sparse_seeds}}) {
+  fmt::print(stderr,
+             "simulating {} supermarket, {} sparse and {} warehouse-both-ways trajectories\n",
+             o.supermarket_seeds, o.sparse_seeds, o.both_ways_seeds);
+  const int seeds_of[] = {o.supermarket_seeds, o.sparse_seeds, o.both_ways_seeds};
+  for (size_t k = 0; k < std::size(kScenarios); ++k) {
+    const std::string scenario = kScenarios[k];
+    const int seeds = seeds_of[k];
     for (int seed = 1; seed <= seeds; ++seed) {
       sim::SimulationOptions so;
       so.scenario = scenario;
@@ -197,7 +212,8 @@ int Run(const SweepCommandOptions& o) {
   std::vector<std::pair<std::string, std::string>> files = {
       {"sweep.csv", method::FormatSweepCsv(*rows)},
       {"summary.csv", method::FormatSummaryCsv(summary)}};
-  for (const std::string scenario : {"supermarket", "sparse"}) {
+  for (const std::string scenario : kScenarios) {
+    if (method::Recommend(summary, scenario) == nullptr) continue;
     slice.scenario = scenario;
     files.push_back({"fig3_" + scenario + ".svg", method::RenderErrorFigure(summary, slice)});
   }
@@ -221,7 +237,7 @@ int Run(const SweepCommandOptions& o) {
                           {"runs", r.runs}};
   };
   std::vector<std::string> scenarios;
-  for (const std::string scenario : {"supermarket", "sparse"})
+  for (const std::string scenario : kScenarios)
     if (method::Recommend(summary, scenario)) scenarios.push_back(scenario);
   const std::vector<const method::SummaryRow*> across = method::RecommendAcross(summary, scenarios);
   if (!across.empty()) {
@@ -239,9 +255,11 @@ int Run(const SweepCommandOptions& o) {
   }
 
   fmt::print("{}\n", method::FormatBestTable(summary, "supermarket"));
-  for (const std::string scenario : {"supermarket", "sparse"}) {
+  for (const std::string scenario : kScenarios) {
     const method::SummaryRow* b = method::Recommend(summary, scenario);
     if (!b) continue;
+    if (const std::string a = method::FormatAutomaticTable(summary, scenario); !a.empty())
+      fmt::print("{}\n", a);
     fmt::print("{}: odometry {:.3f} m; best {:.3f} m (std {:.3f}, {} runs): {}\n", scenario,
                b->odometry_error_mean_m, b->estimate_error_mean_m, b->estimate_error_std_m, b->runs,
                method::DescribeConfiguration(*b));
@@ -266,7 +284,8 @@ int Run(const SweepCommandOptions& o) {
 const CommandRegistration kReg("sweep", [](CLI::App& app) {
   app.description(
       "The paper's experiment (Sect. V-B): every measure x theta_D x theta_S over simulated "
-      "supermarket and sparse trajectories, in parallel. Writes OUT/sweep.csv (one row per run), "
+      "supermarket, sparse and warehouse-both-ways trajectories, in parallel, with each model's "
+      "automatic theta_S beside the best fixed one. Writes OUT/sweep.csv (one row per run), "
       "OUT/summary.csv (mean and std over seeds), fig3_supermarket.svg, fig3_sparse.svg, "
       "fig4.svg, fig5.svg and recommended.json (the best configuration per scenario, and the one "
       "whose worst scenario is best: evaluate's defaults).");
@@ -282,6 +301,13 @@ const CommandRegistration kReg("sweep", [](CLI::App& app) {
   app.add_option("--sparse-seeds", opts->sparse_seeds, "Sparse trajectories (seeds 1..N)")
       ->check(CLI::Range(0, 1000))
       ->capture_default_str();
+  app.add_option("--both-ways-seeds", opts->both_ways_seeds,
+                 "Warehouse trajectories whose aisles are driven both ways (seeds 1..N)")
+      ->check(CLI::Range(0, 1000))
+      ->capture_default_str();
+  app.add_flag("--no-automatic-threshold", opts->no_automatic,
+               "Do not also run each model at its automatic theta_S (needed for calibration files "
+               "without heading statistics)");
   // Each grid is a comma-separated list of one method field's values (method_config_schema.h).
   auto grid = [&](const char* flag, const char* key, auto& values) {
     const auto& field = method::MethodConfigField(key);

@@ -10,7 +10,7 @@
 
 #include "common/identifier.h"
 #include "method/method_config_schema.h"
-#include "method/opposite_direction.h"
+#include "method/method_pipeline.h"
 
 namespace tagfleet::mapper {
 namespace {
@@ -184,17 +184,13 @@ MapperConfig MergeGivenFields(const MapperConfig& stored, const MapperConfig& gi
 StatusOr<std::unique_ptr<slam::MappingPipeline>> MakePipeline(
     const MapperConfig& config, const io::CalibrationSet& calibration) {
   TAGFLEET_RETURN_IF_ERROR(config.Validate());
-  TAGFLEET_ASSIGN_OR_RETURN(const io::CalibrationModel* model,
-                            method::FindModel(calibration, config.method));
-  TAGFLEET_ASSIGN_OR_RETURN(
-      auto pipeline,
-      slam::MappingPipeline::Create(method::PipelineOptionsFor(config.method, calibration),
-                                    model->calibration, config.antennas.size()));
   // The robots' mounting is the one the calibration was trained with (it records the mirror).
-  TAGFLEET_ASSIGN_OR_RETURN(
-      const method::MirrorSetup mirror,
-      method::SetUpOppositeDirection(*pipeline, calibration, *model, config.antennas, {}));
-  if (!mirror.warning.empty()) spdlog::warn("{}", mirror.warning);
+  TAGFLEET_ASSIGN_OR_RETURN(method::MethodPipeline made,
+                            method::MakeMethodPipeline(config.method, calibration, config.antennas,
+                                                       /*mounts=*/{}));
+  if (!made.mirror.warning.empty()) spdlog::warn("{}", made.mirror.warning);
+  if (made.theta_s.automatic) spdlog::info("theta_S {}", made.theta_s.Describe());
+  std::unique_ptr<slam::MappingPipeline> pipeline = std::move(made.pipeline);
   Eigen::Matrix3d information = Eigen::Matrix3d::Zero();
   information(0, 0) = information(1, 1) = 1.0 / (config.start_sigma_m * config.start_sigma_m);
   information(2, 2) = 1.0 / (config.start_sigma_rad * config.start_sigma_rad);

@@ -4,6 +4,8 @@
 
 #include <cmath>
 
+#include "method/method_config.h"
+
 namespace tagfleet::mapper {
 namespace {
 
@@ -115,6 +117,7 @@ void AddMapperOptions(CLI::App& app, MapperOptions* o, MapperCli* cli) {
 
 Status FinishMapperOptions(const MapperCli& cli, MapperOptions* o) {
   o->given = cli.flags.Given();
+  method::ApplyVariantDefaults(o->config.method, o->given);
   o->sync_interval_s = MsToSeconds(cli.sync_interval_ms);
   o->optimize_period_s = MsToSeconds(cli.optimize_period_ms);
   o->status_period_s = MsToSeconds(cli.status_period_ms);

@@ -154,6 +154,9 @@ io::CalibrationSet SyntheticCalibration() {
     bin.pooled_lo = bin.lo;
     bin.pooled_hi = bin.hi;
     bin.usable = b >= 5;
+    // Unrelated places below the usable bins: headings at random; the automatic threshold is then
+    // the lowest usable edge.
+    bin.heading_agrees = bin.usable ? bin.count : bin.count / 2;
     const double sigma_m = 0.2 + 0.8 * (1.0 - bin.hi);  // 0.2 m at 1.0, 0.6 m at 0.5
     // The loops' corners are sharp: matched places a metre apart may differ by 90 degrees.
     const double sigma_rad = 1.0;
