@@ -60,6 +60,13 @@ inline constexpr CounterSpec kRobots{"robots", "robots with data", "robots"};
 inline constexpr CounterSpec kNodes{"nodes", "pose-graph nodes", "nodes"};
 inline constexpr CounterSpec kLoopClosures{"loop_closures", "loop-closure constraints",
                                            "constraints"};
+inline constexpr CounterSpec kClosuresInconsistent{
+    "closures_inconsistent",
+    "loop closures above the closure guard's chi2 bound at the last background solution",
+    "constraints"};
+inline constexpr CounterSpec kClosuresDropped{
+    "closures_dropped", "loop closures the closure guard dropped in the final solve",
+    "constraints"};
 inline constexpr CounterSpec kFrames{"frames", "separate frames among the robots", "frames"};
 inline constexpr CounterSpec kGraphVersion{"graph_version", "version of the published estimate",
                                            "version"};

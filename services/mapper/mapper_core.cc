@@ -275,6 +275,7 @@ CoreStats MapperCore::Stats() const {
   s.pipeline_errors = pipeline_errors_;
   s.graph_version = graph_version();
   s.pending_detections = pipeline_->pending_detections();
+  s.closures_dropped = closures_dropped_;
   return s;
 }
 
@@ -388,9 +389,20 @@ StatusOr<slam::OptimizerSummary> MapperCore::FinalOptimize(std::optional<double>
   BumpChangeCounterLocked();
   slam::OptimizerOptions options = pipeline_->options().optimizer;
   options.max_seconds = max_seconds;
+  // As evaluate: closures inconsistent with their calibrated covariance are dropped and the
+  // graph solved again without them.
+  method::ClosureGuardReport guard;
   TAGFLEET_ASSIGN_OR_RETURN(
       slam::SolveResult solved,
-      method::SolveGraph(pipeline_->graph(), setup_.config.method.init, options));
+      method::SolveGraphGuarded(
+          pipeline_->graph(), setup_.config.method.init, options,
+          setup_.config.method.closure_guard &&
+              setup_.config.method.variant == method::MethodVariant::kExtended,
+          &guard));
+  closures_dropped_ = guard.dropped.size();
+  if (!guard.dropped.empty())
+    spdlog::info("mapper: the closure guard dropped {} of {} loop closures ({} solves)",
+                 guard.dropped.size(), pipeline_->loop_closures().size(), guard.rounds);
   if (!solved.summary.usable)
     return InternalError("the final optimisation found no usable solution: " +
                          solved.summary.message);

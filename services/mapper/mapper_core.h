@@ -70,6 +70,7 @@ struct CoreStats {
   uint64_t pipeline_errors = 0;  // Stored messages the pipeline refused (e.g. time going back).
   uint64_t graph_version = 0;
   size_t pending_detections = 0;  // Deferred loop-closure detections not run yet.
+  size_t closures_dropped = 0;    // By the closure guard in the last final solve.
 };
 
 // Which robots an ApplyReady call changed.
@@ -228,6 +229,7 @@ class MapperCore {
   uint64_t odometry_applied_ = 0;
   uint64_t store_errors_ = 0;
   uint64_t pipeline_errors_ = 0;
+  size_t closures_dropped_ = 0;       // Guarded by pipeline_mu_.
   uint64_t pipeline_generation_ = 1;  // Bumped when pipeline_ is replaced (a rebuild).
   std::atomic<uint64_t> change_counter_{0};
   std::atomic<uint64_t> graph_version_{0};

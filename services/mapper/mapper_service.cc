@@ -215,6 +215,7 @@ Status MapperService::Stop(bool final_outputs) {
                    summary->iterations, summary->initial_chi2, summary->final_chi2,
                    std::chrono::duration<double>(Clock::now() - start).count());
       PublishTrajectories(true, {});
+      PublishStatus(transport::NodeState::kStopping);  // With the final solve's counters.
     }
     const Status written = core_->WriteEstimatedCsv(core_->setup().estimated_csv());
     if (!written.ok()) {
@@ -377,6 +378,8 @@ void MapperService::PublishStatus(transport::NodeState state) {
     AddCounter(msg, counters::kRobots, s.core.robots);
     AddCounter(msg, counters::kNodes, s.core.nodes);
     AddCounter(msg, counters::kLoopClosures, s.core.loop_closures);
+    AddCounter(msg, counters::kClosuresInconsistent, s.optimizer.inconsistent_closures);
+    AddCounter(msg, counters::kClosuresDropped, s.core.closures_dropped);
     AddCounter(msg, counters::kFrames, s.core.frames);
     AddCounter(msg, counters::kGraphVersion, s.core.graph_version);
     AddCounter(msg, counters::kOptimizerRounds, s.optimizer.rounds);

@@ -4,6 +4,8 @@
 #include <sys/resource.h>
 #include <unistd.h>
 
+#include "slam/graph/closure_guard.h"
+
 namespace tagfleet::mapper {
 
 void OptimizerLoop::Start() {
@@ -65,8 +67,17 @@ bool OptimizerLoop::Round(bool low_priority_solve) {
   } else {
     written = core_.ApplySolution(copy.graph, solved->estimates);
     if (written && publish_) publish_();
+    size_t inconsistent = 0;
+    if (written) {
+      const std::vector<double> chi2 = slam::EdgeChi2(copy.graph, solved->estimates);
+      const double bound = slam::ClosureGuardOptions{}.chi2_bound;
+      for (size_t e = 0; e < chi2.size(); ++e)
+        if (copy.graph.edges()[e].kind == slam::EdgeKind::kLoopClosure && chi2[e] > bound)
+          ++inconsistent;
+    }
     std::lock_guard<std::mutex> lock(mu_);
     (written ? stats_.rounds : stats_.discarded)++;
+    if (written) stats_.inconsistent_closures = inconsistent;
     stats_.last_solve_s = solve_s;
     stats_.last_nodes = copy.graph.num_nodes();
     stats_.last_round_s =

@@ -29,6 +29,9 @@ struct OptimizerLoopStats {
   double last_round_s = 0.0;
   double last_solve_s = 0.0;
   size_t last_nodes = 0;
+  // Loop closures whose chi2 at the last written solution exceeds the closure guard's bound:
+  // what the final solve would drop (a background round keeps them, under the robust loss).
+  size_t inconsistent_closures = 0;
 };
 
 // Background optimisation (docs/mapper.md, "Optimisation"): whenever the graph has grown, bring
