@@ -24,16 +24,52 @@ std::vector<ModelSpec> PaperModelSpecs() {
   return specs;
 }
 
+namespace {
+
+// The groups' pairs, pooled: each group is one frame, so no pair spans two.
+StatusOr<slam::TrainingResult> AccumulateGroups(
+    const std::vector<std::vector<slam::TrainingRun>>& groups, const io::Dataset& training,
+    const slam::TrainingOptions& t) {
+  slam::TrainingResult total;
+  total.accumulator = slam::CalibrationAccumulator(t.bin_width);
+  total.mirrored_accumulator = slam::CalibrationAccumulator(t.bin_width);
+  for (const auto& group : groups) {
+    if (group.empty()) continue;
+    TAGFLEET_ASSIGN_OR_RETURN(slam::TrainingResult r, slam::AccumulateCalibrationPairs(
+                                                          group, training.antenna_names.size(), t));
+    total.accumulator.Merge(r.accumulator);
+    total.mirrored_accumulator.Merge(r.mirrored_accumulator);
+    total.num_mirrored_pairs += r.num_mirrored_pairs;
+    total.num_fingerprints += r.num_fingerprints;
+    total.num_pairs += r.num_pairs;
+  }
+  return total;
+}
+
+}  // namespace
+
 StatusOr<io::CalibrationSet> CalibrateDataset(const io::Dataset& training,
                                               const std::vector<ModelSpec>& specs,
                                               const CalibrateOptions& options,
                                               const CalibrateProgress& progress) {
+  if (training.antenna_names.empty())
+    return InvalidArgumentError("the training dataset names no antenna");
+  TAGFLEET_ASSIGN_OR_RETURN(TrainingRuns runs, TrainingRunsFromDataset(training));
+  return CalibrateRuns(training, {std::move(runs.runs)}, specs, options, progress);
+}
+
+StatusOr<io::CalibrationSet> CalibrateRuns(
+    const io::Dataset& training, const std::vector<std::vector<slam::TrainingRun>>& groups,
+    const std::vector<ModelSpec>& specs, const CalibrateOptions& options,
+    const CalibrateProgress& progress) {
   if (specs.empty()) return InvalidArgumentError("no model to calibrate");
   if (!(options.exclusion_m >= 0.0)) return InvalidArgumentError("exclusion must be >= 0");
   if (options.threads < 1) return InvalidArgumentError("threads must be >= 1");
   if (training.antenna_names.empty())
     return InvalidArgumentError("the training dataset names no antenna");
-  TAGFLEET_ASSIGN_OR_RETURN(TrainingRuns runs, TrainingRunsFromDataset(training));
+  std::vector<slam::TrainingRun> all_runs;
+  for (const auto& group : groups) all_runs.insert(all_runs.end(), group.begin(), group.end());
+  if (all_runs.empty()) return InvalidArgumentError("no training run");
   for (const ModelSpec& spec : specs) {
     slam::CombinedFingerprintOptions combine;
     combine.window_distance_m = spec.theta_d_m;
@@ -44,7 +80,7 @@ StatusOr<io::CalibrationSet> CalibrateDataset(const io::Dataset& training,
   io::CalibrationSet set;
   set.training_dataset = options.training_dataset;
   set.min_inquiries_per_m = options.min_inquiries_per_m;
-  set.motion_noise = slam::EstimateMotionNoise(runs.runs, slam::MotionNoiseModel{});
+  set.motion_noise = slam::EstimateMotionNoise(all_runs, slam::MotionNoiseModel{});
   set.motion_noise.relaxation = slam::MotionNoiseModel{}.relaxation;
   set.antennas = training.antenna_names;
   // Opposite-direction pairs are calibrated when the dataset declares its antennas' mirror.
@@ -69,8 +105,7 @@ StatusOr<io::CalibrationSet> CalibrateDataset(const io::Dataset& training,
       t.exclusion_m = options.exclusion_m;
       t.bin_width = options.fit.bin_width;
       t.mirror = mirror;
-      StatusOr<slam::TrainingResult> trained =
-          slam::AccumulateCalibrationPairs(runs.runs, training.antenna_names.size(), t);
+      StatusOr<slam::TrainingResult> trained = AccumulateGroups(groups, training, t);
       std::optional<StatusOr<io::CalibrationModel>> result;
       if (!trained.ok()) {
         result.emplace(trained.status());

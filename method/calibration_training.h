@@ -9,6 +9,7 @@
 #include "io/calibration_file.h"
 #include "io/dataset.h"
 #include "slam/loop_closure/similarity_calibration.h"
+#include "slam/pipeline/calibration_trainer.h"
 #include "slam/similarity/similarity_measure.h"
 
 namespace tagfleet::method {
@@ -51,6 +52,15 @@ using CalibrateProgress = std::function<void(const ModelDone&)>;
                                                             const std::vector<ModelSpec>& specs,
                                                             const CalibrateOptions& options,
                                                             const CalibrateProgress& progress = {});
+
+// CalibrateDataset's fit from prepared runs, whose `truth` holds the pose each pair is labelled
+// by. Pairs form only within a group (runs labelled in one frame); a robot may appear in several
+// groups if their query flags split its fingerprints. The odometry noise is estimated from every
+// run against its labels.
+[[nodiscard]] StatusOr<io::CalibrationSet> CalibrateRuns(
+    const io::Dataset& training, const std::vector<std::vector<slam::TrainingRun>>& groups,
+    const std::vector<ModelSpec>& specs, const CalibrateOptions& options,
+    const CalibrateProgress& progress = {});
 
 // One line per bin of a model: range, pairs, pooled range, σ of distance and angle, and whether
 // the bin stands on its own, borrowed its neighbours' pairs, or is unusable.

@@ -20,13 +20,18 @@ StatusOr<TrainingResult> AccumulateCalibrationPairs(const std::vector<TrainingRu
   // Robots are taken one after the other; cross-robot pairs still form since every earlier
   // robot's fingerprints are candidates.
   for (const TrainingRun& run : runs) {
-    if (run.inquiries.size() != run.odometry.size() || run.inquiries.size() != run.truth.size())
+    if (run.inquiries.size() != run.odometry.size() || run.inquiries.size() != run.truth.size() ||
+        (!run.query.empty() && run.query.size() != run.inquiries.size()))
       return InvalidArgumentError("training run of " + run.robot +
-                                  ": inquiries, odometry and truth differ in length");
+                                  ": inquiries, odometry, truth and query flags differ in length");
     const uint32_t robot = history.RobotId(run.robot);
     for (size_t i = 0; i < run.inquiries.size(); ++i) {
       TAGFLEET_ASSIGN_OR_RETURN(auto key, history.Add(robot, run.inquiries[i], run.odometry[i]));
       if (!history.node(key).combined) continue;
+      if (!run.query.empty() && !run.query[i]) {
+        history.MakeCandidate(key);
+        continue;
+      }
       ++result.num_fingerprints;
       const Pose2& newer = run.truth[i];
       result.num_pairs += history.ScoreCandidates(

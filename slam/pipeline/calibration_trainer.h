@@ -23,6 +23,10 @@ struct TrainingRun {
   std::vector<Inquiry> inquiries;
   std::vector<Pose2> odometry;
   std::vector<Pose2> truth;
+  // Empty: every fingerprint is scored as a query. Otherwise one flag per inquiry: whether the
+  // fingerprint it completes is scored against the older ones (it is a candidate either way), so
+  // that runs labelled by different estimates can split the pairs between them.
+  std::vector<bool> query;
 };
 
 struct TrainingOptions {
