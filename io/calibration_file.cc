@@ -1,6 +1,7 @@
 #include "io/calibration_file.h"
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -194,6 +195,14 @@ Status WriteCalibrationFile(const CalibrationSet& set, const std::filesystem::pa
   file.set_created_by("tagfleet calibrate");
   file.set_training_dataset(set.training_dataset);
   file.set_min_inquiries_per_m(set.min_inquiries_per_m);
+  if (set.self_calibration) {
+    auto* sc = file.mutable_self_calibration();
+    sc->set_rounds(static_cast<uint32_t>(set.self_calibration->rounds));
+    sc->set_last_change(set.self_calibration->last_change);
+    sc->set_tolerance(set.self_calibration->tolerance);
+    sc->set_converged(set.self_calibration->converged);
+    sc->set_holdout(set.self_calibration->holdout);
+  }
   auto* mn = file.mutable_motion_noise();
   mn->set_forward_var_per_m(set.motion_noise.forward_var_per_m);
   mn->set_lateral_var_per_m(set.motion_noise.lateral_var_per_m);
@@ -268,6 +277,21 @@ StatusOr<CalibrationSet> ParseCalibrationBytes(std::string_view data, const std:
   CalibrationSet set;
   set.training_dataset = file.training_dataset();
   set.min_inquiries_per_m = file.min_inquiries_per_m();
+  if (file.has_self_calibration()) {
+    const auto& sc = file.self_calibration();
+    SelfCalibrationRecord r;
+    r.rounds = static_cast<int>(std::min<uint32_t>(sc.rounds(), 1u << 20));
+    r.last_change = sc.last_change();
+    r.tolerance = sc.tolerance();
+    r.converged = sc.converged();
+    r.holdout = sc.holdout();
+    // Informational only (nothing at run time reads it), but still no nan or inf passed on.
+    TAGFLEET_RETURN_IF_ERROR(
+        check.NonNegative("self_calibration.last_change", r.last_change, kMaxVariance));
+    TAGFLEET_RETURN_IF_ERROR(
+        check.NonNegative("self_calibration.tolerance", r.tolerance, kMaxVariance));
+    set.self_calibration = r;
+  }
   TAGFLEET_RETURN_IF_ERROR(
       check.NonNegative("min_inquiries_per_m", set.min_inquiries_per_m, kMaxCountOrLength));
   if (file.has_motion_noise()) {

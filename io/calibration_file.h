@@ -34,6 +34,15 @@ struct CalibrationModel {
   std::optional<slam::SimilarityCalibration> mirrored;
 };
 
+// How a calibration fitted without ground truth came about (proto SelfCalibration).
+struct SelfCalibrationRecord {
+  int rounds = 0;
+  double last_change = 0.0;
+  double tolerance = 0.0;
+  bool converged = false;
+  bool holdout = true;
+};
+
 // Everything `tagfleet calibrate` learns from a training dataset.
 struct CalibrationSet {
   std::string training_dataset;
@@ -47,6 +56,9 @@ struct CalibrationSet {
   // For tag mapping; empty() if the training set had no tags.csv.
   slam::DetectionModel detection_model;
   int64_t detection_model_inquiries = 0;
+  // Set when the models were fitted without ground truth; nullopt for a ground-truth calibration
+  // (and in every file written before the field existed).
+  std::optional<SelfCalibrationRecord> self_calibration;
 
   // The model for (measure, theta_d_m), or nullptr; theta_D matches to 1 mm.
   const CalibrationModel* Find(slam::SimilarityMeasure measure, double theta_d_m) const;
