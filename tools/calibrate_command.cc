@@ -1,9 +1,12 @@
 // `tagfleet calibrate`: learns the loop-closure uncertainty models of Sect. IV-D from a training
-// dataset with ground truth and writes them, with the odometry noise, to one calibration file.
+// dataset and writes them, with the odometry noise, to one calibration file. With ground truth
+// the pairs are labelled by it; without (or with --self-calibrate) by the method's own estimate,
+// iterated until the models stop changing (method/self_calibration.h).
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -17,6 +20,7 @@
 #include "method/calibration_training.h"
 #include "method/method_config.h"
 #include "method/method_config_schema.h"
+#include "method/self_calibration.h"
 #include "method/tag_mapping.h"
 #include "tools/command_registry.h"
 
@@ -35,6 +39,12 @@ struct CalibrateCommandOptions {
   int64_t min_pairs = slam::CalibrationOptions{}.min_pairs_per_bin;
   double min_inquiries_per_m = 3.0;
   int threads = 2;
+  bool self_calibrate = false;  // Even if the dataset has ground truth.
+  int max_rounds = method::SelfCalibrateOptions{}.max_rounds;
+  double tolerance = method::SelfCalibrateOptions{}.tolerance;
+  bool write_unconverged = false;
+  bool no_holdout = false;
+  double holdout_block_m = method::SelfCalibrateOptions{}.holdout_block_m;
 };
 
 std::vector<method::ModelSpec> SpecsFor(const CalibrateCommandOptions& o) {
@@ -57,6 +67,60 @@ std::vector<method::ModelSpec> SpecsFor(const CalibrateCommandOptions& o) {
 const io::CalibrationModel& FigureModel(const io::CalibrationSet& set) {
   const io::CalibrationModel* m = set.Find(slam::SimilarityMeasure::kSeq, 3.0);
   return m ? *m : set.models.front();
+}
+
+// Self-calibration with one progress line per round on stderr. Prints its own errors; a run that
+// does not converge is an error unless --write-unconverged.
+StatusOr<io::CalibrationSet> SelfCalibrate(const CalibrateCommandOptions& o,
+                                           const io::Dataset& dataset,
+                                           const std::vector<method::ModelSpec>& specs,
+                                           const method::CalibrateOptions& calibrate) {
+  method::SelfCalibrateOptions options;
+  options.calibrate = calibrate;
+  options.max_rounds = o.max_rounds;
+  options.tolerance = o.tolerance;
+  options.holdout = !o.no_holdout;
+  options.holdout_block_m = o.holdout_block_m;
+  fmt::print(stderr,
+             "self-calibrating {} model(s){}: pairs labelled by the method's own estimate{}, at "
+             "most {} round(s) after the odometry round, tolerance {:.1f}%\n",
+             specs.size(), dataset.has_ground_truth() ? " (ground truth present, not used)" : "",
+             options.holdout ? " (hold-out solves)" : "", options.max_rounds,
+             100.0 * options.tolerance);
+  StatusOr<method::SelfCalibrationResult> r = method::SelfCalibrateDataset(
+      dataset, specs, options, [](const method::SelfCalibrationRound& round) {
+        std::string sigmas;
+        for (double s : round.sigma_m) sigmas += std::isnan(s) ? " -" : fmt::format(" {:.3f}", s);
+        std::string line =
+            round.round == 0
+                ? fmt::format("  round 0 (odometry labels, each robot alone): {} pairs",
+                              round.pairs)
+                : fmt::format(
+                      "  round {}: change {:.1f}% ({}); {} closures, {} dropped, {} "
+                      "frame(s); {} pairs",
+                      round.round, 100.0 * round.change.value_or(0.0), round.change_at,
+                      round.closures, round.dropped, round.frames, round.pairs);
+        if (round.truth_error_m)
+          line += fmt::format("; estimate vs ground truth {:.3f} m", *round.truth_error_m);
+        fmt::print(stderr, "{}; sigma_dist per bin:{} ({:.1f} s)\n", line, sigmas, round.seconds);
+      });
+  if (!r.ok()) {
+    fmt::print(stderr, "calibrate: {}: {}\n", o.dataset, r.status().message());
+    return r.status();
+  }
+  if (!r->converged) {
+    const std::string message = method::NotConvergedMessage(*r, options);
+    if (!o.write_unconverged) {
+      fmt::print(stderr,
+                 "calibrate: {}: {}; nothing written (raise --max-rounds or --tolerance, or "
+                 "pass --write-unconverged)\n",
+                 o.dataset, message);
+      return FailedPreconditionError(message);
+    }
+    fmt::print(stderr, "calibrate: warning: {}; writing it anyway (--write-unconverged)\n",
+               message);
+  }
+  return std::move(r->calibration);
 }
 
 int Run(const CalibrateCommandOptions& o) {
@@ -92,13 +156,20 @@ int Run(const CalibrateCommandOptions& o) {
   options.fit.min_pairs_per_bin = o.min_pairs;
   options.threads = o.threads;
   options.training_dataset = o.dataset;
-  fmt::print(stderr, "calibrating {} model(s) on {} thread(s)...\n", specs.size(), o.threads);
-  StatusOr<io::CalibrationSet> set =
-      method::CalibrateDataset(*dataset, specs, options, [&](const method::ModelDone& d) {
-        fmt::print(stderr, "  [{}/{}] {} at theta_D {} m done in {:.1f} s\n", d.done, d.total,
-                   slam::SimilarityMeasureName(specs[d.index].measure), specs[d.index].theta_d_m,
-                   d.seconds);
-      });
+  const bool self = o.self_calibrate || !dataset->has_ground_truth();
+  StatusOr<io::CalibrationSet> set = io::CalibrationSet{};
+  if (self) {
+    StatusOr<io::CalibrationSet> s = SelfCalibrate(o, *dataset, specs, options);
+    if (!s.ok()) return 1;
+    set = std::move(s).value();
+  } else {
+    fmt::print(stderr, "calibrating {} model(s) on {} thread(s)...\n", specs.size(), o.threads);
+    set = method::CalibrateDataset(*dataset, specs, options, [&](const method::ModelDone& d) {
+      fmt::print(stderr, "  [{}/{}] {} at theta_D {} m done in {:.1f} s\n", d.done, d.total,
+                 slam::SimilarityMeasureName(specs[d.index].measure), specs[d.index].theta_d_m,
+                 d.seconds);
+    });
+  }
   if (!set.ok()) {
     fmt::print(stderr, "calibrate: {}: {}\n", o.dataset, set.status().message());
     return 1;
@@ -106,9 +177,15 @@ int Run(const CalibrateCommandOptions& o) {
   // The second mapping pass (tag positions) reads its sensor model from the same file. It may
   // come from a drive of its own at the site (the tags' distances from the path and the antenna
   // offsets a corridor never shows), while the loop-closure models keep the training set's.
+  // The detection model is fitted against true poses: without --tag-training a self-calibrated
+  // file holds none (and a forced self-calibration does not take it from the ground truth).
   const io::Dataset& tags_from = tag_dataset ? *tag_dataset : *dataset;
   const std::string& tags_from_dir = tag_dataset ? o.tag_training : o.dataset;
-  if (!tags_from.tag_truth.empty()) {
+  if (self && !tag_dataset) {
+    fmt::print(stderr,
+               "calibrate: note: self-calibrated, so the file holds no detection model for tag "
+               "mapping (see --tag-training)\n");
+  } else if (!tags_from.tag_truth.empty()) {
     fmt::print(stderr, "learning the RFID detection model for tag mapping from {}...\n",
                tags_from_dir);
     StatusOr<slam::DetectionModel> detection = method::TrainDetectionModel(tags_from);
@@ -146,8 +223,9 @@ int Run(const CalibrateCommandOptions& o) {
 
   const slam::MotionNoiseModel& mn = set->motion_noise;
   fmt::print(
-      "odometry noise from the training runs: forward {:.3g} m^2/m, lateral {:.3g} m^2/m, "
+      "odometry noise {}: forward {:.3g} m^2/m, lateral {:.3g} m^2/m, "
       "heading {:.3g} rad^2/rad and {:.3g} rad^2/m\n",
+      self ? "(defaults: not observable without ground truth)" : "from the training runs",
       mn.forward_var_per_m, mn.lateral_var_per_m, mn.heading_var_per_rad, mn.heading_var_per_m);
   for (const io::CalibrationModel& m : set->models) fmt::print("{}", method::FormatModelTable(m));
   const double seconds =
@@ -162,9 +240,13 @@ const CommandRegistration kReg("calibrate", [](CLI::App& app) {
       "bin the similarity of all fingerprint pairs in steps of 0.1 and store per bin the spread "
       "of the true displacement, plus the odometry noise, in a versioned protobuf file. Without "
       "--measure/--theta-d every measure is calibrated for theta_D 1, 2 and 3 m. Also writes "
-      "Fig. 1 (right) as an SVG.");
+      "Fig. 1 (right) as an SVG. A dataset without ground_truth.csv (or --self-calibrate) is "
+      "self-calibrated: pairs are labelled by odometry (round 0), then by the method's own "
+      "optimised trajectory, round after round, until no usable bin's sigma changes by "
+      "--tolerance or more; the odometry noise keeps its defaults.");
   auto opts = std::make_shared<CalibrateCommandOptions>();
-  app.add_option("--dataset", opts->dataset, "Training dataset folder (with ground_truth.csv)")
+  app.add_option("--dataset", opts->dataset,
+                 "Training dataset folder (without ground_truth.csv it is self-calibrated)")
       ->required();
   app.add_option("--out", opts->out, "Calibration file to write")->required();
   app.add_option("--tag-training", opts->tag_training,
@@ -194,6 +276,30 @@ const CommandRegistration kReg("calibrate", [](CLI::App& app) {
       ->capture_default_str();
   app.add_option("--threads", opts->threads, "Models calibrated in parallel")
       ->check(CLI::Range(1, 64))
+      ->capture_default_str();
+  app.add_flag("--self-calibrate", opts->self_calibrate,
+               "Self-calibrate even though the dataset has ground truth (which then only scores "
+               "each round's estimate on stderr)");
+  app.add_option("--max-rounds", opts->max_rounds,
+                 "Self-calibration: re-estimation rounds after the odometry round before giving "
+                 "up")
+      ->check(CLI::Range(1, 100))
+      ->capture_default_str();
+  app.add_option("--tolerance", opts->tolerance,
+                 "Self-calibration: converged when no usable bin's sigma changed by this "
+                 "fraction or more in a round")
+      ->check(CLI::Range(1e-6, 10.0))
+      ->capture_default_str();
+  app.add_flag("--write-unconverged", opts->write_unconverged,
+               "Self-calibration: write the last round's models even if they did not converge "
+               "(the file records it); default: exit 1 and write nothing");
+  app.add_flag("--no-holdout", opts->no_holdout,
+               "Self-calibration: label pairs by the full solve instead of hold-out solves (the "
+               "self-consistent scheme whose sigmas shrink; for comparison)");
+  app.add_option("--holdout-block", opts->holdout_block_m,
+                 "Self-calibration: path length (m) of the blocks that alternate between the two "
+                 "hold-out folds")
+      ->check(CLI::Range(0.5, 1e4))
       ->capture_default_str();
   return [opts]() -> int { return Run(*opts); };
 });
