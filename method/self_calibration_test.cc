@@ -52,6 +52,11 @@ TEST_F(SelfCalibrationTest, ADatasetWithoutGroundTruthIsAcceptedAndConverges) {
     EXPECT_FALSE(r->rounds[i].truth_error_m.has_value());  // No ground truth to score against.
   }
   EXPECT_LT(*r->rounds.back().change, options.tolerance);
+  // Without ground truth the odometry noise keeps its defaults.
+  EXPECT_EQ(r->calibration.motion_noise.heading_var_per_m,
+            slam::MotionNoiseModel{}.heading_var_per_m);
+  EXPECT_EQ(r->calibration.motion_noise.lateral_var_per_m,
+            slam::MotionNoiseModel{}.lateral_var_per_m);
 
   const io::CalibrationSet& set = r->calibration;
   ASSERT_TRUE(set.self_calibration.has_value());
