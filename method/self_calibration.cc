@@ -328,7 +328,8 @@ StatusOr<SelfCalibrationResult> SelfCalibrateDataset(const io::Dataset& training
                        SelfCalibrationRound* round) -> StatusOr<io::CalibrationSet> {
     TAGFLEET_ASSIGN_OR_RETURN(io::CalibrationSet set,
                               CalibrateRuns(training, groups, specs, options.calibrate));
-    set.motion_noise = slam::MotionNoiseModel{};
+    set.motion_noise = options.motion_noise.value_or(slam::MotionNoiseModel{});
+    set.motion_noise.relaxation = slam::MotionNoiseModel{}.relaxation;
     round->pairs = set.models.front().num_pairs;
     for (const slam::CalibrationBin& b : set.models.front().calibration.bins())
       round->sigma_m.push_back(b.usable ? b.sigma_distance_m()

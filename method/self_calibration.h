@@ -32,6 +32,10 @@ struct SelfCalibrateOptions {
   // than ϑ_D (combined fingerprints of different blocks share no inquiry, so their errors are
   // independent) and short enough that a pass has closures in both folds.
   double holdout_block_m = 10.0;
+  // The robots' odometry noise when it is known from elsewhere (a ground-truth calibration of
+  // the same robots at another site: it belongs to the robot, not to the site). Unset:
+  // MotionNoiseModel's defaults. Used in every round's estimate and stored in the file.
+  std::optional<slam::MotionNoiseModel> motion_noise;
 
   [[nodiscard]] Status Validate() const;
 };
@@ -72,9 +76,9 @@ double LargestSigmaChange(const io::CalibrationSet& before, const io::Calibratio
 // labels. Round 0 labels same-robot pairs by odometry; each later round runs the method
 // (RecommendedConfig on the previous round's calibration; its measure and ϑ_D replaced by the
 // first spec's if that model is not calibrated) and labels pairs by the optimised trajectory,
-// cross-robot pairs only between robots it put in one frame. The odometry noise stays at
-// MotionNoiseModel's defaults: odometry cannot reveal its own error, and the estimate's
-// increments are drawn towards odometry by that very noise model.
+// cross-robot pairs only between robots it put in one frame. The odometry noise is not fitted
+// (options.motion_noise, else MotionNoiseModel's defaults): odometry cannot reveal its own error,
+// and the estimate's increments are drawn towards odometry by that very noise model.
 //
 // Returns the result whether or not it converged (converged tells); errors are the data's or
 // the options'.

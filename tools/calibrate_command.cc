@@ -45,6 +45,7 @@ struct CalibrateCommandOptions {
   bool write_unconverged = false;
   bool no_holdout = false;
   double holdout_block_m = method::SelfCalibrateOptions{}.holdout_block_m;
+  std::string motion_noise_from;  // Empty: the default odometry noise.
 };
 
 std::vector<method::ModelSpec> SpecsFor(const CalibrateCommandOptions& o) {
@@ -81,6 +82,14 @@ StatusOr<io::CalibrationSet> SelfCalibrate(const CalibrateCommandOptions& o,
   options.tolerance = o.tolerance;
   options.holdout = !o.no_holdout;
   options.holdout_block_m = o.holdout_block_m;
+  if (!o.motion_noise_from.empty()) {
+    StatusOr<io::CalibrationSet> from = io::ReadCalibrationFile(o.motion_noise_from);
+    if (!from.ok()) {
+      fmt::print(stderr, "calibrate: --motion-noise-from: {}\n", from.status().message());
+      return from.status();
+    }
+    options.motion_noise = from->motion_noise;
+  }
   fmt::print(stderr,
              "self-calibrating {} model(s){}: pairs labelled by the method's own estimate{}, at "
              "most {} round(s) after the odometry round, tolerance {:.1f}%\n",
@@ -225,7 +234,9 @@ int Run(const CalibrateCommandOptions& o) {
   fmt::print(
       "odometry noise {}: forward {:.3g} m^2/m, lateral {:.3g} m^2/m, "
       "heading {:.3g} rad^2/rad and {:.3g} rad^2/m\n",
-      self ? "(defaults: not observable without ground truth)" : "from the training runs",
+      !self                         ? "from the training runs"
+      : o.motion_noise_from.empty() ? "(defaults: not observable without ground truth)"
+                                    : "from " + o.motion_noise_from,
       mn.forward_var_per_m, mn.lateral_var_per_m, mn.heading_var_per_rad, mn.heading_var_per_m);
   for (const io::CalibrationModel& m : set->models) fmt::print("{}", method::FormatModelTable(m));
   const double seconds =
@@ -243,7 +254,8 @@ const CommandRegistration kReg("calibrate", [](CLI::App& app) {
       "Fig. 1 (right) as an SVG. A dataset without ground_truth.csv (or --self-calibrate) is "
       "self-calibrated: pairs are labelled by odometry (round 0), then by the method's own "
       "optimised trajectory, round after round, until no usable bin's sigma changes by "
-      "--tolerance or more; the odometry noise keeps its defaults.");
+      "--tolerance or more; the odometry noise keeps its defaults or comes from "
+      "--motion-noise-from.");
   auto opts = std::make_shared<CalibrateCommandOptions>();
   app.add_option("--dataset", opts->dataset,
                  "Training dataset folder (without ground_truth.csv it is self-calibrated)")
@@ -301,6 +313,9 @@ const CommandRegistration kReg("calibrate", [](CLI::App& app) {
                  "hold-out folds")
       ->check(CLI::Range(0.5, 1e4))
       ->capture_default_str();
+  app.add_option("--motion-noise-from", opts->motion_noise_from,
+                 "Self-calibration: take the odometry noise from this calibration file (the same "
+                 "robots calibrated against ground truth elsewhere) instead of the defaults");
   return [opts]() -> int { return Run(*opts); };
 });
 
