@@ -27,6 +27,8 @@ struct SelfCalibrateOptions {
   // Label each pair by a solve without the closures of its query's block of path, so that no
   // pair is labelled by an estimate its own closure pulled (the guard against the self-consistent
   // shrinking of σ). false labels by the method's full solve; kept to measure that failure mode.
+  // A pair's query is the trainer's (the robot trained later); for a cross-robot pair it may be
+  // the older fingerprint, whose closure then stays in the pair's labelling solve.
   bool holdout = true;
   // Blocks of this much path per robot alternate between the two hold-out folds. Much longer
   // than ϑ_D (combined fingerprints of different blocks share no inquiry, so their errors are
