@@ -94,6 +94,27 @@ TEST_F(CalibrationRangeTest, MotionNoiseMustBeFiniteAndNonNegative) {
             "(0, 1e+06]");
 }
 
+TEST_F(CalibrationRangeTest, SelfCalibrationRecordIsOptionalAndFinite) {
+  StatusOr<CalibrationSet> plain = Parse([](auto&) {});
+  ASSERT_TRUE(plain.ok()) << plain.status().ToString();
+  EXPECT_FALSE(plain->self_calibration.has_value());  // A ground-truth (or older) file.
+  StatusOr<CalibrationSet> self = Parse([](auto& f) {
+    f.mutable_self_calibration()->set_rounds(3);
+    f.mutable_self_calibration()->set_last_change(0.02);
+    f.mutable_self_calibration()->set_tolerance(0.05);
+    f.mutable_self_calibration()->set_converged(true);
+  });
+  ASSERT_TRUE(self.ok()) << self.status().ToString();
+  ASSERT_TRUE(self->self_calibration.has_value());
+  EXPECT_EQ(self->self_calibration->rounds, 3);
+  EXPECT_TRUE(self->self_calibration->converged);
+  EXPECT_FALSE(self->self_calibration->holdout);
+  EXPECT_EQ(Error([](auto& f) { f.mutable_self_calibration()->set_last_change(kNan); }),
+            "cal.bin: field \"self_calibration.last_change\": nan is not in [0, 1e+06]");
+  EXPECT_EQ(Error([](auto& f) { f.mutable_self_calibration()->set_tolerance(-1.0); }),
+            "cal.bin: field \"self_calibration.tolerance\": -1 is not in [0, 1e+06]");
+}
+
 TEST_F(CalibrationRangeTest, ModelSigmaFloorsMustBePositive) {
   EXPECT_EQ(Error([](auto& f) { f.mutable_models(0)->set_min_sigma_m(kInf); }),
             "cal.bin: field \"models[0].min_sigma_m\": inf is not a standard deviation in "
