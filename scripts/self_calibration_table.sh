@@ -5,7 +5,7 @@
 # corridor drive, seed 2 (self-odo), and with the full solve's labels (self-noholdout); with
 # protoc, also the two calibrations with their odometry noise swapped (truth-defnoise,
 # self-truthnoise). Each is evaluated on warehouse-both-ways and supermarket seeds 1-10.
-# Run in an empty folder (about 30 min on 2 busy cores):
+# Run in an empty folder (each self-calibration takes about 8 min on 2 shared cores):
 #   bash scripts/self_calibration_table.sh BUILD_BIN_DIR [PROTO_DIR]
 set -euo pipefail
 if [ "${1:-}" = "--help" ] || [ "${1:-}" = "-h" ]; then
