@@ -1,0 +1,121 @@
+#include "slam/graph/gnc_solver.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "slam/graph/closure_guard.h"
+
+namespace tagfleet::slam {
+namespace {
+
+// A copy of `graph` at `estimates` whose loop closures carry weight·Ω; weight 0 drops the edge
+// (the weighted cost has no term for it, and Ω·0 is not positive definite).
+StatusOr<PoseGraph> WeightedGraph(const PoseGraph& graph, std::span<const Pose2> estimates,
+                                  const std::vector<double>& weights) {
+  PoseGraph::Options options;
+  options.align_components_on_merge = false;
+  PoseGraph out(options);
+  for (size_t n = 0; n < graph.num_nodes(); ++n)
+    TAGFLEET_RETURN_IF_ERROR(out.AddNode(graph.node(n).key, estimates[n]).status());
+  for (size_t i = 0; i < graph.num_edges(); ++i) {
+    const GraphEdge& e = graph.edges()[i];
+    const NodeKey to = graph.node(e.to).key;
+    if (e.kind == EdgeKind::kPrior) {
+      TAGFLEET_RETURN_IF_ERROR(out.AddPrior(to, e.measurement, e.information));
+      continue;
+    }
+    if (weights[i] <= 0.0) continue;
+    TAGFLEET_RETURN_IF_ERROR(
+        out.AddEdge(e.kind, graph.node(e.from).key, to, e.measurement, weights[i] * e.information));
+  }
+  return out;
+}
+
+}  // namespace
+
+Status GncOptions::Validate() const {
+  if (!(chi2_bound > 0.0) || !std::isfinite(chi2_bound))
+    return InvalidArgumentError("GNC chi2_bound must be finite and > 0");
+  if (!(mu_factor > 1.0) || !std::isfinite(mu_factor))
+    return InvalidArgumentError("GNC mu_factor must be finite and > 1");
+  if (max_steps < 1) return InvalidArgumentError("GNC max_steps must be >= 1");
+  if (!(binary_tolerance > 0.0 && binary_tolerance < 0.5))
+    return InvalidArgumentError("GNC binary_tolerance must be in (0, 0.5)");
+  if (inner_max_iterations < 1)
+    return InvalidArgumentError("GNC inner_max_iterations must be >= 1");
+  return Status::Ok();
+}
+
+double TlsWeight(double chi2, double chi2_bound, double mu) {
+  if (!std::isfinite(chi2)) return 0.0;
+  if (chi2 <= mu / (mu + 1.0) * chi2_bound) return 1.0;
+  if (chi2 >= (mu + 1.0) / mu * chi2_bound) return 0.0;
+  return std::clamp(std::sqrt(chi2_bound * mu * (mu + 1.0) / chi2) - mu, 0.0, 1.0);
+}
+
+StatusOr<GncResult> SolveWithGncTls(const PoseGraph& graph, const OptimizerOptions& options,
+                                    const GncOptions& gnc) {
+  TAGFLEET_RETURN_IF_ERROR(gnc.Validate());
+  TAGFLEET_RETURN_IF_ERROR(options.Validate());
+  GncResult result;
+  result.weights.assign(graph.num_edges(), 1.0);
+  TAGFLEET_ASSIGN_OR_RETURN(result.solve, Solve(graph, options));
+  result.solves = 1;
+  if (!result.solve.summary.usable) return result;
+
+  std::vector<double> chi2 = EdgeChi2(graph, result.solve.estimates);
+  double max_chi2 = 0.0;
+  for (size_t i = 0; i < chi2.size(); ++i)
+    if (graph.edges()[i].kind == EdgeKind::kLoopClosure) max_chi2 = std::max(max_chi2, chi2[i]);
+  if (!(max_chi2 > gnc.chi2_bound)) return result;
+
+  OptimizerOptions weighted = options;
+  weighted.loop_closure_loss = {LossKind::kNone, 1.0};
+  weighted.max_iterations = std::min(options.max_iterations, gnc.inner_max_iterations);
+  weighted.progress = nullptr;
+  std::vector<Pose2> estimates = result.solve.estimates;
+  // μ → 0 makes the surrogate convex (plain least squares), μ → ∞ recovers TLS.
+  double mu = gnc.chi2_bound / (2.0 * max_chi2 - gnc.chi2_bound);
+  for (int step = 0; step < gnc.max_steps; ++step) {
+    for (size_t i = 0; i < chi2.size(); ++i)
+      if (graph.edges()[i].kind == EdgeKind::kLoopClosure)
+        result.weights[i] = TlsWeight(chi2[i], gnc.chi2_bound, mu);
+    TAGFLEET_ASSIGN_OR_RETURN(PoseGraph g, WeightedGraph(graph, estimates, result.weights));
+    TAGFLEET_ASSIGN_OR_RETURN(SolveResult next, Solve(g, weighted));
+    ++result.solves;
+    ++result.steps;
+    if (!next.summary.usable) break;
+    estimates = std::move(next.estimates);
+    chi2 = EdgeChi2(graph, estimates);
+    bool binary = true;
+    for (size_t i = 0; i < chi2.size() && binary; ++i) {
+      if (graph.edges()[i].kind != EdgeKind::kLoopClosure) continue;
+      const double w = TlsWeight(chi2[i], gnc.chi2_bound, mu);
+      binary = w < gnc.binary_tolerance || w > 1.0 - gnc.binary_tolerance;
+    }
+    if (binary) break;
+    mu *= gnc.mu_factor;
+  }
+
+  std::vector<bool> drop(graph.num_edges(), false);
+  for (size_t i = 0; i < chi2.size(); ++i) {
+    if (graph.edges()[i].kind != EdgeKind::kLoopClosure) continue;
+    result.weights[i] = TlsWeight(chi2[i], gnc.chi2_bound, mu);
+    if (result.weights[i] < 0.5) {
+      drop[i] = true;
+      result.rejected.push_back(i);
+      result.rejected_chi2.push_back(chi2[i]);
+    }
+  }
+  TAGFLEET_ASSIGN_OR_RETURN(PoseGraph kept, GraphWithoutEdges(graph, estimates, drop));
+  TAGFLEET_ASSIGN_OR_RETURN(SolveResult final_solve, Solve(kept, options));
+  ++result.solves;
+  if (final_solve.summary.usable) {
+    result.solve = std::move(final_solve);
+  } else {
+    result.solve.estimates = std::move(estimates);
+  }
+  return result;
+}
+
+}  // namespace tagfleet::slam
