@@ -136,21 +136,28 @@ StatusOr<slam::SolveResult> SolveGraph(const slam::PoseGraph& graph, slam::InitM
 }
 
 StatusOr<slam::SolveResult> SolveGraphGuarded(const slam::PoseGraph& graph, slam::InitMethod init,
-                                              const slam::OptimizerOptions& options, bool guard,
+                                              const slam::OptimizerOptions& options,
+                                              ClosureSelection selection,
                                               ClosureGuardReport* report) {
   slam::PoseGraph copy = graph;
   TAGFLEET_RETURN_IF_ERROR(slam::Initialize(copy, init));
-  if (!guard) {
-    if (report) *report = {{}, {}, 1};
-    return slam::Solve(copy, options);
+  if (report) *report = {selection, {}, {}, 1};
+  if (selection == ClosureSelection::kNone) return slam::Solve(copy, options);
+  std::vector<size_t> closure_of(copy.num_edges(), 0);
+  size_t k = 0;
+  for (size_t e = 0; e < copy.num_edges(); ++e)
+    if (copy.edges()[e].kind == slam::EdgeKind::kLoopClosure) closure_of[e] = k++;
+  if (selection == ClosureSelection::kGnc) {
+    TAGFLEET_ASSIGN_OR_RETURN(auto gnc, slam::SolveWithGncTls(copy, options));
+    if (report) {
+      for (const size_t e : gnc.rejected) report->dropped.push_back(closure_of[e]);
+      report->chi2 = gnc.rejected_chi2;
+      report->rounds = gnc.solves;
+    }
+    return std::move(gnc.solve);
   }
   TAGFLEET_ASSIGN_OR_RETURN(auto guarded, slam::SolveWithClosureGuard(copy, options));
   if (report) {
-    std::vector<size_t> closure_of(copy.num_edges(), 0);
-    size_t k = 0;
-    for (size_t e = 0; e < copy.num_edges(); ++e)
-      if (copy.edges()[e].kind == slam::EdgeKind::kLoopClosure) closure_of[e] = k++;
-    report->dropped.clear();
     for (const size_t e : guarded.dropped) report->dropped.push_back(closure_of[e]);
     report->chi2 = guarded.dropped_chi2;
     report->rounds = guarded.rounds;
@@ -177,9 +184,31 @@ StatusOr<std::unique_ptr<slam::MappingPipeline>> RunDetection(
   return pipeline;
 }
 
+std::vector<std::optional<slam::Pose2>> TrueNodePoses(const slam::MappingPipeline& pipeline,
+                                                      const slam::PoseGraph& graph,
+                                                      const io::Dataset& dataset) {
+  std::vector<std::optional<slam::Pose2>> out(graph.num_nodes());
+  if (!dataset.has_ground_truth()) return out;
+  std::vector<slam::Trajectory> truth;
+  for (const std::string& robot : pipeline.robots()) truth.push_back(dataset.GroundTruthOf(robot));
+  for (size_t n = 0; n < graph.num_nodes(); ++n) {
+    const slam::NodeKey key = graph.node(n).key;
+    if (key.robot >= truth.size()) continue;
+    const auto& nodes = pipeline.history().nodes(key.robot);
+    if (key.index >= nodes.size()) continue;
+    const double stamp_s = nodes[key.index].stamp_s;
+    if (truth[key.robot].Covers(stamp_s)) out[n] = truth[key.robot].At(stamp_s);
+  }
+  return out;
+}
+
 StatusOr<EvaluationResult> Evaluate(const io::Dataset& dataset,
                                     const io::CalibrationSet& calibration,
-                                    const MethodConfig& config, const EvaluateProgress& progress) {
+                                    const MethodConfig& config, const EvaluateProgress& progress,
+                                    const OutlierInjectionOptions& injection) {
+  TAGFLEET_RETURN_IF_ERROR(injection.Validate());
+  if (injection.enabled() && !dataset.has_ground_truth())
+    return InvalidArgumentError("injecting wrong loop closures needs the dataset's ground truth");
   const auto start = std::chrono::steady_clock::now();
   EvaluationResult result;
   result.config = config;
@@ -192,9 +221,21 @@ StatusOr<EvaluationResult> Evaluate(const io::Dataset& dataset,
   const auto solve_start = std::chrono::steady_clock::now();
   slam::OptimizerOptions optimizer = pipeline.options().optimizer;
   optimizer.progress = progress.optimizer;
+  const slam::PoseGraph* to_solve = &pipeline.graph();
+  InjectionResult injected;
+  result.outliers.options = injection;
+  if (injection.enabled()) {
+    TAGFLEET_ASSIGN_OR_RETURN(
+        injected, InjectOutliers(pipeline.graph(),
+                                 TrueNodePoses(pipeline, pipeline.graph(), dataset), injection));
+    result.outliers.requested = injected.requested;
+    result.outliers.injected = injected.injected;
+    result.outliers.rejected.assign(injected.injected.size(), false);
+    to_solve = &injected.graph;
+  }
   TAGFLEET_ASSIGN_OR_RETURN(slam::SolveResult solved,
-                            SolveGraphGuarded(pipeline.graph(), config.init, optimizer,
-                                              config.closure_guard, &result.guard));
+                            SolveGraphGuarded(*to_solve, config.init, optimizer,
+                                              config.closure_selection, &result.guard));
   result.optimizer = solved.summary;
   if (!solved.summary.usable)
     return InternalError("the optimiser found no usable solution: " + solved.summary.message);
@@ -208,11 +249,23 @@ StatusOr<EvaluationResult> Evaluate(const io::Dataset& dataset,
   std::vector<size_t> all(pipeline.loop_closures().size());
   for (size_t k = 0; k < all.size(); ++k) all[k] = k;
   result.closures = ReportClosures(pipeline, all, dataset);
+  // Injected closures follow the pipeline's in the graph's closure order.
   for (size_t k = 0; k < result.guard.dropped.size(); ++k) {
+    const size_t c = result.guard.dropped[k];
+    if (c >= result.closures.size()) {
+      result.outliers.rejected[c - result.closures.size()] = true;
+      continue;
+    }
+    ++result.outliers.real_dropped;
     char reason[96];
-    std::snprintf(reason, sizeof(reason), "chi2 %.1f > %.2f after the solve", result.guard.chi2[k],
-                  slam::ClosureGuardOptions{}.chi2_bound);
-    result.closures[result.guard.dropped[k]].rejected_reason = reason;
+    if (result.guard.selection == ClosureSelection::kGnc) {
+      std::snprintf(reason, sizeof(reason), "GNC-TLS weight 0, chi2 %.1f > %.2f",
+                    result.guard.chi2[k], slam::GncOptions{}.chi2_bound);
+    } else {
+      std::snprintf(reason, sizeof(reason), "chi2 %.1f > %.2f after the solve",
+                    result.guard.chi2[k], slam::ClosureGuardOptions{}.chi2_bound);
+    }
+    result.closures[c].rejected_reason = reason;
   }
   result.scores = ScoreAgainstTruth(dataset, result.odometry, result.estimates, result.closures);
   result.stats = pipeline.stats();

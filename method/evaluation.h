@@ -14,8 +14,10 @@
 #include "method/dataset_runs.h"
 #include "method/method_config.h"
 #include "method/opposite_direction.h"
+#include "method/outlier_injection.h"
 #include "slam/eval/trajectory_evaluation.h"
 #include "slam/graph/closure_guard.h"
+#include "slam/graph/gnc_solver.h"
 #include "slam/graph/optimizer.h"
 #include "slam/pipeline/mapping_pipeline.h"
 
@@ -78,19 +80,40 @@ TruthScores ScoreAgainstTruth(const io::Dataset& dataset,
     const FeedProgress& progress = {}, FeedCpuTimes* cpu_times = nullptr,
     MirrorSetup* mirror = nullptr);
 
-// What the closure guard did to the final solve.
+// What the closure selection did to the final solve.
 struct ClosureGuardReport {
-  std::vector<size_t> dropped;  // Indices into the pipeline's loop_closures().
+  ClosureSelection selection = ClosureSelection::kNone;
+  std::vector<size_t> dropped;  // Indices into the graph's loop-closure edges, in edge order.
   std::vector<double> chi2;     // Each one's χ² when it was dropped.
-  int rounds = 0;               // Solves run (1: nothing was dropped).
+  // Guard: solves run (1: nothing was dropped). GNC: weighted solves of the schedule plus the
+  // first and the final one. None: 1.
+  int rounds = 0;
 };
 
-// SolveGraph, then slam::SolveWithClosureGuard from its solution when `guard` is set; closures
-// are reported by their index in the graph's loop-closure edges (the pipeline's record order).
+// SolveGraph, then the closure selection `selection` from its solution (slam::SolveWithClosureGuard
+// or slam::SolveWithGncTls); closures are reported by their index in the graph's loop-closure
+// edges (the pipeline's record order, then any edge appended after them).
 [[nodiscard]] StatusOr<slam::SolveResult> SolveGraphGuarded(const slam::PoseGraph& graph,
                                                             slam::InitMethod init,
                                                             const slam::OptimizerOptions& options,
-                                                            bool guard, ClosureGuardReport* report);
+                                                            ClosureSelection selection,
+                                                            ClosureGuardReport* report);
+
+// Wrong closures injected before the solve (measurement only) and what the selection made of
+// them.
+struct OutlierReport {
+  OutlierInjectionOptions options;  // fraction 0: nothing was injected.
+  size_t requested = 0;
+  std::vector<InjectedClosure> injected;
+  std::vector<bool> rejected;  // Per injected closure: dropped by the closure selection.
+  size_t real_dropped = 0;     // The pipeline's own closures dropped by the selection.
+};
+
+// Each graph node's true pose from the dataset's ground truth at the node's stamp (nullopt
+// where the robot has none), indexed like `graph`'s nodes, whose keys are the pipeline's.
+std::vector<std::optional<slam::Pose2>> TrueNodePoses(const slam::MappingPipeline& pipeline,
+                                                      const slam::PoseGraph& graph,
+                                                      const io::Dataset& dataset);
 
 struct EvaluationTimings {
   double feed_s = 0.0;              // Building the graph: fingerprints, detection, edges.
@@ -123,6 +146,7 @@ struct EvaluationResult {
   EvaluationTimings timings;
   MirrorSetup mirror;  // Whether opposite-direction passes were matched, and if not why.
   ClosureGuardReport guard;
+  OutlierReport outliers;
 };
 
 struct EvaluateProgress {
@@ -131,10 +155,13 @@ struct EvaluateProgress {
 };
 
 // `tagfleet evaluate`: detection over the dataset, optimisation, and (with ground truth) scores.
+// With `injection` enabled, wrong loop closures are added to the graph before the solve (it
+// needs ground truth); they are reported in `outliers`, not among `closures`.
 [[nodiscard]] StatusOr<EvaluationResult> Evaluate(const io::Dataset& dataset,
                                                   const io::CalibrationSet& calibration,
                                                   const MethodConfig& config,
-                                                  const EvaluateProgress& progress = {});
+                                                  const EvaluateProgress& progress = {},
+                                                  const OutlierInjectionOptions& injection = {});
 
 // Median, q-quantile (nearest rank, q in [0, 1]) and maximum of a sample (0 for an empty one).
 double Median(std::vector<double> values);

@@ -33,6 +33,27 @@ nlohmann::json FleetJson(const slam::FleetEvaluation& f, bool with_joint) {
   return j;
 }
 
+nlohmann::json OutliersJson(const OutlierReport& o) {
+  nlohmann::json injected = nlohmann::json::object(), rejected = nlohmann::json::object();
+  for (const OutlierKind k : {OutlierKind::kFlip, OutlierKind::kAlias, OutlierKind::kGroup})
+    injected[OutlierKindName(k)] = 0, rejected[OutlierKindName(k)] = 0;
+  size_t total_rejected = 0;
+  for (size_t i = 0; i < o.injected.size(); ++i) {
+    const char* kind = OutlierKindName(o.injected[i].kind);
+    injected[kind] = injected[kind].get<size_t>() + 1;
+    if (o.rejected[i]) rejected[kind] = rejected[kind].get<size_t>() + 1, ++total_rejected;
+  }
+  return {{"fraction", o.options.fraction},
+          {"kind", OutlierKindName(o.options.kind)},
+          {"seed", o.options.seed},
+          {"requested", o.requested},
+          {"injected", o.injected.size()},
+          {"rejected", total_rejected},
+          {"injected_by_kind", injected},
+          {"rejected_by_kind", rejected},
+          {"real_closures_dropped", o.real_dropped}};
+}
+
 }  // namespace
 
 std::string FormatLoopClosuresCsv(const std::vector<ClosureReport>& closures) {
@@ -78,8 +99,11 @@ nlohmann::json MetricsJson(const EvaluationResult& r, const EvaluationInputs& in
   j["matches_in_unusable_bins"] = r.stats.unusable_bin;
   j["opposite_direction_matching"] = r.mirror.enabled;
   j["mirrored_constraints"] = r.stats.mirrored_closures;
+  j["closure_selection"] = ClosureSelectionName(r.guard.selection);
+  // Dropped by whichever selection ran, injected wrong closures included.
   j["closures_dropped"] = r.guard.dropped.size();
   j["closure_guard_rounds"] = r.guard.rounds;
+  j["outliers"] = OutliersJson(r.outliers);
   j["frames"] = r.frames;
   j["robots_in_one_frame"] = r.frames <= 1;
   j["has_ground_truth"] = r.scores.has_ground_truth;
@@ -148,10 +172,20 @@ std::string FormatEvaluationSummary(const EvaluationResult& r) {
   } else {
     s += "no ground truth: no residuals\n";
   }
-  s += fmt::format("opposite-direction constraints: {} of {}{}; dropped after the solve: {}\n",
-                   r.stats.mirrored_closures, r.closures.size(),
-                   r.mirror.enabled ? "" : " (not matched: no mirrored model)",
-                   r.guard.dropped.size());
+  s += fmt::format(
+      "opposite-direction constraints: {} of {}{}; dropped by closure selection {}: {}\n",
+      r.stats.mirrored_closures, r.closures.size(),
+      r.mirror.enabled ? "" : " (not matched: no mirrored model)",
+      ClosureSelectionName(r.guard.selection), r.guard.dropped.size());
+  if (r.outliers.options.enabled()) {
+    size_t rejected = 0;
+    for (const bool b : r.outliers.rejected) rejected += b ? 1 : 0;
+    s += fmt::format(
+        "injected wrong closures ({}, fraction {}, seed {}): {} of {} requested, {} "
+        "rejected\n",
+        OutlierKindName(r.outliers.options.kind), r.outliers.options.fraction,
+        r.outliers.options.seed, r.outliers.injected.size(), r.outliers.requested, rejected);
+  }
   s += fmt::format(
       "detection per new fingerprint (wall): median {:.3f} ms, 99% {:.3f} ms, max {:.3f} ms ({} of "
       "{} over 10 ms)\n",

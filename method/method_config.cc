@@ -21,6 +21,25 @@ Status MethodConfig::Validate() const {
   return Status::Ok();
 }
 
+const char* ClosureSelectionName(ClosureSelection selection) {
+  switch (selection) {
+    case ClosureSelection::kNone:
+      return "none";
+    case ClosureSelection::kGuard:
+      return "guard";
+    case ClosureSelection::kGnc:
+      return "gnc";
+  }
+  return "unknown";
+}
+
+std::optional<ClosureSelection> ParseClosureSelection(std::string_view name) {
+  for (const ClosureSelection s :
+       {ClosureSelection::kNone, ClosureSelection::kGuard, ClosureSelection::kGnc})
+    if (name == ClosureSelectionName(s)) return s;
+  return std::nullopt;
+}
+
 std::string MethodConfig::Describe() const {
   std::string s = fmt::format("{}, theta_S {}, theta_D {} m, relaxation {}",
                               slam::SimilarityMeasureName(measure), theta_s, theta_d_m, relaxation);

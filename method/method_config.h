@@ -1,7 +1,9 @@
 #ifndef TAGFLEET_METHOD_METHOD_CONFIG_H_
 #define TAGFLEET_METHOD_METHOD_CONFIG_H_
 
+#include <optional>
 #include <string>
+#include <string_view>
 
 #include "common/status.h"
 #include "io/calibration_file.h"
@@ -11,6 +13,14 @@
 #include "slam/similarity/similarity_measure.h"
 
 namespace tagfleet::method {
+
+// Which loop closures the final solve keeps (docs/method.md, "Closure selection"). kNone keeps
+// every closure (the robust loss only down-weights); kGuard drops those whose χ² exceeds the
+// bound after the solve and re-solves (slam::SolveWithClosureGuard); kGnc runs graduated
+// non-convexity with a truncated-least-squares loss on the closures (slam::SolveWithGncTls).
+enum class ClosureSelection { kNone, kGuard, kGnc };
+const char* ClosureSelectionName(ClosureSelection selection);
+std::optional<ClosureSelection> ParseClosureSelection(std::string_view name);
 
 // The run-time choices of the method: what the paper varies (measure, ϑ_S, ϑ_D, the relaxation
 // of motion constraints) and how the graph is solved. Everything else comes from the calibration.
@@ -35,9 +45,9 @@ struct MethodConfig {
   // also starts from odometry).
   slam::InitMethod init = slam::InitMethod::kAsGiven;
   int max_iterations = 100;
-  // Beyond the paper: after the solve, drop loop closures inconsistent with their calibrated
-  // covariance and solve again (slam::SolveWithClosureGuard). Not a stored mapper setting.
-  bool closure_guard = true;
+  // Beyond the paper: reject loop closures inconsistent with the rest of the graph under their
+  // calibrated covariance. Not a stored mapper setting.
+  ClosureSelection closure_selection = ClosureSelection::kGuard;
 
   [[nodiscard]] Status Validate() const;
   // "term, theta_S 0.5, theta_D 1 m, relaxation 4" plus any non-paper option.

@@ -55,7 +55,7 @@ StatusOr<std::vector<SweepRow>> RunJob(const SweepDataset& data,
         options.loop_closure_loss = loss;
         TAGFLEET_ASSIGN_OR_RETURN(
             slam::SolveResult solved,
-            SolveGraphGuarded(tg.graph, grid.init, options, grid.closure_guard, nullptr));
+            SolveGraphGuarded(tg.graph, grid.init, options, grid.closure_selection, nullptr));
         SweepRow row;
         row.scenario = data.scenario;
         row.seed = data.seed;

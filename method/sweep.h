@@ -10,6 +10,7 @@
 #include "common/status.h"
 #include "io/calibration_file.h"
 #include "io/dataset.h"
+#include "method/method_config.h"
 #include "slam/graph/initialization.h"
 #include "slam/graph/optimizer.h"
 #include "slam/similarity/similarity_measure.h"
@@ -36,8 +37,8 @@ struct SweepGrid {
   slam::InitMethod init = slam::InitMethod::kAsGiven;
   double exclusion_m = 10.0;
   int max_iterations = 100;
-  // As evaluate: drop closures inconsistent with their calibrated covariance after the solve.
-  bool closure_guard = true;
+  // As evaluate: reject closures inconsistent with their calibrated covariance.
+  ClosureSelection closure_selection = MethodConfig{}.closure_selection;
 
   [[nodiscard]] Status Validate() const;
   // Optimisations per dataset: |measures| · |ϑ_D| · |ϑ_S| · |relaxation| · |losses|.

@@ -36,6 +36,9 @@ struct EvaluateCommandOptions {
   method::MethodConfig config = method::RecommendedConfig();
   bool quiet = false;
   bool no_closure_guard = false;
+  std::string closure_selection;
+  method::OutlierInjectionOptions injection;
+  std::string outlier_kind = "mixed";
   bool no_tags = false;
   std::string site_plan;
   std::string start_pose;
@@ -139,9 +142,12 @@ int Run(EvaluateCommandOptions& o) {
                  t);
     };
   }
-  config.closure_guard = !o.no_closure_guard;
+  if (!o.closure_selection.empty())
+    config.closure_selection = *method::ParseClosureSelection(o.closure_selection);
+  if (o.no_closure_guard) config.closure_selection = method::ClosureSelection::kNone;
+  o.injection.kind = *method::ParseOutlierKind(o.outlier_kind);
   StatusOr<method::EvaluationResult> result =
-      method::Evaluate(*dataset, *calibration, config, progress);
+      method::Evaluate(*dataset, *calibration, config, progress, o.injection);
   if (!result.ok()) {
     fmt::print(stderr, "evaluate: {}: {}\n", o.dataset, result.status().message());
     return 1;
@@ -244,9 +250,30 @@ const CommandRegistration kReg("evaluate", [](CLI::App& app) {
                  "ROBOT=X,Y,THETA: the robot's pose at its first odometry sample in the site "
                  "plan's frame (its dock); the tag map (tags_estimated.csv) is made and written in "
                  "that frame, estimated.csv stays in the estimate's own");
+  app.add_option("--closure-selection", opts->closure_selection,
+                 fmt::format("Which loop closures the solve keeps: none (every one, the robust "
+                             "loss only down-weights), guard (drop those above the chi2 bound "
+                             "after the solve, re-solve), gnc (graduated non-convexity with a "
+                             "truncated least-squares loss); default {} (docs/method.md)",
+                             method::ClosureSelectionName(opts->config.closure_selection)))
+      ->check(CLI::IsMember({"none", "guard", "gnc"}));
   app.add_flag("--no-closure-guard", opts->no_closure_guard,
-               "Keep every loop closure after the solve, also those inconsistent with their "
-               "calibrated covariance (the paper's method has no such check)");
+               "Same as --closure-selection none: keep every loop closure, also those "
+               "inconsistent with their calibrated covariance (the paper's method has no such "
+               "check)");
+  app.add_option("--inject-outliers", opts->injection.fraction,
+                 "Measurement: add this many wrong loop closures, as a fraction of the accepted "
+                 "ones, before the solve (needs ground truth); metrics.json's \"outliers\" says "
+                 "how many were made and rejected")
+      ->check(CLI::Range(0.0, 1.0));
+  app.add_option("--outlier-kind", opts->outlier_kind,
+                 "Kind of the injected closures: flip (same place, heading wrong by pi), alias "
+                 "(the neighbouring aisle, 3-6 m to the side), group (a stretch of a pass mapped "
+                 "onto the neighbouring aisle, closures that agree with each other), mixed (a "
+                 "third each)")
+      ->check(CLI::IsMember({"flip", "alias", "group", "mixed"}));
+  app.add_option("--outlier-seed", opts->injection.seed, "Seed of the injected closures")
+      ->capture_default_str();
   app.add_flag("--quiet", opts->quiet, "No progress on stderr");
   return [opts]() -> int { return Run(*opts); };
 });
