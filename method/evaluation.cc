@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <numeric>
 #include <set>
 #include <unordered_map>
 
@@ -138,31 +139,79 @@ StatusOr<slam::SolveResult> SolveGraph(const slam::PoseGraph& graph, slam::InitM
 StatusOr<slam::SolveResult> SolveGraphGuarded(const slam::PoseGraph& graph, slam::InitMethod init,
                                               const slam::OptimizerOptions& options,
                                               ClosureSelection selection,
-                                              ClosureGuardReport* report) {
+                                              ClosureGuardReport* report,
+                                              std::span<const double> node_time_s) {
   slam::PoseGraph copy = graph;
   TAGFLEET_RETURN_IF_ERROR(slam::Initialize(copy, init));
-  if (report) *report = {selection, {}, {}, 1};
-  if (selection == ClosureSelection::kNone) return slam::Solve(copy, options);
+  ClosureGuardReport r;
+  r.selection = selection;
+  r.rounds = 1;
+  if (selection == ClosureSelection::kNone) {
+    if (report) *report = std::move(r);
+    return slam::Solve(copy, options);
+  }
   std::vector<size_t> closure_of(copy.num_edges(), 0);
   size_t k = 0;
   for (size_t e = 0; e < copy.num_edges(); ++e)
     if (copy.edges()[e].kind == slam::EdgeKind::kLoopClosure) closure_of[e] = k++;
+  auto drop = [&](size_t edge, double chi2, std::string reason) {
+    r.dropped.push_back(closure_of[edge]);
+    r.chi2.push_back(chi2);
+    r.reason.push_back(std::move(reason));
+  };
+  auto chi2_reason = [](const char* what, double chi2, double bound) {
+    char s[96];
+    std::snprintf(s, sizeof(s), "%schi2 %.1f > %.2f after the solve", what, chi2, bound);
+    return std::string(s);
+  };
+  slam::SolveResult solved;
   if (selection == ClosureSelection::kGnc) {
     TAGFLEET_ASSIGN_OR_RETURN(auto gnc, slam::SolveWithGncTls(copy, options));
-    if (report) {
-      for (const size_t e : gnc.rejected) report->dropped.push_back(closure_of[e]);
-      report->chi2 = gnc.rejected_chi2;
-      report->rounds = gnc.solves;
+    for (size_t i = 0; i < gnc.rejected.size(); ++i)
+      drop(gnc.rejected[i], gnc.rejected_chi2[i],
+           chi2_reason("GNC-TLS weight 0, ", gnc.rejected_chi2[i], slam::GncOptions{}.chi2_bound));
+    r.rounds = gnc.solves;
+    solved = std::move(gnc.solve);
+  } else if (selection == ClosureSelection::kSequential) {
+    TAGFLEET_ASSIGN_OR_RETURN(auto seq,
+                              slam::SolveWithSequentialClosureGuard(copy, options, node_time_s));
+    for (size_t i = 0; i < seq.dropped.size(); ++i)
+      drop(seq.dropped[i], seq.dropped_chi2[i],
+           chi2_reason("in arrival order, ", seq.dropped_chi2[i],
+                       slam::ClosureGuardOptions{}.chi2_bound));
+    r.rounds = seq.rounds;
+    solved = std::move(seq.solve);
+  } else {
+    // PCM first (kPcm), then the guard on the closures left; `edge_of` maps the pruned graph's
+    // edges back to `copy`'s.
+    const slam::PoseGraph* guarded_graph = &copy;
+    slam::PoseGraph pruned;
+    std::vector<size_t> edge_of(copy.num_edges());
+    std::iota(edge_of.begin(), edge_of.end(), size_t{0});
+    if (selection == ClosureSelection::kPcm) {
+      TAGFLEET_ASSIGN_OR_RETURN(auto pcm, slam::SelectPairwiseConsistentClosures(copy));
+      std::vector<bool> rejected(copy.num_edges(), false);
+      for (size_t i = 0; i < pcm.rejected.size(); ++i) {
+        rejected[pcm.rejected[i]] = true;
+        drop(pcm.rejected[i], std::nan(""),
+             "outside the largest pairwise-consistent set (" +
+                 std::to_string(pcm.rejected_conflicts[i]) + " conflicts)");
+      }
+      TAGFLEET_ASSIGN_OR_RETURN(pruned, slam::GraphWithoutEdges(copy, copy.Estimates(), rejected));
+      edge_of.clear();
+      for (size_t e = 0; e < copy.num_edges(); ++e)
+        if (!rejected[e]) edge_of.push_back(e);
+      guarded_graph = &pruned;
     }
-    return std::move(gnc.solve);
+    TAGFLEET_ASSIGN_OR_RETURN(auto guarded, slam::SolveWithClosureGuard(*guarded_graph, options));
+    for (size_t i = 0; i < guarded.dropped.size(); ++i)
+      drop(edge_of[guarded.dropped[i]], guarded.dropped_chi2[i],
+           chi2_reason("", guarded.dropped_chi2[i], slam::ClosureGuardOptions{}.chi2_bound));
+    r.rounds = guarded.rounds;
+    solved = std::move(guarded.solve);
   }
-  TAGFLEET_ASSIGN_OR_RETURN(auto guarded, slam::SolveWithClosureGuard(copy, options));
-  if (report) {
-    for (const size_t e : guarded.dropped) report->dropped.push_back(closure_of[e]);
-    report->chi2 = guarded.dropped_chi2;
-    report->rounds = guarded.rounds;
-  }
-  return std::move(guarded.solve);
+  if (report) *report = std::move(r);
+  return solved;
 }
 
 StatusOr<std::unique_ptr<slam::MappingPipeline>> RunDetection(
@@ -233,9 +282,15 @@ StatusOr<EvaluationResult> Evaluate(const io::Dataset& dataset,
     result.outliers.rejected.assign(injected.injected.size(), false);
     to_solve = &injected.graph;
   }
-  TAGFLEET_ASSIGN_OR_RETURN(slam::SolveResult solved,
-                            SolveGraphGuarded(*to_solve, config.init, optimizer,
-                                              config.closure_selection, &result.guard));
+  std::vector<double> node_time_s(to_solve->num_nodes(), 0.0);
+  for (size_t n = 0; n < node_time_s.size(); ++n) {
+    const slam::NodeKey key = to_solve->node(n).key;
+    node_time_s[n] = pipeline.history().nodes(key.robot)[key.index].stamp_s;
+  }
+  TAGFLEET_ASSIGN_OR_RETURN(
+      slam::SolveResult solved,
+      SolveGraphGuarded(*to_solve, config.init, optimizer, config.closure_selection, &result.guard,
+                        node_time_s));
   result.optimizer = solved.summary;
   if (!solved.summary.usable)
     return InternalError("the optimiser found no usable solution: " + solved.summary.message);
@@ -257,15 +312,7 @@ StatusOr<EvaluationResult> Evaluate(const io::Dataset& dataset,
       continue;
     }
     ++result.outliers.real_dropped;
-    char reason[96];
-    if (result.guard.selection == ClosureSelection::kGnc) {
-      std::snprintf(reason, sizeof(reason), "GNC-TLS weight 0, chi2 %.1f > %.2f",
-                    result.guard.chi2[k], slam::GncOptions{}.chi2_bound);
-    } else {
-      std::snprintf(reason, sizeof(reason), "chi2 %.1f > %.2f after the solve",
-                    result.guard.chi2[k], slam::ClosureGuardOptions{}.chi2_bound);
-    }
-    result.closures[c].rejected_reason = reason;
+    result.closures[c].rejected_reason = result.guard.reason[k];
   }
   result.scores = ScoreAgainstTruth(dataset, result.odometry, result.estimates, result.closures);
   result.stats = pipeline.stats();

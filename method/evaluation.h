@@ -19,6 +19,8 @@
 #include "slam/graph/closure_guard.h"
 #include "slam/graph/gnc_solver.h"
 #include "slam/graph/optimizer.h"
+#include "slam/graph/pairwise_consistency.h"
+#include "slam/graph/sequential_closure_guard.h"
 #include "slam/pipeline/mapping_pipeline.h"
 
 namespace tagfleet::method {
@@ -83,21 +85,22 @@ TruthScores ScoreAgainstTruth(const io::Dataset& dataset,
 // What the closure selection did to the final solve.
 struct ClosureGuardReport {
   ClosureSelection selection = ClosureSelection::kNone;
-  std::vector<size_t> dropped;  // Indices into the graph's loop-closure edges, in edge order.
-  std::vector<double> chi2;     // Each one's χ² when it was dropped.
-  // Guard: solves run (1: nothing was dropped). GNC: weighted solves of the schedule plus the
-  // first and the final one. None: 1.
+  std::vector<size_t> dropped;      // Indices into the graph's loop-closure edges, in edge order.
+  std::vector<double> chi2;         // Each one's χ² when it was dropped (NaN: by PCM).
+  std::vector<std::string> reason;  // Why each was dropped, for loop_closures.csv.
+  // Guard and PCM: solves run (1: nothing was dropped). GNC: weighted solves of the schedule
+  // plus the first and the final one. None: 1.
   int rounds = 0;
 };
 
-// SolveGraph, then the closure selection `selection` from its solution (slam::SolveWithClosureGuard
-// or slam::SolveWithGncTls); closures are reported by their index in the graph's loop-closure
-// edges (the pipeline's record order, then any edge appended after them).
-[[nodiscard]] StatusOr<slam::SolveResult> SolveGraphGuarded(const slam::PoseGraph& graph,
-                                                            slam::InitMethod init,
-                                                            const slam::OptimizerOptions& options,
-                                                            ClosureSelection selection,
-                                                            ClosureGuardReport* report);
+// SolveGraph, then the closure selection `selection` from its solution
+// (slam::SolveWithClosureGuard, slam::SolveWithGncTls, or slam::SelectPairwiseConsistentClosures
+// before the guard); closures are reported by their index in the graph's loop-closure edges (the
+// pipeline's record order, then any edge appended after them).
+[[nodiscard]] StatusOr<slam::SolveResult> SolveGraphGuarded(
+    const slam::PoseGraph& graph, slam::InitMethod init, const slam::OptimizerOptions& options,
+    ClosureSelection selection, ClosureGuardReport* report,
+    std::span<const double> node_time_s = {});
 
 // Wrong closures injected before the solve (measurement only) and what the selection made of
 // them.

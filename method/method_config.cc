@@ -29,13 +29,18 @@ const char* ClosureSelectionName(ClosureSelection selection) {
       return "guard";
     case ClosureSelection::kGnc:
       return "gnc";
+    case ClosureSelection::kPcm:
+      return "pcm";
+    case ClosureSelection::kSequential:
+      return "sequential";
   }
   return "unknown";
 }
 
 std::optional<ClosureSelection> ParseClosureSelection(std::string_view name) {
   for (const ClosureSelection s :
-       {ClosureSelection::kNone, ClosureSelection::kGuard, ClosureSelection::kGnc})
+       {ClosureSelection::kNone, ClosureSelection::kGuard, ClosureSelection::kGnc,
+        ClosureSelection::kPcm, ClosureSelection::kSequential})
     if (name == ClosureSelectionName(s)) return s;
   return std::nullopt;
 }

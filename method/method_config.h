@@ -17,8 +17,12 @@ namespace tagfleet::method {
 // Which loop closures the final solve keeps (docs/method.md, "Closure selection"). kNone keeps
 // every closure (the robust loss only down-weights); kGuard drops those whose χ² exceeds the
 // bound after the solve and re-solves (slam::SolveWithClosureGuard); kGnc runs graduated
-// non-convexity with a truncated-least-squares loss on the closures (slam::SolveWithGncTls).
-enum class ClosureSelection { kNone, kGuard, kGnc };
+// non-convexity with a truncated-least-squares loss on the closures (slam::SolveWithGncTls);
+// kPcm keeps the largest pairwise-consistent set of closures
+// (slam::SelectPairwiseConsistentClosures), then runs the guard on what it kept; kSequential
+// runs the guard batch by batch in the order the closures arrived
+// (slam::SolveWithSequentialClosureGuard).
+enum class ClosureSelection { kNone, kGuard, kGnc, kPcm, kSequential };
 const char* ClosureSelectionName(ClosureSelection selection);
 std::optional<ClosureSelection> ParseClosureSelection(std::string_view name);
 

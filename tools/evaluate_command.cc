@@ -250,13 +250,16 @@ const CommandRegistration kReg("evaluate", [](CLI::App& app) {
                  "ROBOT=X,Y,THETA: the robot's pose at its first odometry sample in the site "
                  "plan's frame (its dock); the tag map (tags_estimated.csv) is made and written in "
                  "that frame, estimated.csv stays in the estimate's own");
-  app.add_option("--closure-selection", opts->closure_selection,
-                 fmt::format("Which loop closures the solve keeps: none (every one, the robust "
-                             "loss only down-weights), guard (drop those above the chi2 bound "
-                             "after the solve, re-solve), gnc (graduated non-convexity with a "
-                             "truncated least-squares loss); default {} (docs/method.md)",
-                             method::ClosureSelectionName(opts->config.closure_selection)))
-      ->check(CLI::IsMember({"none", "guard", "gnc"}));
+  app.add_option(
+         "--closure-selection", opts->closure_selection,
+         fmt::format("Which loop closures the solve keeps: none (every one, the robust "
+                     "loss only down-weights), guard (drop those above the chi2 bound "
+                     "after the solve, re-solve), gnc (graduated non-convexity with a "
+                     "truncated least-squares loss), pcm (the largest set of pairwise-consistent "
+                     "closures, then the guard), sequential (the guard batch by batch in the "
+                     "order the closures arrived); default {} (docs/method.md)",
+                     method::ClosureSelectionName(opts->config.closure_selection)))
+      ->check(CLI::IsMember({"none", "guard", "gnc", "pcm", "sequential"}));
   app.add_flag("--no-closure-guard", opts->no_closure_guard,
                "Same as --closure-selection none: keep every loop closure, also those "
                "inconsistent with their calibrated covariance (the paper's method has no such "
