@@ -1,6 +1,13 @@
-import glob, json, os, re
+import argparse, glob, json, re
 # Rows of docs/results.md, "Wrong loop closures"; run in the folder of outlier_table.sh.
-# Error: joint mean residual (per robot pooled when the robots are not in one frame).
+# Error: joint mean residual (per robot pooled when the robots are not in one frame); in
+# brackets its change against the clean run of the same selection; then wrong closures
+# rejected / injected, and the share of the pipeline's own closures dropped.
+ap = argparse.ArgumentParser(description=__doc__)
+ap.add_argument('--seeds', default='1-10', help='seed range, e.g. 1-5 (only these are averaged)')
+ap.add_argument('--selections', default='none,guard,gnc,pcm,sequential')
+args = ap.parse_args()
+lo, hi = (int(x) for x in args.seeds.split('-'))
 runs = {}
 for d in glob.glob('out-*/metrics.json'):
   m = re.match(r'out-(none|guard|gnc|pcm|sequential)-(clean|flip|alias|group)-([0-9.]+)-(.+)-(\d+)/', d)
@@ -10,12 +17,14 @@ for d in glob.glob('out-*/metrics.json'):
   e = est['joint']['mean_m'] if est.get('joint') else est['mean_m']
   o = j['outliers']
   runs[m.groups()] = (e, o['injected'], o['rejected'], o['real_closures_dropped'], j['constraints'])
-sels = [s for s in ['none', 'guard', 'gnc', 'pcm', 'sequential'] if any(k[0] == s for k in runs)]
+sels = [s for s in args.selections.split(',') if any(k[0] == s for k in runs)]
 conds = [('clean', '0')] + [(k, f) for k in ['flip', 'alias', 'group'] for f in ['0.1', '0.2', '0.3']]
 print('| scenario | outliers | ' + ' | '.join(f'{s}: error (m), wrong rejected, correct dropped' for s in sels) + ' |')
 print('|---|---|' + '---|' * len(sels))
 for sc in ['supermarket', 'warehouse-both-ways']:
-  seeds = sorted({int(k[4]) for k in runs if k[3] == sc})
+  # Seeds every selection shown has run, so that all columns average the same datasets.
+  seeds = sorted(n for n in range(lo, hi + 1)
+                 if all((s, 'clean', '0', sc, str(n)) in runs for s in sels))
   for kind, f in conds:
     cells = []
     for s in sels:
@@ -33,5 +42,5 @@ for sc in ['supermarket', 'warehouse-both-ways']:
       cell += f', {rej}/{inj}' if inj else ', -'
       cell += f', {100 * real / cons:.1f} %' if cons else ''
       cells.append(cell)
-    label = 'none' if kind == 'clean' else f'{kind} {int(float(f) * 100)} %'
+    label = 'clean' if kind == 'clean' else f'{kind} {int(float(f) * 100)} %'
     print(f'| {sc} ({len(seeds)} seeds) | {label} | ' + ' | '.join(cells) + ' |')

@@ -1,11 +1,11 @@
 #!/bin/bash
-# The outlier-injection table of docs/results.md: supermarket and warehouse-both-ways seeds 1-10
-# (SEEDS overrides), calibrated on the corridor drive with its antennas.csv (cor-mirror.pb), each
-# solved with closure selection none (Cauchy loss only), guard, gnc, pcm and sequential (SELECTIONS
-# overrides), clean and with 10/20/30 %
-# injected wrong closures of each kind (flip, alias, group; outlier seed 1). Run in a folder that
-# holds cor-mirror.pb and the ds-* datasets (missing datasets are simulated):
-#   bash scripts/outlier_table.sh BUILD_BIN_DIR && python3 scripts/outlier_table.py
+# The outlier-injection tables of docs/results.md: supermarket and warehouse-both-ways seeds
+# 1-10 (SEEDS overrides), calibrated on the corridor drive with its antennas.csv (cor-mirror.pb),
+# solved with closure selection none (Cauchy loss only), guard, gnc, pcm and sequential
+# (SELECTIONS overrides), clean and with 10/20/30 % injected wrong closures of each kind (flip,
+# alias, group; outlier seed 1). Run in a folder with cor-mirror.pb and the ds-* datasets
+# (missing ones are simulated), then format with scripts/outlier_table.py (--seeds, --selections):
+#   bash scripts/outlier_table.sh BUILD_BIN_DIR && python3 scripts/outlier_table.py --seeds 1-5
 set -euo pipefail
 if [ "${1:-}" = "--help" ] || [ "${1:-}" = "-h" ]; then
   sed -n '2,8p' "$0" | sed 's/^# \{0,1\}//'
