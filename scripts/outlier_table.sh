@@ -5,7 +5,7 @@
 # (SELECTIONS overrides), clean and with 10/20/30 % injected wrong closures of each kind (flip,
 # alias, group; outlier seed 1). Run in a folder with cor-mirror.pb and the ds-* datasets
 # (missing ones are simulated), then format with scripts/outlier_table.py (--seeds, --selections):
-#   bash scripts/outlier_table.sh BUILD_BIN_DIR && python3 scripts/outlier_table.py --seeds 1-5
+#   bash scripts/outlier_table.sh BUILD_BIN_DIR && python3 scripts/outlier_table.py --seeds 1-10
 set -euo pipefail
 if [ "${1:-}" = "--help" ] || [ "${1:-}" = "-h" ]; then
   sed -n '2,8p' "$0" | sed 's/^# \{0,1\}//'
