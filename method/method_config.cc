@@ -30,6 +30,10 @@ Status MethodConfig::Validate() const {
       return InvalidArgumentError(
           "the paper's method solves by least squares: the loop-closure loss must be none with "
           "--method paper");
+    if (closure_selection != ClosureSelection::kNone)
+      return InvalidArgumentError(
+          "the paper's method keeps every loop closure: the closure selection must be none with "
+          "--method paper");
   }
   if (!(theta_d_m > 0.0) || !std::isfinite(theta_d_m))
     return InvalidArgumentError(fmt::format("theta_D must be > 0 m, got {}", theta_d_m));
@@ -41,6 +45,30 @@ Status MethodConfig::Validate() const {
     return InvalidArgumentError("robust loss scale must be > 0");
   if (max_iterations < 0) return InvalidArgumentError("max iterations must be >= 0");
   return Status::Ok();
+}
+
+const char* ClosureSelectionName(ClosureSelection selection) {
+  switch (selection) {
+    case ClosureSelection::kNone:
+      return "none";
+    case ClosureSelection::kGuard:
+      return "guard";
+    case ClosureSelection::kGnc:
+      return "gnc";
+    case ClosureSelection::kPcm:
+      return "pcm";
+    case ClosureSelection::kSequential:
+      return "sequential";
+  }
+  return "unknown";
+}
+
+std::optional<ClosureSelection> ParseClosureSelection(std::string_view name) {
+  for (const ClosureSelection s :
+       {ClosureSelection::kNone, ClosureSelection::kGuard, ClosureSelection::kGnc,
+        ClosureSelection::kPcm, ClosureSelection::kSequential})
+    if (name == ClosureSelectionName(s)) return s;
+  return std::nullopt;
 }
 
 std::string MethodConfig::Describe() const {
@@ -62,7 +90,7 @@ void ApplyVariantDefaults(MethodConfig& config, std::set<std::string>& given) {
   if (given.insert("loop_closure_loss").second)
     config.loop_closure_loss.kind = slam::LossKind::kNone;
   if (given.insert("theta_s").second && !config.theta_s) config.theta_s = kPaperThetaS;
-  config.closure_guard = false;
+  config.closure_selection = ClosureSelection::kNone;
 }
 
 std::string ThetaSChoice::Describe() const {

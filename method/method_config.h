@@ -26,6 +26,18 @@ std::optional<MethodVariant> ParseMethodVariant(std::string_view name);
 // before the automatic choice existed (docs/results.md).
 inline constexpr double kPaperThetaS = 0.2;
 
+// Which loop closures the final solve keeps (docs/method.md, "Closure selection"). kNone keeps
+// every closure (the robust loss only down-weights); kGuard drops those whose χ² exceeds the
+// bound after the solve and re-solves (slam::SolveWithClosureGuard); kGnc runs graduated
+// non-convexity with a truncated-least-squares loss on the closures (slam::SolveWithGncTls);
+// kPcm keeps the largest pairwise-consistent set of closures
+// (slam::SelectPairwiseConsistentClosures), then runs the guard on what it kept; kSequential
+// runs the guard batch by batch in the order the closures arrived
+// (slam::SolveWithSequentialClosureGuard).
+enum class ClosureSelection { kNone, kGuard, kGnc, kPcm, kSequential };
+const char* ClosureSelectionName(ClosureSelection selection);
+std::optional<ClosureSelection> ParseClosureSelection(std::string_view name);
+
 // The run-time choices of the method: what the paper varies (measure, ϑ_S, ϑ_D, the relaxation
 // of motion constraints) and how the graph is solved. Everything else comes from the calibration.
 // The defaults are the configuration the sweep recommends (docs/results.md: the lowest
@@ -52,9 +64,9 @@ struct MethodConfig {
   // also starts from odometry).
   slam::InitMethod init = slam::InitMethod::kAsGiven;
   int max_iterations = 100;
-  // Beyond the paper: after the solve, drop loop closures inconsistent with their calibrated
-  // covariance and solve again (slam::SolveWithClosureGuard). Not a stored mapper setting.
-  bool closure_guard = true;
+  // Beyond the paper: reject loop closures inconsistent with the rest of the graph under their
+  // calibrated covariance. Not a stored mapper setting.
+  ClosureSelection closure_selection = ClosureSelection::kGuard;
 
   [[nodiscard]] Status Validate() const;
   // "term, theta_S 0.5, theta_D 1 m, relaxation 4" plus any non-paper option.

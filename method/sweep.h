@@ -10,6 +10,7 @@
 #include "common/status.h"
 #include "io/calibration_file.h"
 #include "io/dataset.h"
+#include "method/method_config.h"
 #include "slam/graph/initialization.h"
 #include "slam/graph/optimizer.h"
 #include "slam/similarity/similarity_measure.h"
@@ -36,8 +37,8 @@ struct SweepGrid {
   slam::InitMethod init = slam::InitMethod::kAsGiven;
   double exclusion_m = 10.0;
   int max_iterations = 100;
-  // As evaluate: drop closures inconsistent with their calibrated covariance after the solve.
-  bool closure_guard = true;
+  // As evaluate: reject closures inconsistent with their calibrated covariance.
+  ClosureSelection closure_selection = MethodConfig{}.closure_selection;
   // Also run every (measure, ϑ_D) at its automatic ϑ_S (ChooseThetaS) if the grid lacks it, and
   // flag those rows, so that the automatic choice stands beside the best fixed one.
   bool automatic_threshold = true;

@@ -24,7 +24,7 @@ done
 run() { # name calib extra
   for sc in supermarket sparse warehouse-both-ways; do
     for s in $(seq 1 10); do
-      echo "$B/tagfleet evaluate --dataset ds-$sc-$s --calibration $2 --out out-$1-$sc-$s --no-tags --quiet $3 > /dev/null 2>&1"
+      echo "$B/tagfleet evaluate --dataset ds-$sc-$s --calibration $2 --out out-$1-$sc-$s --no-tags --quiet --theta-s 0.2 $3 > /dev/null 2>&1"
     done
   done
 }

@@ -394,11 +394,11 @@ StatusOr<slam::OptimizerSummary> MapperCore::FinalOptimize(std::optional<double>
   method::ClosureGuardReport guard;
   TAGFLEET_ASSIGN_OR_RETURN(
       slam::SolveResult solved,
-      method::SolveGraphGuarded(
-          pipeline_->graph(), setup_.config.method.init, options,
-          setup_.config.method.closure_guard &&
-              setup_.config.method.variant == method::MethodVariant::kExtended,
-          &guard));
+      method::SolveGraphGuarded(pipeline_->graph(), setup_.config.method.init, options,
+                                setup_.config.method.variant == method::MethodVariant::kPaper
+                                    ? method::ClosureSelection::kNone
+                                    : setup_.config.method.closure_selection,
+                                &guard));
   closures_dropped_ = guard.dropped.size();
   if (!guard.dropped.empty())
     spdlog::info("mapper: the closure guard dropped {} of {} loop closures ({} solves)",
