@@ -3,12 +3,15 @@
 
 // Seeded synthetic pose graphs for the graph library's tests (header-only, test code only).
 
+#include <gtest/gtest.h>
+
 #include <Eigen/Core>
 #include <cmath>
 #include <random>
 #include <vector>
 
 #include "slam/core/pose2.h"
+#include "slam/graph/optimizer.h"
 #include "slam/graph/pose_graph.h"
 
 namespace tagfleet::slam::testing {
@@ -119,6 +122,60 @@ inline double MaxRelativeError(const PoseGraph& graph, const std::vector<std::ve
     worst = std::max(worst, (est.translation() - tru.translation()).norm());
   }
   return worst;
+}
+
+// Laps of a 10 m square in 0.5 m steps, kPerLap poses each; node i of every lap is the same
+// place with the same heading as node i of the first.
+inline Pose2 SquareLapPose(int i, int per_lap = 80) {
+  const double s = 0.5 * (i % per_lap);
+  const int side = static_cast<int>(s / 10.0);
+  const double u = s - 10.0 * side;
+  const Pose2 corners[] = {Pose2(u, 0, 0), Pose2(10, u, M_PI / 2), Pose2(10 - u, 10, M_PI),
+                           Pose2(0, 10 - u, -M_PI / 2)};
+  return corners[side];
+}
+
+// One robot driving `laps` laps of the square with drifting odometry (a heading bias and seeded
+// noise); loop closures are added by Close with the information of a typical calibrated bin.
+struct SquareLaps {
+  static constexpr int kPerLap = 80;
+  std::vector<Pose2> truth;
+  PoseGraph graph;
+
+  SquareLaps(int laps, uint32_t seed) {
+    for (int i = 0; i < laps * kPerLap; ++i) truth.push_back(SquareLapPose(i, kPerLap));
+    std::mt19937 rng(seed);
+    std::normal_distribution<double> n(0.0, 1.0);
+    Pose2 odo = truth.front();
+    EXPECT_TRUE(graph.AddNode({0, 0}, odo).ok());
+    for (size_t i = 1; i < truth.size(); ++i) {
+      Pose2 inc = truth[i - 1].Between(truth[i]);
+      inc.theta_rad += 0.002 + 0.001 * n(rng);
+      inc.x_m += 0.005 * n(rng);
+      odo = odo * inc;
+      EXPECT_TRUE(graph.AddNode({0, static_cast<uint32_t>(i)}, odo).ok());
+      EXPECT_TRUE(graph
+                      .AddEdge(EdgeKind::kOdometry, {0, static_cast<uint32_t>(i - 1)},
+                               {0, static_cast<uint32_t>(i)}, inc, DiagonalInformation(0.02, 0.01))
+                      .ok());
+    }
+  }
+  Status Close(uint32_t a, uint32_t b, const Pose2& z = Pose2::Identity()) {
+    return graph.AddEdge(EdgeKind::kLoopClosure, {0, a}, {0, b}, z, DiagonalInformation(0.3, 0.1));
+  }
+  double MeanError(const std::vector<Pose2>& est) const {
+    double sum = 0;
+    for (size_t i = 0; i < est.size(); ++i)
+      sum += std::hypot(est[i].x_m - truth[i].x_m, est[i].y_m - truth[i].y_m);
+    return sum / static_cast<double>(est.size());
+  }
+};
+
+// Optimiser options with the Cauchy loss (scale 1) on loop closures.
+inline OptimizerOptions CauchyOptions() {
+  OptimizerOptions o;
+  o.loop_closure_loss = {LossKind::kCauchy, 1.0};
+  return o;
 }
 
 }  // namespace tagfleet::slam::testing

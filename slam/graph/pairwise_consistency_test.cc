@@ -5,14 +5,10 @@
 #include <cmath>
 #include <random>
 
+#include "slam/graph/graph_test_util.h"
+
 namespace tagfleet::slam {
 namespace {
-
-Eigen::Matrix3d Information(double sigma_m, double sigma_rad) {
-  return Eigen::Vector3d(1 / (sigma_m * sigma_m), 1 / (sigma_m * sigma_m),
-                         1 / (sigma_rad * sigma_rad))
-      .asDiagonal();
-}
 
 // A 10 m square at 0.5 m steps: robot 0 drives it twice, robot 1 once, each with drifting
 // odometry in its own frame. Node i of any lap is the same place with the same heading.
@@ -20,14 +16,7 @@ struct Fleet {
   static constexpr int kPerLap = 80;
   PoseGraph graph;
 
-  static Pose2 Truth(int i) {
-    const double s = 0.5 * (i % kPerLap);
-    const int side = static_cast<int>(s / 10.0);
-    const double u = s - 10.0 * side;
-    const Pose2 corners[] = {Pose2(u, 0, 0), Pose2(10, u, M_PI / 2), Pose2(10 - u, 10, M_PI),
-                             Pose2(0, 10 - u, -M_PI / 2)};
-    return corners[side];
-  }
+  static Pose2 Truth(int i) { return testing::SquareLapPose(i, kPerLap); }
   Fleet() {
     std::mt19937 rng(7);
     std::normal_distribution<double> n(0.0, 1.0);
@@ -44,13 +33,13 @@ struct Fleet {
         EXPECT_TRUE(graph.AddNode({robot, k}, odo).ok());
         EXPECT_TRUE(graph
                         .AddEdge(EdgeKind::kOdometry, {robot, k - 1}, {robot, k}, inc,
-                                 Information(0.02, 0.01))
+                                 testing::DiagonalInformation(0.02, 0.01))
                         .ok());
       }
     }
   }
   Status Close(NodeKey a, NodeKey b, const Pose2& z = Pose2::Identity()) {
-    return graph.AddEdge(EdgeKind::kLoopClosure, a, b, z, Information(0.3, 0.1));
+    return graph.AddEdge(EdgeKind::kLoopClosure, a, b, z, testing::DiagonalInformation(0.3, 0.1));
   }
 };
 

@@ -6,63 +6,16 @@
 #include <cmath>
 #include <random>
 
+#include "slam/graph/graph_test_util.h"
+
 namespace tagfleet::slam {
 namespace {
 
-Eigen::Matrix3d Information(double sigma_m, double sigma_rad) {
-  return Eigen::Vector3d(1 / (sigma_m * sigma_m), 1 / (sigma_m * sigma_m),
-                         1 / (sigma_rad * sigma_rad))
-      .asDiagonal();
-}
-
-// Three laps of a 10 m square, 0.5 m steps, drifting odometry; node i of every lap is the same
-// place with the same heading.
-struct Laps {
-  static constexpr int kPerLap = 80;
-  std::vector<Pose2> truth;
-  PoseGraph graph;
-
-  Laps() {
-    for (int i = 0; i < 3 * kPerLap; ++i) {
-      const double s = 0.5 * (i % kPerLap);
-      const int side = static_cast<int>(s / 10.0);
-      const double u = s - 10.0 * side;
-      const Pose2 corners[] = {Pose2(u, 0, 0), Pose2(10, u, M_PI / 2), Pose2(10 - u, 10, M_PI),
-                               Pose2(0, 10 - u, -M_PI / 2)};
-      truth.push_back(corners[side]);
-    }
-    std::mt19937 rng(9);
-    std::normal_distribution<double> n(0.0, 1.0);
-    Pose2 odo = truth.front();
-    EXPECT_TRUE(graph.AddNode({0, 0}, odo).ok());
-    for (size_t i = 1; i < truth.size(); ++i) {
-      Pose2 inc = truth[i - 1].Between(truth[i]);
-      inc.theta_rad += 0.002 + 0.001 * n(rng);
-      inc.x_m += 0.005 * n(rng);
-      odo = odo * inc;
-      EXPECT_TRUE(graph.AddNode({0, static_cast<uint32_t>(i)}, odo).ok());
-      EXPECT_TRUE(graph
-                      .AddEdge(EdgeKind::kOdometry, {0, static_cast<uint32_t>(i - 1)},
-                               {0, static_cast<uint32_t>(i)}, inc, Information(0.02, 0.01))
-                      .ok());
-    }
-  }
-  Status Close(uint32_t a, uint32_t b, const Pose2& z = Pose2::Identity()) {
-    return graph.AddEdge(EdgeKind::kLoopClosure, {0, a}, {0, b}, z, Information(0.3, 0.1));
-  }
-  double MeanError(const std::vector<Pose2>& est) const {
-    double sum = 0;
-    for (size_t i = 0; i < est.size(); ++i)
-      sum += std::hypot(est[i].x_m - truth[i].x_m, est[i].y_m - truth[i].y_m);
-    return sum / static_cast<double>(est.size());
-  }
+struct Laps : testing::SquareLaps {
+  Laps() : SquareLaps(3, 9) {}
 };
 
-OptimizerOptions Robust() {
-  OptimizerOptions o;
-  o.loop_closure_loss = {LossKind::kCauchy, 1.0};
-  return o;
-}
+OptimizerOptions Robust() { return testing::CauchyOptions(); }
 
 TEST(SequentialClosureGuardTest, KeepsEveryConsistentClosure) {
   Laps laps;

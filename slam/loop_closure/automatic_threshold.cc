@@ -1,13 +1,14 @@
 #include "slam/loop_closure/automatic_threshold.h"
 
-#include <fmt/format.h>
+#include <cmath>
+#include <string>
 
 namespace tagfleet::slam {
 
 Status AutomaticThresholdOptions::Validate() const {
   if (!(min_heading_precision > 0.0 && min_heading_precision <= 1.0))
-    return InvalidArgumentError(
-        fmt::format("heading precision bound must lie in (0, 1], got {}", min_heading_precision));
+    return InvalidArgumentError("heading precision bound must lie in (0, 1], got " +
+                                std::to_string(min_heading_precision));
   return Status::Ok();
 }
 
@@ -36,10 +37,11 @@ StatusOr<AutomaticThreshold> ChooseThreshold(const SimilarityCalibration& calibr
       best = AutomaticThreshold{it->lo, precision, above};
   }
   if (!best)
-    return NotFoundError(fmt::format(
-        "no similarity threshold gives a heading precision of {:.0f}% on the training pairs: the "
-        "training drive cannot tell this site's places apart by direction; give a fixed theta_S",
-        100.0 * options.min_heading_precision));
+    return NotFoundError(
+        "no similarity threshold gives a heading precision of " +
+        std::to_string(static_cast<int>(std::lround(100.0 * options.min_heading_precision))) +
+        "% on the training pairs: the training drive cannot tell this site's places apart by "
+        "direction; give a fixed theta_S");
   return *best;
 }
 
