@@ -199,6 +199,8 @@ TEST_F(MapperCoreTest, FinalOptimizeWithRebuildGivesWhatEvaluateComputes) {
                                          e.poses[i].y_m - poses[i].pose.y_m));
   }
   EXPECT_LT(worst, 1e-6) << "the mapper's final result and tagfleet evaluate disagree";
+  EXPECT_EQ(core->Stats().closures_dropped, evaluated->guard.dropped.size())
+      << "the final solve's closure guard drops what evaluate's drops";
 }
 
 // The service's mode: nodes (and so latest poses) at once, detection later in idle time. The
