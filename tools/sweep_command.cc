@@ -157,6 +157,26 @@ int Run(const SweepCommandOptions& o) {
     return 1;
   }
 
+  // Models without an automatic threshold run on the fixed grid only: say which and why.
+  if (grid.automatic_threshold) {
+    for (const auto m : grid.measures) {
+      for (const double d : grid.theta_d_m) {
+        method::MethodConfig c;
+        c.measure = m;
+        c.theta_d_m = d;
+        const StatusOr<method::ThetaSChoice> choice = method::ChooseThetaS(c, *calibration);
+        if (choice.ok())
+          fmt::print(stderr, "{} at theta_D {} m: automatic theta_S {}\n",
+                     slam::SimilarityMeasureName(m), d, choice->Describe());
+        else if (choice.status().code() == StatusCode::kNotFound)
+          fmt::print(stderr,
+                     "sweep: note: {} at theta_D {} m has no automatic theta_S ({}); it "
+                     "runs on the fixed grid only\n",
+                     slam::SimilarityMeasureName(m), d, choice.status().message());
+      }
+    }
+  }
+
   std::vector<method::SweepDataset> datasets;
   fmt::print(stderr,
              "simulating {} supermarket, {} sparse and {} warehouse-both-ways trajectories\n",
