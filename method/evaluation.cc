@@ -281,17 +281,19 @@ StatusOr<EvaluationResult> Evaluate(const io::Dataset& dataset,
     result.outliers.rejected.assign(injected.injected.size(), false);
     to_solve = &injected.graph;
   }
-  std::vector<double> node_time_s(to_solve->num_nodes(), 0.0);
-  for (size_t n = 0; n < node_time_s.size(); ++n) {
-    const slam::NodeKey key = to_solve->node(n).key;
-    node_time_s[n] = pipeline.history().nodes(key.robot)[key.index].stamp_s;
+  const ClosureSelection selection = EffectiveClosureSelection(config);
+  // Only the sequential guard orders closures by time.
+  std::vector<double> node_time_s;
+  if (selection == ClosureSelection::kSequential) {
+    node_time_s.resize(to_solve->num_nodes());
+    for (size_t n = 0; n < node_time_s.size(); ++n) {
+      const slam::NodeKey key = to_solve->node(n).key;
+      node_time_s[n] = pipeline.history().nodes(key.robot)[key.index].stamp_s;
+    }
   }
   TAGFLEET_ASSIGN_OR_RETURN(
       slam::SolveResult solved,
-      SolveGraphGuarded(*to_solve, config.init, optimizer,
-                        config.variant == MethodVariant::kPaper ? ClosureSelection::kNone
-                                                                : config.closure_selection,
-                        &result.guard, node_time_s));
+      SolveGraphGuarded(*to_solve, config.init, optimizer, selection, &result.guard, node_time_s));
   result.optimizer = solved.summary;
   if (!solved.summary.usable)
     return InternalError("the optimiser found no usable solution: " + solved.summary.message);

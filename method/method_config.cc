@@ -30,10 +30,6 @@ Status MethodConfig::Validate() const {
       return InvalidArgumentError(
           "the paper's method solves by least squares: the loop-closure loss must be none with "
           "--method paper");
-    if (closure_selection != ClosureSelection::kNone)
-      return InvalidArgumentError(
-          "the paper's method keeps every loop closure: the closure selection must be none with "
-          "--method paper");
   }
   if (!(theta_d_m > 0.0) || !std::isfinite(theta_d_m))
     return InvalidArgumentError(fmt::format("theta_D must be > 0 m, got {}", theta_d_m));
@@ -64,11 +60,15 @@ const char* ClosureSelectionName(ClosureSelection selection) {
 }
 
 std::optional<ClosureSelection> ParseClosureSelection(std::string_view name) {
-  for (const ClosureSelection s :
-       {ClosureSelection::kNone, ClosureSelection::kGuard, ClosureSelection::kGnc,
-        ClosureSelection::kPcm, ClosureSelection::kSequential})
+  for (const ClosureSelection s : kAllClosureSelections)
     if (name == ClosureSelectionName(s)) return s;
   return std::nullopt;
+}
+
+std::vector<std::string> ClosureSelectionNames() {
+  std::vector<std::string> names;
+  for (const ClosureSelection s : kAllClosureSelections) names.push_back(ClosureSelectionName(s));
+  return names;
 }
 
 std::string MethodConfig::Describe() const {
@@ -85,12 +85,16 @@ std::string MethodConfig::Describe() const {
 
 MethodConfig RecommendedConfig() { return MethodConfig{}; }
 
+ClosureSelection EffectiveClosureSelection(const MethodConfig& config) {
+  return config.variant == MethodVariant::kPaper ? ClosureSelection::kNone
+                                                 : config.closure_selection;
+}
+
 void ApplyVariantDefaults(MethodConfig& config, std::set<std::string>& given) {
   if (config.variant != MethodVariant::kPaper) return;
   if (given.insert("loop_closure_loss").second)
     config.loop_closure_loss.kind = slam::LossKind::kNone;
   if (given.insert("theta_s").second && !config.theta_s) config.theta_s = kPaperThetaS;
-  config.closure_selection = ClosureSelection::kNone;
 }
 
 std::string ThetaSChoice::Describe() const {

@@ -5,6 +5,7 @@
 #include <set>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "common/status.h"
 #include "io/calibration_file.h"
@@ -35,8 +36,12 @@ inline constexpr double kPaperThetaS = 0.2;
 // runs the guard batch by batch in the order the closures arrived
 // (slam::SolveWithSequentialClosureGuard).
 enum class ClosureSelection { kNone, kGuard, kGnc, kPcm, kSequential };
+inline constexpr ClosureSelection kAllClosureSelections[] = {
+    ClosureSelection::kNone, ClosureSelection::kGuard, ClosureSelection::kGnc,
+    ClosureSelection::kPcm, ClosureSelection::kSequential};
 const char* ClosureSelectionName(ClosureSelection selection);
 std::optional<ClosureSelection> ParseClosureSelection(std::string_view name);
+std::vector<std::string> ClosureSelectionNames();  // In kAllClosureSelections order.
 
 // The run-time choices of the method: what the paper varies (measure, ϑ_S, ϑ_D, the relaxation
 // of motion constraints) and how the graph is solved. Everything else comes from the calibration.
@@ -73,9 +78,14 @@ struct MethodConfig {
   std::string Describe() const;
 };
 
+// The closure selection a run of `config` uses: none for the paper's method, whatever
+// closure_selection says (it is not stored with a mapper's configuration), else closure_selection.
+ClosureSelection EffectiveClosureSelection(const MethodConfig& config);
+
 // What `--method paper` implies for the fields not given on the command line (`given`: schema
-// keys, to which the keys set here are added): least squares, theta_S kPaperThetaS, no closure
-// guard. Validate then refuses a paper run with a robust loss or an automatic threshold.
+// keys, to which the keys set here are added): least squares and theta_S kPaperThetaS (its
+// closure selection is EffectiveClosureSelection's). Validate then refuses a paper run with a
+// robust loss or an automatic threshold.
 void ApplyVariantDefaults(MethodConfig& config, std::set<std::string>& given);
 
 // The threshold a run uses and where it came from.

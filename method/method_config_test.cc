@@ -33,7 +33,7 @@ TEST(MethodConfigTest, PaperVariantFixesTheThresholdAndDropsTheExtensions) {
   EXPECT_TRUE(c.Validate().ok()) << c.Validate().ToString();
   EXPECT_EQ(c.theta_s, kPaperThetaS);
   EXPECT_EQ(c.loop_closure_loss.kind, slam::LossKind::kNone);
-  EXPECT_EQ(c.closure_selection, ClosureSelection::kNone);
+  EXPECT_EQ(EffectiveClosureSelection(c), ClosureSelection::kNone);
   EXPECT_EQ(given, (std::set<std::string>{"method", "theta_s", "loop_closure_loss"}));
 
   MethodConfig loss;  // A loss given on the command line stays, and is refused.

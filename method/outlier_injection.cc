@@ -233,10 +233,15 @@ const char* OutlierKindName(OutlierKind kind) {
 }
 
 std::optional<OutlierKind> ParseOutlierKind(std::string_view name) {
-  for (const OutlierKind k :
-       {OutlierKind::kFlip, OutlierKind::kAlias, OutlierKind::kGroup, OutlierKind::kMixed})
+  for (const OutlierKind k : kAllOutlierKinds)
     if (name == OutlierKindName(k)) return k;
   return std::nullopt;
+}
+
+std::vector<std::string> OutlierKindNames() {
+  std::vector<std::string> names;
+  for (const OutlierKind k : kAllOutlierKinds) names.push_back(OutlierKindName(k));
+  return names;
 }
 
 Status OutlierInjectionOptions::Validate() const {

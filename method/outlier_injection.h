@@ -25,8 +25,11 @@ namespace tagfleet::method {
 //          always with the same offset, so the wrong closures agree with each other.
 //   mixed: a third of the count of each.
 enum class OutlierKind { kFlip, kAlias, kGroup, kMixed };
+inline constexpr OutlierKind kAllOutlierKinds[] = {OutlierKind::kFlip, OutlierKind::kAlias,
+                                                   OutlierKind::kGroup, OutlierKind::kMixed};
 const char* OutlierKindName(OutlierKind kind);
 std::optional<OutlierKind> ParseOutlierKind(std::string_view name);
+std::vector<std::string> OutlierKindNames();  // In kAllOutlierKinds order.
 
 struct OutlierInjectionOptions {
   // Wrong closures to add, as a fraction of the graph's loop closures (rounded to nearest).

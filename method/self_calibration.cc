@@ -185,7 +185,7 @@ StatusOr<RoundEstimate> Estimate(const io::Dataset& dataset,
   ClosureGuardReport guard;
   TAGFLEET_ASSIGN_OR_RETURN(
       slam::SolveResult solved,
-      SolveGraphGuarded(graph, config.init, optimizer, config.closure_selection, &guard));
+      SolveGraphGuarded(graph, config.init, optimizer, EffectiveClosureSelection(config), &guard));
   if (!solved.summary.usable)
     return InternalError("the optimiser found no usable solution: " + solved.summary.message);
 

@@ -54,6 +54,16 @@ int Run(EvaluateCommandOptions& o) {
   method::MethodConfig& config = o.config;
   std::set<std::string> given = o.method_flags.Given();
   method::ApplyVariantDefaults(config, given);
+  if (!o.closure_selection.empty())
+    config.closure_selection = *method::ParseClosureSelection(o.closure_selection);
+  if (o.no_closure_guard) config.closure_selection = method::ClosureSelection::kNone;
+  if (config.variant == method::MethodVariant::kPaper && !o.closure_selection.empty() &&
+      config.closure_selection != method::ClosureSelection::kNone) {
+    fmt::print(stderr,
+               "evaluate: the paper's method keeps every loop closure: drop --closure-selection "
+               "or --method paper\n");
+    return 2;
+  }
   if (const Status v = config.Validate(); !v.ok()) {
     fmt::print(stderr, "evaluate: {}\n", v.message());
     return 2;
@@ -146,9 +156,6 @@ int Run(EvaluateCommandOptions& o) {
                  t);
     };
   }
-  if (!o.closure_selection.empty())
-    config.closure_selection = *method::ParseClosureSelection(o.closure_selection);
-  if (o.no_closure_guard) config.closure_selection = method::ClosureSelection::kNone;
   o.injection.kind = *method::ParseOutlierKind(o.outlier_kind);
   StatusOr<method::EvaluationResult> result =
       method::Evaluate(*dataset, *calibration, config, progress, o.injection);
@@ -262,7 +269,7 @@ const CommandRegistration kReg("evaluate", [](CLI::App& app) {
                      "closures, then the guard), sequential (the guard batch by batch in the "
                      "order the closures arrived); default {} (docs/method.md)",
                      method::ClosureSelectionName(opts->config.closure_selection)))
-      ->check(CLI::IsMember({"none", "guard", "gnc", "pcm", "sequential"}));
+      ->check(CLI::IsMember(method::ClosureSelectionNames()));
   app.add_flag("--no-closure-guard", opts->no_closure_guard,
                "Same as --closure-selection none: keep every loop closure, also those "
                "inconsistent with their calibrated covariance (the paper's method has no such "
@@ -277,7 +284,7 @@ const CommandRegistration kReg("evaluate", [](CLI::App& app) {
                  "(the neighbouring aisle, 3-6 m to the side), group (a stretch of a pass mapped "
                  "onto the neighbouring aisle, closures that agree with each other), mixed (a "
                  "third each)")
-      ->check(CLI::IsMember({"flip", "alias", "group", "mixed"}));
+      ->check(CLI::IsMember(method::OutlierKindNames()));
   app.add_option("--outlier-seed", opts->injection.seed, "Seed of the injected closures")
       ->capture_default_str();
   app.add_flag("--quiet", opts->quiet, "No progress on stderr");

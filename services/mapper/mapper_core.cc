@@ -395,10 +395,7 @@ StatusOr<slam::OptimizerSummary> MapperCore::FinalOptimize(std::optional<double>
   TAGFLEET_ASSIGN_OR_RETURN(
       slam::SolveResult solved,
       method::SolveGraphGuarded(pipeline_->graph(), setup_.config.method.init, options,
-                                setup_.config.method.variant == method::MethodVariant::kPaper
-                                    ? method::ClosureSelection::kNone
-                                    : setup_.config.method.closure_selection,
-                                &guard));
+                                method::EffectiveClosureSelection(setup_.config.method), &guard));
   closures_dropped_ = guard.dropped.size();
   if (!guard.dropped.empty())
     spdlog::info("mapper: the closure guard dropped {} of {} loop closures ({} solves)",

@@ -425,6 +425,32 @@ TEST_F(MapperCoreTest, UpdatedCopyEqualsAFreshCopy) {
   ASSERT_NO_FATAL_FAILURE(expect_equal(copy.graph, core->CopyGraph().graph));
 }
 
+// A data directory first started with --method paper restarts, with or without the flag: what the
+// variant implies is not stored apart from it.
+TEST(MapperDataDirTest, APaperMethodDirectoryRestarts) {
+  TempDir dir("mapper-datadir-paper");
+  MapperOptions first;
+  first.data_dir = (dir.path() / "data").string();
+  first.calibration_path = testing::WriteSyntheticCalibration(dir.path());
+  first.config.method.variant = method::MethodVariant::kPaper;
+  first.given = {"method"};
+  method::ApplyVariantDefaults(first.config.method, first.given);
+  auto created = PrepareDataDir(first);
+  ASSERT_TRUE(created.ok()) << created.status().ToString();
+  EXPECT_EQ(method::EffectiveClosureSelection(created->config.method),
+            method::ClosureSelection::kNone);
+
+  MapperOptions again;  // Nothing given: the recorded configuration.
+  again.data_dir = first.data_dir;
+  auto restarted = PrepareDataDir(again);
+  ASSERT_TRUE(restarted.ok()) << restarted.status().ToString();
+  EXPECT_EQ(restarted->config.method.variant, method::MethodVariant::kPaper);
+  EXPECT_EQ(method::EffectiveClosureSelection(restarted->config.method),
+            method::ClosureSelection::kNone);
+  auto pipeline = MakePipeline(restarted->config, restarted->calibration);
+  EXPECT_TRUE(pipeline.ok()) << pipeline.status().ToString();
+}
+
 TEST(MapperDataDirTest, RestartWithDifferentOptionsIsRefusedUnlessForced) {
   TempDir dir("mapper-datadir");
   MapperOptions first;

@@ -27,27 +27,36 @@ std::vector<double> EdgeChi2(const PoseGraph& graph, std::span<const Pose2> esti
   return out;
 }
 
-StatusOr<PoseGraph> GraphWithoutEdges(const PoseGraph& graph, std::span<const Pose2> estimates,
-                                      const std::vector<bool>& drop) {
-  if (estimates.size() != graph.num_nodes() || drop.size() != graph.num_edges())
-    return InvalidArgumentError("estimates or drop flags do not match the graph");
+StatusOr<PoseGraph> GraphWithWeights(const PoseGraph& graph, std::span<const Pose2> estimates,
+                                     std::span<const double> weights) {
+  if (estimates.size() != graph.num_nodes() || weights.size() != graph.num_edges())
+    return InvalidArgumentError("estimates or edge weights do not match the graph");
   PoseGraph::Options options;
   options.align_components_on_merge = false;
   PoseGraph out(options);
   for (size_t n = 0; n < graph.num_nodes(); ++n)
     TAGFLEET_RETURN_IF_ERROR(out.AddNode(graph.node(n).key, estimates[n]).status());
   for (size_t i = 0; i < graph.num_edges(); ++i) {
-    if (drop[i]) continue;
+    if (!(weights[i] > 0.0)) continue;
     const GraphEdge& e = graph.edges()[i];
     const NodeKey to = graph.node(e.to).key;
     if (e.kind == EdgeKind::kPrior) {
-      TAGFLEET_RETURN_IF_ERROR(out.AddPrior(to, e.measurement, e.information));
+      TAGFLEET_RETURN_IF_ERROR(out.AddPrior(to, e.measurement, weights[i] * e.information));
     } else {
-      TAGFLEET_RETURN_IF_ERROR(
-          out.AddEdge(e.kind, graph.node(e.from).key, to, e.measurement, e.information));
+      TAGFLEET_RETURN_IF_ERROR(out.AddEdge(e.kind, graph.node(e.from).key, to, e.measurement,
+                                           weights[i] * e.information));
     }
   }
   return out;
+}
+
+StatusOr<PoseGraph> GraphWithoutEdges(const PoseGraph& graph, std::span<const Pose2> estimates,
+                                      const std::vector<bool>& drop) {
+  if (drop.size() != graph.num_edges())
+    return InvalidArgumentError("estimates or drop flags do not match the graph");
+  std::vector<double> weights(drop.size());
+  for (size_t i = 0; i < drop.size(); ++i) weights[i] = drop[i] ? 0.0 : 1.0;
+  return GraphWithWeights(graph, estimates, weights);
 }
 
 StatusOr<ClosureGuardResult> SolveWithClosureGuard(const PoseGraph& graph,

@@ -40,6 +40,12 @@ struct ClosureGuardResult {
 // χ² of every edge at `estimates` (one per node), in edges() order.
 std::vector<double> EdgeChi2(const PoseGraph& graph, std::span<const Pose2> estimates);
 
+// A copy of `graph` whose edges carry weights[i]·Ω (indexed like edges()); an edge of weight 0
+// is left out (Ω·0 is not positive definite). Nodes at `estimates`, components not moved.
+[[nodiscard]] StatusOr<PoseGraph> GraphWithWeights(const PoseGraph& graph,
+                                                   std::span<const Pose2> estimates,
+                                                   std::span<const double> weights);
+
 // A copy of `graph` without the edges flagged in `drop` (indexed like edges()), its nodes at
 // `estimates`, components not moved (the estimates already share their frames).
 [[nodiscard]] StatusOr<PoseGraph> GraphWithoutEdges(const PoseGraph& graph,

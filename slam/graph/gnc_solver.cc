@@ -6,32 +6,6 @@
 #include "slam/graph/closure_guard.h"
 
 namespace tagfleet::slam {
-namespace {
-
-// A copy of `graph` at `estimates` whose loop closures carry weight·Ω; weight 0 drops the edge
-// (the weighted cost has no term for it, and Ω·0 is not positive definite).
-StatusOr<PoseGraph> WeightedGraph(const PoseGraph& graph, std::span<const Pose2> estimates,
-                                  const std::vector<double>& weights) {
-  PoseGraph::Options options;
-  options.align_components_on_merge = false;
-  PoseGraph out(options);
-  for (size_t n = 0; n < graph.num_nodes(); ++n)
-    TAGFLEET_RETURN_IF_ERROR(out.AddNode(graph.node(n).key, estimates[n]).status());
-  for (size_t i = 0; i < graph.num_edges(); ++i) {
-    const GraphEdge& e = graph.edges()[i];
-    const NodeKey to = graph.node(e.to).key;
-    if (e.kind == EdgeKind::kPrior) {
-      TAGFLEET_RETURN_IF_ERROR(out.AddPrior(to, e.measurement, e.information));
-      continue;
-    }
-    if (weights[i] <= 0.0) continue;
-    TAGFLEET_RETURN_IF_ERROR(
-        out.AddEdge(e.kind, graph.node(e.from).key, to, e.measurement, weights[i] * e.information));
-  }
-  return out;
-}
-
-}  // namespace
 
 Status GncOptions::Validate() const {
   if (!(chi2_bound > 0.0) || !std::isfinite(chi2_bound))
@@ -80,7 +54,7 @@ StatusOr<GncResult> SolveWithGncTls(const PoseGraph& graph, const OptimizerOptio
     for (size_t i = 0; i < chi2.size(); ++i)
       if (graph.edges()[i].kind == EdgeKind::kLoopClosure)
         result.weights[i] = TlsWeight(chi2[i], gnc.chi2_bound, mu);
-    TAGFLEET_ASSIGN_OR_RETURN(PoseGraph g, WeightedGraph(graph, estimates, result.weights));
+    TAGFLEET_ASSIGN_OR_RETURN(PoseGraph g, GraphWithWeights(graph, estimates, result.weights));
     TAGFLEET_ASSIGN_OR_RETURN(SolveResult next, Solve(g, weighted));
     ++result.solves;
     ++result.steps;
