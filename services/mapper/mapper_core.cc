@@ -276,6 +276,7 @@ CoreStats MapperCore::Stats() const {
   s.graph_version = graph_version();
   s.pending_detections = pipeline_->pending_detections();
   s.closures_dropped = closures_dropped_;
+  s.index_documents = pipeline_->history().candidate_documents();
   return s;
 }
 

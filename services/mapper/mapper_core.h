@@ -71,6 +71,7 @@ struct CoreStats {
   uint64_t graph_version = 0;
   size_t pending_detections = 0;  // Deferred loop-closure detections not run yet.
   size_t closures_dropped = 0;    // By the closure guard in the last final solve.
+  size_t index_documents = 0;     // Fingerprints loop-closure queries are scored against.
 };
 
 // Which robots an ApplyReady call changed.

@@ -82,6 +82,8 @@ class FingerprintHistory {
   const std::vector<Node>& nodes(uint32_t robot) const { return robots_[robot]; }
   size_t num_antennas() const { return num_antennas_; }
   const CombinedFingerprintOptions& options() const { return options_; }
+  // Combined fingerprints that later queries are scored against.
+  size_t candidate_documents() const { return index_->size(); }
 
  private:
   FingerprintHistory(const CombinedFingerprintOptions& options, size_t num_antennas,
