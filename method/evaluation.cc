@@ -65,12 +65,9 @@ std::vector<slam::RobotTrajectory> EstimateTrajectories(const slam::MappingPipel
   const auto& robots = pipeline.robots();
   for (uint32_t id = 0; id < robots.size(); ++id) {
     slam::RobotTrajectory r{robots[id], {}};
-    const auto& nodes = pipeline.history().nodes(id);
-    for (uint32_t i = 0; i < nodes.size(); ++i) {
-      const auto n = graph.FindNode({id, i});
-      if (!n || *n >= estimates.size()) continue;
-      r.trajectory.stamps_s.push_back(nodes[i].stamp_s);
-      r.trajectory.poses.push_back(estimates[*n]);
+    for (const slam::StampedPose& p : pipeline.InquiryPoses(id, graph, estimates)) {
+      r.trajectory.stamps_s.push_back(p.stamp_s);
+      r.trajectory.poses.push_back(p.pose);
     }
     if (!r.trajectory.empty()) out.push_back(std::move(r));
   }
@@ -307,15 +304,28 @@ StatusOr<EvaluationResult> Evaluate(const io::Dataset& dataset,
   std::vector<size_t> all(pipeline.loop_closures().size());
   for (size_t k = 0; k < all.size(); ++k) all[k] = k;
   result.closures = ReportClosures(pipeline, all, dataset);
-  // Injected closures follow the pipeline's in the graph's closure order.
+  // The guard names closure edges by their order among the graph's closure edges; injected
+  // closures follow the pipeline's. With place reduction a record may have no edge (both of its
+  // inquiries hang off one node).
+  std::vector<size_t> record_of_closure_edge;
+  {
+    std::vector<size_t> record_of_edge(graph.num_edges(), slam::LoopClosureRecord::kNoEdge);
+    for (size_t k = 0; k < pipeline.loop_closures().size(); ++k)
+      if (const size_t e = pipeline.loop_closures()[k].edge; e < record_of_edge.size())
+        record_of_edge[e] = k;
+    for (size_t e = 0; e < graph.num_edges(); ++e)
+      if (graph.edges()[e].kind == slam::EdgeKind::kLoopClosure)
+        record_of_closure_edge.push_back(record_of_edge[e]);
+  }
   for (size_t k = 0; k < result.guard.dropped.size(); ++k) {
     const size_t c = result.guard.dropped[k];
-    if (c >= result.closures.size()) {
-      result.outliers.rejected[c - result.closures.size()] = true;
+    if (c >= record_of_closure_edge.size()) {
+      result.outliers.rejected[c - record_of_closure_edge.size()] = true;
       continue;
     }
     ++result.outliers.real_dropped;
-    result.closures[c].rejected_reason = result.guard.reason[k];
+    if (const size_t rec = record_of_closure_edge[c]; rec < result.closures.size())
+      result.closures[rec].rejected_reason = result.guard.reason[k];
   }
   result.scores = ScoreAgainstTruth(dataset, result.odometry, result.estimates, result.closures);
   result.stats = pipeline.stats();

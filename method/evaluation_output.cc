@@ -94,6 +94,10 @@ nlohmann::json MetricsJson(const EvaluationResult& r, const EvaluationInputs& in
   j["antennas"] = inputs.antenna_names;
   j["robots"] = r.robots;
   j["nodes"] = r.nodes;
+  j["inquiries"] = r.stats.inquiries;
+  j["graph"] = GraphKindName(r.config.graph);
+  // Place reduction: inquiries without a graph node of their own (docs/lifelong.md).
+  j["condensed_inquiries"] = r.stats.condensed;
   j["combined_fingerprints"] = r.stats.combined;
   j["candidates_scored"] = r.stats.candidates_scored;
   j["constraints"] = r.closures.size();

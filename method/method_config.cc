@@ -13,6 +13,14 @@ std::string MethodVariantName(MethodVariant v) {
   return v == MethodVariant::kPaper ? "paper" : "extended";
 }
 
+std::string GraphKindName(GraphKind kind) { return kind == GraphKind::kPlaces ? "places" : "full"; }
+
+std::optional<GraphKind> ParseGraphKind(std::string_view name) {
+  if (name == "places") return GraphKind::kPlaces;
+  if (name == "full") return GraphKind::kFull;
+  return std::nullopt;
+}
+
 std::optional<MethodVariant> ParseMethodVariant(std::string_view name) {
   if (name == "paper") return MethodVariant::kPaper;
   if (name == "extended") return MethodVariant::kExtended;
@@ -26,6 +34,10 @@ Status MethodConfig::Validate() const {
     if (!theta_s)
       return InvalidArgumentError(
           "the paper's method uses a fixed theta_S: give a number, not auto, with --method paper");
+    if (graph != GraphKind::kFull)
+      return InvalidArgumentError(
+          "the paper's method keeps a graph node per inquiry: --graph must be full with --method "
+          "paper");
     if (loop_closure_loss.kind != slam::LossKind::kNone)
       return InvalidArgumentError(
           "the paper's method solves by least squares: the loop-closure loss must be none with "
@@ -76,6 +88,7 @@ std::string MethodConfig::Describe() const {
       "{}, theta_S {}, theta_D {} m, relaxation {}", slam::SimilarityMeasureName(measure),
       theta_s ? fmt::format("{}", *theta_s) : std::string("auto"), theta_d_m, relaxation);
   if (variant == MethodVariant::kPaper) s = "the paper's method: " + s;
+  if (graph == GraphKind::kPlaces) s += ", a graph node per place";
   if (loop_closure_loss.kind != slam::LossKind::kNone)
     s += fmt::format(", {} loss {} on loop closures", slam::LossKindName(loop_closure_loss.kind),
                      loop_closure_loss.scale);
@@ -149,6 +162,7 @@ slam::PipelineOptions PipelineOptionsFor(const MethodConfig& config, const io::C
   o.motion.relaxation = config.relaxation;
   o.optimizer.max_iterations = config.max_iterations;
   o.optimizer.loop_closure_loss = config.loop_closure_loss;
+  o.reduction.enabled = config.graph == GraphKind::kPlaces;
   return o;
 }
 

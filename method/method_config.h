@@ -43,6 +43,12 @@ const char* ClosureSelectionName(ClosureSelection selection);
 std::optional<ClosureSelection> ParseClosureSelection(std::string_view name);
 std::vector<std::string> ClosureSelectionNames();  // In kAllClosureSelections order.
 
+// kFull: a graph node per inquiry (the paper's graph). kPlaces: a node per place, revisits add
+// constraints to existing nodes (slam::PlaceReductionOptions, docs/lifelong.md).
+enum class GraphKind { kFull, kPlaces };
+std::string GraphKindName(GraphKind kind);
+std::optional<GraphKind> ParseGraphKind(std::string_view name);
+
 // The run-time choices of the method: what the paper varies (measure, ϑ_S, ϑ_D, the relaxation
 // of motion constraints) and how the graph is solved. Everything else comes from the calibration.
 // The defaults are the configuration the sweep recommends (docs/results.md: the lowest
@@ -72,6 +78,7 @@ struct MethodConfig {
   // Beyond the paper: reject loop closures inconsistent with the rest of the graph under their
   // calibrated covariance. Not a stored mapper setting.
   ClosureSelection closure_selection = ClosureSelection::kGuard;
+  GraphKind graph = GraphKind::kFull;
 
   [[nodiscard]] Status Validate() const;
   // "term, theta_S 0.5, theta_D 1 m, relaxation 4" plus any non-paper option.

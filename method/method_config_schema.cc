@@ -42,6 +42,13 @@ bool ParseVariant(const std::string& text, MethodVariant* out) {
   return v.has_value();
 }
 
+std::string GraphName(GraphKind k) { return GraphKindName(k); }
+bool ParseGraph(const std::string& text, GraphKind* out) {
+  const auto k = ParseGraphKind(text);
+  if (k) *out = *k;
+  return k.has_value();
+}
+
 constexpr char kAuto[] = "auto";
 
 // "auto" or a similarity in [0, 1].
@@ -139,6 +146,13 @@ ConfigSchema<MethodConfig> MakeSchema() {
   s.push_back(ValueField<C, int>(
       "max_iterations", "--max-iterations", "Iterations of the final solve",
       +[](C& c) -> int& { return c.max_iterations; }, CLI::NonNegativeNumber));
+  ConfigField<C> graph = EnumField<C, GraphKind>(
+      "graph", "--graph",
+      "full (a graph node per inquiry, as in the paper) or places (a node per place: revisits "
+      "add constraints to existing nodes, so the graph grows with the area, docs/lifelong.md)",
+      +[](C& c) -> GraphKind& { return c.graph; }, {"full", "places"}, GraphName, ParseGraph);
+  graph.optional_in_file = true;
+  s.push_back(std::move(graph));
   return s;
 }
 

@@ -13,6 +13,9 @@ StatusOr<ThresholdGraph> GraphAtThreshold(const slam::MappingPipeline& pipeline,
                                 std::to_string(pipeline.options().theta_s) + ", 1]");
   if (!(relaxation > 0.0) || !std::isfinite(relaxation))
     return InvalidArgumentError("relaxation must be finite and > 0");
+  if (pipeline.place_reduction())
+    return FailedPreconditionError(
+        "graphs at other thresholds are built from the full graph (--graph full)");
   const slam::PoseGraph& source = pipeline.graph();
   const std::vector<slam::LoopClosureRecord>& records = pipeline.loop_closures();
   const double info_scale = pipeline.options().motion.relaxation / relaxation;

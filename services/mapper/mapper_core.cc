@@ -423,17 +423,20 @@ std::vector<transport::TrajectoryMsg> MapperCore::Trajectories(
   std::lock_guard<std::mutex> lock(pipeline_mu_);
   std::vector<transport::TrajectoryMsg> out;
   const slam::PoseGraph& g = pipeline_->graph();
+  // With place reduction an inquiry's pose follows from its robot's nodes (InquiryPoses).
+  const std::vector<slam::Pose2> estimates =
+      pipeline_->place_reduction() && with_nodes ? g.Estimates() : std::vector<slam::Pose2>{};
   auto emit = [&](uint32_t id) {
     const std::string& robot = pipeline_->robots()[id];
     const auto& nodes = pipeline_->history().nodes(id);
     if (nodes.empty()) return;
     if (!own_frames && !InMapFrameLocked(id)) return;
-    const std::optional<size_t> last = g.FindNode({id, static_cast<uint32_t>(nodes.size() - 1)});
-    if (!last) return;
+    const std::optional<slam::StampedPose> latest = pipeline_->LatestEstimate(id);
+    if (!latest) return;
     transport::TrajectoryMsg msg;
     msg.robot = robot;
     msg.graph_version = graph_version();
-    const slam::Pose2& estimate = g.node(*last).estimate;
+    const slam::Pose2& estimate = latest->pose;
     msg.latest_stamp_s = nodes.back().stamp_s;
     msg.latest_pose = estimate;
     if (auto it = latest_odometry_.find(robot);
@@ -441,7 +444,16 @@ std::vector<transport::TrajectoryMsg> MapperCore::Trajectories(
       msg.latest_stamp_s = it->second.stamp_s;
       msg.latest_pose = estimate * nodes.back().odom.Between(it->second.pose);
     }
-    if (with_nodes) {
+    if (with_nodes && pipeline_->place_reduction()) {
+      const size_t first =
+          nodes.size() > kMaxTrajectoryNodes ? nodes.size() - kMaxTrajectoryNodes : 0;
+      for (const slam::StampedPose& p :
+           pipeline_->InquiryPoses(id, g, estimates, static_cast<uint32_t>(first))) {
+        if (!msg.nodes.stamps_s.empty() && p.stamp_s <= msg.nodes.stamps_s.back()) continue;
+        msg.nodes.stamps_s.push_back(p.stamp_s);
+        msg.nodes.poses.push_back(p.pose);
+      }
+    } else if (with_nodes) {
       const size_t first =
           nodes.size() > kMaxTrajectoryNodes ? nodes.size() - kMaxTrajectoryNodes : 0;
       for (size_t i = first; i < nodes.size(); ++i) {

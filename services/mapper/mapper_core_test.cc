@@ -163,6 +163,61 @@ TEST_F(MapperCoreTest, RestartRebuildsWhatEvaluateComputes) {
       << "joint " << scored.joint.mean_m << " m, odometry " << odometry.pooled.mean_m << " m";
 }
 
+// A graph of places (docs/lifelong.md): fewer nodes than inquiries, still a pose per inquiry in
+// the export and on the trajectory topic, and after a restart what evaluate computes with it.
+TEST_F(MapperCoreTest, APlacesGraphRestartsToWhatEvaluateComputes) {
+  MapperConfig config;
+  config.method.graph = method::GraphKind::kPlaces;
+  auto setup = MakeSetup(dir_.path(), config);
+  ASSERT_TRUE(setup.ok()) << setup.status().ToString();
+  {
+    auto core = Open(*setup);
+    ASSERT_NE(core, nullptr);
+    Feed(*core, fleet_, order_, 0, order_.size());
+    const CoreStats s = core->Stats();
+    EXPECT_LT(s.nodes, fleet_.inquiries() / 2);
+    EXPECT_LE(s.index_documents, s.nodes);
+    for (const transport::TrajectoryMsg& t : core->Trajectories(true, true, {})) {
+      EXPECT_GT(t.nodes.stamps_s.size(), 100u) << t.robot << ": a pose per inquiry";
+      EXPECT_EQ(t.nodes.stamps_s.back(), t.latest_stamp_s) << t.robot;
+    }
+    ASSERT_TRUE(core->Close().ok());
+  }
+  MapperOptions again;  // The recorded configuration.
+  again.data_dir = (dir_.path() / "data").string();
+  auto reopened = PrepareDataDir(again);
+  ASSERT_TRUE(reopened.ok()) << reopened.status().ToString();
+  EXPECT_EQ(reopened->config.method.graph, method::GraphKind::kPlaces);
+  auto core = Open(*reopened);
+  ASSERT_NE(core, nullptr);
+  EXPECT_LT(core->recovery().nodes, fleet_.inquiries() / 2);
+
+  const io::Dataset dataset = fleet_.ToDataset();
+  auto evaluated = method::Evaluate(dataset, setup->calibration, setup->config.method);
+  ASSERT_TRUE(evaluated.ok()) << evaluated.status().ToString();
+  EXPECT_EQ(evaluated->nodes, core->recovery().nodes);
+  ASSERT_TRUE(core->FinalOptimize(std::nullopt).ok());
+  const std::filesystem::path csv = dir_.path() / "estimated.csv";
+  ASSERT_TRUE(core->WriteEstimatedCsv(csv).ok());
+  auto written = io::ReadPoseCsvFile(csv);
+  ASSERT_TRUE(written.ok()) << written.status().ToString();
+  EXPECT_EQ(written->size(), fleet_.inquiries());
+  std::map<std::string, const slam::Trajectory*> expected;
+  for (const auto& r : evaluated->estimates) expected[r.robot] = &r.trajectory;
+  double worst = 0.0;
+  for (const auto& [robot, poses] : ByRobot(*written)) {
+    ASSERT_TRUE(expected.count(robot));
+    ASSERT_EQ(expected[robot]->size(), poses.size()) << robot;
+    for (size_t i = 0; i < poses.size(); ++i)
+      worst = std::max(worst, std::hypot(expected[robot]->poses[i].x_m - poses[i].pose.x_m,
+                                         expected[robot]->poses[i].y_m - poses[i].pose.y_m));
+  }
+  EXPECT_LT(worst, 1e-6) << "mapper export and tagfleet evaluate disagree";
+  ASSERT_TRUE(evaluated->scores.has_ground_truth);
+  EXPECT_LT(evaluated->scores.estimate.joint.mean_m,
+            0.5 * evaluated->scores.odometry.pooled.mean_m);
+}
+
 // Without a restart: the live graph, built robot by robot (not in stamp order) and changed by a
 // background round, is rebuilt at the final optimisation, which then gives evaluate's result.
 TEST_F(MapperCoreTest, FinalOptimizeWithRebuildGivesWhatEvaluateComputes) {

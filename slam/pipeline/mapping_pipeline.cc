@@ -10,6 +10,14 @@
 
 namespace tagfleet::slam {
 
+Status PlaceReductionOptions::Validate() const {
+  if (!(place_spacing_m >= 0.0) || !std::isfinite(place_spacing_m))
+    return InvalidArgumentError("place spacing must be finite and >= 0 m");
+  if (!(revisit_chain_m >= 0.0) || !std::isfinite(revisit_chain_m))
+    return InvalidArgumentError("revisit chain must be finite and >= 0 m");
+  return Status::Ok();
+}
+
 Status PipelineOptions::Validate() const {
   if (!(theta_s >= 0.0 && theta_s <= 1.0))
     return InvalidArgumentError("theta_s must lie in [0, 1], got " + std::to_string(theta_s));
@@ -18,6 +26,7 @@ Status PipelineOptions::Validate() const {
   if (!(motion.relaxation > 0.0) || !std::isfinite(motion.relaxation))
     return InvalidArgumentError("motion relaxation must be finite and > 0");
   TAGFLEET_RETURN_IF_ERROR(combine.Validate());
+  TAGFLEET_RETURN_IF_ERROR(reduction.Validate());
   return optimizer.Validate();
 }
 
@@ -144,6 +153,7 @@ Status MappingPipeline::DetectPending() {
 }
 
 Status MappingPipeline::DetectAndAddCandidate(const NodeKey& query) {
+  if (place_reduction()) return DetectReduced(query);
   TAGFLEET_RETURN_IF_ERROR(DetectLoopClosure(query));
   history_.MakeCandidate(query);
   return Status::Ok();
@@ -153,6 +163,7 @@ Status MappingPipeline::ProcessInquiry(uint32_t robot_id, const Inquiry& inquiry
   Robot& robot = RobotState(robot_id);
   const Pose2 odom = robot.odometry.At(inquiry.stamp_s);
   TAGFLEET_ASSIGN_OR_RETURN(auto key, history_.Add(robot_id, inquiry, odom));
+  if (place_reduction()) return ProcessInquiryReduced(robot_id, key, odom);
   const auto& nodes = history_.nodes(robot_id);
 
   Pose2 initial = odom;
@@ -204,10 +215,11 @@ Status MappingPipeline::DetectLoopClosure(const NodeKey& query_key) {
     ++stats_.unusable_bin;
     return Status::Ok();
   }
+  LoopClosureRecord rec;
+  rec.edge = graph_.num_edges();
   TAGFLEET_RETURN_IF_ERROR(graph_.AddEdge(EdgeKind::kLoopClosure, best->key, query_key,
                                           Pose2::FromVector(constraint->delta),
                                           constraint->covariance.inverse()));
-  LoopClosureRecord rec;
   rec.query = query_key;
   rec.match = best->key;
   rec.query_stamp_s = history_.node(query_key).stamp_s;
@@ -254,6 +266,10 @@ std::vector<StampedPose> MappingPipeline::Estimates(const std::string& robot) co
   std::vector<StampedPose> out;
   auto id = RobotIndex(robot);
   if (!id || *id >= robots_.size()) return out;
+  if (place_reduction()) {
+    const std::vector<Pose2> estimates = graph_.Estimates();
+    return InquiryPoses(*id, graph_, estimates);
+  }
   const auto& nodes = history_.nodes(*id);
   for (size_t i = 0; i < nodes.size(); ++i)
     out.push_back({robot, nodes[i].stamp_s, graph_.node(robots_[*id].graph_ids[i]).estimate});
@@ -266,6 +282,21 @@ std::vector<StampedPose> MappingPipeline::OdometryAtNodes(const std::string& rob
   if (!id) return out;
   for (const auto& n : history_.nodes(*id)) out.push_back({robot, n.stamp_s, n.odom});
   return out;
+}
+
+std::optional<StampedPose> MappingPipeline::LatestEstimate(uint32_t id) const {
+  if (id >= robots_.size() || history_.nodes(id).empty()) return std::nullopt;
+  const auto& nodes = history_.nodes(id);
+  const Robot& robot = robots_[id];
+  if (!place_reduction()) {
+    if (robot.graph_ids.empty()) return std::nullopt;
+    return StampedPose{history_.robots()[id], nodes.back().stamp_s,
+                       graph_.node(robot.graph_ids.back()).estimate};
+  }
+  if (robot.anchors.empty()) return std::nullopt;
+  const auto& a = robot.anchors.back();
+  const Pose2 pose = graph_.node(a.node).estimate * nodes[a.index].odom.Between(nodes.back().odom);
+  return StampedPose{history_.robots()[id], nodes.back().stamp_s, pose};
 }
 
 bool MappingPipeline::SameFrame(const std::string& a, const std::string& b) const {

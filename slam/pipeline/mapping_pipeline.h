@@ -12,6 +12,7 @@
 #include "common/status.h"
 #include "slam/core/fingerprint.h"
 #include "slam/core/odometry.h"
+#include "slam/core/pose_covariance.h"
 #include "slam/graph/optimizer.h"
 #include "slam/graph/pose_graph.h"
 #include "slam/loop_closure/motion_model.h"
@@ -24,6 +25,23 @@
 
 namespace tagfleet::slam {
 
+// Places, not moments (docs/lifelong.md): the graph keeps a node per place rather than per
+// inquiry. A robot proposes a place once per place spacing of odometry path; the proposal becomes
+// a node unless a loop closure locates it within half the place spacing (the place's own extent
+// along the path) of an existing place and the robot's own latest node lies less than the
+// revisit chain back along its path. Every other
+// inquiry hangs off the robot's nodes through its odometry.
+struct PlaceReductionOptions {
+  bool enabled = false;
+  // 0: ϑ_D, the path a combined fingerprint summarises, so neighbouring places' windows do not
+  // overlap.
+  double place_spacing_m = 0.0;
+  // 0: two place spacings.
+  double revisit_chain_m = 0.0;
+
+  [[nodiscard]] Status Validate() const;
+};
+
 struct PipelineOptions {
   SimilarityMeasure measure = SimilarityMeasure::kSeq;
   // ϑ_S: a loop closure is added when the best similarity reaches it (Sect. IV-B).
@@ -35,6 +53,7 @@ struct PipelineOptions {
   double exclusion_m = 10.0;
   MotionNoiseModel motion;
   OptimizerOptions optimizer;
+  PlaceReductionOptions reduction;
 
   [[nodiscard]] Status Validate() const;
 };
@@ -50,6 +69,12 @@ struct LoopClosureRecord {
   // Matched with the query's antennas mirrored: the robots passed the place in opposite
   // directions, and the constraint's heading is pi (SimilarityCalibration::ConstraintFor).
   bool mirrored = false;
+  // Graph edge that carries the constraint (with place reduction, re-expressed between the nodes
+  // the two inquiries hang off), or kNoEdge when both hang off one node.
+  size_t edge = kNoEdge;
+  // With place reduction: the query proposed a place and the match's place represents it.
+  bool localised = false;
+  static constexpr size_t kNoEdge = static_cast<size_t>(-1);
 };
 
 struct PipelineStats {
@@ -59,7 +84,9 @@ struct PipelineStats {
   int64_t below_threshold = 0;  // Queries whose best similarity stayed under ϑ_S.
   int64_t unusable_bin = 0;     // Matches dropped because their calibration bin is unusable.
   int64_t loop_closures = 0;
-  int64_t mirrored_closures = 0;          // Of loop_closures.
+  int64_t mirrored_closures = 0;  // Of loop_closures.
+  int64_t condensed = 0;          // Place reduction: inquiries without a node of their own.
+  int64_t localised = 0;          // Place reduction: proposed places an existing place represents.
   std::vector<double> detection_seconds;  // Per query: candidates + scoring.
 };
 
@@ -130,8 +157,18 @@ class MappingPipeline {
     return history_.FindRobot(robot);
   }
   const FingerprintHistory& history() const { return history_; }
-  // The robot's nodes: stamps and current estimates (map frame of its component).
+  // The robot's inquiries: stamps and current estimates (map frame of its component). With place
+  // reduction an inquiry without a node of its own follows from the nodes it hangs off and its
+  // odometry (InquiryPoses).
   std::vector<StampedPose> Estimates(const std::string& robot) const;
+  // Per inquiry of robot `id` from index `from` on, its pose under `estimates` of `graph` (a
+  // solved copy of graph() or of a prefix of it). Inquiries whose nodes `graph` or `estimates`
+  // lack are left out.
+  std::vector<StampedPose> InquiryPoses(uint32_t id, const PoseGraph& graph,
+                                        std::span<const Pose2> estimates, uint32_t from = 0) const;
+  // The robot's latest inquiry's pose, if it has one.
+  std::optional<StampedPose> LatestEstimate(uint32_t id) const;
+  bool place_reduction() const { return options_.reduction.enabled; }
   // The robot's nodes at their odometry poses (its own frame).
   std::vector<StampedPose> OdometryAtNodes(const std::string& robot) const;
   const std::vector<LoopClosureRecord>& loop_closures() const { return closures_; }
@@ -144,7 +181,16 @@ class MappingPipeline {
   struct Robot {
     Trajectory odometry;
     std::deque<Inquiry> pending;
-    std::vector<size_t> graph_ids;    // Per node of the robot in history_.
+    std::vector<size_t> graph_ids;  // Per node of the robot in history_ (full graph).
+    // Place reduction: the robot's own nodes, from inquiry `index` on the one its later
+    // inquiries hang off. Increasing index; the first is the robot's first inquiry.
+    struct Anchor {
+      uint32_t index = 0;
+      size_t node = 0;
+    };
+    std::vector<Anchor> anchors;
+    double last_proposal_path_m = 0.0;
+    std::deque<uint32_t> proposals;   // Inquiries waiting for detection that propose a place.
     std::optional<Pose2> start_pose;  // SetStartPose: map pose at the first odometry sample.
     Eigen::Matrix3d start_information = Eigen::Matrix3d::Identity();
   };
@@ -156,6 +202,19 @@ class MappingPipeline {
   // Detection of `query`, then `query` becomes a candidate for later queries.
   Status DetectAndAddCandidate(const NodeKey& query);
   Status DetectLoopClosure(const NodeKey& query);
+  // Place reduction: ProcessInquiry and detection.
+  Status ProcessInquiryReduced(uint32_t robot_id, const NodeKey& key, const Pose2& odom);
+  Status DetectReduced(const NodeKey& query);
+  // The query's pose in the frame of the robot's latest node, with its uncertainty.
+  UncertainPose2 PoseInAnchorFrame(const NodeKey& query) const;
+  // A new node for the inquiry, chained from the robot's latest anchor.
+  Status KeepPlace(const NodeKey& key);
+  double PlaceSpacing() const;
+  // The node an inquiry of that key hangs off (the last anchor at or before it).
+  const Robot::Anchor& AnchorOf(const NodeKey& key) const;
+  double RevisitChain() const;
+  // Adds a relative edge from `from` (graph id) to `to` with measurement and covariance.
+  StatusOr<size_t> AddRelative(EdgeKind kind, size_t from, size_t to, const UncertainPose2& z);
 
   PipelineOptions options_;
   SimilarityCalibration calibration_;
@@ -168,6 +227,11 @@ class MappingPipeline {
   bool defer_detection_ = false;
   std::deque<NodeKey> pending_detections_;
 };
+
+// The increment's covariance summed step by step along the robot's inquiries from `from` to `to`
+// (indices into `nodes`), as the full graph's chain of odometry edges would carry it.
+UncertainPose2 ChainedOdometry(const std::vector<FingerprintHistory::Node>& nodes, uint32_t from,
+                               uint32_t to, const MotionNoiseModel& model);
 
 }  // namespace tagfleet::slam
 

@@ -437,3 +437,130 @@ TEST(MappingPipelineTest, MirroredMatchingNeedsAMirroredModel) {
 
 }  // namespace
 }  // namespace tagfleet::slam
+
+namespace tagfleet::slam {
+namespace {
+
+PipelineOptions PlacesOptions(SimilarityMeasure m) {
+  PipelineOptions o = TestOptions(m);
+  o.reduction.enabled = true;
+  return o;
+}
+
+TEST(MappingPipelinePlacesTest, KeepsAPosePerInquiryWithANodePerPlace) {
+  const SimilarityCalibration calibration = TrainedCalibration(SimilarityMeasure::kSeq);
+  auto full = MappingPipeline::Create(TestOptions(SimilarityMeasure::kSeq), calibration, 2);
+  auto places = MappingPipeline::Create(PlacesOptions(SimilarityMeasure::kSeq), calibration, 2);
+  ASSERT_TRUE(full.ok() && places.ok());
+  LoopWorld world_a(3), world_b(3);
+  const Drive one_lap = MakeDrive(1.0, 0.0), d = MakeDrive(4.0, 0.0);
+  Feed(**full, "r1", d, world_a);
+  // The first lap alone, then the three revisiting laps, to count what each adds.
+  size_t first_lap_nodes = 0;
+  for (size_t i = 0; i < d.stamps.size(); ++i) {
+    if (i == one_lap.stamps.size()) first_lap_nodes = (*places)->graph().num_nodes();
+    ASSERT_TRUE((*places)->AddOdometry("r1", d.stamps[i], d.odom[i]).ok());
+    if (i % 7 == 3) {
+      ASSERT_TRUE((*places)->AddInquiry({"r1", d.stamps[i], world_b.Read(d.truth[i])}).ok());
+    }
+  }
+  ASSERT_TRUE((*full)->Flush().ok() && (*places)->Flush().ok());
+  const size_t inquiries = (*places)->history().nodes(0).size();
+  const size_t nodes = (*places)->graph().num_nodes();
+  // A place per metre of the 40 m loop on the first lap; revisits add a node at most every
+  // revisit chain (2 m) where their closures locate them.
+  EXPECT_LT(first_lap_nodes, 50u);
+  EXPECT_LT(nodes - first_lap_nodes, first_lap_nodes * 5 / 2) << "three laps of revisits";
+  EXPECT_LT(nodes, inquiries / 3);
+  EXPECT_GT((*places)->stats().localised, 20);
+  EXPECT_EQ((*places)->stats().condensed + static_cast<int64_t>(nodes),
+            static_cast<int64_t>(inquiries));
+  EXPECT_LE((*places)->history().candidate_documents(), nodes);
+  EXPECT_GT((*places)->loop_closures().size(), 20u);
+
+  const double before = MeanErrorAfterAnchoring((*places)->Estimates("r1"), d);
+  ASSERT_TRUE((*full)->Optimize().ok());
+  ASSERT_TRUE((*places)->Optimize().ok());
+  const auto full_estimates = (*full)->Estimates("r1");
+  const auto place_estimates = (*places)->Estimates("r1");
+  ASSERT_EQ(place_estimates.size(), inquiries);  // The output contract: a pose per inquiry.
+  for (size_t i = 0; i < inquiries; ++i)
+    EXPECT_EQ(place_estimates[i].stamp_s, full_estimates[i].stamp_s);
+  // This world's odometry over-reads every turn by 3 %, and it has 3.5 inquiries per metre:
+  // at a place per metre the reduced graph loses more here than on the simulated sites
+  // (docs/lifelong.md), so the bound is that its closures still correct most of the drift.
+  const double after = MeanErrorAfterAnchoring(place_estimates, d);
+  EXPECT_LT(after, 0.6 * before) << "before " << before << " after " << after << " full "
+                                 << MeanErrorAfterAnchoring(full_estimates, d);
+  const auto latest = (*places)->LatestEstimate(0);
+  ASSERT_TRUE(latest.has_value());
+  EXPECT_EQ(latest->stamp_s, place_estimates.back().stamp_s);
+  EXPECT_TRUE(ApproxEqual(latest->pose, place_estimates.back().pose, 1e-6, 1e-6));
+}
+
+TEST(MappingPipelinePlacesTest, DeferredDetectionBuildsTheSameGraph) {
+  const SimilarityCalibration calibration = TrainedCalibration(SimilarityMeasure::kSeq);
+  auto inline_p = MappingPipeline::Create(PlacesOptions(SimilarityMeasure::kSeq), calibration, 2);
+  auto deferred = MappingPipeline::Create(PlacesOptions(SimilarityMeasure::kSeq), calibration, 2);
+  ASSERT_TRUE(inline_p.ok() && deferred.ok());
+  ASSERT_TRUE((*deferred)->SetDeferDetection(true).ok());
+  LoopWorld world_a(7), world_b(7);
+  ASSERT_NO_FATAL_FAILURE(FeedTwoRobots(**inline_p, world_a, [] {}));
+  std::mt19937 rng(11);
+  size_t most_pending = 0;
+  ASSERT_NO_FATAL_FAILURE(FeedTwoRobots(**deferred, world_b, [&] {
+    most_pending = std::max(most_pending, (*deferred)->pending_detections());
+    // Poses are asked for while detections wait, as the mapper publishes them.
+    if (!(*deferred)->history().nodes(0).empty()) {
+      ASSERT_TRUE((*deferred)->LatestEstimate(0).has_value());
+    }
+    if (std::uniform_int_distribution<int>(0, 3)(rng) == 0) {
+      ASSERT_TRUE((*deferred)->DetectNext().ok());
+    }
+  }));
+  EXPECT_GT(most_pending, 3u);
+  ASSERT_TRUE((*inline_p)->Flush().ok() && (*deferred)->Flush().ok());
+  const auto& want = (*inline_p)->loop_closures();
+  const auto& got = (*deferred)->loop_closures();
+  EXPECT_GT(want.size(), 5u);
+  ASSERT_EQ(got.size(), want.size());
+  for (size_t i = 0; i < want.size(); ++i) {
+    EXPECT_EQ(got[i].query, want[i].query) << i;
+    EXPECT_EQ(got[i].match, want[i].match) << i;
+    EXPECT_EQ(got[i].edge, want[i].edge) << i;
+    EXPECT_EQ(got[i].localised, want[i].localised) << i;
+  }
+  EXPECT_EQ((*deferred)->graph().num_nodes(), (*inline_p)->graph().num_nodes());
+  EXPECT_EQ((*deferred)->graph().num_edges(), (*inline_p)->graph().num_edges());
+  EXPECT_EQ((*deferred)->stats().condensed, (*inline_p)->stats().condensed);
+}
+
+TEST(MappingPipelinePlacesTest, ARobotStandingStillAddsNoNodes) {
+  auto p = MappingPipeline::Create(PlacesOptions(SimilarityMeasure::kSeq),
+                                   TrainedCalibration(SimilarityMeasure::kSeq), 2);
+  ASSERT_TRUE(p.ok());
+  LoopWorld world(5);
+  const Drive d = MakeDrive(0.5, 0.0);
+  Feed(**p, "r1", d, world);
+  const size_t nodes = (*p)->graph().num_nodes();
+  const double t0 = d.stamps.back();
+  for (int k = 1; k <= 3000; ++k) {
+    ASSERT_TRUE((*p)->AddOdometry("r1", t0 + 0.1 * k, d.odom.back()).ok());
+    ASSERT_TRUE((*p)->AddInquiry({"r1", t0 + 0.1 * k, world.Read(d.truth.back())}).ok());
+  }
+  ASSERT_TRUE((*p)->Flush().ok());
+  EXPECT_EQ((*p)->graph().num_nodes(), nodes);
+  EXPECT_EQ((*p)->Estimates("r1").size(), (*p)->history().nodes(0).size());
+}
+
+TEST(MappingPipelinePlacesTest, RejectsANegativeSpacing) {
+  PipelineOptions o = PlacesOptions(SimilarityMeasure::kSeq);
+  o.reduction.place_spacing_m = -1.0;
+  EXPECT_FALSE(o.Validate().ok());
+  o.reduction.place_spacing_m = 0.0;
+  o.reduction.revisit_chain_m = std::nan("");
+  EXPECT_FALSE(o.Validate().ok());
+}
+
+}  // namespace
+}  // namespace tagfleet::slam

@@ -1,0 +1,252 @@
+// MappingPipeline with place reduction (PlaceReductionOptions; docs/lifelong.md): a node per
+// place instead of per inquiry.
+//
+// Every inquiry hangs off the robot's own latest node through its odometry. Once per place
+// spacing of path a robot proposes a place; its detection decides whether it becomes a node,
+// chained from the robot's latest node by the odometry between them, and a candidate for later
+// queries. Loop closures found by any inquiry are re-expressed between the match's node and the
+// query's latest node through the query's odometry since that node.
+//
+// Measured against re-anchoring a robot on the place it revisits, as reduced pose graphs of
+// visual SLAM do: an RFID loop closure locates an inquiry only to within its calibrated spread
+// (decimetres to metres, the zero-displacement assumption of Sect. IV-D), so a robot carried on
+// from the matched node jumps by that much at every revisit, and its chain carries the closure's
+// uncertainty twice (docs/lifelong.md has the numbers). Revisits therefore add no node of their
+// own while the robot's own latest node is less than the revisit chain back.
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "slam/pipeline/mapping_pipeline.h"
+
+namespace tagfleet::slam {
+namespace {
+
+double LargestPositionSigma(const Eigen::Matrix3d& covariance) {
+  return std::sqrt(
+      std::max(0.0, Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(covariance.topLeftCorner<2, 2>())
+                        .eigenvalues()
+                        .maxCoeff()));
+}
+
+}  // namespace
+
+UncertainPose2 ChainedOdometry(const std::vector<FingerprintHistory::Node>& nodes, uint32_t from,
+                               uint32_t to, const MotionNoiseModel& model) {
+  UncertainPose2 out;
+  for (uint32_t i = from; i < to; ++i) {
+    const Pose2 step = nodes[i].odom.Between(nodes[i + 1].odom);
+    out = ComposeUncertain(out, UncertainPose2{step, OdometryCovariance(step, model)});
+  }
+  return out;
+}
+
+const MappingPipeline::Robot::Anchor& MappingPipeline::AnchorOf(const NodeKey& key) const {
+  const auto& anchors = robots_[key.robot].anchors;
+  const auto after =
+      std::upper_bound(anchors.begin(), anchors.end(), key.index,
+                       [](uint32_t i, const Robot::Anchor& a) { return i < a.index; });
+  return *(after - 1);  // The robot's first inquiry is its first anchor.
+}
+
+double MappingPipeline::PlaceSpacing() const {
+  const double s = options_.reduction.place_spacing_m;
+  return s > 0.0 ? s : options_.combine.window_distance_m;
+}
+
+double MappingPipeline::RevisitChain() const {
+  const double c = options_.reduction.revisit_chain_m;
+  return c > 0.0 ? c : 2.0 * PlaceSpacing();
+}
+
+StatusOr<size_t> MappingPipeline::AddRelative(EdgeKind kind, size_t from, size_t to,
+                                              const UncertainPose2& z) {
+  const size_t id = graph_.num_edges();
+  TAGFLEET_RETURN_IF_ERROR(graph_.AddEdge(kind, graph_.node(from).key, graph_.node(to).key, z.pose,
+                                          z.covariance.inverse()));
+  return id;
+}
+
+UncertainPose2 MappingPipeline::PoseInAnchorFrame(const NodeKey& query) const {
+  const Robot::Anchor& a = robots_[query.robot].anchors.back();
+  return ChainedOdometry(history_.nodes(query.robot), a.index, query.index, options_.motion);
+}
+
+Status MappingPipeline::KeepPlace(const NodeKey& key) {
+  Robot& robot = robots_[key.robot];
+  const UncertainPose2 p = PoseInAnchorFrame(key);
+  const size_t from = robot.anchors.back().node;
+  TAGFLEET_ASSIGN_OR_RETURN(const size_t added,
+                            graph_.AddNode(key, graph_.node(from).estimate * p.pose));
+  TAGFLEET_RETURN_IF_ERROR(AddRelative(EdgeKind::kOdometry, from, added, p).status());
+  robot.graph_ids.push_back(added);
+  robot.anchors.push_back({key.index, added});
+  return Status::Ok();
+}
+
+Status MappingPipeline::ProcessInquiryReduced(uint32_t robot_id, const NodeKey& key,
+                                              const Pose2& odom) {
+  Robot& robot = RobotState(robot_id);
+  const FingerprintHistory::Node& node = history_.node(key);
+  ++stats_.inquiries;
+  if (robot.anchors.empty()) {
+    // The robot's first inquiry is its first place.
+    Pose2 initial = odom;
+    std::optional<Pose2> start_prior;
+    if (robot.start_pose) {
+      start_prior = *robot.start_pose * robot.odometry.poses.front().Between(odom);
+      initial = *start_prior;
+    }
+    TAGFLEET_ASSIGN_OR_RETURN(const size_t added, graph_.AddNode(key, initial));
+    robot.graph_ids.push_back(added);
+    robot.anchors.push_back({key.index, added});
+    robot.last_proposal_path_m = node.path_m;
+    if (start_prior)
+      TAGFLEET_RETURN_IF_ERROR(graph_.AddPrior(key, *start_prior, robot.start_information));
+    robot.proposals.push_back(key.index);  // Becomes a candidate after its detection.
+  } else if (node.path_m - robot.last_proposal_path_m >= PlaceSpacing()) {
+    robot.last_proposal_path_m = node.path_m;
+    robot.proposals.push_back(key.index);
+  }
+  const bool proposes = !robot.proposals.empty() && robot.proposals.back() == key.index;
+  if (node.combined) ++stats_.combined;
+  if (!node.combined && !proposes) {
+    ++stats_.condensed;
+    return Status::Ok();
+  }
+  if (defer_detection_) {
+    pending_detections_.push_back(key);
+    return Status::Ok();
+  }
+  return DetectReduced(key);
+}
+
+Status MappingPipeline::DetectReduced(const NodeKey& query) {
+  Robot& robot = robots_[query.robot];
+  const FingerprintHistory::Node& node = history_.node(query);
+  const bool proposes = !robot.proposals.empty() && robot.proposals.front() == query.index;
+  if (proposes) robot.proposals.pop_front();
+  const bool first = robot.anchors.size() == 1 && robot.anchors.front().index == query.index;
+
+  std::optional<FingerprintHistory::Match> best;
+  std::optional<ClosureConstraint> constraint;
+  if (node.combined) {
+    const auto start = std::chrono::steady_clock::now();
+    best = history_.BestMatch(query, options_.measure, options_.exclusion_m,
+                              &stats_.candidates_scored);
+    stats_.detection_seconds.push_back(
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    if (!best || best->similarity < options_.theta_s) {
+      ++stats_.below_threshold;
+      best.reset();
+    } else {
+      const SimilarityCalibration& model = best->mirrored ? mirrored_calibration_ : calibration_;
+      constraint = model.ConstraintFor(best->similarity);
+      if (!constraint) {
+        ++stats_.unusable_bin;
+        best.reset();
+      }
+    }
+  }
+  // The closure: match^-1 * query = z (the constraint's delta, from the match to the query).
+  std::optional<UncertainPose2> z;
+  if (best) {
+    z = UncertainPose2{Pose2::FromVector(constraint->delta), constraint->covariance};
+  }
+  const auto& nodes = history_.nodes(query.robot);
+  const bool localises = proposes && !first && z &&
+                         LargestPositionSigma(z->covariance) <= 0.5 * PlaceSpacing() &&
+                         node.path_m - nodes[robot.anchors.back().index].path_m < RevisitChain();
+  const bool keeps = proposes && !first && !localises;
+  if (keeps) TAGFLEET_RETURN_IF_ERROR(KeepPlace(query));
+  if (!keeps && !first) ++stats_.condensed;
+
+  if (best) {
+    LoopClosureRecord rec;
+    rec.query = query;
+    rec.match = best->key;
+    rec.query_stamp_s = node.stamp_s;
+    rec.match_stamp_s = history_.node(best->key).stamp_s;
+    rec.similarity = best->similarity;
+    rec.bin = (best->mirrored ? mirrored_calibration_ : calibration_).BinOf(best->similarity);
+    rec.mirrored = best->mirrored;
+    rec.localised = localises;
+    // The query's latest node a with its pose p there, the match's node b (its own, or the one
+    // it hangs off) with its pose q there: b^-1 * a = q * z * p^-1.
+    const Robot::Anchor& a = robot.anchors.back();
+    const UncertainPose2 p = PoseInAnchorFrame(query);
+    const Robot::Anchor& b = AnchorOf(best->key);
+    const UncertainPose2 q =
+        ChainedOdometry(history_.nodes(best->key.robot), b.index, best->key.index, options_.motion);
+    if (a.node != b.node) {
+      TAGFLEET_ASSIGN_OR_RETURN(
+          rec.edge, AddRelative(EdgeKind::kLoopClosure, b.node, a.node,
+                                ComposeUncertain(ComposeUncertain(q, *z), InverseUncertain(p))));
+    }
+    if (localises) ++stats_.localised;
+    closures_.push_back(rec);
+    ++stats_.loop_closures;
+    if (best->mirrored) ++stats_.mirrored_closures;
+  }
+  if (keeps || first) history_.MakeCandidate(query);
+  return Status::Ok();
+}
+
+std::vector<StampedPose> MappingPipeline::InquiryPoses(uint32_t id, const PoseGraph& graph,
+                                                       std::span<const Pose2> estimates,
+                                                       uint32_t from) const {
+  std::vector<StampedPose> out;
+  if (id >= robots_.size()) return out;
+  const auto& nodes = history_.nodes(id);
+  const std::string& name = history_.robots()[id];
+  if (!place_reduction()) {
+    for (uint32_t i = from; i < nodes.size(); ++i) {
+      const auto n = graph.FindNode({id, i});
+      if (!n || *n >= estimates.size()) continue;
+      out.push_back({name, nodes[i].stamp_s, estimates[*n]});
+    }
+    return out;
+  }
+  const auto& anchors = robots_[id].anchors;
+  // The anchor's pose under `estimates`, if the graph has its node.
+  auto anchored = [&](const Robot::Anchor& a) -> std::optional<Pose2> {
+    const auto n = graph.FindNode(graph_.node(a.node).key);
+    if (!n || *n >= estimates.size()) return std::nullopt;
+    return estimates[*n];
+  };
+  out.reserve(nodes.size() - std::min<size_t>(from, nodes.size()));
+  size_t k = 0;
+  if (!anchors.empty()) {
+    const auto after =
+        std::upper_bound(anchors.begin(), anchors.end(), from,
+                         [](uint32_t i, const Robot::Anchor& a) { return i < a.index; });
+    if (after != anchors.begin()) k = static_cast<size_t>(after - anchors.begin()) - 1;
+  }
+  std::optional<Pose2> here = anchors.empty() ? std::nullopt : anchored(anchors[k]);
+  std::optional<Pose2> next = k + 1 < anchors.size() ? anchored(anchors[k + 1]) : std::nullopt;
+  for (uint32_t i = from; i < nodes.size(); ++i) {
+    while (k + 1 < anchors.size() && anchors[k + 1].index <= i) {
+      ++k;
+      here = next;
+      next = k + 1 < anchors.size() ? anchored(anchors[k + 1]) : std::nullopt;
+    }
+    if (anchors.empty() || anchors[k].index > i || !here) continue;
+    const Robot::Anchor& a = anchors[k];
+    Pose2 pose = *here * nodes[a.index].odom.Between(nodes[i].odom);
+    if (next && i > a.index) {
+      // Between two anchors the odometry is bent so that both hold, in proportion to the path:
+      // what a chain of relaxed odometry edges does between two constrained nodes.
+      const Robot::Anchor& b = anchors[k + 1];
+      const Pose2 back = *next * nodes[b.index].odom.Between(nodes[i].odom);
+      const double span = nodes[b.index].path_m - nodes[a.index].path_m;
+      const double w = span > 0.0 ? (nodes[i].path_m - nodes[a.index].path_m) / span
+                                  : static_cast<double>(i - a.index) / (b.index - a.index);
+      pose = Interpolate(pose, back, std::clamp(w, 0.0, 1.0));
+    }
+    out.push_back({name, nodes[i].stamp_s, pose});
+  }
+  return out;
+}
+
+}  // namespace tagfleet::slam
