@@ -8,6 +8,8 @@ set(_mapper ${CMAKE_CURRENT_SOURCE_DIR}/mapper)
 file(GLOB _mapper_srcs CONFIGURE_DEPENDS ${_mapper}/*.cc)
 file(GLOB _mapper_tests CONFIGURE_DEPENDS ${_mapper}/*_test.cc)
 list(REMOVE_ITEM _mapper_srcs ${_mapper}/main.cc ${_mapper_tests})
+# The synthetic fleets' own tests (testing/*_test.cc) run in the mapper's test binary.
+file(GLOB _mapper_testing_tests CONFIGURE_DEPENDS ${_mapper}/testing/*_test.cc)
 add_library(tagfleet_mapper STATIC ${_mapper_srcs})
 target_include_directories(tagfleet_mapper PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
 target_link_libraries(tagfleet_mapper PUBLIC tagfleet_transport tagfleet_fingerprint_db
@@ -19,6 +21,10 @@ target_link_libraries(tagfleet-mapper PRIVATE tagfleet_mapper)
 
 # Synthetic fleets for the mapper's tests and benchmark.
 file(GLOB _mapper_testing CONFIGURE_DEPENDS ${_mapper}/testing/*.cc)
+if(_mapper_testing_tests)
+  list(REMOVE_ITEM _mapper_testing ${_mapper_testing_tests})
+  list(APPEND _mapper_tests ${_mapper_testing_tests})
+endif()
 add_library(tagfleet_mapper_testing STATIC ${_mapper_testing})
 target_link_libraries(tagfleet_mapper_testing PUBLIC tagfleet_mapper)
 
