@@ -20,6 +20,8 @@
 //              [--no-baseline] [--sustained-on-ingest-data] [--json]
 // --help lists every flag. With --json one JSON object (docs/benchmarks.md, "Long runs (JSON)")
 // goes to stdout at the end and everything else to stderr.
+#include <fmt/format.h>
+#include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -285,14 +287,15 @@ IngestResult RunIngest(const Args& a, const std::filesystem::path& dir, bool opt
                "%.0f per mapper CPU-second (first tenth %.0f, last tenth %.0f); detection "
                "median %.3f ms, p99 %.3f ms (last tenth %.3f ms); %llu loop closures; %llu "
                "rounds; %llu nodes, %llu index documents; peak RSS %.0f MiB (%.0f at half); "
-               "%.0f bytes on disk per inquiry; restart %.2f s\n",
+               "%.0f bytes on disk per inquiry; restart %s\n",
                name, static_cast<unsigned long long>(r.inquiries), r.wall_s, r.process_cpu_s,
                r.generator_cpu_s, r.per_cpu_second, r.per_cpu_second_first_tenth,
                r.per_cpu_second_last_tenth, r.detection_median_ms, r.detection_p99_ms,
                r.detection_p99_ms_last_tenth, static_cast<unsigned long long>(r.closures),
                static_cast<unsigned long long>(r.rounds), static_cast<unsigned long long>(r.nodes),
                static_cast<unsigned long long>(r.index_documents), r.max_rss_mib, r.rss_mib_at_half,
-               Ratio(static_cast<double>(r.disk_bytes), r.inquiries), r.restart_s);
+               Ratio(static_cast<double>(r.disk_bytes), r.inquiries),
+               r.restart_s < 0 ? "not measured" : fmt::format("{:.2f} s", r.restart_s).c_str());
   std::fflush(human);
   return r;
 }
@@ -655,6 +658,8 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   }
+  // The library's log lines go to stderr, so that stdout holds only the JSON object.
+  if (a.json) spdlog::set_default_logger(spdlog::stderr_color_mt("mapper_bench"));
   spdlog::set_level(spdlog::level::warn);
   return tagfleet::mapper::Main(a);
 }
