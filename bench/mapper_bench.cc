@@ -71,7 +71,10 @@ struct Args {
   bool no_baseline = false;
   bool sustained_on_ingest_data = false;
   bool json = false;
+  std::string graph = "full";  // method::GraphKindName
 };
+
+method::GraphKind GraphOf(const Args& a) { return *method::ParseGraphKind(a.graph); }
 
 double CpuSeconds(clockid_t clock = CLOCK_PROCESS_CPUTIME_ID) {
   timespec ts{};
@@ -127,8 +130,10 @@ testing::StreamingFleetOptions FleetOptions(const Args& a, double duration_s) {
   return o;
 }
 
-MapperOptions OptionsFor(const std::filesystem::path& dir, const testing::StreamingFleet& fleet) {
+MapperOptions OptionsFor(const Args& a, const std::filesystem::path& dir,
+                         const testing::StreamingFleet& fleet) {
   MapperOptions options;
+  options.config.method.graph = GraphOf(a);
   options.data_dir = (dir / "data").string();
   options.calibration_path = testing::WriteSyntheticCalibration(dir);
   for (size_t i = 0; i < fleet.robot_names().size(); ++i)
@@ -157,7 +162,7 @@ IngestResult RunIngest(const Args& a, const std::filesystem::path& dir, bool opt
   const char* name = optimize ? "ingest + optimiser" : "ingest (baseline)";
   IngestResult r;
   testing::StreamingFleet fleet(FleetOptions(a, a.ingest_s));
-  const MapperOptions options = OptionsFor(dir, fleet);
+  const MapperOptions options = OptionsFor(a, dir, fleet);
   auto setup = PrepareDataDir(options);
   if (!setup.ok()) {
     std::fprintf(stderr, "%s\n", setup.status().ToString().c_str());
@@ -487,7 +492,8 @@ int Main(const Args& a) {
       .Num("explore_seconds", a.explore_s)
       .Num("moving_tag_share_per_h", a.moving_tag_share)
       .Int("aisles", static_cast<uint64_t>(a.aisles))
-      .Int("seed", a.seed);
+      .Int("seed", a.seed)
+      .Str("graph", a.graph);
   bool ok = true;
   if (a.ingest_s > 0) {
     {
@@ -525,6 +531,7 @@ int Main(const Args& a) {
   if (a.sustained_s > 0) {
     SustainedSource source;
     MapperOptions options;
+    options.config.method.graph = GraphOf(a);
     std::optional<testing::SyntheticFleet> live;
     std::optional<testing::StreamingFleet> stream;
     uint64_t expected_inquiries = 0;
@@ -650,6 +657,10 @@ int main(int argc, char** argv) {
                "The sustained run's mapper opens the data directory of the ingest run with the "
                "optimiser, and the streaming fleet goes on from where that run stopped (default: "
                "a fresh mapper and the small SyntheticFleet of earlier runs)");
+  app.add_option("--graph", a.graph,
+                 "Graph of the mapper: full (a node per inquiry) or places (docs/lifelong.md)")
+      ->check(CLI::IsMember({"full", "places"}))
+      ->capture_default_str();
   app.add_flag("--json", a.json,
                "Print one JSON object of the results to stdout at the end; everything else goes "
                "to stderr");

@@ -28,7 +28,7 @@ for sc in $SCENARIOS; do
       echo "$B/tagfleet evaluate --dataset ds-$sc-$s --calibration cor-mirror.pb --graph $g --out out-$g-$sc-$s --no-tags --quiet > /dev/null 2>&1"
     done
   done
-done | xargs -P 2 -I{} sh -c "{}"
+done | xargs -P 2 -I{} sh -c "[ -f \$(echo '{}' | grep -o 'out-[^ ]*')/metrics.json ] || {}"
 python3 - "$SCENARIOS" "$SEEDS" <<'PY'
 import json, sys
 scenarios, seeds = sys.argv[1].split(), sys.argv[2].split()
@@ -38,7 +38,8 @@ for sc in scenarios:
     row = {}
     for g in ("full", "places"):
         m = [json.load(open(f"out-{g}-{sc}-{s}/metrics.json")) for s in seeds]
-        e = [x["estimate"]["joint"]["mean_m"] for x in m]
+        # One alignment for the whole fleet; a single robot's own where there is one robot.
+        e = [(x["estimate"]["joint"] or x["estimate"]["pooled"])["mean_m"] for x in m]
         row[g] = (sum(e) / len(e), max(e), sum(x["nodes"] for x in m),
                   sum(x["condensed_inquiries"] for x in m), sum(x["inquiries"] for x in m))
     f, p = row["full"], row["places"]
