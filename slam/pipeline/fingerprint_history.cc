@@ -68,6 +68,13 @@ void FingerprintHistory::MakeCandidate(const NodeKey& key) {
   if (n.combined) index_->Insert(key, *n.combined);
 }
 
+void FingerprintHistory::DropReads(const NodeKey& key) {
+  Node& n = robots_[key.robot][key.index];
+  Fingerprint().antennas.swap(n.fingerprint.antennas);
+  std::vector<double>().swap(n.squared_norms);
+  n.combined.reset();
+}
+
 void FingerprintHistory::WindowOf(uint32_t robot, const CombinedFingerprint& cf) {
   window_.clear();
   const std::vector<Node>& nodes = robots_[robot];

@@ -78,6 +78,10 @@ class FingerprintHistory {
   std::optional<Match> BestMatch(const NodeKey& query, SimilarityMeasure measure,
                                  double exclusion_m, int64_t* scored = nullptr);
 
+  // Frees the inquiry's reads and combined fingerprint, keeping its stamp and odometry: for an
+  // inquiry that is no candidate and lies behind every window still to be formed (place
+  // reduction). Scoring it as a query or candidate afterwards is a programmer error.
+  void DropReads(const NodeKey& key);
   const Node& node(const NodeKey& key) const { return robots_[key.robot][key.index]; }
   const std::vector<Node>& nodes(uint32_t robot) const { return robots_[robot]; }
   size_t num_antennas() const { return num_antennas_; }

@@ -38,6 +38,10 @@ struct PlaceReductionOptions {
   double place_spacing_m = 0.0;
   // 0: two place spacings.
   double revisit_chain_m = 0.0;
+  // Free the reads of inquiries that are no candidate once no later query can need them, so
+  // that memory grows by a pose record per inquiry, not by its reads. Off only to check that
+  // dropping them changes nothing.
+  bool drop_reads = true;
 
   [[nodiscard]] Status Validate() const;
 };
@@ -190,6 +194,11 @@ class MappingPipeline {
     };
     std::vector<Anchor> anchors;
     double last_proposal_path_m = 0.0;
+    // Inquiries before this one have had their reads dropped where no candidate needs them.
+    uint32_t reads_dropped_before = 0;
+    // (place, oldest inquiry of its window) in place order: S_term scores a candidate's
+    // window's reads.
+    std::vector<std::pair<uint32_t, uint32_t>> place_windows;
     std::deque<uint32_t> proposals;   // Inquiries waiting for detection that propose a place.
     std::optional<Pose2> start_pose;  // SetStartPose: map pose at the first odometry sample.
     Eigen::Matrix3d start_information = Eigen::Matrix3d::Identity();
@@ -207,6 +216,10 @@ class MappingPipeline {
   Status DetectReduced(const NodeKey& query);
   // The query's pose in the frame of the robot's latest node, with its uncertainty.
   UncertainPose2 PoseInAnchorFrame(const NodeKey& query) const;
+  // Drops the reads of the robot's inquiries that no later query or candidate can need: those
+  // before `query`'s window (windows only slide forward) that are no place and, under S_term,
+  // in no place's window.
+  void DropUnneededReads(const NodeKey& query);
   // A new node for the inquiry, chained from the robot's latest anchor.
   Status KeepPlace(const NodeKey& key);
   double PlaceSpacing() const;

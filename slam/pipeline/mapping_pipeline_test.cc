@@ -535,6 +535,36 @@ TEST(MappingPipelinePlacesTest, DeferredDetectionBuildsTheSameGraph) {
   EXPECT_EQ((*deferred)->stats().condensed, (*inline_p)->stats().condensed);
 }
 
+TEST(MappingPipelinePlacesTest, DroppingReadsNoLaterQueryNeedsChangesNothing) {
+  for (SimilarityMeasure m : kAllSimilarityMeasures) {
+    SCOPED_TRACE(std::string(SimilarityMeasureName(m)));
+    const SimilarityCalibration calibration = TrainedCalibration(m);
+    PipelineOptions keep = PlacesOptions(m);
+    keep.reduction.drop_reads = false;
+    auto kept = MappingPipeline::Create(keep, calibration, 2);
+    auto dropped = MappingPipeline::Create(PlacesOptions(m), calibration, 2);
+    ASSERT_TRUE(kept.ok() && dropped.ok());
+    LoopWorld world_a(8), world_b(8);
+    ASSERT_NO_FATAL_FAILURE(FeedTwoRobots(**kept, world_a, [] {}));
+    ASSERT_NO_FATAL_FAILURE(FeedTwoRobots(**dropped, world_b, [] {}));
+    ASSERT_TRUE((*kept)->Flush().ok() && (*dropped)->Flush().ok());
+    const auto& want = (*kept)->loop_closures();
+    const auto& got = (*dropped)->loop_closures();
+    EXPECT_GT(want.size(), 5u);
+    ASSERT_EQ(got.size(), want.size());
+    for (size_t i = 0; i < want.size(); ++i) {
+      EXPECT_EQ(got[i].match, want[i].match) << i;
+      EXPECT_EQ(got[i].similarity, want[i].similarity) << i;
+    }
+    size_t without_reads = 0;
+    for (const auto& n : (*dropped)->history().nodes(0))
+      without_reads += n.fingerprint.antennas.empty() && !n.combined;
+    // S_term keeps every read in a place's window: on this mostly first pass, nearly all.
+    if (m != SimilarityMeasure::kTerm)
+      EXPECT_GT(without_reads, (*dropped)->history().nodes(0).size() / 3);
+  }
+}
+
 TEST(MappingPipelinePlacesTest, ARobotStandingStillAddsNoNodes) {
   auto p = MappingPipeline::Create(PlacesOptions(SimilarityMeasure::kSeq),
                                    TrainedCalibration(SimilarityMeasure::kSeq), 2);

@@ -189,8 +189,41 @@ Status MappingPipeline::DetectReduced(const NodeKey& query) {
     ++stats_.loop_closures;
     if (best->mirrored) ++stats_.mirrored_closures;
   }
-  if (keeps || first) history_.MakeCandidate(query);
+  if (keeps || first) {
+    history_.MakeCandidate(query);
+    if (node.combined)
+      robot.place_windows.emplace_back(query.index,
+                                       static_cast<uint32_t>(node.combined->oldest_seq));
+  }
+  DropUnneededReads(query);
   return Status::Ok();
+}
+
+void MappingPipeline::DropUnneededReads(const NodeKey& query) {
+  const FingerprintHistory::Node& node = history_.node(query);
+  if (!node.combined || !options_.reduction.drop_reads) return;
+  Robot& robot = robots_[query.robot];
+  const uint32_t end = static_cast<uint32_t>(node.combined->oldest_seq);
+  const bool windows_needed = options_.measure == SimilarityMeasure::kTerm;
+  const auto& anchors = robot.anchors;
+  const auto& windows = robot.place_windows;
+  // Both lists are in increasing index, and so are the windows' starts: walk them along.
+  auto place = std::lower_bound(anchors.begin(), anchors.end(), robot.reads_dropped_before,
+                                [](const Robot::Anchor& a, uint32_t i) { return a.index < i; });
+  auto window = std::lower_bound(
+      windows.begin(), windows.end(), robot.reads_dropped_before,
+      [](const std::pair<uint32_t, uint32_t>& w, uint32_t i) { return w.first < i; });
+  for (uint32_t i = robot.reads_dropped_before; i < end; ++i) {
+    while (place != anchors.end() && place->index < i) ++place;
+    if (place != anchors.end() && place->index == i) continue;  // A place: a candidate.
+    if (windows_needed) {
+      // The first window ending at or after i starts earliest of those that could cover it.
+      while (window != windows.end() && window->first < i) ++window;
+      if (window != windows.end() && window->second <= i) continue;
+    }
+    history_.DropReads({query.robot, i});
+  }
+  robot.reads_dropped_before = std::max(robot.reads_dropped_before, end);
 }
 
 std::vector<StampedPose> MappingPipeline::InquiryPoses(uint32_t id, const PoseGraph& graph,
