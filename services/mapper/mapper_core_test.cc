@@ -67,6 +67,32 @@ std::map<std::string, std::vector<slam::StampedPose>> ByRobot(
   return out;
 }
 
+// The largest distance between the export's and evaluate's pose of one inquiry; robots or
+// pose counts that differ fail the test.
+double WorstDistance(const std::vector<slam::StampedPose>& written,
+                     const std::vector<slam::RobotTrajectory>& estimates) {
+  std::map<std::string, const slam::Trajectory*> expected;
+  for (const auto& r : estimates) expected[r.robot] = &r.trajectory;
+  double worst = 0.0;
+  for (const auto& [robot, poses] : ByRobot(written)) {
+    if (!expected.count(robot)) {
+      ADD_FAILURE() << robot << " is not in evaluate's result";
+      return INFINITY;
+    }
+    const slam::Trajectory& e = *expected[robot];
+    if (e.size() != poses.size()) {
+      ADD_FAILURE() << robot << ": " << poses.size() << " poses, evaluate has " << e.size();
+      return INFINITY;
+    }
+    for (size_t i = 0; i < poses.size(); ++i) {
+      EXPECT_DOUBLE_EQ(e.stamps_s[i], poses[i].stamp_s);
+      worst = std::max(worst, std::hypot(e.poses[i].x_m - poses[i].pose.x_m,
+                                         e.poses[i].y_m - poses[i].pose.y_m));
+    }
+  }
+  return worst;
+}
+
 class MapperCoreTest : public ::testing::Test {
  protected:
   MapperCoreTest() : dir_("mapper-core") {
@@ -132,19 +158,7 @@ TEST_F(MapperCoreTest, RestartRebuildsWhatEvaluateComputes) {
   EXPECT_EQ(written->size(), fleet_.inquiries());
 
   // Node by node the same estimate as evaluate's.
-  std::map<std::string, const slam::Trajectory*> expected;
-  for (const auto& r : evaluated->estimates) expected[r.robot] = &r.trajectory;
-  double worst = 0.0;
-  for (const auto& [robot, poses] : ByRobot(*written)) {
-    ASSERT_TRUE(expected.count(robot));
-    const slam::Trajectory& e = *expected[robot];
-    ASSERT_EQ(e.size(), poses.size()) << robot;
-    for (size_t i = 0; i < poses.size(); ++i) {
-      ASSERT_DOUBLE_EQ(e.stamps_s[i], poses[i].stamp_s);
-      worst = std::max(worst, std::hypot(e.poses[i].x_m - poses[i].pose.x_m,
-                                         e.poses[i].y_m - poses[i].pose.y_m));
-    }
-  }
+  const double worst = WorstDistance(*written, evaluated->estimates);
   EXPECT_LT(worst, 1e-6) << "mapper export and tagfleet evaluate disagree";
 
   // And the joint error is far below odometry's.
@@ -202,16 +216,7 @@ TEST_F(MapperCoreTest, APlacesGraphRestartsToWhatEvaluateComputes) {
   auto written = io::ReadPoseCsvFile(csv);
   ASSERT_TRUE(written.ok()) << written.status().ToString();
   EXPECT_EQ(written->size(), fleet_.inquiries());
-  std::map<std::string, const slam::Trajectory*> expected;
-  for (const auto& r : evaluated->estimates) expected[r.robot] = &r.trajectory;
-  double worst = 0.0;
-  for (const auto& [robot, poses] : ByRobot(*written)) {
-    ASSERT_TRUE(expected.count(robot));
-    ASSERT_EQ(expected[robot]->size(), poses.size()) << robot;
-    for (size_t i = 0; i < poses.size(); ++i)
-      worst = std::max(worst, std::hypot(expected[robot]->poses[i].x_m - poses[i].pose.x_m,
-                                         expected[robot]->poses[i].y_m - poses[i].pose.y_m));
-  }
+  const double worst = WorstDistance(*written, evaluated->estimates);
   EXPECT_LT(worst, 1e-6) << "mapper export and tagfleet evaluate disagree";
   ASSERT_TRUE(evaluated->scores.has_ground_truth);
   EXPECT_LT(evaluated->scores.estimate.joint.mean_m,
@@ -242,17 +247,7 @@ TEST_F(MapperCoreTest, FinalOptimizeWithRebuildGivesWhatEvaluateComputes) {
 
   auto evaluated = method::Evaluate(fleet_.ToDataset(), setup->calibration, setup->config.method);
   ASSERT_TRUE(evaluated.ok()) << evaluated.status().ToString();
-  std::map<std::string, const slam::Trajectory*> expected;
-  for (const auto& r : evaluated->estimates) expected[r.robot] = &r.trajectory;
-  double worst = 0.0;
-  for (const auto& [robot, poses] : ByRobot(*written)) {
-    ASSERT_TRUE(expected.count(robot));
-    const slam::Trajectory& e = *expected[robot];
-    ASSERT_EQ(e.size(), poses.size()) << robot;
-    for (size_t i = 0; i < poses.size(); ++i)
-      worst = std::max(worst, std::hypot(e.poses[i].x_m - poses[i].pose.x_m,
-                                         e.poses[i].y_m - poses[i].pose.y_m));
-  }
+  const double worst = WorstDistance(*written, evaluated->estimates);
   EXPECT_LT(worst, 1e-6) << "the mapper's final result and tagfleet evaluate disagree";
   EXPECT_EQ(core->Stats().closures_dropped, evaluated->guard.dropped.size())
       << "the final solve's closure guard drops what evaluate's drops";

@@ -441,6 +441,24 @@ TEST(MappingPipelineTest, MirroredMatchingNeedsAMirroredModel) {
 namespace tagfleet::slam {
 namespace {
 
+// The same loop closures, field by field, and the same graph.
+void ExpectSameGraph(const MappingPipeline& got_p, const MappingPipeline& want_p) {
+  const auto& want = want_p.loop_closures();
+  const auto& got = got_p.loop_closures();
+  EXPECT_GT(want.size(), 5u);
+  ASSERT_EQ(got.size(), want.size());
+  for (size_t i = 0; i < want.size(); ++i) {
+    EXPECT_EQ(got[i].query, want[i].query) << i;
+    EXPECT_EQ(got[i].match, want[i].match) << i;
+    EXPECT_EQ(got[i].similarity, want[i].similarity) << i;
+    EXPECT_EQ(got[i].edge, want[i].edge) << i;
+    EXPECT_EQ(got[i].localised, want[i].localised) << i;
+  }
+  EXPECT_EQ(got_p.graph().num_nodes(), want_p.graph().num_nodes());
+  EXPECT_EQ(got_p.graph().num_edges(), want_p.graph().num_edges());
+  EXPECT_EQ(got_p.stats().condensed, want_p.stats().condensed);
+}
+
 PipelineOptions PlacesOptions(SimilarityMeasure m) {
   PipelineOptions o = TestOptions(m);
   o.reduction.enabled = true;
@@ -520,19 +538,7 @@ TEST(MappingPipelinePlacesTest, DeferredDetectionBuildsTheSameGraph) {
   }));
   EXPECT_GT(most_pending, 3u);
   ASSERT_TRUE((*inline_p)->Flush().ok() && (*deferred)->Flush().ok());
-  const auto& want = (*inline_p)->loop_closures();
-  const auto& got = (*deferred)->loop_closures();
-  EXPECT_GT(want.size(), 5u);
-  ASSERT_EQ(got.size(), want.size());
-  for (size_t i = 0; i < want.size(); ++i) {
-    EXPECT_EQ(got[i].query, want[i].query) << i;
-    EXPECT_EQ(got[i].match, want[i].match) << i;
-    EXPECT_EQ(got[i].edge, want[i].edge) << i;
-    EXPECT_EQ(got[i].localised, want[i].localised) << i;
-  }
-  EXPECT_EQ((*deferred)->graph().num_nodes(), (*inline_p)->graph().num_nodes());
-  EXPECT_EQ((*deferred)->graph().num_edges(), (*inline_p)->graph().num_edges());
-  EXPECT_EQ((*deferred)->stats().condensed, (*inline_p)->stats().condensed);
+  ExpectSameGraph(**deferred, **inline_p);
 }
 
 TEST(MappingPipelinePlacesTest, DroppingReadsNoLaterQueryNeedsChangesNothing) {
@@ -548,14 +554,7 @@ TEST(MappingPipelinePlacesTest, DroppingReadsNoLaterQueryNeedsChangesNothing) {
     ASSERT_NO_FATAL_FAILURE(FeedTwoRobots(**kept, world_a, [] {}));
     ASSERT_NO_FATAL_FAILURE(FeedTwoRobots(**dropped, world_b, [] {}));
     ASSERT_TRUE((*kept)->Flush().ok() && (*dropped)->Flush().ok());
-    const auto& want = (*kept)->loop_closures();
-    const auto& got = (*dropped)->loop_closures();
-    EXPECT_GT(want.size(), 5u);
-    ASSERT_EQ(got.size(), want.size());
-    for (size_t i = 0; i < want.size(); ++i) {
-      EXPECT_EQ(got[i].match, want[i].match) << i;
-      EXPECT_EQ(got[i].similarity, want[i].similarity) << i;
-    }
+    ExpectSameGraph(**dropped, **kept);
     size_t without_reads = 0;
     for (const auto& n : (*dropped)->history().nodes(0))
       without_reads += n.fingerprint.antennas.empty() && !n.combined;
