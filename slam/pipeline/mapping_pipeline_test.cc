@@ -559,8 +559,9 @@ TEST(MappingPipelinePlacesTest, DroppingReadsNoLaterQueryNeedsChangesNothing) {
     for (const auto& n : (*dropped)->history().nodes(0))
       without_reads += n.fingerprint.antennas.empty() && !n.combined;
     // S_term keeps every read in a place's window: on this mostly first pass, nearly all.
-    if (m != SimilarityMeasure::kTerm)
+    if (m != SimilarityMeasure::kTerm) {
       EXPECT_GT(without_reads, (*dropped)->history().nodes(0).size() / 3);
+    }
   }
 }
 
