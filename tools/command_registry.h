@@ -9,7 +9,8 @@
 namespace tagfleet::tools {
 
 // A subcommand adds itself to `app` and returns the function to run when it is chosen.
-// The function returns the process exit code (0 success, 1 failure, 2 bad usage).
+// The function returns the process exit code (common/cli.h: 0 success, 1 failure, 2 bad usage;
+// a command may add its own from 3 up, e.g. `tagfleet query`'s 3 "tag not seen").
 using CommandSetup = std::function<std::function<int()>(CLI::App& app)>;
 
 struct CommandEntry {

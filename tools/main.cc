@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <map>
 
+#include "common/cli.h"
 #include "tools/command_registry.h"
 
 namespace tagfleet::tools {
@@ -23,9 +24,8 @@ int main(int argc, char** argv) {
       "Simulate datasets, calibrate and evaluate loop closure, optimise pose graphs."};
   app.require_subcommand(1);
   app.set_version_flag("--version", "tagfleet 0.1.0");
-  std::string log_level = "info";
-  app.add_option("--log-level", log_level, "trace|debug|info|warn|error|off")
-      ->capture_default_str();
+  spdlog::level::level_enum log_level = spdlog::level::info;
+  tagfleet::cli::AddLogLevelOption(app, &log_level);
 
   auto& registry = CommandRegistry();
   std::sort(registry.begin(), registry.end(),
@@ -36,17 +36,12 @@ int main(int argc, char** argv) {
     runners[sub] = entry.setup(*sub);
   }
 
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    // app.exit prints the message; --help and --version give 0, every other parse error is a
-    // usage error (exit code 2), whatever CLI11's own code for it.
-    return app.exit(e) == 0 ? 0 : 2;
-  }
-  spdlog::set_level(spdlog::level::from_str(log_level));
+  // --help and --version give 0, every other parse error is a usage error (exit code 2).
+  if (const auto exit_code = tagfleet::cli::Parse(app, argc, argv)) return *exit_code;
+  spdlog::set_level(log_level);
   spdlog::set_pattern("%^[%L]%$ %v");
   for (auto& [sub, run] : runners) {
     if (sub->parsed()) return run();
   }
-  return 2;
+  return tagfleet::cli::kExitUsage;
 }

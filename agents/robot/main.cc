@@ -11,12 +11,17 @@
 
 #include "agents/robot/agent_loop.h"
 #include "agents/robot/source_spec.h"
+#include "common/cli.h"
 
 namespace {
 
 std::atomic<bool> g_stop{false};
 
 extern "C" void OnSignal(int) { g_stop.store(true); }
+
+// The agent's own exit code (common/cli.h: programs add theirs from 3 up): SIGINT or SIGTERM came
+// before everything was acknowledged.
+constexpr int kExitStoppedIncomplete = 3;
 
 }  // namespace
 
@@ -25,12 +30,13 @@ int main(int argc, char** argv) {
   CLI::App app{
       "tagfleet-agent: publishes one robot's RFID inquiries and odometry to the mapper over DDS, "
       "resends whatever the mapper has not acknowledged, and logs the corrections it gets back.\n"
-      "Exit status: 0 everything acknowledged, 1 failure or timeout, 2 bad usage, 3 stopped by a "
-      "signal before everything was acknowledged."};
+      "Exit status: 0 everything acknowledged, 1 failure or timeout (a missing or malformed "
+      "dataset included), 2 bad usage, 3 stopped by a signal before everything was "
+      "acknowledged."};
   tagfleet::agent::AgentOptions options;
   std::string source_text;
   double timeout_s = 0.0, linger_s = 0.0, resend_after_s = 2.0, status_period_s = 1.0;
-  std::string log_level = "info";
+  spdlog::level::level_enum log_level = spdlog::level::info;
   app.add_option("--robot", options.robot, "Robot id, e.g. r1 (1-64 of A-Z a-z 0-9 _ . -)")
       ->required();
   app.add_option("--source", source_text,
@@ -68,20 +74,15 @@ int main(int argc, char** argv) {
   int domain = -1;
   app.add_option("--domain", domain, "DDS domain id (default: Cyclone's default domain)")
       ->check(CLI::Range(0, 230));
-  app.add_option("--log-level", log_level, "trace|debug|info|warn|error|off")
-      ->capture_default_str();
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e);
-  }
-  spdlog::set_level(spdlog::level::from_str(log_level));
+  tagfleet::cli::AddLogLevelOption(app, &log_level);
+  if (const auto exit_code = tagfleet::cli::Parse(app, argc, argv)) return *exit_code;
+  spdlog::set_level(log_level);
   spdlog::set_pattern("[%H:%M:%S.%e] [agent " + options.robot + "] [%^%l%$] %v");
 
   const auto spec = tagfleet::agent::ParseSourceSpec(source_text);
   if (!spec.ok()) {
     std::fprintf(stderr, "tagfleet-agent: %s\n", spec.status().message().c_str());
-    return 2;
+    return tagfleet::cli::kExitUsage;
   }
   auto seconds = [](double s) {
     return std::chrono::milliseconds(static_cast<int64_t>(s * 1000.0 + 0.5));
@@ -95,15 +96,18 @@ int main(int argc, char** argv) {
   auto source = tagfleet::agent::OpenSource(*spec, options.robot);
   if (!source.ok()) {
     std::fprintf(stderr, "tagfleet-agent: %s\n", source.status().message().c_str());
-    return source.status().code() == tagfleet::StatusCode::kInvalidArgument ||
-                   source.status().code() == tagfleet::StatusCode::kNotFound
-               ? 2
-               : 1;
+    // The simulator reads no file: its only refusal is a --robot it does not simulate. A replay
+    // fails on its dataset (missing, malformed, or without this robot): a runtime failure.
+    return spec->kind == tagfleet::agent::SourceSpec::Kind::kSim ? tagfleet::cli::kExitUsage
+                                                                 : tagfleet::cli::kExitFailure;
   }
   auto loop = tagfleet::agent::AgentLoop::Create(options, std::move(*source));
   if (!loop.ok()) {
     std::fprintf(stderr, "tagfleet-agent: %s\n", loop.status().ToString().c_str());
-    return loop.status().code() == tagfleet::StatusCode::kInvalidArgument ? 2 : 1;
+    // kInvalidArgument: the options (checked before any DDS entity exists); else DDS failed.
+    return loop.status().code() == tagfleet::StatusCode::kInvalidArgument
+               ? tagfleet::cli::kExitUsage
+               : tagfleet::cli::kExitFailure;
   }
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
@@ -111,14 +115,14 @@ int main(int argc, char** argv) {
   switch (report.exit) {
     case AgentExit::kAllAcknowledged:
       spdlog::info("{}", report.message);
-      return 0;
+      return tagfleet::cli::kExitOk;
     case AgentExit::kStopped:
       spdlog::warn("{}", report.message);
-      return report.complete ? 0 : 3;
+      return report.complete ? tagfleet::cli::kExitOk : kExitStoppedIncomplete;
     case AgentExit::kTimedOut:
     case AgentExit::kFailed:
       spdlog::error("{}", report.message);
-      return 1;
+      return tagfleet::cli::kExitFailure;
   }
-  return 1;
+  return tagfleet::cli::kExitFailure;
 }

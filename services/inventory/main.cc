@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <string>
 
+#include "common/cli.h"
 #include "services/inventory/inventory_service.h"
 
 int main(int argc, char** argv) {
@@ -25,7 +26,7 @@ int main(int argc, char** argv) {
   double status_period_s = 1.0;
   double map_settle_s = 0.5;
   double map_max_wait_s = 10.0;
-  std::string log_level = "info";
+  spdlog::level::level_enum log_level = spdlog::level::info;
   app.add_option("--name", options.name,
                  "Node id in heartbeats on tagfleet/status (default: inventory-<pid>)");
   app.add_option("--partition", options.partition,
@@ -70,14 +71,9 @@ int main(int argc, char** argv) {
                  "Heartbeat period on tagfleet/status, s (0: none)")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 3600.0));
-  app.add_option("--log-level", log_level, "trace|debug|info|warn|error|off")
-      ->capture_default_str();
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
-  }
-  spdlog::set_level(spdlog::level::from_str(log_level));
+  cli::AddLogLevelOption(app, &log_level);
+  if (const auto exit_code = cli::Parse(app, argc, argv)) return *exit_code;
+  spdlog::set_level(log_level);
   spdlog::set_pattern("[%H:%M:%S.%e] [%^%l%$] %v");
   if (!query_partition.empty()) options.query_partition = query_partition;
   options.domain = transport::Domain::FromFlag(domain);
@@ -89,7 +85,7 @@ int main(int argc, char** argv) {
   options.map_max_wait = ms(map_max_wait_s);
   if (const Status valid = options.Validate(); !valid.ok()) {
     std::fprintf(stderr, "tagfleet-inventory: %s\n", valid.message().c_str());
-    return 2;
+    return cli::kExitUsage;
   }
 
   // Every thread started from here on inherits the mask; the signals are taken by sigwait below.
@@ -103,7 +99,8 @@ int main(int argc, char** argv) {
       inventory::InventoryService::Create(options);
   if (!service.ok()) {
     std::fprintf(stderr, "tagfleet-inventory: %s\n", service.status().ToString().c_str());
-    return service.status().code() == StatusCode::kInvalidArgument ? 2 : 1;
+    return service.status().code() == StatusCode::kInvalidArgument ? cli::kExitUsage
+                                                                   : cli::kExitFailure;
   }
   (*service)->Start();
   int received = 0;
@@ -115,5 +112,5 @@ int main(int argc, char** argv) {
       "unavailable, {} busy, {} shed, {} reply failures",
       options.name, received == SIGTERM ? "SIGTERM" : "SIGINT", s.tags, s.requests, s.answered_ok,
       s.not_found, s.invalid, s.unavailable, s.busy, s.shed, s.reply_failures);
-  return 0;
+  return cli::kExitOk;
 }

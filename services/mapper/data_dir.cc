@@ -33,7 +33,7 @@ StatusOr<DataDirSetup> PrepareDataDir(const MapperOptions& options) {
   if (!fs::exists(json_path)) {
     setup.first_start = true;
     if (options.calibration_path.empty())
-      return InvalidArgumentError(
+      return FailedPreconditionError(
           fmt::format("{} is a new data directory: --calibration is required at the first start",
                       setup.dir.string()));
     StatusOr<std::string> bytes = io::ReadTextFile(options.calibration_path);

@@ -34,12 +34,12 @@ struct DataDirSetup {
   std::filesystem::path estimated_csv() const { return dir / kEstimatedFile; }
 };
 
-// At a mapper start. First start (no mapper.json): needs options.calibration_path; copies it and
-// records options.config. Later starts: the recorded configuration, with the fields in
-// options.given taken from options.config; a difference from the record, or a --calibration
-// whose content differs from the copy, fails with FailedPrecondition listing the differences
-// unless options.force (then the record is rewritten). Either way the calibration must hold a
-// model for the configuration's measure and ϑ_D.
+// At a mapper start. First start (no mapper.json): needs options.calibration_path (else
+// FailedPrecondition); copies it and records options.config. Later starts: the recorded
+// configuration, with the fields in options.given taken from options.config; a difference from the
+// record, or a --calibration whose content differs from the copy, fails with FailedPrecondition
+// listing the differences unless options.force (then the record is rewritten). Either way the
+// calibration must hold a model for the configuration's measure and ϑ_D.
 [[nodiscard]] StatusOr<DataDirSetup> PrepareDataDir(const MapperOptions& options);
 
 // For `tagfleet export`: the recorded configuration and calibration, nothing written.

@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 
+#include "common/cli.h"
 #include "services/mapper/mapper_options.h"
 #include "services/mapper/mapper_service.h"
 
@@ -14,21 +15,20 @@ int main(int argc, char** argv) {
   CLI::App app{
       "tagfleet-mapper: stores the fleet's RFID inquiries and odometry durably, acknowledges "
       "them, detects loop closures, optimises every robot's pose graph and publishes corrected "
-      "trajectories. SIGTERM or SIGINT: stop, final optimisation, write DATA/estimated.csv."};
+      "trajectories. SIGTERM or SIGINT: stop, final optimisation, write DATA/estimated.csv.\n"
+      "Exit status: 0 stopped cleanly, 1 runtime failure (a missing or malformed calibration or "
+      "data directory included), 2 bad usage (also options that contradict DATA's recorded ones "
+      "without --force)."};
   mapper::MapperOptions options;
-  mapper::MapperCli cli;
-  mapper::AddMapperOptions(app, &options, &cli);
-  std::string log_level = "info";
-  app.add_option("--log-level", log_level, "trace|debug|info|warn|error")->capture_default_str();
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
-  }
-  spdlog::set_level(spdlog::level::from_str(log_level));
-  if (const Status s = mapper::FinishMapperOptions(cli, &options); !s.ok()) {
+  mapper::MapperCli mapper_cli;
+  mapper::AddMapperOptions(app, &options, &mapper_cli);
+  spdlog::level::level_enum log_level = spdlog::level::info;
+  cli::AddLogLevelOption(app, &log_level);
+  if (const auto exit_code = cli::Parse(app, argc, argv)) return *exit_code;
+  spdlog::set_level(log_level);
+  if (const Status s = mapper::FinishMapperOptions(mapper_cli, &options); !s.ok()) {
     std::fprintf(stderr, "tagfleet-mapper: %s\n", s.message().c_str());
-    return 2;
+    return cli::kExitUsage;
   }
 
   // Every thread started from here on inherits the mask; the signals are taken by sigwait below.
@@ -41,8 +41,11 @@ int main(int argc, char** argv) {
   StatusOr<std::unique_ptr<mapper::MapperService>> service = mapper::MapperService::Create(options);
   if (!service.ok()) {
     std::fprintf(stderr, "tagfleet-mapper: %s\n", service.status().ToString().c_str());
-    const StatusCode c = service.status().code();
-    return c == StatusCode::kInvalidArgument || c == StatusCode::kFailedPrecondition ? 2 : 1;
+    // kFailedPrecondition: the command line does not fit the data directory (a refused restart,
+    // no --calibration at the first start, --site-plan without a start pose). Everything else,
+    // a missing or malformed file included (kInvalidArgument from a parser), is a runtime failure.
+    return service.status().code() == StatusCode::kFailedPrecondition ? cli::kExitUsage
+                                                                      : cli::kExitFailure;
   }
   (*service)->Start();
   spdlog::info("mapper: running (incarnation {:016x})", (*service)->incarnation());
@@ -52,8 +55,8 @@ int main(int argc, char** argv) {
   const Status stopped = (*service)->Stop(/*final_outputs=*/true);
   if (!stopped.ok()) {
     std::fprintf(stderr, "tagfleet-mapper: stopping: %s\n", stopped.ToString().c_str());
-    return 1;
+    return cli::kExitFailure;
   }
   spdlog::info("mapper: stopped");
-  return 0;
+  return cli::kExitOk;
 }

@@ -117,7 +117,7 @@ Status MapperService::Init() {
   if (!options_.site_plan.empty()) {
     // Without a start pose the map frame is wherever the first robot began, not the plan's.
     if (core_->setup().config.start_poses.empty())
-      return InvalidArgumentError(
+      return FailedPreconditionError(
           "--site-plan: the plan is in the site's frame, so the map frame must be too: give "
           "--start-pose for at least one robot");
     StatusOr<slam::SitePlan> plan = method::ReadSitePlan(options_.site_plan);

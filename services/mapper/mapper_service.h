@@ -58,7 +58,9 @@ class MapperService {
  public:
   // Prepares the data directory, recovers and replays the store, creates the DDS entities and
   // publishes an ack with the new incarnation for every robot the store knows. Does not start
-  // any thread.
+  // any thread. FailedPrecondition: the options do not fit the data directory (see
+  // PrepareDataDir; --site-plan without a start pose); tagfleet-mapper exits 2 for it, 1 for any
+  // other error.
   [[nodiscard]] static StatusOr<std::unique_ptr<MapperService>> Create(
       const MapperOptions& options);
   // Without Stop(): threads are stopped, nothing final is computed or written (as after a crash,

@@ -22,11 +22,11 @@
 #include <cstdio>
 #include <cstring>
 #include <map>
-#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "common/cli.h"
 #include "tagfleet.h"
 #include "transport/participant.h"
 #include "transport/topics.h"
@@ -103,13 +103,19 @@ std::string Epc(uint32_t i) {
 
 int main(int argc, char** argv) {
   CLI::App app{"Writes malformed inquiry/odometry samples for the bad-input test."};
-  std::string kinds_text =
-      "nan_pose,oversized_list,bad_robot_id,unknown_antenna,malformed_epc,bad_count,seq_backwards";
+  const std::vector<std::string> all_kinds = {"nan_pose",        "oversized_list", "bad_robot_id",
+                                              "unknown_antenna", "malformed_epc",  "bad_count",
+                                              "seq_backwards"};
+  std::vector<std::string> kinds = all_kinds;
   std::string robot = "r1", seq_robot = "backwards1", partition;
   int count = 3, domain = -1;
   uint32_t oversized_reads = tagfleet_wire_MAX_READS_PER_ANTENNA;
   double wait_readers_s = 20.0;
-  app.add_option("--kinds", kinds_text, "Comma-separated kinds")->capture_default_str();
+  // Checked while parsing, so that an unknown kind is a usage error before any DDS entity exists.
+  app.add_option("--kinds", kinds, "Comma-separated kinds")
+      ->delimiter(',')
+      ->check(CLI::IsMember(all_kinds))
+      ->capture_default_str();
   app.add_option("--robot", robot, "Robot id on the samples validation rejects")
       ->capture_default_str();
   app.add_option("--seq-robot", seq_robot, "Robot id of the seq_backwards stream")
@@ -122,7 +128,7 @@ int main(int argc, char** argv) {
   app.add_option("--partition", partition, "DDS partition");
   app.add_option("--wait-readers-s", wait_readers_s, "Wait this long for the mapper's readers")
       ->capture_default_str();
-  CLI11_PARSE(app, argc, argv);
+  if (const auto exit_code = tagfleet::cli::Parse(app, argc, argv)) return *exit_code;
   spdlog::set_pattern("[%H:%M:%S.%e] [bad-publisher] [%^%l%$] %v");
 
   auto participant = Participant::Create(tagfleet::transport::Domain::FromFlag(domain));
@@ -147,9 +153,6 @@ int main(int argc, char** argv) {
   }
   Sender out{std::move(*inquiries), std::move(*odometry), {}, {}};
 
-  std::vector<std::string> kinds;
-  std::stringstream ss(kinds_text);
-  for (std::string k; std::getline(ss, k, ',');) kinds.push_back(k);
   // Seqs far above anything the good robot sends, so that nothing here could be mistaken for
   // one of its messages even if a check were missing.
   uint64_t seq = 1000000;
@@ -179,7 +182,7 @@ int main(int argc, char** argv) {
         out.Inquiry(kind, robot, ++seq, stamp, {"left"}, {{Epc(1), 0}});
       } else {
         std::fprintf(stderr, "bad-publisher: unknown kind \"%s\"\n", kind.c_str());
-        return 2;
+        return tagfleet::cli::kExitUsage;  // Not reached: --kinds is checked while parsing.
       }
     }
   }

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "common/cli.h"
 #include "io/dataset.h"
 #include "method/fleet_run_summary.h"
 #include "method/trajectory_inputs.h"
@@ -43,7 +44,8 @@ Agreement Compare(const std::vector<RobotTrajectory>& a, const std::vector<Robot
       }
       for (size_t i = 0; i < ra.trajectory.size(); ++i) {
         auto it = by_stamp.lower_bound(ra.trajectory.stamps_s[i] - 1e-6);
-        if (it == by_stamp.end() || std::abs(it->first - ra.trajectory.stamps_s[i]) > 1e-6) continue;
+        if (it == by_stamp.end() || std::abs(it->first - ra.trajectory.stamps_s[i]) > 1e-6)
+          continue;
         pa.push_back(ra.trajectory.poses[i].translation());
         pb.push_back(it->second);
       }
@@ -78,7 +80,7 @@ int main(int argc, char** argv) {
   app.add_option("--tolerance-m", tolerance_m,
                  "Agreement: |joint error difference| and node RMS distance at most this")
       ->capture_default_str();
-  CLI11_PARSE(app, argc, argv);
+  if (const auto exit_code = tagfleet::cli::Parse(app, argc, argv)) return *exit_code;
 
   auto dataset = tagfleet::io::ReadDataset(dataset_dir);
   if (!dataset.ok()) {

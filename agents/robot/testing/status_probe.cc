@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "common/cli.h"
 #include "transport/participant.h"
 #include "transport/status_counters.h"
 #include "transport/subscriber.h"
@@ -51,7 +52,7 @@ int main(int argc, char** argv) {
   app.add_option("--timeout-s", timeout_s, "Give up after this long")->capture_default_str();
   app.add_option("--domain", domain, "DDS domain id (default: Cyclone's default)");
   app.add_option("--partition", partition, "DDS partition");
-  CLI11_PARSE(app, argc, argv);
+  if (const auto exit_code = tagfleet::cli::Parse(app, argc, argv)) return *exit_code;
   spdlog::set_level(spdlog::level::warn);
 
   std::vector<Condition> conditions;

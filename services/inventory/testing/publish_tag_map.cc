@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <string>
 
+#include "common/cli.h"
 #include "io/tag_map_csv.h"
 #include "io/text_file.h"
 #include "services/inventory/tag_map_entries.h"
@@ -41,11 +42,7 @@ int main(int argc, char** argv) {
   app.add_option("--map-version", map_version, "map_version of every entry")->capture_default_str();
   app.add_option("--duration-s", duration_s, "Exit after this long (0: wait for a signal)")
       ->check(CLI::Range(0.0, 1.0e6));
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
-  }
+  if (const auto exit_code = tagfleet::cli::Parse(app, argc, argv)) return *exit_code;
 
   StatusOr<std::string> text = io::ReadTextFile(csv);
   if (!text.ok()) {

@@ -9,6 +9,7 @@
 #include <string>
 #include <thread>
 
+#include "common/cli.h"
 #include "transport/messages.h"
 #include "transport/participant.h"
 #include "transport/publisher.h"
@@ -33,11 +34,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--box", box_text, "X0,Y0,X1,Y1 of every query")->capture_default_str();
   app.add_option("--client-id", client_id, "Client id of every request")->capture_default_str();
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
-  }
+  if (const auto exit_code = tagfleet::cli::Parse(app, argc, argv)) return *exit_code;
   double box[4];
   {
     std::stringstream ss(box_text);
