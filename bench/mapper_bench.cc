@@ -43,6 +43,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "common/cli.h"
 #include "services/mapper/mapper_core.h"
 #include "services/mapper/mapper_service.h"
 #include "services/mapper/optimizer_loop.h"
@@ -664,11 +665,7 @@ int main(int argc, char** argv) {
   app.add_flag("--json", a.json,
                "Print one JSON object of the results to stdout at the end; everything else goes "
                "to stderr");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
-  }
+  if (auto code = tagfleet::cli::Parse(app, argc, argv)) return *code;
   // The library's log lines go to stderr, so that stdout holds only the JSON object.
   if (a.json) spdlog::set_default_logger(spdlog::stderr_color_mt("mapper_bench"));
   spdlog::set_level(spdlog::level::warn);
