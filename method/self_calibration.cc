@@ -198,8 +198,6 @@ StatusOr<RoundEstimate> Estimate(const io::Dataset& dataset,
     out.truth_error_m = s.estimate.joint.mean_m;
   }
 
-  if (pipeline.place_reduction())
-    return FailedPreconditionError("self-calibration runs on the full graph (--graph full)");
   // Loop-closure edges in graph order are the pipeline's closures in record order.
   std::vector<size_t> closure_edges;
   for (size_t e = 0; e < graph.num_edges(); ++e)

@@ -422,10 +422,6 @@ std::vector<transport::TrajectoryMsg> MapperCore::Trajectories(
     bool with_nodes, bool own_frames, std::span<const std::string> only) const {
   std::lock_guard<std::mutex> lock(pipeline_mu_);
   std::vector<transport::TrajectoryMsg> out;
-  const slam::PoseGraph& g = pipeline_->graph();
-  // With place reduction an inquiry's pose follows from its robot's nodes (InquiryPoses).
-  const std::vector<slam::Pose2> estimates =
-      pipeline_->place_reduction() && with_nodes ? g.Estimates() : std::vector<slam::Pose2>{};
   auto emit = [&](uint32_t id) {
     const std::string& robot = pipeline_->robots()[id];
     const auto& nodes = pipeline_->history().nodes(id);
@@ -444,24 +440,14 @@ std::vector<transport::TrajectoryMsg> MapperCore::Trajectories(
       msg.latest_stamp_s = it->second.stamp_s;
       msg.latest_pose = estimate * nodes.back().odom.Between(it->second.pose);
     }
-    if (with_nodes && pipeline_->place_reduction()) {
+    if (with_nodes) {
       const size_t first =
           nodes.size() > kMaxTrajectoryNodes ? nodes.size() - kMaxTrajectoryNodes : 0;
-      for (const slam::StampedPose& p :
-           pipeline_->InquiryPoses(id, g, estimates, static_cast<uint32_t>(first))) {
+      // With place reduction an inquiry's pose follows from its robot's nodes.
+      for (const slam::StampedPose& p : pipeline_->Estimates(id, static_cast<uint32_t>(first))) {
         if (!msg.nodes.stamps_s.empty() && p.stamp_s <= msg.nodes.stamps_s.back()) continue;
         msg.nodes.stamps_s.push_back(p.stamp_s);
         msg.nodes.poses.push_back(p.pose);
-      }
-    } else if (with_nodes) {
-      const size_t first =
-          nodes.size() > kMaxTrajectoryNodes ? nodes.size() - kMaxTrajectoryNodes : 0;
-      for (size_t i = first; i < nodes.size(); ++i) {
-        if (!msg.nodes.stamps_s.empty() && nodes[i].stamp_s <= msg.nodes.stamps_s.back()) continue;
-        const std::optional<size_t> n = g.FindNode({id, static_cast<uint32_t>(i)});
-        if (!n) continue;
-        msg.nodes.stamps_s.push_back(nodes[i].stamp_s);
-        msg.nodes.poses.push_back(g.node(*n).estimate);
       }
     }
     out.push_back(std::move(msg));

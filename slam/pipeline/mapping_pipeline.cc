@@ -199,37 +199,51 @@ Status MappingPipeline::ProcessInquiry(uint32_t robot_id, const Inquiry& inquiry
   return Status::Ok();
 }
 
-Status MappingPipeline::DetectLoopClosure(const NodeKey& query_key) {
+std::optional<MappingPipeline::FoundClosure> MappingPipeline::FindClosure(const NodeKey& query) {
   const auto start = std::chrono::steady_clock::now();
-  const auto best = history_.BestMatch(query_key, options_.measure, options_.exclusion_m,
-                                       &stats_.candidates_scored);
+  const auto best =
+      history_.BestMatch(query, options_.measure, options_.exclusion_m, &stats_.candidates_scored);
   stats_.detection_seconds.push_back(
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   if (!best || best->similarity < options_.theta_s) {
     ++stats_.below_threshold;
-    return Status::Ok();
+    return std::nullopt;
   }
   const SimilarityCalibration& model = best->mirrored ? mirrored_calibration_ : calibration_;
   const auto constraint = model.ConstraintFor(best->similarity);
   if (!constraint) {
     ++stats_.unusable_bin;
-    return Status::Ok();
+    return std::nullopt;
   }
+  return FoundClosure{*best, *constraint, model.BinOf(best->similarity)};
+}
+
+void MappingPipeline::RecordClosure(const NodeKey& query, const FoundClosure& found, size_t edge,
+                                    bool localised) {
   LoopClosureRecord rec;
-  rec.edge = graph_.num_edges();
-  TAGFLEET_RETURN_IF_ERROR(graph_.AddEdge(EdgeKind::kLoopClosure, best->key, query_key,
-                                          Pose2::FromVector(constraint->delta),
-                                          constraint->covariance.inverse()));
-  rec.query = query_key;
-  rec.match = best->key;
-  rec.query_stamp_s = history_.node(query_key).stamp_s;
-  rec.match_stamp_s = history_.node(best->key).stamp_s;
-  rec.similarity = best->similarity;
-  rec.bin = model.BinOf(best->similarity);
-  rec.mirrored = best->mirrored;
+  rec.query = query;
+  rec.match = found.match.key;
+  rec.query_stamp_s = history_.node(query).stamp_s;
+  rec.match_stamp_s = history_.node(found.match.key).stamp_s;
+  rec.similarity = found.match.similarity;
+  rec.bin = found.bin;
+  rec.mirrored = found.match.mirrored;
+  rec.edge = edge;
+  rec.localised = localised;
   closures_.push_back(rec);
   ++stats_.loop_closures;
-  if (best->mirrored) ++stats_.mirrored_closures;
+  if (rec.mirrored) ++stats_.mirrored_closures;
+  if (localised) ++stats_.localised;
+}
+
+Status MappingPipeline::DetectLoopClosure(const NodeKey& query_key) {
+  const std::optional<FoundClosure> found = FindClosure(query_key);
+  if (!found) return Status::Ok();
+  const size_t edge = graph_.num_edges();
+  TAGFLEET_RETURN_IF_ERROR(graph_.AddEdge(EdgeKind::kLoopClosure, found->match.key, query_key,
+                                          Pose2::FromVector(found->constraint.delta),
+                                          found->constraint.covariance.inverse()));
+  RecordClosure(query_key, *found, edge, false);
   return Status::Ok();
 }
 
@@ -266,10 +280,7 @@ std::vector<StampedPose> MappingPipeline::Estimates(const std::string& robot) co
   std::vector<StampedPose> out;
   auto id = RobotIndex(robot);
   if (!id || *id >= robots_.size()) return out;
-  if (place_reduction()) {
-    const std::vector<Pose2> estimates = graph_.Estimates();
-    return InquiryPoses(*id, graph_, estimates);
-  }
+  if (place_reduction()) return Estimates(*id);
   const auto& nodes = history_.nodes(*id);
   for (size_t i = 0; i < nodes.size(); ++i)
     out.push_back({robot, nodes[i].stamp_s, graph_.node(robots_[*id].graph_ids[i]).estimate});

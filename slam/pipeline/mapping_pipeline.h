@@ -170,6 +170,8 @@ class MappingPipeline {
   // lack are left out.
   std::vector<StampedPose> InquiryPoses(uint32_t id, const PoseGraph& graph,
                                         std::span<const Pose2> estimates, uint32_t from = 0) const;
+  // The same under the live graph's estimates.
+  std::vector<StampedPose> Estimates(uint32_t id, uint32_t from = 0) const;
   // The robot's latest inquiry's pose, if it has one.
   std::optional<StampedPose> LatestEstimate(uint32_t id) const;
   bool place_reduction() const { return options_.reduction.enabled; }
@@ -211,6 +213,16 @@ class MappingPipeline {
   // Detection of `query`, then `query` becomes a candidate for later queries.
   Status DetectAndAddCandidate(const NodeKey& query);
   Status DetectLoopClosure(const NodeKey& query);
+  // The best candidate of `query` (which has a combined fingerprint) if it passes ϑ_S and its
+  // bin is usable, with its constraint; counts and times the detection either way.
+  struct FoundClosure {
+    FingerprintHistory::Match match;
+    ClosureConstraint constraint;
+    int bin = -1;
+  };
+  std::optional<FoundClosure> FindClosure(const NodeKey& query);
+  // Records the closure found for `query`, carried by graph edge `edge`.
+  void RecordClosure(const NodeKey& query, const FoundClosure& found, size_t edge, bool localised);
   // Place reduction: ProcessInquiry and detection.
   Status ProcessInquiryReduced(uint32_t robot_id, const NodeKey& key, const Pose2& odom);
   Status DetectReduced(const NodeKey& query);
@@ -226,6 +238,10 @@ class MappingPipeline {
   // The node an inquiry of that key hangs off (the last anchor at or before it).
   const Robot::Anchor& AnchorOf(const NodeKey& key) const;
   double RevisitChain() const;
+  // Per inquiry of robot `id` from `from` on, its pose given `pose_of(key)`, a node's pose
+  // (nullopt: the node is not there). Defined in place_reduction.cc, its only user.
+  template <typename PoseOf>
+  std::vector<StampedPose> PosesAt(uint32_t id, uint32_t from, const PoseOf& pose_of) const;
   // Adds a relative edge from `from` (graph id) to `to` with measurement and covariance.
   StatusOr<size_t> AddRelative(EdgeKind kind, size_t from, size_t to, const UncertainPose2& z);
 

@@ -15,7 +15,6 @@
 // own while the robot's own latest node is less than the revisit chain back.
 #include <Eigen/Eigenvalues>
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 
 #include "slam/pipeline/mapping_pipeline.h"
@@ -129,31 +128,12 @@ Status MappingPipeline::DetectReduced(const NodeKey& query) {
   if (proposes) robot.proposals.pop_front();
   const bool first = robot.anchors.size() == 1 && robot.anchors.front().index == query.index;
 
-  std::optional<FingerprintHistory::Match> best;
-  std::optional<ClosureConstraint> constraint;
-  if (node.combined) {
-    const auto start = std::chrono::steady_clock::now();
-    best = history_.BestMatch(query, options_.measure, options_.exclusion_m,
-                              &stats_.candidates_scored);
-    stats_.detection_seconds.push_back(
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
-    if (!best || best->similarity < options_.theta_s) {
-      ++stats_.below_threshold;
-      best.reset();
-    } else {
-      const SimilarityCalibration& model = best->mirrored ? mirrored_calibration_ : calibration_;
-      constraint = model.ConstraintFor(best->similarity);
-      if (!constraint) {
-        ++stats_.unusable_bin;
-        best.reset();
-      }
-    }
-  }
+  const std::optional<FoundClosure> found =
+      node.combined ? FindClosure(query) : std::optional<FoundClosure>();
   // The closure: match^-1 * query = z (the constraint's delta, from the match to the query).
   std::optional<UncertainPose2> z;
-  if (best) {
-    z = UncertainPose2{Pose2::FromVector(constraint->delta), constraint->covariance};
-  }
+  if (found)
+    z = UncertainPose2{Pose2::FromVector(found->constraint.delta), found->constraint.covariance};
   const auto& nodes = history_.nodes(query.robot);
   const bool localises = proposes && !first && z &&
                          LargestPositionSigma(z->covariance) <= 0.5 * PlaceSpacing() &&
@@ -162,32 +142,22 @@ Status MappingPipeline::DetectReduced(const NodeKey& query) {
   if (keeps) TAGFLEET_RETURN_IF_ERROR(KeepPlace(query));
   if (!keeps && !first) ++stats_.condensed;
 
-  if (best) {
-    LoopClosureRecord rec;
-    rec.query = query;
-    rec.match = best->key;
-    rec.query_stamp_s = node.stamp_s;
-    rec.match_stamp_s = history_.node(best->key).stamp_s;
-    rec.similarity = best->similarity;
-    rec.bin = (best->mirrored ? mirrored_calibration_ : calibration_).BinOf(best->similarity);
-    rec.mirrored = best->mirrored;
-    rec.localised = localises;
+  if (found) {
     // The query's latest node a with its pose p there, the match's node b (its own, or the one
     // it hangs off) with its pose q there: b^-1 * a = q * z * p^-1.
+    const NodeKey& match = found->match.key;
     const Robot::Anchor& a = robot.anchors.back();
     const UncertainPose2 p = PoseInAnchorFrame(query);
-    const Robot::Anchor& b = AnchorOf(best->key);
+    const Robot::Anchor& b = AnchorOf(match);
     const UncertainPose2 q =
-        ChainedOdometry(history_.nodes(best->key.robot), b.index, best->key.index, options_.motion);
+        ChainedOdometry(history_.nodes(match.robot), b.index, match.index, options_.motion);
+    size_t edge = LoopClosureRecord::kNoEdge;
     if (a.node != b.node) {
       TAGFLEET_ASSIGN_OR_RETURN(
-          rec.edge, AddRelative(EdgeKind::kLoopClosure, b.node, a.node,
-                                ComposeUncertain(ComposeUncertain(q, *z), InverseUncertain(p))));
+          edge, AddRelative(EdgeKind::kLoopClosure, b.node, a.node,
+                            ComposeUncertain(ComposeUncertain(q, *z), InverseUncertain(p))));
     }
-    if (localises) ++stats_.localised;
-    closures_.push_back(rec);
-    ++stats_.loop_closures;
-    if (best->mirrored) ++stats_.mirrored_closures;
+    RecordClosure(query, *found, edge, localises);
   }
   if (keeps || first) {
     history_.MakeCandidate(query);
@@ -226,28 +196,21 @@ void MappingPipeline::DropUnneededReads(const NodeKey& query) {
   robot.reads_dropped_before = std::max(robot.reads_dropped_before, end);
 }
 
-std::vector<StampedPose> MappingPipeline::InquiryPoses(uint32_t id, const PoseGraph& graph,
-                                                       std::span<const Pose2> estimates,
-                                                       uint32_t from) const {
+template <typename PoseOf>
+std::vector<StampedPose> MappingPipeline::PosesAt(uint32_t id, uint32_t from,
+                                                  const PoseOf& pose_of) const {
   std::vector<StampedPose> out;
   if (id >= robots_.size()) return out;
   const auto& nodes = history_.nodes(id);
   const std::string& name = history_.robots()[id];
   if (!place_reduction()) {
-    for (uint32_t i = from; i < nodes.size(); ++i) {
-      const auto n = graph.FindNode({id, i});
-      if (!n || *n >= estimates.size()) continue;
-      out.push_back({name, nodes[i].stamp_s, estimates[*n]});
-    }
+    for (uint32_t i = from; i < nodes.size(); ++i)
+      if (const std::optional<Pose2> pose = pose_of(NodeKey{id, i}))
+        out.push_back({name, nodes[i].stamp_s, *pose});
     return out;
   }
   const auto& anchors = robots_[id].anchors;
-  // The anchor's pose under `estimates`, if the graph has its node.
-  auto anchored = [&](const Robot::Anchor& a) -> std::optional<Pose2> {
-    const auto n = graph.FindNode(graph_.node(a.node).key);
-    if (!n || *n >= estimates.size()) return std::nullopt;
-    return estimates[*n];
-  };
+  auto anchored = [&](const Robot::Anchor& a) { return pose_of(graph_.node(a.node).key); };
   out.reserve(nodes.size() - std::min<size_t>(from, nodes.size()));
   size_t k = 0;
   if (!anchors.empty()) {
@@ -280,6 +243,24 @@ std::vector<StampedPose> MappingPipeline::InquiryPoses(uint32_t id, const PoseGr
     out.push_back({name, nodes[i].stamp_s, pose});
   }
   return out;
+}
+
+std::vector<StampedPose> MappingPipeline::InquiryPoses(uint32_t id, const PoseGraph& graph,
+                                                       std::span<const Pose2> estimates,
+                                                       uint32_t from) const {
+  return PosesAt(id, from, [&](const NodeKey& key) -> std::optional<Pose2> {
+    const auto n = graph.FindNode(key);
+    if (!n || *n >= estimates.size()) return std::nullopt;
+    return estimates[*n];
+  });
+}
+
+std::vector<StampedPose> MappingPipeline::Estimates(uint32_t id, uint32_t from) const {
+  return PosesAt(id, from, [&](const NodeKey& key) -> std::optional<Pose2> {
+    const auto n = graph_.FindNode(key);
+    if (!n) return std::nullopt;
+    return graph_.node(*n).estimate;
+  });
 }
 
 }  // namespace tagfleet::slam
