@@ -11,6 +11,8 @@ packages=(
   libspdlog-dev libfmt-dev
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   libcli11-dev nlohmann-json3-dev
+  # the nodes' HTTP front ends (http/, docs/http.md)
+  libcpp-httplib-dev
   iproute2 clang-format
   # clang and libFuzzer (libclang-rt-14-dev) for the fuzz targets, scripts/fuzz.sh
   clang libclang-rt-14-dev
