@@ -8,6 +8,8 @@ foreach(_src ${_benches})
   get_filename_component(_name ${_src} NAME_WE)
   add_executable(${_name} ${_src})
   target_link_libraries(${_name} PRIVATE tagfleet_slam tagfleet_io tagfleet_sim benchmark::benchmark)
+  target_compile_definitions(${_name} PRIVATE
+    TAGFLEET_POSEGRAPH_DEFAULT_DIR="${PROJECT_SOURCE_DIR}/tests/data/posegraph")
   foreach(_lib tagfleet_fingerprint_db tagfleet_proto)
     if(TARGET ${_lib})
       target_link_libraries(${_name} PRIVATE ${_lib})

@@ -1,8 +1,8 @@
 // Pose-graph optimisation time per public benchmark file (loading excluded).
 //
-//   TAGFLEET_POSEGRAPH_DIR=/work/shared/datasets/posegraph build/bin/pose_graph_bench
+//   build/bin/pose_graph_bench   # or TAGFLEET_POSEGRAPH_DIR=DIR for other graphs
 //
-// For every *.g2o / *.graph file in the folder (default /work/shared/datasets/posegraph; none:
+// For every *.g2o / *.graph file in the folder (default the repository's tests/data/posegraph; none:
 // nothing runs) two timings with the CLI's defaults: "optimize" is the Ceres solve alone from the
 // orientation-first start, "init+optimize" adds computing that start. Counters: cpu_ms (process
 // CPU time, all threads), init_ms, final_chi2, iterations (Levenberg–Marquardt steps).
@@ -113,7 +113,7 @@ std::vector<slam::PoseGraph>& LoadedGraphs() {
 
 void RegisterDatasets() {
   const char* env = std::getenv("TAGFLEET_POSEGRAPH_DIR");
-  const std::filesystem::path dir = env ? env : "/work/shared/datasets/posegraph";
+  const std::filesystem::path dir = env ? env : TAGFLEET_POSEGRAPH_DEFAULT_DIR;
   std::error_code ec;
   if (!std::filesystem::is_directory(dir, ec)) {
     std::fprintf(stderr, "pose_graph_bench: %s is not a folder; nothing to run\n", dir.c_str());

@@ -14,6 +14,8 @@ packages=(
   # the nodes' HTTP front ends (http/, docs/http.md)
   libcpp-httplib-dev
   iproute2 clang-format
+  # the multi-process tests' checks (tests/*.sh)
+  python3
   # clang and libFuzzer (libclang-rt-14-dev) for the fuzz targets, scripts/fuzz.sh
   clang libclang-rt-14-dev
 )

@@ -1,8 +1,11 @@
 #include "http/server.h"
 
 #include <spdlog/spdlog.h>
+#include <sys/socket.h>
 
+#include <atomic>
 #include <exception>
+#include <memory>
 #include <string>
 
 namespace tagfleet::http {
@@ -17,6 +20,12 @@ Server::Server(ServerOptions options)
   server_->set_keep_alive_timeout(options_.keep_alive_timeout.count());
   server_->set_keep_alive_max_count(options_.keep_alive_max_requests);
   server_->set_tcp_nodelay(true);
+  // cpp-httplib's default also sets SO_REUSEPORT, which lets a second node bind the same port
+  // and silently take half of its connections; a busy port must be an error.
+  server_->set_socket_options([](socket_t sock) {
+    const int yes = 1;
+    ::setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof(yes));
+  });
   // Only statuses no handler answered get the generic body (a handler's own error stays).
   server_->set_error_handler([](const httplib::Request& req, httplib::Response& res) {
     if (!res.body.empty()) return;
@@ -57,7 +66,20 @@ Status Server::Start() {
     }
     port_ = options_.listen.port;
   }
-  thread_ = std::thread([this] { server_->listen_after_bind(); });
+  auto ended = std::make_shared<std::atomic<bool>>(false);
+  thread_ = std::thread([this, ended] {
+    server_->listen_after_bind();
+    ended->store(true);
+  });
+  // httplib's stop() does nothing until the listening loop has started, so a Stop() right after
+  // Start() would leave the thread blocked in accept(): return only once it serves.
+  while (!server_->is_running()) {
+    if (ended->load()) {
+      thread_.join();
+      return UnavailableError("http: " + options_.listen.ToString() + " stopped listening");
+    }
+    std::this_thread::sleep_for(std::chrono::microseconds(200));
+  }
   spdlog::info("http: listening on {}", bound_address().ToString());
   return Status::Ok();
 }

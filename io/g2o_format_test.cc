@@ -278,11 +278,14 @@ TEST(G2oFormatTest, WriteG2oCreatesAReadableFile) {
   EXPECT_FALSE(WriteG2o(g, "/nonexistent-dir/x.g2o").ok());
 }
 
+// The benchmark graphs kept in the repository (tests/data/posegraph/README.md). Missing files
+// fail the tests below: they are part of the checkout, not an optional extra.
+std::filesystem::path PublicGraphsDir() { return TAGFLEET_TEST_DATA_DIR "/posegraph"; }
+
 // χ² of the public benchmark files at their file (or odometry-composed) vertices, as g2o itself
-// reports it (shared/datasets/posegraph/REFERENCE.md): the residual convention matches g2o's.
+// reports it (tests/data/posegraph/README.md): the residual convention matches g2o's.
 TEST(G2oFormatTest, Chi2OfPublicBenchmarksMatchesG2o) {
-  const std::filesystem::path dir = "/work/shared/datasets/posegraph";
-  if (!std::filesystem::is_directory(dir)) GTEST_SKIP() << dir << " not present";
+  const std::filesystem::path dir = PublicGraphsDir();
   const std::pair<const char*, double> g2o_chi2[] = {
       {"intel.g2o", 551.735731},       {"input_M3500_g2o.g2o", 2566667.66},
       {"city10000.g2o", 654162688.49}, {"MIT.g2o", 4414181662.52},
@@ -298,8 +301,7 @@ TEST(G2oFormatTest, Chi2OfPublicBenchmarksMatchesG2o) {
 // From the default start, one optimisation reaches g2o's best χ² (REFERENCE.md) to 0.1 % on every
 // public benchmark, including MIT and city10000 where plain LM from the file's vertices stalls.
 TEST(G2oFormatTest, DefaultStartReachesReferenceChi2OnPublicBenchmarks) {
-  const std::filesystem::path dir = "/work/shared/datasets/posegraph";
-  if (!std::filesystem::is_directory(dir)) GTEST_SKIP() << dir << " not present";
+  const std::filesystem::path dir = PublicGraphsDir();
   const std::pair<const char*, double> reference[] = {
       {"intel.g2o", 45.0047}, {"input_M3500_g2o.g2o", 137.913}, {"city10000.g2o", 511.985},
       {"MIT.g2o", 41.1633},   {"CSAIL.g2o", 40.5551},

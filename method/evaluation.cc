@@ -298,6 +298,7 @@ StatusOr<EvaluationResult> Evaluate(const io::Dataset& dataset,
   result.timings.optimization_s = SecondsSince(solve_start);
 
   const slam::PoseGraph& graph = pipeline.graph();
+  result.graph = std::make_shared<const slam::PoseGraph>(graph);
   result.odometry = OdometryTrajectories(pipeline);
   result.estimates = EstimateTrajectories(pipeline, graph, graph.Estimates());
   for (const auto& r : result.estimates) result.robots.push_back(r.robot);

@@ -152,6 +152,9 @@ struct EvaluationResult {
   ThetaSChoice theta_s;  // The threshold the run used.
   ClosureGuardReport guard;
   OutlierReport outliers;
+  // The pipeline's pose graph at the solution (every edge it built, dropped closures included;
+  // injected outliers not), for `evaluate --write-graph`.
+  std::shared_ptr<const slam::PoseGraph> graph;
 };
 
 struct EvaluateProgress {

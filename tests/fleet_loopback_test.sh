@@ -51,10 +51,60 @@ fleet_stop_mapper "$mapper" 180
 
 fleet_log "offline: tagfleet evaluate on the same dataset"
 "$FLEET_BIN/tagfleet" evaluate --dataset "$ds" --calibration "$FLEET_CALIBRATION" \
-  --out "$FLEET_WORK/offline" --quiet --no-tags >"$FLEET_WORK/evaluate.log" 2>&1 ||
+  --out "$FLEET_WORK/offline" --quiet --no-tags --write-graph "$FLEET_WORK/offline/graph.g2o" \
+  >"$FLEET_WORK/evaluate.log" 2>&1 ||
   fleet_fail "tagfleet evaluate failed: $(tail -n 5 "$FLEET_WORK/evaluate.log")"
 "$FLEET_BIN/tagfleet-fleet-check" --dataset "$ds" --estimated "$data/estimated.csv" \
   --max-joint-to-odometry 0.5 --reference "$FLEET_WORK/offline/estimated.csv" --tolerance-m 0.5 |
   tee "$FLEET_WORK/check.txt"
 grep -q '^verdict: PASS' "$FLEET_WORK/check.txt" || fleet_fail "fleet check failed"
+
+# Standard formats out: the solved RFID graph as g2o reads back with as many vertices as the
+# estimate has nodes, and `export --format tum` gives one TUM file per robot that an independent
+# reader parses to the poses of estimated.csv.
+"$FLEET_BIN/tagfleet" optimize-g2o "$FLEET_WORK/offline/graph.g2o" --out "$FLEET_WORK/reopt.g2o" \
+  >"$FLEET_WORK/reopt.log" 2>&1 || fleet_fail "optimize-g2o cannot read evaluate --write-graph: $(tail -n 3 "$FLEET_WORK/reopt.log")"
+vertices=$(grep -c '^VERTEX_SE2 ' "$FLEET_WORK/offline/graph.g2o")
+nodes=$(( $(wc -l <"$FLEET_WORK/offline/estimated.csv") - 1 ))
+[ "$vertices" -eq "$nodes" ] || fleet_fail "graph.g2o has $vertices vertices, estimated.csv $nodes poses"
+fleet_log "evaluate --write-graph: $vertices vertices, $(grep -c '^EDGE_SE2 ' "$FLEET_WORK/offline/graph.g2o") edges; $(tail -n 1 "$FLEET_WORK/reopt.log")"
+"$FLEET_BIN/tagfleet" export --data "$data" --format tum --out "$FLEET_WORK/tum" --json \
+  >"$FLEET_WORK/export.json" 2>"$FLEET_WORK/export.log" || fleet_fail "export --format tum: $(tail -n 3 "$FLEET_WORK/export.log")"
+python3 - "$FLEET_WORK/tum" "$data/estimated.csv" "$FLEET_WORK/export.json" <<'PY' || fleet_fail "TUM files do not match estimated.csv"
+import csv, json, math, os, sys
+tum_dir, csv_path, summary = sys.argv[1:4]
+# The TUM layout, read independently of the project's code: timestamp tx ty tz qx qy qz qw.
+tum = {}
+for name in sorted(os.listdir(tum_dir)):
+    robot, ext = os.path.splitext(name)
+    assert ext == ".tum", name
+    rows = []
+    for line in open(os.path.join(tum_dir, name)):
+        if line.startswith("#") or not line.strip():
+            continue
+        t, x, y, z, qx, qy, qz, qw = map(float, line.split())
+        assert abs(math.sqrt(qx * qx + qy * qy + qz * qz + qw * qw) - 1) < 1e-9, line
+        assert z == 0 and qx == 0 and qy == 0, line
+        assert not rows or t > rows[-1][0], line
+        rows.append((t, x, y, 2 * math.atan2(qz, qw)))
+    tum[robot] = rows
+ref = {}
+for r in csv.DictReader(open(csv_path)):
+    ref.setdefault(r["robot"], []).append(
+        (float(r["t"]), float(r["x"]), float(r["y"]), float(r["theta"])))
+assert sorted(tum) == sorted(ref), (sorted(tum), sorted(ref))
+worst = 0.0
+for robot, rows in ref.items():
+    # The export re-solves from the store; its poses equal the shutdown's up to the solver's
+    # tolerance.
+    assert len(tum[robot]) == len(rows), robot
+    for (t1, x1, y1, a1), (t2, x2, y2, a2) in zip(tum[robot], rows):
+        assert abs(t1 - t2) < 1e-9
+        d = math.remainder(a1 - a2, 2 * math.pi)
+        worst = max(worst, math.hypot(x1 - x2, y1 - y2), abs(d))
+assert worst < 0.05, worst
+files = json.load(open(summary))["files"]
+assert len(files) == len(ref), files
+print(f"{len(tum)} TUM files, {sum(map(len, tum.values()))} poses, largest difference to estimated.csv {worst:.2e}")
+PY
 fleet_log "PASS"

@@ -17,6 +17,7 @@
 
 #include "io/calibration_file.h"
 #include "io/dataset.h"
+#include "io/g2o_format.h"
 #include "io/tag_map_csv.h"
 #include "io/text_file.h"
 #include "method/evaluation.h"
@@ -44,6 +45,7 @@ struct EvaluateCommandOptions {
   bool no_tags = false;
   std::string site_plan;
   std::string start_pose;
+  std::string write_graph;
 };
 
 double SecondsSince(std::chrono::steady_clock::time_point start) {
@@ -170,6 +172,12 @@ int Run(EvaluateCommandOptions& o) {
     fmt::print(stderr, "evaluate: {}\n", w.message());
     return 1;
   }
+  if (!o.write_graph.empty()) {
+    if (const Status w = io::WriteG2o(*result->graph, o.write_graph); !w.ok()) {
+      fmt::print(stderr, "evaluate: --write-graph: {}\n", w.message());
+      return 1;
+    }
+  }
   fmt::print("{}", method::FormatEvaluationSummary(*result));
   fmt::print("wrote {}/{{{}, {}, {}}}\n", o.out, method::kEstimatedFile, method::kLoopClosuresFile,
              method::kMetricsFile);
@@ -288,6 +296,10 @@ const CommandRegistration kReg("evaluate", [](CLI::App& app) {
   app.add_option("--outlier-seed", opts->injection.seed, "Seed of the injected closures")
       ->capture_default_str();
   app.add_flag("--quiet", opts->quiet, "No progress on stderr");
+  app.add_option("--write-graph", opts->write_graph,
+                 "Also write the solved RFID pose graph here as a g2o file (VERTEX_SE2 at the "
+                 "solution, EDGE_SE2 odometry and loop closures with their information; vertex "
+                 "ids by robot, then node order), e.g. for g2o_viewer or another optimiser");
   return [opts]() -> int { return Run(*opts); };
 });
 

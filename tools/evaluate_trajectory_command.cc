@@ -5,10 +5,14 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <memory>
+#include <span>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "io/dataset.h"
 #include "method/trajectory_inputs.h"
+#include "slam/eval/relative_pose_error.h"
 #include "slam/eval/trajectory_evaluation.h"
 #include "tools/command_registry.h"
 #include "tools/json_output.h"
@@ -20,7 +24,59 @@ struct EvaluateTrajectoryOptions {
   std::string dataset;
   std::string estimated;
   bool json = false;
+  double rpe_delta_m = 10.0;
 };
+
+// Relative pose error per robot (estimate order) and pooled over the robots.
+struct RelativeErrors {
+  std::vector<std::pair<std::string, slam::RelativePoseErrorStats>> robots;
+  slam::RelativePoseErrorStats pooled;
+};
+
+RelativeErrors ComputeRelativeErrors(std::span<const slam::RobotTrajectory> estimates,
+                                     std::span<const slam::RobotTrajectory> truth, double delta_m) {
+  RelativeErrors out;
+  std::vector<slam::RobotPair> pairs;
+  for (const slam::RobotTrajectory& e : estimates) {
+    for (const slam::RobotTrajectory& t : truth) {
+      if (t.robot != e.robot) continue;
+      pairs.push_back({&e.trajectory, &t.trajectory});
+      out.robots.emplace_back(e.robot,
+                              slam::ComputeRelativePoseError(e.trajectory, t.trajectory, delta_m));
+    }
+  }
+  out.pooled = slam::ComputeRelativePoseError(pairs, delta_m);
+  return out;
+}
+
+nlohmann::json ToJson(const slam::RelativePoseErrorStats& s) {
+  return {{"delta_m", s.delta_m},
+          {"pairs", s.num_pairs},
+          {"translation_mean_m", s.translation_mean_m},
+          {"translation_rmse_m", s.translation_rmse_m},
+          {"translation_median_m", s.translation_median_m},
+          {"translation_max_m", s.translation_max_m},
+          {"rotation_mean_rad", s.rotation_mean_rad},
+          {"rotation_rmse_rad", s.rotation_rmse_rad},
+          {"rotation_max_rad", s.rotation_max_rad}};
+}
+
+void PrintRelativeRow(const std::string& name, const slam::RelativePoseErrorStats& s) {
+  fmt::print("{:<16} {:>7} {:>9.3f} {:>9.3f} {:>9.3f} {:>9.3f} {:>12.4f} {:>12.4f}\n", name,
+             s.num_pairs, s.translation_mean_m, s.translation_rmse_m, s.translation_median_m,
+             s.translation_max_m, s.rotation_mean_rad, s.rotation_max_rad);
+}
+
+void PrintRelativeTable(const RelativeErrors& r, double delta_m) {
+  fmt::print(
+      "\nRelative pose error over {:g} m of ground-truth travel (no alignment: each pair in its\n"
+      "own frame), translation in metres, rotation in radians.\n\n",
+      delta_m);
+  fmt::print("{:<16} {:>7} {:>9} {:>9} {:>9} {:>9} {:>12} {:>12}\n", "robot", "pairs", "mean_m",
+             "rmse_m", "median_m", "max_m", "rot_mean_rad", "rot_max_rad");
+  for (const auto& [robot, s] : r.robots) PrintRelativeRow(robot, s);
+  PrintRelativeRow("pooled", r.pooled);
+}
 
 constexpr char kOdometryVerdict[] =
     "Meaningful for odometry: per robot and pooled (each robot aligned on its own).\n"
@@ -68,7 +124,7 @@ void PrintTable(const EvaluateTrajectoryOptions& o, const slam::FleetEvaluation&
 }
 
 nlohmann::json ToJson(const EvaluateTrajectoryOptions& o, const slam::FleetEvaluation& e,
-                      bool odometry) {
+                      const RelativeErrors& rpe, bool odometry) {
   nlohmann::json robots = nlohmann::json::array();
   for (const auto& r : e.robots) {
     nlohmann::json robot = tools::ToJson(r.stats);
@@ -77,6 +133,8 @@ nlohmann::json ToJson(const EvaluateTrajectoryOptions& o, const slam::FleetEvalu
     robot["skipped"] = r.num_skipped;
     robot["alignment"] = tools::ToJson(r.alignment);
     robot["joint"] = tools::ToJson(r.joint_stats);
+    for (const auto& [name, stats] : rpe.robots)
+      if (name == r.robot) robot["relative_pose_error"] = ToJson(stats);
     robots.push_back(std::move(robot));
   }
   nlohmann::json joint = tools::ToJson(e.joint);
@@ -89,7 +147,8 @@ nlohmann::json ToJson(const EvaluateTrajectoryOptions& o, const slam::FleetEvalu
           {"meaningful", odometry ? "pooled" : "joint"},
           {"robots", std::move(robots)},
           {"pooled", tools::ToJson(e.pooled)},
-          {"joint", std::move(joint)}};
+          {"joint", std::move(joint)},
+          {"relative_pose_error", ToJson(rpe.pooled)}};
 }
 
 int Run(const EvaluateTrajectoryOptions& o) {
@@ -117,8 +176,9 @@ int Run(const EvaluateTrajectoryOptions& o) {
     }
     estimates = std::move(*read);
   }
-  const slam::FleetEvaluation e =
-      slam::EvaluateTrajectories(estimates, method::GroundTruthTrajectories(*dataset));
+  const std::vector<slam::RobotTrajectory> truth = method::GroundTruthTrajectories(*dataset);
+  const slam::FleetEvaluation e = slam::EvaluateTrajectories(estimates, truth);
+  const RelativeErrors rpe = ComputeRelativeErrors(estimates, truth, o.rpe_delta_m);
   const SkippedNodes skipped = CountSkipped(e);
   for (const auto& r : e.robots) {
     if (!r.has_ground_truth) {
@@ -135,9 +195,10 @@ int Run(const EvaluateTrajectoryOptions& o) {
     return 1;
   }
   if (o.json) {
-    PrintJson(ToJson(o, e, odometry));
+    PrintJson(ToJson(o, e, rpe, odometry));
   } else {
     PrintTable(o, e, odometry);
+    PrintRelativeTable(rpe, o.rpe_delta_m);
   }
   return 0;
 }
@@ -148,12 +209,17 @@ static const CommandRegistration kReg("evaluate-trajectory", [](CLI::App& app) {
   app.description(
       "Mean Cartesian residual per node (and RMSE, max) of a trajectory after rigid 2-D "
       "alignment to ground truth: per robot, pooled and jointly. Without --estimated, scores "
-      "the odometry at the inquiry stamps.");
+      "the odometry at the inquiry stamps. Also the relative pose error over --rpe-delta-m of "
+      "travel, which measures local drift independently of any alignment.");
   auto opts = std::make_shared<EvaluateTrajectoryOptions>();
   app.add_option("--dataset", opts->dataset, "Dataset folder with ground_truth.csv")->required();
   app.add_option("--estimated", opts->estimated,
                  "Estimated trajectories (robot,t,x,y,theta CSV in the map frame)");
   app.add_flag("--json", opts->json, "Print the result as JSON");
+  app.add_option("--rpe-delta-m", opts->rpe_delta_m,
+                 "Ground-truth path length between the two poses of a relative pose error pair")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   return [opts]() -> int { return Run(*opts); };
 });
 

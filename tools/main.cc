@@ -1,3 +1,4 @@
+#include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
@@ -38,6 +39,9 @@ int main(int argc, char** argv) {
 
   // --help and --version give 0, every other parse error is a usage error (exit code 2).
   if (const auto exit_code = tagfleet::cli::Parse(app, argc, argv)) return *exit_code;
+  // stdout carries each command's result (tables, --json documents); log lines go to stderr so
+  // that `tagfleet X --json | jq` always reads one clean document.
+  spdlog::set_default_logger(spdlog::stderr_color_mt("tagfleet"));
   spdlog::set_level(log_level);
   spdlog::set_pattern("%^[%L]%$ %v");
   for (auto& [sub, run] : runners) {

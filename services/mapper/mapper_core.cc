@@ -461,7 +461,7 @@ std::vector<transport::TrajectoryMsg> MapperCore::Trajectories(
   return out;
 }
 
-Status MapperCore::WriteEstimatedCsv(const std::filesystem::path& path) const {
+std::vector<slam::StampedPose> MapperCore::EstimatedPoses() const {
   std::vector<slam::StampedPose> poses;
   {
     std::lock_guard<std::mutex> lock(pipeline_mu_);
@@ -477,7 +477,11 @@ Status MapperCore::WriteEstimatedCsv(const std::filesystem::path& path) const {
       }
     }
   }
-  return io::WritePoseCsvFile(path, std::move(poses));
+  return poses;
+}
+
+Status MapperCore::WriteEstimatedCsv(const std::filesystem::path& path) const {
+  return io::WritePoseCsvFile(path, EstimatedPoses());
 }
 
 Status MapperCore::WriteTagsCsv(const std::filesystem::path& path,

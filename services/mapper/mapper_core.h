@@ -167,7 +167,9 @@ class MapperCore {
   // robots (all if null).
   std::vector<transport::TrajectoryMsg> Trajectories(bool with_nodes, bool own_frames,
                                                      std::span<const std::string> only = {}) const;
-  // Every robot's nodes (robot,t,x,y,theta; map frame of its component), atomically.
+  // Every robot's poses, one per stamp (map frame of its component), grouped by robot.
+  std::vector<slam::StampedPose> EstimatedPoses() const;
+  // EstimatedPoses as robot,t,x,y,theta, atomically.
   [[nodiscard]] Status WriteEstimatedCsv(const std::filesystem::path& path) const;
 
   // Tag positions along the current trajectories (the second mapping pass, tools/tagmap) with the
