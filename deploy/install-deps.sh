@@ -14,8 +14,9 @@ packages=(
   # the nodes' HTTP front ends (http/, docs/http.md)
   libcpp-httplib-dev
   iproute2 clang-format
-  # the multi-process tests' checks (tests/*.sh)
-  python3
+  # the multi-process tests' checks (tests/*.sh); systemd-analyze and a YAML parser for the
+  # deployment files (tests/deploy_config_test.sh)
+  python3 python3-yaml systemd
   # clang and libFuzzer (libclang-rt-14-dev) for the fuzz targets, scripts/fuzz.sh
   clang libclang-rt-14-dev
 )
