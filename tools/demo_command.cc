@@ -68,13 +68,15 @@ fs::path SelfDirectory() {
   return ec ? fs::current_path() : self.parent_path();
 }
 
-// deploy/cyclonedds/loopback.xml of this source tree: compiled in, else found from build/bin.
+// deploy/cyclonedds/loopback.xml of this source tree (compiled in, or found from build/bin), or
+// of an installation that keeps bin/ and deploy/ side by side (/opt/tagfleet in the image).
 std::optional<fs::path> FindLoopbackConfig(const fs::path& bin) {
   std::vector<fs::path> candidates;
 #ifdef TAGFLEET_DEMO_SOURCE_DIR
   candidates.push_back(fs::path(TAGFLEET_DEMO_SOURCE_DIR) / "deploy/cyclonedds/loopback.xml");
 #endif
   candidates.push_back(bin / "../../deploy/cyclonedds/loopback.xml");
+  candidates.push_back(bin / "../deploy/cyclonedds/loopback.xml");
   candidates.push_back(fs::current_path() / "deploy/cyclonedds/loopback.xml");
   for (const fs::path& c : candidates) {
     std::error_code ec;
