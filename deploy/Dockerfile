@@ -1,9 +1,13 @@
-# tagfleet on Debian 12: one image for the mapper, the inventory service and the agents.
-# NOT exercised by CI (no Docker daemon in the CI sandbox): written against deploy/install-deps.sh
-# and scripts/build.sh, which CI does run.
+# tagfleet on Debian 12: one image for the mapper, the inventory service and the agents
+# (docs/deploy.md). CI has no Docker daemon; tests/deploy_config_test.sh checks what it can
+# without one (the compose file, the entrypoints on the host, the systemd units).
 #
 #   docker build -f deploy/Dockerfile -t tagfleet .
-#   docker run --rm --network host -v tagfleet-data:/var/lib/tagfleet tagfleet          # mapper
+#   docker run --rm tagfleet tagfleet calibrate --help
+#   docker run --rm -v $PWD/site:/site tagfleet \
+#     tagfleet calibrate --dataset /site/training --out /site/calibration.pb   # once per site
+#   docker run --rm --network host -v tagfleet-data:/var/lib/tagfleet \
+#     -v $PWD/site/calibration.pb:/etc/tagfleet/calibration.pb:ro tagfleet              # mapper
 #   docker run --rm --network host tagfleet tagfleet-agent --robot r1 --source sim:warehouse:1
 #
 # Cyclone DDS uses /opt/tagfleet/deploy/cyclonedds/lan.xml by default (set TAGFLEET_DDS_INTERFACE
@@ -14,29 +18,39 @@ ENV DEBIAN_FRONTEND=noninteractive
 WORKDIR /src
 # Dependencies first, so that the layer survives source changes.
 COPY deploy/install-deps.sh deploy/install-deps.sh
-RUN bash deploy/install-deps.sh && rm -rf /var/lib/apt/lists/*
+RUN bash deploy/install-deps.sh --build && rm -rf /var/lib/apt/lists/*
 COPY . .
-RUN rm -rf build* \
- && cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
- && cmake --build build -j "$(nproc)" \
- && mkdir -p /opt/tagfleet/bin \
- && find build/bin -maxdepth 1 -type f -perm -u+x \( -name 'tagfleet' -o -name 'tagfleet-*' \) \
-      ! -name '*_test' -exec cp {} /opt/tagfleet/bin/ \;
+RUN cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+ && cmake --build build -j "$(nproc)" --target tagfleet tagfleet-mapper tagfleet-inventory \
+      tagfleet-agent \
+ && install -D -t /opt/tagfleet/bin build/bin/tagfleet build/bin/tagfleet-mapper \
+      build/bin/tagfleet-inventory build/bin/tagfleet-agent \
+ && strip --strip-debug /opt/tagfleet/bin/*
 
-FROM debian:12
+FROM debian:12 AS runtime
 ENV DEBIAN_FRONTEND=noninteractive
-# The run-time needs the same shared libraries (Cyclone, Ceres, protobuf, ...); install-deps.sh
-# is the one list of them, so the runtime image uses it too rather than a second, drifting list.
+# Only the shared libraries the four programs load: no compilers, -dev packages or test tools.
 COPY deploy/install-deps.sh /opt/tagfleet/deploy/install-deps.sh
-RUN bash /opt/tagfleet/deploy/install-deps.sh && rm -rf /var/lib/apt/lists/*
+RUN bash /opt/tagfleet/deploy/install-deps.sh --runtime && rm -rf /var/lib/apt/lists/*
 COPY --from=build /opt/tagfleet/bin /opt/tagfleet/bin
 COPY deploy/cyclonedds /opt/tagfleet/deploy/cyclonedds
+COPY deploy/docker/agent-entrypoint.sh deploy/docker/healthcheck.sh /opt/tagfleet/deploy/docker/
+COPY docs /opt/tagfleet/docs
 ENV PATH=/opt/tagfleet/bin:$PATH \
     CYCLONEDDS_URI=file:///opt/tagfleet/deploy/cyclonedds/lan.xml \
-    TAGFLEET_DDS_INTERFACE=eth0
-RUN useradd --system --home /var/lib/tagfleet --create-home tagfleet
+    TAGFLEET_DDS_INTERFACE=eth0 \
+    TAGFLEET_HTTP_PORT=9100
+RUN useradd --system --home /var/lib/tagfleet --create-home tagfleet \
+ && install -d -o tagfleet -g tagfleet /var/lib/tagfleet/claims \
+      /var/lib/tagfleet/robots
 USER tagfleet
 WORKDIR /var/lib/tagfleet
 VOLUME ["/var/lib/tagfleet"]
-# The mapper: durable store in /var/lib/tagfleet/data, calibration mounted or baked in.
-CMD ["tagfleet-mapper", "--data", "/var/lib/tagfleet/data", "--calibration", "/etc/tagfleet/calibration.pb"]
+# Every service of the compose file listens on $TAGFLEET_HTTP_PORT (--http-listen) for
+# /readyz; a container without it (a one-off tagfleet command) reports unhealthy, harmlessly.
+HEALTHCHECK --interval=10s --timeout=5s --start-period=60s --retries=3 \
+  CMD ["/opt/tagfleet/deploy/docker/healthcheck.sh"]
+# The mapper. Without a calibration it exits 1 with a message naming the file (and compose's
+# restart policy does not loop on it: see docs/deploy.md).
+CMD ["tagfleet-mapper", "--data", "/var/lib/tagfleet/data", \
+     "--calibration", "/etc/tagfleet/calibration.pb", "--http-listen", "0.0.0.0:9100"]

@@ -1,0 +1,57 @@
+#!/usr/bin/env bash
+# Entrypoint of the agent container: gives each replica of `docker compose up --scale agent=N`
+# its own robot id, the same one across restarts of that container, then runs tagfleet-agent
+# as that robot with the remaining arguments.
+#
+# Ids r1..rMAX are claimed in the shared claims folder ($TAGFLEET_CLAIMS_DIR, a volume all
+# agent replicas mount) by holding an flock on <id>.lock for the agent's lifetime, so two running
+# replicas never hold the same id. <id>.owner names the container that claimed it ($HOSTNAME,
+# which Docker keeps across restarts of one container): a restarted container takes its own id
+# back (waiting for the lock if its previous run is still exiting); a new container takes the
+# lowest id no container owns, or, when every id has an owner, the lowest one no agent holds.
+# TAGFLEET_ROBOT set explicitly skips the claim.
+#
+# Per-robot state (the agent's spool, later its credentials) lives under
+# $TAGFLEET_ROBOTS_DIR/<id>/, keyed by the robot id, not by the container.
+set -euo pipefail
+
+claims=${TAGFLEET_CLAIMS_DIR:-/var/lib/tagfleet/claims}
+max=${TAGFLEET_MAX_ROBOTS:-64}
+agent=${TAGFLEET_AGENT_BIN:-tagfleet-agent}
+me=${TAGFLEET_CONTAINER_ID:-${HOSTNAME:-$(hostname)}}
+
+log() { echo "agent-entrypoint: $*" >&2; }
+
+claim() {  # claim ID [WAIT_S]: takes the lock on fd 9; true on success
+  exec 9>"$claims/$1.lock"
+  if flock -w "${2:-0}" 9; then
+    echo "$me" >"$claims/$1.owner.tmp" && mv "$claims/$1.owner.tmp" "$claims/$1.owner"
+    return 0
+  fi
+  exec 9>&-
+  return 1
+}
+
+robot=${TAGFLEET_ROBOT:-}
+if [ -z "$robot" ]; then
+  mkdir -p "$claims"
+  mine=$(grep -lx -- "$me" "$claims"/*.owner 2>/dev/null | head -n 1 || true)
+  if [ -n "$mine" ]; then
+    robot=$(basename "$mine" .owner)
+    claim "$robot" 30 || { log "robot id $robot (owned by $me) is held by another agent"; exit 1; }
+  else
+    for pass in unowned any; do
+      for ((i = 1; i <= max; i++)); do
+        [ $pass = unowned ] && [ -s "$claims/r$i.owner" ] && continue
+        if claim "r$i"; then robot=r$i; break 2; fi
+      done
+    done
+    [ -n "$robot" ] || { log "all $max robot ids are in use in $claims (raise TAGFLEET_MAX_ROBOTS)"; exit 1; }
+  fi
+fi
+log "robot id $robot"
+state=${TAGFLEET_ROBOTS_DIR:-/var/lib/tagfleet/robots}/$robot
+mkdir -p "$state"
+export TAGFLEET_ROBOT=$robot TAGFLEET_ROBOT_STATE_DIR=$state
+# exec keeps fd 9, so the claim lasts as long as the agent runs.
+exec "$agent" --robot "$robot" "$@"
