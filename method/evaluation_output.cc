@@ -211,4 +211,17 @@ std::string FormatEvaluationSummary(const EvaluationResult& r) {
   return s;
 }
 
+nlohmann::json TagErrorJson(const TagErrorMetrics& m, bool aligned) {
+  return {{"estimated", m.num_estimated},
+          {"compared", m.num_compared},
+          {"true", m.num_true_tags},
+          {"mean_m", m.mean_m},
+          {"median_m", m.median_m},
+          {"p90_m", m.p90_m},
+          {"max_m", m.max_m},
+          {"inside_95", m.inside_95},
+          {"multimodal", m.multimodal},
+          {"aligned", aligned}};
+}
+
 }  // namespace tagfleet::method

@@ -7,6 +7,7 @@
 
 #include "common/status.h"
 #include "method/evaluation.h"
+#include "method/tag_mapping.h"
 
 namespace tagfleet::method {
 
@@ -27,6 +28,10 @@ std::string FormatLoopClosuresCsv(const std::vector<ClosureReport>& closures);
 // metrics.json: configuration, counts, odometry and estimate residuals (null without ground
 // truth), mean constraint error, timings and the solver's summary.
 nlohmann::json MetricsJson(const EvaluationResult& result, const EvaluationInputs& inputs);
+// The tag map's errors against tags.csv: the "tags" object of metrics.json and the document of
+// `tagfleet map-tags --json`, one definition for both. `aligned`: the tags were moved by the
+// trajectory's rigid alignment (false along ground truth or when there is none).
+nlohmann::json TagErrorJson(const TagErrorMetrics& metrics, bool aligned);
 
 // Writes estimated.csv (robot,t,x,y,theta, the ground-truth columns), loop_closures.csv and
 // metrics.json into `out` (created if missing).

@@ -51,7 +51,8 @@ StatusOr<slam::DetectionModel> TrainDetectionModel(const io::Dataset& training,
 
 StatusOr<std::vector<io::TagMapRow>> MapTags(
     const io::Dataset& dataset, const std::map<std::string, slam::Trajectory>& trajectories,
-    const slam::DetectionModel& model, const slam::TagMapOptions& options) {
+    const slam::DetectionModel& model, const slam::TagMapOptions& options,
+    const std::function<void(size_t done, size_t total)>& progress) {
   if (model.empty()) return InvalidArgumentError("no detection model (calibrate with tags.csv)");
   if (model.num_antennas() != static_cast<int>(dataset.antenna_names.size()))
     return InvalidArgumentError("detection model has " + std::to_string(model.num_antennas()) +
@@ -67,7 +68,7 @@ StatusOr<std::vector<io::TagMapRow>> MapTags(
       map.AddInquiry({r, i++}, q->stamp_s, q->fingerprint, it->second.At(q->stamp_s));
     }
   }
-  map.Recompute();
+  map.Recompute(nullptr, progress);
   return TagRows(map, dataset.tags, robots);
 }
 

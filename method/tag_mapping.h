@@ -2,6 +2,7 @@
 #define TAGFLEET_METHOD_TAG_MAPPING_H_
 
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <optional>
 #include <string>
@@ -23,10 +24,11 @@ namespace tagfleet::method {
     const io::Dataset& training, const slam::DetectionModelOptions& options = {});
 
 // Tag positions along `trajectories` (per robot, map frame; nodes at the inquiry stamps, poses
-// interpolated). Rows sorted by EPC.
+// interpolated). Rows sorted by EPC. `progress` as slam::TagMap::Recompute's.
 [[nodiscard]] StatusOr<std::vector<io::TagMapRow>> MapTags(
     const io::Dataset& dataset, const std::map<std::string, slam::Trajectory>& trajectories,
-    const slam::DetectionModel& model, const slam::TagMapOptions& options = {});
+    const slam::DetectionModel& model, const slam::TagMapOptions& options = {},
+    const std::function<void(size_t done, size_t total)>& progress = nullptr);
 
 // Converts a tag map's entries to rows (EPCs from `tags`, robot names from `robots`).
 std::vector<io::TagMapRow> TagRows(const slam::TagMap& map, const slam::TagDictionary& tags,

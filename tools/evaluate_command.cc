@@ -24,6 +24,7 @@
 #include "method/evaluation_output.h"
 #include "method/method_config.h"
 #include "method/method_config_schema.h"
+#include "method/progress_bar.h"
 #include "method/site_plan_reader.h"
 #include "method/tag_mapping.h"
 #include "tools/command_registry.h"
@@ -204,8 +205,13 @@ int Run(EvaluateCommandOptions& o) {
   }
   if (plan) tag_options.posterior.site_plan = plan;
   if (!o.quiet) fmt::print(stderr, "mapping {} tags along the estimate...\n", dataset->tags.size());
-  StatusOr<std::vector<io::TagMapRow>> rows =
-      method::MapTags(*dataset, trajectories, detection, tag_options);
+  std::optional<method::ProgressBar> bar;
+  if (!o.quiet) bar.emplace(stderr, "tags");
+  StatusOr<std::vector<io::TagMapRow>> rows = method::MapTags(
+      *dataset, trajectories, detection, tag_options, [&](size_t done, size_t total) {
+        if (bar) bar->Update(done, total);
+      });
+  if (bar) bar->Finish();
   if (!rows.ok()) {
     fmt::print(stderr, "evaluate: tag map: {}\n", rows.status().message());
     return 1;
@@ -222,16 +228,7 @@ int Run(EvaluateCommandOptions& o) {
   const method::TagErrorMetrics m =
       method::EvaluateTags(*rows, *dataset, align.value_or(slam::Pose2()));
   nlohmann::json metrics = method::MetricsJson(*result, inputs);
-  metrics["tags"] = {{"estimated", m.num_estimated},
-                     {"compared", m.num_compared},
-                     {"true", m.num_true_tags},
-                     {"mean_m", m.mean_m},
-                     {"median_m", m.median_m},
-                     {"p90_m", m.p90_m},
-                     {"max_m", m.max_m},
-                     {"inside_95", m.inside_95},
-                     {"multimodal", m.multimodal},
-                     {"aligned", align.has_value()}};
+  metrics["tags"] = method::TagErrorJson(m, align.has_value());
   if (const Status w = io::WriteTextFileAtomically(
           std::filesystem::path(o.out) / method::kMetricsFile, metrics.dump(2) + "\n");
       !w.ok()) {

@@ -7,6 +7,7 @@
 
 #include "common/cli.h"
 #include "io/tum_trajectory.h"
+#include "method/progress_bar.h"
 #include "method/site_plan_reader.h"
 #include "method/tag_mapping.h"
 #include "services/mapper/data_dir.h"
@@ -50,6 +51,7 @@ int RunExport(const ExportOptions& o) {
     return cli::kExitFailure;
   }
   std::fprintf(stderr, "export: %s\n", (*core)->recovery().ToString().c_str());
+  std::fprintf(stderr, "export: final optimisation of %zu nodes...\n", (*core)->Stats().nodes);
   StatusOr<slam::OptimizerSummary> summary = (*core)->FinalOptimize(
       o.max_seconds > 0.0 ? std::optional<double>(o.max_seconds) : std::nullopt);
   if (!summary.ok()) {
@@ -90,7 +92,11 @@ int RunExport(const ExportOptions& o) {
       tag_options.posterior.site_plan =
           std::make_shared<const slam::SitePlan>(std::move(plan).value());
     }
-    if (const Status s = (*core)->WriteTagsCsv(o.tags_out, tag_options); !s.ok()) {
+    method::ProgressBar bar(stderr, "tags");
+    const Status s = (*core)->WriteTagsCsv(
+        o.tags_out, tag_options, [&](size_t done, size_t total) { bar.Update(done, total); });
+    bar.Finish();
+    if (!s.ok()) {
       std::fprintf(stderr, "export: writing %s: %s\n", o.tags_out.c_str(), s.ToString().c_str());
       return cli::kExitFailure;
     }

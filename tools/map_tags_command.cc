@@ -8,9 +8,12 @@
 #include "io/dataset.h"
 #include "io/pose_csv.h"
 #include "io/tag_map_csv.h"
+#include "method/evaluation_output.h"
+#include "method/progress_bar.h"
 #include "method/site_plan_reader.h"
 #include "method/tag_mapping.h"
 #include "tools/command_registry.h"
+#include "tools/json_output.h"
 
 namespace tagfleet::tools {
 namespace {
@@ -112,7 +115,10 @@ int RunMapTags(const MapTagsOptions& o) {
                           : o.summary == "peak"   ? slam::TagSummary::kPeak
                           : o.summary == "median" ? slam::TagSummary::kMedian
                                                   : slam::TagSummary::kMainMode;
-  auto rows = method::MapTags(*dataset, trajectories, calib->detection_model, map);
+  method::ProgressBar bar(stderr, "tags");
+  auto rows = method::MapTags(*dataset, trajectories, calib->detection_model, map,
+                              [&](size_t done, size_t total) { bar.Update(done, total); });
+  bar.Finish();
   if (!rows.ok()) {
     std::fprintf(stderr, "map-tags: %s\n", rows.status().message().c_str());
     return 1;
@@ -121,16 +127,14 @@ int RunMapTags(const MapTagsOptions& o) {
     std::fprintf(stderr, "map-tags: %s\n", s.message().c_str());
     return 1;
   }
-  const slam::Pose2 align =
-      o.ground_truth ? slam::Pose2()
-                     : method::JointAlignment(*dataset, trajectories).value_or(slam::Pose2());
+  const std::optional<slam::Pose2> joint =
+      o.ground_truth ? std::nullopt : method::JointAlignment(*dataset, trajectories);
+  const bool aligned = joint.has_value();
+  const slam::Pose2 align = joint.value_or(slam::Pose2());
   const method::TagErrorMetrics m = method::EvaluateTags(*rows, *dataset, align);
   if (o.json) {
-    std::printf(
-        "{\"tags_estimated\":%zu,\"tags_compared\":%zu,\"tags_true\":%zu,\"mean_m\":%.4f,"
-        "\"median_m\":%.4f,\"p90_m\":%.4f,\"max_m\":%.4f,\"inside_95\":%.4f,\"multimodal\":%zu}\n",
-        m.num_estimated, m.num_compared, m.num_true_tags, m.mean_m, m.median_m, m.p90_m, m.max_m,
-        m.inside_95, m.multimodal);
+    // The same keys as the "tags" object of evaluate's metrics.json.
+    PrintJson(method::TagErrorJson(m, aligned));
   } else {
     std::printf("tags estimated %zu (of %zu in tags.csv), written to %s\n", m.num_estimated,
                 m.num_true_tags, o.out.c_str());

@@ -484,8 +484,9 @@ Status MapperCore::WriteEstimatedCsv(const std::filesystem::path& path) const {
   return io::WritePoseCsvFile(path, EstimatedPoses());
 }
 
-Status MapperCore::WriteTagsCsv(const std::filesystem::path& path,
-                                const slam::TagMapOptions& options) const {
+Status MapperCore::WriteTagsCsv(
+    const std::filesystem::path& path, const slam::TagMapOptions& options,
+    const std::function<void(size_t done, size_t total)>& progress) const {
   const slam::DetectionModel& model = setup_.calibration.detection_model;
   if (model.empty())
     return FailedPreconditionError(
@@ -513,7 +514,7 @@ Status MapperCore::WriteTagsCsv(const std::filesystem::path& path,
     store_->VisitInquiries(robot,
                            [&](uint64_t, const slam::Inquiry& q) { data.inquiries.push_back(q); });
   TAGFLEET_ASSIGN_OR_RETURN(std::vector<io::TagMapRow> rows,
-                            method::MapTags(data, trajectories, model, options));
+                            method::MapTags(data, trajectories, model, options, progress));
   return io::WriteTagMapCsv(path, rows);
 }
 

@@ -176,8 +176,10 @@ class MapperCore {
   // calibration's detection model, atomically (epc,x,y,cov_xx,cov_xy,cov_yy,n_reads,last_seen,
   // robot,modes). FailedPrecondition if the calibration has no detection model or this build has
   // no tag mapping.
-  [[nodiscard]] Status WriteTagsCsv(const std::filesystem::path& path,
-                                    const slam::TagMapOptions& options = {}) const;
+  // `progress` as slam::TagMap::Recompute's.
+  [[nodiscard]] Status WriteTagsCsv(
+      const std::filesystem::path& path, const slam::TagMapOptions& options = {},
+      const std::function<void(size_t done, size_t total)>& progress = nullptr) const;
 
   // What the running second mapping pass (TagMapLoop) needs since its last call: every robot in
   // the map frame with its node estimates, and its stored inquiries after the first

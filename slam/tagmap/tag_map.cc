@@ -99,7 +99,9 @@ void TagMap::ForNodesNear(double x, double y, double radius, F&& f) const {
   }
 }
 
-std::vector<TagIndex> TagMap::Recompute(const std::function<bool()>& cancelled) {
+std::vector<TagIndex> TagMap::Recompute(
+    const std::function<bool()>& cancelled,
+    const std::function<void(size_t done, size_t total)>& progress) {
   if (changed_.empty() && pending_.empty()) return {};
   BuildHash();
   // Stale tags: those seen by a changed node or by any node within reach of one (the changed
@@ -125,6 +127,7 @@ std::vector<TagIndex> TagMap::Recompute(const std::function<bool()>& cancelled) 
   std::vector<char> used(nodes_.size(), 0);
   for (size_t r = 0; r < recomputed.size(); ++r) {
     const TagIndex tag = recomputed[r];
+    if (progress) progress(r, recomputed.size());
     if (cancelled && cancelled()) {
       pending_.assign(recomputed.begin() + r, recomputed.end());
       recomputed.resize(r);
@@ -168,6 +171,7 @@ std::vector<TagIndex> TagMap::Recompute(const std::function<bool()>& cancelled) 
     entries_[tag] = std::move(entry);
   }
   for (Node& n : nodes_) n.computed_pose = n.pose;
+  if (progress) progress(recomputed.size(), recomputed.size());
   return recomputed;
 }
 

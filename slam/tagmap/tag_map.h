@@ -50,8 +50,11 @@ class TagMap {
   void UpdatePose(const NodeKey& node, const Pose2& pose);
   // Recomputes stale tags; returns them (sorted). `cancelled`, if given, is asked before each
   // tag: once it returns true the remaining stale tags stay stale for the next call, so a long
-  // round can be cut short (e.g. at shutdown) without losing anything.
-  std::vector<TagIndex> Recompute(const std::function<bool()>& cancelled = nullptr);
+  // round can be cut short (e.g. at shutdown) without losing anything. `progress`, if given, is
+  // told (tags done, stale tags) before each tag and once at the end.
+  std::vector<TagIndex> Recompute(
+      const std::function<bool()>& cancelled = nullptr,
+      const std::function<void(size_t done, size_t total)>& progress = nullptr);
   // Tags a cancelled Recompute left stale.
   size_t num_pending() const { return pending_.size(); }
 
