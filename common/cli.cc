@@ -1,6 +1,7 @@
 #include "common/cli.h"
 
 #include <cctype>
+#include <cstdio>
 #include <utility>
 
 namespace tagfleet::cli {
@@ -78,6 +79,23 @@ CLI::Option* AddLogLevelOption(CLI::App& app, spdlog::level::level_enum* level) 
       ->type_name("LEVEL")
       ->check(valid)
       ->default_str(LogLevelName(*level));
+}
+
+CLI::Option* AddDeprecatedName(CLI::App& app, CLI::Option* current, const std::string& old_name,
+                               std::function<std::string(const std::string&)> convert) {
+  const std::string new_name = current->get_name();
+  return app
+      .add_option_function<std::string>(
+          old_name,
+          [current, old_name, new_name, convert](const std::string& value) {
+            std::fprintf(stderr,
+                         "warning: %s is deprecated and goes away in the next release; use %s\n",
+                         old_name.c_str(), new_name.c_str());
+            current->add_result(convert ? convert(value) : value);
+            current->run_callback();
+          },
+          "Deprecated spelling of " + new_name)
+      ->group("");
 }
 
 }  // namespace tagfleet::cli

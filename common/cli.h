@@ -5,6 +5,7 @@
 
 #include <CLI/CLI.hpp>
 #include <array>
+#include <functional>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -47,6 +48,13 @@ std::string LogLevelList();
 // default shown by --help). A name outside kLogLevelNames is a CLI::ValidationError that names the
 // accepted values, so that the program exits with kExitUsage.
 CLI::Option* AddLogLevelOption(CLI::App& app, spdlog::level::level_enum* level);
+
+// Keeps `old_name` (e.g. "--loss") working for one release after an option was renamed to
+// `current`: the old spelling is hidden from --help, passes its value to `current` (through
+// `convert`, if given, for a change of unit, e.g. milliseconds to seconds) and prints a warning
+// to stderr naming the new spelling. docs/fleet.md, "Flag names", lists the renamed options.
+CLI::Option* AddDeprecatedName(CLI::App& app, CLI::Option* current, const std::string& old_name,
+                               std::function<std::string(const std::string&)> convert = nullptr);
 
 }  // namespace tagfleet::cli
 

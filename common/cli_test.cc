@@ -126,5 +126,43 @@ TEST(Parse, ReturnsNothingToGoOnOrTheExitCode) {
   testing::internal::GetCapturedStdout();
 }
 
+// Parses `args` with an app that has --period-s and its deprecated spelling --period-ms.
+struct RenamedApp {
+  CLI::App app{"test"};
+  double period_s = 1.0;
+  CLI::Option* current = nullptr;
+  RenamedApp() {
+    current = app.add_option("--period-s", period_s, "period");
+    AddDeprecatedName(app, current, "--period-ms",
+                      [](const std::string& ms) { return std::to_string(std::stod(ms) / 1000.0); });
+  }
+  void Parse(std::vector<std::string> args) {
+    args.insert(args.begin(), "prog");
+    std::vector<char*> argv;
+    for (std::string& a : args) argv.push_back(a.data());
+    app.parse(static_cast<int>(argv.size()), argv.data());
+  }
+};
+
+TEST(AddDeprecatedName, TheOldSpellingSetsTheNewOptionWithItsUnitAndWarns) {
+  RenamedApp r;
+  testing::internal::CaptureStderr();
+  r.Parse({"--period-ms", "250"});
+  const std::string err = testing::internal::GetCapturedStderr();
+  EXPECT_DOUBLE_EQ(r.period_s, 0.25);
+  EXPECT_EQ(r.current->count(), 1u);  // Counts as given, like the new spelling.
+  EXPECT_THAT(err, HasSubstr("--period-ms is deprecated"));
+  EXPECT_THAT(err, HasSubstr("use --period-s"));
+}
+
+TEST(AddDeprecatedName, TheNewSpellingDoesNotWarnAndTheOldOneIsHiddenFromHelp) {
+  RenamedApp r;
+  testing::internal::CaptureStderr();
+  r.Parse({"--period-s", "2"});
+  EXPECT_EQ(testing::internal::GetCapturedStderr(), "");
+  EXPECT_DOUBLE_EQ(r.period_s, 2.0);
+  EXPECT_THAT(r.app.help(), testing::Not(HasSubstr("--period-ms")));
+}
+
 }  // namespace
 }  // namespace tagfleet::cli

@@ -149,6 +149,35 @@ StatusOr<io::CalibrationSet> CalibrateRuns(
 
 namespace {
 
+// The spread a constraint of bin `b` carries: about zero (same direction) or about the mean
+// offset (mirrored), as (sigma_dist_m, sigma_angle_rad).
+std::pair<double, double> ConstraintSigmas(const slam::SimilarityCalibration& calibration,
+                                           const slam::CalibrationBin& b) {
+  double sd = b.sigma_distance_m();
+  if (calibration.mirrored() && b.pooled_count > 0)
+    sd = std::sqrt(std::max(0.0, sd * sd - b.mean.x() * b.mean.x() - b.mean.y() * b.mean.y()));
+  return {sd, b.sigma_angle_rad()};
+}
+
+nlohmann::json BinsJson(const slam::SimilarityCalibration& calibration) {
+  nlohmann::json bins = nlohmann::json::array();
+  for (const slam::CalibrationBin& b : calibration.bins()) {
+    nlohmann::json j = {{"lo", b.lo},         {"hi", b.hi},
+                        {"pairs", b.count},   {"usable", b.usable},
+                        {"merged", b.merged}, {"heading_agrees", b.heading_agrees}};
+    if (b.pooled_count > 0) {
+      const auto [sd, sa] = ConstraintSigmas(calibration, b);
+      j["sigma_dist_m"] = sd;
+      j["sigma_angle_rad"] = sa;
+      j["mean_dx_m"] = b.mean.x();
+    }
+    if (b.merged)
+      j["pooled"] = {{"lo", b.pooled_lo}, {"hi", b.pooled_hi}, {"pairs", b.pooled_count}};
+    bins.push_back(std::move(j));
+  }
+  return bins;
+}
+
 std::string BinTable(const slam::SimilarityCalibration& calibration) {
   std::string out;
   out += "  bin          pairs   sigma_dist_m  sigma_angle_rad  heading_ok  mean_dx_m  status\n";
@@ -160,12 +189,7 @@ std::string BinTable(const slam::SimilarityCalibration& calibration) {
       status = fmt::format("merged: pairs of [{:.1f}, {:.1f}), {} in all", b.pooled_lo, b.pooled_hi,
                            b.pooled_count);
     const bool has_moment = b.pooled_count > 0;
-    // The spread a constraint carries: about zero (same direction) or about the mean offset.
-    double sd = b.sigma_distance_m();
-    double sa = b.sigma_angle_rad();
-    if (calibration.mirrored() && has_moment) {
-      sd = std::sqrt(std::max(0.0, sd * sd - b.mean.x() * b.mean.x() - b.mean.y() * b.mean.y()));
-    }
+    const auto [sd, sa] = ConstraintSigmas(calibration, b);
     const std::string ok =
         b.count > 0 ? fmt::format("{:.1f}%", 100.0 * static_cast<double>(b.heading_agrees) /
                                                  static_cast<double>(b.count))
@@ -192,6 +216,19 @@ std::string FormatModelTable(const io::CalibrationModel& model) {
     out += BinTable(*model.mirrored);
   }
   return out;
+}
+
+nlohmann::json ModelJson(const io::CalibrationModel& model) {
+  nlohmann::json j = {{"measure", slam::SimilarityMeasureName(model.measure)},
+                      {"theta_d_m", model.theta_d_m},
+                      {"fingerprints", model.num_fingerprints},
+                      {"pairs", model.num_pairs},
+                      {"exclusion_m", model.exclusion_m},
+                      {"bin_width", model.bin_width},
+                      {"min_pairs_per_bin", model.min_pairs_per_bin},
+                      {"bins", BinsJson(model.calibration)}};
+  if (model.mirrored) j["mirrored_bins"] = BinsJson(*model.mirrored);
+  return j;
 }
 
 }  // namespace tagfleet::method

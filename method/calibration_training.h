@@ -2,6 +2,7 @@
 #define TAGFLEET_METHOD_CALIBRATION_TRAINING_H_
 
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -65,6 +66,10 @@ using CalibrateProgress = std::function<void(const ModelDone&)>;
 // One line per bin of a model: range, pairs, pooled range, σ of distance and angle, and whether
 // the bin stands on its own, borrowed its neighbours' pairs, or is unusable.
 std::string FormatModelTable(const io::CalibrationModel& model);
+// The same as JSON (`tagfleet calibrate --json`): the model's training figures and, per bin,
+// lo, hi, pairs, usable, merged, heading_agrees and, where the bin has pairs behind it,
+// sigma_dist_m, sigma_angle_rad and mean_dx_m (as FormatModelTable's columns).
+nlohmann::json ModelJson(const io::CalibrationModel& model);
 
 }  // namespace tagfleet::method
 

@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/cli.h"
 #include "slam/graph/initialization.h"
 #include "slam/graph/optimizer.h"
 #include "slam/similarity/similarity_measure.h"
@@ -130,7 +131,7 @@ ConfigSchema<MethodConfig> MakeSchema() {
       "the calibration",
       +[](C& c) -> double& { return c.exclusion_m; }, CLI::NonNegativeNumber));
   s.push_back(EnumField<C, slam::LossKind>(
-      "loop_closure_loss", "--loss",
+      "loop_closure_loss", "--loop-closure-loss",
       "Robust loss on loop closures (beyond the paper): none|huber|cauchy",
       +[](C& c) -> slam::LossKind& { return c.loop_closure_loss.kind; },
       {"none", "huber", "cauchy"}, LossName, ParseLoss));
@@ -169,9 +170,14 @@ const ConfigField<MethodConfig>& MethodConfigField(std::string_view key) {
   std::abort();
 }
 
-void AddMethodFlags(CLI::App& app, MethodConfig& config, AddedFlags& added,
-                    const std::string& loss_flag) {
-  AddFlags(app, MethodConfigSchema(), config, added, {{"loop_closure_loss", loss_flag}});
+void AddMethodFlags(CLI::App& app, MethodConfig& config, AddedFlags& added) {
+  AddFlags(app, MethodConfigSchema(), config, added);
+  AddDeprecatedMethodNames(app);
+}
+
+void AddDeprecatedMethodNames(CLI::App& app) {
+  if (CLI::Option* loss = app.get_option_no_throw("--loop-closure-loss"))
+    cli::AddDeprecatedName(app, loss, "--loss");
 }
 
 }  // namespace tagfleet::method

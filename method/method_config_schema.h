@@ -14,10 +14,12 @@ const ConfigSchema<MethodConfig>& MethodConfigSchema();
 // The field with `key`; aborts on an unknown key (a programmer error).
 const ConfigField<MethodConfig>& MethodConfigField(std::string_view key);
 
-// The single-value flags of the method, as evaluate and the mapper take them. The loss flag is
-// `--loss` unless `loss_flag` names it otherwise (evaluate has always said --loop-closure-loss).
-void AddMethodFlags(CLI::App& app, MethodConfig& config, AddedFlags& added,
-                    const std::string& loss_flag = "--loss");
+// The single-value flags of the method, as evaluate and the mapper take them, with the
+// deprecated spellings of AddDeprecatedMethodNames.
+void AddMethodFlags(CLI::App& app, MethodConfig& config, AddedFlags& added);
+// The method flags' names of the previous release, still accepted with a warning: --loss (now
+// --loop-closure-loss). For apps that add the method flags through a larger schema.
+void AddDeprecatedMethodNames(CLI::App& app);
 
 }  // namespace tagfleet::method
 

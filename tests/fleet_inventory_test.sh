@@ -46,7 +46,7 @@ inv_a=$FLEET_LAST_PID
 data=$FLEET_WORK/data
 # The store plan is in the simulator's frame, which the start poses make the map frame.
 fleet_spawn mapper "$FLEET_BIN/tagfleet-mapper" --data "$data" --calibration "$FLEET_CALIBRATION" \
-  --domain "$FLEET_DOMAIN" --tag-map-period-s 1 --status-period-ms 250 "${start_poses[@]}" \
+  --domain "$FLEET_DOMAIN" --tag-map-period-s 1 --status-period-s 0.25 "${start_poses[@]}" \
   --site-plan "$ds/layout.csv"
 mapper=$FLEET_LAST_PID
 agents=()

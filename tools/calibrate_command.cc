@@ -23,6 +23,7 @@
 #include "method/self_calibration.h"
 #include "method/tag_mapping.h"
 #include "tools/command_registry.h"
+#include "tools/json_output.h"
 
 namespace tagfleet::tools {
 namespace {
@@ -46,6 +47,7 @@ struct CalibrateCommandOptions {
   bool no_holdout = false;
   double holdout_block_m = method::SelfCalibrateOptions{}.holdout_block_m;
   std::string motion_noise_from;  // Empty: the default odometry noise.
+  bool json = false;
 };
 
 std::vector<method::ModelSpec> SpecsFor(const CalibrateCommandOptions& o) {
@@ -208,8 +210,9 @@ int Run(const CalibrateCommandOptions& o) {
       for (const slam::Inquiry* q : tags_from.InquiriesOf(robot))
         set->detection_model_inquiries += !truth.empty() && truth.Covers(q->stamp_s) ? 1 : 0;
     }
-    fmt::print("detection model from {}: {} inquiries, path prior {:.3f} m\n", tags_from_dir,
-               set->detection_model_inquiries, set->detection_model.path_prior_m());
+    if (!o.json)
+      fmt::print("detection model from {}: {} inquiries, path prior {:.3f} m\n", tags_from_dir,
+                 set->detection_model_inquiries, set->detection_model.path_prior_m());
   } else {
     fmt::print(stderr,
                "calibrate: note: {} has no tags.csv, so the file holds no detection model for "
@@ -231,6 +234,30 @@ int Run(const CalibrateCommandOptions& o) {
   }
 
   const slam::MotionNoiseModel& mn = set->motion_noise;
+  if (o.json) {
+    nlohmann::json models = nlohmann::json::array();
+    for (const io::CalibrationModel& m : set->models) models.push_back(method::ModelJson(m));
+    nlohmann::json doc = {
+        {"out", o.out},
+        {"figure", figure},
+        {"self_calibrated", self},
+        {"motion_noise",
+         {{"source", !self                         ? "training"
+                     : o.motion_noise_from.empty() ? "default"
+                                                   : "file"},
+          {"forward_var_per_m", mn.forward_var_per_m},
+          {"lateral_var_per_m", mn.lateral_var_per_m},
+          {"heading_var_per_rad", mn.heading_var_per_rad},
+          {"heading_var_per_m", mn.heading_var_per_m}}},
+        {"models", std::move(models)},
+        {"seconds",
+         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()}};
+    if (!set->detection_model.empty())
+      doc["detection_model"] = {{"inquiries", set->detection_model_inquiries},
+                                {"path_prior_m", set->detection_model.path_prior_m()}};
+    PrintJson(doc);
+    return 0;
+  }
   fmt::print(
       "odometry noise {}: forward {:.3g} m^2/m, lateral {:.3g} m^2/m, "
       "heading {:.3g} rad^2/rad and {:.3g} rad^2/m\n",
@@ -261,6 +288,8 @@ const CommandRegistration kReg("calibrate", [](CLI::App& app) {
                  "Training dataset folder (without ground_truth.csv it is self-calibrated)")
       ->required();
   app.add_option("--out", opts->out, "Calibration file to write")->required();
+  app.add_flag("--json", opts->json,
+               "Print the models (per bin sigma and pairs) as one JSON document on stdout");
   app.add_option("--tag-training", opts->tag_training,
                  "Learn the tag detection model from this dataset (ground truth and tags.csv, "
                  "e.g. a calibration drive at the site) instead of --dataset");

@@ -253,7 +253,7 @@ const CommandRegistration kReg("evaluate", [](CLI::App& app) {
       ->required();
   app.add_option("--out", opts->out, "Output folder (created if missing)")->required();
   // The method's flags as the mapper has them, but for the loss flag's historical name.
-  method::AddMethodFlags(app, opts->config, opts->method_flags, "--loop-closure-loss");
+  method::AddMethodFlags(app, opts->config, opts->method_flags);
   app.add_flag("--no-tags", opts->no_tags,
                "Skip the tag map (it takes minutes on datasets with thousands of tags)");
   app.add_option("--site-plan", opts->site_plan,

@@ -150,9 +150,12 @@ const CommandRegistration kReg("export", [](CLI::App& app) {
                  "With --tags-out: the site's storage plan (layout.csv), as the mapper's "
                  "--site-plan")
       ->check(CLI::ExistingFile);
-  app.add_option("--max-seconds", opts->max_seconds,
-                 "Wall-clock budget of the final optimisation (0: none)")
-      ->check(CLI::NonNegativeNumber);
+  cli::AddDeprecatedName(app,
+                         app.add_option("--final-budget-s", opts->max_seconds,
+                                        "Wall-clock budget of the final optimisation (0: none), "
+                                        "as the mapper's --final-budget-s")
+                             ->check(CLI::NonNegativeNumber),
+                         "--max-seconds");
   return [opts] { return RunExport(*opts); };
 });
 

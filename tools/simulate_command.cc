@@ -9,6 +9,7 @@
 #include "sim/scenarios.h"
 #include "sim/simulator.h"
 #include "tools/command_registry.h"
+#include "tools/json_output.h"
 
 namespace tagfleet::tools {
 namespace {
@@ -21,7 +22,35 @@ struct SimulateOptions {
   double length_m = 0.0;  // 0: drawn per robot
   bool noise_free_odometry = false;
   double same_direction_probability = -1.0;  // < 0: the scenario's
+  bool json = false;
 };
+
+nlohmann::json SummaryJson(const sim::SimulationSummary& s, const std::string& out, double sim_s,
+                           double total_s) {
+  nlohmann::json robots = nlohmann::json::array();
+  for (const sim::RobotSummary& r : s.robots)
+    robots.push_back({{"robot", r.robot},
+                      {"start_pose", ToJson(r.start_pose)},
+                      {"length_m", r.length_m},
+                      {"duration_s", r.duration_s},
+                      {"moving_time_s", r.moving_time_s},
+                      {"inquiries", r.inquiries}});
+  return {{"scenario", s.scenario},
+          {"seed", s.seed},
+          {"out", out},
+          {"tags", s.tags},
+          {"tags_ever_detected", s.tags_ever_detected},
+          {"floor_area_m2", s.floor_area_m2},
+          {"inquiries", s.inquiries},
+          {"robots", std::move(robots)},
+          {"mean_tags_per_inquiry", s.mean_tags_per_inquiry},
+          {"mean_count_per_detection", s.mean_count_per_detection},
+          {"reads", s.reads.reads},
+          {"reflection_only_reads", s.reads.reflection_only_reads},
+          {"max_read_range_m", s.reads.max_range_m},
+          {"simulation_s", sim_s},
+          {"total_s", total_s}};
+}
 
 int RunSimulate(const SimulateOptions& o) {
   sim::SimulationOptions options;
@@ -52,6 +81,10 @@ int RunSimulate(const SimulateOptions& o) {
   }
   const double total_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (o.json) {
+    PrintJson(SummaryJson(result->summary, o.out, sim_s, total_s));
+    return 0;
+  }
   std::fputs(sim::FormatSummary(result->summary).c_str(), stdout);
   std::printf("wrote %s (simulation %.2f s, total %.2f s)\n", o.out.c_str(), sim_s, total_s);
   return 0;
@@ -74,6 +107,7 @@ const CommandRegistration kReg("simulate", [](CLI::App& app) {
   app.add_option("--seed", opts->seed, "Master random seed; same seed, same dataset")
       ->capture_default_str();
   app.add_option("--out", opts->out, "Dataset folder to write (created if missing)")->required();
+  app.add_flag("--json", opts->json, "Print the summary as one JSON document on stdout");
   app.add_option("--robots", opts->robots, "Number of robots (default: 1, warehouse 3)")
       ->check(CLI::Range(1, 100));
   app.add_option("--length", opts->length_m,

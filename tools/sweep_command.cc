@@ -16,6 +16,7 @@
 #include <tuple>
 #include <vector>
 
+#include "common/cli.h"
 #include "io/calibration_file.h"
 #include "io/text_file.h"
 #include "method/evaluation.h"
@@ -140,7 +141,9 @@ int Run(const SweepCommandOptions& o) {
   for (const auto& l : o.losses) {
     const auto loss = ParseLoss(l);
     if (!loss) {
-      fmt::print(stderr, "sweep: --loss {}: expected none, huber[:SCALE] or cauchy[:SCALE]\n", l);
+      fmt::print(stderr,
+                 "sweep: --loop-closure-loss {}: expected none, huber[:SCALE] or cauchy[:SCALE]\n",
+                 l);
       return 2;
     }
     grid.losses.push_back(*loss);
@@ -340,11 +343,14 @@ const CommandRegistration kReg("sweep", [](CLI::App& app) {
   grid("--theta-d", "theta_d_m", opts->theta_d);
   grid("--theta-s", "theta_s", opts->theta_s);
   grid("--relaxation", "relaxation", opts->relaxation);
-  app.add_option("--loss", opts->losses,
-                 "Comma-separated loop-closure losses (beyond the paper): none, huber[:SCALE], "
-                 "cauchy[:SCALE]")
-      ->delimiter(',')
-      ->capture_default_str();
+  cli::AddDeprecatedName(
+      app,
+      app.add_option("--loop-closure-loss", opts->losses,
+                     "Comma-separated loop-closure losses (beyond the paper): none, "
+                     "huber[:SCALE], cauchy[:SCALE]")
+          ->delimiter(',')
+          ->capture_default_str(),
+      "--loss");
   const auto& init = method::MethodConfigField("init");
   app.add_option("--init", opts->init, init.help)->check(init.check)->capture_default_str();
   app.add_option("--threads", opts->threads, "Worker threads")

@@ -3,14 +3,26 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <cstdlib>
+#include <string>
 
+#include "common/cli.h"
 #include "method/method_config.h"
+#include "method/method_config_schema.h"
 
 namespace tagfleet::mapper {
 namespace {
 
 int SecondsToMs(double s) { return static_cast<int>(std::lround(s * 1e3)); }
 double MsToSeconds(int ms) { return ms / 1e3; }
+// A deprecated milliseconds flag's text as seconds; text that is not a number passes unchanged,
+// so that parsing it as seconds fails with CLI11's own message.
+std::string MsTextToSeconds(const std::string& ms) {
+  char* end = nullptr;
+  const double v = std::strtod(ms.c_str(), &end);
+  if (ms.empty() || end != ms.c_str() + ms.size()) return ms;
+  return fmt::format("{}", v / 1e3);
+}
 
 }  // namespace
 
@@ -34,7 +46,7 @@ Status MapperOptions::Validate() const {
   if (!(final_budget_s >= 0.0) || !std::isfinite(final_budget_s))
     return InvalidArgumentError("--final-budget-s must be >= 0");
   if (!(status_period_s > 0.0) || !std::isfinite(status_period_s))
-    return InvalidArgumentError("--status-period-ms must be > 0 ms");
+    return InvalidArgumentError("--status-period-s must be > 0");
   if (!(log_period_s > 0.0)) return InvalidArgumentError("--log-period-s must be > 0");
   if (!(snapshot_interval_s >= 0.0))
     return InvalidArgumentError("--snapshot-interval-s must be >= 0");
@@ -54,12 +66,16 @@ void AddMapperOptions(CLI::App& app, MapperOptions* o, MapperCli* cli) {
   // Every field of mapper.json has its flag (MapperConfigSchema: the method's flags as evaluate
   // has them, antennas, start poses and their sigmas).
   method::AddFlags(app, MapperConfigSchema(), o->config, cli->flags);
+  method::AddDeprecatedMethodNames(app);
 
   app.add_option("--domain", o->dds_domain, "DDS domain id (-1: Cyclone's default)")
       ->capture_default_str();
   app.add_option("--partition", o->partition, "DDS partition of every topic (empty: none)");
-  app.add_option("--node-name", o->node_name, "Node id of the status heartbeat")
-      ->capture_default_str();
+  tagfleet::cli::AddDeprecatedName(
+      app,
+      app.add_option("--name", o->node_name, "Node id of the status heartbeat")
+          ->capture_default_str(),
+      "--node-name");
   app.add_option("--max-reads-per-antenna", o->limits.max_reads_per_antenna,
                  "Inquiries with more tag reads on one antenna are rejected")
       ->check(CLI::Range(1, 4096))
@@ -71,7 +87,6 @@ void AddMapperOptions(CLI::App& app, MapperOptions* o, MapperCli* cli) {
   // The options hold seconds; these flags take milliseconds (FinishMapperOptions converts).
   cli->sync_interval_ms = SecondsToMs(o->sync_interval_s);
   cli->optimize_period_ms = SecondsToMs(o->optimize_period_s);
-  cli->status_period_ms = SecondsToMs(o->status_period_s);
   app.add_option("--sync-interval-ms", cli->sync_interval_ms,
                  "Group commit interval of the store in milliseconds (acks follow each sync)")
       ->capture_default_str();
@@ -106,9 +121,11 @@ void AddMapperOptions(CLI::App& app, MapperOptions* o, MapperCli* cli) {
                  "kind but wall holds goods) in the map frame, which --start-pose fixes: tags are "
                  "taken to lie on or next to it")
       ->check(CLI::ExistingFile);
-  app.add_option("--status-period-ms", cli->status_period_ms,
-                 "Status heartbeat period in milliseconds")
-      ->capture_default_str();
+  tagfleet::cli::AddDeprecatedName(
+      app,
+      app.add_option("--status-period-s", o->status_period_s, "Status heartbeat period")
+          ->capture_default_str(),
+      "--status-period-ms", [](const std::string& ms) { return MsTextToSeconds(ms); });
   app.add_option("--log-period-s", o->log_period_s, "Progress log period")->capture_default_str();
   app.add_option("--snapshot-interval-s", o->snapshot_interval_s,
                  "Store snapshot interval (bounds recovery time; 0: never)")
@@ -120,7 +137,6 @@ Status FinishMapperOptions(const MapperCli& cli, MapperOptions* o) {
   method::ApplyVariantDefaults(o->config.method, o->given);
   o->sync_interval_s = MsToSeconds(cli.sync_interval_ms);
   o->optimize_period_s = MsToSeconds(cli.optimize_period_ms);
-  o->status_period_s = MsToSeconds(cli.status_period_ms);
   return o->Validate();
 }
 

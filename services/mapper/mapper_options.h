@@ -73,7 +73,6 @@ struct MapperCli {
   // The flags given in milliseconds; FinishMapperOptions converts them to the options' seconds.
   int sync_interval_ms = 0;
   int optimize_period_ms = 0;
-  int status_period_ms = 0;
 };
 void AddMapperOptions(CLI::App& app, MapperOptions* options, MapperCli* cli);
 [[nodiscard]] Status FinishMapperOptions(const MapperCli& cli, MapperOptions* options);
