@@ -29,6 +29,9 @@ test_packages=(
   python3 python3-yaml systemd
   # clang and libFuzzer (libclang-rt-14-dev) for the fuzz targets, scripts/fuzz.sh
   clang libclang-rt-14-dev
+  # headless Chromium and its WebDriver for the live map's real-browser test
+  # (tests/live_map_browser_test.sh) and its benchmark (bench/live_map_draw.sh)
+  chromium chromium-driver
 )
 
 # What `ldd` of tagfleet, tagfleet-mapper, tagfleet-inventory and tagfleet-agent resolves to

@@ -10,11 +10,21 @@ file(GLOB _mapper_tests CONFIGURE_DEPENDS ${_mapper}/*_test.cc)
 list(REMOVE_ITEM _mapper_srcs ${_mapper}/main.cc ${_mapper_tests})
 # The synthetic fleets' own tests (testing/*_test.cc) run in the mapper's test binary.
 file(GLOB _mapper_testing_tests CONFIGURE_DEPENDS ${_mapper}/testing/*_test.cc)
-add_library(tagfleet_mapper STATIC ${_mapper_srcs})
+# The live map page (docs/live-map.md): web/'s files become a generated source, rebuilt when
+# one of them changes, so that the binary serves exactly the checked-in page.
+file(GLOB _mapper_web CONFIGURE_DEPENDS ${_mapper}/web/*)
+set(_mapper_web_cc ${CMAKE_CURRENT_BINARY_DIR}/live_map_assets.cc)
+string(REPLACE ";" "|" _mapper_web_arg "${_mapper_web}")
+add_custom_command(OUTPUT ${_mapper_web_cc}
+  COMMAND ${CMAKE_COMMAND} -DOUT=${_mapper_web_cc} -DFILES=${_mapper_web_arg}
+    -P ${_mapper}/embed_web_assets.cmake
+  DEPENDS ${_mapper_web} ${_mapper}/embed_web_assets.cmake
+  COMMENT "Embedding the live map page (services/mapper/web/)" VERBATIM)
+add_library(tagfleet_mapper STATIC ${_mapper_srcs} ${_mapper_web_cc})
 target_include_directories(tagfleet_mapper PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
 target_link_libraries(tagfleet_mapper PUBLIC tagfleet_transport tagfleet_fingerprint_db
-  tagfleet_slam tagfleet_io tagfleet_method CLI11::CLI11 nlohmann_json::nlohmann_json
-  spdlog::spdlog Threads::Threads)
+  tagfleet_slam tagfleet_io tagfleet_method tagfleet_http CLI11::CLI11
+  nlohmann_json::nlohmann_json spdlog::spdlog Threads::Threads)
 
 add_executable(tagfleet-mapper ${_mapper}/main.cc)
 target_link_libraries(tagfleet-mapper PRIVATE tagfleet_mapper)
@@ -58,4 +68,8 @@ endif()
 # --- inventory (docs/inventory.md): its own CMakeLists.txt ---
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/inventory/CMakeLists.txt)
   add_subdirectory(inventory)
+endif()
+# The live map benchmark (bench/live_map_bench.cc) serves a synthetic map with the mapper's routes.
+if(TARGET live_map_bench)
+  target_link_libraries(live_map_bench PRIVATE tagfleet_mapper)
 endif()

@@ -49,6 +49,9 @@ expect 2 "--window" tagfleet-agent "${agent_args[@]}" --window 0
 expect 2 "--max-reads-per-antenna" tagfleet-mapper "${mapper_args[@]}" --max-reads-per-antenna 0
 expect 2 "--cell-size-m" tagfleet-inventory --cell-size-m abc
 expect 2 "unknown scenario" tagfleet-agent --robot r1 --source sim:nowhere
+expect 2 "--http-listen: .*listen address" tagfleet-mapper "${mapper_args[@]}" --http-listen 8080
+expect 2 "--http-port-file needs --http-listen" tagfleet-mapper "${mapper_args[@]}" \
+  --http-port-file "$WORK/port"
 
 # An unknown --log-level is a usage error naming the accepted levels, not silence.
 expect 2 "\"verbose\" is not a log level; use one of $levels" tagfleet-agent "${agent_args[@]}" \

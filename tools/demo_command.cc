@@ -54,7 +54,8 @@ struct DemoOptions {
   double timeout_s = 600.0;
   std::string bin;
   int domain = -1;
-  bool inventory = true;  // Map tags, run an inventory service, ask it a few questions.
+  bool inventory = true;    // Map tags, run an inventory service, ask it a few questions.
+  std::string http_listen;  // The mapper's --http-listen: the live map page (docs/live-map.md).
 };
 
 volatile std::sig_atomic_t g_interrupted = 0;
@@ -360,15 +361,36 @@ int RunDemo(const DemoOptions& o) {
   if (inventory) {
     // One tag map round, at shutdown along the final trajectories: the robots stream 20 times
     // faster than real time, and a round while they do would be superseded by the next
-    // correction.
-    mapper_argv.insert(mapper_argv.end(), {"--tag-map-period-s", "3600"});
+    // correction. The live map page, though, is there to watch the tags appear.
+    mapper_argv.insert(mapper_argv.end(),
+                       {"--tag-map-period-s", o.http_listen.empty() ? "3600" : "2"});
   } else {
     mapper_argv.push_back("--no-tags");
   }
   if (o.domain >= 0) mapper_argv.insert(mapper_argv.end(), {"--domain", domain_arg});
+  const fs::path port_file = logs / "mapper-http.port";
+  if (!o.http_listen.empty()) {
+    mapper_argv.insert(mapper_argv.end(),
+                       {"--http-listen", o.http_listen, "--http-port-file", port_file.string()});
+  }
   StatusOr<ChildProcess> mapper =
       ChildProcess::Spawn("mapper", mapper_argv, {}, logs / "mapper.log");
   if (!mapper.ok()) return Fail(mapper.status().message());
+  if (!o.http_listen.empty()) {
+    // The mapper writes the port once it listens (before it takes any data).
+    std::optional<std::string> port;
+    for (int i = 0; i < 200 && !port; ++i) {
+      if (StatusOr<std::string> text = io::ReadTextFile(port_file); text.ok() && !text->empty())
+        port = text->substr(0, text->find('\n'));
+      else
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+    if (!port)
+      return Fail("the mapper did not start its HTTP server: see " +
+                  (logs / "mapper.log").string());
+    const std::string host = o.http_listen.substr(0, o.http_listen.rfind(':'));
+    fmt::print("live map: http://{}:{}/\n", host, *port);
+  }
 
   std::optional<ChildProcess> inventory_service;
   if (inventory) {
@@ -613,6 +635,9 @@ const CommandRegistration kReg("demo", [](CLI::App& app) {
                "Map the tags at the end, run an inventory service and ask it a few questions "
                "(default), or only the trajectories")
       ->capture_default_str();
+  app.add_option("--http-listen", o->http_listen,
+                 "Let the mapper serve the live map page on HOST:PORT (port 0: any free port; the "
+                 "demo prints the URL), e.g. 127.0.0.1:8080");
   return [o]() -> int { return RunDemo(*o); };
 });
 

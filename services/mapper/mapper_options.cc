@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "http/listen_address.h"
 #include "method/method_config.h"
 
 namespace tagfleet::mapper {
@@ -38,6 +39,12 @@ Status MapperOptions::Validate() const {
   if (!(log_period_s > 0.0)) return InvalidArgumentError("--log-period-s must be > 0");
   if (!(snapshot_interval_s >= 0.0))
     return InvalidArgumentError("--snapshot-interval-s must be >= 0");
+  if (!http_listen.empty()) {
+    if (const auto listen = http::ParseListenAddress(http_listen); !listen.ok())
+      return listen.status().WithContext("--http-listen");
+  }
+  if (!http_port_file.empty() && http_listen.empty())
+    return InvalidArgumentError("--http-port-file needs --http-listen");
   return Status::Ok();
 }
 
@@ -106,6 +113,12 @@ void AddMapperOptions(CLI::App& app, MapperOptions* o, MapperCli* cli) {
                  "kind but wall holds goods) in the map frame, which --start-pose fixes: tags are "
                  "taken to lie on or next to it")
       ->check(CLI::ExistingFile);
+  app.add_option("--http-listen", o->http_listen,
+                 "Serve HTTP on HOST:PORT (port 0: any free port): the live map page at / "
+                 "(docs/live-map.md); off by default");
+  app.add_option("--http-port-file", o->http_port_file,
+                 "Write the bound HTTP port to this file once listening (for --http-listen "
+                 "HOST:0)");
   app.add_option("--status-period-ms", cli->status_period_ms,
                  "Status heartbeat period in milliseconds")
       ->capture_default_str();

@@ -58,6 +58,11 @@ struct MapperOptions {
   // of at least one robot (docs/tag-mapping.md, "Site plan"). Read at every start.
   std::string site_plan;
 
+  // HTTP front end (docs/http.md): HOST:PORT (http::ParseListenAddress; port 0: any free
+  // port), empty: none. Serves the live map (docs/live-map.md).
+  std::string http_listen;
+  std::string http_port_file;  // Receives the bound port (for port 0); needs http_listen.
+
   // Housekeeping
   double status_period_s = 1.0;
   double log_period_s = 5.0;

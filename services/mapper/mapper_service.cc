@@ -6,7 +6,11 @@
 #include <chrono>
 #include <random>
 
+#include "http/server.h"
+#include "io/layout_csv.h"
+#include "io/text_file.h"
 #include "method/site_plan_reader.h"
+#include "services/mapper/mapper_http.h"
 #include "transport/status_counters.h"
 
 namespace tagfleet::mapper {
@@ -29,6 +33,8 @@ double WallSeconds() {
 }
 
 }  // namespace
+
+MapperService::MapperService(const MapperOptions& options) : options_(options) {}
 
 StatusOr<std::unique_ptr<MapperService>> MapperService::Create(const MapperOptions& options) {
   TAGFLEET_RETURN_IF_ERROR(options.Validate());
@@ -149,6 +155,22 @@ Status MapperService::Init() {
         *core_, model, tag_loop,
         [this](const std::vector<transport::TagMapEntryMsg>& e) { PublishTagMap(e); });
   }
+  if (!options_.http_listen.empty()) TAGFLEET_RETURN_IF_ERROR(StartHttp());
+  return Status::Ok();
+}
+
+Status MapperService::StartHttp() {
+  live_map_ = std::make_unique<LiveMap>();
+  if (!options_.site_plan.empty()) {
+    // Read again for the page: the tag map's plan leaves out walls, which the page draws.
+    TAGFLEET_ASSIGN_OR_RETURN(std::string text, io::ReadTextFile(options_.site_plan));
+    StatusOr<std::vector<io::LayoutRect>> layout = io::ParseLayoutCsv(text, options_.site_plan);
+    if (!layout.ok()) return layout.status().WithContext("--site-plan");
+    live_map_->SetLayout(std::move(layout).value());
+  }
+  live_map_->SetGraphVersion(core_->graph_version());
+  TAGFLEET_ASSIGN_OR_RETURN(http_, StartMapperHttp(options_, *live_map_));
+  spdlog::info("mapper: live map at http://{}/", http_->bound_address().ToString());
   return Status::Ok();
 }
 
@@ -299,17 +321,32 @@ void MapperService::PublishTrajectories(bool with_nodes, std::span<const std::st
     }
   };
   if (!with_nodes) {
-    publish(core_->Trajectories(false, options_.publish_own_frames, only));
+    const std::vector<transport::TrajectoryMsg> latest =
+        core_->Trajectories(false, options_.publish_own_frames, only);
+    publish(latest);
+    if (live_map_) live_map_->UpdateRobots(latest);
     return;
   }
   // Full trajectories robot by robot: the core's lock is held for one robot's nodes at a time.
-  for (const std::string& robot : core_->Robots()) {
-    publish(core_->Trajectories(true, options_.publish_own_frames,
-                                std::span<const std::string>(&robot, 1)));
+  std::vector<transport::TrajectoryMsg> all;
+  const std::vector<std::string> robots = core_->Robots();
+  for (const std::string& robot : robots) {
+    std::vector<transport::TrajectoryMsg> msgs = core_->Trajectories(
+        true, options_.publish_own_frames, std::span<const std::string>(&robot, 1));
+    publish(msgs);
+    if (live_map_) std::move(msgs.begin(), msgs.end(), std::back_inserter(all));
   }
+  if (!live_map_) return;
+  live_map_->UpdateRobots(all);
+  live_map_->SetGraphVersion(core_->graph_version());
+  const std::vector<slam::LoopClosureRecord> closures = core_->LoopClosures();
+  live_map_->SetLoopClosures(
+      LoopClosureSegments(closures, core_->Robots(), all, live_map_->options().max_loop_closures),
+      closures.size());
 }
 
 void MapperService::PublishTagMap(const std::vector<transport::TagMapEntryMsg>& entries) {
+  if (live_map_) live_map_->UpdateTags(entries);
   for (const transport::TagMapEntryMsg& e : entries) {
     const Status s = tag_map_pub_->Write(e);
     if (!s.ok()) spdlog::warn("mapper: tag map entry {}: {}", e.epc.ToString(), s.ToString());

@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "common/status.h"
+#include "services/mapper/live_map.h"
 #include "services/mapper/mapper_core.h"
 #include "services/mapper/mapper_options.h"
 #include "services/mapper/optimizer_loop.h"
@@ -24,6 +25,10 @@
 #include "transport/rejection.h"
 #include "transport/subscriber.h"
 #include "transport/waitset.h"
+
+namespace tagfleet::http {
+class Server;  // http/server.h, included by the .cc after the Eigen users (live_map_routes.h).
+}  // namespace tagfleet::http
 
 namespace tagfleet::mapper {
 
@@ -81,7 +86,7 @@ class MapperService {
   const DataDirSetup& setup() const { return core_->setup(); }
 
  private:
-  explicit MapperService(const MapperOptions& options) : options_(options) {}
+  explicit MapperService(const MapperOptions& options);
   Status Init();
   void IngestLoop();
   // Runs deferred loop-closure detections one at a time until none is left, input or a wake is
@@ -93,6 +98,8 @@ class MapperService {
   void PublishTrajectories(bool with_nodes, std::span<const std::string> only);
   void PublishTagMap(const std::vector<transport::TagMapEntryMsg>& entries);
   void PublishStatus(transport::NodeState state);
+  // --http-listen: the live map's snapshot (its layout from --site-plan) and the server.
+  Status StartHttp();
   void LogProgress();
   void SnapshotLoop();
   void StopThreads();
@@ -141,6 +148,10 @@ class MapperService {
   mutable std::mutex stats_mu_;  // Guards ingest_snapshot_.
   IngestCounters ingest_snapshot_;
   size_t held_snapshot_ = 0;
+
+  // With --http-listen; declared last, so that the server stops before anything it reads goes.
+  std::unique_ptr<LiveMap> live_map_;
+  std::unique_ptr<http::Server> http_;
 };
 
 }  // namespace tagfleet::mapper

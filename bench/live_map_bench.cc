@@ -1,0 +1,144 @@
+// Serves a synthetic live map (docs/benchmarks.md, "Live map"): a warehouse of racks with
+// --tags tags along them, --robots robots with full recent paths and the most loop closures the
+// page is sent, through the mapper's own routes (services/mapper/live_map_routes.h), until
+// SIGTERM or SIGINT. bench/live_map_draw.sh points headless Chromium at it; not a test.
+//
+// live_map_bench [--tags 10000] [--robots 100] [--seed 1] --http-listen HOST:PORT
+//                [--http-port-file FILE]
+#include <fmt/format.h>
+#include <pthread.h>
+#include <signal.h>
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "common/cli.h"
+#include "services/mapper/live_map.h"
+#include "services/mapper/mapper_http.h"
+
+// After the Eigen users: see services/mapper/live_map_routes.h.
+#include "http/server.h"
+
+namespace tagfleet::mapper {
+namespace {
+
+struct BenchOptions {
+  int tags = 10000;
+  int robots = 100;
+  uint32_t seed = 1;
+};
+
+// Racks 1 m deep in rows 4 m apart, as many as the tags need at about 3 tags per metre.
+void Fill(const BenchOptions& o, LiveMap& live) {
+  std::mt19937 rng(o.seed);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const double rack_length_m = 40.0, pitch_m = 4.0;
+  const int per_rack = static_cast<int>(rack_length_m * 3.0);
+  const int racks = std::max(1, (o.tags + per_rack - 1) / per_rack);
+  std::vector<io::LayoutRect> layout;
+  for (int r = 0; r < racks; ++r)
+    layout.push_back({"rack", 2.0, r * pitch_m, 2.0 + rack_length_m, r * pitch_m + 1.0});
+  const double height_m = racks * pitch_m;
+  layout.push_back({"wall", 0.0, -2.0, 44.0, -1.8});
+  layout.push_back({"wall", 0.0, height_m, 44.0, height_m + 0.2});
+  live.SetLayout(std::move(layout));
+
+  std::vector<transport::TagMapEntryMsg> tags;
+  for (int i = 0; i < o.tags; ++i) {
+    transport::TagMapEntryMsg e;
+    e.epc = *slam::Epc::Parse(fmt::format("E2801160600002{:010X}", i));
+    const int rack = i / per_rack;
+    e.x_m = 2.0 + rack_length_m * unit(rng);
+    e.y_m = rack * pitch_m + unit(rng);
+    const double s = 0.05 + 0.6 * unit(rng) * unit(rng);
+    e.cov_xx_m2 = s * s * (1.0 + unit(rng));
+    e.cov_yy_m2 = s * s;
+    e.cov_xy_m2 = 0.3 * s * s * (unit(rng) - 0.5);
+    e.n_reads = 1 + static_cast<uint32_t>(50 * unit(rng));
+    e.last_robot = "r" + std::to_string(i % o.robots);
+    e.map_version = 1;
+    tags.push_back(std::move(e));
+  }
+  live.UpdateTags(tags);
+
+  std::vector<transport::TrajectoryMsg> trajectories;
+  for (int r = 0; r < o.robots; ++r) {
+    transport::TrajectoryMsg t;
+    t.robot = fmt::format("r{}", r);
+    t.graph_version = 1;
+    const double aisle_y = (r % racks) * pitch_m + 2.5;
+    const double x0 = 2.0 + rack_length_m * unit(rng);
+    for (size_t k = 0; k < live.options().max_path_points; ++k) {
+      t.nodes.stamps_s.push_back(static_cast<double>(k));
+      t.nodes.poses.emplace_back(x0 + 0.1 * k * std::cos(0.05 * k),
+                                 aisle_y + 0.4 * std::sin(0.1 * k), 0.0);
+    }
+    t.latest_stamp_s = static_cast<double>(t.nodes.size());
+    t.latest_pose = t.nodes.poses.back();
+    trajectories.push_back(std::move(t));
+  }
+  live.UpdateRobots(trajectories);
+  std::vector<LiveLoopClosure> closures;
+  for (size_t i = 0; i < live.options().max_loop_closures; ++i) {
+    const transport::TrajectoryMsg& a = trajectories[i % trajectories.size()];
+    const transport::TrajectoryMsg& b = trajectories[(i * 7 + 3) % trajectories.size()];
+    const slam::Pose2& pa = a.nodes.poses[i % a.nodes.size()];
+    const slam::Pose2& pb = b.nodes.poses[(i * 3) % b.nodes.size()];
+    closures.push_back({a.robot, b.robot, pa.x_m, pa.y_m, pb.x_m, pb.y_m});
+  }
+  live.SetLoopClosures(std::move(closures), live.options().max_loop_closures);
+  live.SetGraphVersion(1);
+}
+
+}  // namespace
+}  // namespace tagfleet::mapper
+
+int main(int argc, char** argv) {
+  using namespace tagfleet;
+  CLI::App app{
+      "live_map_bench: serves a synthetic live map (tags along racks, robots with paths, loop "
+      "closures) with the mapper's live map routes until SIGTERM or SIGINT; "
+      "bench/live_map_draw.sh measures the page drawing it."};
+  mapper::BenchOptions bench;
+  mapper::MapperOptions options;
+  app.add_option("--tags", bench.tags, "Tags in the map")
+      ->check(CLI::Range(0, 1000000))
+      ->capture_default_str();
+  app.add_option("--robots", bench.robots, "Robots")
+      ->check(CLI::Range(1, 4096))
+      ->capture_default_str();
+  app.add_option("--seed", bench.seed, "Random seed")->capture_default_str();
+  app.add_option("--http-listen", options.http_listen, "HOST:PORT to serve on (port 0: any)")
+      ->required();
+  app.add_option("--http-port-file", options.http_port_file, "Receives the bound port");
+  spdlog::level::level_enum log_level = spdlog::level::info;
+  cli::AddLogLevelOption(app, &log_level);
+  if (const auto exit_code = cli::Parse(app, argc, argv)) return *exit_code;
+  spdlog::set_level(log_level);
+
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGTERM);
+  sigaddset(&signals, SIGINT);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+
+  mapper::LiveMap live;
+  mapper::Fill(bench, live);
+  StatusOr<std::unique_ptr<http::Server>> server = mapper::StartMapperHttp(options, live);
+  if (!server.ok()) {
+    std::fprintf(stderr, "live_map_bench: %s\n", server.status().ToString().c_str());
+    return server.status().code() == StatusCode::kInvalidArgument ? cli::kExitUsage
+                                                                  : cli::kExitFailure;
+  }
+  spdlog::info("live_map_bench: {} tags, {} robots at http://{}/", live.num_tags(), bench.robots,
+               (*server)->bound_address().ToString());
+  int received = 0;
+  sigwait(&signals, &received);
+  (*server)->Stop();
+  return cli::kExitOk;
+}
