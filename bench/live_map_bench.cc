@@ -1,7 +1,7 @@
 // Serves a synthetic live map (docs/benchmarks.md, "Live map"): a warehouse of racks with
-// --tags tags along them, --robots robots with full recent paths and the most loop closures the
-// page is sent, through the mapper's own routes (services/mapper/live_map_routes.h), until
-// SIGTERM or SIGINT. bench/live_map_draw.sh points headless Chromium at it; not a test.
+// --tags tags along them, --robots robots with full recent paths and as many loop closures as
+// the page is sent at most, through the mapper's own routes (services/mapper/live_map_routes.h),
+// until SIGTERM or SIGINT. bench/live_map_draw.sh points headless Chromium at it; not a test.
 //
 // live_map_bench [--tags 10000] [--robots 100] [--seed 1] --http-listen HOST:PORT
 //                [--http-port-file FILE]
@@ -11,10 +11,12 @@
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "common/cli.h"
@@ -33,28 +35,38 @@ struct BenchOptions {
   uint32_t seed = 1;
 };
 
-// Racks 1 m deep in rows 4 m apart, as many as the tags need at about 3 tags per metre.
+// Racks 40 m long and 1 m deep, in rows 4 m apart and columns 46 m apart, as many as the tags
+// need at about 3 tags per metre, laid out about square; robots in the aisles; loop closures
+// between nearby poses of two robots, as a zero-displacement closure leaves them.
 void Fill(const BenchOptions& o, LiveMap& live) {
   std::mt19937 rng(o.seed);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
-  const double rack_length_m = 40.0, pitch_m = 4.0;
-  const int per_rack = static_cast<int>(rack_length_m * 3.0);
+  const double rack_m = 40.0, row_pitch_m = 4.0, column_pitch_m = 46.0;
+  const int per_rack = static_cast<int>(rack_m * 3.0);
   const int racks = std::max(1, (o.tags + per_rack - 1) / per_rack);
+  const int columns = std::max(1, static_cast<int>(std::round(std::sqrt(racks / 11.5))));
+  const int rows = (racks + columns - 1) / columns;
+  auto rack_origin = [&](int rack) {
+    return std::pair<double, double>{2.0 + (rack / rows) * column_pitch_m,
+                                     (rack % rows) * row_pitch_m};
+  };
   std::vector<io::LayoutRect> layout;
-  for (int r = 0; r < racks; ++r)
-    layout.push_back({"rack", 2.0, r * pitch_m, 2.0 + rack_length_m, r * pitch_m + 1.0});
-  const double height_m = racks * pitch_m;
-  layout.push_back({"wall", 0.0, -2.0, 44.0, -1.8});
-  layout.push_back({"wall", 0.0, height_m, 44.0, height_m + 0.2});
+  for (int r = 0; r < racks; ++r) {
+    const auto [x, y] = rack_origin(r);
+    layout.push_back({"rack", x, y, x + rack_m, y + 1.0});
+  }
+  const double width_m = columns * column_pitch_m, height_m = rows * row_pitch_m;
+  layout.push_back({"wall", 0.0, -2.0, width_m, -1.8});
+  layout.push_back({"wall", 0.0, height_m, width_m, height_m + 0.2});
   live.SetLayout(std::move(layout));
 
   std::vector<transport::TagMapEntryMsg> tags;
   for (int i = 0; i < o.tags; ++i) {
     transport::TagMapEntryMsg e;
     e.epc = *slam::Epc::Parse(fmt::format("E2801160600002{:010X}", i));
-    const int rack = i / per_rack;
-    e.x_m = 2.0 + rack_length_m * unit(rng);
-    e.y_m = rack * pitch_m + unit(rng);
+    const auto [x, y] = rack_origin(i / per_rack);
+    e.x_m = x + rack_m * unit(rng);
+    e.y_m = y + unit(rng);
     const double s = 0.05 + 0.6 * unit(rng) * unit(rng);
     e.cov_xx_m2 = s * s * (1.0 + unit(rng));
     e.cov_yy_m2 = s * s;
@@ -71,12 +83,11 @@ void Fill(const BenchOptions& o, LiveMap& live) {
     transport::TrajectoryMsg t;
     t.robot = fmt::format("r{}", r);
     t.graph_version = 1;
-    const double aisle_y = (r % racks) * pitch_m + 2.5;
-    const double x0 = 2.0 + rack_length_m * unit(rng);
+    const auto [x0, y0] = rack_origin(r % racks);
     for (size_t k = 0; k < live.options().max_path_points; ++k) {
       t.nodes.stamps_s.push_back(static_cast<double>(k));
-      t.nodes.poses.emplace_back(x0 + 0.1 * k * std::cos(0.05 * k),
-                                 aisle_y + 0.4 * std::sin(0.1 * k), 0.0);
+      t.nodes.poses.emplace_back(x0 + rack_m * (0.5 + 0.5 * std::sin(0.01 * k + r)),
+                                 y0 + 2.5 + 0.4 * std::sin(0.1 * k), 0.0);
     }
     t.latest_stamp_s = static_cast<double>(t.nodes.size());
     t.latest_pose = t.nodes.poses.back();
@@ -87,9 +98,9 @@ void Fill(const BenchOptions& o, LiveMap& live) {
   for (size_t i = 0; i < live.options().max_loop_closures; ++i) {
     const transport::TrajectoryMsg& a = trajectories[i % trajectories.size()];
     const transport::TrajectoryMsg& b = trajectories[(i * 7 + 3) % trajectories.size()];
-    const slam::Pose2& pa = a.nodes.poses[i % a.nodes.size()];
-    const slam::Pose2& pb = b.nodes.poses[(i * 3) % b.nodes.size()];
-    closures.push_back({a.robot, b.robot, pa.x_m, pa.y_m, pb.x_m, pb.y_m});
+    const slam::Pose2& p = a.nodes.poses[(i * 13) % a.nodes.size()];
+    closures.push_back(
+        {a.robot, b.robot, p.x_m, p.y_m, p.x_m + unit(rng) - 0.5, p.y_m + unit(rng) - 0.5});
   }
   live.SetLoopClosures(std::move(closures), live.options().max_loop_closures);
   live.SetGraphVersion(1);

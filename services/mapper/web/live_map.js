@@ -15,6 +15,10 @@
   const HIGHLIGHT_COLOUR = '#1f3fff';
   const TAG_DOT_PX = 5;  // CSS pixels.
   const SEARCH_SCALE = 40;  // Pixels per metre at least, after a search.
+  // Unit circles as (cos, sin) pairs, for ellipses of growing size on screen.
+  const ring = (n) => Array.from({ length: 2 * n }, (_, i) =>
+    (i % 2 ? Math.sin : Math.cos)(2 * Math.PI * Math.floor(i / 2) / n));
+  const RING_8 = ring(8), RING_16 = ring(16), RING_48 = ring(48);
 
   const canvas = document.getElementById('map');
   const ctx = canvas.getContext('2d', { alpha: false });
@@ -42,6 +46,7 @@
     highlight: null,  // EPC.
     frames: 0,
     tagsDrawnMs: null,  // performance.now() of the first frame with every tag.
+    lastDrawMs: 0,  // How long the last frame took to draw.
     online: false,
     canvas,
     colours: STATE_COLOURS,  // Of the tag states.
@@ -108,6 +113,7 @@
 
   function draw() {
     dirty = false;
+    const t0 = performance.now();
     const W = canvas.width, H = canvas.height;
     const dpr = devicePixelRatio;
     const k = model.view.scale * dpr;
@@ -128,24 +134,26 @@
       ctx.fill();
     }
 
-    // Loop closures, same-robot ones dashed grey, cross-robot ones solid magenta.
-    ctx.lineWidth = 1.5 * dpr;
+    // Loop closures: same-robot ones thin grey, cross-robot ones thicker magenta (solid: dashes
+    // cost more than everything else on the canvas together).
     for (const cross of [false, true]) {
       ctx.beginPath();
       for (const c of model.loopClosures) {
         if (c.cross_robot !== cross) continue;
         const [ax, ay] = worldToCanvas(c.xy_m[0], c.xy_m[1]);
         const [bx, by] = worldToCanvas(c.xy_m[2], c.xy_m[3]);
+        if (!visible(ax, ay, 0) && !visible(bx, by, 0) && Math.hypot(ax - bx, ay - by) < W + H) continue;
         ctx.moveTo(ax, ay);
         ctx.lineTo(bx, by);
         // A zero-length segment (both inquiries at one place) still shows as a dot.
-        if (Math.abs(ax - bx) + Math.abs(ay - by) < 1) ctx.rect(ax - dpr, ay - dpr, 2 * dpr, 2 * dpr);
+        if (Math.abs(ax - bx) + Math.abs(ay - by) < 2 * dpr) ctx.rect(ax - 1.5 * dpr, ay - 1.5 * dpr, 3 * dpr, 3 * dpr);
       }
-      ctx.setLineDash(cross ? [] : [4 * dpr, 3 * dpr]);
+      ctx.lineWidth = (cross ? 2 : 1) * dpr;
       ctx.strokeStyle = cross ? CROSS_ROBOT_COLOUR : SAME_ROBOT_COLOUR;
+      ctx.fillStyle = ctx.strokeStyle;
+      ctx.fill();
       ctx.stroke();
     }
-    ctx.setLineDash([]);
 
     // Robots' recent paths.
     ctx.lineWidth = 2 * dpr;
@@ -165,13 +173,16 @@
       ctx.globalAlpha = 1;
     });
 
-    // Tags: 95 % ellipses, then dots on top, one path per state.
+    // Tags: 95 % ellipses, then dots on top, one path per state. Ellipses are polygons: the
+    // canvas' own ellipse() costs ten times as much per tag.
     const byState = new Map();
     for (const t of model.tags) {
       let list = byState.get(t.state);
       if (!list) byState.set(t.state, (list = []));
       list.push(t);
     }
+    const ox = W / 2 - model.view.cx * k, oy = H / 2 + model.view.cy * k;
+    const dot = TAG_DOT_PX * dpr, half = dot / 2;
     ctx.lineWidth = dpr;
     ctx.globalAlpha = 0.45;
     for (const [state, list] of byState) {
@@ -179,21 +190,26 @@
       for (const t of list) {
         const e = t.ellipse95;
         const a = e.major_m * k, b = e.minor_m * k;
-        if (a < 2) continue;
-        const [x, y] = worldToCanvas(t.x_m, t.y_m);
+        if (a < 0.7 * dot) continue;  // Hidden under the tag's own dot.
+        const x = t.x_m * k + ox, y = oy - t.y_m * k;
         if (!visible(x, y, a)) continue;
-        ctx.moveTo(x + a * Math.cos(-e.angle_rad), y + a * Math.sin(-e.angle_rad));
-        ctx.ellipse(x, y, a, Math.max(b, 0.5), -e.angle_rad, 0, 2 * Math.PI);
+        const ring = a < 8 ? RING_8 : a < 40 ? RING_16 : RING_48;
+        const c = Math.cos(e.angle_rad), s = Math.sin(e.angle_rad);
+        for (let i = 0; i < ring.length; i += 2) {
+          const ex = a * ring[i], ey = b * ring[i + 1];
+          const px = x + c * ex - s * ey, py = y - (s * ex + c * ey);
+          if (i === 0) ctx.moveTo(px, py); else ctx.lineTo(px, py);
+        }
+        ctx.closePath();
       }
       ctx.strokeStyle = stateColour(state);
       ctx.stroke();
     }
     ctx.globalAlpha = 1;
-    const dot = TAG_DOT_PX * dpr, half = dot / 2;
     for (const [state, list] of byState) {
       ctx.beginPath();
       for (const t of list) {
-        const [x, y] = worldToCanvas(t.x_m, t.y_m);
+        const x = t.x_m * k + ox, y = oy - t.y_m * k;
         if (visible(x, y, dot)) ctx.rect(Math.round(x - half), Math.round(y - half), dot, dot);
       }
       ctx.fillStyle = stateColour(state);
@@ -235,6 +251,7 @@
     }
 
     model.frames++;
+    model.lastDrawMs = performance.now() - t0;
     if (model.tagsDrawnMs === null && model.tags.length > 0 && model.tags.length === model.tagsCount) {
       // The frame just drawn is on screen once the next one starts.
       requestAnimationFrame(() => {
@@ -334,6 +351,7 @@
       const query = model.tagsVersion === null ? ''
         : `?since_version=${model.tagsVersion}&epoch=${encodeURIComponent(model.epoch || '')}`;
       const reply = await getJson(TAGS_PATH + query);
+      model.lastTagsReplyMs = performance.now();
       if (reply) {
         const first = model.tags.length === 0 && reply.tags.length > 0;
         model.epoch = model.epoch || reply.epoch;
@@ -354,7 +372,7 @@
       return `<span class="swatch" style="background:${stateColour(s.name)}"></span>${s.name}${bound}`;
     });
     legendEl.innerHTML = `tags by 95 % semi-axis: ${parts.join('')}<br>` +
-      `loop closures: <span class="line" style="border-color:${SAME_ROBOT_COLOUR};border-top-style:dashed"></span>one robot` +
+      `loop closures: <span class="line" style="border-color:${SAME_ROBOT_COLOUR};border-top-width:1px"></span>one robot` +
       `<span class="line" style="border-color:${CROSS_ROBOT_COLOUR}"></span>cross-robot`;
   }
 
