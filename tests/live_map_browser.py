@@ -2,9 +2,9 @@
 """Drives headless Chromium through chromedriver's WebDriver HTTP API (standard library only)
 against the mapper's live map page (docs/live-map.md).
 
-  live_map_browser.py check --url URL --settled FILE --screenshot PNG
-      tests/live_map_browser_test.sh: loads the page while the fleet runs and checks that a
-      robot moves; once FILE exists (the script writes the inventory's tag count into it when the
+  live_map_browser.py check --url URL --ready FILE --settled FILE --screenshot PNG
+      tests/live_map_browser_test.sh: loads the page, writes FILE (--ready; the script then
+      starts the agents), checks that a robot moves; once FILE exists (the script writes the inventory's tag count into it when the
       map has settled) checks the page's tags against the mapper's JSON and the inventory, the
       pixels at tag positions, and the EPC search; saves a screenshot.
   live_map_browser.py bench --url URL [--runs N] [--timeout-s S]
@@ -152,7 +152,7 @@ PICK_ISOLATED = MODEL + """
 const dpr = devicePixelRatio, W = m.canvas.width, H = m.canvas.height;
 const px = m.tags.map((t) => m.worldToCanvas(t.x_m, t.y_m));
 const robots = m.robots.map((r) => m.worldToCanvas(r.x_m, r.y_m));
-const picks = [];
+const byState = new Map();
 const order = m.tags.map((t, i) => i).sort((a, b) => m.tags[b].n_reads - m.tags[a].n_reads);
 for (const i of order) {
   const [x, y] = px[i];
@@ -162,9 +162,15 @@ for (const i of order) {
     if (j !== i && Math.abs(px[j][0] - x) < 8 * dpr && Math.abs(px[j][1] - y) < 8 * dpr) near = true;
   for (const [rx, ry] of robots)
     if (Math.abs(rx - x) < 70 * dpr && Math.abs(ry - y) < 20 * dpr) near = true;
-  if (!near) picks.push(i);
-  if (picks.length === arguments[0]) break;
+  if (near) continue;
+  const list = byState.get(m.tags[i].state) || [];
+  list.push(i);
+  byState.set(m.tags[i].state, list);
 }
+// The best-read isolated tags of every state in turn.
+const picks = [], lists = [...byState.values()];
+for (let k = 0; picks.length < arguments[0] && lists.some((l) => k < l.length); k++)
+  for (const l of lists) if (k < l.length && picks.length < arguments[0]) picks.push(l[k]);
 return picks.map((i) => {
   const [x, y] = px[i].map(Math.round);
   const d = m.canvas.getContext('2d').getImageData(x, y, 1, 1).data;
@@ -183,6 +189,8 @@ def check_live_page(args):
     browser = Browser()
     try:
         browser.navigate(args.url)
+        check(browser.js(MODEL + "return !!m;"), "the page has no window.tagfleetLiveMap")
+        open(args.ready, "w").close()
         n = browser.wait_for(MODEL + "return m && m.robots.length > 0 && m.robots.length;", 30,
                              "a robot on the page")
         log(f"page shows {n} robot(s) while the fleet runs")
@@ -290,6 +298,7 @@ def main():
     sub = parser.add_subparsers(dest="command", required=True)
     c = sub.add_parser("check")
     c.add_argument("--url", required=True)
+    c.add_argument("--ready", required=True)
     c.add_argument("--settled", required=True)
     c.add_argument("--screenshot", required=True)
     c.add_argument("--timeout-s", type=float, default=120)

@@ -51,15 +51,23 @@ for _ in $(seq 1 100); do [ -s "$port_file" ] && break; sleep 0.1; done
 url="http://127.0.0.1:$(cat "$port_file")/"
 fleet_log "live map at $url"
 
+ready=$FLEET_WORK/browser-ready
 settled=$FLEET_WORK/settled
 screenshot=$FLEET_WORK/live_map.png
 fleet_spawn browser python3 "$FLEET_SRC/tests/live_map_browser.py" check --url "$url" \
-  --settled "$settled" --screenshot "$screenshot"
+  --ready "$ready" --settled "$settled" --screenshot "$screenshot"
 browser=$FLEET_LAST_PID
-# Slow enough that the robots are still driving when the browser has started.
+# The robots start once the page is open, so that it sees them drive.
+for _ in $(seq 1 600); do
+  [ -e "$ready" ] && break
+  kill -0 "$browser" 2>/dev/null || break
+  sleep 0.1
+done
+[ -e "$ready" ] || { cat "$FLEET_WORK/browser.log"; fleet_fail "the browser did not open the page"; }
+fleet_log "page open"
 agents=()
 for r in r1 r2 r3; do
-  fleet_agent "$r" "replay:$ds" "${FLEET_RATE:-4}" 120
+  fleet_agent "$r" "replay:$ds" "${FLEET_RATE:-8}" 120
   agents+=("$FLEET_LAST_PID")
 done
 for pid in "${agents[@]}"; do
