@@ -277,18 +277,23 @@ def check_live_page(args):
 
 def bench(args):
     browser = Browser()
-    times = []
+    times, received = [], []
     try:
         for run in range(args.runs):
             browser.navigate(args.url)
             browser.wait_for(MODEL + "return m && m.tagsDrawnMs !== null;", args.timeout_s, "tags drawn")
-            t = browser.js("const e = performance.getEntriesByName('tags-drawn');"
-                           "return [e[0].startTime, window.tagfleetLiveMap.tags.length,"
-                           " window.tagfleetLiveMap.robots.length];")
-            log(f"run {run + 1}: {t[1]} tags, {t[2]} robots drawn {t[0]:.0f} ms after navigation start")
+            t = browser.js("const m = window.tagfleetLiveMap, p = (n) => performance.getEntriesByName(n)[0];"
+                           "const s = [...document.scripts].map((e) => e.src).find((u) => u.endsWith('live_map.js'));"
+                           "return [p('tags-drawn').startTime, m.tags.length, m.robots.length,"
+                           " p('tags-received').startTime, performance.getEntriesByName(s)[0].responseEnd, m.lastDrawMs];")
+            log(f"run {run + 1}: {t[1]} tags, {t[2]} robots drawn {t[0]:.0f} ms after navigation start "
+                f"(script loaded {t[4]:.0f} ms, tags fetched and parsed {t[3]:.0f} ms; a frame takes {t[5]:.0f} ms)")
             times.append(t[0])
+            received.append(t[3])
         print(json.dumps({"tags": t[1], "robots": t[2], "runs_ms": [round(x, 1) for x in times],
-                          "median_ms": round(statistics.median(times), 1), "max_ms": round(max(times), 1)}))
+                          "median_ms": round(statistics.median(times), 1), "max_ms": round(max(times), 1),
+                          "tags_received_median_ms": round(statistics.median(received), 1),
+                          "load_average": os.getloadavg()[0]}))
     finally:
         browser.close()
 

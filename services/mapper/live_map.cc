@@ -19,8 +19,10 @@ std::string NewEpoch() {
   return fmt::format("{:08x}{:08x}", rd(), rd());
 }
 
-// Rounded to the millimetre: the page cannot show more, and the body is a third shorter.
+// Rounded to the millimetre (and covariances to 1e-6 m2, a millimetre's standard deviation): the
+// page cannot show more, and 10 000 tags are a quarter shorter.
 double Mm(double v) { return std::round(v * 1e3) / 1e3; }
+double Um2(double v) { return std::round(v * 1e6) / 1e6; }
 
 std::string TagJson(const transport::TagMapEntryMsg& e) {
   const Ellipse95 el = Ellipse95Of(e.cov_xx_m2, e.cov_xy_m2, e.cov_yy_m2);
@@ -28,16 +30,16 @@ std::string TagJson(const transport::TagMapEntryMsg& e) {
       {"epc", e.epc.ToString()},
       {"x_m", Mm(e.x_m)},
       {"y_m", Mm(e.y_m)},
-      {"cov_xx_m2", e.cov_xx_m2},
-      {"cov_xy_m2", e.cov_xy_m2},
-      {"cov_yy_m2", e.cov_yy_m2},
+      {"cov_xx_m2", Um2(e.cov_xx_m2)},
+      {"cov_xy_m2", Um2(e.cov_xy_m2)},
+      {"cov_yy_m2", Um2(e.cov_yy_m2)},
       {"ellipse95",
        {{"major_m", Mm(el.major_m)},
         {"minor_m", Mm(el.minor_m)},
         {"angle_rad", std::round(el.angle_rad * 1e4) / 1e4}}},
       {"state", TagStateOf(el)},
       {"n_reads", e.n_reads},
-      {"last_seen_s", e.last_seen_s},
+      {"last_seen_s", Mm(e.last_seen_s)},
       {"last_robot", e.last_robot},
       {"map_version", e.map_version},
   };

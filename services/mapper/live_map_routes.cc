@@ -13,10 +13,16 @@ namespace {
 // The page polls; a cached reply would show a stale map.
 void NoStore(httplib::Response& res) { res.set_header("Cache-Control", "no-store"); }
 
+// Not "application/json": for that exact type cpp-httplib 0.11 compresses every reply with
+// Brotli when the client accepts it (every browser does), at its highest quality: 7.6 s for
+// the 3 MB of 10 000 tags, 1.9 s for a 100-robot state on the 2-core machine, against 0.1 s
+// uncompressed. With the charset the type is the same to clients and sent as it is.
+constexpr char kJsonContentType[] = "application/json; charset=utf-8";
+
 void ReplyBody(httplib::Response& res, const std::string& body) {
   res.status = 200;
   NoStore(res);
-  res.set_content(body, "application/json");
+  res.set_content(body, kJsonContentType);
 }
 
 std::optional<uint64_t> ParseVersion(const std::string& text) {

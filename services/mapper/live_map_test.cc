@@ -120,7 +120,12 @@ class LiveMapRoutesTest : public ::testing::Test {
     if (!res) return {};
     EXPECT_EQ(res->status, want_status) << path << ": " << res->body;
     if (res->body.empty()) return {};
-    EXPECT_EQ(res->get_header_value("Content-Type"), "application/json");
+    // Errors come with http::ReplyError's type; data with a charset, which keeps them
+    // uncompressed (live_map_routes.cc).
+    const std::string type = res->get_header_value("Content-Type");
+    EXPECT_TRUE(type == "application/json; charset=utf-8" ||
+                (res->status >= 400 && type == "application/json"))
+        << type;
     return json::parse(res->body);
   }
 
@@ -257,6 +262,18 @@ TEST_F(LiveMapRoutesTest, TagsAreSentWholeThenAsDeltasAndNotAgainWhenUnchanged) 
   for (const char* bad : {"-1", "x", "1.5", "", "99999999999999999999999"}) {
     const json e = GetJson(std::string("/v1/live/tags?since_version=") + bad, 400);
     EXPECT_EQ(e["status"], "bad_request") << bad;
+  }
+}
+
+TEST_F(LiveMapRoutesTest, DataIsSentUncompressedEvenToClientsThatAcceptBrotli) {
+  live_.UpdateTags(
+      std::vector<transport::TagMapEntryMsg>{Tag("E20000000000000000000001", 1, 2, 0.01)});
+  for (const char* path : {"/v1/live/tags", "/v1/live/state", "/v1/live/layout"}) {
+    const auto res = client_->Get(path, {{"Accept-Encoding", "gzip, deflate, br"}});
+    ASSERT_TRUE(res);
+    EXPECT_EQ(res->status, 200);
+    EXPECT_EQ(res->get_header_value("Content-Encoding"), "") << path;
+    EXPECT_TRUE(json::accept(res->body)) << path;
   }
 }
 

@@ -19,6 +19,7 @@
   const ring = (n) => Array.from({ length: 2 * n }, (_, i) =>
     (i % 2 ? Math.sin : Math.cos)(2 * Math.PI * Math.floor(i / 2) / n));
   const RING_8 = ring(8), RING_16 = ring(16), RING_48 = ring(48);
+  const BATCH = 200;  // Shapes per path (see draw()).
 
   const canvas = document.getElementById('map');
   const ctx = canvas.getContext('2d', { alpha: false });
@@ -173,8 +174,9 @@
       ctx.globalAlpha = 1;
     });
 
-    // Tags: 95 % ellipses, then dots on top, one path per state. Ellipses are polygons: the
-    // canvas' own ellipse() costs ten times as much per tag.
+    // Tags: 95 % ellipses, then dots on top, by state. Ellipses are polygons (the canvas' own
+    // ellipse() costs several times as much), and every BATCH shapes go out as one path: a path
+    // of thousands of shapes costs more than its parts.
     const byState = new Map();
     for (const t of model.tags) {
       let list = byState.get(t.state);
@@ -186,7 +188,9 @@
     ctx.lineWidth = dpr;
     ctx.globalAlpha = 0.45;
     for (const [state, list] of byState) {
+      ctx.strokeStyle = stateColour(state);
       ctx.beginPath();
+      let n = 0;
       for (const t of list) {
         const e = t.ellipse95;
         const a = e.major_m * k, b = e.minor_m * k;
@@ -201,18 +205,21 @@
           if (i === 0) ctx.moveTo(px, py); else ctx.lineTo(px, py);
         }
         ctx.closePath();
+        if (++n % BATCH === 0) { ctx.stroke(); ctx.beginPath(); }
       }
-      ctx.strokeStyle = stateColour(state);
       ctx.stroke();
     }
     ctx.globalAlpha = 1;
     for (const [state, list] of byState) {
+      ctx.fillStyle = stateColour(state);
       ctx.beginPath();
+      let n = 0;
       for (const t of list) {
         const x = t.x_m * k + ox, y = oy - t.y_m * k;
-        if (visible(x, y, dot)) ctx.rect(Math.round(x - half), Math.round(y - half), dot, dot);
+        if (!visible(x, y, dot)) continue;
+        ctx.rect(Math.round(x - half), Math.round(y - half), dot, dot);
+        if (++n % BATCH === 0) { ctx.fill(); ctx.beginPath(); }
       }
-      ctx.fillStyle = stateColour(state);
       ctx.fill();
     }
 
@@ -351,7 +358,9 @@
       const query = model.tagsVersion === null ? ''
         : `?since_version=${model.tagsVersion}&epoch=${encodeURIComponent(model.epoch || '')}`;
       const reply = await getJson(TAGS_PATH + query);
-      model.lastTagsReplyMs = performance.now();
+      if (reply && performance.getEntriesByName('tags-received').length === 0) {
+        performance.mark('tags-received');  // Fetched and parsed; the benchmark splits on it.
+      }
       if (reply) {
         const first = model.tags.length === 0 && reply.tags.length > 0;
         model.epoch = model.epoch || reply.epoch;
