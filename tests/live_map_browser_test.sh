@@ -17,7 +17,7 @@ FLEET_NAME=live_map_browser
 source "$(dirname "$0")/fleet_lib.sh"
 for exe in "${TAGFLEET_CHROMIUM:-/usr/bin/chromium}" "${TAGFLEET_CHROMEDRIVER:-/usr/bin/chromedriver}"; do
   if [ ! -x "$exe" ]; then
-    echo "[$FLEET_NAME] $exe is missing: skipped (deploy/install-deps.sh installs chromium and chromium-driver)"
+    echo "[$FLEET_NAME] $exe is missing: skipped (deploy/install-deps.sh --test installs chromium and chromium-driver)"
     exit 77
   fi
 done
