@@ -7,6 +7,7 @@
 #include <string>
 
 #include "common/cli.h"
+#include "http/listen_address.h"
 #include "method/method_config.h"
 #include "method/method_config_schema.h"
 
@@ -50,6 +51,12 @@ Status MapperOptions::Validate() const {
   if (!(log_period_s > 0.0)) return InvalidArgumentError("--log-period-s must be > 0");
   if (!(snapshot_interval_s >= 0.0))
     return InvalidArgumentError("--snapshot-interval-s must be >= 0");
+  if (!http_listen.empty()) {
+    if (const auto listen = http::ParseListenAddress(http_listen); !listen.ok())
+      return listen.status().WithContext("--http-listen");
+  }
+  if (!http_port_file.empty() && http_listen.empty())
+    return InvalidArgumentError("--http-port-file needs --http-listen");
   return Status::Ok();
 }
 
@@ -121,6 +128,12 @@ void AddMapperOptions(CLI::App& app, MapperOptions* o, MapperCli* cli) {
                  "kind but wall holds goods) in the map frame, which --start-pose fixes: tags are "
                  "taken to lie on or next to it")
       ->check(CLI::ExistingFile);
+  app.add_option("--http-listen", o->http_listen,
+                 "Serve HTTP on HOST:PORT (port 0: any free port): the live map page at / "
+                 "(docs/live-map.md); off by default");
+  app.add_option("--http-port-file", o->http_port_file,
+                 "Write the bound HTTP port to this file once listening (for --http-listen "
+                 "HOST:0)");
   tagfleet::cli::AddDeprecatedName(
       app,
       app.add_option("--status-period-s", o->status_period_s, "Status heartbeat period")
