@@ -44,7 +44,7 @@ fleet_spawn inventory "$FLEET_BIN/tagfleet-inventory" --domain "$FLEET_DOMAIN" -
 port_file=$FLEET_WORK/http.port
 fleet_spawn mapper "$FLEET_BIN/tagfleet-mapper" --data "$FLEET_WORK/data" \
   --calibration "$FLEET_CALIBRATION" --domain "$FLEET_DOMAIN" --tag-map-period-s 1 \
-  --status-period-ms 250 "${start_poses[@]}" --site-plan "$ds/layout.csv" \
+  --status-period-s 0.25 "${start_poses[@]}" --site-plan "$ds/layout.csv" \
   --http-listen 127.0.0.1:0 --http-port-file "$port_file"
 for _ in $(seq 1 100); do [ -s "$port_file" ] && break; sleep 0.1; done
 [ -s "$port_file" ] || fleet_fail "the mapper wrote no $port_file"
