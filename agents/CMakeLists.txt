@@ -7,7 +7,7 @@ list(REMOVE_ITEM _srcs ${_tests} ${_d}/main.cc)
 
 add_library(tagfleet_agent STATIC ${_srcs})
 target_include_directories(tagfleet_agent PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
-target_link_libraries(tagfleet_agent PUBLIC tagfleet_transport tagfleet_sim tagfleet_io
+target_link_libraries(tagfleet_agent PUBLIC tagfleet_transport tagfleet_telemetry tagfleet_sim tagfleet_io
   tagfleet_slam_core spdlog::spdlog fmt::fmt)
 
 add_executable(tagfleet-agent ${_d}/main.cc)

@@ -18,6 +18,13 @@ packages=(
   clang libclang-rt-14-dev
 )
 
+# Only the tests use these (installed by default too; tests/telemetry_http_test.sh scrapes the
+# nodes' /metrics, /healthz and /readyz with curl).
+test_packages=(
+  curl
+)
+packages+=("${test_packages[@]}")
+
 missing=()
 for p in "${packages[@]}"; do
   if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then

@@ -12,7 +12,7 @@ list(REMOVE_ITEM _mapper_srcs ${_mapper}/main.cc ${_mapper_tests})
 file(GLOB _mapper_testing_tests CONFIGURE_DEPENDS ${_mapper}/testing/*_test.cc)
 add_library(tagfleet_mapper STATIC ${_mapper_srcs})
 target_include_directories(tagfleet_mapper PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
-target_link_libraries(tagfleet_mapper PUBLIC tagfleet_transport tagfleet_fingerprint_db
+target_link_libraries(tagfleet_mapper PUBLIC tagfleet_transport tagfleet_telemetry tagfleet_fingerprint_db
   tagfleet_slam tagfleet_io tagfleet_method CLI11::CLI11 nlohmann_json::nlohmann_json
   spdlog::spdlog Threads::Threads)
 

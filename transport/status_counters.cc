@@ -57,6 +57,8 @@ constexpr std::array kMapper = {
     kRobots,
     kNodes,
     kLoopClosures,
+    kClosuresInconsistent,
+    kClosuresDropped,
     kFrames,
     kGraphVersion,
     kOptimizerRounds,
@@ -68,6 +70,16 @@ constexpr std::array kMapper = {
     kTagEntriesPublished,
     kTagMapInquiries,
     kTagMapVersion,
+    kPendingDetections,
+    kIndexDocuments,
+    kStoreInquiries,
+    kStoreOdometry,
+    kStoreCombined,
+    kStoreMemoryBytes,
+    kWalBytesWritten,
+    kStoreSyncs,
+    kSnapshots,
+    kSnapshotAgeS,
 };
 static_assert(kNumRejectReasons == 11, "one rejected_<reason> counter per RejectReason");
 
@@ -82,9 +94,9 @@ constexpr std::array kAgent = {
 };
 
 constexpr std::array kInventory = {
-    kTags,          kTagUpdates, kTagMapRefused, kTagMapDropped, kRequests, kRequestsDropped,
-    kAnsweredOk,    kNotFound,   kInvalid,       kUnavailable,   kBusy,     kShed,
-    kReplyFailures,
+    kTags,         kTagUpdates,  kTagMapRefused, kTagMapDropped, kRequests, kRequestsDropped,
+    kQueriesWhere, kQueriesNear, kQueriesBox,    kAnsweredOk,    kNotFound, kInvalid,
+    kUnavailable,  kBusy,        kShed,          kReplyFailures,
 };
 
 // Every name fits the wire and is unique within its node kind.
@@ -98,7 +110,10 @@ constexpr bool WellFormed(const std::array<CounterSpec, N>& specs) {
   return true;
 }
 static_assert(WellFormed(kMapper) && WellFormed(kAgent) && WellFormed(kInventory));
-static_assert(std::size(kMapper) <= kMaxCounters && std::size(kAgent) <= kMaxCounters);
+static_assert(std::size(kMapper) <= kMaxCounters && std::size(kAgent) <= kMaxCounters &&
+              std::size(kInventory) <= kMaxCounters);
+
+constexpr std::array kCountingKinds = {NodeKind::kMapper, NodeKind::kAgent, NodeKind::kInventory};
 
 }  // namespace
 
@@ -114,6 +129,36 @@ std::span<const CounterSpec> CountersOf(NodeKind kind) {
       return {};
   }
   return {};
+}
+
+std::span<const NodeKind> CountingNodeKinds() { return kCountingKinds; }
+
+std::string_view NodeKindName(NodeKind kind) {
+  switch (kind) {
+    case NodeKind::kAgent:
+      return "agent";
+    case NodeKind::kMapper:
+      return "mapper";
+    case NodeKind::kInventory:
+      return "inventory";
+    case NodeKind::kTool:
+      return "tool";
+  }
+  return "unknown";
+}
+
+std::string_view NodeStateName(NodeState state) {
+  switch (state) {
+    case NodeState::kStarting:
+      return "STARTING";
+    case NodeState::kRunning:
+      return "RUNNING";
+    case NodeState::kDegraded:
+      return "DEGRADED";
+    case NodeState::kStopping:
+      return "STOPPING";
+  }
+  return "UNKNOWN";
 }
 
 std::string_view RejectedCounterName(RejectReason reason) {

@@ -15,10 +15,15 @@
 // compile (or, given on tagfleet-status-probe's command line, is refused) instead of reading 0.
 namespace tagfleet::transport {
 
+// How a value moves: a counter only grows while the node runs (Prometheus rate() applies); a
+// gauge is a level that may go up and down (sizes, flags, watermarks, versions).
+enum class CounterKind { kCounter, kGauge };
+
 struct CounterSpec {
   std::string_view name;  // A counter name (common/identifier.h), each once per node kind.
   std::string_view meaning;
   std::string_view unit;
+  CounterKind kind = CounterKind::kCounter;
 };
 
 namespace counters {
@@ -38,7 +43,8 @@ inline constexpr CounterSpec kHeld{"held", "messages held ahead of a seq gap, in
                                    "messages"};
 inline constexpr CounterSpec kReordered{"reordered", "held messages applied once the gap closed",
                                         "messages"};
-inline constexpr CounterSpec kHeldNow{"held_now", "messages held ahead of a gap now", "messages"};
+inline constexpr CounterSpec kHeldNow{"held_now", "messages held ahead of a gap now", "messages",
+                                      CounterKind::kGauge};
 inline constexpr CounterSpec kDroppedBufferFull{
     "dropped_buffer_full", "messages dropped because a robot's reorder buffer was full",
     "messages"};
@@ -51,25 +57,27 @@ inline constexpr CounterSpec kRejectedTotal{"rejected_total", "samples the valid
                                             "samples"};
 inline constexpr CounterSpec kStoreErrors{"store_errors", "failed writes to the store", "errors"};
 inline constexpr CounterSpec kStoreDegraded{
-    "store_degraded", "1 while the store cannot write its log and retries (node DEGRADED)", "flag"};
+    "store_degraded", "1 while the store cannot write its log and retries (node DEGRADED)", "flag",
+    CounterKind::kGauge};
 inline constexpr CounterSpec kStoreWriteFailures{
     "store_write_failures", "failed log writes or syncs since start (each retried)", "failures"};
 inline constexpr CounterSpec kPipelineErrors{"pipeline_errors",
                                              "messages the mapping pipeline refused", "errors"};
-inline constexpr CounterSpec kRobots{"robots", "robots with data", "robots"};
-inline constexpr CounterSpec kNodes{"nodes", "pose-graph nodes", "nodes"};
+inline constexpr CounterSpec kRobots{"robots", "robots with data", "robots", CounterKind::kGauge};
+inline constexpr CounterSpec kNodes{"nodes", "pose-graph nodes", "nodes", CounterKind::kGauge};
 inline constexpr CounterSpec kLoopClosures{"loop_closures", "loop-closure constraints",
-                                           "constraints"};
+                                           "constraints", CounterKind::kGauge};
 inline constexpr CounterSpec kClosuresInconsistent{
     "closures_inconsistent",
     "loop closures above the closure guard's chi2 bound at the last background solution",
-    "constraints"};
+    "constraints", CounterKind::kGauge};
 inline constexpr CounterSpec kClosuresDropped{
-    "closures_dropped", "loop closures the closure guard dropped in the final solve",
-    "constraints"};
-inline constexpr CounterSpec kFrames{"frames", "separate frames among the robots", "frames"};
+    "closures_dropped", "loop closures the closure guard dropped in the final solve", "constraints",
+    CounterKind::kGauge};
+inline constexpr CounterSpec kFrames{"frames", "separate frames among the robots", "frames",
+                                     CounterKind::kGauge};
 inline constexpr CounterSpec kGraphVersion{"graph_version", "version of the published estimate",
-                                           "version"};
+                                           "version", CounterKind::kGauge};
 inline constexpr CounterSpec kOptimizerRounds{"optimizer_rounds", "background optimisation rounds",
                                               "rounds"};
 inline constexpr CounterSpec kOptimizerDiscarded{
@@ -81,30 +89,61 @@ inline constexpr CounterSpec kTrajectoriesPublished{"trajectories_published",
                                                     "corrected trajectories written", "samples"};
 inline constexpr CounterSpec kTagMapRounds{"tag_map_rounds", "rounds of the running tag map",
                                            "rounds"};
-inline constexpr CounterSpec kTagsMapped{"tags_mapped",
-                                         "tags with an estimate in the running tag map", "tags"};
+inline constexpr CounterSpec kTagsMapped{
+    "tags_mapped", "tags with an estimate in the running tag map", "tags", CounterKind::kGauge};
 inline constexpr CounterSpec kTagEntriesPublished{"tag_entries_published",
                                                   "tag map entries written", "samples"};
-inline constexpr CounterSpec kTagMapInquiries{"tag_map_inquiries",
-                                              "inquiries in the running tag map", "inquiries"};
+inline constexpr CounterSpec kTagMapInquiries{
+    "tag_map_inquiries", "inquiries in the running tag map", "inquiries", CounterKind::kGauge};
 inline constexpr CounterSpec kTagMapVersion{
-    "tag_map_version", "graph version of the last tag map round's trajectories", "version"};
+    "tag_map_version", "graph version of the last tag map round's trajectories", "version",
+    CounterKind::kGauge};
+
+inline constexpr CounterSpec kPendingDetections{
+    "pending_detections", "applied inquiries whose loop-closure detection has not run yet",
+    "inquiries", CounterKind::kGauge};
+inline constexpr CounterSpec kIndexDocuments{
+    "index_documents", "fingerprints that loop-closure queries are scored against", "documents",
+    CounterKind::kGauge};
+inline constexpr CounterSpec kStoreInquiries{"store_inquiries", "inquiries in the store",
+                                             "inquiries", CounterKind::kGauge};
+inline constexpr CounterSpec kStoreOdometry{"store_odometry", "odometry samples in the store",
+                                            "samples", CounterKind::kGauge};
+inline constexpr CounterSpec kStoreCombined{"store_combined", "combined fingerprints in the store",
+                                            "documents", CounterKind::kGauge};
+inline constexpr CounterSpec kStoreMemoryBytes{"store_memory_bytes",
+                                               "memory of the store's tables and inverted indexes",
+                                               "bytes", CounterKind::kGauge};
+inline constexpr CounterSpec kWalBytesWritten{
+    "wal_bytes_written", "bytes written to the store's write-ahead log since start", "bytes"};
+inline constexpr CounterSpec kStoreSyncs{"store_syncs", "group commits (write and fdatasync)",
+                                         "syncs"};
+inline constexpr CounterSpec kSnapshots{"snapshots", "store snapshots written since start",
+                                        "snapshots"};
+inline constexpr CounterSpec kSnapshotAgeS{
+    "snapshot_age_s", "time since the store's newest snapshot was written (absent without one)",
+    "s", CounterKind::kGauge};
 
 // tagfleet-agent
-inline constexpr CounterSpec kTotalMessages{
-    "total_messages", "odometry and inquiries of the whole stream", "messages"};
+inline constexpr CounterSpec kTotalMessages{"total_messages",
+                                            "odometry and inquiries of the whole stream",
+                                            "messages", CounterKind::kGauge};
 inline constexpr CounterSpec kTotalInquiries{"total_inquiries", "inquiries of the whole stream",
-                                             "inquiries"};
+                                             "inquiries", CounterKind::kGauge};
 inline constexpr CounterSpec kGeneratedOdometry{"generated_odometry",
                                                 "odometry samples produced so far", "samples"};
 inline constexpr CounterSpec kGeneratedInquiries{"generated_inquiries", "inquiries produced so far",
                                                  "inquiries"};
-inline constexpr CounterSpec kLastSeq{"last_seq", "seq of the newest message", "seq"};
-inline constexpr CounterSpec kSentSeq{"sent_seq", "highest seq written to DDS", "seq"};
-inline constexpr CounterSpec kAckedSeq{"acked_seq", "watermark the mapper acknowledged", "seq"};
-inline constexpr CounterSpec kOutbox{"outbox", "messages kept until acknowledged", "messages"};
+inline constexpr CounterSpec kLastSeq{"last_seq", "seq of the newest message", "seq",
+                                      CounterKind::kGauge};
+inline constexpr CounterSpec kSentSeq{"sent_seq", "highest seq written to DDS", "seq",
+                                      CounterKind::kGauge};
+inline constexpr CounterSpec kAckedSeq{"acked_seq", "watermark the mapper acknowledged", "seq",
+                                       CounterKind::kGauge};
+inline constexpr CounterSpec kOutbox{"outbox", "messages kept until acknowledged", "messages",
+                                     CounterKind::kGauge};
 inline constexpr CounterSpec kInFlight{"in_flight", "messages sent and not yet acknowledged",
-                                       "messages"};
+                                       "messages", CounterKind::kGauge};
 inline constexpr CounterSpec kFirstSends{"first_sends", "messages written the first time",
                                          "messages"};
 inline constexpr CounterSpec kResends{"resends", "writes of a seq that had been written before",
@@ -124,13 +163,15 @@ inline constexpr CounterSpec kWriteUnavailable{
 inline constexpr CounterSpec kTrajectories{"trajectories", "corrected trajectories received",
                                            "samples"};
 inline constexpr CounterSpec kAgentGraphVersion{
-    "graph_version", "version of the newest corrected trajectory", "version"};
-inline constexpr CounterSpec kConnected{"connected", "1 while the mapper is matched", "flag"};
-inline constexpr CounterSpec kCorrectionMm{
-    "correction_mm", "distance between the corrected and the odometry pose", "mm"};
+    "graph_version", "version of the newest corrected trajectory", "version", CounterKind::kGauge};
+inline constexpr CounterSpec kConnected{"connected", "1 while the mapper is matched", "flag",
+                                        CounterKind::kGauge};
+inline constexpr CounterSpec kCorrectionMm{"correction_mm",
+                                           "distance between the corrected and the odometry pose",
+                                           "mm", CounterKind::kGauge};
 
 // tagfleet-inventory
-inline constexpr CounterSpec kTags{"tags", "tags served", "tags"};
+inline constexpr CounterSpec kTags{"tags", "tags served", "tags", CounterKind::kGauge};
 inline constexpr CounterSpec kTagUpdates{"tag_updates", "tag map samples that changed the store",
                                          "samples"};
 inline constexpr CounterSpec kTagMapRefused{"tag_map_refused", "tag map samples the store refused",
@@ -140,6 +181,12 @@ inline constexpr CounterSpec kTagMapDropped{
 inline constexpr CounterSpec kRequests{"requests", "valid requests received", "requests"};
 inline constexpr CounterSpec kRequestsDropped{
     "requests_dropped", "request samples the transport dropped as invalid", "samples"};
+inline constexpr CounterSpec kQueriesWhere{
+    "queries_where", "valid where requests received (one tag's position)", "requests"};
+inline constexpr CounterSpec kQueriesNear{
+    "queries_near", "valid near requests received (tags around a point)", "requests"};
+inline constexpr CounterSpec kQueriesBox{
+    "queries_box", "valid box requests received (tags in a rectangle)", "requests"};
 inline constexpr CounterSpec kAnsweredOk{"answered_ok", "requests answered with results",
                                          "requests"};
 inline constexpr CounterSpec kNotFound{"not_found", "requests answered not found", "requests"};
@@ -160,8 +207,15 @@ inline constexpr CounterSpec kReplyFailures{"reply_failures", "replies DDS refus
 std::span<const CounterSpec> CountersOf(NodeKind kind);
 // "rejected_bad_id", ...
 std::string_view RejectedCounterName(RejectReason reason);
+// The node kinds that publish counters, in the order the documentation lists them.
+std::span<const NodeKind> CountingNodeKinds();
 // The spec of counter `name` of node kind `kind`, or nullptr.
 const CounterSpec* FindCounter(NodeKind kind, std::string_view name);
+
+// The names of the heartbeat's enums as the wire spells them: "mapper", "agent", "inventory",
+// "tool"; "STARTING", "RUNNING", "DEGRADED", "STOPPING".
+std::string_view NodeKindName(NodeKind kind);
+std::string_view NodeStateName(NodeState state);
 
 // Publishing and reading through the definitions.
 void AddCounter(StatusMsg& msg, const CounterSpec& spec, uint64_t value);

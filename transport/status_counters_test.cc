@@ -25,6 +25,37 @@ TEST(StatusCountersTest, EveryCounterIsAValidUniqueNameWithMeaningAndUnit) {
   EXPECT_EQ(FindCounter(NodeKind::kMapper, "loop_closure"), nullptr) << "a typo is no counter";
 }
 
+TEST(StatusCountersTest, LevelsAreGaugesTotalsCounters) {
+  EXPECT_EQ(counters::kHeldNow.kind, CounterKind::kGauge);
+  EXPECT_EQ(counters::kRobots.kind, CounterKind::kGauge);
+  EXPECT_EQ(counters::kNodes.kind, CounterKind::kGauge);
+  EXPECT_EQ(counters::kConnected.kind, CounterKind::kGauge);
+  EXPECT_EQ(counters::kSnapshotAgeS.kind, CounterKind::kGauge);
+  EXPECT_EQ(counters::kInquiriesReceived.kind, CounterKind::kCounter);
+  EXPECT_EQ(counters::kResends.kind, CounterKind::kCounter);
+  EXPECT_EQ(counters::kQueriesWhere.kind, CounterKind::kCounter);
+  const CounterSpec* rejected = FindCounter(NodeKind::kMapper, "rejected_bad_id");
+  ASSERT_NE(rejected, nullptr);
+  EXPECT_EQ(rejected->kind, CounterKind::kCounter);
+}
+
+TEST(StatusCountersTest, EveryCounterTheMapperPublishesIsInItsTable) {
+  // The closure guard's two counters were once published without a table entry.
+  EXPECT_NE(FindCounter(NodeKind::kMapper, counters::kClosuresInconsistent.name), nullptr);
+  EXPECT_NE(FindCounter(NodeKind::kMapper, counters::kClosuresDropped.name), nullptr);
+}
+
+TEST(StatusCountersTest, StateAndKindNamesAreTheWiresWithoutPrefix) {
+  EXPECT_EQ(NodeStateName(NodeState::kStarting), "STARTING");
+  EXPECT_EQ(NodeStateName(NodeState::kRunning), "RUNNING");
+  EXPECT_EQ(NodeStateName(NodeState::kDegraded), "DEGRADED");
+  EXPECT_EQ(NodeStateName(NodeState::kStopping), "STOPPING");
+  EXPECT_EQ(NodeKindName(NodeKind::kMapper), "mapper");
+  EXPECT_EQ(NodeKindName(NodeKind::kAgent), "agent");
+  EXPECT_EQ(NodeKindName(NodeKind::kInventory), "inventory");
+  EXPECT_EQ(CountingNodeKinds().size(), 3u);
+}
+
 TEST(StatusCountersTest, OneRejectedCounterPerReasonNamedAfterIt) {
   for (size_t r = 0; r < kNumRejectReasons; ++r) {
     const auto reason = static_cast<RejectReason>(r);

@@ -107,7 +107,8 @@ AgentLoop::AgentLoop(AgentOptions options, std::unique_ptr<EventSource> source,
       trajectory_sub_(std::move(trajectories)),
       waitset_(std::move(waitset)),
       outbox_(options_.outbox),
-      pacer_(options_.rate) {}
+      pacer_(options_.rate),
+      telemetry_(NodeName(options_.robot), transport::NodeKind::kAgent) {}
 
 std::string AgentLoop::Progress() const {
   const uint64_t total = source_->total_odometry() + source_->total_inquiries();
@@ -293,6 +294,8 @@ void AgentLoop::PublishStatus(Clock::time_point now, transport::NodeState state)
     AddCounter(msg, counters::kCorrectionMm,
                static_cast<uint64_t>(correction_->distance_m() * 1000.0 + 0.5));
   }
+  // Before the DDS write, so that /healthz and /readyz follow the state even if DDS refuses it.
+  telemetry_.Publish(msg);
   if (const Status s = status_pub_.Write(msg); !s.ok()) {
     spdlog::debug("status heartbeat: {}", s.ToString());
   }

@@ -13,6 +13,7 @@
 #include "agents/robot/outbox.h"
 #include "agents/robot/pacer.h"
 #include "common/status.h"
+#include "telemetry/node_telemetry.h"
 #include "transport/domain.h"
 #include "transport/participant.h"
 #include "transport/publisher.h"
@@ -72,6 +73,9 @@ class AgentLoop {
 
   AgentReport Run(const std::atomic<bool>& stop);
 
+  // The latest heartbeat, for the HTTP front end (any thread; Run publishes into it).
+  const telemetry::NodeTelemetry& telemetry() const { return telemetry_; }
+
   // Status node name of the agent of `robot` ("agent-r1").
   static std::string NodeName(const std::string& robot);
 
@@ -122,6 +126,7 @@ class AgentLoop {
   // A write failed with kUnavailable (flow control): wait a little before the next one.
   Outbox::Clock::time_point blocked_until_{};
   std::string fatal_;
+  telemetry::NodeTelemetry telemetry_;
 };
 
 }  // namespace tagfleet::agent

@@ -7,11 +7,13 @@
 #include <atomic>
 #include <csignal>
 #include <cstdio>
+#include <memory>
 #include <string>
 
 #include "agents/robot/agent_loop.h"
 #include "agents/robot/source_spec.h"
 #include "common/cli.h"
+#include "telemetry/http_endpoint.h"
 
 namespace {
 
@@ -74,11 +76,18 @@ int main(int argc, char** argv) {
   int domain = -1;
   app.add_option("--domain", domain, "DDS domain id (default: Cyclone's default domain)")
       ->check(CLI::Range(0, 230));
+  tagfleet::telemetry::HttpEndpointFlags http_flags;
+  tagfleet::telemetry::AddHttpEndpointFlags(app, &http_flags);
   tagfleet::cli::AddLogLevelOption(app, &log_level);
   if (const auto exit_code = tagfleet::cli::Parse(app, argc, argv)) return *exit_code;
   spdlog::set_level(log_level);
   spdlog::set_pattern("[%H:%M:%S.%e] [agent " + options.robot + "] [%^%l%$] %v");
 
+  const auto http_address = tagfleet::telemetry::ParseHttpEndpoint(http_flags);
+  if (!http_address.ok()) {
+    std::fprintf(stderr, "tagfleet-agent: %s\n", http_address.status().message().c_str());
+    return tagfleet::cli::kExitUsage;
+  }
   const auto spec = tagfleet::agent::ParseSourceSpec(source_text);
   if (!spec.ok()) {
     std::fprintf(stderr, "tagfleet-agent: %s\n", spec.status().message().c_str());
@@ -109,9 +118,20 @@ int main(int argc, char** argv) {
                ? tagfleet::cli::kExitUsage
                : tagfleet::cli::kExitFailure;
   }
+  std::unique_ptr<tagfleet::http::Server> http_server;
+  if (http_address->has_value()) {
+    auto started = tagfleet::telemetry::StartTelemetryServer(**http_address, http_flags.port_file,
+                                                             (*loop)->telemetry());
+    if (!started.ok()) {
+      std::fprintf(stderr, "tagfleet-agent: %s\n", started.status().ToString().c_str());
+      return tagfleet::cli::kExitFailure;
+    }
+    http_server = std::move(started).value();
+  }
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
   const tagfleet::agent::AgentReport report = (*loop)->Run(g_stop);
+  if (http_server) http_server->Stop();
   switch (report.exit) {
     case AgentExit::kAllAcknowledged:
       spdlog::info("{}", report.message);

@@ -8,7 +8,8 @@ list(REMOVE_ITEM _srcs ${_d}/main.cc ${_tests})
 
 add_library(tagfleet_inventory STATIC ${_srcs})
 target_include_directories(tagfleet_inventory PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
-target_link_libraries(tagfleet_inventory PUBLIC tagfleet_transport tagfleet_io tagfleet_slam_core
+target_link_libraries(tagfleet_inventory PUBLIC tagfleet_transport tagfleet_telemetry tagfleet_io
+  tagfleet_slam_core
   tagfleet_common spdlog::spdlog fmt::fmt Threads::Threads)
 
 add_executable(tagfleet-inventory ${_d}/main.cc)

@@ -124,7 +124,9 @@ InventoryService::InventoryService(InventoryServiceOptions options,
       waitset_(std::move(waitset)),
       store_(options_.cell_size_m),
       readiness_({.settle = options_.map_settle, .max_wait = options_.map_max_wait}),
-      queue_(options_.per_client_queue, options_.max_clients) {}
+      queue_(options_.per_client_queue, options_.max_clients),
+      telemetry_(options_.name, transport::NodeKind::kInventory),
+      query_seconds_(telemetry_.Histogram(telemetry::histograms::kQuerySeconds)) {}
 
 InventoryService::~InventoryService() { Stop(); }
 
@@ -151,6 +153,9 @@ InventoryStats InventoryService::stats() const {
   s.tag_map_dropped = tag_map_.rejects().total();
   s.requests = requests_.accepted();
   s.requests_dropped = requests_.rejects().total();
+  s.queries_where = get(counters_.queries_where);
+  s.queries_near = get(counters_.queries_near);
+  s.queries_box = get(counters_.queries_box);
   s.answered_ok = get(counters_.answered_ok);
   s.not_found = get(counters_.not_found);
   s.invalid = get(counters_.invalid);
@@ -238,6 +243,17 @@ bool InventoryService::TakeRequests() {
     if (batch->empty()) break;
     taken += batch->size();
     for (InventoryRequestMsg& request : *batch) {
+      switch (request.kind) {
+        case transport::QueryKind::kWhere:
+          counters_.queries_where.fetch_add(1, std::memory_order_relaxed);
+          break;
+        case transport::QueryKind::kNear:
+          counters_.queries_near.fetch_add(1, std::memory_order_relaxed);
+          break;
+        case transport::QueryKind::kBox:
+          counters_.queries_box.fetch_add(1, std::memory_order_relaxed);
+          break;
+      }
       Refusal refusal{request.client_id, request.request_id, OfferResult::kQueued};
       refusal.why = queue_.Offer(refusal.client_id, std::move(request));
       if (refusal.why == OfferResult::kQueued) continue;
@@ -260,6 +276,7 @@ bool InventoryService::AnswerQueued() {
     std::optional<InventoryRequestMsg> request = queue_.Next();
     if (!request) break;
     ++answered;
+    const auto start = std::chrono::steady_clock::now();
     InventoryReplyMsg reply;
     if (ready || store_.empty()) {
       reply = Answer(store_, *request, options_.limits);
@@ -287,6 +304,7 @@ bool InventoryService::AnswerQueued() {
         break;
     }
     SendReply(reply);
+    query_seconds_.ObserveSince(start);
   }
   return answered > 0;
 }
@@ -344,6 +362,9 @@ void InventoryService::PublishStatus(NodeState state) {
   AddCounter(msg, transport::counters::kTagMapDropped, s.tag_map_dropped);
   AddCounter(msg, transport::counters::kRequests, s.requests);
   AddCounter(msg, transport::counters::kRequestsDropped, s.requests_dropped);
+  AddCounter(msg, transport::counters::kQueriesWhere, s.queries_where);
+  AddCounter(msg, transport::counters::kQueriesNear, s.queries_near);
+  AddCounter(msg, transport::counters::kQueriesBox, s.queries_box);
   AddCounter(msg, transport::counters::kAnsweredOk, s.answered_ok);
   AddCounter(msg, transport::counters::kNotFound, s.not_found);
   AddCounter(msg, transport::counters::kInvalid, s.invalid);
@@ -351,6 +372,8 @@ void InventoryService::PublishStatus(NodeState state) {
   AddCounter(msg, transport::counters::kBusy, s.busy);
   AddCounter(msg, transport::counters::kShed, s.shed);
   AddCounter(msg, transport::counters::kReplyFailures, s.reply_failures);
+  telemetry_.Publish(msg);
+  if (!status_) return;
   if (const Status w = status_->Write(msg); !w.ok()) {
     log_.Log(kLogStatusFailed, spdlog::level::warn, "inventory {}: heartbeat not sent: {}",
              options_.name, w.ToString());

@@ -16,6 +16,7 @@
 #include "services/inventory/map_readiness.h"
 #include "services/inventory/query_engine.h"
 #include "services/inventory/tag_store.h"
+#include "telemetry/node_telemetry.h"
 #include "transport/domain.h"
 #include "transport/messages.h"
 #include "transport/participant.h"
@@ -76,6 +77,9 @@ struct InventoryStats {
   uint64_t tag_map_dropped = 0;   // Samples the transport dropped as invalid.
   uint64_t requests = 0;          // Valid requests received.
   uint64_t requests_dropped = 0;  // Request samples the transport dropped as invalid.
+  uint64_t queries_where = 0;     // Valid requests by kind.
+  uint64_t queries_near = 0;
+  uint64_t queries_box = 0;
   uint64_t answered_ok = 0;
   uint64_t not_found = 0;
   uint64_t invalid = 0;
@@ -108,6 +112,9 @@ class InventoryService {
   void Stop();
 
   InventoryStats stats() const;
+  // The latest heartbeat (updated at every status_period, the DDS heartbeat's) and the query
+  // latency histogram: MountTelemetryRoutes(routes, telemetry()) serves them (any thread).
+  const telemetry::NodeTelemetry& telemetry() const { return telemetry_; }
   const InventoryServiceOptions& options() const { return options_; }
 
  private:
@@ -155,7 +162,10 @@ class InventoryService {
     std::atomic<uint64_t> tags{0}, map_version{0}, tag_updates{0}, tag_map_refused{0};
     std::atomic<uint64_t> requests{0}, answered_ok{0}, not_found{0}, invalid{0};
     std::atomic<uint64_t> unavailable{0}, busy{0}, shed{0}, reply_failures{0}, max_queued{0};
+    std::atomic<uint64_t> queries_where{0}, queries_near{0}, queries_box{0};
   } counters_;
+  telemetry::NodeTelemetry telemetry_;
+  telemetry::LatencyHistogram& query_seconds_;
 
   std::atomic<bool> stop_{false};
   std::thread thread_;

@@ -5,10 +5,13 @@
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <memory>
+#include <optional>
 
 #include "common/cli.h"
 #include "services/mapper/mapper_options.h"
 #include "services/mapper/mapper_service.h"
+#include "telemetry/http_endpoint.h"
 
 int main(int argc, char** argv) {
   using namespace tagfleet;
@@ -22,12 +25,20 @@ int main(int argc, char** argv) {
   mapper::MapperOptions options;
   mapper::MapperCli mapper_cli;
   mapper::AddMapperOptions(app, &options, &mapper_cli);
+  telemetry::HttpEndpointFlags http_flags;
+  telemetry::AddHttpEndpointFlags(app, &http_flags);
   spdlog::level::level_enum log_level = spdlog::level::info;
   cli::AddLogLevelOption(app, &log_level);
   if (const auto exit_code = cli::Parse(app, argc, argv)) return *exit_code;
   spdlog::set_level(log_level);
   if (const Status s = mapper::FinishMapperOptions(mapper_cli, &options); !s.ok()) {
     std::fprintf(stderr, "tagfleet-mapper: %s\n", s.message().c_str());
+    return cli::kExitUsage;
+  }
+  const StatusOr<std::optional<http::ListenAddress>> http_address =
+      telemetry::ParseHttpEndpoint(http_flags);
+  if (!http_address.ok()) {
+    std::fprintf(stderr, "tagfleet-mapper: %s\n", http_address.status().message().c_str());
     return cli::kExitUsage;
   }
 
@@ -47,12 +58,25 @@ int main(int argc, char** argv) {
     return service.status().code() == StatusCode::kFailedPrecondition ? cli::kExitUsage
                                                                       : cli::kExitFailure;
   }
+  // Started before the service's threads, so that /healthz answers (STARTING) from the first
+  // moment a supervisor can probe it.
+  std::unique_ptr<http::Server> http_server;
+  if (http_address->has_value()) {
+    StatusOr<std::unique_ptr<http::Server>> started = telemetry::StartTelemetryServer(
+        **http_address, http_flags.port_file, (*service)->telemetry());
+    if (!started.ok()) {
+      std::fprintf(stderr, "tagfleet-mapper: %s\n", started.status().ToString().c_str());
+      return cli::kExitFailure;
+    }
+    http_server = std::move(started).value();
+  }
   (*service)->Start();
   spdlog::info("mapper: running (incarnation {:016x})", (*service)->incarnation());
   int received = 0;
   sigwait(&signals, &received);
   spdlog::info("mapper: {} received, stopping", received == SIGTERM ? "SIGTERM" : "SIGINT");
   const Status stopped = (*service)->Stop(/*final_outputs=*/true);
+  if (http_server) http_server->Stop();
   if (!stopped.ok()) {
     std::fprintf(stderr, "tagfleet-mapper: stopping: %s\n", stopped.ToString().c_str());
     return cli::kExitFailure;

@@ -7,6 +7,7 @@
 #include <random>
 
 #include "method/site_plan_reader.h"
+#include "services/mapper/snapshot_time.h"
 #include "transport/status_counters.h"
 
 namespace tagfleet::mapper {
@@ -110,6 +111,7 @@ Status MapperService::Init() {
       std::chrono::duration<double>(options_.optimize_period_s));
   loop.budget_s = options_.optimize_budget_s;
   loop.max_iterations = options_.optimize_iterations;
+  loop.round_seconds = &telemetry_.Histogram(telemetry::histograms::kOptimizerRoundSeconds);
   optimizer_ =
       std::make_unique<OptimizerLoop>(*core_, loop, [this] { PublishTrajectories(true, {}); });
 
@@ -336,6 +338,7 @@ MapperServiceStats MapperService::Stats() const {
     s.held_now = held_snapshot_;
   }
   s.core = core_->Stats();
+  s.store = core_->StoreStats();
   if (optimizer_) s.optimizer = optimizer_->stats();
   if (tag_map_) s.tag_map = tag_map_->stats();
   s.acks_published = acks_published_.load();
@@ -391,8 +394,29 @@ void MapperService::PublishStatus(transport::NodeState state) {
     AddCounter(msg, counters::kTagEntriesPublished, s.tag_map.entries_published);
     AddCounter(msg, counters::kTagMapInquiries, s.tag_map.inquiries);
     AddCounter(msg, counters::kTagMapVersion, s.tag_map.map_version);
+    AddCounter(msg, counters::kPendingDetections, s.core.pending_detections);
+    AddCounter(msg, counters::kIndexDocuments, s.core.index_documents);
+    AddCounter(msg, counters::kStoreInquiries, s.store.inquiries);
+    AddCounter(msg, counters::kStoreOdometry, s.store.odometry);
+    AddCounter(msg, counters::kStoreCombined, s.store.combined);
+    AddCounter(msg, counters::kStoreMemoryBytes, s.store.memory.total());
+    AddCounter(msg, counters::kWalBytesWritten, s.store.wal_bytes_written);
+    AddCounter(msg, counters::kStoreSyncs, s.store.syncs);
+    AddCounter(msg, counters::kSnapshots, s.store.snapshots);
+    // The directory is read only when the store took a snapshot since the last look.
+    if (!snapshot_time_known_ || s.store.snapshots != snapshots_seen_) {
+      last_snapshot_unix_s_ = NewestSnapshotUnixSeconds(core_->setup().store_dir());
+      snapshots_seen_ = s.store.snapshots;
+      snapshot_time_known_ = true;
+    }
+    if (last_snapshot_unix_s_ > 0.0) {
+      AddCounter(msg, counters::kSnapshotAgeS,
+                 static_cast<uint64_t>(std::max(0.0, msg.stamp_s - last_snapshot_unix_s_)));
+    }
   }
   msg.state = state;
+  // Before the DDS write, so that /healthz and /readyz follow the state even if DDS refuses it.
+  telemetry_.Publish(msg);
   const Status st = status_pub_->Write(msg);
   if (!st.ok()) {
     spdlog::warn("mapper: status: {}", st.ToString());
@@ -518,8 +542,12 @@ void MapperService::IngestLoop() {
 
 bool MapperService::DetectUntilInput(std::chrono::milliseconds slice) {
   const auto end = Clock::now() + slice;
+  telemetry::LatencyHistogram& detection =
+      telemetry_.Histogram(telemetry::histograms::kDetectionSeconds);
   while (core_->pending_detections() > 0 && !stop_.load()) {
+    const auto start = Clock::now();
     (void)core_->DetectNext();
+    detection.ObserveSince(start);
     // A zero wait only checks the attached conditions and the wake guard.
     const StatusOr<bool> woke = waitset_->Wait(std::chrono::milliseconds(0));
     if (woke.ok() && *woke) return true;

@@ -19,6 +19,7 @@
 #include "services/mapper/optimizer_loop.h"
 #include "services/mapper/tag_map_loop.h"
 #include "slam/core/tag_dictionary.h"
+#include "telemetry/node_telemetry.h"
 #include "transport/participant.h"
 #include "transport/publisher.h"
 #include "transport/rejection.h"
@@ -37,6 +38,7 @@ struct MapperServiceStats {
   IngestCounters ingest;
   size_t held_now = 0;
   CoreStats core;
+  db::StoreStats store;
   OptimizerLoopStats optimizer;
   TagMapLoopStats tag_map;
   uint64_t acks_published = 0;
@@ -78,10 +80,13 @@ class MapperService {
   uint64_t incarnation() const { return incarnation_; }
   MapperServiceStats Stats() const;
   MapperCore& core() { return *core_; }
+  // The latest heartbeat and the latency histograms, for the HTTP front end (any thread).
+  const telemetry::NodeTelemetry& telemetry() const { return telemetry_; }
   const DataDirSetup& setup() const { return core_->setup(); }
 
  private:
-  explicit MapperService(const MapperOptions& options) : options_(options) {}
+  explicit MapperService(const MapperOptions& options)
+      : options_(options), telemetry_(options.node_name, transport::NodeKind::kMapper) {}
   Status Init();
   void IngestLoop();
   // Runs deferred loop-closure detections one at a time until none is left, input or a wake is
@@ -99,6 +104,7 @@ class MapperService {
 
   const MapperOptions options_;
   uint64_t incarnation_ = 0;
+  telemetry::NodeTelemetry telemetry_;
 
   // Declared before core_ so that they outlive it: the store's sync thread calls OnDurable until
   // the store is closed.
@@ -141,6 +147,10 @@ class MapperService {
   mutable std::mutex stats_mu_;  // Guards ingest_snapshot_.
   IngestCounters ingest_snapshot_;
   size_t held_snapshot_ = 0;
+  // PublishStatus only (the ingest thread, or Init/Stop while it does not run).
+  bool snapshot_time_known_ = false;
+  uint64_t snapshots_seen_ = 0;
+  double last_snapshot_unix_s_ = 0.0;
 };
 
 }  // namespace tagfleet::mapper

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include "slam/graph/closure_guard.h"
+#include "telemetry/latency_histogram.h"
 
 namespace tagfleet::mapper {
 
@@ -83,6 +84,7 @@ bool OptimizerLoop::Round(bool low_priority_solve) {
     stats_.last_round_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }
+  if (options_.round_seconds != nullptr) options_.round_seconds->ObserveSince(start);
   return written;
 }
 

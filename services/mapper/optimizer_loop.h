@@ -11,6 +11,10 @@
 
 #include "services/mapper/mapper_core.h"
 
+namespace tagfleet::telemetry {
+class LatencyHistogram;
+}  // namespace tagfleet::telemetry
+
 namespace tagfleet::mapper {
 
 struct OptimizerLoopOptions {
@@ -20,6 +24,8 @@ struct OptimizerLoopOptions {
   // Scheduling priority of the background solve below the ingest thread (the rest of a round,
   // which takes the core's lock, runs at normal priority).
   int nice = 10;
+  // Every round's duration (written, discarded or failed) is observed here, if given.
+  telemetry::LatencyHistogram* round_seconds = nullptr;
 };
 
 struct OptimizerLoopStats {

@@ -1,5 +1,6 @@
 // tagfleet-status-probe: a test tool that prints the latest heartbeat (tagfleet/status) of one
-// node as "name value" lines, optionally waiting until conditions on its counters hold.
+// node as "name value" lines (first its state, "state RUNNING", and detail, then the counters),
+// optionally waiting until conditions on its counters hold.
 //
 //   tagfleet-status-probe --node mapper --until rejected_bad_id>=3 --until nodes>=100
 //       --timeout-s 20 [--domain D] [--partition P]
@@ -108,6 +109,7 @@ int main(int argc, char** argv) {
                  timeout_s);
     return 1;
   }
+  std::printf("state %s\n", std::string(tt::NodeStateName(last->state)).c_str());
   std::printf("detail %s\n", last->detail.c_str());
   for (const auto& [name, v] : last->counters) {
     std::printf("%s %llu\n", name.c_str(), static_cast<unsigned long long>(v));
