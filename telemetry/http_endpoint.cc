@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include "http/server.h"
 #include "io/text_file.h"
 #include "telemetry/telemetry_routes.h"
 
@@ -31,9 +32,18 @@ StatusOr<std::optional<http::ListenAddress>> ParseHttpEndpoint(const HttpEndpoin
   return std::optional<http::ListenAddress>(std::move(address).value());
 }
 
-StatusOr<std::unique_ptr<http::Server>> StartTelemetryServer(const http::ListenAddress& address,
-                                                             const std::string& port_file,
-                                                             const NodeTelemetry& telemetry) {
+TelemetryServer::TelemetryServer(std::unique_ptr<http::Server> server)
+    : server_(std::move(server)) {}
+
+TelemetryServer::~TelemetryServer() { Stop(); }
+
+uint16_t TelemetryServer::port() const { return server_->port(); }
+
+void TelemetryServer::Stop() { server_->Stop(); }
+
+StatusOr<std::unique_ptr<TelemetryServer>> StartTelemetryServer(const http::ListenAddress& address,
+                                                                const std::string& port_file,
+                                                                const NodeTelemetry& telemetry) {
   http::ServerOptions options;
   options.listen = address;
   auto server = std::make_unique<http::Server>(options);
@@ -47,7 +57,7 @@ StatusOr<std::unique_ptr<http::Server>> StartTelemetryServer(const http::ListenA
       return written.WithContext(std::string(kHttpPortFileFlag));
     }
   }
-  return server;
+  return std::make_unique<TelemetryServer>(std::move(server));
 }
 
 }  // namespace tagfleet::telemetry

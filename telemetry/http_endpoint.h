@@ -2,6 +2,7 @@
 #define TAGFLEET_TELEMETRY_HTTP_ENDPOINT_H_
 
 #include <CLI/CLI.hpp>
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
@@ -9,8 +10,13 @@
 
 #include "common/status.h"
 #include "http/listen_address.h"
-#include "http/server.h"
 #include "telemetry/node_telemetry.h"
+
+// Not included: cpp-httplib pulls in <resolv.h>, whose `_res` macro breaks Eigen's headers in
+// every translation unit that includes it first; the server stays inside http_endpoint.cc.
+namespace tagfleet::http {
+class Server;
+}  // namespace tagfleet::http
 
 namespace tagfleet::telemetry {
 
@@ -32,10 +38,26 @@ void AddHttpEndpointFlags(CLI::App& app, HttpEndpointFlags* flags);
 [[nodiscard]] StatusOr<std::optional<http::ListenAddress>> ParseHttpEndpoint(
     const HttpEndpointFlags& flags);
 
+// A running http::Server with the telemetry routes; stops when destroyed.
+class TelemetryServer {
+ public:
+  explicit TelemetryServer(std::unique_ptr<http::Server> server);
+  ~TelemetryServer();
+  TelemetryServer(const TelemetryServer&) = delete;
+  TelemetryServer& operator=(const TelemetryServer&) = delete;
+
+  uint16_t port() const;
+  // Ends the open connections and joins the server's threads; idempotent.
+  void Stop();
+
+ private:
+  std::unique_ptr<http::Server> server_;
+};
+
 // Starts an http::Server on `address` with the telemetry routes of `telemetry` (which must
 // outlive it) and, if `port_file` is not empty, writes the bound port there (one line, written
 // atomically, so a test that waits for the file never reads half of it).
-[[nodiscard]] StatusOr<std::unique_ptr<http::Server>> StartTelemetryServer(
+[[nodiscard]] StatusOr<std::unique_ptr<TelemetryServer>> StartTelemetryServer(
     const http::ListenAddress& address, const std::string& port_file,
     const NodeTelemetry& telemetry);
 

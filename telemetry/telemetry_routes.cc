@@ -1,5 +1,7 @@
 #include "telemetry/telemetry_routes.h"
 
+#include <httplib.h>
+
 #include <chrono>
 #include <string>
 

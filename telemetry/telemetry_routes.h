@@ -1,13 +1,16 @@
 #ifndef TAGFLEET_TELEMETRY_TELEMETRY_ROUTES_H_
 #define TAGFLEET_TELEMETRY_TELEMETRY_ROUTES_H_
 
-#include <httplib.h>
-
 #include <nlohmann/json.hpp>
 #include <string_view>
 
 #include "telemetry/node_telemetry.h"
 #include "transport/messages.h"
+
+// Declared, not included: see telemetry/http_endpoint.h (cpp-httplib before Eigen breaks Eigen).
+namespace httplib {
+class Server;
+}  // namespace httplib
 
 namespace tagfleet::telemetry {
 

@@ -13,6 +13,7 @@
 #include "http/server.h"
 #include "telemetry/exposition_test_util.h"
 #include "telemetry/http_endpoint.h"
+#include "telemetry/prometheus_text.h"
 #include "transport/status_counters.h"
 
 namespace tagfleet::telemetry {

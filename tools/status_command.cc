@@ -10,7 +10,8 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
-#include <thread>
+#include <string_view>
+#include <vector>
 
 #include "tools/command_registry.h"
 #include "tools/json_output.h"

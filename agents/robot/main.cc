@@ -118,7 +118,7 @@ int main(int argc, char** argv) {
                ? tagfleet::cli::kExitUsage
                : tagfleet::cli::kExitFailure;
   }
-  std::unique_ptr<tagfleet::http::Server> http_server;
+  std::unique_ptr<tagfleet::telemetry::TelemetryServer> http_server;
   if (http_address->has_value()) {
     auto started = tagfleet::telemetry::StartTelemetryServer(**http_address, http_flags.port_file,
                                                              (*loop)->telemetry());

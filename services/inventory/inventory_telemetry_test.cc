@@ -1,5 +1,11 @@
 // The inventory's telemetry as its HTTP front end will serve it: a service over DDS in one
 // process, its routes on an in-process http::Server on a free port.
+// Eigen (through the service's headers) before cpp-httplib, whose <resolv.h> defines `_res`.
+#include "services/inventory/inventory_service.h"
+// clang-format off
+#include "http/server.h"
+// clang-format on
+
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
@@ -7,9 +13,7 @@
 #include <memory>
 #include <string>
 
-#include "http/server.h"
 #include "services/inventory/inventory_client.h"
-#include "services/inventory/inventory_service.h"
 #include "telemetry/telemetry_routes.h"
 #include "transport/status_counters.h"
 #include "transport/test_support.h"

@@ -60,9 +60,9 @@ int main(int argc, char** argv) {
   }
   // Started before the service's threads, so that /healthz answers (STARTING) from the first
   // moment a supervisor can probe it.
-  std::unique_ptr<http::Server> http_server;
+  std::unique_ptr<telemetry::TelemetryServer> http_server;
   if (http_address->has_value()) {
-    StatusOr<std::unique_ptr<http::Server>> started = telemetry::StartTelemetryServer(
+    StatusOr<std::unique_ptr<telemetry::TelemetryServer>> started = telemetry::StartTelemetryServer(
         **http_address, http_flags.port_file, (*service)->telemetry());
     if (!started.ok()) {
       std::fprintf(stderr, "tagfleet-mapper: %s\n", started.status().ToString().c_str());
