@@ -74,8 +74,11 @@ TEST(InventoryTelemetryTest, MetricsCountQueriesByKindAndStatusAndTimeThem) {
     e.x_m = 0.5 * static_cast<double>(i);
     e.cov_xx_m2 = e.cov_yy_m2 = 0.02;
     e.n_reads = 3;
+    e.last_seen_s = 100.0;
+    e.last_robot = "r1";
     e.map_version = 1;
-    ASSERT_TRUE(map->Write(e).ok());
+    const Status written = map->Write(e);
+    ASSERT_TRUE(written.ok()) << written.ToString();
   }
   ASSERT_TRUE(Eventually([&] { return (*service)->stats().tags == 20; }, kTimeout));
 
