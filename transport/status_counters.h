@@ -121,8 +121,8 @@ inline constexpr CounterSpec kStoreSyncs{"store_syncs", "group commits (write an
 inline constexpr CounterSpec kSnapshots{"snapshots", "store snapshots written since start",
                                         "snapshots"};
 inline constexpr CounterSpec kSnapshotAgeS{
-    "snapshot_age_s", "time since the store's newest snapshot was written (absent without one)",
-    "s", CounterKind::kGauge};
+    "snapshot_age_s", "time since the store's newest snapshot was written; absent before one", "s",
+    CounterKind::kGauge};
 
 // tagfleet-agent
 inline constexpr CounterSpec kTotalMessages{"total_messages",
