@@ -49,7 +49,21 @@ int main(int argc, char** argv) {
   sigaddset(&signals, SIGINT);
   pthread_sigmask(SIG_BLOCK, &signals, nullptr);
 
-  StatusOr<std::unique_ptr<mapper::MapperService>> service = mapper::MapperService::Create(options);
+  // Started before the service, so that /healthz answers (STARTING) during a long recovery.
+  const std::shared_ptr<telemetry::NodeTelemetry> node_telemetry =
+      mapper::MapperService::MakeTelemetry(options);
+  std::unique_ptr<telemetry::TelemetryServer> http_server;
+  if (http_address->has_value()) {
+    StatusOr<std::unique_ptr<telemetry::TelemetryServer>> started =
+        telemetry::StartTelemetryServer(**http_address, http_flags.port_file, *node_telemetry);
+    if (!started.ok()) {
+      std::fprintf(stderr, "tagfleet-mapper: %s\n", started.status().ToString().c_str());
+      return cli::kExitFailure;
+    }
+    http_server = std::move(started).value();
+  }
+  StatusOr<std::unique_ptr<mapper::MapperService>> service =
+      mapper::MapperService::Create(options, node_telemetry);
   if (!service.ok()) {
     std::fprintf(stderr, "tagfleet-mapper: %s\n", service.status().ToString().c_str());
     // kFailedPrecondition: the command line does not fit the data directory (a refused restart,
@@ -57,18 +71,6 @@ int main(int argc, char** argv) {
     // a missing or malformed file included (kInvalidArgument from a parser), is a runtime failure.
     return service.status().code() == StatusCode::kFailedPrecondition ? cli::kExitUsage
                                                                       : cli::kExitFailure;
-  }
-  // Started before the service's threads, so that /healthz answers (STARTING) from the first
-  // moment a supervisor can probe it.
-  std::unique_ptr<telemetry::TelemetryServer> http_server;
-  if (http_address->has_value()) {
-    StatusOr<std::unique_ptr<telemetry::TelemetryServer>> started = telemetry::StartTelemetryServer(
-        **http_address, http_flags.port_file, (*service)->telemetry());
-    if (!started.ok()) {
-      std::fprintf(stderr, "tagfleet-mapper: %s\n", started.status().ToString().c_str());
-      return cli::kExitFailure;
-    }
-    http_server = std::move(started).value();
   }
   (*service)->Start();
   spdlog::info("mapper: running (incarnation {:016x})", (*service)->incarnation());

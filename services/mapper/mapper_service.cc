@@ -31,9 +31,17 @@ double WallSeconds() {
 
 }  // namespace
 
-StatusOr<std::unique_ptr<MapperService>> MapperService::Create(const MapperOptions& options) {
+std::shared_ptr<telemetry::NodeTelemetry> MapperService::MakeTelemetry(
+    const MapperOptions& options) {
+  return std::make_shared<telemetry::NodeTelemetry>(options.node_name,
+                                                    transport::NodeKind::kMapper);
+}
+
+StatusOr<std::unique_ptr<MapperService>> MapperService::Create(
+    const MapperOptions& options, std::shared_ptr<telemetry::NodeTelemetry> telemetry) {
   TAGFLEET_RETURN_IF_ERROR(options.Validate());
-  std::unique_ptr<MapperService> service(new MapperService(options));
+  if (telemetry == nullptr) telemetry = MakeTelemetry(options);
+  std::unique_ptr<MapperService> service(new MapperService(options, std::move(telemetry)));
   TAGFLEET_RETURN_IF_ERROR(service->Init());
   return service;
 }
@@ -111,7 +119,7 @@ Status MapperService::Init() {
       std::chrono::duration<double>(options_.optimize_period_s));
   loop.budget_s = options_.optimize_budget_s;
   loop.max_iterations = options_.optimize_iterations;
-  loop.round_seconds = &telemetry_.Histogram(telemetry::histograms::kOptimizerRoundSeconds);
+  loop.round_seconds = &telemetry_->Histogram(telemetry::histograms::kOptimizerRoundSeconds);
   optimizer_ =
       std::make_unique<OptimizerLoop>(*core_, loop, [this] { PublishTrajectories(true, {}); });
 
@@ -416,7 +424,7 @@ void MapperService::PublishStatus(transport::NodeState state) {
   }
   msg.state = state;
   // Before the DDS write, so that /healthz and /readyz follow the state even if DDS refuses it.
-  telemetry_.Publish(msg);
+  telemetry_->Publish(msg);
   const Status st = status_pub_->Write(msg);
   if (!st.ok()) {
     spdlog::warn("mapper: status: {}", st.ToString());
@@ -543,7 +551,7 @@ void MapperService::IngestLoop() {
 bool MapperService::DetectUntilInput(std::chrono::milliseconds slice) {
   const auto end = Clock::now() + slice;
   telemetry::LatencyHistogram& detection =
-      telemetry_.Histogram(telemetry::histograms::kDetectionSeconds);
+      telemetry_->Histogram(telemetry::histograms::kDetectionSeconds);
   while (core_->pending_detections() > 0 && !stop_.load()) {
     const auto start = Clock::now();
     (void)core_->DetectNext();

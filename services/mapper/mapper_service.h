@@ -63,8 +63,13 @@ class MapperService {
   // any thread. FailedPrecondition: the options do not fit the data directory (see
   // PrepareDataDir; --site-plan without a start pose); tagfleet-mapper exits 2 for it, 1 for any
   // other error.
+  // `telemetry` (optional; else the service makes its own) receives every heartbeat from the
+  // first STARTING one on: given one that an HTTP server already serves, /healthz answers during
+  // the recovery in Create.
   [[nodiscard]] static StatusOr<std::unique_ptr<MapperService>> Create(
-      const MapperOptions& options);
+      const MapperOptions& options, std::shared_ptr<telemetry::NodeTelemetry> telemetry = nullptr);
+  // The telemetry's node id and kind for `options`.
+  static std::shared_ptr<telemetry::NodeTelemetry> MakeTelemetry(const MapperOptions& options);
   // Without Stop(): threads are stopped, nothing final is computed or written (as after a crash,
   // except that the store syncs what it has).
   ~MapperService();
@@ -81,12 +86,12 @@ class MapperService {
   MapperServiceStats Stats() const;
   MapperCore& core() { return *core_; }
   // The latest heartbeat and the latency histograms, for the HTTP front end (any thread).
-  const telemetry::NodeTelemetry& telemetry() const { return telemetry_; }
+  const telemetry::NodeTelemetry& telemetry() const { return *telemetry_; }
   const DataDirSetup& setup() const { return core_->setup(); }
 
  private:
-  explicit MapperService(const MapperOptions& options)
-      : options_(options), telemetry_(options.node_name, transport::NodeKind::kMapper) {}
+  MapperService(const MapperOptions& options, std::shared_ptr<telemetry::NodeTelemetry> telemetry)
+      : options_(options), telemetry_(std::move(telemetry)) {}
   Status Init();
   void IngestLoop();
   // Runs deferred loop-closure detections one at a time until none is left, input or a wake is
@@ -104,7 +109,7 @@ class MapperService {
 
   const MapperOptions options_;
   uint64_t incarnation_ = 0;
-  telemetry::NodeTelemetry telemetry_;
+  const std::shared_ptr<telemetry::NodeTelemetry> telemetry_;
 
   // Declared before core_ so that they outlive it: the store's sync thread calls OnDurable until
   // the store is closed.
