@@ -32,6 +32,8 @@ test_packages=(
   # headless Chromium and its WebDriver for the live map's real-browser test
   # (tests/live_map_browser_test.sh) and its benchmark (bench/live_map_draw.sh)
   chromium chromium-driver
+  # the HTTP endpoints' tests (tests/telemetry_http_test.sh scrapes /metrics, /healthz, /readyz)
+  curl
 )
 
 # What `ldd` of tagfleet, tagfleet-mapper, tagfleet-inventory and tagfleet-agent resolves to

@@ -22,8 +22,8 @@ add_custom_command(OUTPUT ${_mapper_web_cc}
   COMMENT "Embedding the live map page (services/mapper/web/)" VERBATIM)
 add_library(tagfleet_mapper STATIC ${_mapper_srcs} ${_mapper_web_cc})
 target_include_directories(tagfleet_mapper PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
-target_link_libraries(tagfleet_mapper PUBLIC tagfleet_transport tagfleet_fingerprint_db
-  tagfleet_slam tagfleet_io tagfleet_method tagfleet_http CLI11::CLI11
+target_link_libraries(tagfleet_mapper PUBLIC tagfleet_transport tagfleet_telemetry
+  tagfleet_fingerprint_db tagfleet_slam tagfleet_io tagfleet_method tagfleet_http CLI11::CLI11
   nlohmann_json::nlohmann_json spdlog::spdlog Threads::Threads)
 
 add_executable(tagfleet-mapper ${_mapper}/main.cc)

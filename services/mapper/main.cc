@@ -5,6 +5,8 @@
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <memory>
+#include <optional>
 
 #include "common/cli.h"
 #include "services/mapper/mapper_options.h"
@@ -38,7 +40,9 @@ int main(int argc, char** argv) {
   sigaddset(&signals, SIGINT);
   pthread_sigmask(SIG_BLOCK, &signals, nullptr);
 
-  StatusOr<std::unique_ptr<mapper::MapperService>> service = mapper::MapperService::Create(options);
+  StatusOr<std::unique_ptr<mapper::MapperService>> service =
+      // With --http-listen the service serves /healthz (STARTING) before it recovers the store.
+      mapper::MapperService::Create(options);
   if (!service.ok()) {
     std::fprintf(stderr, "tagfleet-mapper: %s\n", service.status().ToString().c_str());
     // kFailedPrecondition: the command line does not fit the data directory (a refused restart,

@@ -6,17 +6,20 @@
 #include "http/server.h"
 #include "io/text_file.h"
 #include "services/mapper/live_map_routes.h"
+#include "telemetry/telemetry_routes.h"
 
 namespace tagfleet::mapper {
 
 StatusOr<std::unique_ptr<http::Server>> StartMapperHttp(const MapperOptions& options,
-                                                        const LiveMap& live_map) {
+                                                        const LiveMap& live_map,
+                                                        const telemetry::NodeTelemetry& telemetry) {
   StatusOr<http::ListenAddress> listen = http::ParseListenAddress(options.http_listen);
   if (!listen.ok()) return listen.status().WithContext("--http-listen");
   http::ServerOptions server_options;
   server_options.listen = *listen;
   auto server = std::make_unique<http::Server>(server_options);
   MountLiveMapRoutes(server->routes(), live_map);
+  telemetry::MountTelemetryRoutes(server->routes(), telemetry);
   TAGFLEET_RETURN_IF_ERROR(server->Start());
   if (!options.http_port_file.empty()) {
     const Status written =

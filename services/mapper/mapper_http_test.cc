@@ -14,14 +14,15 @@ namespace {
 
 namespace fs = std::filesystem;
 
-TEST(MapperHttpTest, ServesTheLiveMapOnAFreePortAndWritesThePortFile) {
+TEST(MapperHttpTest, ServesTheLiveMapAndTheTelemetryOnAFreePortAndWritesThePortFile) {
   const fs::path dir = fs::temp_directory_path() / ("mapper_http_test." + std::to_string(getpid()));
   fs::create_directories(dir);
   MapperOptions options;
   options.http_listen = "127.0.0.1:0";
   options.http_port_file = (dir / "port").string();
   LiveMap live;
-  StatusOr<std::unique_ptr<http::Server>> server = StartMapperHttp(options, live);
+  telemetry::NodeTelemetry node("mapper", transport::NodeKind::kMapper);
+  StatusOr<std::unique_ptr<http::Server>> server = StartMapperHttp(options, live, node);
   ASSERT_TRUE(server.ok()) << server.status().ToString();
   std::ifstream in(dir / "port");
   int port = 0;
@@ -34,6 +35,13 @@ TEST(MapperHttpTest, ServesTheLiveMapOnAFreePortAndWritesThePortFile) {
   const auto state = client.Get("/v1/live/state");
   ASSERT_TRUE(state);
   EXPECT_EQ(state->status, 200);
+  // One server for both: the telemetry's routes answer on the same port.
+  const auto metrics = client.Get("/metrics");
+  ASSERT_TRUE(metrics);
+  EXPECT_EQ(metrics->status, 200);
+  const auto health = client.Get("/healthz");
+  ASSERT_TRUE(health);
+  EXPECT_EQ(health->status, 200);
   (*server)->Stop();
   fs::remove_all(dir);
 }

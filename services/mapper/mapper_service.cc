@@ -13,6 +13,7 @@
 #include "io/text_file.h"
 #include "method/site_plan_reader.h"
 #include "services/mapper/mapper_http.h"
+#include "services/mapper/snapshot_time.h"
 #include "transport/status_counters.h"
 
 namespace tagfleet::mapper {
@@ -36,17 +37,24 @@ double WallSeconds() {
 
 }  // namespace
 
-MapperService::MapperService(const MapperOptions& options) : options_(options) {}
+std::shared_ptr<telemetry::NodeTelemetry> MapperService::MakeTelemetry(
+    const MapperOptions& options) {
+  return std::make_shared<telemetry::NodeTelemetry>(options.node_name,
+                                                    transport::NodeKind::kMapper);
+}
 
-StatusOr<std::unique_ptr<MapperService>> MapperService::Create(const MapperOptions& options) {
+StatusOr<std::unique_ptr<MapperService>> MapperService::Create(
+    const MapperOptions& options, std::shared_ptr<telemetry::NodeTelemetry> telemetry) {
   TAGFLEET_RETURN_IF_ERROR(options.Validate());
-  std::unique_ptr<MapperService> service(new MapperService(options));
+  if (telemetry == nullptr) telemetry = MakeTelemetry(options);
+  std::unique_ptr<MapperService> service(new MapperService(options, std::move(telemetry)));
   TAGFLEET_RETURN_IF_ERROR(service->Init());
   return service;
 }
 
 Status MapperService::Init() {
   incarnation_ = NewIncarnation();
+  if (!options_.http_listen.empty()) TAGFLEET_RETURN_IF_ERROR(StartHttp());
   TAGFLEET_ASSIGN_OR_RETURN(DataDirSetup setup, PrepareDataDir(options_));
   for (const std::string& note : setup.notes) spdlog::warn("mapper: {}", note);
 
@@ -118,6 +126,7 @@ Status MapperService::Init() {
       std::chrono::duration<double>(options_.optimize_period_s));
   loop.budget_s = options_.optimize_budget_s;
   loop.max_iterations = options_.optimize_iterations;
+  loop.round_seconds = &telemetry_->Histogram(telemetry::histograms::kOptimizerRoundSeconds);
   optimizer_ =
       std::make_unique<OptimizerLoop>(*core_, loop, [this] { PublishTrajectories(true, {}); });
 
@@ -157,7 +166,7 @@ Status MapperService::Init() {
         *core_, model, tag_loop,
         [this](const std::vector<transport::TagMapEntryMsg>& e) { PublishTagMap(e); });
   }
-  if (!options_.http_listen.empty()) TAGFLEET_RETURN_IF_ERROR(StartHttp());
+  if (live_map_) live_map_->SetGraphVersion(core_->graph_version());
   return Status::Ok();
 }
 
@@ -170,8 +179,7 @@ Status MapperService::StartHttp() {
     if (!layout.ok()) return layout.status().WithContext("--site-plan");
     live_map_->SetLayout(std::move(layout).value());
   }
-  live_map_->SetGraphVersion(core_->graph_version());
-  TAGFLEET_ASSIGN_OR_RETURN(http_, StartMapperHttp(options_, *live_map_));
+  TAGFLEET_ASSIGN_OR_RETURN(http_, StartMapperHttp(options_, *live_map_, *telemetry_));
   spdlog::info("mapper: live map at http://{}/", http_->bound_address().ToString());
   return Status::Ok();
 }
@@ -375,6 +383,7 @@ MapperServiceStats MapperService::Stats() const {
     s.held_now = held_snapshot_;
   }
   s.core = core_->Stats();
+  s.store = core_->StoreStats();
   if (optimizer_) s.optimizer = optimizer_->stats();
   if (tag_map_) s.tag_map = tag_map_->stats();
   s.acks_published = acks_published_.load();
@@ -430,8 +439,29 @@ void MapperService::PublishStatus(transport::NodeState state) {
     AddCounter(msg, counters::kTagEntriesPublished, s.tag_map.entries_published);
     AddCounter(msg, counters::kTagMapInquiries, s.tag_map.inquiries);
     AddCounter(msg, counters::kTagMapVersion, s.tag_map.map_version);
+    AddCounter(msg, counters::kPendingDetections, s.core.pending_detections);
+    AddCounter(msg, counters::kIndexDocuments, s.core.index_documents);
+    AddCounter(msg, counters::kStoreInquiries, s.store.inquiries);
+    AddCounter(msg, counters::kStoreOdometry, s.store.odometry);
+    AddCounter(msg, counters::kStoreCombined, s.store.combined);
+    AddCounter(msg, counters::kStoreMemoryBytes, s.store.memory.total());
+    AddCounter(msg, counters::kWalBytesWritten, s.store.wal_bytes_written);
+    AddCounter(msg, counters::kStoreSyncs, s.store.syncs);
+    AddCounter(msg, counters::kSnapshots, s.store.snapshots);
+    // The directory is read only when the store took a snapshot since the last look.
+    if (!snapshot_time_known_ || s.store.snapshots != snapshots_seen_) {
+      last_snapshot_unix_s_ = NewestSnapshotUnixSeconds(core_->setup().store_dir());
+      snapshots_seen_ = s.store.snapshots;
+      snapshot_time_known_ = true;
+    }
+    if (last_snapshot_unix_s_ > 0.0) {
+      AddCounter(msg, counters::kSnapshotAgeS,
+                 static_cast<uint64_t>(std::max(0.0, msg.stamp_s - last_snapshot_unix_s_)));
+    }
   }
   msg.state = state;
+  // Before the DDS write, so that /healthz and /readyz follow the state even if DDS refuses it.
+  telemetry_->Publish(msg);
   const Status st = status_pub_->Write(msg);
   if (!st.ok()) {
     spdlog::warn("mapper: status: {}", st.ToString());
@@ -557,8 +587,12 @@ void MapperService::IngestLoop() {
 
 bool MapperService::DetectUntilInput(std::chrono::milliseconds slice) {
   const auto end = Clock::now() + slice;
+  telemetry::LatencyHistogram& detection =
+      telemetry_->Histogram(telemetry::histograms::kDetectionSeconds);
   while (core_->pending_detections() > 0 && !stop_.load()) {
+    const auto start = Clock::now();
     (void)core_->DetectNext();
+    detection.ObserveSince(start);
     // A zero wait only checks the attached conditions and the wake guard.
     const StatusOr<bool> woke = waitset_->Wait(std::chrono::milliseconds(0));
     if (woke.ok() && *woke) return true;

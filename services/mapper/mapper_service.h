@@ -20,6 +20,7 @@
 #include "services/mapper/optimizer_loop.h"
 #include "services/mapper/tag_map_loop.h"
 #include "slam/core/tag_dictionary.h"
+#include "telemetry/node_telemetry.h"
 #include "transport/participant.h"
 #include "transport/publisher.h"
 #include "transport/rejection.h"
@@ -42,6 +43,7 @@ struct MapperServiceStats {
   IngestCounters ingest;
   size_t held_now = 0;
   CoreStats core;
+  db::StoreStats store;
   OptimizerLoopStats optimizer;
   TagMapLoopStats tag_map;
   uint64_t acks_published = 0;
@@ -66,8 +68,13 @@ class MapperService {
   // any thread. FailedPrecondition: the options do not fit the data directory (see
   // PrepareDataDir; --site-plan without a start pose); tagfleet-mapper exits 2 for it, 1 for any
   // other error.
+  // `telemetry` (optional; else the service makes its own) receives every heartbeat from the
+  // first STARTING one on: given one that an HTTP server already serves, /healthz answers during
+  // the recovery in Create.
   [[nodiscard]] static StatusOr<std::unique_ptr<MapperService>> Create(
-      const MapperOptions& options);
+      const MapperOptions& options, std::shared_ptr<telemetry::NodeTelemetry> telemetry = nullptr);
+  // The telemetry's node id and kind for `options`.
+  static std::shared_ptr<telemetry::NodeTelemetry> MakeTelemetry(const MapperOptions& options);
   // Without Stop(): threads are stopped, nothing final is computed or written (as after a crash,
   // except that the store syncs what it has).
   ~MapperService();
@@ -83,10 +90,13 @@ class MapperService {
   uint64_t incarnation() const { return incarnation_; }
   MapperServiceStats Stats() const;
   MapperCore& core() { return *core_; }
+  // The latest heartbeat and the latency histograms, for the HTTP front end (any thread).
+  const telemetry::NodeTelemetry& telemetry() const { return *telemetry_; }
   const DataDirSetup& setup() const { return core_->setup(); }
 
  private:
-  explicit MapperService(const MapperOptions& options);
+  MapperService(const MapperOptions& options, std::shared_ptr<telemetry::NodeTelemetry> telemetry)
+      : options_(options), telemetry_(std::move(telemetry)) {}
   Status Init();
   void IngestLoop();
   // Runs deferred loop-closure detections one at a time until none is left, input or a wake is
@@ -98,7 +108,9 @@ class MapperService {
   void PublishTrajectories(bool with_nodes, std::span<const std::string> only);
   void PublishTagMap(const std::vector<transport::TagMapEntryMsg>& entries);
   void PublishStatus(transport::NodeState state);
-  // --http-listen: the live map's snapshot (its layout from --site-plan) and the server.
+  // --http-listen: the live map's snapshot (its layout from --site-plan) and the server with the
+  // live map's and the telemetry's routes, started first thing in Init so that /healthz answers
+  // (STARTING) during the store's recovery.
   Status StartHttp();
   void LogProgress();
   void SnapshotLoop();
@@ -106,6 +118,7 @@ class MapperService {
 
   const MapperOptions options_;
   uint64_t incarnation_ = 0;
+  const std::shared_ptr<telemetry::NodeTelemetry> telemetry_;
 
   // Declared before core_ so that they outlive it: the store's sync thread calls OnDurable until
   // the store is closed.
@@ -148,6 +161,10 @@ class MapperService {
   mutable std::mutex stats_mu_;  // Guards ingest_snapshot_.
   IngestCounters ingest_snapshot_;
   size_t held_snapshot_ = 0;
+  // PublishStatus only (the ingest thread, or Init/Stop while it does not run).
+  bool snapshot_time_known_ = false;
+  uint64_t snapshots_seen_ = 0;
+  double last_snapshot_unix_s_ = 0.0;
 
   // With --http-listen; declared last, so that the server stops before anything it reads goes.
   std::unique_ptr<LiveMap> live_map_;
