@@ -140,7 +140,8 @@ int main(int argc, char** argv) {
 
   mapper::LiveMap live;
   mapper::Fill(bench, live);
-  StatusOr<std::unique_ptr<http::Server>> server = mapper::StartMapperHttp(options, live);
+  const telemetry::NodeTelemetry node("live_map_bench", transport::NodeKind::kMapper);
+  StatusOr<std::unique_ptr<http::Server>> server = mapper::StartMapperHttp(options, live, node);
   if (!server.ok()) {
     std::fprintf(stderr, "live_map_bench: %s\n", server.status().ToString().c_str());
     return server.status().code() == StatusCode::kInvalidArgument ? cli::kExitUsage

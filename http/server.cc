@@ -20,6 +20,15 @@ Server::Server(ServerOptions options)
   server_->set_keep_alive_timeout(options_.keep_alive_timeout.count());
   server_->set_keep_alive_max_count(options_.keep_alive_max_requests);
   server_->set_tcp_nodelay(true);
+  // cpp-httplib compresses text and JSON replies with Brotli at its highest quality whenever the
+  // client accepts it, as every browser does: 7.6 s for the live map's 10 000 tags against
+  // 0.15 s uncompressed. The nodes answer on a LAN, where the bytes cost less than that CPU, so
+  // replies go uncompressed.
+  server_->set_pre_routing_handler([](const httplib::Request& req, httplib::Response&) {
+    // The Request is the library's own non-const object, handed to this hook as const.
+    const_cast<httplib::Request&>(req).headers.erase("Accept-Encoding");
+    return httplib::Server::HandlerResponse::Unhandled;
+  });
   // cpp-httplib's default also sets SO_REUSEPORT, which lets a second node bind the same port
   // and silently take half of its connections; a busy port must be an error.
   server_->set_socket_options([](socket_t sock) {

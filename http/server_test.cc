@@ -49,6 +49,20 @@ TEST(ServerTest, UnknownPathsAndHandlerErrorsAnswerWithTheJsonErrorBody) {
   EXPECT_EQ(nlohmann::json::parse(res->body)["status"], "internal");
 }
 
+TEST(ServerTest, RepliesUncompressedEvenToClientsThatAcceptBrotli) {
+  Server server(AnyPort());
+  const std::string big(100000, 'x');
+  server.routes().Get("/big", [&](const httplib::Request&, httplib::Response& res) {
+    res.set_content(big, "application/json");
+  });
+  ASSERT_TRUE(server.Start().ok());
+  httplib::Client client("127.0.0.1", server.port());
+  const auto res = client.Get("/big", {{"Accept-Encoding", "br, gzip, deflate"}});
+  ASSERT_TRUE(res);
+  EXPECT_EQ(res->get_header_value("Content-Encoding"), "");
+  EXPECT_EQ(res->body.size(), big.size());
+}
+
 TEST(ServerTest, RefusesBodiesAboveTheLimit) {
   Server server(AnyPort());
   bool called = false;

@@ -37,6 +37,10 @@ double WallSeconds() {
 
 }  // namespace
 
+MapperService::MapperService(const MapperOptions& options,
+                             std::shared_ptr<telemetry::NodeTelemetry> telemetry)
+    : options_(options), telemetry_(std::move(telemetry)) {}
+
 std::shared_ptr<telemetry::NodeTelemetry> MapperService::MakeTelemetry(
     const MapperOptions& options) {
   return std::make_shared<telemetry::NodeTelemetry>(options.node_name,

@@ -95,8 +95,8 @@ class MapperService {
   const DataDirSetup& setup() const { return core_->setup(); }
 
  private:
-  MapperService(const MapperOptions& options, std::shared_ptr<telemetry::NodeTelemetry> telemetry)
-      : options_(options), telemetry_(std::move(telemetry)) {}
+  // Defined in the .cc, where http::Server is complete (its unique_ptr member needs it).
+  MapperService(const MapperOptions& options, std::shared_ptr<telemetry::NodeTelemetry> telemetry);
   Status Init();
   void IngestLoop();
   // Runs deferred loop-closure detections one at a time until none is left, input or a wake is
