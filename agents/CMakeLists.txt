@@ -8,7 +8,7 @@ list(REMOVE_ITEM _srcs ${_tests} ${_d}/main.cc)
 add_library(tagfleet_agent STATIC ${_srcs})
 target_include_directories(tagfleet_agent PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
 target_link_libraries(tagfleet_agent PUBLIC tagfleet_transport tagfleet_sim tagfleet_io
-  tagfleet_slam_core spdlog::spdlog fmt::fmt)
+  tagfleet_slam_core spdlog::spdlog fmt::fmt CLI11::CLI11)
 
 add_executable(tagfleet-agent ${_d}/main.cc)
 target_link_libraries(tagfleet-agent PRIVATE tagfleet_agent CLI11::CLI11)
@@ -19,6 +19,11 @@ if(_tests)
   gtest_discover_tests(tagfleet_agent_test DISCOVERY_TIMEOUT 60
     PROPERTIES ENVIRONMENT "TAGFLEET_SOURCE_DIR=${PROJECT_SOURCE_DIR};TAGFLEET_BIN_DIR=${CMAKE_BINARY_DIR}/bin;CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds/loopback.xml")
 endif()
+
+# A robot's software streaming into a live agent (docs/live-robots.md): replays a dataset folder,
+# or drives a simple loop, as lines on tcp:/unix:/stdout.
+add_executable(tagfleet-stream-robot-example ${_d}/examples/stream_robot.cc)
+target_link_libraries(tagfleet-stream-robot-example PRIVATE tagfleet_agent CLI11::CLI11)
 
 # Test helpers for tests/fleet_*_test.sh (tagfleet-bad-publisher is transport/testing/'s):
 # tagfleet-status-probe (a node's heartbeat counters), tagfleet-fleet-check (judges a run from

@@ -2,7 +2,7 @@
 
 #include <cstring>
 
-#include "fingerprint_db/crc32c.h"
+#include "common/crc32c.h"
 
 namespace tagfleet::db {
 

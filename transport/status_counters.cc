@@ -79,6 +79,11 @@ constexpr std::array kAgent = {
     kRewindsIncarnation, kRewindsStall,     kAlreadyAcknowledged,
     kReconnects,         kWriteUnavailable, kTrajectories,
     kAgentGraphVersion,  kConnected,        kCorrectionMm,
+    kSpoolRestored,      kSpoolDurableSeq,  kSpoolSyncs,
+    kSpoolSegments,      kSpoolBytes,       kSpoolErrors,
+    kLiveLines,          kLiveResent,       kLiveBadLines,     kLiveSkewed,
+    kLiveUncovered,      kLiveConnections,  kLiveDisconnects,
+    kLiveRefused,        kLiveBackpressurePauses,
 };
 
 constexpr std::array kInventory = {

@@ -128,6 +128,40 @@ inline constexpr CounterSpec kAgentGraphVersion{
 inline constexpr CounterSpec kConnected{"connected", "1 while the mapper is matched", "flag"};
 inline constexpr CounterSpec kCorrectionMm{
     "correction_mm", "distance between the corrected and the odometry pose", "mm"};
+// tagfleet-agent with a spool (--spool-dir)
+inline constexpr CounterSpec kSpoolRestored{
+    "spool_restored", "unacknowledged messages reloaded from the spool at start", "messages"};
+inline constexpr CounterSpec kSpoolDurableSeq{
+    "spool_durable_seq", "highest seq fsync'd to the spool (nothing above is sent)", "seq"};
+inline constexpr CounterSpec kSpoolSyncs{"spool_syncs", "group commits (fdatasync) of the spool",
+                                         "syncs"};
+inline constexpr CounterSpec kSpoolSegments{"spool_segments", "segment files in the spool now",
+                                            "files"};
+inline constexpr CounterSpec kSpoolBytes{"spool_bytes", "size of the spool now", "bytes"};
+inline constexpr CounterSpec kSpoolErrors{
+    "spool_errors", "failed spool writes or syncs (each retried)", "errors"};
+// tagfleet-agent with a live source (stdin:, unix:, tcp:)
+inline constexpr CounterSpec kLiveLines{"live_lines", "non-blank, non-comment lines received",
+                                        "lines"};
+inline constexpr CounterSpec kLiveResent{
+    "live_resent", "lines a reconnected client repeated that the agent had already taken, skipped",
+    "lines"};
+inline constexpr CounterSpec kLiveBadLines{
+    "live_bad_lines", "lines refused (syntax, field, unknown antenna, stamp order) and skipped",
+    "lines"};
+inline constexpr CounterSpec kLiveSkewed{
+    "live_skewed", "inquiries further than --max-skew-s from the newest odometry, dropped",
+    "inquiries"};
+inline constexpr CounterSpec kLiveUncovered{
+    "live_uncovered", "inquiries after the last odometry when the stream ended, dropped",
+    "inquiries"};
+inline constexpr CounterSpec kLiveConnections{"live_connections", "clients accepted", "clients"};
+inline constexpr CounterSpec kLiveDisconnects{"live_disconnects", "clients that went away",
+                                              "clients"};
+inline constexpr CounterSpec kLiveRefused{
+    "live_refused", "clients refused while another was streaming", "clients"};
+inline constexpr CounterSpec kLiveBackpressurePauses{
+    "live_backpressure_pauses", "times reading stopped because the outbox was full", "pauses"};
 
 // tagfleet-inventory
 inline constexpr CounterSpec kTags{"tags", "tags served", "tags"};

@@ -4,6 +4,7 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <limits>
 #include <thread>
 #include <utility>
 
@@ -20,6 +21,8 @@ using std::chrono::milliseconds;
 // Longest sleep of one loop turn: matched-status changes are polled, so this bounds how late a
 // reconnect is noticed.
 constexpr milliseconds kMaxWait{50};
+// With a live source, input is polled: this bounds how long a line waits before it is spooled.
+constexpr milliseconds kMaxLiveWait{5};
 // After a write failed with kUnavailable (the mapper's reader history is full), wait this long
 // before the next attempt; each failed attempt already blocked for the topic's max blocking time.
 constexpr milliseconds kBlockedBackoff{20};
@@ -57,12 +60,23 @@ StatusOr<std::unique_ptr<AgentLoop>> AgentLoop::Create(AgentOptions options,
   if (options.outbox.capacity == 0 || options.outbox.max_in_flight == 0) {
     return InvalidArgumentError("outbox capacity and window must be positive");
   }
+  // A live robot reports as things happen: nothing to pace.
+  if (source->live()) options.rate = 0.0;
+  auto dictionary = std::make_unique<slam::TagDictionary>();
+  std::unique_ptr<Spool> spool;
+  SpoolRecovery recovery;
+  if (options.spool.has_value()) {
+    options.spool->robot = options.robot;
+    StatusOr<std::unique_ptr<Spool>> opened = Spool::Open(*options.spool, *dictionary, &recovery);
+    if (!opened.ok()) return opened.status().WithContext("opening the spool");
+    spool = std::move(*opened);
+  }
   StatusOr<transport::Participant> participant = transport::Participant::Create(options.domain);
   if (!participant.ok()) return participant.status().WithContext("creating the DDS participant");
 
   transport::PublisherOptions pub_options;
   pub_options.partition = options.partition;
-  pub_options.dictionary = &source->dictionary();
+  pub_options.dictionary = dictionary.get();
   auto inquiries = transport::Publisher<transport::InquiryMsg>::Create(*participant, pub_options);
   if (!inquiries.ok()) return inquiries.status().WithContext("inquiry writer");
   auto odometry = transport::Publisher<transport::OdometryMsg>::Create(*participant, pub_options);
@@ -84,13 +98,15 @@ StatusOr<std::unique_ptr<AgentLoop>> AgentLoop::Create(AgentOptions options,
   TAGFLEET_RETURN_IF_ERROR(waitset->Attach(trajectories->read_condition()));
 
   return std::unique_ptr<AgentLoop>(new AgentLoop(
-      std::move(options), std::move(source), std::move(*participant), std::move(*inquiries),
+      std::move(options), std::move(source), std::move(dictionary), std::move(spool),
+      std::move(recovery), std::move(*participant), std::move(*inquiries),
       std::move(*odometry), std::move(*status), std::move(*acks), std::move(*trajectories),
       std::move(*waitset)));
 }
 
 AgentLoop::AgentLoop(AgentOptions options, std::unique_ptr<EventSource> source,
-                     transport::Participant p,
+                     std::unique_ptr<slam::TagDictionary> dictionary, std::unique_ptr<Spool> spool,
+                     SpoolRecovery recovery, transport::Participant p,
                      transport::Publisher<transport::InquiryMsg> inquiries,
                      transport::Publisher<transport::OdometryMsg> odometry,
                      transport::Publisher<transport::StatusMsg> status,
@@ -99,6 +115,9 @@ AgentLoop::AgentLoop(AgentOptions options, std::unique_ptr<EventSource> source,
                      transport::WaitSet waitset)
     : options_(std::move(options)),
       source_(std::move(source)),
+      dictionary_(std::move(dictionary)),
+      spool_(std::move(spool)),
+      recovery_(std::move(recovery)),
       participant_(std::move(p)),
       inquiry_pub_(std::move(inquiries)),
       odometry_pub_(std::move(odometry)),
@@ -123,6 +142,7 @@ void AgentLoop::HandleAcks(Clock::time_point now) {
     spdlog::warn("taking acks: {}", acks.status().ToString());
     return;
   }
+  const uint64_t watermark_before = outbox_.watermark();
   for (const transport::AckMsg& ack : *acks) {
     if (ack.robot != options_.robot) continue;
     const uint64_t previous_incarnation = outbox_.incarnation();
@@ -151,6 +171,12 @@ void AgentLoop::HandleAcks(Clock::time_point now) {
             "acknowledged: seqs {}..{} were lost by the mapper and are no longer held here",
             ack.incarnation, w, previous_watermark, w + 1, previous_watermark);
         break;
+    }
+  }
+  if (spool_ && outbox_.watermark() > watermark_before) {
+    if (const Status st = spool_->Acknowledge(outbox_.watermark()); !st.ok()) {
+      ++spool_errors_;
+      spool_log_.Log(2, spdlog::level::err, "spool: {}", st.ToString());
     }
   }
 }
@@ -205,8 +231,53 @@ void AgentLoop::CheckMatches(Clock::time_point now) {
   connected_ = connected;
 }
 
+void AgentLoop::RestoreFromSpool() {
+  if (!spool_) return;
+  const size_t restored = recovery_.unacknowledged.size();
+  for (const OutboxMessage& m : recovery_.unacknowledged) {
+    if (const auto* o = std::get_if<transport::OdometryMsg>(&m)) {
+      odometry_history_.Add(o->stamp_s, o->pose);
+    }
+  }
+  outbox_.Restore(std::move(recovery_.unacknowledged), recovery_.last_seq);
+  recovery_.unacknowledged = {};
+  recovery_.unacknowledged.shrink_to_fit();
+  source_->ResumeAfter(recovery_.last_odometry_s, recovery_.last_inquiry_s);
+  size_t skipped = 0;
+  if (!source_->live()) {
+    // A replay produces the same stream every run: the spool (or the mapper) has its first
+    // last_seq messages already.
+    while (skipped < recovery_.last_seq && source_->Peek() != nullptr) {
+      source_->Pop();
+      ++skipped;
+    }
+  }
+  spdlog::info(
+      "spool {}: {} segment(s), last seq {}, acknowledged up to {}: resending {} message(s), "
+      "numbering from {}{}",
+      spool_->dir().string(), recovery_.segments, recovery_.last_seq, recovery_.watermark,
+      restored, recovery_.last_seq + 1,
+      skipped > 0 ? fmt::format("; {} replayed message(s) skipped", skipped) : std::string());
+  restored_ = restored;
+}
+
+void AgentLoop::SyncSpool() {
+  if (!spool_ || !spool_->needs_sync()) return;
+  if (const Status s = spool_->Sync(); !s.ok()) {
+    ++spool_errors_;
+    spool_log_.Log(1, spdlog::level::err, "spool: {} (nothing newer is sent until it works)",
+                   s.ToString());
+  }
+}
+
+uint64_t AgentLoop::SendableSeq() const {
+  return spool_ ? spool_->durable_seq() : std::numeric_limits<uint64_t>::max();
+}
+
 void AgentLoop::PullDue(Clock::time_point now) {
-  if (!ever_connected_) return;  // The stream clock starts when the mapper is first there.
+  // The stream clock starts when the mapper is first there. A live robot does not wait: what it
+  // reports meanwhile is kept (and spooled) up to the outbox capacity.
+  if (!ever_connected_ && !source_->live()) return;
   while (!outbox_.full()) {
     const AgentEvent* ev = source_->Peek();
     if (ev == nullptr) return;
@@ -215,7 +286,7 @@ void AgentLoop::PullDue(Clock::time_point now) {
     std::visit(Overloaded{
                    [&](const OdometryEvent& o) {
                      odometry_history_.Add(o.stamp_s, o.pose);
-                     outbox_.Add(transport::OdometryMsg{options_.robot, 0, o.stamp_s, o.pose});
+                     Take(transport::OdometryMsg{options_.robot, 0, o.stamp_s, o.pose});
                      ++generated_odometry_;
                    },
                    [&](const InquiryEvent& q) {
@@ -223,7 +294,12 @@ void AgentLoop::PullDue(Clock::time_point now) {
                      msg.antenna_names = source_->antenna_names();
                      msg.inquiry = q.inquiry;
                      msg.inquiry.robot = options_.robot;
-                     outbox_.Add(std::move(msg));
+                     const slam::TagDictionary& from = source_->dictionary();
+                     for (slam::SparseCounts& counts : msg.inquiry.fingerprint.antennas) {
+                       for (slam::TagCount& c : counts) c.tag = dictionary_->Intern(from.epc(c.tag));
+                       slam::Canonicalize(counts);
+                     }
+                     Take(std::move(msg));
                      ++generated_inquiries_;
                    },
                },
@@ -232,11 +308,20 @@ void AgentLoop::PullDue(Clock::time_point now) {
   }
 }
 
+void AgentLoop::Take(OutboxMessage message) {
+  const uint64_t seq = outbox_.last_seq() + 1;
+  if (spool_ && seq > outbox_.watermark()) {
+    std::visit([seq](auto& msg) { msg.seq = seq; }, message);
+    spool_->Append(message, *dictionary_);
+  }
+  outbox_.Add(std::move(message));
+}
+
 bool AgentLoop::SendSome(Clock::time_point now, size_t budget) {
   if (!connected_ || now < blocked_until_) return true;
   for (size_t i = 0; i < budget; ++i) {
     const OutboxMessage* m = outbox_.NextToSend();
-    if (m == nullptr) break;
+    if (m == nullptr || SeqOf(*m) > SendableSeq()) break;
     const Status s = std::visit(
         Overloaded{[&](const transport::OdometryMsg& o) { return odometry_pub_.Write(o); },
                    [&](const transport::InquiryMsg& q) { return inquiry_pub_.Write(q); }},
@@ -289,6 +374,15 @@ void AgentLoop::PublishStatus(Clock::time_point now, transport::NodeState state)
   AddCounter(msg, counters::kTrajectories, trajectories_);
   AddCounter(msg, counters::kAgentGraphVersion, graph_version_);
   AddCounter(msg, counters::kConnected, connected_ ? 1u : 0u);
+  if (spool_) {
+    AddCounter(msg, counters::kSpoolRestored, restored_);
+    AddCounter(msg, counters::kSpoolDurableSeq, spool_->durable_seq());
+    AddCounter(msg, counters::kSpoolSyncs, spool_->syncs());
+    AddCounter(msg, counters::kSpoolSegments, spool_->segments());
+    AddCounter(msg, counters::kSpoolBytes, spool_->bytes());
+    AddCounter(msg, counters::kSpoolErrors, spool_errors_);
+  }
+  source_->AddCounters(msg);
   if (correction_.has_value()) {
     AddCounter(msg, counters::kCorrectionMm,
                static_cast<uint64_t>(correction_->distance_m() * 1000.0 + 0.5));
@@ -304,6 +398,7 @@ AgentReport AgentLoop::Run(const std::atomic<bool>& stop) {
   spdlog::info("agent {}: {} ({} odometry, {} inquiries), rate {}", options_.robot,
                source_->description(), source_->total_odometry(), source_->total_inquiries(),
                options_.rate > 0.0 ? fmt::format("{}x", options_.rate) : std::string("unpaced"));
+  RestoreFromSpool();
   Clock::time_point next_status = start_;
   Clock::time_point next_progress_log = start_ + std::chrono::seconds(10);
   std::optional<Clock::time_point> done_at;
@@ -334,7 +429,9 @@ AgentReport AgentLoop::Run(const std::atomic<bool>& stop) {
       spdlog::info("watermark stuck at {} for {} ms with {} message(s) unacknowledged: resending",
                    outbox_.watermark(), options_.outbox.stall_timeout.count(), outbox_.size());
     }
+    const bool read_input = source_->Poll();
     PullDue(now);
+    SyncSpool();
     if (!SendSome(now, kSendBudget)) {
       report.exit = AgentExit::kFailed;
       report.message = fatal_;
@@ -349,7 +446,7 @@ AgentReport AgentLoop::Run(const std::atomic<bool>& stop) {
       spdlog::info("{}: {}", options_.robot, Progress());
       next_progress_log = now + std::chrono::seconds(10);
     }
-    const bool finished = source_->Peek() == nullptr && outbox_.empty() && ever_connected_;
+    const bool finished = source_->ended() && outbox_.empty() && ever_connected_;
     if (finished && !done_at) {
       done_at = now;
       spdlog::info("all {} message(s) acknowledged by mapper {:016x} after {:.1f} s",
@@ -367,9 +464,12 @@ AgentReport AgentLoop::Run(const std::atomic<bool>& stop) {
     }
 
     // Sleep until something can happen: data (acks, trajectories) wakes the waitset early.
-    const bool can_send = connected_ && outbox_.NextToSend() != nullptr && now >= blocked_until_;
-    if (can_send) continue;
-    Clock::time_point wake = std::min(now + kMaxWait, next_status);
+    const OutboxMessage* next = outbox_.NextToSend();
+    const bool can_send = connected_ && next != nullptr && SeqOf(*next) <= SendableSeq() &&
+                          now >= blocked_until_;
+    if (can_send || (read_input && !outbox_.full())) continue;
+    Clock::time_point wake =
+        std::min(now + (source_->live() ? kMaxLiveWait : kMaxWait), next_status);
     if (now < blocked_until_) wake = std::min(wake, blocked_until_);
     if (const AgentEvent* ev = source_->Peek(); ev != nullptr && pacer_.started() &&
                                                 !outbox_.full()) {
@@ -384,7 +484,9 @@ AgentReport AgentLoop::Run(const std::atomic<bool>& stop) {
       }
     }
   }
-  report.complete = source_->Peek() == nullptr && outbox_.empty() && ever_connected_;
+  report.complete =
+      (source_->ended() || (source_->live() && report.exit == AgentExit::kStopped)) &&
+      outbox_.empty() && ever_connected_;
   report.last_seq = outbox_.last_seq();
   report.watermark = outbox_.watermark();
   report.counters = outbox_.counters();

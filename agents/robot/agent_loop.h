@@ -12,10 +12,12 @@
 #include "agents/robot/event_source.h"
 #include "agents/robot/outbox.h"
 #include "agents/robot/pacer.h"
+#include "agents/robot/spool.h"
 #include "common/status.h"
 #include "transport/domain.h"
 #include "transport/participant.h"
 #include "transport/publisher.h"
+#include "transport/rate_limited_log.h"
 #include "transport/subscriber.h"
 #include "transport/waitset.h"
 
@@ -38,6 +40,10 @@ struct AgentOptions {
   std::chrono::milliseconds correction_log_interval{2000};
   std::string partition;
   transport::Domain domain;
+  // Make every message durable in this spool before sending it, and continue after what an
+  // earlier run left there (docs/live-robots.md, "The spool"). Without one the outbox lives in
+  // memory only: a restarted agent numbers from 1 again.
+  std::optional<SpoolOptions> spool;
 };
 
 enum class AgentExit {
@@ -76,7 +82,9 @@ class AgentLoop {
   static std::string NodeName(const std::string& robot);
 
  private:
-  AgentLoop(AgentOptions options, std::unique_ptr<EventSource> source, transport::Participant p,
+  AgentLoop(AgentOptions options, std::unique_ptr<EventSource> source,
+            std::unique_ptr<slam::TagDictionary> dictionary, std::unique_ptr<Spool> spool,
+            SpoolRecovery recovery, transport::Participant p,
             transport::Publisher<transport::InquiryMsg> inquiries,
             transport::Publisher<transport::OdometryMsg> odometry,
             transport::Publisher<transport::StatusMsg> status,
@@ -88,6 +96,14 @@ class AgentLoop {
   void HandleTrajectories(Outbox::Clock::time_point now);
   void CheckMatches(Outbox::Clock::time_point now);
   void PullDue(Outbox::Clock::time_point now);
+  // Restores what the spool held and skips the part of a replay it covers.
+  void RestoreFromSpool();
+  // Makes what PullDue spooled durable (one fdatasync for the batch).
+  void SyncSpool();
+  // Seqs up to this may be sent: durable on the robot (everything, without a spool).
+  uint64_t SendableSeq() const;
+  // Numbers `message` in the outbox, spooling it first.
+  void Take(OutboxMessage message);
   // Writes what the window allows, at most `budget` messages. False on a fatal error.
   bool SendSome(Outbox::Clock::time_point now, size_t budget);
   void PublishStatus(Outbox::Clock::time_point now, transport::NodeState state);
@@ -95,6 +111,14 @@ class AgentLoop {
 
   AgentOptions options_;
   std::unique_ptr<EventSource> source_;
+  // The dictionary the publisher looks tag indices up in: the source's EPCs and those of the
+  // messages restored from the spool.
+  std::unique_ptr<slam::TagDictionary> dictionary_;
+  std::unique_ptr<Spool> spool_;
+  SpoolRecovery recovery_;
+  uint64_t spool_errors_ = 0;
+  uint64_t restored_ = 0;
+  transport::RateLimitedLog spool_log_;
   // Declared before the entities that hang off it, destroyed after them.
   transport::Participant participant_;
   transport::Publisher<transport::InquiryMsg> inquiry_pub_;

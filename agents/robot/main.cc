@@ -1,6 +1,7 @@
 // tagfleet-agent: one robot's agent. Publishes the robot's odometry and inquiries from a source
-// (simulator or dataset replay) to the mapper over DDS, keeps everything the mapper has not made
-// durable and resends it when needed, and logs the corrections the mapper's optimisation implies.
+// (simulator, dataset replay, or the robot's own software streaming lines) to the mapper over
+// DDS, keeps everything the mapper has not made durable (spooled on the robot for live sources)
+// and resends it when needed, and logs the corrections the mapper's optimisation implies.
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
@@ -10,6 +11,7 @@
 #include <string>
 
 #include "agents/robot/agent_loop.h"
+#include "agents/robot/live_flags.h"
 #include "agents/robot/source_spec.h"
 #include "common/cli.h"
 
@@ -40,8 +42,9 @@ int main(int argc, char** argv) {
   app.add_option("--robot", options.robot, "Robot id, e.g. r1 (1-64 of A-Z a-z 0-9 _ . -)")
       ->required();
   app.add_option("--source", source_text,
-                 "sim:SCENARIO[:SEED] (simulate in-process; robots are r1, r2, ...) or "
-                 "replay:DATASET_DIR (this robot's rows of a dataset folder)")
+                 "sim:SCENARIO[:SEED] (simulate in-process; robots are r1, r2, ...), "
+                 "replay:DATASET_DIR (this robot's rows of a dataset folder), or a live stream "
+                 "of JSON lines (docs/live-robots.md): stdin:, unix:PATH or tcp:HOST:PORT")
       ->required();
   app.add_option("--rate", options.rate,
                  "Stream seconds per wall second: 1 real time, 20 twenty times faster, 0 as fast "
@@ -74,6 +77,8 @@ int main(int argc, char** argv) {
   int domain = -1;
   app.add_option("--domain", domain, "DDS domain id (default: Cyclone's default domain)")
       ->check(CLI::Range(0, 230));
+  tagfleet::agent::LiveFlags live_flags;
+  tagfleet::agent::AddLiveFlags(app, &live_flags);
   tagfleet::cli::AddLogLevelOption(app, &log_level);
   if (const auto exit_code = tagfleet::cli::Parse(app, argc, argv)) return *exit_code;
   spdlog::set_level(log_level);
@@ -84,6 +89,15 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "tagfleet-agent: %s\n", spec.status().message().c_str());
     return tagfleet::cli::kExitUsage;
   }
+  auto live_options = tagfleet::agent::LiveOptionsFromFlags(live_flags, *spec);
+  auto spool = tagfleet::agent::SpoolFromFlags(live_flags, *spec, options.robot);
+  for (const tagfleet::Status& s : {live_options.status(), spool.status()}) {
+    if (s.ok()) continue;
+    std::fprintf(stderr, "tagfleet-agent: %s\n", s.message().c_str());
+    return s.code() == tagfleet::StatusCode::kInvalidArgument ? tagfleet::cli::kExitUsage
+                                                              : tagfleet::cli::kExitFailure;
+  }
+  options.spool = *spool;
   auto seconds = [](double s) {
     return std::chrono::milliseconds(static_cast<int64_t>(s * 1000.0 + 0.5));
   };
@@ -93,13 +107,17 @@ int main(int argc, char** argv) {
   options.status_period = seconds(status_period_s);
   options.domain = tagfleet::transport::Domain::FromFlag(domain);
 
-  auto source = tagfleet::agent::OpenSource(*spec, options.robot);
+  auto source = tagfleet::agent::OpenSource(*spec, options.robot, *live_options);
   if (!source.ok()) {
     std::fprintf(stderr, "tagfleet-agent: %s\n", source.status().message().c_str());
     // The simulator reads no file: its only refusal is a --robot it does not simulate. A replay
     // fails on its dataset (missing, malformed, or without this robot): a runtime failure.
     return spec->kind == tagfleet::agent::SourceSpec::Kind::kSim ? tagfleet::cli::kExitUsage
                                                                  : tagfleet::cli::kExitFailure;
+  }
+  if (const tagfleet::Status s = tagfleet::agent::WritePortFile(live_flags, **source); !s.ok()) {
+    std::fprintf(stderr, "tagfleet-agent: %s\n", s.ToString().c_str());
+    return tagfleet::cli::kExitFailure;
   }
   auto loop = tagfleet::agent::AgentLoop::Create(options, std::move(*source));
   if (!loop.ok()) {

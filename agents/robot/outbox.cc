@@ -18,6 +18,15 @@ uint64_t Outbox::Add(OutboxMessage message) {
   return seq;
 }
 
+void Outbox::Restore(std::vector<OutboxMessage> held, uint64_t last_seq) {
+  assert(entries_.empty() && last_seq_ == 0);
+  for (OutboxMessage& m : held) {
+    assert(SeqOf(m) <= last_seq);
+    entries_.push_back(std::move(m));
+  }
+  last_seq_ = last_seq;
+}
+
 const OutboxMessage* Outbox::NextToSend() const {
   if (cursor_ >= entries_.size() || cursor_ >= options_.max_in_flight) return nullptr;
   return &entries_[cursor_];

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <deque>
 #include <variant>
+#include <vector>
 
 #include "transport/messages.h"
 
@@ -52,6 +53,11 @@ class Outbox {
   // agent (a replay restarted from the beginning); such a message is counted and dropped.
   // Returns the seq. Requires !full().
   uint64_t Add(OutboxMessage message);
+
+  // Takes over what an earlier run of this agent left unacknowledged (its spool): `held` in seq
+  // order, every seq at most `last_seq`, which the next Add continues after. Requires an outbox
+  // that has not been used yet. `held` may exceed the capacity; the source then waits.
+  void Restore(std::vector<OutboxMessage> held, uint64_t last_seq);
 
   // The next message to write, or nullptr when every held message has been sent since the last
   // rewind or the in-flight window is full.

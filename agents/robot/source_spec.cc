@@ -9,7 +9,8 @@
 namespace tagfleet::agent {
 namespace {
 
-constexpr char kForms[] = "expected sim:SCENARIO[:SEED] or replay:DATASET_DIR";
+constexpr char kForms[] =
+    "expected sim:SCENARIO[:SEED], replay:DATASET_DIR, stdin:, unix:PATH or tcp:HOST:PORT";
 
 std::string ScenarioList() {
   std::string list;
@@ -26,6 +27,39 @@ StatusOr<SourceSpec> ParseSourceSpec(std::string_view text) {
     spec.kind = SourceSpec::Kind::kReplay;
     spec.dataset = std::string(text.substr(7));
     if (spec.dataset.empty()) return InvalidArgumentError(quoted + "no dataset folder; " + kForms);
+    return spec;
+  }
+  if (text == "stdin:" || text == "stdin") {
+    spec.kind = SourceSpec::Kind::kStdin;
+    return spec;
+  }
+  if (text.starts_with("unix:")) {
+    spec.kind = SourceSpec::Kind::kUnix;
+    spec.path = std::string(text.substr(5));
+    if (spec.path.empty()) return InvalidArgumentError(quoted + "no socket path; " + kForms);
+    return spec;
+  }
+  if (text.starts_with("tcp:")) {
+    spec.kind = SourceSpec::Kind::kTcp;
+    const std::string_view rest = text.substr(4);
+    const size_t colon = rest.rfind(':');
+    if (colon == std::string_view::npos || colon == 0) {
+      return InvalidArgumentError(quoted + "expected tcp:HOST:PORT");
+    }
+    std::string_view host = rest.substr(0, colon);
+    if (host.starts_with('[') && host.ends_with(']')) host = host.substr(1, host.size() - 2);
+    const std::string_view port = rest.substr(colon + 1);
+    unsigned value = 0;
+    const auto [end, ec] = std::from_chars(port.data(), port.data() + port.size(), value);
+    if (port.empty() || ec != std::errc() || end != port.data() + port.size() || value > 65535) {
+      return InvalidArgumentError(quoted + "port \"" + std::string(port) +
+                                  "\" is not a number in 0..65535");
+    }
+    if (host.empty() || (host.find(':') != std::string_view::npos && !rest.starts_with('['))) {
+      return InvalidArgumentError(quoted + "expected tcp:HOST:PORT (an IPv6 address in [])");
+    }
+    spec.host = std::string(host);
+    spec.port = static_cast<uint16_t>(value);
     return spec;
   }
   if (text.starts_with("sim:")) {
@@ -52,9 +86,32 @@ StatusOr<SourceSpec> ParseSourceSpec(std::string_view text) {
 }
 
 StatusOr<std::unique_ptr<EventSource>> OpenSource(const SourceSpec& spec,
-                                                  const std::string& robot) {
-  if (spec.kind == SourceSpec::Kind::kReplay) return OpenReplaySource(spec.dataset, robot);
-  return OpenSimSource(spec.scenario, spec.seed, robot);
+                                                  const std::string& robot,
+                                                  LiveSourceOptions live) {
+  if (spec.live() && live.antenna_names.empty()) {
+    return InvalidArgumentError("a live source needs the antenna names (--antennas or "
+                                "--antennas-file)");
+  }
+  std::unique_ptr<StreamChannel> channel;
+  switch (spec.kind) {
+    case SourceSpec::Kind::kReplay: return OpenReplaySource(spec.dataset, robot);
+    case SourceSpec::Kind::kSim: return OpenSimSource(spec.scenario, spec.seed, robot);
+    case SourceSpec::Kind::kStdin: {
+      TAGFLEET_ASSIGN_OR_RETURN(channel, StreamChannel::OpenStdin());
+      break;
+    }
+    case SourceSpec::Kind::kUnix: {
+      TAGFLEET_ASSIGN_OR_RETURN(channel, StreamChannel::ListenUnix(spec.path));
+      break;
+    }
+    case SourceSpec::Kind::kTcp: {
+      TAGFLEET_ASSIGN_OR_RETURN(channel, StreamChannel::ListenTcp(spec.host, spec.port));
+      break;
+    }
+  }
+  std::sort(live.antenna_names.begin(), live.antenna_names.end());
+  live.robot = robot;
+  return std::unique_ptr<EventSource>(new LiveSource(std::move(channel), std::move(live)));
 }
 
 }  // namespace tagfleet::agent

@@ -1,11 +1,11 @@
-#include "fingerprint_db/crc32c.h"
+#include "common/crc32c.h"
 
 #include <gtest/gtest.h>
 
 #include <random>
 #include <string>
 
-namespace tagfleet::db {
+namespace tagfleet {
 namespace {
 
 // Check values from RFC 3720 (iSCSI), appendix B.4, and the common "123456789" check.
@@ -44,4 +44,4 @@ TEST(Crc32cTest, DetectsEverySingleBitFlip) {
 }
 
 }  // namespace
-}  // namespace tagfleet::db
+}  // namespace tagfleet

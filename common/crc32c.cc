@@ -1,4 +1,4 @@
-#include "fingerprint_db/crc32c.h"
+#include "common/crc32c.h"
 
 #include <array>
 #include <cstring>
@@ -7,7 +7,7 @@
 #include <nmmintrin.h>
 #endif
 
-namespace tagfleet::db {
+namespace tagfleet {
 namespace {
 
 constexpr uint32_t kPolynomial = 0x82F63B78u;
@@ -89,4 +89,4 @@ uint32_t Crc32cPortable(uint32_t crc, const void* data, size_t size) {
   return ~UpdatePortable(~crc, static_cast<const uint8_t*>(data), size);
 }
 
-}  // namespace tagfleet::db
+}  // namespace tagfleet
