@@ -18,6 +18,13 @@ packages=(
   clang libclang-rt-14-dev
 )
 
+# Only the tests need these (still installed by default): python3 runs the example live-stream
+# client deploy/examples/stream_robot.py in tests/agent_live_source_test.sh.
+test_packages=(
+  python3
+)
+packages+=("${test_packages[@]}")
+
 missing=()
 for p in "${packages[@]}"; do
   if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then

@@ -99,8 +99,8 @@ StatusOr<StreamRecord> ParseRobotStreamLine(std::string_view line, const std::st
   }
   if (const auto it = object.find("robot"); it != object.end()) {
     if (!it->is_string() || it->get<std::string>() != robot) {
-      return Field("robot", it->dump().substr(0, 80) + " is not this agent's robot \"" + robot +
-                                "\"");
+      return Field("robot",
+                   it->dump().substr(0, 80) + " is not this agent's robot \"" + robot + "\"");
     }
   }
   const auto type = object.find("type");

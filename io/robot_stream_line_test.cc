@@ -32,7 +32,7 @@ TEST(RobotStreamLineTest, ParsesOdometryAndInquiry) {
   const auto& q = std::get<StreamInquiry>(*inq);
   EXPECT_EQ(q.stamp_s, 2.0);
   ASSERT_EQ(q.fingerprint.antennas.size(), 2u);
-  EXPECT_TRUE(q.fingerprint.antennas[0].empty());  // left left out: detected nothing
+  EXPECT_TRUE(q.fingerprint.antennas[0].empty());   // left left out: detected nothing
   ASSERT_EQ(q.fingerprint.antennas[1].size(), 1u);  // zero counts dropped
   EXPECT_EQ(tags.epc(q.fingerprint.antennas[1][0].tag).ToString(), "E20000000000000000000001");
   EXPECT_EQ(q.fingerprint.antennas[1][0].count, 3u);

@@ -81,9 +81,9 @@ constexpr std::array kAgent = {
     kAgentGraphVersion,  kConnected,        kCorrectionMm,
     kSpoolRestored,      kSpoolDurableSeq,  kSpoolSyncs,
     kSpoolSegments,      kSpoolBytes,       kSpoolErrors,
-    kLiveLines,          kLiveResent,       kLiveBadLines,     kLiveSkewed,
-    kLiveUncovered,      kLiveConnections,  kLiveDisconnects,
-    kLiveRefused,        kLiveBackpressurePauses,
+    kLiveLines,          kLiveResent,       kLiveBadLines,
+    kLiveSkewed,         kLiveUncovered,    kLiveConnections,
+    kLiveDisconnects,    kLiveRefused,      kLiveBackpressurePauses,
 };
 
 constexpr std::array kInventory = {

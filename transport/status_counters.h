@@ -138,8 +138,8 @@ inline constexpr CounterSpec kSpoolSyncs{"spool_syncs", "group commits (fdatasyn
 inline constexpr CounterSpec kSpoolSegments{"spool_segments", "segment files in the spool now",
                                             "files"};
 inline constexpr CounterSpec kSpoolBytes{"spool_bytes", "size of the spool now", "bytes"};
-inline constexpr CounterSpec kSpoolErrors{
-    "spool_errors", "failed spool writes or syncs (each retried)", "errors"};
+inline constexpr CounterSpec kSpoolErrors{"spool_errors",
+                                          "failed spool writes or syncs (each retried)", "errors"};
 // tagfleet-agent with a live source (stdin:, unix:, tcp:)
 inline constexpr CounterSpec kLiveLines{"live_lines", "non-blank, non-comment lines received",
                                         "lines"};
@@ -158,8 +158,8 @@ inline constexpr CounterSpec kLiveUncovered{
 inline constexpr CounterSpec kLiveConnections{"live_connections", "clients accepted", "clients"};
 inline constexpr CounterSpec kLiveDisconnects{"live_disconnects", "clients that went away",
                                               "clients"};
-inline constexpr CounterSpec kLiveRefused{
-    "live_refused", "clients refused while another was streaming", "clients"};
+inline constexpr CounterSpec kLiveRefused{"live_refused",
+                                          "clients refused while another was streaming", "clients"};
 inline constexpr CounterSpec kLiveBackpressurePauses{
     "live_backpressure_pauses", "times reading stopped because the outbox was full", "pauses"};
 

@@ -39,8 +39,7 @@ Overloaded(F...) -> Overloaded<F...>;
 double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
 
 double WallClockSeconds() {
-  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch())
-      .count();
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
 
 }  // namespace
@@ -99,9 +98,8 @@ StatusOr<std::unique_ptr<AgentLoop>> AgentLoop::Create(AgentOptions options,
 
   return std::unique_ptr<AgentLoop>(new AgentLoop(
       std::move(options), std::move(source), std::move(dictionary), std::move(spool),
-      std::move(recovery), std::move(*participant), std::move(*inquiries),
-      std::move(*odometry), std::move(*status), std::move(*acks), std::move(*trajectories),
-      std::move(*waitset)));
+      std::move(recovery), std::move(*participant), std::move(*inquiries), std::move(*odometry),
+      std::move(*status), std::move(*acks), std::move(*trajectories), std::move(*waitset)));
 }
 
 AgentLoop::AgentLoop(AgentOptions options, std::unique_ptr<EventSource> source,
@@ -130,8 +128,8 @@ AgentLoop::AgentLoop(AgentOptions options, std::unique_ptr<EventSource> source,
 
 std::string AgentLoop::Progress() const {
   const uint64_t total = source_->total_odometry() + source_->total_inquiries();
-  std::string text = fmt::format("sent {}/{} acked {}", outbox_.max_sent_seq(), total,
-                                 outbox_.watermark());
+  std::string text =
+      fmt::format("sent {}/{} acked {}", outbox_.max_sent_seq(), total, outbox_.watermark());
   if (correction_.has_value()) text += "; correction " + FormatCorrection(*correction_, true);
   return text;
 }
@@ -217,8 +215,8 @@ void AgentLoop::CheckMatches(Clock::time_point now) {
     if (ever_connected_) ++reconnects_;
     ever_connected_ = true;
   } else if (!connected && connected_) {
-    spdlog::warn("lost the mapper's readers (inquiry {}, odometry {}): holding {} message(s)",
-                 *mi, *mo, outbox_.size());
+    spdlog::warn("lost the mapper's readers (inquiry {}, odometry {}): holding {} message(s)", *mi,
+                 *mo, outbox_.size());
   }
   if (appeared && outbox_.in_flight() > 0) {
     spdlog::info("new mapper endpoint matched: resending {} unacknowledged message(s) from seq {}",
@@ -255,8 +253,8 @@ void AgentLoop::RestoreFromSpool() {
   spdlog::info(
       "spool {}: {} segment(s), last seq {}, acknowledged up to {}: resending {} message(s), "
       "numbering from {}{}",
-      spool_->dir().string(), recovery_.segments, recovery_.last_seq, recovery_.watermark,
-      restored, recovery_.last_seq + 1,
+      spool_->dir().string(), recovery_.segments, recovery_.last_seq, recovery_.watermark, restored,
+      recovery_.last_seq + 1,
       skipped > 0 ? fmt::format("; {} replayed message(s) skipped", skipped) : std::string());
   restored_ = restored;
 }
@@ -296,7 +294,8 @@ void AgentLoop::PullDue(Clock::time_point now) {
                      msg.inquiry.robot = options_.robot;
                      const slam::TagDictionary& from = source_->dictionary();
                      for (slam::SparseCounts& counts : msg.inquiry.fingerprint.antennas) {
-                       for (slam::TagCount& c : counts) c.tag = dictionary_->Intern(from.epc(c.tag));
+                       for (slam::TagCount& c : counts)
+                         c.tag = dictionary_->Intern(from.epc(c.tag));
                        slam::Canonicalize(counts);
                      }
                      Take(std::move(msg));
@@ -438,8 +437,8 @@ AgentReport AgentLoop::Run(const std::atomic<bool>& stop) {
       break;
     }
     if (now >= next_status) {
-      PublishStatus(now, connected_ ? transport::NodeState::kRunning
-                                    : transport::NodeState::kDegraded);
+      PublishStatus(now,
+                    connected_ ? transport::NodeState::kRunning : transport::NodeState::kDegraded);
       next_status = now + options_.status_period;
     }
     if (now >= next_progress_log) {
@@ -465,14 +464,14 @@ AgentReport AgentLoop::Run(const std::atomic<bool>& stop) {
 
     // Sleep until something can happen: data (acks, trajectories) wakes the waitset early.
     const OutboxMessage* next = outbox_.NextToSend();
-    const bool can_send = connected_ && next != nullptr && SeqOf(*next) <= SendableSeq() &&
-                          now >= blocked_until_;
+    const bool can_send =
+        connected_ && next != nullptr && SeqOf(*next) <= SendableSeq() && now >= blocked_until_;
     if (can_send || (read_input && !outbox_.full())) continue;
     Clock::time_point wake =
         std::min(now + (source_->live() ? kMaxLiveWait : kMaxWait), next_status);
     if (now < blocked_until_) wake = std::min(wake, blocked_until_);
-    if (const AgentEvent* ev = source_->Peek(); ev != nullptr && pacer_.started() &&
-                                                !outbox_.full()) {
+    if (const AgentEvent* ev = source_->Peek();
+        ev != nullptr && pacer_.started() && !outbox_.full()) {
       wake = std::min(wake, pacer_.DueAt(ev->release_s));
     }
     const auto wait = std::chrono::duration_cast<milliseconds>(wake - Clock::now());
@@ -484,9 +483,8 @@ AgentReport AgentLoop::Run(const std::atomic<bool>& stop) {
       }
     }
   }
-  report.complete =
-      (source_->ended() || (source_->live() && report.exit == AgentExit::kStopped)) &&
-      outbox_.empty() && ever_connected_;
+  report.complete = (source_->ended() || (source_->live() && report.exit == AgentExit::kStopped)) &&
+                    outbox_.empty() && ever_connected_;
   report.last_seq = outbox_.last_seq();
   report.watermark = outbox_.watermark();
   report.counters = outbox_.counters();

@@ -3,7 +3,9 @@
 #include "agents/robot/agent_loop.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
+#include <filesystem>
 #include <map>
 #include <set>
 #include <thread>
@@ -53,7 +55,7 @@ class FakeMapper {
     for (const auto& m : *q) Receive(m.seq, true);
     auto o = odometry_->Take();
     for (const auto& m : *o) Receive(m.seq, false);
-    while (held_.count(watermark_ + 1)) ++watermark_;
+    while (held_.count(watermark_ + 1) && watermark_ < ack_limit_) ++watermark_;
     if (watermark_ != last_acked_) {
       EXPECT_TRUE(acks_->Write({"r1", incarnation_, watermark_, watermark_}).ok());
       last_acked_ = watermark_;
@@ -80,6 +82,8 @@ class FakeMapper {
     EXPECT_TRUE(trajectories_->Write(t).ok());
   }
 
+  // Acknowledges nothing above `seq` (a mapper that stopped syncing).
+  void LimitAcks(uint64_t seq) { ack_limit_ = seq; }
   const std::map<uint64_t, bool>& held() const { return held_; }
   uint64_t duplicates() const { return duplicates_; }
 
@@ -118,6 +122,7 @@ class FakeMapper {
   std::map<uint64_t, bool> held_;  // seq -> is inquiry
   uint64_t watermark_ = 0, last_acked_ = 0, incarnation_ = 0x1234;
   uint64_t duplicates_ = 0;
+  uint64_t ack_limit_ = UINT64_MAX;
 };
 
 AgentOptions Options(double rate) {
@@ -189,6 +194,57 @@ TEST(AgentLoopTest, ResendsWhatARestartedMapperLost) {
   EXPECT_EQ(report.exit, AgentExit::kAllAcknowledged) << report.message;
   EXPECT_EQ(mapper.held().size(), 500u);
   EXPECT_GE(report.counters.rewinds_incarnation, 1u);
+}
+
+// An agent with a spool stops with messages unacknowledged; the next run on the same spool
+// resends them, skips the part of the replay the spool covers and numbers on: the mapper ends
+// with seqs 1..500, the whole stream, instead of a restarted numbering it would drop as old.
+TEST(AgentLoopTest, ARestartedAgentResumesFromItsSpool) {
+  const std::filesystem::path spool_dir =
+      std::filesystem::temp_directory_path() /
+      ("tagfleet-agent-loop-spool-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(spool_dir);
+  auto participant = transport::Participant::Create(TestDomain());
+  ASSERT_TRUE(participant.ok());
+  FakeMapper mapper(*participant, TestPartition());
+  mapper.LimitAcks(100);
+  AgentOptions o = Options(0.0);
+  o.spool = SpoolOptions{spool_dir, "r1"};
+  o.outbox.capacity = 200;
+  {
+    auto loop = AgentLoop::Create(o, Source(400));
+    ASSERT_TRUE(loop.ok()) << loop.status().ToString();
+    std::atomic<bool> stop{false};
+    AgentReport report;
+    std::thread agent([&] { report = (*loop)->Run(stop); });
+    const auto deadline = std::chrono::steady_clock::now() + 20s;
+    while (mapper.held().size() < 300 && std::chrono::steady_clock::now() < deadline) {
+      mapper.Poll();
+      std::this_thread::sleep_for(2ms);
+    }
+    stop = true;
+    agent.join();
+    EXPECT_EQ(report.exit, AgentExit::kStopped);
+    EXPECT_EQ(report.last_seq, 300u);  // 100 acknowledged + a full outbox of 200
+    EXPECT_EQ(report.watermark, 100u);
+  }
+  mapper.LimitAcks(UINT64_MAX);
+  auto loop = AgentLoop::Create(o, Source(400));
+  ASSERT_TRUE(loop.ok()) << loop.status().ToString();
+  std::atomic<bool> stop{false};
+  AgentReport report;
+  std::thread agent([&] { report = (*loop)->Run(stop); });
+  const auto deadline = std::chrono::steady_clock::now() + 20s;
+  while (mapper.Poll() < 500 && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(2ms);
+  }
+  agent.join();
+  EXPECT_EQ(report.exit, AgentExit::kAllAcknowledged) << report.message;
+  EXPECT_EQ(report.last_seq, 500u);
+  EXPECT_EQ(report.counters.already_acknowledged, 0u);
+  ASSERT_EQ(mapper.held().size(), 500u);
+  EXPECT_EQ(mapper.held().rbegin()->first, 500u);
+  std::filesystem::remove_all(spool_dir);
 }
 
 TEST(AgentLoopTest, LogsTheCorrectionOfTheLatestCorrectedPose) {

@@ -48,7 +48,8 @@ StatusOr<LiveSourceOptions> LiveOptionsFromFlags(const LiveFlags& flags, const S
     return InvalidArgumentError("--port-file is for tcp: sources");
   }
   if (flags.antennas.empty() == flags.antennas_file.empty()) {
-    return InvalidArgumentError("a live source needs exactly one of --antennas and --antennas-file");
+    return InvalidArgumentError(
+        "a live source needs exactly one of --antennas and --antennas-file");
   }
   if (!flags.antennas.empty()) {
     std::string_view rest = flags.antennas;
@@ -65,8 +66,7 @@ StatusOr<LiveSourceOptions> LiveOptionsFromFlags(const LiveFlags& flags, const S
     for (const io::AntennaMount& m : mounts) options.antenna_names.push_back(m.antenna);
     std::vector<std::string> sorted = options.antenna_names;
     std::sort(sorted.begin(), sorted.end());
-    TAGFLEET_RETURN_IF_ERROR(
-        io::MatchAntennaMounts(mounts, sorted, flags.antennas_file).status());
+    TAGFLEET_RETURN_IF_ERROR(io::MatchAntennaMounts(mounts, sorted, flags.antennas_file).status());
   }
   std::set<std::string> seen;
   for (const std::string& name : options.antenna_names) {
@@ -80,8 +80,7 @@ StatusOr<LiveSourceOptions> LiveOptionsFromFlags(const LiveFlags& flags, const S
   return options;
 }
 
-StatusOr<std::optional<SpoolOptions>> SpoolFromFlags(const LiveFlags& flags,
-                                                     const SourceSpec& spec,
+StatusOr<std::optional<SpoolOptions>> SpoolFromFlags(const LiveFlags& flags, const SourceSpec& spec,
                                                      const std::string& robot) {
   if (flags.no_spool) {
     if (!flags.spool_dir.empty()) return InvalidArgumentError("--spool-dir with --no-spool");

@@ -28,8 +28,8 @@ LiveSource::LiveSource(std::unique_ptr<StreamChannel> channel, LiveSourceOptions
     : channel_(std::move(channel)), options_(std::move(options)) {}
 
 std::string LiveSource::description() const {
-  return (channel_ ? channel_->description() : std::string("lines")) + " (robot " +
-         options_.robot + ", live)";
+  return (channel_ ? channel_->description() : std::string("lines")) + " (robot " + options_.robot +
+         ", live)";
 }
 
 void LiveSource::BadLine(const std::string& reason) {
@@ -87,11 +87,10 @@ void LiveSource::HandleLine(std::string_view line) {
                                io::FormatDouble(q.stamp_s), io::FormatDouble(*last_inquiry_s_)));
   }
   if (!first_odometry_s_ || q.stamp_s < *first_odometry_s_) {
-    return BadLine(fmt::format("inquiry t {} is before the first odometry sample{}",
-                               io::FormatDouble(q.stamp_s),
-                               first_odometry_s_
-                                   ? " (t " + io::FormatDouble(*first_odometry_s_) + ")"
-                                   : std::string(" (none yet)")));
+    return BadLine(fmt::format(
+        "inquiry t {} is before the first odometry sample{}", io::FormatDouble(q.stamp_s),
+        first_odometry_s_ ? " (t " + io::FormatDouble(*first_odometry_s_) + ")"
+                          : std::string(" (none yet)")));
   }
   const double skew_s = q.stamp_s - *last_odometry_s_;
   if (std::abs(skew_s) > options_.max_skew_s) {
@@ -108,8 +107,8 @@ void LiveSource::HandleLine(std::string_view line) {
   last_inquiry_s_ = q.stamp_s;
   catching_up_inquiries_ = false;
   if (waiting_.size() >= options_.max_waiting_inquiries) {
-    return BadLine(fmt::format("{} inquiries already wait for odometry after t {}",
-                               waiting_.size(), io::FormatDouble(*last_odometry_s_)));
+    return BadLine(fmt::format("{} inquiries already wait for odometry after t {}", waiting_.size(),
+                               io::FormatDouble(*last_odometry_s_)));
   }
   slam::Inquiry inquiry;
   inquiry.robot = options_.robot;
@@ -183,10 +182,11 @@ bool LiveSource::Poll() {
                  channel_->description(), line_number_);
   }
   if (r.ended) {
-    spdlog::info("{}: end of input after {} line(s): {} taken, {} resent (skipped), {} bad, {} "
-                 "skewed",
-                 channel_->description(), line_number_, produced_odometry_ + produced_inquiries_,
-                 counters_.resent, counters_.bad_lines, counters_.skewed);
+    spdlog::info(
+        "{}: end of input after {} line(s): {} taken, {} resent (skipped), {} bad, {} "
+        "skewed",
+        channel_->description(), line_number_, produced_odometry_ + produced_inquiries_,
+        counters_.resent, counters_.bad_lines, counters_.skewed);
     Finish();
   }
   return r.bytes > 0 || r.connected || r.disconnected || r.ended;

@@ -48,9 +48,7 @@ class LiveSource : public EventSource {
   void AddCounters(transport::StatusMsg& msg) const override;
   void ResumeAfter(std::optional<double> odometry_s, std::optional<double> inquiry_s) override;
 
-  const std::vector<std::string>& antenna_names() const override {
-    return options_.antenna_names;
-  }
+  const std::vector<std::string>& antenna_names() const override { return options_.antenna_names; }
   const slam::TagDictionary& dictionary() const override { return tags_; }
   size_t total_odometry() const override { return produced_odometry_; }
   size_t total_inquiries() const override { return produced_inquiries_; }

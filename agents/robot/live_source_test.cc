@@ -1,7 +1,7 @@
 #include "agents/robot/live_source.h"
 
-#include <gtest/gtest.h>
 #include <arpa/inet.h>
+#include <gtest/gtest.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
 #include <unistd.h>
@@ -62,18 +62,18 @@ TEST(LiveSourceTest, CountsAndSkipsBadLines) {
   LiveSource source(nullptr, Options());
   source.HandleLine("# a comment");
   source.HandleLine("   ");
-  source.HandleLine(Inq(0.5));          // before any odometry
+  source.HandleLine(Inq(0.5));  // before any odometry
   source.HandleLine(Odo(1.0));
-  source.HandleLine(Odo(0.9));          // odometry backwards
-  source.HandleLine(Inq(1.0, "top"));   // unknown antenna
-  source.HandleLine("{\"type\":");      // syntax
+  source.HandleLine(Odo(0.9));         // odometry backwards
+  source.HandleLine(Inq(1.0, "top"));  // unknown antenna
+  source.HandleLine("{\"type\":");     // syntax
   source.HandleLine(Inq(1.0));
-  source.HandleLine(Inq(1.0));          // inquiry stamp repeats
-  source.HandleLine(Odo(2.0) + "\r");   // CRLF is fine
+  source.HandleLine(Inq(1.0));         // inquiry stamp repeats
+  source.HandleLine(Odo(2.0) + "\r");  // CRLF is fine
   EXPECT_EQ(source.counters().lines, 8u);
   EXPECT_EQ(source.counters().bad_lines, 5u);
-  EXPECT_EQ(Drain(source), (std::vector<std::pair<bool, double>>{
-                               {false, 1.0}, {true, 1.0}, {false, 2.0}}));
+  EXPECT_EQ(Drain(source),
+            (std::vector<std::pair<bool, double>>{{false, 1.0}, {true, 1.0}, {false, 2.0}}));
   // The dictionary holds the EPC the inquiry named.
   EXPECT_EQ(source.dictionary().size(), 1u);
 }

@@ -32,9 +32,10 @@ int main(int argc, char** argv) {
   CLI::App app{
       "tagfleet-agent: publishes one robot's RFID inquiries and odometry to the mapper over DDS, "
       "resends whatever the mapper has not acknowledged, and logs the corrections it gets back.\n"
-      "Exit status: 0 everything acknowledged, 1 failure or timeout (a missing or malformed "
-      "dataset included), 2 bad usage, 3 stopped by a signal before everything was "
-      "acknowledged."};
+      "Exit status: 0 everything acknowledged (for unix: and tcp:, which never end: stopped by a "
+      "signal with nothing unacknowledged), 1 failure or timeout (a missing or malformed "
+      "dataset or a damaged spool included), 2 bad usage, 3 stopped by a signal before "
+      "everything was acknowledged."};
   tagfleet::agent::AgentOptions options;
   std::string source_text;
   double timeout_s = 0.0, linger_s = 0.0, resend_after_s = 2.0, status_period_s = 1.0;

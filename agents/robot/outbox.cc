@@ -81,9 +81,15 @@ Outbox::AckResult Outbox::OnAck(uint64_t incarnation, uint64_t watermark, Clock:
 
 void Outbox::Rewind(RewindCause cause, Clock::time_point now) {
   switch (cause) {
-    case RewindCause::kReconnect: ++counters_.rewinds_reconnect; break;
-    case RewindCause::kIncarnation: ++counters_.rewinds_incarnation; break;
-    case RewindCause::kStall: ++counters_.rewinds_stall; break;
+    case RewindCause::kReconnect:
+      ++counters_.rewinds_reconnect;
+      break;
+    case RewindCause::kIncarnation:
+      ++counters_.rewinds_incarnation;
+      break;
+    case RewindCause::kStall:
+      ++counters_.rewinds_stall;
+      break;
   }
   cursor_ = 0;
   last_progress_ = now;

@@ -85,17 +85,19 @@ StatusOr<SourceSpec> ParseSourceSpec(std::string_view text) {
   return InvalidArgumentError(quoted + kForms);
 }
 
-StatusOr<std::unique_ptr<EventSource>> OpenSource(const SourceSpec& spec,
-                                                  const std::string& robot,
+StatusOr<std::unique_ptr<EventSource>> OpenSource(const SourceSpec& spec, const std::string& robot,
                                                   LiveSourceOptions live) {
   if (spec.live() && live.antenna_names.empty()) {
-    return InvalidArgumentError("a live source needs the antenna names (--antennas or "
-                                "--antennas-file)");
+    return InvalidArgumentError(
+        "a live source needs the antenna names (--antennas or "
+        "--antennas-file)");
   }
   std::unique_ptr<StreamChannel> channel;
   switch (spec.kind) {
-    case SourceSpec::Kind::kReplay: return OpenReplaySource(spec.dataset, robot);
-    case SourceSpec::Kind::kSim: return OpenSimSource(spec.scenario, spec.seed, robot);
+    case SourceSpec::Kind::kReplay:
+      return OpenReplaySource(spec.dataset, robot);
+    case SourceSpec::Kind::kSim:
+      return OpenSimSource(spec.scenario, spec.seed, robot);
     case SourceSpec::Kind::kStdin: {
       TAGFLEET_ASSIGN_OR_RETURN(channel, StreamChannel::OpenStdin());
       break;

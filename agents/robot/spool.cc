@@ -52,22 +52,29 @@ bool AllZero(std::string_view bytes) {
 // zeros a file system leaves for an unwritten extension).
 bool LooksTorn(const SpoolFrame& frame, std::string_view rest) {
   switch (frame.status) {
-    case SpoolFrameStatus::kTruncated: return true;
-    case SpoolFrameStatus::kBadLength: return AllZero(rest);
+    case SpoolFrameStatus::kTruncated:
+      return true;
+    case SpoolFrameStatus::kBadLength:
+      return AllZero(rest);
     case SpoolFrameStatus::kBadChecksum:
       return frame.frame_bytes == rest.size() ||
              AllZero(rest.substr(std::min(rest.size(), kSpoolFrameHeaderBytes)));
-    case SpoolFrameStatus::kOk: return false;
+    case SpoolFrameStatus::kOk:
+      return false;
   }
   return false;
 }
 
 const char* FrameProblem(SpoolFrameStatus s) {
   switch (s) {
-    case SpoolFrameStatus::kTruncated: return "truncated record";
-    case SpoolFrameStatus::kBadLength: return "record length out of range";
-    case SpoolFrameStatus::kBadChecksum: return "record checksum mismatch";
-    case SpoolFrameStatus::kOk: return "ok";
+    case SpoolFrameStatus::kTruncated:
+      return "truncated record";
+    case SpoolFrameStatus::kBadLength:
+      return "record length out of range";
+    case SpoolFrameStatus::kBadChecksum:
+      return "record checksum mismatch";
+    case SpoolFrameStatus::kOk:
+      return "ok";
   }
   return "?";
 }
@@ -91,8 +98,8 @@ uint64_t Spool::bytes() const {
   return total;
 }
 
-StatusOr<std::unique_ptr<Spool>> Spool::Open(const SpoolOptions& options,
-                                             slam::TagDictionary& tags, SpoolRecovery* recovery) {
+StatusOr<std::unique_ptr<Spool>> Spool::Open(const SpoolOptions& options, slam::TagDictionary& tags,
+                                             SpoolRecovery* recovery) {
   std::unique_ptr<Spool> spool(new Spool(options));
   SpoolRecovery r;
   std::error_code ec;
@@ -128,9 +135,10 @@ StatusOr<std::unique_ptr<Spool>> Spool::Open(const SpoolOptions& options,
       const SpoolFrame frame = ParseSpoolFrame(rest);
       if (frame.status != SpoolFrameStatus::kOk) {
         if (newest && LooksTorn(frame, rest)) {
-          spdlog::warn("spool {}: torn tail at offset {} ({}, {} byte(s)), cut off (a crash "
-                       "during a write leaves this)",
-                       file, offset, FrameProblem(frame.status), rest.size());
+          spdlog::warn(
+              "spool {}: torn tail at offset {} ({}, {} byte(s)), cut off (a crash "
+              "during a write leaves this)",
+              file, offset, FrameProblem(frame.status), rest.size());
           r.torn_bytes = rest.size();
           break;
         }
@@ -149,19 +157,19 @@ StatusOr<std::unique_ptr<Spool>> Spool::Open(const SpoolOptions& options,
           return DataLossError(fmt::format("spool {}: offset 0: no segment header", file));
         }
         if (h->version != kSpoolFormatVersion) {
-          return FailedPreconditionError(fmt::format(
-              "spool {}: format version {} (this agent reads {})", file, h->version,
-              kSpoolFormatVersion));
+          return FailedPreconditionError(
+              fmt::format("spool {}: format version {} (this agent reads {})", file, h->version,
+                          kSpoolFormatVersion));
         }
         if (h->robot != options.robot) {
-          return FailedPreconditionError(fmt::format(
-              "spool {} belongs to robot \"{}\", not \"{}\"", options.dir.string(), h->robot,
-              options.robot));
+          return FailedPreconditionError(fmt::format("spool {} belongs to robot \"{}\", not \"{}\"",
+                                                     options.dir.string(), h->robot,
+                                                     options.robot));
         }
         if (h->first_seq != number || (expected_seq != 0 && number != expected_seq)) {
-          return DataLossError(fmt::format(
-              "spool {}: offset 0: segment starts at seq {}, expected {}", file, h->first_seq,
-              expected_seq != 0 ? expected_seq : number));
+          return DataLossError(
+              fmt::format("spool {}: offset 0: segment starts at seq {}, expected {}", file,
+                          h->first_seq, expected_seq != 0 ? expected_seq : number));
         }
         expected_seq = number;
         have_header = true;
@@ -182,8 +190,8 @@ StatusOr<std::unique_ptr<Spool>> Spool::Open(const SpoolOptions& options,
         }
         held.push_back(*m);
       } else {
-        return DataLossError(fmt::format("spool {}: offset {}: a second segment header", file,
-                                         offset));
+        return DataLossError(
+            fmt::format("spool {}: offset {}: a second segment header", file, offset));
       }
       offset += frame.frame_bytes;
       valid_end = offset;
@@ -236,8 +244,8 @@ StatusOr<std::unique_ptr<Spool>> Spool::Open(const SpoolOptions& options,
 Status Spool::StartSegment(uint64_t first_seq) {
   const fs::path path = options_.dir / SegmentName(first_seq);
   std::string bytes;
-  AppendSpoolHeader(SpoolHeader{kSpoolFormatVersion, first_seq, last_odometry_s_,
-                                last_inquiry_s_, options_.robot},
+  AppendSpoolHeader(SpoolHeader{kSpoolFormatVersion, first_seq, last_odometry_s_, last_inquiry_s_,
+                                options_.robot},
                     bytes);
   // The watermark goes along, so that trimming the segments before never loses it.
   if (watermark_ > 0) AppendSpoolAck(watermark_, bytes);
@@ -282,8 +290,8 @@ Status Spool::Sync() {
     // After a failed write or fdatasync the pages may be gone: cut back to what is durable and
     // write the batch again next time.
     if (::ftruncate(fd_, static_cast<off_t>(active.bytes)) != 0) {
-      spdlog::error("spool {}: cannot cut back to {} bytes: {}", active.path.string(),
-                    active.bytes, std::strerror(errno));
+      spdlog::error("spool {}: cannot cut back to {} bytes: {}", active.path.string(), active.bytes,
+                    std::strerror(errno));
     }
     return s;
   }
@@ -311,8 +319,8 @@ Status Spool::Trim() {
   while (segments_.size() > 1 && segments_[1].first_seq - 1 <= watermark_) {
     std::error_code ec;
     fs::remove(segments_.front().path, ec);
-    if (ec) return UnavailableError("removing " + segments_.front().path.string() + ": " +
-                                    ec.message());
+    if (ec)
+      return UnavailableError("removing " + segments_.front().path.string() + ": " + ec.message());
     segments_.erase(segments_.begin());
     removed = true;
   }

@@ -64,8 +64,8 @@ StatusOr<std::unique_ptr<StreamChannel>> StreamChannel::ListenUnix(const std::st
     }
     // Someone listening there is another agent: do not take its socket away.
     const int probe = ::socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
-    const bool live = probe >= 0 &&
-                      ::connect(probe, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)) == 0;
+    const bool live =
+        probe >= 0 && ::connect(probe, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)) == 0;
     if (probe >= 0) ::close(probe);
     if (live) return FailedPreconditionError(path + ": another process listens there");
     ::unlink(path.c_str());
@@ -109,9 +109,9 @@ StatusOr<std::unique_ptr<StreamChannel>> StreamChannel::ListenTcp(const std::str
   sockaddr_storage bound{};
   socklen_t len = sizeof(bound);
   if (::getsockname(c->listen_fd_, reinterpret_cast<sockaddr*>(&bound), &len) == 0) {
-    c->bound_port_ = ntohs(bound.ss_family == AF_INET6
-                               ? reinterpret_cast<sockaddr_in6*>(&bound)->sin6_port
-                               : reinterpret_cast<sockaddr_in*>(&bound)->sin_port);
+    c->bound_port_ =
+        ntohs(bound.ss_family == AF_INET6 ? reinterpret_cast<sockaddr_in6*>(&bound)->sin6_port
+                                          : reinterpret_cast<sockaddr_in*>(&bound)->sin_port);
   }
   const bool v6 = host.find(':') != std::string::npos;
   c->description_ = "tcp:" + (v6 ? "[" + host + "]" : host) + ":" + std::to_string(c->bound_port_);

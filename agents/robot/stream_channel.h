@@ -22,8 +22,7 @@ class StreamChannel {
 
   [[nodiscard]] static StatusOr<std::unique_ptr<StreamChannel>> OpenStdin();
   // Listens on `path`; a stale socket file there (no one listening) is replaced.
-  [[nodiscard]] static StatusOr<std::unique_ptr<StreamChannel>> ListenUnix(
-      const std::string& path);
+  [[nodiscard]] static StatusOr<std::unique_ptr<StreamChannel>> ListenUnix(const std::string& path);
   // Listens on HOST:PORT; port 0 takes a free port (bound_port() tells which).
   [[nodiscard]] static StatusOr<std::unique_ptr<StreamChannel>> ListenTcp(const std::string& host,
                                                                           uint16_t port);

@@ -14,6 +14,7 @@ import argparse
 import csv
 import json
 import os
+import select
 import socket
 import sys
 import time
@@ -92,6 +93,13 @@ def main():
         return 2
     except OSError as e:
         print(f"stream_robot.py: connecting to {args.to}: {e}", file=sys.stderr)
+        return 1
+    # The agent writes to a client only to refuse it (another client is streaming): look for
+    # that before streaming rather than after the first writes fail.
+    if sock is not None and select.select([sock], [], [], 0.3)[0]:
+        why = refusal(sock)
+        print(f"stream_robot.py: {args.to} refused the connection" + (f": {why}" if why else ""),
+              file=sys.stderr)
         return 1
     start = time.monotonic()
     t0 = lines[0][0]

@@ -52,7 +52,8 @@ class Sink {
     if (to.starts_with("tcp:")) {
       const std::string rest = to.substr(4);
       const size_t colon = rest.rfind(':');
-      if (colon == std::string::npos) return tagfleet::InvalidArgumentError("expected tcp:HOST:PORT");
+      if (colon == std::string::npos)
+        return tagfleet::InvalidArgumentError("expected tcp:HOST:PORT");
       std::string host = rest.substr(0, colon);
       if (host.size() > 2 && host.front() == '[') host = host.substr(1, host.size() - 2);
       addrinfo hints{};
@@ -92,11 +93,13 @@ class Sink {
   // Blocks until all of `bytes` is written: the agent reads only while its outbox has room.
   Status Write(std::string_view bytes) {
     while (!bytes.empty()) {
-      const ssize_t n = fd_ == STDOUT_FILENO ? ::write(fd_, bytes.data(), bytes.size())
-                                             : ::send(fd_, bytes.data(), bytes.size(), MSG_NOSIGNAL);
+      const ssize_t n = fd_ == STDOUT_FILENO
+                            ? ::write(fd_, bytes.data(), bytes.size())
+                            : ::send(fd_, bytes.data(), bytes.size(), MSG_NOSIGNAL);
       if (n < 0 && errno == EINTR) continue;
-      if (n <= 0) return tagfleet::UnavailableError(std::string("write: ") + std::strerror(errno) +
-                                                    Refusal());
+      if (n <= 0)
+        return tagfleet::UnavailableError(std::string("write: ") + std::strerror(errno) +
+                                          Refusal());
       bytes.remove_prefix(static_cast<size_t>(n));
     }
     return Status::Ok();
