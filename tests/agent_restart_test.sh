@@ -25,7 +25,8 @@ total_odometry=$(( $(wc -l <"$ds/odometry.csv") - 1 ))
 total=$((total_inquiries + total_odometry))
 fleet_log "dataset: $total_inquiries inquiries, $total_odometry odometry samples"
 
-fleet_mapper mapper "$FLEET_WORK/data"
+# Acks every 1.5 s, so that the kill finds a good part of the stream spooled but unacknowledged.
+fleet_mapper mapper "$FLEET_WORK/data" --sync-interval-ms 1500
 mapper=$FLEET_MAPPER_PID
 spool=$FLEET_WORK/spool
 
@@ -47,6 +48,10 @@ agent1=$(cat "$FLEET_WORK/agent-1.pid")
 third=$((total / 3))
 fleet_probe agent-r1 60 "acked_seq>=$third" >"$FLEET_WORK/before-kill.txt" ||
   fleet_fail "the agent never had $third messages acknowledged"
+# Right after an ack, so about a second of stream (the mapper acks every 1.5 s) is spooled and
+# unacknowledged when the agent dies.
+sleep 1
+fleet_probe agent-r1 5 'last_seq>=1' >"$FLEET_WORK/before-kill.txt" || fleet_fail "no heartbeat"
 kill -KILL "$agent1"
 fleet_log "agent SIGKILLed at $(grep -E '^(last_seq|spool_durable_seq|acked_seq) ' "$FLEET_WORK/before-kill.txt" | tr '\n' ' ')of $total"
 killed_last=$(fleet_counter "$FLEET_WORK/before-kill.txt" last_seq)
@@ -60,8 +65,9 @@ agent2_pipeline=$FLEET_LAST_PID
 rc=0
 fleet_wait "$agent2_pipeline" 150 || rc=$?
 [ $rc -eq 0 ] || fleet_fail "the restarted agent exited with $rc"
-fleet_log "restarted agent: $(grep -E 'spool .*numbering from' "$FLEET_WORK/agent-2.log")"
-fleet_log "restarted agent: $(tail -n 1 "$FLEET_WORK/agent-2.log")"
+fleet_log "restarted agent: $(grep -E 'spool .*numbering from' "$FLEET_WORK/agent-2.log" | cut -d' ' -f2-)"
+fleet_log "restarted agent: $(grep -E 'end of input' "$FLEET_WORK/agent-2.log" | cut -d' ' -f2-)"
+fleet_log "restarted agent: $(tail -n 1 "$FLEET_WORK/agent-2.log" | cut -d' ' -f2-)"
 grep -Eq 'spool .*last seq [1-9][0-9]*, .*resending [0-9]+ message\(s\), numbering from' "$FLEET_WORK/agent-2.log" ||
   fleet_fail "the restarted agent did not resume from its spool"
 restored=$(grep -Eo 'resending [0-9]+ message' "$FLEET_WORK/agent-2.log" | head -n 1 | awk '{print $2}')
@@ -78,6 +84,6 @@ fleet_probe mapper 20 "inquiries_applied==$total_inquiries" "odometry_applied==$
   "rejected_total==0" "nodes==$total_inquiries" "robots==1" >"$FLEET_WORK/mapper-status.txt" ||
   { cat "$FLEET_WORK/mapper-status.txt"; fleet_fail "the mapper does not hold every message exactly once (above)"; }
 fleet_log "mapper: $(grep -E '^(inquiries_applied|odometry_applied|duplicates|rejected_total|nodes) ' "$FLEET_WORK/mapper-status.txt" | tr '\n' ' ')"
-[ "${restored:-0}" -gt 0 ] || fleet_log "note: nothing was unacknowledged at the kill"
+[ "${restored:-0}" -gt 0 ] || fleet_fail "nothing unacknowledged was restored from the spool"
 fleet_stop_mapper "$mapper" 120
 fleet_log "PASS: killed at seq $killed_last, restored $restored, every one of $total messages applied once"

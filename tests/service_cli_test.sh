@@ -8,7 +8,8 @@ set -euo pipefail
 
 FLEET_NAME=service_cli
 source "$(dirname "$0")/fleet_lib.sh"
-fleet_require_bins tagfleet-agent tagfleet-mapper tagfleet-inventory tagfleet
+fleet_require_bins tagfleet-agent tagfleet-mapper tagfleet-inventory tagfleet \
+  tagfleet-stream-robot-example
 WORK=$FLEET_WORK
 CHECKS=0
 
@@ -76,5 +77,23 @@ expect 1 "no-such-dataset" tagfleet-agent --robot r1 --source "replay:$WORK/no-s
 expect 2 "--calibration is required" tagfleet-mapper "${mapper_args[@]}" --log-level ERROR
 expect 1 "no-such.tfcal" tagfleet-mapper --data "$WORK/mapper-data2" \
   --calibration "$WORK/no-such.tfcal"
+
+# Live sources (docs/live-robots.md): antennas are required, flags that belong to them are refused
+# elsewhere, a bad endpoint is bad usage; a missing antenna file or a damaged spool is a runtime
+# failure that names the file.
+expect 2 "exactly one of --antennas and --antennas-file" tagfleet-agent --robot r1 --source stdin:
+expect 2 "not a number in 0..65535" tagfleet-agent --robot r1 --source tcp:127.0.0.1:70000 \
+  --antennas left,right
+expect 2 "for live sources" tagfleet-agent "${agent_args[@]}" --antennas left,right
+expect 2 "--spool-dir with --no-spool" tagfleet-agent --robot r1 --source stdin: --antennas left \
+  --no-spool --spool-dir "$WORK/spool"
+expect 1 "no-such-antennas.csv" tagfleet-agent --robot r1 --source stdin: \
+  --antennas-file "$WORK/no-such-antennas.csv"
+mkdir -p "$WORK/bad-spool"
+printf 'not a spool segment at all' >"$WORK/bad-spool/spool-00000000000000000001.log"
+expect 1 "spool-00000000000000000001.log: offset 0" tagfleet-agent --robot r1 --source stdin: \
+  --antennas left --spool-dir "$WORK/bad-spool"
+expect 0 "--dataset" tagfleet-stream-robot-example --help
+expect 2 "--dataset is required" tagfleet-stream-robot-example
 
 fleet_log "PASS ($CHECKS checks)"

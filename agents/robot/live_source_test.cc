@@ -4,8 +4,11 @@
 #include <gtest/gtest.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
+#include <sys/un.h>
 #include <unistd.h>
 
+#include <cstdio>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -172,6 +175,51 @@ TEST(LiveSourceTest, TcpClientsReconnectsRefusalAndBackpressure) {
   EXPECT_EQ(source->total_odometry(), 12u);
   EXPECT_FALSE(source->ended());  // a socket source never ends
   ::close(again);
+}
+
+TEST(LiveSourceTest, UnixSocketReplacesAStaleSocketFile) {
+  const std::string path = "/tmp/tagfleet-live-test-" + std::to_string(::getpid()) + ".sock";
+  auto spec = ParseSourceSpec("unix:" + path);
+  ASSERT_TRUE(spec.ok());
+  for (int round = 0; round < 2; ++round) {  // the second finds the first one's file gone
+    auto opened = OpenSource(*spec, "r1", Options());
+    ASSERT_TRUE(opened.ok()) << opened.status().ToString();
+    auto* source = dynamic_cast<LiveSource*>(opened->get());
+    // While it listens, a second agent on the same path is refused.
+    EXPECT_EQ(OpenSource(*spec, "r1", Options()).status().code(), StatusCode::kFailedPrecondition);
+    const int fd = ::socket(AF_UNIX, SOCK_STREAM, 0);
+    sockaddr_un addr{};
+    addr.sun_family = AF_UNIX;
+    std::snprintf(addr.sun_path, sizeof(addr.sun_path), "%s", path.c_str());
+    ASSERT_EQ(::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)), 0);
+    const std::string text = Odo(1) + "\n" + Inq(1) + "\n";
+    ASSERT_EQ(::write(fd, text.data(), text.size()), static_cast<ssize_t>(text.size()));
+    for (int i = 0; i < 200 && source->total_inquiries() < 1; ++i) {
+      source->Poll();
+      usleep(2000);
+    }
+    EXPECT_EQ(source->total_odometry(), 1u);
+    EXPECT_EQ(source->total_inquiries(), 1u);
+    ::close(fd);
+  }
+  // A regular file is never replaced.
+  { std::ofstream(path) << "keep"; }
+  EXPECT_EQ(OpenSource(*spec, "r1", Options()).status().code(), StatusCode::kFailedPrecondition);
+  ::unlink(path.c_str());
+}
+
+TEST(LiveSourceTest, ResumesAfterTheSpooledStamps) {
+  LiveSource source(nullptr, Options());
+  source.ResumeAfter(5.0, 4.5);
+  source.HandleLine(Odo(4.0));  // the client resends from further back: skipped, not bad
+  source.HandleLine(Inq(4.5));
+  source.HandleLine(Inq(4.8));  // new, covered by the spooled odometry at 5.0
+  source.HandleLine(Odo(5.5));
+  EXPECT_EQ(source.counters().resent, 2u);
+  EXPECT_EQ(source.counters().bad_lines, 0u);
+  EXPECT_EQ(Drain(source), (std::vector<std::pair<bool, double>>{{true, 4.8}, {false, 5.5}}));
+  source.HandleLine(Odo(5.2));  // once newer lines came, going back is a bad line
+  EXPECT_EQ(source.counters().bad_lines, 1u);
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 #include <sys/un.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 
@@ -132,36 +133,42 @@ void StreamChannel::AcceptWaiting(ReadResult& result) {
     }
     client_fd_ = fd;
     result.connected = true;
+    // Others waiting are judged after this one has been read: it may be gone already (a
+    // second agent probing whether the socket is in use connects and leaves at once).
+    return;
   }
 }
 
 StreamChannel::ReadResult StreamChannel::Read(std::string& out, size_t max_bytes) {
   ReadResult result;
-  // Accept before reading, so that a second client waiting behind the first is refused at once
-  // rather than hanging in the backlog.
+  if (client_fd_ < 0) AcceptWaiting(result);
+  if (client_fd_ < 0) return result;
+  if (max_bytes > 0) {
+    const size_t old = out.size();
+    out.resize(old + max_bytes);
+    ssize_t n;
+    do {
+      n = ::read(client_fd_, out.data() + old, max_bytes);
+    } while (n < 0 && errno == EINTR);
+    out.resize(old + static_cast<size_t>(std::max<ssize_t>(n, 0)));
+    if (n > 0) {
+      result.bytes = static_cast<size_t>(n);
+    } else if (n == 0 || (errno != EAGAIN && errno != EWOULDBLOCK)) {
+      // End of stream (or a reset connection). A client waiting behind this one is taken at
+      // the next call, not refused.
+      if (is_stdin_) {
+        result.ended = true;
+      } else {
+        ::close(client_fd_);
+        client_fd_ = -1;
+        result.disconnected = true;
+      }
+      return result;
+    }
+  }
+  // Refuse whoever connects while this client streams, at once rather than leaving them
+  // hanging in the backlog.
   AcceptWaiting(result);
-  if (client_fd_ < 0 || max_bytes == 0) return result;
-  const size_t old = out.size();
-  out.resize(old + max_bytes);
-  ssize_t n;
-  do {
-    n = ::read(client_fd_, out.data() + old, max_bytes);
-  } while (n < 0 && errno == EINTR);
-  if (n > 0) {
-    out.resize(old + static_cast<size_t>(n));
-    result.bytes = static_cast<size_t>(n);
-    return result;
-  }
-  out.resize(old);
-  if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) return result;
-  // End of stream (or a reset connection).
-  if (is_stdin_) {
-    result.ended = true;
-    return result;
-  }
-  ::close(client_fd_);
-  client_fd_ = -1;
-  result.disconnected = true;
   return result;
 }
 
