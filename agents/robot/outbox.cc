@@ -18,6 +18,15 @@ uint64_t Outbox::Add(OutboxMessage message) {
   return seq;
 }
 
+void Outbox::Restore(std::vector<OutboxMessage> held, uint64_t last_seq) {
+  assert(entries_.empty() && last_seq_ == 0);
+  for (OutboxMessage& m : held) {
+    assert(SeqOf(m) <= last_seq);
+    entries_.push_back(std::move(m));
+  }
+  last_seq_ = last_seq;
+}
+
 const OutboxMessage* Outbox::NextToSend() const {
   if (cursor_ >= entries_.size() || cursor_ >= options_.max_in_flight) return nullptr;
   return &entries_[cursor_];
@@ -72,9 +81,15 @@ Outbox::AckResult Outbox::OnAck(uint64_t incarnation, uint64_t watermark, Clock:
 
 void Outbox::Rewind(RewindCause cause, Clock::time_point now) {
   switch (cause) {
-    case RewindCause::kReconnect: ++counters_.rewinds_reconnect; break;
-    case RewindCause::kIncarnation: ++counters_.rewinds_incarnation; break;
-    case RewindCause::kStall: ++counters_.rewinds_stall; break;
+    case RewindCause::kReconnect:
+      ++counters_.rewinds_reconnect;
+      break;
+    case RewindCause::kIncarnation:
+      ++counters_.rewinds_incarnation;
+      break;
+    case RewindCause::kStall:
+      ++counters_.rewinds_stall;
+      break;
   }
   cursor_ = 0;
   last_progress_ = now;
