@@ -66,6 +66,10 @@ grep -Eq '"state":"(STARTING|RUNNING)"' <<<"$health" || fleet_fail "mapper /heal
 grep -q '"node":"mapper"' <<<"$health" || fleet_fail "mapper /healthz: $health"
 wait_ready "$mport"
 fleet_log "mapper ready: $(cat "$FLEET_WORK/last.body")"
+# The container image's HEALTHCHECK script agrees (deploy/docker/healthcheck.sh, bash /dev/tcp).
+TAGFLEET_HTTP_PORT=$mport bash "$TAGFLEET_SOURCE_DIR/deploy/docker/healthcheck.sh" ||
+  fleet_fail "deploy/docker/healthcheck.sh calls a RUNNING mapper unhealthy"
+fleet_log "deploy/docker/healthcheck.sh: healthy"
 
 # Slow enough (about 15 s of stream) to see the inquiry counter grow between two scrapes.
 fleet_agent r1 "replay:$ds" 4 120 --linger-s 60 --http-listen 127.0.0.1:0 \
