@@ -81,6 +81,16 @@ CLI::Option* AddLogLevelOption(CLI::App& app, spdlog::level::level_enum* level) 
       ->default_str(LogLevelName(*level));
 }
 
+CLI::Option* AddConfigFileOption(CLI::App& app) {
+  app.allow_config_extras(false);
+  return app
+      .set_config("--config", "",
+                  "Read options from this TOML file (long option names without the dashes, "
+                  "e.g. data = \"/var/lib/tagfleet/data\"); command-line flags override it")
+      ->type_name("FILE")
+      ->check(CLI::ExistingFile);
+}
+
 CLI::Option* AddDeprecatedName(CLI::App& app, CLI::Option* current, const std::string& old_name,
                                std::function<std::string(const std::string&)> convert) {
   const std::string new_name = current->get_name();

@@ -49,6 +49,12 @@ std::string LogLevelList();
 // accepted values, so that the program exits with kExitUsage.
 CLI::Option* AddLogLevelOption(CLI::App& app, spdlog::level::level_enum* level);
 
+// Adds --config FILE: the program's options read from a TOML file (`name = value`, the long
+// option names without the dashes; INI works too), with flags on the command line taking
+// precedence. An unknown key or a malformed value is a usage error naming it. deploy/examples/
+// holds one file per service.
+CLI::Option* AddConfigFileOption(CLI::App& app);
+
 // Keeps `old_name` (e.g. "--loss") working for one release after an option was renamed to
 // `current`: the old spelling is hidden from --help, passes its value to `current` (through
 // `convert`, if given, for a change of unit, e.g. milliseconds to seconds) and prints a warning

@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -162,6 +163,45 @@ TEST(AddDeprecatedName, TheNewSpellingDoesNotWarnAndTheOldOneIsHiddenFromHelp) {
   EXPECT_EQ(testing::internal::GetCapturedStderr(), "");
   EXPECT_DOUBLE_EQ(r.period_s, 2.0);
   EXPECT_THAT(r.app.help(), testing::Not(HasSubstr("--period-ms")));
+}
+
+// An app with --config and two options, parsed from `args` after writing `toml` to a file.
+struct ConfigApp {
+  CLI::App app{"test"};
+  std::string data;
+  double period_s = 1.0;
+  std::string path = ::testing::TempDir() + "cli_config_test.toml";
+  explicit ConfigApp(const std::string& toml) {
+    AddConfigFileOption(app);
+    app.add_option("--data", data, "data");
+    app.add_option("--period-s", period_s, "period");
+    std::ofstream(path) << toml;
+  }
+  std::string Parse(std::vector<std::string> args) {
+    args.insert(args.begin(), {"prog", "--config", path});
+    std::vector<char*> argv;
+    for (std::string& a : args) argv.push_back(a.data());
+    try {
+      app.parse(static_cast<int>(argv.size()), argv.data());
+    } catch (const CLI::ParseError& e) {
+      return e.what();
+    }
+    return "";
+  }
+};
+
+TEST(AddConfigFileOption, ReadsTheFileAndFlagsOverrideIt) {
+  ConfigApp c("# a comment\ndata = \"/var/lib/x\"\nperiod-s = 2.5\n");
+  EXPECT_EQ(c.Parse({"--period-s", "4"}), "");
+  EXPECT_EQ(c.data, "/var/lib/x");
+  EXPECT_DOUBLE_EQ(c.period_s, 4.0);
+}
+
+TEST(AddConfigFileOption, RefusesUnknownKeysAndBadValues) {
+  ConfigApp unknown("dta = \"/x\"\n");
+  EXPECT_THAT(unknown.Parse({}), HasSubstr("dta"));
+  ConfigApp bad("period-s = \"soon\"\n");
+  EXPECT_NE(bad.Parse({}), "");
 }
 
 }  // namespace

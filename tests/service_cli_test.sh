@@ -99,4 +99,21 @@ expect 1 "spool-00000000000000000001.log: offset 0" tagfleet-agent --robot r1 --
 expect 0 "--dataset" tagfleet-stream-robot-example --help
 expect 2 "--dataset is required" tagfleet-stream-robot-example
 
+# --config FILE (common/cli.h): the example files of deploy/examples/ parse for their programs (a
+# check after parsing fails, or the service runs), and an unknown key is bad usage naming it.
+ex=$FLEET_SRC/deploy/examples
+expect 2 "--domain must lie" tagfleet-mapper --config "$ex/tagfleet-mapper.toml" --domain 999
+expect 1 "/etc/tagfleet/antennas.csv" tagfleet-agent --config "$ex/tagfleet-agent.toml"
+rc=0
+fleet_claim_domain
+timeout -s TERM 3 "$FLEET_BIN/tagfleet-inventory" --config "$ex/tagfleet-inventory.toml" \
+  --domain "$FLEET_DOMAIN" >"$WORK/inventory-config.log" 2>&1 || rc=$?
+grep -q "answering on partition" "$WORK/inventory-config.log" ||
+  fleet_fail "tagfleet-inventory --config $ex/tagfleet-inventory.toml did not start: $(tail -3 "$WORK/inventory-config.log")"
+CHECKS=$((CHECKS + 1))
+printf 'dta = "/x"\n' >"$WORK/typo.toml"
+expect 2 "dta" tagfleet-mapper --config "$WORK/typo.toml"
+expect 2 "dta" tagfleet-inventory --config "$WORK/typo.toml"
+expect 2 "dta" tagfleet-agent --config "$WORK/typo.toml"
+
 fleet_log "PASS ($CHECKS checks)"

@@ -85,6 +85,7 @@ int main(int argc, char** argv) {
   tagfleet::agent::LiveFlags live_flags;
   tagfleet::agent::AddLiveFlags(app, &live_flags);
   tagfleet::cli::AddLogLevelOption(app, &log_level);
+  tagfleet::cli::AddConfigFileOption(app);
   if (const auto exit_code = tagfleet::cli::Parse(app, argc, argv)) return *exit_code;
   spdlog::set_level(log_level);
   spdlog::set_pattern("[%H:%M:%S.%e] [agent " + options.robot + "] [%^%l%$] %v");

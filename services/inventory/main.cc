@@ -72,6 +72,7 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::Range(0.0, 3600.0));
   cli::AddLogLevelOption(app, &log_level);
+  cli::AddConfigFileOption(app);
   if (const auto exit_code = cli::Parse(app, argc, argv)) return *exit_code;
   spdlog::set_level(log_level);
   spdlog::set_pattern("[%H:%M:%S.%e] [%^%l%$] %v");

@@ -26,6 +26,7 @@ int main(int argc, char** argv) {
   mapper::AddMapperOptions(app, &options, &mapper_cli);
   spdlog::level::level_enum log_level = spdlog::level::info;
   cli::AddLogLevelOption(app, &log_level);
+  cli::AddConfigFileOption(app);
   if (const auto exit_code = cli::Parse(app, argc, argv)) return *exit_code;
   spdlog::set_level(log_level);
   if (const Status s = mapper::FinishMapperOptions(mapper_cli, &options); !s.ok()) {
