@@ -29,6 +29,7 @@
 #include "method/sweep_tables.h"
 #include "sim/simulator.h"
 #include "tools/command_registry.h"
+#include "tools/json_output.h"
 
 namespace tagfleet::tools {
 namespace {
@@ -36,6 +37,7 @@ namespace {
 struct SweepCommandOptions {
   std::string calibration;
   std::string out;
+  bool json = false;
   int supermarket_seeds = 10;
   int sparse_seeds = 6;
   int both_ways_seeds = 10;
@@ -263,8 +265,9 @@ int Run(const SweepCommandOptions& o) {
   for (const std::string scenario : kScenarios)
     if (method::Recommend(summary, scenario)) scenarios.push_back(scenario);
   const std::vector<const method::SummaryRow*> across = method::RecommendAcross(summary, scenarios);
+  nlohmann::json recommended = nlohmann::json::object();
   if (!across.empty()) {
-    nlohmann::json j;
+    nlohmann::json& j = recommended;
     for (const std::string& scenario : scenarios)
       j["best_per_scenario"][scenario] = row_json(*method::Recommend(summary, scenario));
     for (const method::SummaryRow* r : across) j["across_scenarios"].push_back(row_json(*r));
@@ -277,6 +280,12 @@ int Run(const SweepCommandOptions& o) {
     }
   }
 
+  if (o.json) {
+    // The document of recommended.json, with the output folder.
+    recommended["out"] = o.out;
+    PrintJson(recommended);
+    return 0;
+  }
   fmt::print("{}\n", method::FormatBestTable(summary, "supermarket"));
   for (const std::string scenario : kScenarios) {
     const method::SummaryRow* b = method::Recommend(summary, scenario);
@@ -317,6 +326,9 @@ const CommandRegistration kReg("sweep", [](CLI::App& app) {
                  "Calibration file holding every model of the grid (tagfleet calibrate)")
       ->required();
   app.add_option("--out", opts->out, "Output folder (created if missing)")->required();
+  app.add_flag("--json", opts->json,
+               "Print the recommendation (recommended.json, plus out) as one JSON document on "
+               "stdout instead of the tables");
   app.add_option("--supermarket-seeds", opts->supermarket_seeds,
                  "Supermarket trajectories (seeds 1..N)")
       ->check(CLI::Range(0, 1000))
