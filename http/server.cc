@@ -17,6 +17,13 @@ Server::Server(ServerOptions options)
   server_->set_keep_alive_timeout(options_.keep_alive_timeout.count());
   server_->set_keep_alive_max_count(options_.keep_alive_max_requests);
   server_->set_tcp_nodelay(true);
+  // httplib's default also sets SO_REUSEPORT, with which a second node on the same port binds
+  // too and silently takes part of the first one's connections. SO_REUSEADDR alone still allows
+  // a restart while old connections linger in TIME_WAIT.
+  server_->set_socket_options([](socket_t sock) {
+    const int yes = 1;
+    setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof(yes));
+  });
   // Only statuses no handler answered get the generic body (a handler's own error stays).
   server_->set_error_handler([](const httplib::Request& req, httplib::Response& res) {
     if (!res.body.empty()) return;

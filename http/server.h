@@ -2,6 +2,10 @@
 #define TAGFLEET_HTTP_SERVER_H_
 
 #include <httplib.h>
+// <httplib.h> includes <resolv.h>, whose macro _res breaks Eigen's headers (they name parameters
+// _res) wherever they come later in a translation unit; httplib does not use it. So include
+// httplib through this header only.
+#undef _res
 
 #include <chrono>
 #include <cstddef>

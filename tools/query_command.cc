@@ -12,6 +12,7 @@
 
 #include "services/inventory/inventory_client.h"
 #include "services/inventory/query_engine.h"
+#include "services/inventory/tag_json.h"
 #include "tools/command_registry.h"
 #include "tools/json_output.h"
 #include "transport/participant.h"
@@ -19,9 +20,7 @@
 namespace tagfleet::tools {
 namespace {
 
-using inventory::QueryKindName;
 using inventory::Radius95M;
-using inventory::ReplyStatusName;
 using transport::InventoryReplyMsg;
 using transport::InventoryRequestMsg;
 using transport::QueryKind;
@@ -42,61 +41,6 @@ struct QueryOptions {
   int domain = -1;
   bool json = false;
 };
-
-nlohmann::json QueryJson(const InventoryRequestMsg& r, const QueryOptions& o) {
-  nlohmann::json q = {{"kind", QueryKindName(r.kind)}};
-  switch (r.kind) {
-    case QueryKind::kWhere:
-      q["epc"] = o.epc;
-      break;
-    case QueryKind::kNear:
-      q["x_m"] = r.x_m;
-      q["y_m"] = r.y_m;
-      q["radius_m"] = r.radius_m;
-      q["limit"] = r.limit;
-      break;
-    case QueryKind::kBox:
-      q["x0_m"] = r.x0_m;
-      q["y0_m"] = r.y0_m;
-      q["x1_m"] = r.x1_m;
-      q["y1_m"] = r.y1_m;
-      q["limit"] = r.limit;
-      break;
-  }
-  return q;
-}
-
-// Where the distance of a result is measured from: the centre (near) or the box centre (box).
-bool Origin(const InventoryRequestMsg& r, double* x, double* y) {
-  if (r.kind == QueryKind::kNear) {
-    *x = r.x_m;
-    *y = r.y_m;
-    return true;
-  }
-  if (r.kind == QueryKind::kBox) {
-    *x = 0.5 * (r.x0_m + r.x1_m);
-    *y = 0.5 * (r.y0_m + r.y1_m);
-    return true;
-  }
-  return false;
-}
-
-nlohmann::json ResultJson(const TagMapEntryMsg& e, const InventoryRequestMsg& r) {
-  nlohmann::json j = {{"epc", e.epc.ToString()},
-                      {"x_m", e.x_m},
-                      {"y_m", e.y_m},
-                      {"cov_xx_m2", e.cov_xx_m2},
-                      {"cov_xy_m2", e.cov_xy_m2},
-                      {"cov_yy_m2", e.cov_yy_m2},
-                      {"radius95_m", Radius95M(e)},
-                      {"n_reads", e.n_reads},
-                      {"last_seen_s", e.last_seen_s},
-                      {"last_robot", e.last_robot},
-                      {"map_version", e.map_version}};
-  double ox = 0.0, oy = 0.0;
-  if (Origin(r, &ox, &oy)) j["distance_m"] = std::hypot(e.x_m - ox, e.y_m - oy);
-  return j;
-}
 
 void PrintWhere(const TagMapEntryMsg& e, uint64_t map_version) {
   fmt::print("tag {}\n", e.epc.ToString());
@@ -124,7 +68,7 @@ void PrintTable(const InventoryReplyMsg& reply, const InventoryRequestMsg& r) {
   fmt::print("{:<24}  {:>10}  {:>10}  {:>8}  {:>7}  {:>6}  {:>12}  {}\n", "epc", "x_m", "y_m",
              "dist_m", "r95_m", "reads", "last_seen_s", "robot");
   double ox = 0.0, oy = 0.0;
-  Origin(r, &ox, &oy);
+  inventory::DistanceOrigin(r, &ox, &oy);
   for (const TagMapEntryMsg& e : reply.results) {
     fmt::print("{:<24}  {:>10.3f}  {:>10.3f}  {:>8.3f}  {:>7.3f}  {:>6}  {:>12.3f}  {}\n",
                e.epc.ToString(), e.x_m, e.y_m, std::hypot(e.x_m - ox, e.y_m - oy), Radius95M(e),
@@ -135,12 +79,7 @@ void PrintTable(const InventoryReplyMsg& reply, const InventoryRequestMsg& r) {
 // Prints a failure (JSON on stdout with --json, the message on stderr either way).
 int Fail(const QueryOptions& o, const nlohmann::json& query, const char* status,
          const std::string& message, int exit_code) {
-  if (o.json) {
-    PrintJson({{"query", query},
-               {"status", status},
-               {"message", message},
-               {"results", nlohmann::json::array()}});
-  }
+  if (o.json) PrintJson(inventory::FailureDocument(query, status, message));
   std::fprintf(stderr, "query: %s\n", message.c_str());
   return exit_code;
 }
@@ -156,7 +95,7 @@ int Run(QueryKind kind, const QueryOptions& o) {
   request.x1_m = o.x1_m;
   request.y1_m = o.y1_m;
   request.limit = kind == QueryKind::kWhere ? 1 : o.limit;
-  const nlohmann::json query = QueryJson(request, o);
+  const nlohmann::json query = inventory::QueryJson(request, o.epc);
   if (kind == QueryKind::kWhere) {
     StatusOr<slam::Epc> epc = inventory::ParseEpcText(o.epc);
     if (!epc.ok()) return Fail(o, query, "invalid_argument", epc.status().message(), 1);
@@ -188,11 +127,7 @@ int Run(QueryKind kind, const QueryOptions& o) {
   if (reply->status != ReplyStatus::kOk) {
     const bool not_seen = reply->status == ReplyStatus::kNotFound;
     if (o.json) {
-      PrintJson({{"query", query},
-                 {"status", ReplyStatusName(reply->status)},
-                 {"message", reply->message},
-                 {"map_version", reply->map_version},
-                 {"results", nlohmann::json::array()}});
+      PrintJson(inventory::ReplyDocument(query, *reply, request));
     } else if (not_seen) {
       fmt::print("tag {}: not seen\n", request.epc.ToString());
     }
@@ -200,14 +135,7 @@ int Run(QueryKind kind, const QueryOptions& o) {
     return not_seen ? kExitNotSeen : 1;
   }
   if (o.json) {
-    nlohmann::json results = nlohmann::json::array();
-    for (const TagMapEntryMsg& e : reply->results) results.push_back(ResultJson(e, request));
-    PrintJson({{"query", query},
-               {"status", "ok"},
-               {"message", reply->message},
-               {"map_version", reply->map_version},
-               {"count", reply->results.size()},
-               {"results", results}});
+    PrintJson(inventory::ReplyDocument(query, *reply, request));
   } else if (kind == QueryKind::kWhere) {
     if (!reply->results.empty()) PrintWhere(reply->results.front(), reply->map_version);
   } else {

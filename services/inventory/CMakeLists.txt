@@ -6,10 +6,21 @@ file(GLOB _srcs CONFIGURE_DEPENDS ${_d}/*.cc)
 file(GLOB _tests CONFIGURE_DEPENDS ${_d}/*_test.cc)
 list(REMOVE_ITEM _srcs ${_d}/main.cc ${_tests})
 
-add_library(tagfleet_inventory STATIC ${_srcs})
+# The OpenAPI document of the HTTP API is compiled in (openapi_document.cc), so that the served
+# document is the checked-in file; editing the file re-runs CMake.
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${_d}/openapi.json)
+file(READ ${_d}/openapi.json TAGFLEET_OPENAPI_JSON)
+string(FIND "${TAGFLEET_OPENAPI_JSON}" ")tagfleet_openapi" _delimiter_at)
+if(NOT _delimiter_at EQUAL -1)
+  message(FATAL_ERROR "openapi.json contains the raw-string delimiter of openapi_document.cc.in")
+endif()
+configure_file(${_d}/openapi_document.cc.in ${CMAKE_CURRENT_BINARY_DIR}/openapi_document.cc @ONLY)
+
+add_library(tagfleet_inventory STATIC ${_srcs} ${CMAKE_CURRENT_BINARY_DIR}/openapi_document.cc)
 target_include_directories(tagfleet_inventory PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
 target_link_libraries(tagfleet_inventory PUBLIC tagfleet_transport tagfleet_io tagfleet_slam_core
-  tagfleet_common spdlog::spdlog fmt::fmt Threads::Threads)
+  tagfleet_http tagfleet_common nlohmann_json::nlohmann_json spdlog::spdlog fmt::fmt
+  Threads::Threads)
 
 add_executable(tagfleet-inventory ${_d}/main.cc)
 target_link_libraries(tagfleet-inventory PRIVATE tagfleet_inventory CLI11::CLI11)

@@ -122,7 +122,7 @@ InventoryService::InventoryService(InventoryServiceOptions options,
       replies_(std::move(replies)),
       status_(std::move(status)),
       waitset_(std::move(waitset)),
-      store_(options_.cell_size_m),
+      tags_(options_.cell_size_m),
       readiness_({.settle = options_.map_settle, .max_wait = options_.map_max_wait}),
       queue_(options_.per_client_queue, options_.max_clients) {}
 
@@ -208,19 +208,23 @@ bool InventoryService::IngestTagMap() {
     }
     if (batch->empty()) break;
     taken += batch->size();
-    for (const TagMapEntryMsg& entry : *batch) {
-      if (const Status s = store_.Upsert(entry); !s.ok()) {
-        counters_.tag_map_refused.fetch_add(1, std::memory_order_relaxed);
-        log_.Log(kLogRefusedEntry, spdlog::level::warn, "inventory {}: tag map entry refused: {}",
-                 options_.name, s.message());
+    // One exclusive lock per chunk: readers wait for at most kTakeChunk upserts.
+    tags_.Write([&](TagStore& store) {
+      for (const TagMapEntryMsg& entry : *batch) {
+        if (const Status s = store.Upsert(entry); !s.ok()) {
+          counters_.tag_map_refused.fetch_add(1, std::memory_order_relaxed);
+          log_.Log(kLogRefusedEntry, spdlog::level::warn, "inventory {}: tag map entry refused: {}",
+                   options_.name, s.message());
+        }
       }
-    }
+    });
   }
+  const TagStore& store = tags_.writer_view();
   if (taken > 0) {
     readiness_.OnSamples(MapReadiness::Clock::now());
-    counters_.tags.store(store_.size(), std::memory_order_relaxed);
-    counters_.map_version.store(store_.map_version(), std::memory_order_relaxed);
-    counters_.tag_updates.store(store_.updates(), std::memory_order_relaxed);
+    counters_.tags.store(store.size(), std::memory_order_relaxed);
+    counters_.map_version.store(store.map_version(), std::memory_order_relaxed);
+    counters_.tag_updates.store(store.updates(), std::memory_order_relaxed);
   }
   return taken > 0;
 }
@@ -255,21 +259,22 @@ bool InventoryService::TakeRequests() {
 bool InventoryService::AnswerQueued() {
   if (queue_.empty()) return false;
   const bool ready = UpdateReadiness();
+  const TagStore& store = tags_.writer_view();
   size_t answered = 0;
   while (answered < options_.answers_per_round) {
     std::optional<InventoryRequestMsg> request = queue_.Next();
     if (!request) break;
     ++answered;
     InventoryReplyMsg reply;
-    if (ready || store_.empty()) {
-      reply = Answer(store_, *request, options_.limits);
+    if (ready || store.empty()) {
+      reply = Answer(store, *request, options_.limits);
     } else {
       reply.client_id = request->client_id;
       reply.request_id = request->request_id;
       reply.status = ReplyStatus::kUnavailable;
-      reply.map_version = store_.map_version();
+      reply.map_version = store.map_version();
       reply.message =
-          fmt::format("receiving the tag map ({} tags so far); retry later", store_.size());
+          fmt::format("receiving the tag map ({} tags so far); retry later", store.size());
     }
     switch (reply.status) {
       case ReplyStatus::kOk:
@@ -294,8 +299,10 @@ bool InventoryService::AnswerQueued() {
 bool InventoryService::UpdateReadiness() {
   const bool ready = readiness_.Ready(MapReadiness::Clock::now());
   if (ready && !counters_.ready.exchange(true, std::memory_order_relaxed)) {
+    tags_.SetReady();
+    const TagStore& store = tags_.writer_view();
     spdlog::info("inventory {}: answering from {} tags (map version {})", options_.name,
-                 store_.size(), store_.map_version());
+                 store.size(), store.map_version());
   }
   return ready;
 }
@@ -304,7 +311,7 @@ bool InventoryService::SendRefusals() {
   if (refused_.empty()) return false;
   InventoryReplyMsg reply;
   reply.status = ReplyStatus::kUnavailable;
-  reply.map_version = store_.map_version();
+  reply.map_version = tags_.writer_view().map_version();
   for (Refusal& r : refused_) {
     reply.client_id = std::move(r.client_id);
     reply.request_id = r.request_id;

@@ -15,7 +15,7 @@
 #include "services/inventory/fair_queue.h"
 #include "services/inventory/map_readiness.h"
 #include "services/inventory/query_engine.h"
-#include "services/inventory/tag_store.h"
+#include "services/inventory/shared_tag_store.h"
 #include "transport/domain.h"
 #include "transport/messages.h"
 #include "transport/participant.h"
@@ -108,6 +108,8 @@ class InventoryService {
   void Stop();
 
   InventoryStats stats() const;
+  // The replica's tag map, for readers on other threads (the HTTP API): SharedTagStore::Read.
+  const SharedTagStore& tags() const { return tags_; }
   const InventoryServiceOptions& options() const { return options_; }
 
  private:
@@ -138,8 +140,8 @@ class InventoryService {
   std::optional<transport::Publisher<transport::StatusMsg>> status_;
   transport::WaitSet waitset_;
 
-  // Loop thread only.
-  TagStore store_;
+  // Written by the loop thread only; read by it without a lock and by others through Read.
+  SharedTagStore tags_;
   MapReadiness readiness_;
   FairQueue<transport::InventoryRequestMsg> queue_;
   struct Refusal {

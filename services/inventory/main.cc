@@ -7,10 +7,28 @@
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
+#include <memory>
+#include <optional>
 #include <string>
 
 #include "common/cli.h"
+#include "http/listen_address.h"
+#include "io/text_file.h"
+#include "services/inventory/http_front_end.h"
 #include "services/inventory/inventory_service.h"
+
+namespace {
+
+// 127.0.0.0/8, ::1 and localhost: only this machine can connect.
+bool IsLoopbackHost(const std::string& host) {
+  return host == "localhost" || host == "::1" || host.rfind("127.", 0) == 0;
+}
+
+std::chrono::milliseconds Ms(double s) {
+  return std::chrono::milliseconds(static_cast<int64_t>(s * 1000.0 + 0.5));
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace tagfleet;
@@ -18,7 +36,9 @@ int main(int argc, char** argv) {
       "tagfleet-inventory: keeps the tag map published on tagfleet/tag_map and answers where / "
       "near / box queries on tagfleet/inventory/request (ask with `tagfleet query`). Any number "
       "of replicas may run; a replica that starts late receives the whole map. SIGTERM or SIGINT "
-      "stops it.\nExit status: 0 stopped by a signal, 1 DDS failure, 2 bad usage."};
+      "stops it. With --http-listen it also serves the HTTP/JSON API (docs/http-api.md).\nExit "
+      "status: 0 stopped by a signal, 1 DDS or HTTP failure or an unreadable token file, 2 bad "
+      "usage."};
   inventory::InventoryServiceOptions options;
   options.name = "inventory-" + std::to_string(getpid());
   std::string query_partition;
@@ -27,6 +47,12 @@ int main(int argc, char** argv) {
   double map_settle_s = 0.5;
   double map_max_wait_s = 10.0;
   spdlog::level::level_enum log_level = spdlog::level::info;
+  std::string http_listen, http_port_file, http_token_file, http_cors_origin;
+  double http_rate_rps = 100.0, http_rate_burst = 200.0;
+  size_t http_rate_clients = 4096;
+  double http_read_timeout_s = 5.0, http_write_timeout_s = 5.0;
+  int http_threads = 4;
+  size_t http_max_lookup = inventory::HttpApiOptions{}.max_lookup_epcs;
   app.add_option("--name", options.name,
                  "Node id in heartbeats on tagfleet/status (default: inventory-<pid>)");
   app.add_option("--partition", options.partition,
@@ -71,20 +97,92 @@ int main(int argc, char** argv) {
                  "Heartbeat period on tagfleet/status, s (0: none)")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 3600.0));
+  app.add_option("--http-listen", http_listen,
+                 "Serve the HTTP/JSON API (docs/http-api.md) on HOST:PORT (port 0: any free "
+                 "port; default: no HTTP)");
+  app.add_option("--http-port-file", http_port_file,
+                 "Write the bound HTTP port to this file once listening (for port 0)");
+  app.add_option("--http-token-file", http_token_file,
+                 "Require a bearer token on /v1: one 'NAME TOKEN' per line (default: open API)");
+  app.add_option("--http-cors-origin", http_cors_origin,
+                 "Let browser scripts of this origin call the API (default: no CORS)");
+  app.add_option("--http-rate-limit-rps", http_rate_rps,
+                 "Requests per second per client address (0: no limit)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1.0e7));
+  app.add_option("--http-rate-limit-burst", http_rate_burst,
+                 "Requests one address may send at once after a pause")
+      ->capture_default_str()
+      ->check(CLI::Range(1.0, 1.0e7));
+  app.add_option("--http-rate-limit-clients", http_rate_clients,
+                 "Client addresses tracked by the rate limit at most")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 10000000));
+  app.add_option("--http-read-timeout-s", http_read_timeout_s,
+                 "Disconnect a client that sends nothing for this long, s")
+      ->capture_default_str()
+      ->check(CLI::Range(0.01, 3600.0));
+  app.add_option("--http-write-timeout-s", http_write_timeout_s,
+                 "Disconnect a client that reads nothing for this long, s")
+      ->capture_default_str()
+      ->check(CLI::Range(0.01, 3600.0));
+  app.add_option("--http-threads", http_threads, "HTTP worker threads")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 256));
+  app.add_option("--http-max-lookup", http_max_lookup, "EPCs per POST /v1/tags:lookup at most")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 10000));
   cli::AddLogLevelOption(app, &log_level);
   if (const auto exit_code = cli::Parse(app, argc, argv)) return *exit_code;
   spdlog::set_level(log_level);
   spdlog::set_pattern("[%H:%M:%S.%e] [%^%l%$] %v");
   if (!query_partition.empty()) options.query_partition = query_partition;
   options.domain = transport::Domain::FromFlag(domain);
-  const auto ms = [](double s) {
-    return std::chrono::milliseconds(static_cast<int64_t>(s * 1000.0 + 0.5));
-  };
-  options.status_period = ms(status_period_s);
-  options.map_settle = ms(map_settle_s);
-  options.map_max_wait = ms(map_max_wait_s);
+  options.status_period = Ms(status_period_s);
+  options.map_settle = Ms(map_settle_s);
+  options.map_max_wait = Ms(map_max_wait_s);
   if (const Status valid = options.Validate(); !valid.ok()) {
     std::fprintf(stderr, "tagfleet-inventory: %s\n", valid.message().c_str());
+    return cli::kExitUsage;
+  }
+  std::optional<inventory::InventoryHttpOptions> http_options;
+  if (!http_listen.empty()) {
+    StatusOr<http::ListenAddress> listen = http::ParseListenAddress(http_listen);
+    if (!listen.ok()) {
+      std::fprintf(stderr, "tagfleet-inventory: --http-listen: %s\n",
+                   listen.status().message().c_str());
+      return cli::kExitUsage;
+    }
+    http_options.emplace();
+    http_options->server.listen = *listen;
+    http_options->server.read_timeout = Ms(http_read_timeout_s);
+    http_options->server.write_timeout = Ms(http_write_timeout_s);
+    http_options->server.worker_threads = http_threads;
+    http_options->api.limits = options.limits;
+    http_options->api.max_lookup_epcs = http_max_lookup;
+    http_options->access.cors_origin = http_cors_origin;
+    if (http_rate_rps > 0.0) {
+      http_options->access.rate_limit = http::RateLimitOptions{
+          .rate_per_s = http_rate_rps, .burst = http_rate_burst, .max_keys = http_rate_clients};
+    }
+    if (!http_token_file.empty()) {
+      StatusOr<http::BearerTokens> tokens = http::BearerTokens::ReadFile(http_token_file);
+      if (!tokens.ok()) {
+        std::fprintf(stderr, "tagfleet-inventory: --http-token-file: %s\n",
+                     tokens.status().message().c_str());
+        return cli::kExitFailure;
+      }
+      http_options->access.tokens = std::move(*tokens);
+    } else if (!IsLoopbackHost(listen->host)) {
+      spdlog::warn(
+          "inventory {}: the HTTP API on {} is open to anyone who can reach it; give "
+          "--http-token-file to require tokens",
+          options.name, listen->ToString());
+    }
+  } else if (!http_port_file.empty() || !http_token_file.empty() || !http_cors_origin.empty()) {
+    std::fprintf(stderr,
+                 "tagfleet-inventory: --http-port-file, --http-token-file and "
+                 "--http-cors-origin need --http-listen\n");
     return cli::kExitUsage;
   }
 
@@ -103,8 +201,30 @@ int main(int argc, char** argv) {
                                                                    : cli::kExitFailure;
   }
   (*service)->Start();
+  std::unique_ptr<inventory::InventoryHttpFrontEnd> http_front_end;
+  if (http_options) {
+    http_front_end = std::make_unique<inventory::InventoryHttpFrontEnd>((*service)->tags(),
+                                                                        std::move(*http_options));
+    if (const Status started = http_front_end->Start(); !started.ok()) {
+      std::fprintf(stderr, "tagfleet-inventory: %s\n", started.ToString().c_str());
+      (*service)->Stop();
+      return cli::kExitFailure;
+    }
+    if (!http_port_file.empty()) {
+      if (const Status written = io::WriteTextFileAtomically(
+              http_port_file, std::to_string(http_front_end->port()) + "\n");
+          !written.ok()) {
+        std::fprintf(stderr, "tagfleet-inventory: --http-port-file: %s\n",
+                     written.ToString().c_str());
+        http_front_end->Stop();
+        (*service)->Stop();
+        return cli::kExitFailure;
+      }
+    }
+  }
   int received = 0;
   sigwait(&signals, &received);
+  if (http_front_end) http_front_end->Stop();
   (*service)->Stop();
   const inventory::InventoryStats s = (*service)->stats();
   spdlog::info(

@@ -75,20 +75,28 @@ bool RankedBefore(const Ranked& a, const Ranked& b) {
 }
 
 void FillRanked(std::vector<Ranked>& matches, const InventoryRequestMsg& request,
-                const char* nearest_what, InventoryReplyMsg& reply) {
+                const char* nearest_what, size_t offset, InventoryReplyMsg& reply) {
   const size_t limit = request.limit;
   const size_t matched = matches.size();
-  if (matched > limit) {
-    std::partial_sort(matches.begin(), matches.begin() + static_cast<std::ptrdiff_t>(limit),
+  const size_t begin = std::min(offset, matched);
+  const size_t end = std::min(matched, offset + limit);
+  if (end == matched) {
+    std::sort(matches.begin(), matches.end(), RankedBefore);
+  } else {
+    std::partial_sort(matches.begin(), matches.begin() + static_cast<std::ptrdiff_t>(end),
                       matches.end(), RankedBefore);
-    matches.resize(limit);
+  }
+  if (offset == 0 && matched > limit) {
     reply.message = fmt::format("{} tags matched; the {} nearest {} are returned (limit {})",
                                 matched, limit, nearest_what, limit);
-  } else {
-    std::sort(matches.begin(), matches.end(), RankedBefore);
+  } else if (offset > 0 && begin < end) {
+    reply.message = fmt::format("{} tags matched; those ranked {} to {} nearest {} are returned",
+                                matched, begin + 1, end, nearest_what);
+  } else if (offset > 0) {
+    reply.message = fmt::format("{} tags matched; none is ranked beyond {}", matched, matched);
   }
-  reply.results.reserve(matches.size());
-  for (const Ranked& m : matches) reply.results.push_back(*m.entry);
+  reply.results.reserve(end - begin);
+  for (size_t i = begin; i < end; ++i) reply.results.push_back(*matches[i].entry);
 }
 
 }  // namespace
@@ -141,8 +149,28 @@ Status ValidateRequest(const InventoryRequestMsg& request, const QueryLimits& li
   return InvalidArgumentError("unknown query kind");
 }
 
+bool DistanceOrigin(const InventoryRequestMsg& r, double* x_m, double* y_m) {
+  if (r.kind == QueryKind::kNear) {
+    *x_m = r.x_m;
+    *y_m = r.y_m;
+    return true;
+  }
+  if (r.kind == QueryKind::kBox) {
+    *x_m = 0.5 * (r.x0_m + r.x1_m);
+    *y_m = 0.5 * (r.y0_m + r.y1_m);
+    return true;
+  }
+  return false;
+}
+
 InventoryReplyMsg Answer(const TagStore& store, const InventoryRequestMsg& request,
                          const QueryLimits& limits) {
+  return AnswerPage(store, request, limits, 0, nullptr);
+}
+
+InventoryReplyMsg AnswerPage(const TagStore& store, const InventoryRequestMsg& request,
+                             const QueryLimits& limits, size_t offset, size_t* matched) {
+  if (matched != nullptr) *matched = 0;
   InventoryReplyMsg reply;
   reply.client_id = request.client_id;
   reply.request_id = request.request_id;
@@ -167,6 +195,7 @@ InventoryReplyMsg Answer(const TagStore& store, const InventoryRequestMsg& reque
         reply.message = fmt::format("tag {} not seen", request.epc.ToString());
       } else {
         reply.results.push_back(*entry);
+        if (matched != nullptr) *matched = 1;
       }
       return reply;
     }
@@ -174,7 +203,8 @@ InventoryReplyMsg Answer(const TagStore& store, const InventoryRequestMsg& reque
       store.ForEachInDisc(request.x_m, request.y_m, request.radius_m, [&](const TagMapEntryMsg& e) {
         matches.push_back({std::hypot(e.x_m - request.x_m, e.y_m - request.y_m), &e});
       });
-      FillRanked(matches, request, "to the centre", reply);
+      if (matched != nullptr) *matched = matches.size();
+      FillRanked(matches, request, "to the centre", offset, reply);
       return reply;
     case QueryKind::kBox: {
       const double cx = 0.5 * (request.x0_m + request.x1_m);
@@ -183,7 +213,8 @@ InventoryReplyMsg Answer(const TagStore& store, const InventoryRequestMsg& reque
                          [&](const TagMapEntryMsg& e) {
                            matches.push_back({std::hypot(e.x_m - cx, e.y_m - cy), &e});
                          });
-      FillRanked(matches, request, "to the box centre", reply);
+      if (matched != nullptr) *matched = matches.size();
+      FillRanked(matches, request, "to the box centre", offset, reply);
       return reply;
     }
   }

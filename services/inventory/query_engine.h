@@ -1,6 +1,7 @@
 #ifndef TAGFLEET_SERVICES_INVENTORY_QUERY_ENGINE_H_
 #define TAGFLEET_SERVICES_INVENTORY_QUERY_ENGINE_H_
 
+#include <cstddef>
 #include <cstdint>
 #include <limits>
 #include <string_view>
@@ -71,6 +72,17 @@ inline double Radius95M(const transport::TagMapEntryMsg& e) {
 transport::InventoryReplyMsg Answer(const TagStore& store,
                                     const transport::InventoryRequestMsg& request,
                                     const QueryLimits& limits = {});
+
+// Answer, one page further on: near and box return the matches ranked offset + 1 ..
+// offset + request.limit in Answer's order (Answer is offset 0), and *matched (if given) receives
+// how many tags matched in all (where: 0 or 1). Past the last match the page is empty.
+transport::InventoryReplyMsg AnswerPage(const TagStore& store,
+                                        const transport::InventoryRequestMsg& request,
+                                        const QueryLimits& limits, size_t offset, size_t* matched);
+
+// Where a result's distance_m is measured from: the centre (near) or the box centre (box);
+// false for where.
+bool DistanceOrigin(const transport::InventoryRequestMsg& request, double* x_m, double* y_m);
 
 // "where", "near", "box".
 const char* QueryKindName(transport::QueryKind kind);

@@ -1,0 +1,36 @@
+#ifndef TAGFLEET_SERVICES_INVENTORY_PAGE_TOKEN_H_
+#define TAGFLEET_SERVICES_INVENTORY_PAGE_TOKEN_H_
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+
+#include "common/status.h"
+#include "transport/messages.h"
+
+namespace tagfleet::inventory {
+
+// Where the next page of a near or box query of the HTTP API starts. The token is stateless: it
+// names the store generation (TagStore::updates()) its first page was answered from, and is
+// refused once the store changed, so that every page of one listing comes from one map
+// (docs/http-api.md, "Paging").
+struct PageToken {
+  uint64_t generation = 0;
+  uint64_t offset = 0;             // Rank of the next page's first result, from 0.
+  uint64_t query_fingerprint = 0;  // QueryFingerprint of the query it continues.
+
+  bool operator==(const PageToken&) const = default;
+};
+
+// "<generation>.<offset>.<fingerprint>" in lowercase hexadecimal.
+std::string EncodePageToken(const PageToken& token);
+//   kInvalidArgument  "malformed page_token ..."
+[[nodiscard]] StatusOr<PageToken> DecodePageToken(std::string_view text);
+
+// A hash of what a near or box query asks (kind, centre and radius, or corners; not the limit,
+// which may change from page to page).
+uint64_t QueryFingerprint(const transport::InventoryRequestMsg& request);
+
+}  // namespace tagfleet::inventory
+
+#endif  // TAGFLEET_SERVICES_INVENTORY_PAGE_TOKEN_H_

@@ -1,0 +1,85 @@
+#include "services/inventory/tag_json.h"
+
+#include <cmath>
+
+#include "services/inventory/query_engine.h"
+
+namespace tagfleet::inventory {
+namespace {
+
+using transport::InventoryReplyMsg;
+using transport::InventoryRequestMsg;
+using transport::QueryKind;
+using transport::ReplyStatus;
+using transport::TagMapEntryMsg;
+
+}  // namespace
+
+nlohmann::json QueryJson(const InventoryRequestMsg& r, std::string_view epc_text) {
+  nlohmann::json q = {{"kind", QueryKindName(r.kind)}};
+  switch (r.kind) {
+    case QueryKind::kWhere:
+      q["epc"] = epc_text;
+      break;
+    case QueryKind::kNear:
+      q["x_m"] = r.x_m;
+      q["y_m"] = r.y_m;
+      q["radius_m"] = r.radius_m;
+      q["limit"] = r.limit;
+      break;
+    case QueryKind::kBox:
+      q["x0_m"] = r.x0_m;
+      q["y0_m"] = r.y0_m;
+      q["x1_m"] = r.x1_m;
+      q["y1_m"] = r.y1_m;
+      q["limit"] = r.limit;
+      break;
+  }
+  return q;
+}
+
+nlohmann::json ResultJson(const TagMapEntryMsg& e, const InventoryRequestMsg& r) {
+  nlohmann::json j = {{"epc", e.epc.ToString()},
+                      {"x_m", e.x_m},
+                      {"y_m", e.y_m},
+                      {"cov_xx_m2", e.cov_xx_m2},
+                      {"cov_xy_m2", e.cov_xy_m2},
+                      {"cov_yy_m2", e.cov_yy_m2},
+                      {"radius95_m", Radius95M(e)},
+                      {"n_reads", e.n_reads},
+                      {"last_seen_s", e.last_seen_s},
+                      {"last_robot", e.last_robot},
+                      {"map_version", e.map_version}};
+  double ox = 0.0, oy = 0.0;
+  if (DistanceOrigin(r, &ox, &oy)) j["distance_m"] = std::hypot(e.x_m - ox, e.y_m - oy);
+  return j;
+}
+
+nlohmann::json ReplyDocument(const nlohmann::json& query, const InventoryReplyMsg& reply,
+                             const InventoryRequestMsg& request) {
+  if (reply.status != ReplyStatus::kOk) {
+    return {{"query", query},
+            {"status", ReplyStatusName(reply.status)},
+            {"message", reply.message},
+            {"map_version", reply.map_version},
+            {"results", nlohmann::json::array()}};
+  }
+  nlohmann::json results = nlohmann::json::array();
+  for (const TagMapEntryMsg& e : reply.results) results.push_back(ResultJson(e, request));
+  return {{"query", query},
+          {"status", "ok"},
+          {"message", reply.message},
+          {"map_version", reply.map_version},
+          {"count", reply.results.size()},
+          {"results", std::move(results)}};
+}
+
+nlohmann::json FailureDocument(const nlohmann::json& query, std::string_view status,
+                               std::string_view message) {
+  return {{"query", query},
+          {"status", status},
+          {"message", message},
+          {"results", nlohmann::json::array()}};
+}
+
+}  // namespace tagfleet::inventory
