@@ -18,6 +18,16 @@ packages=(
   clang libclang-rt-14-dev
 )
 
+# Only the tests and benchmarks need these (tests/inventory_http_test.sh: curl and the OpenAPI
+# check's python3-jsonschema; bench/inventory_http_load.sh: wrk). Installed by default;
+# TAGFLEET_NO_TEST_PACKAGES=1 skips them on a machine that only builds and runs.
+test_packages=(
+  curl python3-jsonschema wrk
+)
+if [ -z "${TAGFLEET_NO_TEST_PACKAGES:-}" ]; then
+  packages+=("${test_packages[@]}")
+fi
+
 missing=()
 for p in "${packages[@]}"; do
   if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then

@@ -47,4 +47,9 @@ StatusOr<ListenAddress> ParseListenAddress(std::string_view text) {
   return out;
 }
 
+bool IsLoopback(const ListenAddress& address) {
+  const std::string& h = address.host;
+  return h == "localhost" || h == "::1" || h.rfind("127.", 0) == 0;
+}
+
 }  // namespace tagfleet::http

@@ -21,6 +21,9 @@ struct ListenAddress {
 
 StatusOr<ListenAddress> ParseListenAddress(std::string_view text);
 
+// True if only this machine can connect: 127.0.0.0/8, ::1 or localhost.
+bool IsLoopback(const ListenAddress& address);
+
 }  // namespace tagfleet::http
 
 #endif  // TAGFLEET_HTTP_LISTEN_ADDRESS_H_

@@ -95,5 +95,16 @@ TEST(ListenAddressTest, RefusesMalformedAddressesWithTheReason) {
   }
 }
 
+TEST(ListenAddressTest, LoopbackIsOnlyThisMachine) {
+  EXPECT_TRUE(IsLoopback({"127.0.0.1", 80}));
+  EXPECT_TRUE(IsLoopback({"127.0.0.2", 80}));
+  EXPECT_TRUE(IsLoopback({"localhost", 80}));
+  EXPECT_TRUE(IsLoopback({"::1", 80}));
+  EXPECT_FALSE(IsLoopback({"0.0.0.0", 80}));
+  EXPECT_FALSE(IsLoopback({"::", 80}));
+  EXPECT_FALSE(IsLoopback({"192.168.1.4", 80}));
+  EXPECT_FALSE(IsLoopback({"inventory.example", 80}));
+}
+
 }  // namespace
 }  // namespace tagfleet::http

@@ -58,3 +58,10 @@ if(EXISTS ${PROJECT_SOURCE_DIR}/tools/demo_inventory_test.cc)
     GTest::gtest_main)
   gtest_discover_tests(tagfleet_demo_inventory_test DISCOVERY_TIMEOUT 60)
 endif()
+
+# bench/inventory_http_server.cc serves this library's HTTP API for bench/inventory_http_load.sh
+# (defined here because bench/ is configured before services/).
+if(EXISTS ${PROJECT_SOURCE_DIR}/bench/inventory_http_server.cc)
+  add_executable(inventory_http_server ${PROJECT_SOURCE_DIR}/bench/inventory_http_server.cc)
+  target_link_libraries(inventory_http_server PRIVATE tagfleet_inventory CLI11::CLI11)
+endif()

@@ -19,11 +19,6 @@
 
 namespace {
 
-// 127.0.0.0/8, ::1 and localhost: only this machine can connect.
-bool IsLoopbackHost(const std::string& host) {
-  return host == "localhost" || host == "::1" || host.rfind("127.", 0) == 0;
-}
-
 std::chrono::milliseconds Ms(double s) {
   return std::chrono::milliseconds(static_cast<int64_t>(s * 1000.0 + 0.5));
 }
@@ -173,7 +168,7 @@ int main(int argc, char** argv) {
         return cli::kExitFailure;
       }
       http_options->access.tokens = std::move(*tokens);
-    } else if (!IsLoopbackHost(listen->host)) {
+    } else if (!http::IsLoopback(*listen)) {
       spdlog::warn(
           "inventory {}: the HTTP API on {} is open to anyone who can reach it; give "
           "--http-token-file to require tokens",
