@@ -6,7 +6,7 @@
 # TAGS, SERVER_CPU, CLIENT_CPU)
 set -euo pipefail
 BIN=${1:-$(cd "$(dirname "$0")/.." && pwd)/build/bin}
-CONNECTIONS=${CONNECTIONS:-16}
+CONNECTIONS=${CONNECTIONS:-8}  # = the server's worker threads: each holds a connection while open
 DURATION_S=${DURATION_S:-10}
 WRK_THREADS=${WRK_THREADS:-2}
 TAGS=${TAGS:-100000}
@@ -25,7 +25,7 @@ trap cleanup EXIT
 start_server() {  # start_server ARGS...: sets SERVER, PORT
   rm -f "$W/port"
   taskset -c "$SERVER_CPU" "$BIN/inventory_http_server" --tags "$TAGS" --http-port-file "$W/port" \
-    --epc-file "$W/epcs.txt" "$@" >"$W/server.log" 2>&1 &
+    --epc-file "$W/epcs.txt" ${SERVER_ARGS:-} "$@" >"$W/server.log" 2>&1 &
   SERVER=$!
   for _ in $(seq 1 300); do [ -s "$W/port" ] && break; sleep 0.1; done
   [ -s "$W/port" ] || { cat "$W/server.log" >&2; exit 1; }

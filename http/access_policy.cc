@@ -24,6 +24,9 @@ httplib::Server::HandlerResponse AccessPolicy::Check(const httplib::Request& req
     if (!limiter_->Allow(req.remote_addr, RateLimiter::Clock::now(), &retry_after_s)) {
       rate_limited_.fetch_add(1, std::memory_order_relaxed);
       res.set_header("Retry-After", std::to_string(static_cast<int64_t>(std::ceil(retry_after_s))));
+      // A connection is served by one worker thread for as long as it is kept alive: asking the
+      // flooding client to close hands the worker to the next connection in the queue.
+      res.set_header("Connection", "close");
       ReplyError(res, 429, "rate_limited",
                  "too many requests from " + req.remote_addr + "; retry later");
       return R::Handled;

@@ -44,6 +44,7 @@ TEST_F(AccessPolicyTest, RateLimitAnswers429WithRetryAfter) {
   ASSERT_TRUE(res);
   EXPECT_EQ(res->status, 429);
   EXPECT_EQ(res->get_header_value("Retry-After"), "2");
+  EXPECT_EQ(res->get_header_value("Connection"), "close");
   const auto body = nlohmann::json::parse(res->body);
   EXPECT_EQ(body["status"], "rate_limited");
   EXPECT_EQ(body["message"], "too many requests from 127.0.0.1; retry later");

@@ -6,6 +6,7 @@
 
 #include <CLI/CLI.hpp>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <optional>
@@ -45,8 +46,10 @@ int main(int argc, char** argv) {
   std::string http_listen, http_port_file, http_token_file, http_cors_origin;
   double http_rate_rps = 100.0, http_rate_burst = 200.0;
   size_t http_rate_clients = 4096;
-  double http_read_timeout_s = 5.0, http_write_timeout_s = 5.0;
-  int http_threads = 4;
+  double http_read_timeout_s = 5.0, http_write_timeout_s = 5.0, http_keep_alive_s = 5.0;
+  // A connection holds a worker for as long as it is kept alive, so there are more workers than
+  // http::Server's default: a few idle keep-alive clients do not lock everyone else out.
+  int http_threads = 8;
   size_t http_max_lookup = inventory::HttpApiOptions{}.max_lookup_epcs;
   app.add_option("--name", options.name,
                  "Node id in heartbeats on tagfleet/status (default: inventory-<pid>)");
@@ -121,7 +124,12 @@ int main(int argc, char** argv) {
                  "Disconnect a client that reads nothing for this long, s")
       ->capture_default_str()
       ->check(CLI::Range(0.01, 3600.0));
-  app.add_option("--http-threads", http_threads, "HTTP worker threads")
+  app.add_option("--http-keep-alive-s", http_keep_alive_s,
+                 "Close a kept-alive connection idle for this long, s")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 3600.0));
+  app.add_option("--http-threads", http_threads,
+                 "HTTP worker threads: connections served at once (each holds one while open)")
       ->capture_default_str()
       ->check(CLI::Range(1, 256));
   app.add_option("--http-max-lookup", http_max_lookup, "EPCs per POST /v1/tags:lookup at most")
@@ -152,6 +160,8 @@ int main(int argc, char** argv) {
     http_options->server.listen = *listen;
     http_options->server.read_timeout = Ms(http_read_timeout_s);
     http_options->server.write_timeout = Ms(http_write_timeout_s);
+    http_options->server.keep_alive_timeout =
+        std::chrono::seconds(static_cast<int64_t>(std::ceil(http_keep_alive_s)));
     http_options->server.worker_threads = http_threads;
     http_options->api.limits = options.limits;
     http_options->api.max_lookup_epcs = http_max_lookup;
