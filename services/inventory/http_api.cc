@@ -266,7 +266,9 @@ void InventoryHttpApi::ListTags(const httplib::Request& req, httplib::Response& 
 }
 
 void InventoryHttpApi::Lookup(const httplib::Request& req, httplib::Response& res) const {
-  if (!req.params.empty()) {
+  // Not req.params: httplib also fills them from a form-encoded body (curl -d without a
+  // Content-Type), which is still read as JSON here.
+  if (req.target.find('?') != std::string::npos) {
     return InvalidArgument(res, "POST /v1/tags:lookup takes no query parameters");
   }
   const nlohmann::json body = nlohmann::json::parse(req.body, nullptr, /*allow_exceptions=*/false);

@@ -140,7 +140,9 @@ TEST_F(HttpApiTest, GetTagErrors) {
               "character 1 ('G') is not a hexadecimal digit");
   ExpectError(Get("/v1/tags/E2801160600002000000018F?x=1"), 400, "invalid_argument",
               "takes no query parameters");
-  ExpectError(Get("/v1/tags/%00%01"), 400, "invalid_argument", "malformed EPC '?" "?'");
+  ExpectError(Get("/v1/tags/%00%01"), 400, "invalid_argument",
+              "malformed EPC '?"
+              "?'");
   ExpectError(Get("/v1/tags/" + std::string(5000, 'A')), 400, "invalid_argument",
               "got 5000 characters");
 }
@@ -283,6 +285,11 @@ TEST_F(HttpApiTest, LookupAnswersFoundAndNotSeenInTheOrderAsked) {
   EXPECT_EQ(doc["results"][1]["epc"], "E28011606000020000000000");
   EXPECT_EQ(doc["not_found"], nlohmann::json::array({"E28011606000020000FFFFFF"}));
   EXPECT_EQ(doc["query"]["kind"], "lookup");
+  // A body sent as a form (curl -d without -H) is read as JSON all the same.
+  const auto form = client_->Post("/v1/tags:lookup", R"({"epcs": ["E2801160600002000000018F"]})",
+                                  "application/x-www-form-urlencoded");
+  ASSERT_TRUE(form);
+  EXPECT_EQ(form->status, 200) << form->body;
   // The tag documents are those of GET /v1/tags/{epc}.
   EXPECT_EQ(doc["results"][0], Get("/v1/tags/E2801160600002000000018F").second["results"][0]);
 }
