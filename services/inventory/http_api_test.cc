@@ -4,12 +4,15 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <chrono>
 #include <cstdlib>
 #include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "http/server.h"
@@ -322,6 +325,50 @@ TEST_F(HttpApiTest, BadLookupBodiesAreRefused) {
   EXPECT_EQ(nlohmann::json::parse(huge->body)["status"], "payload_too_large");
   ExpectError(Post("/v1/tags:lookup?x=1", "{\"epcs\": [\"A\"]}"), 400, "invalid_argument",
               "takes no query parameters");
+}
+
+// Readers on the server's workers while the writer (the DDS loop's place) moves tags: every
+// answer is whole and from one map version (run under TSan by scripts/sanitize.sh tsan).
+TEST_F(HttpApiTest, ReadsWhileTheStoreIsWrittenAreConsistent) {
+  StartServer();
+  std::atomic<bool> stop{false};
+  std::thread writer([&] {
+    for (uint64_t version = 4; !stop.load(); ++version) {
+      tags_.Write([&](TagStore& store) {
+        for (uint64_t i = 0; i < 400; ++i) {
+          ASSERT_TRUE(store
+                          .Upsert(Entry(i, 0.5 * static_cast<double>(i % 40),
+                                        2.0 * static_cast<double>(i / 40), version))
+                          .ok());
+        }
+      });
+      // The loop releases the lock between chunks (it takes samples off DDS meanwhile).
+      std::this_thread::sleep_for(std::chrono::microseconds(200));
+    }
+  });
+  std::vector<std::thread> readers;
+  std::atomic<int> failures{0};
+  for (int t = 0; t < 2; ++t) {
+    readers.emplace_back([&] {
+      httplib::Client client("127.0.0.1", front_end_->port());
+      for (int i = 0; i < 50; ++i) {
+        const auto res = client.Get("/v1/tags?box=0,0,20,20&limit=10000");
+        if (!res || res->status != 200) {
+          ++failures;
+          continue;
+        }
+        const auto doc = nlohmann::json::parse(res->body);
+        if (doc["count"] != 400) ++failures;
+        for (const auto& r : doc["results"]) {
+          if (r["map_version"] != doc["map_version"]) ++failures;
+        }
+      }
+    });
+  }
+  for (auto& r : readers) r.join();
+  stop.store(true);
+  writer.join();
+  EXPECT_EQ(failures.load(), 0);
 }
 
 TEST_F(HttpApiTest, ChangesAreNotImplementedYet) {

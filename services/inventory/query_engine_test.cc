@@ -225,6 +225,33 @@ TEST_F(AnswerTest, LimitKeepsTheNearestAndSaysHowManyMatched) {
   EXPECT_EQ(reply.message, "10 tags matched; the 3 nearest to the centre are returned (limit 3)");
 }
 
+TEST_F(AnswerTest, PagesAreSlicesOfOneOrderingAndSayWhichRanks) {
+  // Ties (equal distances) across page boundaries: ordered by EPC on every page alike.
+  for (uint64_t n = 1; n <= 10; ++n) Add(Entry(n, static_cast<double>((n + 1) / 2), 0.0));
+  const InventoryReplyMsg all = Answer(store_, Near(0, 0, 100, 100));
+  ASSERT_EQ(all.results.size(), 10u);
+  std::vector<TagMapEntryMsg> paged;
+  for (size_t offset = 0; offset < 10; offset += 3) {
+    size_t matched = 0;
+    const InventoryReplyMsg page = AnswerPage(store_, Near(0, 0, 100, 3), {}, offset, &matched);
+    EXPECT_EQ(page.status, ReplyStatus::kOk);
+    EXPECT_EQ(matched, 10u);
+    paged.insert(paged.end(), page.results.begin(), page.results.end());
+    if (offset == 3) {
+      EXPECT_EQ(page.message,
+                "10 tags matched; those ranked 4 to 6 nearest to the centre are "
+                "returned");
+    }
+  }
+  EXPECT_EQ(paged, all.results);
+  size_t matched = 0;
+  const InventoryReplyMsg past = AnswerPage(store_, Near(0, 0, 100, 3), {}, 50, &matched);
+  EXPECT_TRUE(past.results.empty());
+  EXPECT_EQ(past.message, "10 tags matched; none is ranked beyond 10");
+  EXPECT_EQ(AnswerPage(store_, Where(EpcOf(4)), {}, 0, &matched).results.size(), 1u);
+  EXPECT_EQ(matched, 1u);
+}
+
 TEST_F(AnswerTest, BoxIsClosedAndOrderedFromItsCentre) {
   Add(Entry(1, 0.0, 0.0));   // corner: included, distance √2·2
   Add(Entry(2, 2.0, 2.0));   // the centre
