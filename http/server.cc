@@ -64,13 +64,21 @@ Status Server::Start() {
     }
     port_ = options_.listen.port;
   }
-  thread_ = std::thread([this] { server_->listen_after_bind(); });
+  thread_ = std::thread([this] {
+    server_->listen_after_bind();
+    loop_ended_.store(true);
+  });
   spdlog::info("http: listening on {}", bound_address().ToString());
   return Status::Ok();
 }
 
 void Server::Stop() {
   if (!thread_.joinable()) return;
+  // httplib's stop() does nothing until listen_after_bind has entered its loop, so a Stop right
+  // after Start would leave the thread serving forever and the join below waiting for it.
+  while (!server_->is_running() && !loop_ended_.load()) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
   server_->stop();
   thread_.join();
 }

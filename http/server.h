@@ -7,6 +7,7 @@
 // httplib through this header only.
 #undef _res
 
+#include <atomic>
 #include <chrono>
 #include <cstddef>
 #include <cstdint>
@@ -59,6 +60,7 @@ class Server {
   ServerOptions options_;
   std::unique_ptr<httplib::Server> server_;
   std::thread thread_;
+  std::atomic<bool> loop_ended_{false};
   uint16_t port_ = 0;
 };
 
