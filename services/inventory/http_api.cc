@@ -130,7 +130,7 @@ void InventoryHttpApi::Mount(httplib::Server& routes) const {
 
 void InventoryHttpApi::GetTag(const httplib::Request& req, httplib::Response& res) const {
   if (!req.params.empty()) {
-    return InvalidArgument(res, fmt::format("GET /v1/tags/{{epc}} takes no query parameters"));
+    return InvalidArgument(res, "GET /v1/tags/{epc} takes no query parameters");
   }
   const std::string epc_text = req.matches[1];
   InventoryRequestMsg request;
