@@ -6,7 +6,7 @@
 # TAGS, SERVER_CPU, CLIENT_CPU)
 set -euo pipefail
 BIN=${1:-$(cd "$(dirname "$0")/.." && pwd)/build/bin}
-CONNECTIONS=${CONNECTIONS:-8}  # = the server's worker threads: each holds a connection while open
+CONNECTIONS=${CONNECTIONS:-4}  # = the server's worker threads: each holds a connection while open
 DURATION_S=${DURATION_S:-10}
 WRK_THREADS=${WRK_THREADS:-2}
 TAGS=${TAGS:-100000}

@@ -62,7 +62,7 @@ int main(int argc, char** argv) {
   size_t tags = 100000;
   std::string listen_text = "127.0.0.1:0";
   std::string port_file, epc_file;
-  int threads = 8;  // tagfleet-inventory's --http-threads default
+  int threads = http::ServerOptions{}.worker_threads;  // tagfleet-inventory's default too
   size_t chunk = 256;
   double period_s = 0.01;
   spdlog::level::level_enum log_level = spdlog::level::warn;

@@ -47,9 +47,9 @@ int main(int argc, char** argv) {
   double http_rate_rps = 100.0, http_rate_burst = 200.0;
   size_t http_rate_clients = 4096;
   double http_read_timeout_s = 5.0, http_write_timeout_s = 5.0, http_keep_alive_s = 5.0;
-  // A connection holds a worker for as long as it is kept alive, so there are more workers than
-  // http::Server's default: a few idle keep-alive clients do not lock everyone else out.
-  int http_threads = 8;
+  // http::Server's default: on one core, 8 workers served a third of what 4 did
+  // (docs/benchmarks.md, "Inventory HTTP API").
+  int http_threads = http::ServerOptions{}.worker_threads;
   size_t http_max_lookup = inventory::HttpApiOptions{}.max_lookup_epcs;
   app.add_option("--name", options.name,
                  "Node id in heartbeats on tagfleet/status (default: inventory-<pid>)");
