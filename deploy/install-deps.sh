@@ -32,8 +32,9 @@ test_packages=(
   # headless Chromium and its WebDriver for the live map's real-browser test
   # (tests/live_map_browser_test.sh) and its benchmark (bench/live_map_draw.sh)
   chromium chromium-driver
-  # the HTTP endpoints' tests (tests/telemetry_http_test.sh scrapes /metrics, /healthz, /readyz)
-  curl
+  # the HTTP endpoints' tests (tests/telemetry_http_test.sh, tests/inventory_http_test.sh: curl;
+  # the OpenAPI check: python3-jsonschema) and the HTTP load benchmark (bench/inventory_http_load.sh)
+  curl python3-jsonschema wrk
 )
 
 # What `ldd` of tagfleet, tagfleet-mapper, tagfleet-inventory and tagfleet-agent resolves to

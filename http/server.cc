@@ -23,17 +23,17 @@ Server::Server(ServerOptions options)
   // cpp-httplib compresses text and JSON replies with Brotli at its highest quality whenever the
   // client accepts it, as every browser does: 7.6 s for the live map's 10 000 tags against
   // 0.15 s uncompressed. The nodes answer on a LAN, where the bytes cost less than that CPU, so
-  // replies go uncompressed.
+  // replies go uncompressed (an AccessPolicy's pre-routing hook does the same).
   server_->set_pre_routing_handler([](const httplib::Request& req, httplib::Response&) {
-    // The Request is the library's own non-const object, handed to this hook as const.
-    const_cast<httplib::Request&>(req).headers.erase("Accept-Encoding");
+    DisableCompression(req);
     return httplib::Server::HandlerResponse::Unhandled;
   });
-  // cpp-httplib's default also sets SO_REUSEPORT, which lets a second node bind the same port
-  // and silently take half of its connections; a busy port must be an error.
+  // httplib's default also sets SO_REUSEPORT, with which a second node on the same port binds
+  // too and silently takes part of the first one's connections. SO_REUSEADDR alone still allows
+  // a restart while old connections linger in TIME_WAIT.
   server_->set_socket_options([](socket_t sock) {
     const int yes = 1;
-    ::setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof(yes));
+    setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof(yes));
   });
   // Only statuses no handler answered get the generic body (a handler's own error stays).
   server_->set_error_handler([](const httplib::Request& req, httplib::Response& res) {
@@ -75,28 +75,28 @@ Status Server::Start() {
     }
     port_ = options_.listen.port;
   }
-  auto ended = std::make_shared<std::atomic<bool>>(false);
-  thread_ = std::thread([this, ended] {
+  thread_ = std::thread([this] {
     server_->listen_after_bind();
-    ended->store(true);
+    loop_ended_.store(true);
   });
-  // httplib's stop() does nothing until the listening loop has started, so a Stop() right after
-  // Start() would leave the thread blocked in accept(): return only once it serves.
-  while (!server_->is_running()) {
-    if (ended->load()) {
-      thread_.join();
-      return UnavailableError("http: " + options_.listen.ToString() + " stopped listening");
-    }
-    std::this_thread::sleep_for(std::chrono::microseconds(200));
-  }
   spdlog::info("http: listening on {}", bound_address().ToString());
   return Status::Ok();
 }
 
 void Server::Stop() {
   if (!thread_.joinable()) return;
+  // httplib's stop() does nothing until listen_after_bind has entered its loop, so a Stop right
+  // after Start would leave the thread serving forever and the join below waiting for it.
+  while (!server_->is_running() && !loop_ended_.load()) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
   server_->stop();
   thread_.join();
+}
+
+void DisableCompression(const httplib::Request& req) {
+  // The Request is the library's own non-const object, handed to the hooks as const.
+  const_cast<httplib::Request&>(req).headers.erase("Accept-Encoding");
 }
 
 void ReplyJson(httplib::Response& res, int status, const nlohmann::json& body) {

@@ -2,7 +2,12 @@
 #define TAGFLEET_HTTP_SERVER_H_
 
 #include <httplib.h>
+// <httplib.h> includes <resolv.h>, whose macro _res breaks Eigen's headers (they name parameters
+// _res) wherever they come later in a translation unit; httplib does not use it. So include
+// httplib through this header only.
+#undef _res
 
+#include <atomic>
 #include <chrono>
 #include <cstddef>
 #include <cstdint>
@@ -55,8 +60,13 @@ class Server {
   ServerOptions options_;
   std::unique_ptr<httplib::Server> server_;
   std::thread thread_;
+  std::atomic<bool> loop_ended_{false};
   uint16_t port_ = 0;
 };
+
+// Makes cpp-httplib answer `req` uncompressed (it would use Brotli at its top quality, which costs
+// seconds for a large reply). Every pre-routing hook calls it first; http::Server's own does.
+void DisableCompression(const httplib::Request& req);
 
 // Replies `body` as application/json with HTTP status `status`.
 void ReplyJson(httplib::Response& res, int status, const nlohmann::json& body);

@@ -15,6 +15,7 @@
 #include "services/inventory/fair_queue.h"
 #include "services/inventory/map_readiness.h"
 #include "services/inventory/query_engine.h"
+#include "services/inventory/shared_tag_store.h"
 #include "services/inventory/tag_store.h"
 #include "telemetry/node_telemetry.h"
 #include "transport/domain.h"
@@ -115,6 +116,9 @@ class InventoryService {
   // The latest heartbeat (updated at every status_period, the DDS heartbeat's) and the query
   // latency histogram: MountTelemetryRoutes(routes, telemetry()) serves them (any thread).
   const telemetry::NodeTelemetry& telemetry() const { return telemetry_; }
+
+  // The replica's tag map, for readers on other threads (the HTTP API): SharedTagStore::Read.
+  const SharedTagStore& tags() const { return tags_; }
   const InventoryServiceOptions& options() const { return options_; }
 
  private:
@@ -145,8 +149,8 @@ class InventoryService {
   std::optional<transport::Publisher<transport::StatusMsg>> status_;
   transport::WaitSet waitset_;
 
-  // Loop thread only.
-  TagStore store_;
+  // Written by the loop thread only; read by it without a lock and by others through Read.
+  SharedTagStore tags_;
   MapReadiness readiness_;
   FairQueue<transport::InventoryRequestMsg> queue_;
   struct Refusal {
