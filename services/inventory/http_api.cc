@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <charconv>
+#include <chrono>
 #include <cstdint>
 #include <limits>
 #include <nlohmann/json.hpp>
@@ -116,16 +117,35 @@ void InventoryHttpApi::Mount(httplib::Server& routes) const {
     res.status = 200;
     res.set_content(doc.data(), doc.size(), "application/json");
   });
-  routes.Get(R"(/v1/tags/([^/]+))",
-             [this](const httplib::Request& req, httplib::Response& res) { GetTag(req, res); });
-  routes.Get("/v1/tags",
-             [this](const httplib::Request& req, httplib::Response& res) { ListTags(req, res); });
-  routes.Post("/v1/tags:lookup",
-              [this](const httplib::Request& req, httplib::Response& res) { Lookup(req, res); });
+  routes.Get(R"(/v1/tags/([^/]+))", [this](const httplib::Request& req, httplib::Response& res) {
+    Counted(QueryKind::kWhere, res, [&] { GetTag(req, res); });
+  });
+  routes.Get("/v1/tags", [this](const httplib::Request& req, httplib::Response& res) {
+    Counted(req.has_param("box") ? QueryKind::kBox : QueryKind::kNear, res,
+            [&] { ListTags(req, res); });
+  });
+  routes.Post("/v1/tags:lookup", [this](const httplib::Request& req, httplib::Response& res) {
+    Counted(QueryKind::kWhere, res, [&] { Lookup(req, res); });
+  });
   routes.Get("/v1/changes", [](const httplib::Request&, httplib::Response& res) {
     http::ReplyError(res, 501, "not_implemented",
                      "tag change detection is not implemented yet; poll GET /v1/tags instead");
   });
+}
+
+void InventoryHttpApi::Counted(QueryKind kind, const httplib::Response& res,
+                               const std::function<void()>& handle) const {
+  const auto start = std::chrono::steady_clock::now();
+  handle();
+  if (!options_.on_query) return;
+  const ReplyStatus status = res.status == 200   ? ReplyStatus::kOk
+                             : res.status == 404 ? ReplyStatus::kNotFound
+                             : res.status == 503 ? ReplyStatus::kUnavailable
+                             : res.status >= 500 ? ReplyStatus::kInternal
+                                                 : ReplyStatus::kInvalidArgument;
+  options_.on_query(
+      kind, status,
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
 }
 
 void InventoryHttpApi::GetTag(const httplib::Request& req, httplib::Response& res) const {

@@ -2,6 +2,7 @@
 #define TAGFLEET_SERVICES_INVENTORY_HTTP_API_H_
 
 #include <cstddef>
+#include <functional>
 
 #include "http/server.h"
 #include "services/inventory/query_engine.h"
@@ -15,6 +16,9 @@ struct HttpApiOptions {
   QueryLimits limits;
   // EPCs of one POST /v1/tags:lookup at most.
   size_t max_lookup_epcs = 1000;
+  // Told of every answered tag query (a lookup counts as one where query) with its status and
+  // time, on the HTTP worker thread, e.g. InventoryService::RecordQuery for /metrics.
+  std::function<void(transport::QueryKind, transport::ReplyStatus, double seconds)> on_query;
 };
 
 // The paths, defined once (the OpenAPI document names the same).
@@ -33,6 +37,9 @@ class InventoryHttpApi {
   const HttpApiOptions& options() const { return options_; }
 
  private:
+  // Runs `handle` and reports the query to options_.on_query by the reply's HTTP status.
+  void Counted(transport::QueryKind kind, const httplib::Response& res,
+               const std::function<void()>& handle) const;
   void GetTag(const httplib::Request& req, httplib::Response& res) const;
   void ListTags(const httplib::Request& req, httplib::Response& res) const;
   void Lookup(const httplib::Request& req, httplib::Response& res) const;

@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <memory>
+#include <mutex>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -27,6 +28,7 @@ namespace {
 using ::testing::HasSubstr;
 using transport::InventoryRequestMsg;
 using transport::QueryKind;
+using transport::ReplyStatus;
 using transport::TagMapEntryMsg;
 
 std::string EpcText(uint64_t n) { return fmt::format("E28011606000020000{:06X}", n); }
@@ -131,6 +133,28 @@ TEST_F(HttpApiTest, GetTagAnswersTheDocumentOfTagfleetQueryJson) {
   EXPECT_EQ(lower.first, 200);
   EXPECT_EQ(lower.second["results"], doc["results"]);
   EXPECT_EQ(lower.second["query"]["epc"], "e2801160600002000000018f");
+}
+
+TEST_F(HttpApiTest, EveryAnsweredQueryIsReportedWithItsKindAndStatus) {
+  std::mutex mu;
+  std::vector<std::pair<QueryKind, ReplyStatus>> seen;
+  InventoryHttpOptions options;
+  options.api.on_query = [&](QueryKind kind, ReplyStatus status, double seconds) {
+    EXPECT_GE(seconds, 0.0);
+    std::lock_guard<std::mutex> lock(mu);
+    seen.emplace_back(kind, status);
+  };
+  StartServer(std::move(options));
+  Get("/v1/tags/" + EpcText(5));
+  Get("/v1/tags/" + EpcText(0xFFFFF));
+  Get("/v1/tags?near=1,1,-3");
+  Get("/v1/tags?box=0,0,2,2");
+  std::lock_guard<std::mutex> lock(mu);
+  ASSERT_EQ(seen.size(), 4u);
+  EXPECT_EQ(seen[0], std::make_pair(QueryKind::kWhere, ReplyStatus::kOk));
+  EXPECT_EQ(seen[1], std::make_pair(QueryKind::kWhere, ReplyStatus::kNotFound));
+  EXPECT_EQ(seen[2], std::make_pair(QueryKind::kNear, ReplyStatus::kInvalidArgument));
+  EXPECT_EQ(seen[3], std::make_pair(QueryKind::kBox, ReplyStatus::kOk));
 }
 
 TEST_F(HttpApiTest, GetTagErrors) {

@@ -142,6 +142,39 @@ void InventoryService::Stop() {
   thread_.join();
 }
 
+void InventoryService::RecordQuery(transport::QueryKind kind, transport::ReplyStatus status,
+                                   double seconds) {
+  counters_.requests.fetch_add(1, std::memory_order_relaxed);
+  switch (kind) {
+    case transport::QueryKind::kWhere:
+      counters_.queries_where.fetch_add(1, std::memory_order_relaxed);
+      break;
+    case transport::QueryKind::kNear:
+      counters_.queries_near.fetch_add(1, std::memory_order_relaxed);
+      break;
+    case transport::QueryKind::kBox:
+      counters_.queries_box.fetch_add(1, std::memory_order_relaxed);
+      break;
+  }
+  switch (status) {
+    case transport::ReplyStatus::kOk:
+      counters_.answered_ok.fetch_add(1, std::memory_order_relaxed);
+      break;
+    case transport::ReplyStatus::kNotFound:
+      counters_.not_found.fetch_add(1, std::memory_order_relaxed);
+      break;
+    case transport::ReplyStatus::kInvalidArgument:
+      counters_.invalid.fetch_add(1, std::memory_order_relaxed);
+      break;
+    case transport::ReplyStatus::kUnavailable:
+      counters_.unavailable.fetch_add(1, std::memory_order_relaxed);
+      break;
+    default:
+      break;
+  }
+  query_seconds_.Observe(seconds);
+}
+
 InventoryStats InventoryService::stats() const {
   const auto get = [](const std::atomic<uint64_t>& a) { return a.load(std::memory_order_relaxed); };
   InventoryStats s;

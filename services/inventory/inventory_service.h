@@ -113,6 +113,9 @@ class InventoryService {
   void Stop();
 
   InventoryStats stats() const;
+  // Counts a query answered elsewhere (the HTTP API) like the DDS path's: by kind and status, and
+  // its time in the query latency histogram. Thread-safe.
+  void RecordQuery(transport::QueryKind kind, transport::ReplyStatus status, double seconds);
   // The latest heartbeat (updated at every status_period, the DDS heartbeat's) and the query
   // latency histogram: MountTelemetryRoutes(routes, telemetry()) serves them (any thread).
   const telemetry::NodeTelemetry& telemetry() const { return telemetry_; }

@@ -210,6 +210,10 @@ int main(int argc, char** argv) {
   (*service)->Start();
   std::unique_ptr<inventory::InventoryHttpFrontEnd> http_front_end;
   if (http_options) {
+    // HTTP queries count in /metrics and the heartbeat like the DDS path's.
+    http_options->api.on_query = [svc = service->get()](
+                                     transport::QueryKind kind, transport::ReplyStatus status,
+                                     double seconds) { svc->RecordQuery(kind, status, seconds); };
     http_front_end = std::make_unique<inventory::InventoryHttpFrontEnd>((*service)->tags(),
                                                                         std::move(*http_options));
     // /metrics, /healthz and /readyz beside the API, on the same port (docs/metrics.md).
