@@ -142,9 +142,7 @@ void InventoryService::Stop() {
   thread_.join();
 }
 
-void InventoryService::RecordQuery(transport::QueryKind kind, transport::ReplyStatus status,
-                                   double seconds) {
-  counters_.requests.fetch_add(1, std::memory_order_relaxed);
+void InventoryService::CountKind(transport::QueryKind kind) {
   switch (kind) {
     case transport::QueryKind::kWhere:
       counters_.queries_where.fetch_add(1, std::memory_order_relaxed);
@@ -156,6 +154,9 @@ void InventoryService::RecordQuery(transport::QueryKind kind, transport::ReplySt
       counters_.queries_box.fetch_add(1, std::memory_order_relaxed);
       break;
   }
+}
+
+void InventoryService::CountStatus(transport::ReplyStatus status) {
   switch (status) {
     case transport::ReplyStatus::kOk:
       counters_.answered_ok.fetch_add(1, std::memory_order_relaxed);
@@ -164,14 +165,21 @@ void InventoryService::RecordQuery(transport::QueryKind kind, transport::ReplySt
       counters_.not_found.fetch_add(1, std::memory_order_relaxed);
       break;
     case transport::ReplyStatus::kInvalidArgument:
+    case transport::ReplyStatus::kInternal:  // Only an unknown query kind, which validation
+                                             // refuses.
       counters_.invalid.fetch_add(1, std::memory_order_relaxed);
       break;
     case transport::ReplyStatus::kUnavailable:
       counters_.unavailable.fetch_add(1, std::memory_order_relaxed);
       break;
-    default:
-      break;
   }
+}
+
+void InventoryService::RecordQuery(transport::QueryKind kind, transport::ReplyStatus status,
+                                   double seconds) {
+  counters_.requests.fetch_add(1, std::memory_order_relaxed);
+  CountKind(kind);
+  CountStatus(status);
   query_seconds_.Observe(seconds);
 }
 
@@ -280,17 +288,7 @@ bool InventoryService::TakeRequests() {
     if (batch->empty()) break;
     taken += batch->size();
     for (InventoryRequestMsg& request : *batch) {
-      switch (request.kind) {
-        case transport::QueryKind::kWhere:
-          counters_.queries_where.fetch_add(1, std::memory_order_relaxed);
-          break;
-        case transport::QueryKind::kNear:
-          counters_.queries_near.fetch_add(1, std::memory_order_relaxed);
-          break;
-        case transport::QueryKind::kBox:
-          counters_.queries_box.fetch_add(1, std::memory_order_relaxed);
-          break;
-      }
+      CountKind(request.kind);
       Refusal refusal{request.client_id, request.request_id, OfferResult::kQueued};
       refusal.why = queue_.Offer(refusal.client_id, std::move(request));
       if (refusal.why == OfferResult::kQueued) continue;
@@ -326,21 +324,7 @@ bool InventoryService::AnswerQueued() {
       reply.message =
           fmt::format("receiving the tag map ({} tags so far); retry later", store.size());
     }
-    switch (reply.status) {
-      case ReplyStatus::kOk:
-        counters_.answered_ok.fetch_add(1, std::memory_order_relaxed);
-        break;
-      case ReplyStatus::kNotFound:
-        counters_.not_found.fetch_add(1, std::memory_order_relaxed);
-        break;
-      case ReplyStatus::kInvalidArgument:
-      case ReplyStatus::kInternal:  // Only an unknown query kind, which validation refuses.
-        counters_.invalid.fetch_add(1, std::memory_order_relaxed);
-        break;
-      case ReplyStatus::kUnavailable:
-        counters_.unavailable.fetch_add(1, std::memory_order_relaxed);
-        break;
-    }
+    CountStatus(reply.status);
     SendReply(reply);
     query_seconds_.ObserveSince(start);
   }

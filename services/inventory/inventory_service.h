@@ -164,6 +164,10 @@ class InventoryService {
   std::vector<Refusal> refused_;  // This round's, at most busy_replies_per_round.
   transport::RateLimitedLog log_;
 
+  // The query counters of both paths (DDS requests and RecordQuery), thread-safe.
+  void CountKind(transport::QueryKind kind);
+  void CountStatus(transport::ReplyStatus status);
+
   struct Counters {
     std::atomic<bool> ready{false};
     std::atomic<uint64_t> tags{0}, map_version{0}, tag_updates{0}, tag_map_refused{0};
