@@ -214,7 +214,7 @@ StatusOr<slam::SolveResult> SolveGraphGuarded(const slam::PoseGraph& graph, slam
 StatusOr<std::unique_ptr<slam::MappingPipeline>> RunDetection(
     const io::Dataset& dataset, const io::CalibrationSet& calibration, const MethodConfig& config,
     const FeedProgress& progress, FeedCpuTimes* cpu_times, MirrorSetup* mirror,
-    ThetaSChoice* theta_s) {
+    ThetaSChoice* theta_s, const StartPriors& start) {
   TAGFLEET_RETURN_IF_ERROR(config.Validate());
   if (dataset.antenna_names.empty())
     return InvalidArgumentError("the dataset names no antenna (rfid.jsonl has no reads)");
@@ -224,6 +224,8 @@ StatusOr<std::unique_ptr<slam::MappingPipeline>> RunDetection(
       MakeMethodPipeline(config, calibration, dataset.antenna_names, dataset.antenna_mounts));
   if (mirror) *mirror = made.mirror;
   if (theta_s) *theta_s = made.theta_s;
+  TAGFLEET_RETURN_IF_ERROR(CheckStartPoseRobots(start.poses, dataset.Robots()));
+  TAGFLEET_RETURN_IF_ERROR(SetStartPriors(start, *made.pipeline));
   TAGFLEET_RETURN_IF_ERROR(FeedDataset(dataset, *made.pipeline, progress, cpu_times));
   return std::move(made.pipeline);
 }
@@ -249,17 +251,19 @@ std::vector<std::optional<slam::Pose2>> TrueNodePoses(const slam::MappingPipelin
 StatusOr<EvaluationResult> Evaluate(const io::Dataset& dataset,
                                     const io::CalibrationSet& calibration,
                                     const MethodConfig& config, const EvaluateProgress& progress,
-                                    const OutlierInjectionOptions& injection) {
+                                    const OutlierInjectionOptions& injection,
+                                    const StartPriors& start_priors) {
   TAGFLEET_RETURN_IF_ERROR(injection.Validate());
   if (injection.enabled() && !dataset.has_ground_truth())
     return InvalidArgumentError("injecting wrong loop closures needs the dataset's ground truth");
   const auto start = std::chrono::steady_clock::now();
   EvaluationResult result;
   result.config = config;
+  result.start = start_priors;
   FeedCpuTimes cpu;
   TAGFLEET_ASSIGN_OR_RETURN(auto pipeline_or,
                             RunDetection(dataset, calibration, config, progress.feed, &cpu,
-                                         &result.mirror, &result.theta_s));
+                                         &result.mirror, &result.theta_s, start_priors));
   slam::MappingPipeline& pipeline = *pipeline_or;
   result.timings.feed_s = SecondsSince(start);
 

@@ -16,6 +16,7 @@
 #include "method/method_pipeline.h"
 #include "method/opposite_direction.h"
 #include "method/outlier_injection.h"
+#include "method/start_priors.h"
 #include "slam/eval/trajectory_evaluation.h"
 #include "slam/graph/closure_guard.h"
 #include "slam/graph/gnc_solver.h"
@@ -81,7 +82,8 @@ TruthScores ScoreAgainstTruth(const io::Dataset& dataset,
 [[nodiscard]] StatusOr<std::unique_ptr<slam::MappingPipeline>> RunDetection(
     const io::Dataset& dataset, const io::CalibrationSet& calibration, const MethodConfig& config,
     const FeedProgress& progress = {}, FeedCpuTimes* cpu_times = nullptr,
-    MirrorSetup* mirror = nullptr, ThetaSChoice* theta_s = nullptr);
+    MirrorSetup* mirror = nullptr, ThetaSChoice* theta_s = nullptr,
+    const StartPriors& start_priors = {});
 
 // What the closure selection did to the final solve.
 struct ClosureGuardReport {
@@ -152,6 +154,7 @@ struct EvaluationResult {
   ThetaSChoice theta_s;  // The threshold the run used.
   ClosureGuardReport guard;
   OutlierReport outliers;
+  StartPriors start;  // --start-pose: the robots' priors, which fix the estimate's frame.
   // The pipeline's pose graph at the solution (every edge it built, dropped closures included;
   // injected outliers not), for `evaluate --write-graph`.
   std::shared_ptr<const slam::PoseGraph> graph;
@@ -169,7 +172,8 @@ struct EvaluateProgress {
                                                   const io::CalibrationSet& calibration,
                                                   const MethodConfig& config,
                                                   const EvaluateProgress& progress = {},
-                                                  const OutlierInjectionOptions& injection = {});
+                                                  const OutlierInjectionOptions& injection = {},
+                                                  const StartPriors& start_priors = {});
 
 // Median, q-quantile (nearest rank, q in [0, 1]) and maximum of a sample (0 for an empty one).
 double Median(std::vector<double> values);

@@ -92,6 +92,14 @@ nlohmann::json MetricsJson(const EvaluationResult& r, const EvaluationInputs& in
                  {"init", slam::InitMethodName(c.init)},
                  {"max_iterations", c.max_iterations}};
   j["antennas"] = inputs.antenna_names;
+  // --start-pose: the priors that fix the estimate's frame (empty: the frame is the odometry's).
+  nlohmann::json starts = nlohmann::json::array();
+  for (const io::StartPose& p : r.start.poses)
+    starts.push_back({{"robot", p.robot},
+                      {"x_m", p.pose.x_m},
+                      {"y_m", p.pose.y_m},
+                      {"theta_rad", p.pose.theta_rad}});
+  j["start_poses"] = std::move(starts);
   j["robots"] = r.robots;
   j["nodes"] = r.nodes;
   j["inquiries"] = r.stats.inquiries;

@@ -243,6 +243,45 @@ TEST(EvaluateTest, HandWrittenThreeRobotDatasetWithOtherAntennaNames) {
   EXPECT_NE(refused.status().message().find("no ground truth"), std::string::npos);
 }
 
+// --start-pose as the mapper has it: priors on the named robots' first nodes, so the estimate is
+// in their frame (here the truth's) without any alignment.
+TEST(EvaluateTest, StartPosesPutTheEstimateInTheirFrame) {
+  ScopedTempDir tmp;
+  HandWrittenFleet::Write(tmp.path(), /*ground_truth=*/true);
+  StatusOr<io::Dataset> data = io::ReadDataset(tmp.path());
+  ASSERT_TRUE(data.ok()) << data.status().ToString();
+  CalibrateOptions options;
+  options.fit.min_pairs_per_bin = 10;
+  StatusOr<io::CalibrationSet> calib =
+      CalibrateDataset(*data, {{slam::SimilarityMeasure::kSeq, 1.0}}, options);
+  ASSERT_TRUE(calib.ok()) << calib.status().ToString();
+  StartPriors start;
+  for (const std::string robot : {"north", "east"}) {
+    const slam::Trajectory odometry = data->OdometryOf(robot);
+    start.poses.push_back({robot, data->GroundTruthOf(robot).At(odometry.stamps_s.front())});
+  }
+  StatusOr<EvaluationResult> r = Evaluate(*data, *calib, SeqAt1m(), {}, {}, start);
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  ASSERT_EQ(r->estimates.size(), 3u);
+  for (const slam::RobotTrajectory& e : r->estimates) {
+    const slam::Trajectory truth = data->GroundTruthOf(e.robot);
+    const slam::Pose2 first = e.trajectory.poses.front();
+    const slam::Pose2 true_first = truth.At(e.trajectory.stamps_s.front());
+    // The third robot, "west", is in the frame through its closures with the other two.
+    EXPECT_LT(std::hypot(first.x_m - true_first.x_m, first.y_m - true_first.y_m), 0.3) << e.robot;
+  }
+  const nlohmann::json m = MetricsJson(*r, {"hand", "c", data->antenna_names});
+  ASSERT_EQ(m["start_poses"].size(), 2u);
+  EXPECT_EQ(m["start_poses"][0]["robot"], "north");
+
+  StartPriors stranger;
+  stranger.poses = {{"south", slam::Pose2()}};
+  StatusOr<EvaluationResult> refused = Evaluate(*data, *calib, SeqAt1m(), {}, {}, stranger);
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.status().message().find("has no robot 'south'"), std::string::npos)
+      << refused.status().message();
+}
+
 TEST(MedianTest, OddEvenAndEmpty) {
   EXPECT_EQ(Median({}), 0.0);
   EXPECT_EQ(Median({3.0, 1.0, 2.0}), 2.0);

@@ -146,20 +146,4 @@ std::optional<slam::Pose2> JointAlignment(
   return slam::AlignRigid2d(src, dst);
 }
 
-Status MoveToPlanFrame(const io::StartPose& start, const slam::Trajectory& odometry,
-                       std::map<std::string, slam::Trajectory>& trajectories) {
-  const auto it = trajectories.find(start.robot);
-  if (it == trajectories.end() || it->second.poses.empty())
-    return InvalidArgumentError("start pose: robot '" + start.robot + "' has no trajectory");
-  if (odometry.empty())
-    return InvalidArgumentError("start pose: robot '" + start.robot + "' has no odometry");
-  const slam::Trajectory& own = it->second;
-  const double first = own.stamps_s.empty() ? odometry.stamps_s.front() : own.stamps_s.front();
-  const slam::Pose2 planned = start.pose * odometry.poses.front().Between(odometry.At(first));
-  const slam::Pose2 move = planned * own.poses.front().Inverse();
-  for (auto& [robot, t] : trajectories)
-    for (slam::Pose2& p : t.poses) p = move * p;
-  return Status::Ok();
-}
-
 }  // namespace tagfleet::method

@@ -10,7 +10,6 @@
 
 #include "common/status.h"
 #include "io/dataset.h"
-#include "io/start_pose.h"
 #include "io/tag_map_csv.h"
 #include "slam/core/odometry.h"
 #include "slam/tagmap/detection_model.h"
@@ -54,14 +53,6 @@ TagErrorMetrics EvaluateTags(const std::vector<io::TagMapRow>& rows, const io::D
 // at the inquiry stamps, or nullopt without ground truth.
 std::optional<slam::Pose2> JointAlignment(
     const io::Dataset& dataset, const std::map<std::string, slam::Trajectory>& trajectories);
-
-// Moves every trajectory by the one rigid motion that puts start.robot where its odometry says
-// it was relative to its start pose (its pose at the first odometry sample in the site plan's
-// frame, e.g. its dock): its first estimated pose goes to start.pose composed with the odometry
-// from the first sample to that pose's stamp (the trajectories share one frame). Fails if that
-// robot has no poses or no odometry.
-[[nodiscard]] Status MoveToPlanFrame(const io::StartPose& start, const slam::Trajectory& odometry,
-                                     std::map<std::string, slam::Trajectory>& trajectories);
 
 }  // namespace tagfleet::method
 

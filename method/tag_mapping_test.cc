@@ -94,24 +94,5 @@ TEST(TagMappingRunTest, ReadSitePlanNamesTheFileAndLine) {
   EXPECT_FALSE(ReadSitePlan(dir / "tagfleet_no_such_layout.csv").ok());
 }
 
-TEST(TagMappingRunTest, MoveToPlanFrameMovesEveryRobotRigidly) {
-  // r1 is docked at (10, 5) facing +y; odometry says it drove 2 m straight before its first
-  // node, which the estimate put at (0.1, 0) in its own frame.
-  slam::Trajectory odom;
-  odom.stamps_s = {0.0, 1.0, 2.0};
-  odom.poses = {slam::Pose2(0, 0, 0), slam::Pose2(1, 0, 0), slam::Pose2(2, 0, 0)};
-  std::map<std::string, slam::Trajectory> t;
-  t["r1"].stamps_s = {1.0, 2.0};
-  t["r1"].poses = {slam::Pose2(0.1, 0, 0), slam::Pose2(1.1, 0, 0)};
-  t["r2"].stamps_s = {1.0};
-  t["r2"].poses = {slam::Pose2(0.1, 2, M_PI / 2)};
-  ASSERT_TRUE(MoveToPlanFrame({"r1", slam::Pose2(10, 5, M_PI / 2)}, odom, t).ok());
-  EXPECT_TRUE(slam::ApproxEqual(t["r1"].poses[0], slam::Pose2(10, 6, M_PI / 2), 1e-12, 1e-12));
-  EXPECT_TRUE(slam::ApproxEqual(t["r1"].poses[1], slam::Pose2(10, 7, M_PI / 2), 1e-12, 1e-12));
-  EXPECT_TRUE(slam::ApproxEqual(t["r2"].poses[0], slam::Pose2(8, 6, M_PI), 1e-12, 1e-12));
-  EXPECT_FALSE(MoveToPlanFrame({"r9", slam::Pose2()}, odom, t).ok());
-  EXPECT_FALSE(MoveToPlanFrame({"r1", slam::Pose2()}, slam::Trajectory{}, t).ok());
-}
-
 }  // namespace
 }  // namespace tagfleet::method

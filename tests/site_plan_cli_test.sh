@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
-# The site plan prior from the command line: `tagfleet evaluate --site-plan --start-pose` maps the
-# tags along the estimate moved into the plan's frame, and `map-tags` does the same along the
-# estimate it wrote; bad input (a robot the dataset lacks, a malformed pose, a plan without any
-# storage area, a start pose with --ground-truth) is refused with a clear message before any work.
+# The site plan prior from the command line: `tagfleet evaluate --site-plan --start-pose` solves
+# with the dock as a prior (as the mapper does), so its estimate and tags are in the plan's frame,
+# and `map-tags` maps along the estimate it wrote; bad input (a robot the dataset lacks, a
+# malformed pose, a plan without any storage area, a start pose with --ground-truth) is refused
+# with a clear message before any work.
 set -euo pipefail
 
 FLEET_NAME=site_plan_cli
@@ -24,7 +25,7 @@ tf evaluate --dataset "$WORK/run" --calibration "$WORK/calib.pb" --out "$WORK/ev
   --site-plan "$plan" --start-pose "$dock" > "$WORK/ev.log" 2>&1 || fleet_fail "evaluate --site-plan: $(tail -1 "$WORK/ev.log")"
 grep -q "^tag error: mean" "$WORK/ev.log" || fleet_fail "evaluate printed no tag error"
 tf evaluate --dataset "$WORK/run" --calibration "$WORK/calib.pb" --out "$WORK/ev0" --quiet \
-  > "$WORK/ev0.log" 2>&1 || fleet_fail "evaluate without a plan"
+  --start-pose "$dock" > "$WORK/ev0.log" 2>&1 || fleet_fail "evaluate without a plan"
 fleet_log "with the plan:    $(grep '^tag error' "$WORK/ev.log")"
 fleet_log "without the plan: $(grep '^tag error' "$WORK/ev0.log")"
 cmp -s "$WORK/ev/estimated.csv" "$WORK/ev0/estimated.csv" ||
@@ -32,6 +33,18 @@ cmp -s "$WORK/ev/estimated.csv" "$WORK/ev0/estimated.csv" ||
 if cmp -s "$WORK/ev/tags_estimated.csv" "$WORK/ev0/tags_estimated.csv"; then
   fleet_fail "the site plan made no difference to the tag map"
 fi
+# The estimate is in the dock's frame: its first pose next to the truth at that stamp, not at the
+# odometry's origin.
+python3 - "$WORK/ev/estimated.csv" "$WORK/run/ground_truth.csv" <<'PY' ||
+import csv, math, sys
+first = next(csv.DictReader(open(sys.argv[1])))
+truth = [r for r in csv.DictReader(open(sys.argv[2])) if r["robot"] == first["robot"]]
+near = min(truth, key=lambda r: abs(float(r["t"]) - float(first["t"])))
+d = math.hypot(float(first["x"]) - float(near["x"]), float(first["y"]) - float(near["y"]))
+print(f"first estimated pose {d:.3f} m from the truth")
+sys.exit(0 if d < 0.3 else 1)
+PY
+  fleet_fail "the estimate is not in the start pose's frame"
 # The tag map is in the plan's frame: every tag near some storage area of the plan.
 python3 - "$WORK/ev/tags_estimated.csv" "$plan" <<'PY' || fleet_fail "tags far from the plan"
 import csv, math, sys

@@ -21,6 +21,7 @@
 
 #include "io/dataset.h"
 #include "io/text_file.h"
+#include "method/evaluation_output.h"
 #include "method/fleet_run_summary.h"
 #include "method/method_config.h"
 #include "method/trajectory_inputs.h"
@@ -29,6 +30,7 @@
 #include "tools/demo_inventory.h"
 #include "tools/demo_monitor.h"
 #include "tools/demo_process.h"
+#include "tools/json_output.h"
 #ifdef TAGFLEET_HAVE_INVENTORY
 #include "services/inventory/inventory_client.h"
 #include "transport/participant.h"
@@ -56,6 +58,10 @@ struct DemoOptions {
   int domain = -1;
   bool inventory = true;    // Map tags, run an inventory service, ask it a few questions.
   std::string http_listen;  // The mapper's --http-listen: the live map page (docs/live-map.md).
+  bool json = false;        // One JSON document on stdout; the live display goes to stderr.
+
+  // Where the live display and the human summary go.
+  FILE* human() const { return json ? stderr : stdout; }
 };
 
 volatile std::sig_atomic_t g_interrupted = 0;
@@ -106,6 +112,7 @@ Status RunStep(const fs::path& tagfleet, const std::string& name,
 // never shows a warehouse's offsets and distances).
 StatusOr<fs::path> EnsureCalibration(const DemoOptions& o, const fs::path& tagfleet,
                                      const fs::path& out, const fs::path& logs) {
+  FILE* human = o.human();
   if (!o.calibration.empty()) {
     if (!fs::exists(o.calibration))
       return NotFoundError("--calibration " + o.calibration + ": no such file");
@@ -122,17 +129,18 @@ StatusOr<fs::path> EnsureCalibration(const DemoOptions& o, const fs::path& tagfl
       cache / fmt::format("calibration-corridor-{}-{}-{}m-tags-{}-{}.tfcal", o.calibration_seed,
                           measure, theta_d, o.scenario, site_seed);
   if (fs::exists(calibration)) {
-    fmt::print("calibration: {} (cached)\n", calibration.string());
+    fmt::print(human, "calibration: {} (cached)\n", calibration.string());
     return calibration;
   }
   fs::create_directories(cache);
   const fs::path corridor = cache / fmt::format("corridor-{}", o.calibration_seed);
   const fs::path site = cache / fmt::format("{}-drive-{}", o.scenario, site_seed);
   fmt::print(
+      human,
       "calibration: none cached; simulating a corridor run (seed {}) for the loop-closure models"
       " and a 1500 m {} drive (seed {}) for the tag detection model (first run only)...\n",
       o.calibration_seed, o.scenario, site_seed);
-  std::fflush(stdout);
+  std::fflush(human);
   if (!fs::exists(corridor / "rfid.jsonl"))
     TAGFLEET_RETURN_IF_ERROR(
         RunStep(tagfleet, "simulate corridor",
@@ -151,7 +159,7 @@ StatusOr<fs::path> EnsureCalibration(const DemoOptions& o, const fs::path& tagfl
                theta_d, "--tag-training", site.string(), "--out", partial.string()},
               logs / "calibration.log"));
   fs::rename(partial, calibration);
-  fmt::print("calibration: wrote {}\n", calibration.string());
+  fmt::print(human, "calibration: wrote {}\n", calibration.string());
   return calibration;
 }
 
@@ -183,14 +191,15 @@ const char* StateName(transport::NodeState s) {
 #endif
 
 struct Table {
-  bool tty = isatty(STDOUT_FILENO) != 0;
+  FILE* stream;
+  bool tty = isatty(fileno(stream)) != 0;
   size_t lines_drawn = 0;
 
   void Draw(const std::vector<std::string>& lines) {
-    if (tty && lines_drawn > 0) fmt::print("\x1b[{}F", lines_drawn);
-    for (const std::string& l : lines) fmt::print("{}{}\n", tty ? "\x1b[2K" : "", l);
+    if (tty && lines_drawn > 0) fmt::print(stream, "\x1b[{}F", lines_drawn);
+    for (const std::string& l : lines) fmt::print(stream, "{}{}\n", tty ? "\x1b[2K" : "", l);
     lines_drawn = lines.size();
-    std::fflush(stdout);
+    std::fflush(stream);
   }
 };
 
@@ -203,8 +212,9 @@ int Fail(const std::string& message) {
 // The demo's last act: a few questions to the inventory service, which holds the tag map the
 // mapper published, each answer next to the simulator's truth.
 int AskInventory(const DemoOptions& o, const io::Dataset& dataset, const fs::path& tags_csv,
-                 const slam::Pose2& truth_to_map) {
-  fmt::print("\n== inventory ==\n");
+                 const slam::Pose2& truth_to_map, nlohmann::ordered_json& doc) {
+  FILE* human = o.human();
+  fmt::print(human, "\n== inventory ==\n");
   StatusOr<std::vector<transport::TagMapEntryMsg>> tag_map = ReadTagMap(tags_csv);
   if (!tag_map.ok()) return Fail("inventory: " + tag_map.status().message());
   if (tag_map->empty()) return Fail("inventory: " + tags_csv.string() + ": no tags");
@@ -221,13 +231,26 @@ int AskInventory(const DemoOptions& o, const io::Dataset& dataset, const fs::pat
       return UnavailableError(text + ": " + reply.message);
     return reply;
   };
-  fmt::print("{:<34} {:>15} {:>15} {:>7} {:>8} {:>6}  {}\n", "query", "answer (x, y)",
+  fmt::print(human, "{:<34} {:>15} {:>15} {:>7} {:>8} {:>6}  {}\n", "query", "answer (x, y)",
              "truth (x, y)", "error", "95% r", "reads", "last seen");
   size_t inside = 0, asked = 0;
+  nlohmann::ordered_json answers = nlohmann::ordered_json::array();
   auto show = [&](const DemoQueryCheck& c) {
     ++asked;
     inside += c.inside();
-    fmt::print("{:<34} {:>15} {:>15} {:>6.2f}m {:>7.2f}m {:>6}  {:.0f} s by {}{}\n", c.query,
+    answers.push_back({{"query", c.query},
+                       {"epc", c.answer.epc.ToString()},
+                       {"x_m", c.answer.x_m},
+                       {"y_m", c.answer.y_m},
+                       {"truth_x_m", c.truth_x_m},
+                       {"truth_y_m", c.truth_y_m},
+                       {"error_m", c.error_m},
+                       {"radius95_m", c.radius95_m},
+                       {"inside_95", c.inside()},
+                       {"n_reads", c.answer.n_reads},
+                       {"last_seen_s", c.answer.last_seen_s},
+                       {"last_robot", c.answer.last_robot}});
+    fmt::print(human, "{:<34} {:>15} {:>15} {:>6.2f}m {:>7.2f}m {:>6}  {:.0f} s by {}{}\n", c.query,
                fmt::format("({:.2f}, {:.2f})", c.answer.x_m, c.answer.y_m),
                fmt::format("({:.2f}, {:.2f})", c.truth_x_m, c.truth_y_m), c.error_m, c.radius95_m,
                c.answer.n_reads, c.answer.last_seen_s, c.answer.last_robot,
@@ -267,28 +290,72 @@ int AskInventory(const DemoOptions& o, const io::Dataset& dataset, const fs::pat
   unknown.epc = *slam::Epc::Parse("FFFFFFFFFFFFFFFFFFFFFFFF");
   StatusOr<transport::InventoryReplyMsg> missing = client->Query(unknown, milliseconds(20000));
   if (!missing.ok()) return Fail("inventory: " + missing.status().message());
-  fmt::print("{:<34} {}\n", "where FFFFFFFFFFFFFFFFFFFFFFFF",
-             missing->status == transport::ReplyStatus::kNotFound ? "not seen (as expected)"
-                                                                  : missing->message);
+  const bool unknown_not_found = missing->status == transport::ReplyStatus::kNotFound;
+  fmt::print(human, "{:<34} {}\n", "where FFFFFFFFFFFFFFFFFFFFFFFF",
+             unknown_not_found ? "not seen (as expected)" : missing->message);
   fmt::print(
+      human,
       "{} of {} answers within their 95 % radius of the truth (truth moved into the map frame by "
       "the trajectory's joint alignment)\n",
       inside, asked);
   const method::TagErrorMetrics whole = CompareTagMap(*tag_map, dataset, truth_to_map.Inverse());
-  fmt::print(
-      "the whole tag map ({}): {} tags, error mean {:.2f} m, median {:.2f} m, p90 {:.2f} m; "
-      "inside the 95 % ellipse {:.1f} %\n",
-      tags_csv.string(), whole.num_compared, whole.mean_m, whole.median_m, whole.p90_m,
-      100.0 * whole.inside_95);
+  fmt::print(human,
+             "the whole tag map ({}): {} tags, error mean {:.2f} m, median {:.2f} m, p90 {:.2f} m; "
+             "inside the 95 % ellipse {:.1f} %\n",
+             tags_csv.string(), whole.num_compared, whole.mean_m, whole.median_m, whole.p90_m,
+             100.0 * whole.inside_95);
+  doc["inventory"] = {{"answers", std::move(answers)},
+                      {"asked", asked},
+                      {"inside_95", inside},
+                      {"unknown_epc_not_found", unknown_not_found},
+                      {"tag_map_file", tags_csv.string()},
+                      {"tag_map", method::TagErrorJson(whole, /*aligned=*/true)}};
   return 0;
 }
 #endif
+
+// The --json document's scenario, ingestion and error parts (docs/fleet.md, "`tagfleet demo`").
+nlohmann::ordered_json SummaryJson(const DemoOptions& o, const method::FleetRunSummary& summary,
+                                   const io::Dataset& dataset, double duration_s) {
+  nlohmann::ordered_json robots = nlohmann::ordered_json::array();
+  for (const method::IngestionCheck& c : summary.ingestion) {
+    nlohmann::ordered_json r = {{"robot", c.robot},     {"inquiries", c.inquiries},
+                                {"nodes", c.nodes},     {"exactly_once", c.exact()},
+                                {"missing", c.missing}, {"unexpected", c.unexpected}};
+    for (const auto& e : summary.odometry.robots)
+      if (e.robot == c.robot) r["odometry_mean_m"] = e.stats.mean_m;
+    for (const auto& e : summary.estimate.robots) {
+      if (e.robot == c.robot) {
+        r["estimate_mean_m"] = e.stats.mean_m;
+        r["joint_mean_m"] = e.joint_stats.mean_m;
+      }
+    }
+    robots.push_back(std::move(r));
+  }
+  return {{"scenario", o.scenario},
+          {"seed", o.seed},
+          {"robots", summary.ingestion.size()},
+          {"rate", o.rate},
+          {"source", o.source},
+          {"dataset",
+           {{"inquiries", dataset.inquiries.size()},
+            {"odometry", dataset.odometry.size()},
+            {"duration_s", duration_s}}},
+          {"exactly_once", summary.exactly_once()},
+          {"per_robot", std::move(robots)},
+          {"fleet",
+           {{"odometry_mean_m", summary.odometry.pooled.mean_m},
+            {"estimate_mean_m", summary.estimate.pooled.mean_m},
+            {"joint_mean_m", summary.estimate.joint.mean_m},
+            {"joint", ToJson(summary.estimate.joint)}}}};
+}
 
 int RunDemo(const DemoOptions& o) {
 #ifndef TAGFLEET_HAVE_AGENT
   (void)o;
   return Fail("this tagfleet was built without Cyclone DDS, so there is no agent or mapper");
 #else
+  FILE* human = o.human();
   const auto t_start = Clock::now();
   const fs::path bin = o.bin.empty() ? SelfDirectory() : fs::path(o.bin);
   const fs::path tagfleet = bin / "tagfleet", mapper_exe = bin / "tagfleet-mapper",
@@ -316,9 +383,10 @@ int RunDemo(const DemoOptions& o) {
   fs::remove_all(logs, ec);
   fs::create_directories(logs);
 
-  fmt::print("tagfleet demo: mapper + {} robot agents, {} (seed {}), {}x real time, loopback DDS\n",
+  fmt::print(human,
+             "tagfleet demo: mapper + {} robot agents, {} (seed {}), {}x real time, loopback DDS\n",
              o.robots, o.scenario, o.seed, o.rate);
-  fmt::print("output: {}\n", out.string());
+  fmt::print(human, "output: {}\n", out.string());
   StatusOr<fs::path> calibration = EnsureCalibration(o, tagfleet, out, logs);
   if (!calibration.ok()) return Fail(calibration.status().message());
 
@@ -337,7 +405,8 @@ int RunDemo(const DemoOptions& o) {
   const io::Dataset& dataset = simulated->dataset;
   double duration_s = 0.0;
   for (const auto& r : simulated->summary.robots) duration_s = std::max(duration_s, r.duration_s);
-  fmt::print("dataset: {} ({} robots, {} inquiries, {:.0f} s of driving: about {:.0f} s at {}x)\n",
+  fmt::print(human,
+             "dataset: {} ({} robots, {} inquiries, {:.0f} s of driving: about {:.0f} s at {}x)\n",
              dataset_dir.string(), simulated->summary.robots.size(), dataset.inquiries.size(),
              duration_s, o.rate > 0 ? duration_s / o.rate : 0.0, o.rate);
 
@@ -389,7 +458,7 @@ int RunDemo(const DemoOptions& o) {
       return Fail("the mapper did not start its HTTP server: see " +
                   (logs / "mapper.log").string());
     const std::string host = o.http_listen.substr(0, o.http_listen.rfind(':'));
-    fmt::print("live map: http://{}:{}/\n", host, *port);
+    fmt::print(human, "live map: http://{}:{}/\n", host, *port);
   }
 
   std::optional<ChildProcess> inventory_service;
@@ -424,11 +493,11 @@ int RunDemo(const DemoOptions& o) {
     if (!agent.ok()) return Fail(agent.status().message());
     agents.push_back(std::move(*agent));
   }
-  fmt::print("started mapper (pid {}) and agents {} ({}); logs in {}\n\n", mapper->pid(),
+  fmt::print(human, "started mapper (pid {}) and agents {} ({}); logs in {}\n\n", mapper->pid(),
              fmt::join(robots, ", "), source.substr(0, source.find(':')), logs.string());
 
   // Live table until every agent has exited.
-  Table table;
+  Table table{human};
   const auto deadline = t_stream + milliseconds(static_cast<int64_t>(o.timeout_s * 1000 + 30000));
   auto next_draw = Clock::now();
   const milliseconds period = table.tty ? milliseconds(1000) : milliseconds(5000);
@@ -469,14 +538,14 @@ int RunDemo(const DemoOptions& o) {
     }
     if (!running) break;
     if (g_interrupted) {
-      fmt::print("\ninterrupted: stopping the agents and the mapper\n");
+      fmt::print(human, "\ninterrupted: stopping the agents and the mapper\n");
       for (ChildProcess& a : agents) a.Stop(milliseconds(3000));
       mapper->Stop(milliseconds(10000));
       if (inventory_service) inventory_service->Stop(milliseconds(3000));
       return 130;
     }
     if (now > deadline) {
-      fmt::print("\ntimeout: the agents did not finish in {:.0f} s\n", o.timeout_s);
+      fmt::print(human, "\ntimeout: the agents did not finish in {:.0f} s\n", o.timeout_s);
       break;
     }
     if (!mapper->Running()) {
@@ -501,10 +570,10 @@ int RunDemo(const DemoOptions& o) {
       StatusMonitor::CounterOr0(final_status, transport::counters::kLoopClosures);
   const uint64_t frames = StatusMonitor::CounterOr0(final_status, transport::counters::kFrames);
 
-  fmt::print("\nstopping the mapper (SIGTERM: final optimisation, {}{})...\n",
+  fmt::print(human, "\nstopping the mapper (SIGTERM: final optimisation, {}{})...\n",
              (data / "estimated.csv").string(),
              inventory ? ", the tag map and " + (data / "tags_estimated.csv").string() : "");
-  std::fflush(stdout);
+  std::fflush(human);
   const auto t_stop = Clock::now();
   mapper->Signal(SIGTERM);
   const std::optional<int> mapper_code = mapper->Wait(milliseconds(600000));
@@ -533,9 +602,9 @@ int RunDemo(const DemoOptions& o) {
   }
 
   // Summary.
-  fmt::print("\n== summary ==\n");
-  fmt::print("{:<8} {:>9} {:>7} {:>10}  {:>13} {:>13} {:>13}\n", "robot", "inquiries", "nodes",
-             "exact-once", "odometry_m", "estimate_m", "in_joint_map_m");
+  fmt::print(human, "\n== summary ==\n");
+  fmt::print(human, "{:<8} {:>9} {:>7} {:>10}  {:>13} {:>13} {:>13}\n", "robot", "inquiries",
+             "nodes", "exact-once", "odometry_m", "estimate_m", "in_joint_map_m");
   for (size_t i = 0; i < summary.ingestion.size(); ++i) {
     const method::IngestionCheck& c = summary.ingestion[i];
     double odo = 0.0, est = 0.0, joint = 0.0;
@@ -548,46 +617,64 @@ int RunDemo(const DemoOptions& o) {
         joint = r.joint_stats.mean_m;
       }
     }
-    fmt::print("{:<8} {:>9} {:>7} {:>10}  {:>13.3f} {:>13.3f} {:>13.3f}\n", c.robot, c.inquiries,
-               c.nodes, c.exact() ? "yes" : fmt::format("NO ({}-/{}+)", c.missing, c.unexpected),
-               odo, est, joint);
+    fmt::print(human, "{:<8} {:>9} {:>7} {:>10}  {:>13.3f} {:>13.3f} {:>13.3f}\n", c.robot,
+               c.inquiries, c.nodes,
+               c.exact() ? "yes" : fmt::format("NO ({}-/{}+)", c.missing, c.unexpected), odo, est,
+               joint);
   }
-  fmt::print("{:<8} {:>9} {:>7} {:>10}  {:>13.3f} {:>13.3f} {:>13.3f}\n", "fleet",
+  fmt::print(human, "{:<8} {:>9} {:>7} {:>10}  {:>13.3f} {:>13.3f} {:>13.3f}\n", "fleet",
              dataset.inquiries.size(), summary.estimate.joint.num_nodes,
              summary.exactly_once() ? "yes" : "NO", summary.odometry.pooled.mean_m,
              summary.estimate.pooled.mean_m, summary.estimate.joint.mean_m);
   fmt::print(
+      human,
       "mean Cartesian error per node after rigid alignment to ground truth; odometry: each robot "
       "aligned on its own (pooled); estimate_m: per robot; in_joint_map_m: one alignment for the "
       "whole fleet.\n");
-  fmt::print("joint error of the merged map {:.3f} m vs odometry {:.3f} m ({:.1f}x better)\n",
+  fmt::print(human,
+             "joint error of the merged map {:.3f} m vs odometry {:.3f} m ({:.1f}x better)\n",
              summary.estimate.joint.mean_m, summary.odometry.pooled.mean_m,
              summary.estimate.joint.mean_m > 0
                  ? summary.odometry.pooled.mean_m / summary.estimate.joint.mean_m
                  : 0.0);
-  fmt::print("loop closures {} ({}); robots in {} frame(s)\n", closures,
+  fmt::print(human, "loop closures {} ({}); robots in {} frame(s)\n", closures,
              frames == 1 && robots.size() > 1
                  ? fmt::format("cross-robot: all {} robots joined one map, so at least {}",
                                robots.size(), robots.size() - 1)
                  : std::string("some robots not joined"),
              frames);
   const double inquiries_per_s = stream_s > 0 ? dataset.inquiries.size() / stream_s : 0.0;
-  fmt::print(
-      "throughput: {} inquiries + {} odometry acknowledged in {:.1f} s ({:.0f} inquiries/s, "
-      "{:.0f} messages/s; {:.0f}x real time); shutdown (final optimisation{}) {:.1f} s\n",
-      dataset.inquiries.size(), dataset.odometry.size(), stream_s, inquiries_per_s,
-      stream_s > 0 ? (dataset.inquiries.size() + dataset.odometry.size()) / stream_s : 0.0,
-      stream_s > 0 ? duration_s / stream_s : 0.0, inventory ? ", tag map" : "", final_s);
-  fmt::print("wrote {} (merged map), {}, logs in {}; total {:.0f} s\n", svg.string(),
+  fmt::print(human,
+             "throughput: {} inquiries + {} odometry acknowledged in {:.1f} s ({:.0f} inquiries/s, "
+             "{:.0f} messages/s; {:.0f}x real time); shutdown (final optimisation{}) {:.1f} s\n",
+             dataset.inquiries.size(), dataset.odometry.size(), stream_s, inquiries_per_s,
+             stream_s > 0 ? (dataset.inquiries.size() + dataset.odometry.size()) / stream_s : 0.0,
+             stream_s > 0 ? duration_s / stream_s : 0.0, inventory ? ", tag map" : "", final_s);
+  fmt::print(human, "wrote {} (merged map), {}, logs in {}; total {:.0f} s\n", svg.string(),
              (data / "estimated.csv").string(), logs.string(), Seconds(Clock::now() - t_start));
+  nlohmann::ordered_json doc = SummaryJson(o, summary, dataset, duration_s);
+  doc["run"] = {{"stream_s", stream_s},
+                {"inquiries_per_s", inquiries_per_s},
+                {"real_time_factor", stream_s > 0 ? duration_s / stream_s : 0.0},
+                {"shutdown_s", final_s},
+                {"total_s", Seconds(Clock::now() - t_start)},
+                {"loop_closures", closures},
+                {"frames", frames},
+                {"agents_ok", agents_ok}};
+  doc["files"] = {{"out", out.string()},
+                  {"estimated", (data / "estimated.csv").string()},
+                  {"merged_map_svg", svg.string()},
+                  {"logs", logs.string()}};
   int code = 0;
 #ifdef TAGFLEET_HAVE_INVENTORY
   if (inventory_service) {
     code = AskInventory(o, dataset, data / "tags_estimated.csv",
-                        summary.estimate.joint_alignment.Inverse());
+                        summary.estimate.joint_alignment.Inverse(), doc);
     inventory_service->Stop(milliseconds(3000));
   }
 #endif
+  doc["ok"] = code == 0 && agents_ok && summary.exactly_once();
+  if (o.json) PrintJson(doc);
   if (!agents_ok) return Fail("an agent failed (see above)");
   if (!summary.exactly_once()) return Fail("ingestion was not exactly once (see the table)");
   return code;
@@ -635,6 +722,9 @@ const CommandRegistration kReg("demo", [](CLI::App& app) {
                "Map the tags at the end, run an inventory service and ask it a few questions "
                "(default), or only the trajectories")
       ->capture_default_str();
+  app.add_flag("--json", o->json,
+               "Print the summary as one JSON document on stdout; the live display and the "
+               "human summary go to stderr");
   app.add_option("--http-listen", o->http_listen,
                  "Let the mapper serve the live map page on HOST:PORT (port 0: any free port; the "
                  "demo prints the URL), e.g. 127.0.0.1:8080");

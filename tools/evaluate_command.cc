@@ -26,6 +26,7 @@
 #include "method/method_config_schema.h"
 #include "method/progress_bar.h"
 #include "method/site_plan_reader.h"
+#include "method/start_priors.h"
 #include "method/tag_mapping.h"
 #include "tools/command_registry.h"
 
@@ -45,7 +46,8 @@ struct EvaluateCommandOptions {
   std::string outlier_kind = "mixed";
   bool no_tags = false;
   std::string site_plan;
-  std::string start_pose;
+  std::vector<std::string> start_poses;
+  method::StartPriors start;
   std::string write_graph;
 };
 
@@ -98,14 +100,16 @@ int Run(EvaluateCommandOptions& o) {
     }
     plan = std::make_shared<const slam::SitePlan>(std::move(read).value());
   }
-  std::optional<io::StartPose> plan_start;
-  if (!o.start_pose.empty()) {
-    StatusOr<io::StartPose> parsed = io::ParseStartPose(o.start_pose);
-    if (!parsed.ok()) {
-      fmt::print(stderr, "evaluate: --start-pose: {}\n", parsed.status().message());
-      return 2;
-    }
-    plan_start = *parsed;
+  if (StatusOr<std::vector<io::StartPose>> parsed = method::ParseStartPoses(o.start_poses);
+      parsed.ok()) {
+    o.start.poses = std::move(parsed).value();
+  } else {
+    fmt::print(stderr, "evaluate: --start-pose: {}\n", parsed.status().message());
+    return 2;
+  }
+  if (const Status s = o.start.Validate(); !s.ok()) {
+    fmt::print(stderr, "evaluate: {}\n", s.message());
+    return 2;
   }
 
   if (!o.quiet) fmt::print(stderr, "reading dataset {}\n", o.dataset);
@@ -114,13 +118,9 @@ int Run(EvaluateCommandOptions& o) {
     fmt::print(stderr, "evaluate: {}\n", dataset.status().message());
     return 1;
   }
-  if (plan_start) {
-    const std::vector<std::string> robots = dataset->Robots();
-    if (std::find(robots.begin(), robots.end(), plan_start->robot) == robots.end()) {
-      fmt::print(stderr, "evaluate: --start-pose: {} has no robot '{}' (robots: {})\n", o.dataset,
-                 plan_start->robot, fmt::join(robots, ", "));
-      return 2;
-    }
+  if (const Status s = method::CheckStartPoseRobots(o.start.poses, dataset->Robots()); !s.ok()) {
+    fmt::print(stderr, "evaluate: --start-pose: {} {}\n", o.dataset, s.message());
+    return 2;
   }
   if (!o.quiet)
     fmt::print(stderr, "{} robot(s), antennas {}, {} inquiries; {}\n", dataset->Robots().size(),
@@ -161,7 +161,7 @@ int Run(EvaluateCommandOptions& o) {
   }
   o.injection.kind = *method::ParseOutlierKind(o.outlier_kind);
   StatusOr<method::EvaluationResult> result =
-      method::Evaluate(*dataset, *calibration, config, progress, o.injection);
+      method::Evaluate(*dataset, *calibration, config, progress, o.injection, o.start);
   if (!result.ok()) {
     fmt::print(stderr, "evaluate: {}: {}\n", o.dataset, result.status().message());
     return 1;
@@ -195,14 +195,7 @@ int Run(EvaluateCommandOptions& o) {
   std::map<std::string, slam::Trajectory> trajectories;
   for (const auto& r : result->estimates) trajectories[r.robot] = r.trajectory;
   slam::TagMapOptions tag_options;
-  if (plan_start) {
-    if (const Status s = method::MoveToPlanFrame(
-            *plan_start, dataset->OdometryOf(plan_start->robot), trajectories);
-        !s.ok()) {
-      fmt::print(stderr, "evaluate: --start-pose: {}\n", s.message());
-      return 2;
-    }
-  }
+  // With --start-pose the solve had its priors: the estimate, and so the tags, are in their frame.
   if (plan) tag_options.posterior.site_plan = plan;
   if (!o.quiet) fmt::print(stderr, "mapping {} tags along the estimate...\n", dataset->tags.size());
   std::optional<method::ProgressBar> bar;
@@ -261,10 +254,14 @@ const CommandRegistration kReg("evaluate", [](CLI::App& app) {
                  "holds goods) for the tag map: tags are taken to lie on or next to it; give "
                  "--start-pose unless the estimate's frame is the plan's")
       ->check(CLI::ExistingFile);
-  app.add_option("--start-pose", opts->start_pose,
-                 "ROBOT=X,Y,THETA: the robot's pose at its first odometry sample in the site "
-                 "plan's frame (its dock); the tag map (tags_estimated.csv) is made and written in "
-                 "that frame, estimated.csv stays in the estimate's own");
+  app.add_option("--start-pose", opts->start_poses,
+                 std::string(method::kStartPoseHelp) +
+                     ": a prior in the solve, as in the mapper, so estimated.csv and the tag map "
+                     "are in that frame");
+  app.add_option("--start-sigma-m", opts->start.sigma_m, method::kStartSigmaMHelp)
+      ->capture_default_str();
+  app.add_option("--start-sigma-rad", opts->start.sigma_rad, method::kStartSigmaRadHelp)
+      ->capture_default_str();
   app.add_option(
          "--closure-selection", opts->closure_selection,
          fmt::format("Which loop closures the solve keeps: none (every one, the robust "

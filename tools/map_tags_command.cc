@@ -11,6 +11,7 @@
 #include "method/evaluation_output.h"
 #include "method/progress_bar.h"
 #include "method/site_plan_reader.h"
+#include "method/start_priors.h"
 #include "method/tag_mapping.h"
 #include "tools/command_registry.h"
 #include "tools/json_output.h"
@@ -31,7 +32,7 @@ struct MapTagsOptions {
   slam::TagMapOptions map;
   std::string summary = "median";
   std::string site_plan;
-  std::string start_pose;
+  std::vector<std::string> start_poses;
 };
 
 int RunMapTags(const MapTagsOptions& o) {
@@ -90,15 +91,29 @@ int RunMapTags(const MapTagsOptions& o) {
     }
   }
   slam::TagMapOptions map = o.map;
-  if (!o.start_pose.empty()) {
-    StatusOr<io::StartPose> start = io::ParseStartPose(o.start_pose);
-    Status moved = start.ok() ? method::MoveToPlanFrame(*start, dataset->OdometryOf(start->robot),
-                                                        trajectories)
-                              : start.status();
+  if (!o.start_poses.empty()) {
+    // How many start poses there were and the distance the fit left, or why it failed.
+    auto move = [&]() -> StatusOr<std::pair<size_t, double>> {
+      method::StartPriors priors;
+      TAGFLEET_ASSIGN_OR_RETURN(priors.poses, method::ParseStartPoses(o.start_poses));
+      TAGFLEET_RETURN_IF_ERROR(priors.Validate());
+      TAGFLEET_RETURN_IF_ERROR(method::CheckStartPoseRobots(priors.poses, dataset->Robots()));
+      std::map<std::string, slam::Trajectory> odometry;
+      for (const io::StartPose& s : priors.poses) odometry[s.robot] = dataset->OdometryOf(s.robot);
+      TAGFLEET_ASSIGN_OR_RETURN(double left,
+                                method::MoveToStartPoses(priors.poses, odometry, trajectories));
+      return std::make_pair(priors.poses.size(), left);
+    };
+    StatusOr<std::pair<size_t, double>> moved = move();
     if (!moved.ok()) {
-      std::fprintf(stderr, "map-tags: --start-pose: %s\n", moved.message().c_str());
+      std::fprintf(stderr, "map-tags: --start-pose: %s\n", moved.status().message().c_str());
       return 2;
     }
+    if (moved->first > 1)
+      std::fprintf(stderr,
+                   "start poses: the estimate moved onto %zu of them, largest distance left "
+                   "%.3f m\n",
+                   moved->first, moved->second);
   }
   if (!o.site_plan.empty()) {
     StatusOr<slam::SitePlan> plan = method::ReadSitePlan(o.site_plan);
@@ -205,10 +220,10 @@ const CommandRegistration kRegistration("map-tags", [](CLI::App& app) {
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
   auto* start = app.add_option(
-      "--start-pose", o->start_pose,
-      "ROBOT=X,Y,THETA: the robot's pose at its first odometry sample in the site "
-      "plan's frame (its dock); the --estimated trajectories are moved rigidly so (an "
-      "estimate's own frame starts where odometry does)");
+      "--start-pose", o->start_poses,
+      std::string(method::kStartPoseHelp) +
+          ": the --estimated trajectories are moved rigidly onto them (with several, the "
+          "least-squares fit); an estimate made with the same start poses stays where it is");
   start->excludes(gt);
   app.add_option("--summary", o->summary,
                  "the position: the posterior's spatial median (the least expected distance to "

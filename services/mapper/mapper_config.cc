@@ -35,16 +35,7 @@ Status MapperConfig::Validate() const {
     if (!seen.insert(a).second)
       return InvalidArgumentError(fmt::format("--antennas: '{}' listed twice", a));
   }
-  std::set<std::string> robots;
-  for (const StartPose& s : start_poses) {
-    if (!robots.insert(s.robot).second)
-      return InvalidArgumentError(fmt::format("--start-pose: robot '{}' given twice", s.robot));
-  }
-  if (!(start_sigma_m > 0.0) || !std::isfinite(start_sigma_m))
-    return InvalidArgumentError("--start-sigma-m must be > 0");
-  if (!(start_sigma_rad > 0.0) || !std::isfinite(start_sigma_rad))
-    return InvalidArgumentError("--start-sigma-rad must be > 0");
-  return Status::Ok();
+  return start_priors().Validate();
 }
 
 std::string MapperConfig::Describe() const {
@@ -89,9 +80,7 @@ const method::ConfigSchema<MapperConfig>& MapperConfigSchema() {
     method::ConfigField<C> starts;
     starts.key = "start_poses";
     starts.flag = "--start-pose";
-    starts.help =
-        "ROBOT=X,Y,THETA: the robot's map pose at its first odometry sample (e.g. a docking "
-        "station); repeatable";
+    starts.help = method::kStartPoseHelp;
     starts.to_json = [](const C& c) {
       nlohmann::ordered_json a = nlohmann::ordered_json::array();
       for (const StartPose& p : c.start_poses)
@@ -129,10 +118,10 @@ const method::ConfigSchema<MapperConfig>& MapperConfigSchema() {
     s.push_back(std::move(starts));
 
     s.push_back(method::ValueField<C, double>(
-        "start_sigma_m", "--start-sigma-m", "Standard deviation of a start pose, position (m)",
+        "start_sigma_m", "--start-sigma-m", method::kStartSigmaMHelp,
         +[](C& c) -> double& { return c.start_sigma_m; }));
     s.push_back(method::ValueField<C, double>(
-        "start_sigma_rad", "--start-sigma-rad", "Standard deviation of a start pose, heading (rad)",
+        "start_sigma_rad", "--start-sigma-rad", method::kStartSigmaRadHelp,
         +[](C& c) -> double& { return c.start_sigma_rad; }));
     return s;
   }();
@@ -191,11 +180,7 @@ StatusOr<std::unique_ptr<slam::MappingPipeline>> MakePipeline(
   if (!made.mirror.warning.empty()) spdlog::warn("{}", made.mirror.warning);
   if (made.theta_s.automatic) spdlog::info("theta_S {}", made.theta_s.Describe());
   std::unique_ptr<slam::MappingPipeline> pipeline = std::move(made.pipeline);
-  Eigen::Matrix3d information = Eigen::Matrix3d::Zero();
-  information(0, 0) = information(1, 1) = 1.0 / (config.start_sigma_m * config.start_sigma_m);
-  information(2, 2) = 1.0 / (config.start_sigma_rad * config.start_sigma_rad);
-  for (const StartPose& s : config.start_poses)
-    TAGFLEET_RETURN_IF_ERROR(pipeline->SetStartPose(s.robot, s.pose, information));
+  TAGFLEET_RETURN_IF_ERROR(method::SetStartPriors(config.start_priors(), *pipeline));
   return pipeline;
 }
 

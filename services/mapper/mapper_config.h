@@ -12,6 +12,7 @@
 #include "io/start_pose.h"
 #include "method/config_schema.h"
 #include "method/method_config.h"
+#include "method/start_priors.h"
 #include "slam/core/pose2.h"
 #include "slam/pipeline/mapping_pipeline.h"
 
@@ -29,9 +30,11 @@ struct MapperConfig {
   method::MethodConfig method = method::RecommendedConfig();
   // The antennas inquiries may carry, in the order of the fingerprints' count lists.
   std::vector<std::string> antennas = {"left", "right"};
-  std::vector<StartPose> start_poses;
-  double start_sigma_m = 0.05;    // Standard deviation of a start-pose prior, position.
-  double start_sigma_rad = 0.02;  // ... and heading.
+  std::vector<StartPose> start_poses;  // method/start_priors.h: what --start-pose means.
+  double start_sigma_m = method::kDefaultStartSigmaM;
+  double start_sigma_rad = method::kDefaultStartSigmaRad;
+
+  method::StartPriors start_priors() const { return {start_poses, start_sigma_m, start_sigma_rad}; }
 
   [[nodiscard]] Status Validate() const;
   // One line: the method's description, antennas and start poses.
