@@ -141,7 +141,11 @@ int main(int argc, char** argv) {
   mapper::LiveMap live;
   mapper::Fill(bench, live);
   const telemetry::NodeTelemetry node("live_map_bench", transport::NodeKind::kMapper);
-  StatusOr<std::unique_ptr<http::Server>> server = mapper::StartMapperHttp(options, live, node);
+  // The page's routes only: no mapper core, so the trajectory API answers 503.
+  StatusOr<std::unique_ptr<http::Server>> server =
+      mapper::StartMapperHttp(options, live, node, [](std::span<const std::string>, bool) {
+        return std::optional<std::vector<transport::TrajectoryMsg>>();
+      });
   if (!server.ok()) {
     std::fprintf(stderr, "live_map_bench: %s\n", server.status().ToString().c_str());
     return server.status().code() == StatusCode::kInvalidArgument ? cli::kExitUsage

@@ -336,6 +336,7 @@ Status ToWire(const TrajectoryMsg& msg, TrajectoryWire* out) {
   TAGFLEET_RETURN_IF_ERROR(CopyString(msg.robot, out->sample.robot, "robot"));
   out->sample.graph_version = msg.graph_version;
   out->sample.latest = ToWirePose(msg.latest_stamp_s, msg.latest_pose);
+  out->sample.omitted_nodes = msg.omitted_nodes;
   out->nodes.resize(nodes.poses.size());
   for (size_t i = 0; i < nodes.poses.size(); ++i) {
     out->nodes[i] = ToWirePose(nodes.stamps_s[i], nodes.poses[i]);
@@ -350,6 +351,7 @@ StatusOr<TrajectoryMsg> FromWire(const tagfleet_wire_Trajectory& s) {
   msg.graph_version = s.graph_version;
   msg.latest_stamp_s = s.latest.stamp_s;
   msg.latest_pose = slam::Pose2(s.latest.x_m, s.latest.y_m, s.latest.theta_rad);
+  msg.omitted_nodes = s.omitted_nodes;
   msg.nodes.stamps_s.reserve(s.nodes._length);
   msg.nodes.poses.reserve(s.nodes._length);
   for (uint32_t i = 0; i < s.nodes._length; ++i) {

@@ -153,6 +153,7 @@ TEST(ConversionsTest, TrajectoryRoundTrip) {
   msg.graph_version = 12;
   msg.latest_stamp_s = 20.0;
   msg.latest_pose = slam::Pose2(5, 6, 0.1);
+  msg.omitted_nodes = 4000;
   for (int i = 0; i < 100; ++i) {
     msg.nodes.stamps_s.push_back(0.1 * i);
     msg.nodes.poses.emplace_back(i, -i, 0.01 * i);
@@ -163,6 +164,7 @@ TEST(ConversionsTest, TrajectoryRoundTrip) {
   ASSERT_TRUE(back.ok());
   EXPECT_EQ(back->robot, "r1");
   EXPECT_EQ(back->graph_version, 12u);
+  EXPECT_EQ(back->omitted_nodes, 4000u);
   EXPECT_EQ(back->latest_stamp_s, 20.0);
   ExpectPoseEq(back->latest_pose, msg.latest_pose);
   ASSERT_EQ(back->nodes.size(), 100u);

@@ -52,6 +52,9 @@ struct TrajectoryMsg {
   double latest_stamp_s = 0.0;
   slam::Pose2 latest_pose;
   slam::Trajectory nodes;  // may be empty: latest pose only
+  // How many of the robot's poses come before nodes[0] and were not sent (docs/wire-protocol.md,
+  // "Trajectory"): the mapper sends a bounded window of the most recent ones.
+  uint32_t omitted_nodes = 0;
 };
 
 // tagfleet/tag_map, and the results of an inventory reply.

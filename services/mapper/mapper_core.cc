@@ -22,9 +22,6 @@ double SecondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-// Wire bound of a trajectory sample (docs/wire-protocol.md).
-constexpr size_t kMaxTrajectoryNodes = 100000;
-
 transport::RateLimitedLog& ErrorLog() {
   static transport::RateLimitedLog log(std::chrono::seconds(1));
   return log;
@@ -418,8 +415,9 @@ bool MapperCore::InMapFrameLocked(uint32_t robot_id) const {
   return setup_.config.start_poses.empty() && g.ComponentOf(*first) == g.ComponentOf(0);
 }
 
-std::vector<transport::TrajectoryMsg> MapperCore::Trajectories(
-    bool with_nodes, bool own_frames, std::span<const std::string> only) const {
+std::vector<transport::TrajectoryMsg> MapperCore::Trajectories(bool with_nodes, bool own_frames,
+                                                               std::span<const std::string> only,
+                                                               size_t max_nodes) const {
   std::lock_guard<std::mutex> lock(pipeline_mu_);
   std::vector<transport::TrajectoryMsg> out;
   auto emit = [&](uint32_t id) {
@@ -441,8 +439,8 @@ std::vector<transport::TrajectoryMsg> MapperCore::Trajectories(
       msg.latest_pose = estimate * nodes.back().odom.Between(it->second.pose);
     }
     if (with_nodes) {
-      const size_t first =
-          nodes.size() > kMaxTrajectoryNodes ? nodes.size() - kMaxTrajectoryNodes : 0;
+      const size_t first = nodes.size() > max_nodes ? nodes.size() - max_nodes : 0;
+      msg.omitted_nodes = static_cast<uint32_t>(first);
       // With place reduction an inquiry's pose follows from its robot's nodes.
       for (const slam::StampedPose& p : pipeline_->Estimates(id, static_cast<uint32_t>(first))) {
         if (!msg.nodes.stamps_s.empty() && p.stamp_s <= msg.nodes.stamps_s.back()) continue;

@@ -24,6 +24,7 @@
 #include "slam/pipeline/mapping_pipeline.h"
 #include "slam/tagmap/tag_map.h"
 #include "transport/messages.h"
+#include "transport/wire_limits.h"
 
 namespace tagfleet::mapper {
 
@@ -162,11 +163,12 @@ class MapperCore {
                                                                bool rebuild = false);
 
   // Robot trajectories in the map frame: the latest pose (last node with the odometry since
-  // chained on) and, with `with_nodes`, every node (strictly increasing stamps, the newest
-  // 100000). Robots that have not joined the map frame only with `own_frames`. `only`: these
-  // robots (all if null).
-  std::vector<transport::TrajectoryMsg> Trajectories(bool with_nodes, bool own_frames,
-                                                     std::span<const std::string> only = {}) const;
+  // chained on) and, with `with_nodes`, the newest `max_nodes` poses (one per inquiry, strictly
+  // increasing stamps; `omitted_nodes` counts the older ones left out). Robots that have not
+  // joined the map frame only with `own_frames`. `only`: these robots (all if empty).
+  std::vector<transport::TrajectoryMsg> Trajectories(
+      bool with_nodes, bool own_frames, std::span<const std::string> only = {},
+      size_t max_nodes = transport::kMaxTrajectoryNodes) const;
   // Every robot's poses, one per stamp (map frame of its component), grouped by robot.
   std::vector<slam::StampedPose> EstimatedPoses() const;
   // EstimatedPoses as robot,t,x,y,theta, atomically.

@@ -10,6 +10,7 @@
 #include "http/listen_address.h"
 #include "method/method_config.h"
 #include "method/method_config_schema.h"
+#include "transport/wire_limits.h"
 
 namespace tagfleet::mapper {
 namespace {
@@ -111,6 +112,11 @@ void AddMapperOptions(CLI::App& app, MapperOptions* o, MapperCli* cli) {
       ->capture_default_str();
   app.add_flag("--publish-own-frames", o->publish_own_frames,
                "Also publish trajectories of robots that have not joined the map frame");
+  app.add_option("--trajectory-nodes", o->trajectory_nodes,
+                 "Poses per published trajectory after a round: the newest ones (0: the latest "
+                 "pose only); the whole trajectory is on the HTTP API and in tagfleet export")
+      ->capture_default_str()
+      ->check(CLI::Range(size_t{0}, transport::kMaxTrajectoryNodes));
   app.add_flag("--final-rebuild,!--no-final-rebuild", o->final_rebuild,
                "Rebuild the graph from the store in evaluate's order before the final "
                "optimisation (default), or solve the live graph as it stands")

@@ -48,6 +48,10 @@ struct MapperOptions {
   // replay (loop-closure detection over every stored inquiry again).
   bool final_rebuild = true;
   bool publish_own_frames = false;  // Also publish robots that have not joined the map frame.
+  // Poses per trajectory sample after a round: the newest ones, so that a round's messages do
+  // not grow with the hours of history (docs/wire-protocol.md, "Trajectory"); the whole
+  // trajectory is on the HTTP API (kTrajectoriesPath) and in `tagfleet export`.
+  size_t trajectory_nodes = 256;
   // Skip DATA/tags_estimated.csv at shutdown: tag mapping walks every inquiry against the
   // detection model and can take minutes on a long run, after estimated.csv is already written.
   bool no_tags = false;

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <iterator>
+#include <limits>
 #include <random>
 
 #include "http/server.h"
@@ -14,6 +15,7 @@
 #include "method/site_plan_reader.h"
 #include "services/mapper/mapper_http.h"
 #include "services/mapper/snapshot_time.h"
+#include "services/mapper/trajectory_window.h"
 #include "transport/status_counters.h"
 
 namespace tagfleet::mapper {
@@ -171,6 +173,7 @@ Status MapperService::Init() {
         [this](const std::vector<transport::TagMapEntryMsg>& e) { PublishTagMap(e); });
   }
   if (live_map_) live_map_->SetGraphVersion(core_->graph_version());
+  http_core_.store(core_.get(), std::memory_order_release);
   return Status::Ok();
 }
 
@@ -183,12 +186,22 @@ Status MapperService::StartHttp() {
     if (!layout.ok()) return layout.status().WithContext("--site-plan");
     live_map_->SetLayout(std::move(layout).value());
   }
-  TAGFLEET_ASSIGN_OR_RETURN(http_, StartMapperHttp(options_, *live_map_, *telemetry_));
+  TAGFLEET_ASSIGN_OR_RETURN(
+      http_, StartMapperHttp(options_, *live_map_, *telemetry_,
+                             [this](std::span<const std::string> only, bool with_poses)
+                                 -> std::optional<std::vector<transport::TrajectoryMsg>> {
+                               const MapperCore* core = http_core_.load(std::memory_order_acquire);
+                               if (core == nullptr) return std::nullopt;
+                               return core->Trajectories(with_poses, options_.publish_own_frames,
+                                                         only, std::numeric_limits<size_t>::max());
+                             }));
   spdlog::info("mapper: live map at http://{}/", http_->bound_address().ToString());
   return Status::Ok();
 }
 
 MapperService::~MapperService() {
+  // The HTTP workers read the core (the trajectories): they stop before it goes.
+  if (http_) http_->Stop();
   StopThreads();
   tag_map_.reset();
   optimizer_.reset();
@@ -341,14 +354,23 @@ void MapperService::PublishTrajectories(bool with_nodes, std::span<const std::st
     if (live_map_) live_map_->UpdateRobots(latest);
     return;
   }
-  // Full trajectories robot by robot: the core's lock is held for one robot's nodes at a time.
+  // Robot by robot: the core's lock is held for one robot's poses at a time. The topic gets the
+  // newest --trajectory-nodes poses; the live map, in process, draws whole trajectories.
   std::vector<transport::TrajectoryMsg> all;
   const std::vector<std::string> robots = core_->Robots();
+  const size_t window = options_.trajectory_nodes;
   for (const std::string& robot : robots) {
     std::vector<transport::TrajectoryMsg> msgs = core_->Trajectories(
-        true, options_.publish_own_frames, std::span<const std::string>(&robot, 1));
-    publish(msgs);
-    if (live_map_) std::move(msgs.begin(), msgs.end(), std::back_inserter(all));
+        true, options_.publish_own_frames, std::span<const std::string>(&robot, 1),
+        live_map_ ? transport::kMaxTrajectoryNodes : window);
+    if (!live_map_) {
+      publish(msgs);
+      continue;
+    }
+    std::vector<transport::TrajectoryMsg> windows = msgs;
+    for (transport::TrajectoryMsg& m : windows) KeepNewestNodes(m, window);
+    publish(windows);
+    std::move(msgs.begin(), msgs.end(), std::back_inserter(all));
   }
   if (!live_map_) return;
   live_map_->UpdateRobots(all);

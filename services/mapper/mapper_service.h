@@ -168,6 +168,7 @@ class MapperService {
 
   // With --http-listen; declared last, so that the server stops before anything it reads goes.
   std::unique_ptr<LiveMap> live_map_;
+  std::atomic<const MapperCore*> http_core_{nullptr};  // core_ once Init is done, for HTTP.
   std::unique_ptr<http::Server> http_;
 };
 
