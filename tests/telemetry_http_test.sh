@@ -108,6 +108,21 @@ bad=$(grep -Ev '^(# (HELP|TYPE) [a-z_]+ .+|[a-z_]+\{[^}]*\} [-+0-9.eEInfNa]+)$' 
 [ -z "$bad" ] || fleet_fail "mapper /metrics lines out of format: $bad"
 [ "$(sample "$mport" tagfleet_detection_seconds_count)" -gt 0 ] || fleet_fail "no detection timed"
 
+# The whole trajectory on request (docs/mapper.md, "Trajectories over HTTP"): one robot in the
+# map frame with poses in increasing stamps; an unknown robot is 404.
+traj=$(get "$mport" /v1/trajectories/r1)
+[ "$(status_of)" = 200 ] || fleet_fail "mapper /v1/trajectories/r1: $(status_of) $traj"
+python3 - "$FLEET_WORK/last.body" <<'PY' || fleet_fail "bad /v1/trajectories/r1 document"
+import json, sys
+doc = json.load(open(sys.argv[1]))
+stamps = [p[0] for p in doc["poses"]]
+assert doc["robot"] == "r1" and stamps and stamps == sorted(set(stamps)), doc.get("robot")
+assert doc["latest"]["t"] >= stamps[-1]
+print(f'/v1/trajectories/r1: {len(stamps)} poses, graph v{doc["graph_version"]}')
+PY
+get "$mport" /v1/trajectories/r9 >/dev/null
+[ "$(status_of)" = 404 ] || fleet_fail "mapper /v1/trajectories/r9: $(status_of), expected 404"
+
 agent_metrics=$(get "$aport" /metrics)
 for line in '# TYPE tagfleet_first_sends counter' '# TYPE tagfleet_acked_seq gauge' \
   'tagfleet_connected{node="agent-r1"} 1'; do

@@ -151,6 +151,7 @@ TEST_F(MapperServiceTest, AcksFollowSyncDuplicatesAreIgnoredTopicsAreReordered) 
 }
 
 TEST_F(MapperServiceTest, CorrectedTrajectoriesArePublished) {
+  options_.trajectory_nodes = 5;  // A window far shorter than the run.
   auto service = StartService();
   ASSERT_NE(service, nullptr);
   auto client = Client();
@@ -172,6 +173,13 @@ TEST_F(MapperServiceTest, CorrectedTrajectoriesArePublished) {
     return t.size() == 2 && t.at("r1").graph_version >= 1 && t.at("r2").graph_version >= 1 &&
            !t.at("r1").nodes.empty();
   })) << "both robots in the map frame with corrected trajectories";
+  {
+    // A round's sample is the newest window, with the older poses counted, not sent.
+    const transport::TrajectoryMsg& r1 = client->trajectories().at("r1");
+    EXPECT_EQ(r1.nodes.size(), 5u);
+    EXPECT_GT(r1.omitted_nodes, 0u);
+    EXPECT_LE(r1.omitted_nodes + r1.nodes.size(), robot(0).truth.size());
+  }
   // Detection waits for idle time on the ingest thread, which the end of input leaves.
   ASSERT_TRUE(Eventually([&] { return service->Stats().core.pending_detections == 0; }));
   const MapperServiceStats s = service->Stats();
