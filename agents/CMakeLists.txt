@@ -26,9 +26,10 @@ add_executable(tagfleet-stream-robot-example ${_d}/examples/stream_robot.cc)
 target_link_libraries(tagfleet-stream-robot-example PRIVATE tagfleet_agent CLI11::CLI11)
 
 # Test helpers for tests/fleet_*_test.sh (tagfleet-bad-publisher is transport/testing/'s):
-# tagfleet-status-probe (a node's heartbeat counters), tagfleet-fleet-check (judges a run from
+# tagfleet-status-probe (a node's heartbeat counters), tagfleet-forge-ack (the attacker of
+# tests/fleet_security_test.sh), tagfleet-fleet-check (judges a run from
 # its files with method/'s fleet-run summaries, as the demo does).
-foreach(_name status_probe fleet_check)
+foreach(_name status_probe fleet_check forge_ack)
   string(REPLACE "_" "-" _exe "tagfleet-${_name}")
   add_executable(${_exe} ${_d}/testing/${_name}.cc)
   target_link_libraries(${_exe} PRIVATE tagfleet_agent CLI11::CLI11)

@@ -7,6 +7,17 @@ tagfleet_library(tagfleet_transport ${CMAKE_CURRENT_SOURCE_DIR}
   DEPS tagfleet_slam_core tagfleet_common spdlog::spdlog fmt::fmt
   TEST_DEPS tagfleet_idl CycloneDDS::ddsc)
 target_link_libraries(tagfleet_transport PRIVATE tagfleet_idl CycloneDDS::ddsc)
+# Cyclone's DDS Security plugins: Debian puts them in a directory of their own, off the loader's
+# path, so participants name them by full path (participant.cc; docs/security.md).
+find_path(TAGFLEET_DDS_SECURITY_PLUGIN_DIR libdds_security_auth.so
+  PATHS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/libddsc0debian /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}
+  /usr/local/lib /usr/lib)
+if(TAGFLEET_DDS_SECURITY_PLUGIN_DIR)
+  set_property(SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/participant.cc APPEND PROPERTY
+    COMPILE_DEFINITIONS TAGFLEET_DDS_SECURITY_PLUGIN_DIR="${TAGFLEET_DDS_SECURITY_PLUGIN_DIR}")
+else()
+  message(STATUS "Cyclone DDS Security plugins not found: participants look them up by name")
+endif()
 
 # Test-only writers of malformed wire samples, for tests of what receivers do with what a
 # well-behaved sender never sends: RawSampleWriter (library) and tagfleet-bad-publisher

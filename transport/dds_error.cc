@@ -24,6 +24,7 @@ Status DdsError(DdsReturnCode rc, std::string_view what) {
     case DDS_RETCODE_PRECONDITION_NOT_MET:
     case DDS_RETCODE_NOT_ENABLED:
     case DDS_RETCODE_ILLEGAL_OPERATION:
+    case DDS_RETCODE_NOT_ALLOWED_BY_SECURITY:  // the permissions do not grant it
       return FailedPreconditionError(std::move(message));
     default:
       return InternalError(std::move(message));

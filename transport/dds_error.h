@@ -10,7 +10,8 @@ namespace tagfleet::transport {
 
 // Turns a negative Cyclone return code into a Status that says whether retrying can help:
 // timeouts and exhausted resources are kUnavailable (a reliable writer blocked by a full
-// reader history, for instance), bad parameters kInvalidArgument, the rest kInternal.
+// reader history, for instance), bad parameters kInvalidArgument, what DDS Security's
+// permissions refuse kFailedPrecondition, the rest kInternal.
 // `rc` must be negative.
 [[nodiscard]] Status DdsError(DdsReturnCode rc, std::string_view what);
 

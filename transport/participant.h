@@ -11,6 +11,8 @@ namespace tagfleet::transport {
 // A DDS domain participant; every topic, reader, writer and waitset of a process hangs off one.
 // Cyclone reads its configuration from CYCLONEDDS_URI (deploy/cyclonedds/*.xml); without it
 // Cyclone multicasts on the first interface, so Create logs a warning when it is unset.
+// DDS Security is on when TAGFLEET_DDS_IDENTITY (security_properties.h) names an identity
+// directory of deploy/security/make-credentials.sh; without it Create warns that it is off.
 class Participant {
  public:
   [[nodiscard]] static StatusOr<Participant> Create(Domain domain = {});
