@@ -11,7 +11,8 @@
 #      refused by every reader: the forged ack reaches nobody;
 #    - a participant without credentials gets no heartbeat, and an agent without credentials
 #      gets nothing acknowledged and none of its samples reach the mapper;
-#    - an identity whose certificate has expired cannot create a participant;
+#    - an identity whose certificate has expired cannot create a participant, and one revoked
+#      (with the revocation list of before its revocation) is refused by the mapper;
 #    - agent r1 exits 0 and the mapper has every one of its messages, exactly once.
 #  - A tag map from an inventory identity (not granted) is refused at the writer, one from the
 #    rogue permissions is ignored by the inventory; the same map from the mapper's identity
@@ -34,24 +35,29 @@ fleet_log "robot r1: $r1_inquiries inquiries, $r1_odometry odometry samples"
 
 creds=$FLEET_WORK/credentials
 bash "$FLEET_SRC/deploy/security/make-credentials.sh" --out "$creds" --robots r1,r2,r3 \
-  --expired old:operator --quiet
+  --identity gone:operator --expired old:operator --quiet
 ids=$creds/identities
+# Revoked before any secured participant starts; the copy made before keeps the old list.
+revoked=$FLEET_WORK/gone-before-revocation
+cp -r "$ids/gone" "$revoked"
+bash "$FLEET_SRC/deploy/security/make-credentials.sh" --out "$creds" --robots "" --services "" \
+  --revoke gone --quiet
 # A rogue CA's permissions for r2's genuine certificate, granting it everything the mapper has.
 bash "$FLEET_SRC/deploy/security/make-credentials.sh" --out "$FLEET_WORK/rogue" --robots "" \
   --services r2:mapper --quiet
 rogue=$FLEET_WORK/rogue-r2
 mkdir -m 0700 "$rogue"
-cp "$ids/r2/identity_ca.pem" "$ids/r2/cert.pem" "$ids/r2/key.pem" "$ids/r2/dds-security.properties" "$rogue/"
+cp "$ids/r2/"{identity_ca.pem,cert.pem,key.pem,crl.pem,dds-security.properties} "$rogue/"
 cp "$FLEET_WORK/rogue/identities/r2/"{permissions_ca.pem,governance.p7s,permissions.p7s} "$rogue/"
-fleet_log "credentials: $(ls "$ids" | tr '\n' ' ')and r2 with rogue permissions"
+fleet_log "credentials: $(ls "$ids" | tr '\n' ' ')(gone revoked), and r2 with rogue permissions"
 
-# env_for IDENTITY : ENV_FOR=(env ...) that runs a command with DDS Security as IDENTITY ("none":
-# without credentials, "rogue": r2 with the rogue permissions). env execs the command, so that a
+# env_for IDENTITY : ENV_FOR=(env ...) that runs a command with DDS Security as IDENTITY (a name
+# under $ids, or a directory; "none": without credentials). env execs the command, so that a
 # spawned child's pid is the program's own.
 env_for() {
   case $1 in
     none) ENV_FOR=(env -u TAGFLEET_DDS_IDENTITY) ;;
-    rogue) ENV_FOR=(env "TAGFLEET_DDS_IDENTITY=$rogue") ;;
+    /*) ENV_FOR=(env "TAGFLEET_DDS_IDENTITY=$1") ;;
     *) ENV_FOR=(env "TAGFLEET_DDS_IDENTITY=$ids/$1") ;;
   esac
 }
@@ -118,8 +124,8 @@ probe operator agent-r1 30 "acked_seq>=20" >/dev/null || fleet_fail "secured age
 rc=$(forge r2 "$FLEET_WORK/forge-r2.log")
 [ "$rc" -eq 3 ] && grep -q "Not Allowed By Security" "$FLEET_WORK/forge-r2.log" ||
   fleet_fail "r2's forged ack: exit $rc (want 3, refused), $(cat "$FLEET_WORK/forge-r2.log")"
-fleet_log "r2's credentials: $(grep -o 'Publisher.*' "$FLEET_WORK/forge-r2.log" || tail -n 1 "$FLEET_WORK/forge-r2.log")"
-rc=$(forge rogue "$FLEET_WORK/forge-rogue.log")
+fleet_log "r2's credentials: $(grep -o 'forge-ack: FAILED.*' "$FLEET_WORK/forge-r2.log")"
+rc=$(forge "$rogue" "$FLEET_WORK/forge-rogue.log")
 [ "$rc" -eq 4 ] || fleet_fail "the rogue-permissions forged ack: exit $rc (want 4, no reader), $(cat "$FLEET_WORK/forge-rogue.log")"
 fleet_log "r2 with rogue permissions: $(tail -n 1 "$FLEET_WORK/forge-rogue.log")"
 rc=$(forge none "$FLEET_WORK/forge-none.log")
@@ -138,6 +144,13 @@ probe old mapper 3 >"$FLEET_WORK/probe-expired.txt" 2>&1 || rc=$?
 [ "$rc" -eq 1 ] && grep -q "certificate has expired" "$FLEET_WORK/probe-expired.txt" ||
   fleet_fail "the expired identity: exit $rc, $(cat "$FLEET_WORK/probe-expired.txt")"
 fleet_log "expired certificate: $(grep -o 'Certificate not valid[^(]*' "$FLEET_WORK/probe-expired.txt" | head -n 1)"
+rc=0
+probe "$revoked" mapper 3 >"$FLEET_WORK/probe-revoked.txt" 2>&1 || rc=$?
+[ "$rc" -eq 1 ] && grep -q "no heartbeat" "$FLEET_WORK/probe-revoked.txt" ||
+  fleet_fail "the revoked identity read the mapper's status: exit $rc, $(cat "$FLEET_WORK/probe-revoked.txt")"
+grep -q "certificate revoked; subject: /CN=gone" "$FLEET_WORK/mapper.log" ||
+  fleet_fail "the mapper did not log the revoked certificate"
+fleet_log "revoked certificate (with the list from before its revocation): no heartbeat; mapper: $(grep -o 'certificate revoked[^(]*' "$FLEET_WORK/mapper.log" | head -n 1)"
 
 rc=0
 fleet_wait "$agent" 60 || rc=$?
@@ -165,7 +178,7 @@ as inventory "$FLEET_BIN/tagfleet-publish-tag-map" --csv "$map" --domain "$FLEET
   --duration-s 1 >"$FLEET_WORK/map-inventory.log" 2>&1 || rc=$?
 [ "$rc" -eq 1 ] && grep -q "Not Allowed By Security" "$FLEET_WORK/map-inventory.log" ||
   fleet_fail "a tag map from the inventory's identity: exit $rc, $(cat "$FLEET_WORK/map-inventory.log")"
-spawn_as map-rogue rogue "$FLEET_BIN/tagfleet-publish-tag-map" --csv "$map" \
+spawn_as map-rogue "$rogue" "$FLEET_BIN/tagfleet-publish-tag-map" --csv "$map" \
   --domain "$FLEET_DOMAIN" --duration-s 30
 fleet_wait_for_log "$FLEET_WORK/map-rogue.log" "published 3" 10 || fleet_fail "the rogue map was not written"
 sleep 3

@@ -77,6 +77,18 @@ expect_grants inventory "tagfleet/inventory/reply tagfleet/status" \
   "tagfleet/inventory/request tagfleet/tag_map"
 expect_grants operator "tagfleet/inventory/request" "tagfleet/inventory/reply tagfleet/status"
 
+# Revocation: the list in every identity directory names the revoked certificate, and is in the
+# properties.
+grep -q '^org.eclipse.cyclonedds.sec.auth.crl=crl.pem$' "$ids/r1/dds-security.properties" || fail "no CRL property"
+serial=$(openssl x509 -in "$ids/r2/cert.pem" -noout -serial | cut -d= -f2)
+bash "$script" --out "$out" --robots "" --services "" --revoke r2 --quiet
+for name in r1 mapper old; do
+  openssl crl -in "$ids/$name/crl.pem" -noout -text | grep -q "Serial Number: $serial" ||
+    fail "$name's crl.pem does not revoke r2 ($serial)"
+done
+verdict=$(openssl verify -crl_check -CRLfile "$ids/r1/crl.pem" -CAfile "$ids/r1/identity_ca.pem" "$ids/r2/cert.pem" 2>&1 || true)
+[[ "$verdict" == *"certificate revoked"* ]] || fail "r2 after revocation: $verdict"
+
 # Running again reuses the CA: an identity issued later still verifies against old copies.
 cp "$ids/r1/identity_ca.pem" "$work/ca-before.pem"
 bash "$script" --out "$out" --robots r9 --services "" --quiet

@@ -19,6 +19,9 @@ Options:
                          (default: mapper:mapper,inventory:inventory,operator:operator)
   --identity NAME:ROLE   one more identity (repeatable)
   --expired NAME:ROLE    test mode: an identity whose certificate expired yesterday
+  --revoke NAME          revoke the certificate of identity NAME (its directory stays); every
+                         identity directory gets the new revocation list (crl.pem), which a
+                         participant reads when it is created (docs/security.md, "Revocation")
   --days N               validity of certificates and permissions (default: 365)
   --topics FILE          the topic names (default: transport/topics.h next to this script)
   --list-topics          print "CONSTANT NAME" for every topic of --topics and exit
@@ -37,7 +40,7 @@ Layout:
   DIR/governance.xml            the governance document (signed copy in each identity)
   DIR/identities/NAME/          0700, one per identity:
     identity_ca.pem permissions_ca.pem governance.p7s cert.pem key.pem (0600)
-    permissions.xml permissions.p7s
+    permissions.xml permissions.p7s crl.pem (the fleet's revocation list)
     dds-security.properties     the participant's dds.sec.* properties, file names relative
                                 to this directory (read by transport/participant.cc)
 
@@ -51,6 +54,7 @@ robots="r1,r2,r3"
 services="mapper:mapper,inventory:inventory,operator:operator"
 extra=()
 expired=()
+revoke=()
 days=365
 topics_file="$here/../../transport/topics.h"
 list_topics=0
@@ -62,6 +66,7 @@ while [ $# -gt 0 ]; do
     --services) services=${2?--services needs a value}; shift 2 ;;
     --identity) extra+=("${2:?--identity needs NAME:ROLE}"); shift 2 ;;
     --expired) expired+=("${2:?--expired needs NAME:ROLE}"); shift 2 ;;
+    --revoke) revoke+=("${2:?--revoke needs a NAME}"); shift 2 ;;
     --days) days=${2:?--days needs a value}; shift 2 ;;
     --topics) topics_file=${2:?--topics needs a file}; shift 2 ;;
     --list-topics) list_topics=1; shift ;;
@@ -165,6 +170,8 @@ policy = anything
 unique_subject = no
 copy_extensions = none
 x509_extensions = identity
+crlnumber = \$dir/crlnumber
+default_crl_days = $days
 [ anything ]
 commonName = supplied
 organizationName = optional
@@ -184,6 +191,7 @@ EOF
 mkdir -p "$ca/issued"
 [ -f "$ca/index.txt" ] || : >"$ca/index.txt"
 [ -f "$ca/serial" ] || echo 1000 >"$ca/serial"
+[ -f "$ca/crlnumber" ] || echo 1000 >"$ca/crlnumber"
 if [ ! -s "$ca/ca.key" ] || [ ! -s "$ca/ca.pem" ]; then
   ossl genpkey -algorithm EC -pkeyopt ec_paramgen_curve:prime256v1 -out "$ca/ca.key"
   ossl req -new -x509 -config "$ca/openssl.cnf" -extensions fleet_ca -key "$ca/ca.key" \
@@ -299,8 +307,22 @@ dds.sec.auth.private_key=key.pem
 dds.sec.access.permissions_ca=permissions_ca.pem
 dds.sec.access.governance=governance.p7s
 dds.sec.access.permissions=permissions.p7s
+org.eclipse.cyclonedds.sec.auth.crl=crl.pem
 EOF
   chmod 0644 "$dir"/*.pem "$dir"/*.p7s "$dir"/*.xml "$dir"/*.properties
   chmod 0600 "$dir/key.pem"
   say "identity $name ($role): $dir, valid $(utc $from) .. $(utc $to) UTC"
+done
+
+for name in "${revoke[@]}"; do
+  cert=$out/identities/$name/cert.pem
+  [ -s "$cert" ] || die "--revoke $name: no $cert"
+  ossl ca -config "$ca/openssl.cnf" -revoke "$cert"
+  say "revoked $name ($(openssl x509 -in "$cert" -noout -serial))"
+done
+# The revocation list, in every identity directory (also those this run did not issue).
+ossl ca -config "$ca/openssl.cnf" -gencrl -out "$ca/crl.pem"
+for dir in "$out"/identities/*/; do
+  cp "$ca/crl.pem" "$dir/crl.pem"
+  chmod 0644 "$dir/crl.pem"
 done
