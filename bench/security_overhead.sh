@@ -4,18 +4,20 @@
 # cryptography runs), the same simulated warehouse replayed as fast as flow control allows, once
 # without security and once with every process secured (credentials from
 # deploy/security/make-credentials.sh). For each: the mapper's CPU time (user + system, from
-# /proc, from its start until every message is applied) per message applied, and the wall time
-# until every agent has everything acknowledged. Not a test.
-# Usage: bench/security_overhead.sh   (env: ROBOTS 3, LENGTH_M 150, SEED 3, RATE 0, REPEAT 1)
+# /proc: from the agents' start, which includes the security handshakes with them, until every
+# message is applied; its own start-up is left out) per message applied, and the wall time until
+# every agent has everything acknowledged. Not a test.
+# Usage: bench/security_overhead.sh [make-credentials.sh governance options, e.g.
+#        --rtps-protection NONE]   (env: ROBOTS 3, LENGTH_M 400, SEED 3, RATE 0, REPEAT 3)
 set -euo pipefail
 FLEET_NAME=security_overhead
 TAGFLEET_SOURCE_DIR=${TAGFLEET_SOURCE_DIR:-$(cd "$(dirname "$0")/.." && pwd)}
 source "$TAGFLEET_SOURCE_DIR/tests/fleet_lib.sh"
 ROBOTS=${ROBOTS:-3}
-LENGTH_M=${LENGTH_M:-150}
+LENGTH_M=${LENGTH_M:-400}
 SEED=${SEED:-3}
 RATE=${RATE:-0}
-REPEAT=${REPEAT:-1}
+REPEAT=${REPEAT:-3}
 fleet_require_bins tagfleet tagfleet-mapper tagfleet-agent tagfleet-status-probe
 fleet_claim_domain
 fleet_calibration
@@ -27,8 +29,9 @@ odometry=$(( $(wc -l <"$ds/odometry.csv") - 1 ))
 robots=$(tail -n +2 "$ds/odometry.csv" | cut -d, -f1 | sort -u)
 creds=$FLEET_WORK/credentials
 bash "$FLEET_SRC/deploy/security/make-credentials.sh" --out "$creds" \
-  --robots "$(echo $robots | tr ' ' ',')" --quiet
+  --robots "$(echo $robots | tr ' ' ',')" --quiet "$@"
 tick=$(getconf CLK_TCK)
+echo "governance: $(grep -Eo '<(rtps|metadata|data)_protection_kind>[A-Z]+' "$creds/governance.xml" | tr -d '<' | tr '\n' ' ')"
 echo "dataset: $ROBOTS robots, $inquiries inquiries, $odometry odometry samples; rate $RATE"
 
 run() {  # run MODE (insecure|secured) N
@@ -42,7 +45,8 @@ run() {  # run MODE (insecure|secured) N
   local mapper=$FLEET_LAST_PID
   "${op_env[@]}" "$FLEET_BIN/tagfleet-status-probe" --node mapper --domain "$FLEET_DOMAIN" \
     --timeout-s 30 >/dev/null || fleet_fail "$mode: the mapper did not start"
-  local t0 agents=() r
+  local t0 agents=() r cpu0
+  cpu0=$(awk '{ print $14 + $15 }' "/proc/$mapper/stat")
   t0=$(date +%s%N)
   for r in $robots; do
     local agent_env=(env -u TAGFLEET_DDS_IDENTITY)
@@ -58,7 +62,7 @@ run() {  # run MODE (insecure|secured) N
     --until "inquiries_applied==$inquiries" --until "odometry_applied==$odometry" >/dev/null ||
     fleet_fail "$mode: the mapper does not have every message"
   local cpu_ticks
-  cpu_ticks=$(awk '{ print $14 + $15 }' "/proc/$mapper/stat")
+  cpu_ticks=$(( $(awk '{ print $14 + $15 }' "/proc/$mapper/stat") - cpu0 ))
   fleet_stop_mapper "$mapper" 120
   python3 - "$mode" "$cpu_ticks" "$tick" "$((inquiries + odometry))" "$wall_ms" <<'PY'
 import sys

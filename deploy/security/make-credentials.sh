@@ -22,6 +22,10 @@ Options:
   --revoke NAME          revoke the certificate of identity NAME (its directory stays); every
                          identity directory gets the new revocation list (crl.pem), which a
                          participant reads when it is created (docs/security.md, "Revocation")
+  --rtps-protection K    governance: protection of whole RTPS messages, NONE|SIGN|ENCRYPT
+                         (default: SIGN)
+  --metadata-protection K  governance: per-submessage protection (default: SIGN)
+  --data-protection K    governance: payload protection (default: ENCRYPT)
   --days N               validity of certificates and permissions (default: 365)
   --topics FILE          the topic names (default: transport/topics.h next to this script)
   --list-topics          print "CONSTANT NAME" for every topic of --topics and exit
@@ -56,6 +60,9 @@ extra=()
 expired=()
 revoke=()
 days=365
+rtps_protection=SIGN
+metadata_protection=SIGN
+data_protection=ENCRYPT
 topics_file="$here/../../transport/topics.h"
 list_topics=0
 quiet=0
@@ -68,6 +75,9 @@ while [ $# -gt 0 ]; do
     --expired) expired+=("${2:?--expired needs NAME:ROLE}"); shift 2 ;;
     --revoke) revoke+=("${2:?--revoke needs a NAME}"); shift 2 ;;
     --days) days=${2:?--days needs a value}; shift 2 ;;
+    --rtps-protection) rtps_protection=${2:?--rtps-protection needs a kind}; shift 2 ;;
+    --metadata-protection) metadata_protection=${2:?--metadata-protection needs a kind}; shift 2 ;;
+    --data-protection) data_protection=${2:?--data-protection needs a kind}; shift 2 ;;
     --topics) topics_file=${2:?--topics needs a file}; shift 2 ;;
     --list-topics) list_topics=1; shift ;;
     --quiet) quiet=1; shift ;;
@@ -120,6 +130,9 @@ done
 
 [ -n "$out" ] || usage_error "--out is required (see --help)"
 [[ "$days" =~ ^[1-9][0-9]*$ ]] || usage_error "--days must be a positive integer"
+for kind in "$rtps_protection" "$metadata_protection" "$data_protection"; do
+  [[ "$kind" =~ ^(NONE|SIGN|ENCRYPT)$ ]] || usage_error "protection kind '$kind' is not NONE, SIGN or ENCRYPT"
+done
 command -v openssl >/dev/null || die "openssl is not installed"
 
 # NAME:ROLE entries of every identity to make, and which are expired.
@@ -208,8 +221,8 @@ asn1() { date -u -d "@$1" +%Y%m%d%H%M%SZ; }
 
 # Cyclone's access control parser accepts domain ids up to 230 (DDS allows 232).
 domains='<domains><id_range><min>0</min><max>230</max></id_range></domains>'
-# Payloads encrypted, every RTPS message and submessage signed, discovery and liveliness
-# encrypted; nobody without a certificate of the fleet CA joins (docs/security.md).
+# By default payloads encrypted, every RTPS message and submessage signed, discovery and
+# liveliness encrypted; nobody without a certificate of the fleet CA joins (docs/security.md).
 cat >"$out/governance.xml" <<EOF
 <?xml version="1.0" encoding="UTF-8"?>
 <dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance" xsi:noNamespaceSchemaLocation="http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_governance.xsd">
@@ -220,7 +233,7 @@ cat >"$out/governance.xml" <<EOF
       <enable_join_access_control>true</enable_join_access_control>
       <discovery_protection_kind>ENCRYPT</discovery_protection_kind>
       <liveliness_protection_kind>ENCRYPT</liveliness_protection_kind>
-      <rtps_protection_kind>SIGN</rtps_protection_kind>
+      <rtps_protection_kind>$rtps_protection</rtps_protection_kind>
       <topic_access_rules>
         <topic_rule>
           <topic_expression>*</topic_expression>
@@ -228,8 +241,8 @@ cat >"$out/governance.xml" <<EOF
           <enable_liveliness_protection>true</enable_liveliness_protection>
           <enable_read_access_control>true</enable_read_access_control>
           <enable_write_access_control>true</enable_write_access_control>
-          <metadata_protection_kind>SIGN</metadata_protection_kind>
-          <data_protection_kind>ENCRYPT</data_protection_kind>
+          <metadata_protection_kind>$metadata_protection</metadata_protection_kind>
+          <data_protection_kind>$data_protection</data_protection_kind>
         </topic_rule>
       </topic_access_rules>
     </domain_rule>
