@@ -35,6 +35,8 @@ test_packages=(
   # the HTTP endpoints' tests (tests/telemetry_http_test.sh, tests/inventory_http_test.sh: curl;
   # the OpenAPI check: python3-jsonschema) and the HTTP load benchmark (bench/inventory_http_load.sh)
   curl python3-jsonschema wrk
+  # the fleet's DDS Security credentials (deploy/security/make-credentials.sh) and their tests
+  openssl
 )
 
 # What `ldd` of tagfleet, tagfleet-mapper, tagfleet-inventory and tagfleet-agent resolves to

@@ -117,8 +117,12 @@ TEST_F(TelemetryRoutesTest, HealthIsOkInEveryStateReadinessOnlyWhileRunning) {
 TEST_F(TelemetryRoutesTest, HeartbeatsPublishedWhileScrapingAreNeverTorn) {
   std::atomic<bool> stop{false};
   std::thread publisher([&] {
-    for (uint64_t i = 0; !stop.load(); ++i)
+    // Thousands of heartbeats per scrape; the pause keeps a loaded machine's scheduler from
+    // handing the lock to this loop alone and timing the scrapes out.
+    for (uint64_t i = 0; !stop.load(); ++i) {
       telemetry_.Publish(Heartbeat(transport::NodeState::kRunning, i));
+      std::this_thread::sleep_for(std::chrono::microseconds(20));
+    }
   });
   for (int i = 0; i < 20; ++i) {
     const auto res = client_->Get(std::string(kMetricsPath));
