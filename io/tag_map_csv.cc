@@ -30,6 +30,22 @@ std::vector<std::string> HeaderFields(std::string_view text) {
 
 }  // namespace
 
+const char* TagMapStateName(TagMapState state) {
+  switch (state) {
+    case TagMapState::kPresent:
+      return "present";
+    case TagMapState::kUnplaced:
+      return "unplaced";
+  }
+  return "present";
+}
+
+std::optional<TagMapState> ParseTagMapState(std::string_view name) {
+  for (TagMapState s : {TagMapState::kPresent, TagMapState::kUnplaced})
+    if (name == TagMapStateName(s)) return s;
+  return std::nullopt;
+}
+
 StatusOr<std::vector<TagMapRow>> ParseTagMapCsv(std::string_view text, const std::string& file_name,
                                                 const TagMapCsvOptions& options) {
   TAGFLEET_RETURN_IF_ERROR(
@@ -44,6 +60,8 @@ StatusOr<std::vector<TagMapRow>> ParseTagMapCsv(std::string_view text, const std
   if (robot != kNone) columns.push_back("robot");
   const size_t modes = has("modes") ? columns.size() : kNone;
   if (modes != kNone) columns.push_back("modes");
+  const size_t state = has("state") ? columns.size() : kNone;
+  if (state != kNone) columns.push_back("state");
   CsvReader reader(text, file_name);
   TAGFLEET_RETURN_IF_ERROR(reader.ReadHeader(columns));
 
@@ -102,6 +120,14 @@ StatusOr<std::vector<TagMapRow>> ParseTagMapCsv(std::string_view text, const std
       }
       e.num_modes = static_cast<int>(n);
     }
+    if (state != kNone) {
+      const std::optional<TagMapState> parsed = ParseTagMapState(reader.Field(state));
+      if (!parsed) {
+        return reader.Error(state, QuoteForMessage(reader.Field(state)) +
+                                       " is not a tag state (present or unplaced)");
+      }
+      e.state = *parsed;
+    }
     rows.push_back(std::move(e));
   }
   return rows;
@@ -114,7 +140,7 @@ StatusOr<std::vector<TagMapRow>> ReadTagMapCsv(const std::filesystem::path& path
 }
 
 std::string FormatTagMapCsv(const std::vector<TagMapRow>& rows) {
-  std::string out = "epc,x,y,cov_xx,cov_xy,cov_yy,n_reads,last_seen,robot,modes\n";
+  std::string out = "epc,x,y,cov_xx,cov_xy,cov_yy,n_reads,last_seen,robot,modes,state\n";
   for (const TagMapRow& r : rows) {
     out += r.epc.ToString();
     for (double v : {r.x_m, r.y_m, r.cov_xx_m2, r.cov_xy_m2, r.cov_yy_m2}) {
@@ -123,7 +149,8 @@ std::string FormatTagMapCsv(const std::vector<TagMapRow>& rows) {
     }
     out += ',' + std::to_string(r.n_reads) + ',';
     AppendDouble(out, r.last_seen_s);
-    out += ',' + r.last_robot + ',' + std::to_string(r.num_modes) + '\n';
+    out += ',' + r.last_robot + ',' + std::to_string(r.num_modes) + ',' + TagMapStateName(r.state) +
+           '\n';
   }
   return out;
 }

@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -12,11 +13,18 @@
 
 // A tag map as CSV: tags_estimated.csv of `tagfleet evaluate`, `map-tags`, `export` and the
 // mapper's data directory, which the inventory service loads:
-//   epc,x,y,cov_xx,cov_xy,cov_yy,n_reads,last_seen,robot,modes
-// map frame, m and m²; n_reads ≥ 1 detections; last_seen ≥ 0 s; robot and modes optional when
-// read. Columns are found by name (extra columns are ignored), '#' lines and blank lines are
-// skipped.
+//   epc,x,y,cov_xx,cov_xy,cov_yy,n_reads,last_seen,robot,modes,state
+// map frame, m and m²; n_reads ≥ 1 detections; last_seen ≥ 0 s; robot, modes and state optional
+// when read (files written before the state column read as present). Columns are found by name
+// (extra columns are ignored), '#' lines and blank lines are skipped.
 namespace tagfleet::io {
+
+// A tag's state in the map, the `state` column: `present` (its reads place it) or `unplaced`
+// (too weakly observed to place, slam::TagEstimate::unplaced: x, y and the covariance are still
+// its best estimate, and every statistic counts it there).
+enum class TagMapState { kPresent, kUnplaced };
+const char* TagMapStateName(TagMapState state);
+std::optional<TagMapState> ParseTagMapState(std::string_view name);
 
 struct TagMapRow {
   slam::Epc epc;
@@ -26,6 +34,7 @@ struct TagMapRow {
   double last_seen_s = 0.0;
   std::string last_robot;
   int num_modes = 1;  // Modes of the position posterior (> 1: the tag may be in several places).
+  TagMapState state = TagMapState::kPresent;
 
   bool operator==(const TagMapRow&) const = default;
 };

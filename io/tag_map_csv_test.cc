@@ -59,9 +59,34 @@ TEST(TagMapCsvTest, ReadsWhatTheMapperWritesWithItsModesColumn) {
   EXPECT_EQ((*r)[0].n_reads, 41);
   EXPECT_EQ((*r)[0].last_robot, "r3");
   EXPECT_EQ((*r)[0].num_modes, 2);
+  // A file from before the state column: every tag present; written back with the column.
+  EXPECT_EQ((*r)[0].state, TagMapState::kPresent);
   EXPECT_EQ(FormatTagMapCsv(*r),
-            "epc,x,y,cov_xx,cov_xy,cov_yy,n_reads,last_seen,robot,modes\n"
-            "3034F87DE40000000000000C,12.25,3.5,0.0625,-0.01,0.09,41,1718.5,r3,2\n");
+            "epc,x,y,cov_xx,cov_xy,cov_yy,n_reads,last_seen,robot,modes,state\n"
+            "3034F87DE40000000000000C,12.25,3.5,0.0625,-0.01,0.09,41,1718.5,r3,2,present\n");
+}
+
+TEST(TagMapCsvTest, StateColumnRoundTripsAndRefusesUnknownStates) {
+  const std::string text =
+      "epc,x,y,cov_xx,cov_xy,cov_yy,n_reads,last_seen,robot,modes,state\n"
+      "3034F87DE40000000000000C,1,2,0.5,0,0.5,1,10,r1,1,unplaced\n"
+      "3034F87DE40000000000000D,3,4,0.1,0,0.1,9,11,r1,1,present\n";
+  auto r = ParseTagMapCsv(text, "s.csv");
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  ASSERT_EQ(r->size(), 2u);
+  EXPECT_EQ((*r)[0].state, TagMapState::kUnplaced);
+  EXPECT_EQ((*r)[1].state, TagMapState::kPresent);
+  EXPECT_EQ(FormatTagMapCsv(*r), text);
+  EXPECT_STREQ(TagMapStateName(TagMapState::kUnplaced), "unplaced");
+  EXPECT_EQ(ParseTagMapState("present"), TagMapState::kPresent);
+  EXPECT_FALSE(ParseTagMapState("Unplaced").has_value());
+  auto bad = ParseTagMapCsv(
+      "epc,x,y,cov_xx,cov_xy,cov_yy,n_reads,last_seen,state\n"
+      "3034F87DE40000000000000C,1,2,0.5,0,0.5,1,10,lost\n",
+      "s.csv");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_THAT(bad.status().message(), HasSubstr("s.csv:2: field \"state\""));
+  EXPECT_THAT(bad.status().message(), HasSubstr("not a tag state"));
 }
 
 TEST(TagMapCsvTest, ErrorsNameFileLineAndField) {

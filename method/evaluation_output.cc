@@ -221,6 +221,9 @@ nlohmann::json TagErrorJson(const TagErrorMetrics& m, bool aligned) {
           {"max_m", m.max_m},
           {"inside_95", m.inside_95},
           {"multimodal", m.multimodal},
+          {"unplaced", m.unplaced},
+          {"mean_radius95_m", m.mean_radius95_m},
+          {"radius_to_error", m.radius_to_error},
           {"aligned", aligned}};
 }
 

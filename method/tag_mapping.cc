@@ -8,6 +8,7 @@
 #include <limits>
 #include <sstream>
 
+#include "io/csv_reader.h"
 #include "io/layout_csv.h"
 #include "io/number_format.h"
 #include "io/text_file.h"
@@ -49,10 +50,37 @@ StatusOr<slam::DetectionModel> TrainDetectionModel(const io::Dataset& training,
   return trainer.Fit();
 }
 
+slam::ChainNoise ChainNoiseOf(const slam::MotionNoiseModel& motion) {
+  slam::ChainNoise noise;
+  noise.position_var_per_m = 0.5 * (motion.forward_var_per_m + motion.lateral_var_per_m);
+  noise.heading_var_per_m = motion.heading_var_per_m;
+  return noise;
+}
+
+StatusOr<std::vector<ClosureEnd>> ReadKeptClosureEnds(const std::filesystem::path& path) {
+  TAGFLEET_ASSIGN_OR_RETURN(const std::string text, io::ReadTextFile(path));
+  io::CsvReader reader(text, path.string());
+  enum : size_t { kQueryRobot, kQueryT, kMatchRobot, kMatchT, kStatus };
+  TAGFLEET_RETURN_IF_ERROR(
+      reader.ReadHeader({"query_robot", "query_t", "match_robot", "match_t", "status"}));
+  std::vector<ClosureEnd> ends;
+  while (true) {
+    TAGFLEET_ASSIGN_OR_RETURN(const bool more, reader.NextRow());
+    if (!more) break;
+    if (reader.Field(kStatus) != "kept") continue;
+    TAGFLEET_ASSIGN_OR_RETURN(const double query_t, reader.FiniteDouble(kQueryT));
+    TAGFLEET_ASSIGN_OR_RETURN(const double match_t, reader.FiniteDouble(kMatchT));
+    ends.push_back({reader.Field(kQueryRobot), query_t});
+    ends.push_back({reader.Field(kMatchRobot), match_t});
+  }
+  return ends;
+}
+
 StatusOr<std::vector<io::TagMapRow>> MapTags(
     const io::Dataset& dataset, const std::map<std::string, slam::Trajectory>& trajectories,
     const slam::DetectionModel& model, const slam::TagMapOptions& options,
-    const std::function<void(size_t done, size_t total)>& progress) {
+    const std::function<void(size_t done, size_t total)>& progress,
+    const TrajectoryUncertainty* uncertainty) {
   if (model.empty()) return InvalidArgumentError("no detection model (calibrate with tags.csv)");
   if (model.num_antennas() != static_cast<int>(dataset.antenna_names.size()))
     return InvalidArgumentError("detection model has " + std::to_string(model.num_antennas()) +
@@ -63,10 +91,33 @@ StatusOr<std::vector<io::TagMapRow>> MapTags(
   for (uint32_t r = 0; r < robots.size(); ++r) {
     auto it = trajectories.find(robots[r]);
     if (it == trajectories.end() || it->second.empty()) continue;
-    uint32_t i = 0;
-    for (const slam::Inquiry* q : dataset.InquiriesOf(robots[r])) {
-      map.AddInquiry({r, i++}, q->stamp_s, q->fingerprint, it->second.At(q->stamp_s));
+    const std::vector<const slam::Inquiry*> inquiries = dataset.InquiriesOf(robots[r]);
+    std::vector<slam::Pose2> poses;
+    for (const slam::Inquiry* q : inquiries) poses.push_back(it->second.At(q->stamp_s));
+    for (uint32_t i = 0; i < inquiries.size(); ++i)
+      map.AddInquiry({r, i}, inquiries[i]->stamp_s, inquiries[i]->fingerprint, poses[i]);
+    if (uncertainty == nullptr || inquiries.empty()) continue;
+    // Path length along the trajectory at each inquiry, and the inquiries nearest in time to the
+    // kept closures' ends of this robot.
+    std::vector<double> path(inquiries.size(), 0.0);
+    for (size_t i = 1; i < poses.size(); ++i)
+      path[i] = path[i - 1] + (poses[i].translation() - poses[i - 1].translation()).norm();
+    std::vector<char> anchored(inquiries.size(), 0);
+    for (const ClosureEnd& end : uncertainty->anchors) {
+      if (end.robot != robots[r]) continue;
+      const auto at =
+          std::lower_bound(inquiries.begin(), inquiries.end(), end.stamp_s,
+                           [](const slam::Inquiry* q, double t) { return q->stamp_s < t; });
+      size_t k = static_cast<size_t>(at - inquiries.begin());
+      if (k == inquiries.size() ||
+          (k > 0 && end.stamp_s - inquiries[k - 1]->stamp_s < inquiries[k]->stamp_s - end.stamp_s))
+        k = k == 0 ? 0 : k - 1;
+      anchored[k] = 1;
     }
+    const std::vector<slam::PoseVariance> variances =
+        slam::ChainVariances(path, anchored, uncertainty->noise);
+    for (uint32_t i = 0; i < inquiries.size(); ++i)
+      map.SetPoseVariance({r, i}, variances[i].position_m2, variances[i].heading_rad2);
   }
   map.Recompute(nullptr, progress);
   return TagRows(map, dataset.tags, robots);
@@ -88,6 +139,7 @@ std::vector<io::TagMapRow> TagRows(const slam::TagMap& map, const slam::TagDicti
     row.last_seen_s = e.last_seen_s;
     row.last_robot = e.last_robot < robots.size() ? robots[e.last_robot] : "";
     row.num_modes = e.estimate.num_modes;
+    row.state = e.estimate.unplaced ? io::TagMapState::kUnplaced : io::TagMapState::kPresent;
     rows.push_back(row);
   }
   std::sort(rows.begin(), rows.end(),
@@ -105,6 +157,7 @@ TagErrorMetrics EvaluateTags(const std::vector<io::TagMapRow>& rows, const io::D
   const Eigen::Matrix2d rot = map_to_truth.rotation();
   std::vector<double> errors;
   size_t inside = 0;
+  double radius_sum = 0.0;
   for (const auto& r : rows) {
     auto it = truth.find(r.epc);
     if (it == truth.end()) continue;
@@ -116,6 +169,8 @@ TagErrorMetrics EvaluateTags(const std::vector<io::TagMapRow>& rows, const io::D
     errors.push_back(err.norm());
     if (cov.determinant() > 0.0 && err.dot(cov.inverse() * err) <= 5.991) ++inside;
     m.multimodal += r.num_modes > 1;
+    m.unplaced += r.state == io::TagMapState::kUnplaced;
+    radius_sum += slam::Radius95(cov);
   }
   m.num_compared = errors.size();
   if (errors.empty()) return m;
@@ -127,6 +182,8 @@ TagErrorMetrics EvaluateTags(const std::vector<io::TagMapRow>& rows, const io::D
   m.p90_m = errors[std::min(errors.size() - 1, static_cast<size_t>(0.9 * errors.size()))];
   m.max_m = errors.back();
   m.inside_95 = static_cast<double>(inside) / errors.size();
+  m.mean_radius95_m = radius_sum / errors.size();
+  m.radius_to_error = m.mean_m > 0.0 ? m.mean_radius95_m / m.mean_m : 0.0;
   return m;
 }
 

@@ -13,9 +13,11 @@
 #include "io/start_pose.h"
 #include "io/tag_map_csv.h"
 #include "slam/core/odometry.h"
+#include "slam/loop_closure/motion_model.h"
 #include "slam/tagmap/detection_model.h"
 #include "slam/tagmap/site_plan.h"
 #include "slam/tagmap/tag_map.h"
+#include "slam/tagmap/trajectory_variance.h"
 
 namespace tagfleet::method {
 
@@ -23,12 +25,38 @@ namespace tagfleet::method {
 [[nodiscard]] StatusOr<slam::DetectionModel> TrainDetectionModel(
     const io::Dataset& training, const slam::DetectionModelOptions& options = {});
 
+// One end of a loop closure the solve kept: the node of `robot` at `stamp_s`.
+struct ClosureEnd {
+  std::string robot;
+  double stamp_s = 0.0;
+};
+
+// The trajectory's uncertainty for the tag map (slam::ChainVariances): the nodes held by kept loop
+// closures, and how fast the error grows between them.
+struct TrajectoryUncertainty {
+  std::vector<ClosureEnd> anchors;
+  slam::ChainNoise noise;
+};
+
+// The chain noise of an odometry model: the mean of its forward and lateral variance per metre
+// per coordinate, its heading variance per metre, without the solver's relaxation (which widens
+// odometry for the optimiser's sake, not because odometry is worse).
+slam::ChainNoise ChainNoiseOf(const slam::MotionNoiseModel& motion);
+
+// The kept closures' ends (both) from loop_closures.csv (FormatLoopClosuresCsv's columns; rows
+// whose status is not "kept" are skipped).
+[[nodiscard]] StatusOr<std::vector<ClosureEnd>> ReadKeptClosureEnds(
+    const std::filesystem::path& path);
+
 // Tag positions along `trajectories` (per robot, map frame; nodes at the inquiry stamps, poses
-// interpolated). Rows sorted by EPC. `progress` as slam::TagMap::Recompute's.
+// interpolated). Rows sorted by EPC. `progress` as slam::TagMap::Recompute's. With
+// `uncertainty`, every inquiry carries its pose variance (ChainVariances along the trajectory's
+// path length) and the tags' covariances include it.
 [[nodiscard]] StatusOr<std::vector<io::TagMapRow>> MapTags(
     const io::Dataset& dataset, const std::map<std::string, slam::Trajectory>& trajectories,
     const slam::DetectionModel& model, const slam::TagMapOptions& options = {},
-    const std::function<void(size_t done, size_t total)>& progress = nullptr);
+    const std::function<void(size_t done, size_t total)>& progress = nullptr,
+    const TrajectoryUncertainty* uncertainty = nullptr);
 
 // Converts a tag map's entries to rows (EPCs from `tags`, robot names from `robots`).
 std::vector<io::TagMapRow> TagRows(const slam::TagMap& map, const slam::TagDictionary& tags,
@@ -43,6 +71,10 @@ struct TagErrorMetrics {
   // (Mahalanobis² ≤ 5.991, the chi-square(2) 0.95 quantile).
   double inside_95 = 0.0;
   size_t multimodal = 0;
+  size_t unplaced = 0;  // Compared tags in state unplaced (counted in every statistic above).
+  // Mean over compared tags of the 95 % radius (slam::Radius95) and its ratio to the mean error.
+  double mean_radius95_m = 0.0;
+  double radius_to_error = 0.0;
 };
 
 // Compares rows with tags.csv after moving them by `map_to_truth` (the rigid alignment of the

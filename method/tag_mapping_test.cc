@@ -113,5 +113,64 @@ TEST(TagMappingRunTest, MoveToPlanFrameMovesEveryRobotRigidly) {
   EXPECT_FALSE(MoveToPlanFrame({"r1", slam::Pose2()}, slam::Trajectory{}, t).ok());
 }
 
+TEST(TagMappingRunTest, KeptClosureEndsComeFromLoopClosuresCsv) {
+  const std::filesystem::path file =
+      std::filesystem::path(::testing::TempDir()) / "tagfleet_loop_closures.csv";
+  ASSERT_TRUE(io::WriteTextFileAtomically(
+                  file,
+                  "query_robot,query_t,match_robot,match_t,similarity,bin,true_distance_m,heading,"
+                  "status\n"
+                  "r1,20.5,r1,3.25,0.8,8,0.2,same,kept\n"
+                  "r1,30,r2,4,0.7,7,,mirrored,dropped: too far\n"
+                  "r2,40,r1,10,0.9,9,,same,kept\n")
+                  .ok());
+  auto ends = ReadKeptClosureEnds(file);
+  ASSERT_TRUE(ends.ok()) << ends.status().ToString();
+  ASSERT_EQ(ends->size(), 4u);
+  EXPECT_EQ((*ends)[0].robot, "r1");
+  EXPECT_EQ((*ends)[0].stamp_s, 20.5);
+  EXPECT_EQ((*ends)[1].stamp_s, 3.25);
+  EXPECT_EQ((*ends)[2].robot, "r2");
+  EXPECT_EQ((*ends)[3].stamp_s, 10.0);
+  EXPECT_FALSE(ReadKeptClosureEnds(std::filesystem::path(::testing::TempDir()) / "nope.csv").ok());
+}
+
+TEST(TagMappingRunTest, TrajectoryUncertaintyWidensEveryTagAndUnplacedTagsAreTheBadOnes) {
+  const io::Dataset training = Simulate("corridor", 1, 80.0);
+  auto model = TrainDetectionModel(training);
+  ASSERT_TRUE(model.ok()) << model.status().ToString();
+  EXPECT_GT(model->outlier_rate(), 0.0);
+  EXPECT_LT(model->outlier_rate(), 0.2);
+  const io::Dataset run = Simulate("supermarket", 3, 40.0);
+  std::map<std::string, slam::Trajectory> gt;
+  for (const auto& r : run.Robots()) gt[r] = run.GroundTruthOf(r);
+  auto exact = MapTags(run, gt, *model);
+  TrajectoryUncertainty uncertainty;
+  uncertainty.noise.position_var_per_m = 0.01;
+  auto uncertain = MapTags(run, gt, *model, {}, nullptr, &uncertainty);
+  ASSERT_TRUE(exact.ok() && uncertain.ok());
+  ASSERT_EQ(exact->size(), uncertain->size());
+  size_t unplaced = 0;
+  for (size_t i = 0; i < exact->size(); ++i) {
+    const io::TagMapRow& r = (*exact)[i];
+    EXPECT_EQ(r.x_m, (*uncertain)[i].x_m);
+    EXPECT_GT((*uncertain)[i].cov_xx_m2, r.cov_xx_m2);
+    unplaced += r.state == io::TagMapState::kUnplaced;
+  }
+  const TagErrorMetrics all = EvaluateTags(*exact, run);
+  EXPECT_EQ(all.unplaced, unplaced);
+  EXPECT_EQ(all.num_compared, exact->size());  // Unplaced tags count in the statistics.
+  // The state separates the tags the reads place from those they do not (a 40 m run leaves
+  // many tags read only from afar).
+  std::vector<io::TagMapRow> placed, not_placed;
+  for (const auto& r : *exact)
+    (r.state == io::TagMapState::kUnplaced ? not_placed : placed).push_back(r);
+  ASSERT_FALSE(placed.empty());
+  ASSERT_FALSE(not_placed.empty());
+  const TagErrorMetrics p = EvaluateTags(placed, run), q = EvaluateTags(not_placed, run);
+  EXPECT_LT(p.mean_m, 0.5 * q.mean_m);
+  EXPECT_LT(p.mean_radius95_m, q.mean_radius95_m);
+}
+
 }  // namespace
 }  // namespace tagfleet::method

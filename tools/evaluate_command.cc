@@ -207,10 +207,20 @@ int Run(EvaluateCommandOptions& o) {
   if (!o.quiet) fmt::print(stderr, "mapping {} tags along the estimate...\n", dataset->tags.size());
   std::optional<method::ProgressBar> bar;
   if (!o.quiet) bar.emplace(stderr, "tags");
+  // The trajectory's uncertainty between the kept loop closures goes into the tag covariances.
+  method::TrajectoryUncertainty uncertainty;
+  uncertainty.noise = method::ChainNoiseOf(calibration->motion_noise);
+  for (const method::ClosureReport& c : result->closures) {
+    if (!c.rejected_reason.empty()) continue;
+    uncertainty.anchors.push_back({c.query_robot, c.query_stamp_s});
+    uncertainty.anchors.push_back({c.match_robot, c.match_stamp_s});
+  }
   StatusOr<std::vector<io::TagMapRow>> rows = method::MapTags(
-      *dataset, trajectories, detection, tag_options, [&](size_t done, size_t total) {
+      *dataset, trajectories, detection, tag_options,
+      [&](size_t done, size_t total) {
         if (bar) bar->Update(done, total);
-      });
+      },
+      &uncertainty);
   if (bar) bar->Finish();
   if (!rows.ok()) {
     fmt::print(stderr, "evaluate: tag map: {}\n", rows.status().message());
@@ -237,8 +247,9 @@ int Run(EvaluateCommandOptions& o) {
   }
   fmt::print(
       "tag error: mean {:.3f} m, median {:.3f} m, p90 {:.3f} m; inside 95% ellipse {:.1f}% ({} "
-      "tags)\n",
-      m.mean_m, m.median_m, m.p90_m, 100.0 * m.inside_95, m.num_compared);
+      "tags); unplaced {}; mean 95% radius {:.3f} m ({:.2f} x mean error)\n",
+      m.mean_m, m.median_m, m.p90_m, 100.0 * m.inside_95, m.num_compared, m.unplaced,
+      m.mean_radius95_m, m.radius_to_error);
   return 0;
 }
 

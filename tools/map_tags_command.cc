@@ -2,6 +2,7 @@
 #include <cstdio>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "io/calibration_file.h"
@@ -32,6 +33,9 @@ struct MapTagsOptions {
   std::string summary = "median";
   std::string site_plan;
   std::string start_pose;
+  std::string loop_closures;    // Kept closures: the trajectory's uncertainty from them.
+  double outlier_rate = -1.0;   // < 0: the model's.
+  bool no_outlier_fit = false;  // With --training.
 };
 
 int RunMapTags(const MapTagsOptions& o) {
@@ -54,16 +58,21 @@ int RunMapTags(const MapTagsOptions& o) {
     slam::DetectionModelOptions dm;
     dm.fit_overdispersion = !o.binomial;
     dm.gain_classes = o.gain_classes;
+    dm.fit_outlier_rate = !o.no_outlier_fit;
     auto model = method::TrainDetectionModel(*training, dm);
     if (!model.ok()) {
       std::fprintf(stderr, "map-tags: %s\n", model.status().message().c_str());
       return 1;
     }
     calib->detection_model = std::move(model).value();
-    std::fprintf(stderr, "detection model from %s: concentration %g, path prior %.3f m\n",
+    std::fprintf(stderr,
+                 "detection model from %s: concentration %g, path prior %.3f m, outlier rate %g, "
+                 "reach %.2f m\n",
                  o.training.c_str(), calib->detection_model.concentration(),
-                 calib->detection_model.path_prior_m());
+                 calib->detection_model.path_prior_m(), calib->detection_model.outlier_rate(),
+                 calib->detection_model.ReachM());
   }
+  if (o.outlier_rate >= 0.0) calib->detection_model.SetOutlierRate(o.outlier_rate);
   if (calib->detection_model.empty()) {
     std::fprintf(stderr,
                  "map-tags: %s holds no detection model (calibrate on a dataset with tags.csv)\n",
@@ -115,9 +124,24 @@ int RunMapTags(const MapTagsOptions& o) {
                           : o.summary == "peak"   ? slam::TagSummary::kPeak
                           : o.summary == "median" ? slam::TagSummary::kMedian
                                                   : slam::TagSummary::kMainMode;
+  std::optional<method::TrajectoryUncertainty> uncertainty;
+  if (!o.loop_closures.empty()) {
+    auto ends = method::ReadKeptClosureEnds(o.loop_closures);
+    if (!ends.ok()) {
+      std::fprintf(stderr, "map-tags: --loop-closures: %s\n", ends.status().message().c_str());
+      return 1;
+    }
+    uncertainty.emplace();
+    uncertainty->anchors = std::move(ends).value();
+    uncertainty->noise = method::ChainNoiseOf(calib->motion_noise);
+    std::fprintf(stderr, "trajectory uncertainty between %zu kept loop closures\n",
+                 uncertainty->anchors.size() / 2);
+  }
   method::ProgressBar bar(stderr, "tags");
-  auto rows = method::MapTags(*dataset, trajectories, calib->detection_model, map,
-                              [&](size_t done, size_t total) { bar.Update(done, total); });
+  auto rows = method::MapTags(
+      *dataset, trajectories, calib->detection_model, map,
+      [&](size_t done, size_t total) { bar.Update(done, total); },
+      uncertainty ? &*uncertainty : nullptr);
   bar.Finish();
   if (!rows.ok()) {
     std::fprintf(stderr, "map-tags: %s\n", rows.status().message().c_str());
@@ -141,8 +165,9 @@ int RunMapTags(const MapTagsOptions& o) {
     if (m.num_compared > 0) {
       std::printf(
           "tag error: mean %.3f m, median %.3f m, p90 %.3f m, max %.3f m; inside 95%% ellipse "
-          "%.1f%%; multimodal %zu\n",
-          m.mean_m, m.median_m, m.p90_m, m.max_m, 100.0 * m.inside_95, m.multimodal);
+          "%.1f%%; multimodal %zu; unplaced %zu; mean 95%% radius %.3f m (%.2f x mean error)\n",
+          m.mean_m, m.median_m, m.p90_m, m.max_m, 100.0 * m.inside_95, m.multimodal, m.unplaced,
+          m.mean_radius95_m, m.radius_to_error);
     }
   }
   return 0;
@@ -151,7 +176,7 @@ int RunMapTags(const MapTagsOptions& o) {
 const CommandRegistration kRegistration("map-tags", [](CLI::App& app) {
   app.description(
       "Estimate every tag's position (mean, covariance) along a trajectory: the second mapping "
-      "pass. Writes epc,x,y,cov_xx,cov_xy,cov_yy,n_reads,last_seen,robot,modes and, with "
+      "pass. Writes epc,x,y,cov_xx,cov_xy,cov_yy,n_reads,last_seen,robot,modes,state and, with "
       "tags.csv, reports the tag error after aligning the trajectory to ground truth.");
   auto o = std::make_shared<MapTagsOptions>();
   app.add_option("--dataset", o->dataset, "dataset folder")->required();
@@ -210,6 +235,29 @@ const CommandRegistration kRegistration("map-tags", [](CLI::App& app) {
       "plan's frame (its dock); the --estimated trajectories are moved rigidly so (an "
       "estimate's own frame starts where odometry does)");
   start->excludes(gt);
+  app.add_option("--loop-closures", o->loop_closures,
+                 "loop_closures.csv of the --estimated solve: the trajectory's uncertainty "
+                 "between its kept closures (odometry noise of the calibration) goes into every "
+                 "tag's covariance")
+      ->check(CLI::ExistingFile)
+      ->excludes(gt);
+  app.add_option("--outlier-rate", o->outlier_rate,
+                 "share of detections from anywhere within reach (reflections); default: the "
+                 "detection model's, learned in training; 0 = none")
+      ->check(CLI::Range(0.0, 0.5));
+  app.add_flag("--no-outlier-fit", o->no_outlier_fit,
+               "with --training: do not fit the outlier rate (0)");
+  app.add_option("--unplaced-places", o->map.posterior.unplaced_min_places,
+                 "a tag detected from fewer independent places is unplaced")
+      ->capture_default_str();
+  app.add_option("--unplaced-radius", o->map.posterior.unplaced_radius_m,
+                 "a tag whose 95% radius exceeds this is unplaced, m (negative: the detection "
+                 "model's reach; 0 = never)")
+      ->capture_default_str();
+  app.add_option("--covariance-scale", o->map.posterior.covariance_scale,
+                 "multiply the posterior's second moment by this (1 = raw)")
+      ->check(CLI::Range(0.0, 100.0))
+      ->capture_default_str();
   app.add_option("--summary", o->summary,
                  "the position: the posterior's spatial median (the least expected distance to "
                  "the tag), its mean over the grid or over the main mode, or its peak; the "

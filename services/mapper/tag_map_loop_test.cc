@@ -152,7 +152,7 @@ TEST_F(TagMapLoopTest, PublishesEveryMappedTagThenOnlyWhatChanged) {
   std::string line;
   size_t rows = 0;
   std::getline(in, line);
-  EXPECT_EQ(line, "epc,x,y,cov_xx,cov_xy,cov_yy,n_reads,last_seen,robot,modes");
+  EXPECT_EQ(line, "epc,x,y,cov_xx,cov_xy,cov_yy,n_reads,last_seen,robot,modes,state");
   while (std::getline(in, line)) ++rows;
   EXPECT_EQ(rows, all.size());
   ASSERT_TRUE(core->Close().ok());

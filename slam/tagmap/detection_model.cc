@@ -28,8 +28,12 @@ DetectionModel::DetectionModel(int num_antennas, double cell_m, double half_exte
       far_rate_(far_rate),
       concentration_(std::max(0.0, concentration)) {
   (void)num_antennas;
+  BuildTables();
+}
+
+void DetectionModel::BuildTables() {
   const int nk = max_count_ + 1;
-  log_p_.resize(rate_.size());
+  log_p_.assign(rate_.size(), {});
   for (size_t a = 0; a < rate_.size(); ++a) {
     log_p_[a].resize(rate_[a].size() * nk);
     for (size_t i = 0; i < rate_[a].size(); ++i)
@@ -41,6 +45,64 @@ DetectionModel::DetectionModel(int num_antennas, double cell_m, double half_exte
   for (int k = 0; k < nk; ++k)
     far_log_p_[k] =
         static_cast<float>(CountLogLikelihood(k, max_count_, far_rate_, concentration_));
+  if (!(outlier_rate_ > 0.0) || rate_.empty()) return;
+  // P_reach(k) per antenna: the mean likelihood over the cells within reach.
+  const double reach = ReachM();
+  std::vector<std::vector<double>> reach_p(rate_.size(), std::vector<double>(nk, 0.0));
+  for (size_t a = 0; a < rate_.size(); ++a) {
+    double cells = 0.0;
+    for (int row = 0; row < side_; ++row) {
+      for (int col = 0; col < side_; ++col) {
+        const double x = (col + 0.5) * cell_m_ - half_extent_m_;
+        const double y = (row + 0.5) * cell_m_ - half_extent_m_;
+        if (reach > 0.0 && std::hypot(x, y) > reach) continue;
+        const size_t i = static_cast<size_t>(row) * side_ + col;
+        for (int k = 0; k < nk; ++k) reach_p[a][k] += std::exp(log_p_[a][i * nk + k]);
+        cells += 1.0;
+      }
+    }
+    for (double& p : reach_p[a]) p /= std::max(1.0, cells);
+  }
+  const double e = outlier_rate_;
+  auto mix = [e](float log_p, double outlier) {
+    return static_cast<float>(
+        std::log((1.0 - e) * std::exp(static_cast<double>(log_p)) + e * outlier));
+  };
+  for (size_t a = 0; a < rate_.size(); ++a)
+    for (size_t i = 0; i < rate_[a].size(); ++i)
+      for (int k = 1; k < nk; ++k)
+        log_p_[a][i * nk + k] = mix(log_p_[a][i * nk + k], reach_p[a][k]);
+  for (int k = 1; k < nk; ++k) {
+    double mean = 0.0;
+    for (const auto& p : reach_p) mean += p[k];
+    far_log_p_[k] = mix(far_log_p_[k], mean / static_cast<double>(reach_p.size()));
+  }
+}
+
+void DetectionModel::SetOutlierRate(double outlier_rate) {
+  outlier_rate_ = std::clamp(outlier_rate, 0.0, 0.5);
+  BuildTables();
+  for (DetectionModel& c : classes_) c.SetOutlierRate(outlier_rate_);
+}
+
+double FitOutlierRate(std::span<const double> grid_likelihood,
+                      std::span<const double> outlier_likelihood) {
+  const size_t n = std::min(grid_likelihood.size(), outlier_likelihood.size());
+  if (n == 0) return 0.0;
+  double e = 0.01;
+  for (int iter = 0; iter < 200; ++iter) {
+    double sum = 0.0;
+    for (size_t i = 0; i < n; ++i) {
+      const double o = e * outlier_likelihood[i];
+      const double p = o + (1.0 - e) * grid_likelihood[i];
+      sum += p > 0.0 ? o / p : 0.0;
+    }
+    const double next = sum / static_cast<double>(n);
+    const bool done = std::abs(next - e) < 1e-7;
+    e = next;
+    if (done) break;
+  }
+  return std::clamp(e, 0.0, 0.5);
 }
 
 int DetectionModel::Cell(const Eigen::Vector2d& p) const {
@@ -217,11 +279,46 @@ double DetectionModelTrainer::PathPriorM() const {
   return d[std::min(d.size() - 1, static_cast<size_t>(0.99 * static_cast<double>(d.size())))];
 }
 
+double DetectionModelTrainer::OutlierRate(const DetectionModel& pooled) const {
+  // Every training detection's likelihood under its cell's rate and under the outlier component
+  // (DetectionModel::SetOutlierRate), both from the pooled model without a mixture.
+  const int nk = pooled.max_count() + 1;
+  const double reach = pooled.ReachM();
+  const int side = pooled.cells_per_side();
+  std::vector<std::vector<double>> reach_p(num_antennas_, std::vector<double>(nk, 0.0));
+  for (int a = 0; a < num_antennas_; ++a) {
+    double cells = 0.0;
+    for (int row = 0; row < side; ++row) {
+      for (int col = 0; col < side; ++col) {
+        const double x = (col + 0.5) * pooled.cell_m() - pooled.half_extent_m();
+        const double y = (row + 0.5) * pooled.cell_m() - pooled.half_extent_m();
+        if (reach > 0.0 && std::hypot(x, y) > reach) continue;
+        for (int k = 0; k < nk; ++k)
+          reach_p[a][k] += std::exp(pooled.LogLikelihoodAt(a, row * side + col, k));
+        cells += 1.0;
+      }
+    }
+    for (double& p : reach_p[a]) p /= std::max(1.0, cells);
+  }
+  std::vector<double> grid, outlier;
+  for (const Sample& s : samples_) {
+    if (s.count == 0) continue;
+    const uint32_t k = std::min<uint32_t>(s.count, nk - 1);
+    grid.push_back(std::exp(pooled.LogLikelihoodAt(s.antenna, static_cast<int>(s.cell), k)));
+    outlier.push_back(reach_p[s.antenna][k]);
+  }
+  return FitOutlierRate(grid, outlier);
+}
+
 DetectionModel DetectionModelTrainer::Fit() const {
   DetectionModel pooled = FitSamples({});
   pooled.set_path_prior_m(PathPriorM());
+  const double outlier_rate = options_.fit_outlier_rate ? OutlierRate(pooled) : 0.0;
   const int g = options_.gain_classes;
-  if (g <= 1 || samples_.empty()) return pooled;
+  if (g <= 1 || samples_.empty()) {
+    pooled.SetOutlierRate(outlier_rate);
+    return pooled;
+  }
   // Each tag's read strength: observed over expected count under the pooled model.
   std::unordered_map<uint32_t, std::pair<double, double>> strength;  // tag -> (observed, expected)
   const int nk = static_cast<int>(max_count_);
@@ -234,7 +331,10 @@ DetectionModel DetectionModelTrainer::Fit() const {
   for (const auto& [tag, e] : strength)
     if (e.second > 0.0) order.push_back({e.first / e.second, tag});
   std::sort(order.begin(), order.end());
-  if (order.size() < static_cast<size_t>(g)) return pooled;
+  if (order.size() < static_cast<size_t>(g)) {
+    pooled.SetOutlierRate(outlier_rate);
+    return pooled;
+  }
   std::unordered_map<uint32_t, int> klass;
   for (size_t i = 0; i < order.size(); ++i)
     klass[order[i].second] = static_cast<int>(i * g / order.size());
@@ -250,6 +350,7 @@ DetectionModel DetectionModelTrainer::Fit() const {
     weights.push_back(1.0 / g);
   }
   pooled.SetGainClasses(std::move(classes), std::move(weights));
+  pooled.SetOutlierRate(outlier_rate);
   return pooled;
 }
 

@@ -83,8 +83,19 @@ class DetectionModel {
   const DetectionModel& gain_class(int c) const { return classes_[c]; }
   double gain_class_weight(int c) const { return class_weights_[c]; }
 
+  // A detection is, with probability outlier_rate, one the grid cannot place: a reflection (or a
+  // read through an unmodelled path) from anywhere within the sensor's reach. Its count then has
+  // the likelihood of a tag at an unknown place within reach, the mean of P(k | q) over the cells
+  // within ReachM(), so LogLikelihood(k > 0) = log((1 - e) P(k | q(x)) + e P_reach(k)). The
+  // mixture bounds what one detection can say against a place (a heavy tail: one reflection
+  // cannot rule out the tag's true place). Non-detections keep the grid's likelihood. 0 = none
+  // (calibration files written before the field). Applies to the gain classes too.
+  void SetOutlierRate(double outlier_rate);
+  double outlier_rate() const { return outlier_rate_; }
+
  private:
   int Cell(const Eigen::Vector2d& p) const;  // -1 outside
+  void BuildTables();
 
   double cell_m_ = 0.25;
   double inv_cell_m_ = 4.0;
@@ -100,6 +111,7 @@ class DetectionModel {
   std::vector<DetectionModel> classes_;
   std::vector<double> class_weights_;
   double path_prior_m_ = 0.0;
+  double outlier_rate_ = 0.0;
 };
 
 // log P(k | n, q, s) of BetaBinomial(n, q s, (1 - q) s) without the binomial coefficient;
@@ -121,7 +133,15 @@ struct DetectionModelOptions {
   // groups by observed / expected count under the pooled model; 1 = no classes. Three: see
   // docs/tag-mapping.md.
   int gain_classes = 3;
+  // Fit DetectionModel::outlier_rate by expectation-maximisation over the training detections
+  // (else 0).
+  bool fit_outlier_rate = true;
 };
+
+// The outlier rate e that maximises sum_i log((1 - e) p_i + e o_i) over detections with
+// likelihood p_i under the grid and o_i under the outlier component (EM from 0.01; 0 if empty).
+double FitOutlierRate(std::span<const double> grid_likelihood,
+                      std::span<const double> outlier_likelihood);
 
 // Learns the model from inquiries with true poses and true tag positions.
 class DetectionModelTrainer {
@@ -145,6 +165,7 @@ class DetectionModelTrainer {
   // The model fitted to the samples `use` selects (all if empty).
   DetectionModel FitSamples(const std::vector<char>& use) const;
   double PathPriorM() const;
+  double OutlierRate(const DetectionModel& pooled) const;
 
   DetectionModelOptions options_;
   int side_;

@@ -20,7 +20,7 @@ void TagMap::AddInquiry(const NodeKey& key, double stamp_s, const Fingerprint& f
     return;
   }
   const size_t id = nodes_.size();
-  nodes_.push_back({key, stamp_s, fingerprint, pose, pose});
+  nodes_.push_back({key, stamp_s, fingerprint, pose, pose, 0.0, 0.0});
   node_ids_.emplace(key, id);
   std::unordered_set<TagIndex> tags;
   for (const auto& antenna : fingerprint.antennas)
@@ -39,6 +39,16 @@ void TagMap::UpdatePose(const NodeKey& key, const Pose2& pose) {
       std::abs(WrapAngle(pose.theta_rad - n.computed_pose.theta_rad)) > options_.moved_rad) {
     changed_.push_back(it->second);
   }
+}
+
+void TagMap::SetPoseVariance(const NodeKey& key, double position_var_m2, double heading_var_rad2) {
+  auto it = node_ids_.find(key);
+  if (it == node_ids_.end()) return;
+  Node& n = nodes_[it->second];
+  if (n.position_var_m2 == position_var_m2 && n.heading_var_rad2 == heading_var_rad2) return;
+  n.position_var_m2 = std::max(0.0, position_var_m2);
+  n.heading_var_rad2 = std::max(0.0, heading_var_rad2);
+  changed_.push_back(it->second);
 }
 
 uint32_t TagMap::CountOf(const Node& n, size_t antenna, TagIndex tag) const {
@@ -152,6 +162,8 @@ std::vector<TagIndex> TagMap::Recompute(
       TagObservation o;
       o.pose = n.pose;
       o.weight = weight_[id];
+      o.position_var_m2 = n.position_var_m2;
+      o.heading_var_rad2 = n.heading_var_rad2;
       o.counts.resize(n.fingerprint.antennas.size());
       bool hit = false;
       for (size_t a = 0; a < o.counts.size(); ++a) {

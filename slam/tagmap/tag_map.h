@@ -48,6 +48,9 @@ class TagMap {
                   const Pose2& pose);
   // The node's current estimate; only a move beyond the thresholds marks tags stale.
   void UpdatePose(const NodeKey& node, const Pose2& pose);
+  // The trajectory's uncertainty at the node (TagObservation::position_var_m2, heading_var_rad2);
+  // 0 until set. A change marks its tags stale.
+  void SetPoseVariance(const NodeKey& node, double position_var_m2, double heading_var_rad2);
   // Recomputes stale tags; returns them (sorted). `cancelled`, if given, is asked before each
   // tag: once it returns true the remaining stale tags stay stale for the next call, so a long
   // round can be cut short (e.g. at shutdown) without losing anything. `progress`, if given, is
@@ -69,6 +72,8 @@ class TagMap {
     Fingerprint fingerprint;
     Pose2 pose;           // Current estimate.
     Pose2 computed_pose;  // Estimate when its tags were last computed.
+    double position_var_m2 = 0.0;
+    double heading_var_rad2 = 0.0;
   };
   uint32_t CountOf(const Node& n, size_t antenna, TagIndex tag) const;
   void BuildHash();

@@ -1,5 +1,6 @@
 #include "slam/tagmap/tag_posterior.h"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -267,6 +268,11 @@ Eigen::Vector2d SpatialMedian(const Grid& g, Eigen::Vector2d start) {
 
 }  // namespace
 
+double Radius95(const Eigen::Matrix2d& covariance) {
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(covariance);
+  return std::sqrt(5.991 * std::max(0.0, eig.eigenvalues().maxCoeff()));
+}
+
 bool HasSitePlan(const TagPosteriorOptions& options) {
   return options.site_plan && !options.site_plan->empty();
 }
@@ -346,12 +352,37 @@ TagEstimate EstimateTagPosition(std::span<const TagObservation> observations,
     const Eigen::Vector2d d = centers[k] - mean;
     cov += (w[k] / sum) * d * d.transpose();
   }
-  // The grid's own resolution is a floor on the spread (uniform within a cell: cell²/12).
-  cov += Eigen::Matrix2d::Identity() * (cell * cell / 12.0);
-  out.summary_mass = mass;
   out.num_modes = 0;
   for (double m : masses) out.num_modes += m >= options.min_mode_mass;
   out.num_modes = std::max(out.num_modes, 1);
+  // The scale corrects the width of one mode; the distance between modes is ambiguity the reads
+  // leave, kept whole.
+  if (out.num_modes == 1) cov *= std::max(0.0, options.covariance_scale);
+  // The grid's own resolution is a floor on the spread (uniform within a cell: cell²/12).
+  cov += Eigen::Matrix2d::Identity() * (cell * cell / 12.0);
+  // The trajectory's uncertainty: each detecting pose's error moves its evidence, and so the tag,
+  // by about as much (first order; the mean over the poses, since their errors are correlated
+  // along the path rather than independent).
+  Eigen::Matrix2d trajectory = Eigen::Matrix2d::Zero();
+  double detecting_weight = 0.0;
+  for (const auto& o : observations) {
+    bool detected = false;
+    for (uint32_t c : o.counts) detected |= c > 0;
+    if (!detected) continue;
+    const double w = std::max(0.0, o.weight);
+    const double d2 = (mean - o.pose.translation()).squaredNorm();
+    trajectory += w * (o.position_var_m2 + o.heading_var_rad2 * d2) * Eigen::Matrix2d::Identity();
+    detecting_weight += w;
+  }
+  if (detecting_weight > 0.0) trajectory /= detecting_weight;
+  cov += trajectory;
+  out.trajectory_covariance = trajectory;
+  out.places = detecting_weight;
+  const double radius_bound =
+      options.unplaced_radius_m < 0.0 ? model.ReachM() : options.unplaced_radius_m;
+  out.unplaced = detecting_weight < options.unplaced_min_places ||
+                 (radius_bound > 0.0 && Radius95(cov) > radius_bound);
+  out.summary_mass = mass;
   out.peak_mass = label[argmax] >= 0 ? masses[label[argmax]] : 0.0;
   out.mean = mean;
   out.covariance = cov;

@@ -20,6 +20,10 @@ struct TagObservation {
   // The observation's share of one independent observation (see TagMapOptions::correlation_m):
   // its log-likelihood is multiplied by this.
   double weight = 1.0;
+  // The trajectory's own uncertainty at this pose (map frame, isotropic): the variance of each
+  // position coordinate and of the heading. 0 = the pose is taken as exact.
+  double position_var_m2 = 0.0;
+  double heading_var_rad2 = 0.0;
 };
 
 // How the posterior grid is summarised.
@@ -77,6 +81,21 @@ struct TagPosteriorOptions {
   double site_plan_margin_m = 0.1;
   double site_plan_sigma_m = 0.2;
   double site_plan_floor = 0.1;
+  // A tag is `unplaced` (TagEstimate::unplaced) when its reads cannot place it: detected from
+  // fewer than unplaced_min_places independent places (the sum of the detecting observations'
+  // weights; one place gives a range, not a position), or with a 95 % radius (of the covariance
+  // with the trajectory's share) beyond unplaced_radius_m, i.e. known no better than "somewhere
+  // a reader could hear it". Negative radius: the detection model's reach (ReachM); 0 = never.
+  double unplaced_min_places = 2.0;
+  double unplaced_radius_m = -1.0;
+  // A unimodal posterior's second moment is multiplied by this before the grid's resolution and
+  // the trajectory's share are added (a multimodal one keeps its spread between the modes). The
+  // per-place weights and the overdispersed counts make the grid posterior wider than the errors
+  // (along ground truth on supermarket seeds 11-20, 98.9 % of tags inside their 95 % ellipse, mean
+  // 95 % radius 4 x the mean error); 0.5 is the scale at which 95 % of those tags lie inside,
+  // chosen on seeds 11-20 and reported on seeds 1-10 (docs/tag-mapping.md). 1 = the raw second
+  // moment.
+  double covariance_scale = 0.5;
 };
 
 struct TagEstimate {
@@ -87,7 +106,19 @@ struct TagEstimate {
   double peak_mass = 0.0;     // Posterior mass of the mode holding the map point.
   double summary_mass = 1.0;  // Posterior mass the mean and covariance were taken over.
   bool valid = false;         // False without any detection.
+  // The trajectory's share of `covariance` (already added to it): the weighted mean over the
+  // detecting observations of their position variance plus heading variance times the squared
+  // distance to the tag (a heading error swings the tag about the pose).
+  Eigen::Matrix2d trajectory_covariance = Eigen::Matrix2d::Zero();
+  double places = 0.0;  // Independent places that detected it (sum of their weights).
+  // Too weakly observed to place (TagPosteriorOptions::unplaced_min_places, unplaced_radius_m);
+  // mean and covariance are still the best estimate.
+  bool unplaced = false;
 };
+
+// The radius of the 95 % disc that holds the ellipse of `covariance`: sqrt(chi2_2(0.95)
+// lambda_max).
+double Radius95(const Eigen::Matrix2d& covariance);
 
 // Whether options.site_plan is set and holds an area.
 bool HasSitePlan(const TagPosteriorOptions& options);
