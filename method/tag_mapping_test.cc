@@ -137,7 +137,9 @@ TEST(TagMappingRunTest, KeptClosureEndsComeFromLoopClosuresCsv) {
 
 TEST(TagMappingRunTest, TrajectoryUncertaintyWidensEveryTagAndUnplacedTagsAreTheBadOnes) {
   const io::Dataset training = Simulate("corridor", 1, 80.0);
-  auto model = TrainDetectionModel(training);
+  slam::DetectionModelOptions fit;
+  fit.fit_outlier_rate = true;
+  auto model = TrainDetectionModel(training, fit);
   ASSERT_TRUE(model.ok()) << model.status().ToString();
   EXPECT_GT(model->outlier_rate(), 0.0);
   EXPECT_LT(model->outlier_rate(), 0.2);

@@ -33,9 +33,9 @@ struct MapTagsOptions {
   std::string summary = "median";
   std::string site_plan;
   std::string start_pose;
-  std::string loop_closures;    // Kept closures: the trajectory's uncertainty from them.
-  double outlier_rate = -1.0;   // < 0: the model's.
-  bool no_outlier_fit = false;  // With --training.
+  std::string loop_closures;      // Kept closures: the trajectory's uncertainty from them.
+  double outlier_rate = -1.0;     // < 0: the model's.
+  bool fit_outlier_rate = false;  // With --training.
 };
 
 int RunMapTags(const MapTagsOptions& o) {
@@ -58,7 +58,7 @@ int RunMapTags(const MapTagsOptions& o) {
     slam::DetectionModelOptions dm;
     dm.fit_overdispersion = !o.binomial;
     dm.gain_classes = o.gain_classes;
-    dm.fit_outlier_rate = !o.no_outlier_fit;
+    dm.fit_outlier_rate = o.fit_outlier_rate;
     auto model = method::TrainDetectionModel(*training, dm);
     if (!model.ok()) {
       std::fprintf(stderr, "map-tags: %s\n", model.status().message().c_str());
@@ -245,8 +245,8 @@ const CommandRegistration kRegistration("map-tags", [](CLI::App& app) {
                  "share of detections from anywhere within reach (reflections); default: the "
                  "detection model's, learned in training; 0 = none")
       ->check(CLI::Range(0.0, 0.5));
-  app.add_flag("--no-outlier-fit", o->no_outlier_fit,
-               "with --training: do not fit the outlier rate (0)");
+  app.add_flag("--fit-outlier-rate", o->fit_outlier_rate,
+               "with --training: fit the outlier rate to the training detections (else 0)");
   app.add_option("--unplaced-places", o->map.posterior.unplaced_min_places,
                  "a tag detected from fewer independent places is unplaced")
       ->capture_default_str();

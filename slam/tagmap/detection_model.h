@@ -134,8 +134,9 @@ struct DetectionModelOptions {
   // docs/tag-mapping.md.
   int gain_classes = 3;
   // Fit DetectionModel::outlier_rate by expectation-maximisation over the training detections
-  // (else 0).
-  bool fit_outlier_rate = true;
+  // (else 0). Off by default: on supermarket seeds 11-20 (ground truth, site-trained model) the
+  // learned rate (0.016) raised the mean tag error from 0.791 to 0.801 m (docs/tag-mapping.md).
+  bool fit_outlier_rate = false;
 };
 
 // The outlier rate e that maximises sum_i log((1 - e) p_i + e o_i) over detections with
