@@ -190,6 +190,18 @@ TEST(CalibrationFileTest, DetectionModelRoundTrip) {
   EXPECT_EQ(m.gain_class(0).rate(1), set.detection_model.gain_class(0).rate(1));
   EXPECT_EQ(read->detection_model_inquiries, 1234);
   EXPECT_DOUBLE_EQ(m.path_prior_m(), 1.75);
+  // No outlier rate written (as in files from before the field): none read, the plain grid.
+  EXPECT_EQ(m.outlier_rate(), 0.0);
+  EXPECT_FLOAT_EQ(m.LogLikelihood(0, {0.0, 1.0}, 3),
+                  set.detection_model.LogLikelihood(0, {0.0, 1.0}, 3));
+  set.detection_model.SetOutlierRate(0.02);
+  ASSERT_TRUE(WriteCalibrationFile(set, path).ok());
+  auto mixed = ReadCalibrationFile(path);
+  ASSERT_TRUE(mixed.ok()) << mixed.status().ToString();
+  EXPECT_DOUBLE_EQ(mixed->detection_model.outlier_rate(), 0.02);
+  EXPECT_DOUBLE_EQ(mixed->detection_model.gain_class(1).outlier_rate(), 0.02);
+  EXPECT_FLOAT_EQ(mixed->detection_model.LogLikelihood(0, {0.0, 1.0}, 3),
+                  set.detection_model.LogLikelihood(0, {0.0, 1.0}, 3));
   // A file without a model reads back an empty one.
   ASSERT_TRUE(WriteCalibrationFile(MakeSet(), path).ok());
   EXPECT_TRUE(ReadCalibrationFile(path)->detection_model.empty());
