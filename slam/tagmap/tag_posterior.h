@@ -91,10 +91,9 @@ struct TagPosteriorOptions {
   // A unimodal posterior's second moment is multiplied by this before the grid's resolution and
   // the trajectory's share are added (a multimodal one keeps its spread between the modes). The
   // per-place weights and the overdispersed counts make the grid posterior wider than the errors
-  // (along ground truth on supermarket seeds 11-20, 98.9 % of tags inside their 95 % ellipse, mean
-  // 95 % radius 4 x the mean error); 0.5 is the scale at which 95 % of those tags lie inside,
-  // chosen on seeds 11-20 and reported on seeds 1-10 (docs/tag-mapping.md). 1 = the raw second
-  // moment.
+  // (along ground truth on supermarket seeds 11-20, 98.5 % of tags inside their 95 % ellipse, mean
+  // 95 % radius 3.7 x the mean error); with 0.5, 94.4 % of those tags lie inside, chosen on seeds
+  // 11-20 and reported on seeds 1-10 (docs/tag-mapping.md). 1 = the raw second moment.
   double covariance_scale = 0.5;
 };
 
