@@ -8,6 +8,7 @@
 
 #include "slam/tagmap/detection_model.h"
 #include "slam/tagmap/tag_posterior.h"
+#include "slam/tagmap/tagmap_test_util.h"
 
 namespace tagfleet::slam {
 namespace {
@@ -25,19 +26,6 @@ DetectionModel LeftModel() {
     }
   }
   return DetectionModel(1, cell, half, 8, rate, 1e-4);
-}
-
-// A straight pass along x from 0 to 10 m, an inquiry every 0.25 m, counts as the model expects.
-std::vector<TagObservation> Pass(const DetectionModel& model, const Eigen::Vector2d& tag) {
-  std::vector<TagObservation> obs;
-  for (double s = 0.0; s <= 10.0; s += 0.25) {
-    TagObservation o;
-    o.pose = Pose2(s, 0.0, 0.0);
-    o.counts = {static_cast<uint32_t>(
-        std::lround(8 * model.Rate(0, o.pose.Inverse().TransformPoint(tag))))};
-    obs.push_back(o);
-  }
-  return obs;
 }
 
 TEST(OutlierRateTest, FitRecoversTheMixingShare) {
@@ -85,7 +73,7 @@ TEST(UnplacedTest, OneInstantIsUnplacedAndAPassIsPlaced) {
   const Eigen::Vector2d tag(5.0, 1.0);
   TagPosteriorOptions options;
   options.path_prior_m = 0.0;
-  const TagEstimate placed = EstimateTagPosition(Pass(model, tag), model, options);
+  const TagEstimate placed = EstimateTagPosition(testing::StraightPass(model, tag), model, options);
   ASSERT_TRUE(placed.valid);
   EXPECT_FALSE(placed.unplaced);
   EXPECT_GE(placed.places, 2.0);
@@ -105,7 +93,7 @@ TEST(UnplacedTest, OneInstantIsUnplacedAndAPassIsPlaced) {
   // A radius bound below the placed tag's 95 % radius makes it unplaced too.
   TagPosteriorOptions tight = options;
   tight.unplaced_radius_m = 0.5 * Radius95(placed.covariance);
-  EXPECT_TRUE(EstimateTagPosition(Pass(model, tag), model, tight).unplaced);
+  EXPECT_TRUE(EstimateTagPosition(testing::StraightPass(model, tag), model, tight).unplaced);
 }
 
 TEST(TrajectoryCovarianceTest, PoseVarianceWidensTheTagCovariance) {
@@ -113,7 +101,7 @@ TEST(TrajectoryCovarianceTest, PoseVarianceWidensTheTagCovariance) {
   const Eigen::Vector2d tag(5.0, 1.0);
   TagPosteriorOptions options;
   options.path_prior_m = 0.0;
-  std::vector<TagObservation> obs = Pass(model, tag);
+  std::vector<TagObservation> obs = testing::StraightPass(model, tag);
   const TagEstimate exact = EstimateTagPosition(obs, model, options);
   for (auto& o : obs) {
     o.position_var_m2 = 0.04;

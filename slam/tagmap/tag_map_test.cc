@@ -11,6 +11,7 @@
 
 #include "slam/tagmap/detection_model.h"
 #include "slam/tagmap/tag_posterior.h"
+#include "slam/tagmap/tagmap_test_util.h"
 
 namespace tagfleet::slam {
 namespace {
@@ -82,20 +83,6 @@ DetectionModel OneAntennaModel(Rate rate_at) {
       rate[0][r * side + c] =
           static_cast<float>(rate_at((c + 0.5) * cell - half, (r + 0.5) * cell - half));
   return DetectionModel(1, cell, half, 8, rate, 1e-4);
-}
-
-// One straight pass along the x axis from 0 to 10 m, an inquiry every 0.25 m, each with the
-// count the model expects for `tag`.
-std::vector<TagObservation> StraightPass(const DetectionModel& model, const Eigen::Vector2d& tag) {
-  std::vector<TagObservation> obs;
-  for (double s = 0.0; s <= 10.0; s += 0.25) {
-    TagObservation o;
-    o.pose = Pose2(s, 0.0, 0.0);
-    o.counts = {static_cast<uint32_t>(
-        std::lround(8 * model.Rate(0, o.pose.Inverse().TransformPoint(tag))))};
-    obs.push_back(o);
-  }
-  return obs;
 }
 
 // Sees both sides alike, 1.5 m from the path.
@@ -211,7 +198,7 @@ TEST(TagPosteriorTest, PathPriorCutsTheRangeRidgeOfAOneSidedTag) {
   const DetectionModel model = OneAntennaModel(
       [](double x, double y) { return std::abs(x) < 0.5 && y > 0.5 && y < 6.0 ? 0.6 : 1e-3; });
   const Eigen::Vector2d tag(5.0, 1.2);
-  const std::vector<TagObservation> obs = StraightPass(model, tag);
+  const std::vector<TagObservation> obs = testing::StraightPass(model, tag);
   TagPosteriorOptions none;
   none.path_prior_m = 0.0;
   TagPosteriorOptions prior;
@@ -242,7 +229,7 @@ TEST(TagPosteriorTest, PathPriorFloorIsExactWhereTheFallOffMeetsIt) {
   // above e^-8 (the cap at 4 sigma without a floor) must give the no-floor posterior.
   const DetectionModel model = OneAntennaModel(
       [](double x, double y) { return std::abs(x) < 0.5 && y > 0.5 && y < 6.0 ? 0.6 : 1e-3; });
-  const std::vector<TagObservation> obs = StraightPass(model, {5.0, 1.2});
+  const std::vector<TagObservation> obs = testing::StraightPass(model, {5.0, 1.2});
   TagPosteriorOptions a;
   a.path_prior_m = 1.5;
   a.path_prior_floor = 0.0;
@@ -258,7 +245,7 @@ TEST(TagPosteriorTest, AmbiguousSideGivesTwoModes) {
   // One antenna that sees both sides alike, one straight pass: left and right of the path explain
   // the reads equally well, and the estimate must say so.
   const DetectionModel model = OneAntennaModel(BothSidesRate);
-  const std::vector<TagObservation> obs = StraightPass(model, {5.0, 1.5});
+  const std::vector<TagObservation> obs = testing::StraightPass(model, {5.0, 1.5});
   const TagEstimate e = EstimateTagPosition(obs, model, TagPosteriorOptions{});
   ASSERT_TRUE(e.valid);
   EXPECT_EQ(e.num_modes, 2);
@@ -271,7 +258,7 @@ TEST(TagPosteriorTest, AmbiguousSideGivesTwoModes) {
 TEST(TagPosteriorTest, MainModeSummaryKeepsToOneSide) {
   // The ambiguous case again: summarised over the main mode, the estimate sits on one side.
   const DetectionModel model = OneAntennaModel(BothSidesRate);
-  const std::vector<TagObservation> obs = StraightPass(model, {5.0, 1.5});
+  const std::vector<TagObservation> obs = testing::StraightPass(model, {5.0, 1.5});
   TagPosteriorOptions options;
   options.summary = TagSummary::kMainMode;
   const TagEstimate e = EstimateTagPosition(obs, model, options);
@@ -300,7 +287,7 @@ TEST(TagPosteriorTest, SpatialMedianSitsInTheHeavierModeWhereTheMeanFallsBetween
     const double d = std::hypot(x, std::abs(y) - 1.5);
     return (y > 0.0 ? 0.9 : 0.8) * std::exp(-d * d / 0.5) + 1e-3;
   });
-  std::vector<TagObservation> obs = StraightPass(model, {5.0, 1.5});
+  std::vector<TagObservation> obs = testing::StraightPass(model, {5.0, 1.5});
   for (TagObservation& o : obs) o.weight = 0.3;
   const auto [a, b] = GridMeanAndMedian(obs, model);
   ASSERT_TRUE(a.valid && b.valid);
@@ -314,7 +301,7 @@ TEST(TagPosteriorTest, SpatialMedianSitsInTheHeavierModeWhereTheMeanFallsBetween
 
 TEST(TagPosteriorTest, SpatialMedianOfASymmetricPosteriorIsItsMean) {
   const DetectionModel model = OneAntennaModel(BothSidesRate);
-  const std::vector<TagObservation> obs = StraightPass(model, {5.0, 1.5});
+  const std::vector<TagObservation> obs = testing::StraightPass(model, {5.0, 1.5});
   const auto [a, b] = GridMeanAndMedian(obs, model);
   EXPECT_NEAR((a.mean - b.mean).norm(), 0.0, 0.05);
   EXPECT_NEAR(a.covariance(1, 1), b.covariance(1, 1), 0.05);
@@ -323,7 +310,7 @@ TEST(TagPosteriorTest, SpatialMedianOfASymmetricPosteriorIsItsMean) {
 TEST(TagPosteriorTest, SitePlanPicksTheSideWithAShelf) {
   // The reads cannot tell left from right; a plan with a shelf on the left only can.
   const DetectionModel model = OneAntennaModel(BothSidesRate);
-  const std::vector<TagObservation> obs = StraightPass(model, {5.0, 1.5});
+  const std::vector<TagObservation> obs = testing::StraightPass(model, {5.0, 1.5});
   TagPosteriorOptions options;
   const TagEstimate without = EstimateTagPosition(obs, model, options);
   options.site_plan = std::make_shared<const SitePlan>(std::vector<PlanArea>{{0, 1.5, 10, 2.5}});
@@ -361,7 +348,7 @@ TEST(TagPosteriorTest, PathPriorFloorDefaultsDependOnTheSitePlan) {
 
 TEST(TagPosteriorTest, SitePlanCoveringEverythingChangesNothing) {
   const DetectionModel model = OneAntennaModel(BothSidesRate);
-  const std::vector<TagObservation> obs = StraightPass(model, {5.0, 1.5});
+  const std::vector<TagObservation> obs = testing::StraightPass(model, {5.0, 1.5});
   TagPosteriorOptions options;
   options.path_prior_floor = 0.2;
   const TagEstimate without = EstimateTagPosition(obs, model, options);
@@ -379,7 +366,7 @@ TEST(TagPosteriorTest, SitePlanFloorKeepsATagOffThePlanPossible) {
     const double d = std::hypot(x, y + 1.5);
     return 0.9 * std::exp(-d * d / 0.5) + 1e-3;
   });
-  const std::vector<TagObservation> obs = StraightPass(model, {5.0, -1.5});
+  const std::vector<TagObservation> obs = testing::StraightPass(model, {5.0, -1.5});
   TagPosteriorOptions options;
   options.site_plan = std::make_shared<const SitePlan>(std::vector<PlanArea>{{0, 1.5, 10, 2.5}});
   options.site_plan_floor = 0.05;
