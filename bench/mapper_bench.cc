@@ -52,6 +52,7 @@
 #include "services/mapper/testing/streaming_fleet.h"
 #include "services/mapper/testing/synthetic_fleet.h"
 #include "services/mapper/testing/test_dirs.h"
+#include "transport/wire_limits.h"
 
 namespace tagfleet::mapper {
 namespace {
@@ -72,7 +73,8 @@ struct Args {
   bool no_baseline = false;
   bool sustained_on_ingest_data = false;
   bool json = false;
-  std::string graph = "full";  // method::GraphKindName
+  std::string graph = "full";                                  // method::GraphKindName
+  size_t trajectory_nodes = MapperOptions{}.trajectory_nodes;  // Sustained phase's window.
 };
 
 method::GraphKind GraphOf(const Args& a) { return *method::ParseGraphKind(a.graph); }
@@ -533,6 +535,7 @@ int Main(const Args& a) {
     SustainedSource source;
     MapperOptions options;
     options.config.method.graph = GraphOf(a);
+    options.trajectory_nodes = a.trajectory_nodes;
     std::optional<testing::SyntheticFleet> live;
     std::optional<testing::StreamingFleet> stream;
     uint64_t expected_inquiries = 0;
@@ -661,6 +664,11 @@ int main(int argc, char** argv) {
   app.add_option("--graph", a.graph,
                  "Graph of the mapper: full (a node per inquiry) or places (docs/lifelong.md)")
       ->check(CLI::IsMember({"full", "places"}))
+      ->capture_default_str();
+  app.add_option("--trajectory-nodes", a.trajectory_nodes,
+                 "Sustained phase: poses per published trajectory after a round (the mapper's "
+                 "--trajectory-nodes; 100000 sends every pose, as before the bounded update)")
+      ->check(CLI::Range(size_t{0}, tagfleet::transport::kMaxTrajectoryNodes))
       ->capture_default_str();
   app.add_flag("--json", a.json,
                "Print one JSON object of the results to stdout at the end; everything else goes "
