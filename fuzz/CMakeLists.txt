@@ -35,7 +35,7 @@ set(_m ${PROJECT_SOURCE_DIR}/method)
 add_library(tagfleet_fuzz_mapper_config STATIC
   ${PROJECT_SOURCE_DIR}/services/mapper/mapper_config.cc ${_m}/method_config.cc
   ${_m}/method_config_schema.cc ${_m}/config_schema.cc ${_m}/opposite_direction.cc
-  ${_m}/method_pipeline.cc)
+  ${_m}/method_pipeline.cc ${_m}/start_priors.cc)
 target_include_directories(tagfleet_fuzz_mapper_config PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
 target_link_libraries(tagfleet_fuzz_mapper_config PUBLIC tagfleet_slam tagfleet_io
   nlohmann_json::nlohmann_json fmt::fmt CLI11::CLI11 spdlog::spdlog)
