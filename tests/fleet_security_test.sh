@@ -13,6 +13,9 @@
 #      gets nothing acknowledged and none of its samples reach the mapper;
 #    - an identity whose certificate has expired cannot create a participant, and one revoked
 #      (with the revocation list of before its revocation) is refused by the mapper;
+#    - r1's credentials cannot write in r2's partition (refused at the writer), and samples
+#      naming r2 written from r1's own partition are dropped by the mapper and counted as
+#      rejected_robot_mismatch; without security the same impersonation is accepted;
 #    - agent r1 exits 0 and the mapper has every one of its messages, exactly once.
 #  - A tag map from an inventory identity (not granted) is refused at the writer, one from the
 #    rogue permissions is ignored by the inventory; the same map from the mapper's identity
@@ -21,7 +24,7 @@ set -euo pipefail
 FLEET_NAME=fleet_security
 source "$(dirname "$0")/fleet_lib.sh"
 fleet_require_bins tagfleet tagfleet-mapper tagfleet-agent tagfleet-inventory \
-  tagfleet-status-probe tagfleet-forge-ack tagfleet-publish-tag-map
+  tagfleet-status-probe tagfleet-forge-ack tagfleet-publish-tag-map tagfleet-bad-publisher
 command -v openssl >/dev/null || { echo "no openssl: skipped"; exit 77; }
 fleet_claim_domain
 fleet_calibration
@@ -84,6 +87,13 @@ probe() {  # probe IDENTITY NODE TIMEOUT_S CONDITIONS...
   as "$id" "$FLEET_BIN/tagfleet-status-probe" --node "$node" --timeout-s "$timeout" \
     --domain "$FLEET_DOMAIN" "${args[@]}"
 }
+impersonate() {  # impersonate IDENTITY LOG [ARGS...] : 3 valid samples of each topic as r2
+  local id=$1 log=$2 rc=0
+  shift 2
+  as "$id" "$FLEET_BIN/tagfleet-bad-publisher" --robot r2 --kinds valid --count 3 \
+    --domain "$FLEET_DOMAIN" --wait-readers-s 5 "$@" >"$log" 2>&1 || rc=$?
+  echo "$rc"
+}
 forge() {  # forge IDENTITY LOG : the forged ack; prints the exit code
   local rc=0
   as "$1" "$FLEET_BIN/tagfleet-forge-ack" --robot r1 --incarnation 5eedf00d --watermark 1000000000 \
@@ -99,6 +109,11 @@ agent=$FLEET_LAST_PID
 probe none agent-r1 30 "acked_seq>=20" >/dev/null || fleet_fail "insecure agent r1: nothing acknowledged"
 rc=$(forge none "$FLEET_WORK/forge-insecure.log" 10)
 [ "$rc" -eq 0 ] || fleet_fail "insecure forged ack: exit $rc, $(cat "$FLEET_WORK/forge-insecure.log")"
+rc=$(impersonate none "$FLEET_WORK/impersonate-insecure.log")
+[ "$rc" -eq 0 ] || fleet_fail "insecure impersonation: exit $rc, $(cat "$FLEET_WORK/impersonate-insecure.log")"
+probe none mapper 10 "robots>=2" >"$FLEET_WORK/impersonated-status.txt" ||
+  fleet_fail "the insecure mapper did not take r2's samples from a third participant"
+fleet_log "before (insecure): a third participant wrote as r2 and the mapper took it (robots $(fleet_counter "$FLEET_WORK/impersonated-status.txt" robots))"
 rc=0
 fleet_wait "$agent" 60 || rc=$?
 probe none mapper 5 >"$FLEET_WORK/insecure-status.txt" || fleet_fail "no insecure mapper status"
@@ -131,6 +146,16 @@ fleet_log "r2 with rogue permissions: $(tail -n 1 "$FLEET_WORK/forge-rogue.log")
 rc=$(forge none "$FLEET_WORK/forge-none.log")
 [ "$rc" -eq 4 ] || fleet_fail "the uncredentialed forged ack: exit $rc (want 4), $(cat "$FLEET_WORK/forge-none.log")"
 kill -0 "$agent" 2>/dev/null || fleet_fail "agent r1 finished before the forged acks (FLEET_SECURED_RATE lower)"
+# r1 writing as r2: in r2's partition it gets no writer; from its own, the mapper drops it.
+rc=$(impersonate r1 "$FLEET_WORK/impersonate-r2-partition.log")
+[ "$rc" -eq 3 ] && grep -q "Not Allowed By Security" "$FLEET_WORK/impersonate-r2-partition.log" ||
+  fleet_fail "r1's credentials in r2's partition: exit $rc (want 3), $(cat "$FLEET_WORK/impersonate-r2-partition.log")"
+fleet_log "r1's credentials writing in r2's partition: $(grep -o 'dds_create_writer[^)]*): Not Allowed By Security' "$FLEET_WORK/impersonate-r2-partition.log" | head -n 1)"
+rc=$(impersonate r1 "$FLEET_WORK/impersonate-r1-partition.log" --bind-to r1)
+[ "$rc" -eq 0 ] || fleet_fail "r1 writing r2's samples from its own partition: exit $rc, $(cat "$FLEET_WORK/impersonate-r1-partition.log")"
+probe operator mapper 10 "rejected_robot_mismatch==6" >"$FLEET_WORK/mismatch-status.txt" ||
+  fleet_fail "the mapper did not refuse r1's samples naming r2: $(grep -E '^rejected_robot_mismatch ' "$FLEET_WORK/mismatch-status.txt")"
+fleet_log "r1's credentials writing samples that name r2 from its own partition: the mapper refused and counted them (rejected_robot_mismatch $(fleet_counter "$FLEET_WORK/mismatch-status.txt" rejected_robot_mismatch))"
 # After the forged acks: an agent without credentials would be a reader of the uncredentialed one.
 spawn_as agent-r2-none none "${agent_cmd[@]}" --robot r2 --timeout-s 5 --rate "${FLEET_RATE:-25}"
 agent_none=$FLEET_LAST_PID
@@ -159,7 +184,7 @@ grep -qi "5eedf00d" "$FLEET_WORK/agent-r1.log" && fleet_fail "agent r1 saw the f
 rc=0
 fleet_wait "$agent_none" 30 || rc=$?
 [ "$rc" -eq 1 ] || fleet_fail "the agent without credentials exited with $rc (want 1: nothing acknowledged)"
-probe operator mapper 10 "inquiries_applied==$r1_inquiries" "odometry_applied==$r1_odometry" \
+probe operator mapper 10 "inquiries_applied==$r1_inquiries" "odometry_applied==$r1_odometry" "robots==1" \
   >"$FLEET_WORK/status.txt" || { cat "$FLEET_WORK/status.txt"; fleet_fail "the mapper does not have r1's messages exactly"; }
 for c in inquiries_received odometry_received; do
   n=$(fleet_counter "$FLEET_WORK/status.txt" $c)

@@ -55,13 +55,19 @@ for k in allow_unauthenticated_participants\>false enable_join_access_control\>t
   grep -q "<$k<" "$work/g.xml" || fail "governance lacks $k"
 done
 
-# Roles: "publish|subscribe" topic sets of a permissions document.
+# Roles: "publish|subscribe" topic sets of a permissions document, each topic with the
+# partitions it is granted in when they are not "*" (topic@partition).
 grants() {
   python3 - "$1" <<'PY'
 import sys, xml.etree.ElementTree as ET
 rule = ET.parse(sys.argv[1]).find("permissions/grant/allow_rule")
 for kind in ("publish", "subscribe"):
-    print(kind, " ".join(sorted(t.text for t in rule.find(kind).iter("topic"))))
+    topics = []
+    for criterion in rule.findall(kind):
+        parts = sorted(p.text for p in criterion.iter("partition"))
+        suffix = "" if parts == ["*"] else "@" + ",".join(parts)
+        topics += [t.text + suffix for t in criterion.iter("topic")]
+    print(kind, " ".join(sorted(topics)))
 PY
 }
 expect_grants() {  # expect_grants NAME "PUBLISH..." "SUBSCRIBE..."
@@ -70,7 +76,9 @@ expect_grants() {  # expect_grants NAME "PUBLISH..." "SUBSCRIBE..."
   [ "$(grants "$ids/$1/permissions.xml")" = "$want" ] ||
     fail "$1 grants $(grants "$ids/$1/permissions.xml"), want $want"
 }
-expect_grants r1 "tagfleet/inquiry tagfleet/odometry tagfleet/status" "tagfleet/ack tagfleet/trajectory"
+# A robot writes its data only in its own partition (transport/robot_partition.h).
+expect_grants r1 "tagfleet/inquiry@*/robot/r1 tagfleet/odometry@*/robot/r1 tagfleet/status" \
+  "tagfleet/ack tagfleet/trajectory"
 expect_grants mapper "tagfleet/ack tagfleet/status tagfleet/tag_map tagfleet/trajectory" \
   "tagfleet/inquiry tagfleet/odometry"
 expect_grants inventory "tagfleet/inventory/reply tagfleet/status" \

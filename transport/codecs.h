@@ -21,11 +21,11 @@
 //   kTopic, Qos()                     topic name and profile
 //   Descriptor()                      generated topic descriptor
 //   kSequenced                        seq/stamp order is checked per source
-//   kUnregisterAfterWrite             each sample is its own instance (request/reply)
-//   Encode(msg, options, holder)      ToWire
-//   Check(wire, options, limits)      stateless checks (validation.h)
-//   Decode(wire, options)             FromWire
-//   Source(wire)                      robot / client / node / EPC, for order checks and logs
+//   kRobotBound                       one robot's data, written in its partition
+//   (robot_partition.h) kUnregisterAfterWrite             each sample is its own instance
+//   (request/reply) Encode(msg, options, holder)      ToWire Check(wire, options, limits) stateless
+//   checks (validation.h) Decode(wire, options)             FromWire Source(wire) robot / client /
+//   node / EPC, for order checks and logs
 namespace tagfleet::transport {
 
 template <typename Msg>
@@ -39,6 +39,7 @@ struct Codec<InquiryMsg> {
   static constexpr QosProfile Qos() { return InquiryQos(); }
   static const dds_topic_descriptor_t& Descriptor() { return tagfleet_wire_Inquiry_desc; }
   static constexpr bool kSequenced = true;
+  static constexpr bool kRobotBound = true;
   static constexpr bool kUnregisterAfterWrite = false;
   static Status Encode(const InquiryMsg& m, const PublisherOptions& o, Holder* h) {
     if (o.dictionary == nullptr) {
@@ -66,6 +67,7 @@ struct Codec<OdometryMsg> {
   static constexpr QosProfile Qos() { return OdometryQos(); }
   static const dds_topic_descriptor_t& Descriptor() { return tagfleet_wire_Odometry_desc; }
   static constexpr bool kSequenced = true;
+  static constexpr bool kRobotBound = true;
   static constexpr bool kUnregisterAfterWrite = false;
   static Status Encode(const OdometryMsg& m, const PublisherOptions&, Holder* h) {
     return ToWire(m, h);
@@ -88,6 +90,7 @@ struct SimpleCodec {
   using Wire = WireT;
   using Holder = HolderT;
   static constexpr bool kSequenced = false;
+  static constexpr bool kRobotBound = false;
   static constexpr bool kUnregisterAfterWrite = false;
   static Status Encode(const MsgT& m, const PublisherOptions&, Holder* h) { return ToWire(m, h); }
   static StatusOr<MsgT> Decode(const Wire& w, const SubscriberOptions&) { return FromWire(w); }

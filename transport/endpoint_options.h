@@ -13,12 +13,19 @@ namespace tagfleet::transport {
 struct PublisherOptions {
   // DDS partition; publishers and subscribers see each other only within the same one.
   std::string partition;
+  // InquiryMsg and OdometryMsg only (required there): the robot this publisher speaks for. Its
+  // writer is in that robot's partition, RobotPartition(partition, robot) (robot_partition.h),
+  // and Write refuses another robot's message.
+  std::string robot;
   // InquiryMsg only (required there): turns tag indices into EPCs. Must outlive the publisher;
   // read during Write.
   const slam::TagDictionary* dictionary = nullptr;
 };
 
 struct SubscriberOptions {
+  // For InquiryMsg and OdometryMsg the reader takes every robot's partition under this one
+  // (RobotPartitionPattern) and refuses, as kRobotMismatch, a sample whose writer is not in the
+  // partition of the robot the sample names.
   std::string partition;
   // InquiryMsg only (required there): the antennas this receiver accepts, in the order of the
   // received fingerprints' count lists; any other antenna name is rejected.

@@ -2,7 +2,9 @@
 
 #include <fmt/format.h>
 
+#include "common/identifier.h"
 #include "transport/codecs.h"
+#include "transport/robot_partition.h"
 #include "transport/typed_writer.h"
 
 namespace tagfleet::transport {
@@ -16,9 +18,16 @@ StatusOr<Publisher<Msg>> Publisher<Msg>::Create(const Participant& participant,
       return InvalidArgumentError("an inquiry publisher needs PublisherOptions::dictionary");
     }
   }
+  std::string partition = options.partition;
+  if constexpr (C::kRobotBound) {
+    TAGFLEET_RETURN_IF_ERROR(
+        CheckId(options.robot, IdKind::kRobot)
+            .WithContext(fmt::format("{} publisher: PublisherOptions::robot", C::kTopic)));
+    partition = RobotPartition(options.partition, options.robot);
+  }
   TAGFLEET_ASSIGN_OR_RETURN(
       WriterEndpoint endpoint,
-      WriterEndpoint::Create(participant, C::Descriptor(), C::kTopic, C::Qos(), options.partition));
+      WriterEndpoint::Create(participant, C::Descriptor(), C::kTopic, C::Qos(), partition));
   return Publisher(std::make_unique<WriterEndpoint>(std::move(endpoint)), std::move(options));
 }
 
@@ -46,6 +55,13 @@ Status Publisher<Msg>::Write(const Msg& msg) {
   using C = Codec<Msg>;
   typename C::Holder holder;
   TAGFLEET_RETURN_IF_ERROR(C::Encode(msg, options_, &holder).WithContext(endpoint_->topic_name()));
+  if constexpr (C::kRobotBound) {
+    if (C::Source(holder.sample) != options_.robot) {
+      return InvalidArgumentError(fmt::format("{}: a publisher of robot '{}' cannot write as '{}'",
+                                              endpoint_->topic_name(), options_.robot,
+                                              C::Source(holder.sample)));
+    }
+  }
   if (CheckResult rejection = C::Check(holder.sample, nullptr, ValidationLimits{})) {
     return InvalidArgumentError(
         fmt::format("{}: receivers would drop this message: {} ({})", endpoint_->topic_name(),

@@ -15,6 +15,7 @@
 
 #include "transport/codecs.h"
 #include "transport/publisher.h"
+#include "transport/robot_partition.h"
 #include "transport/subscriber.h"
 #include "transport/test_support.h"
 #include "transport/typed_reader.h"
@@ -50,9 +51,11 @@ class PubSubTest : public ::testing::Test {
  protected:
   PubSubTest() : pub_participant_(MakeParticipant()), sub_participant_(MakeParticipant()) {}
 
+  // Inquiry and odometry publishers speak for "robot-1" unless options.robot says otherwise.
   template <typename Msg>
   Publisher<Msg> MakePublisher(PublisherOptions options = {}) {
     options.partition = TestPartition();
+    if (options.robot.empty()) options.robot = "robot-1";
     StatusOr<Publisher<Msg>> p = Publisher<Msg>::Create(pub_participant_, std::move(options));
     EXPECT_TRUE(p.ok()) << p.status().ToString();
     return std::move(*p);
@@ -66,12 +69,15 @@ class PubSubTest : public ::testing::Test {
     return std::move(*s);
   }
 
-  // A writer of raw wire samples, to send what a well-behaved publisher refuses to.
+  // A writer of raw wire samples, to send what a well-behaved publisher refuses to; for
+  // inquiries and odometry in the partition of robot `bound_to`.
   template <typename Msg>
-  TypedWriter<typename Codec<Msg>::Wire> MakeRawWriter() {
+  TypedWriter<typename Codec<Msg>::Wire> MakeRawWriter(const std::string& bound_to = "robot-1") {
     using C = Codec<Msg>;
+    const std::string partition =
+        C::kRobotBound ? RobotPartition(TestPartition(), bound_to) : TestPartition();
     auto w = TypedWriter<typename C::Wire>::Create(pub_participant_, C::Descriptor(), C::kTopic,
-                                                   C::Qos(), TestPartition());
+                                                   C::Qos(), partition);
     EXPECT_TRUE(w.ok()) << w.status().ToString();
     return std::move(*w);
   }
@@ -250,7 +256,7 @@ TEST_F(PubSubTest, PublisherRefusesWhatReceiversWouldDrop) {
 }
 
 TEST_F(PubSubTest, BadOdometryIsDroppedAndCountedPerReason) {
-  auto raw = MakeRawWriter<OdometryMsg>();
+  auto raw = MakeRawWriter<OdometryMsg>("r1");
   Subscriber<OdometryMsg> sub = MakeSubscriber<OdometryMsg>();
   ASSERT_TRUE(raw.WaitForReaders(1, kMatchTimeout).ok());
   auto sample = [](const char* robot, uint64_t seq, double stamp_s, double x_m) {
@@ -279,6 +285,49 @@ TEST_F(PubSubTest, BadOdometryIsDroppedAndCountedPerReason) {
   EXPECT_EQ(sub.rejects().count(RejectReason::kStaleSeq), 2u);
   EXPECT_EQ(sub.rejects().count(RejectReason::kStampBackwards), 1u);
   EXPECT_EQ(sub.rejects().total(), 5u);
+}
+
+TEST_F(PubSubTest, ARobotsPublisherWritesOnlyAsThatRobot) {
+  Publisher<OdometryMsg> pub = MakePublisher<OdometryMsg>();
+  const Status other = pub.Write(OdometryMsg{"robot-2", 1, 0.0, {}});
+  EXPECT_EQ(other.code(), StatusCode::kInvalidArgument) << other.ToString();
+  PublisherOptions nobody;
+  nobody.partition = TestPartition();
+  EXPECT_EQ(Publisher<OdometryMsg>::Create(pub_participant_, nobody).status().code(),
+            StatusCode::kInvalidArgument)
+      << "an odometry publisher needs the robot it speaks for";
+  nobody.robot = "robot 1";
+  EXPECT_EQ(Publisher<OdometryMsg>::Create(pub_participant_, nobody).status().code(),
+            StatusCode::kInvalidArgument);
+}
+
+// What DDS Security's permissions make binding (docs/security.md): a writer in robot r1's
+// partition speaks for r1 only, and a writer outside every robot partition for nobody.
+TEST_F(PubSubTest, ASampleFromAnotherRobotsPartitionIsRefusedAndCounted) {
+  auto r1 = MakeRawWriter<OdometryMsg>("r1");
+  using C = Codec<OdometryMsg>;
+  auto unbound = TypedWriter<C::Wire>::Create(pub_participant_, C::Descriptor(), C::kTopic,
+                                              C::Qos(), TestPartition());
+  ASSERT_TRUE(unbound.ok());
+  Subscriber<OdometryMsg> sub = MakeSubscriber<OdometryMsg>();
+  ASSERT_TRUE(r1.WaitForReaders(1, kMatchTimeout).ok());
+  auto sample = [](const char* robot, uint64_t seq) {
+    tagfleet_wire_Odometry s{};
+    std::snprintf(s.robot, sizeof s.robot, "%s", robot);
+    s.seq = seq;
+    s.stamp_s = static_cast<double>(seq);
+    return s;
+  };
+  ASSERT_TRUE(r1.Write(sample("r1", 1)).ok());  // accepted
+  ASSERT_TRUE(r1.Write(sample("r2", 1)).ok());  // r1 writing as r2
+  ASSERT_TRUE(r1.Write(sample("r1", 2)).ok());  // accepted
+  std::vector<OdometryMsg> got = TakeUntilHandled(sub, 3);
+  ASSERT_EQ(got.size(), 2u);
+  EXPECT_EQ(got[0].robot, "r1");
+  EXPECT_EQ(got[1].robot, "r1");
+  EXPECT_EQ(sub.rejects().count(RejectReason::kRobotMismatch), 1u);
+  // The base partition is not a robot's: the reader does not even match it.
+  EXPECT_EQ(*unbound->MatchedReaders(), 0u);
 }
 
 TEST_F(PubSubTest, SeededSequenceMakesResendsStale) {

@@ -26,6 +26,8 @@ const char* RejectReasonName(RejectReason reason) {
       return "stale_seq";
     case RejectReason::kStampBackwards:
       return "stamp_backwards";
+    case RejectReason::kRobotMismatch:
+      return "robot_mismatch";
   }
   return "unknown";
 }

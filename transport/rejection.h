@@ -23,8 +23,9 @@ enum class RejectReason : uint8_t {
   kDuplicateEntry,  // the same antenna, EPC or counter twice in one list
   kStaleSeq,        // seq not above the last accepted one of that robot: a resend, not an error
   kStampBackwards,  // stamp before the last accepted one of that robot, or unordered nodes
+  kRobotMismatch,   // a robot's sample from a writer outside that robot's partition
 };
-inline constexpr size_t kNumRejectReasons = 11;
+inline constexpr size_t kNumRejectReasons = 12;
 
 // Short snake_case name, stable for logs and status counters ("stale_seq").
 const char* RejectReasonName(RejectReason reason);

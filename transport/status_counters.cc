@@ -24,6 +24,8 @@ constexpr std::array<CounterSpec, kNumRejectReasons> kRejected = {{
     {"rejected_duplicate_entry", "samples refused: an antenna, EPC or counter twice", "samples"},
     {"rejected_stale_seq", "samples dropped: seq not above the last accepted (resends)", "samples"},
     {"rejected_stamp_backwards", "samples refused: a stamp before the last accepted", "samples"},
+    {"rejected_robot_mismatch",
+     "samples refused: a robot's data from a writer outside that robot's partition", "samples"},
 }};
 
 constexpr std::array kMapper = {
@@ -49,6 +51,7 @@ constexpr std::array kMapper = {
     kRejected[8],
     kRejected[9],
     kRejected[10],
+    kRejected[11],
     kRejectedTotal,
     kStoreErrors,
     kStoreDegraded,
@@ -81,7 +84,7 @@ constexpr std::array kMapper = {
     kSnapshots,
     kSnapshotAgeS,
 };
-static_assert(kNumRejectReasons == 11, "one rejected_<reason> counter per RejectReason");
+static_assert(kNumRejectReasons == 12, "one rejected_<reason> counter per RejectReason");
 
 constexpr std::array kAgent = {
     kTotalMessages,      kTotalInquiries,   kGeneratedOdometry,

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "transport/codecs.h"
+#include "transport/robot_partition.h"
 #include "transport/typed_reader.h"
 
 namespace tagfleet::transport {
@@ -52,9 +53,11 @@ StatusOr<Subscriber<Msg>> Subscriber<Msg>::Create(const Participant& participant
   if constexpr (std::is_same_v<Msg, InquiryMsg>) {
     TAGFLEET_RETURN_IF_ERROR(CheckInquiryOptions(options));
   }
+  const std::string partition =
+      C::kRobotBound ? RobotPartitionPattern(options.partition) : options.partition;
   TAGFLEET_ASSIGN_OR_RETURN(
       ReaderEndpoint endpoint,
-      ReaderEndpoint::Create(participant, C::Descriptor(), C::kTopic, C::Qos(), options.partition));
+      ReaderEndpoint::Create(participant, C::Descriptor(), C::kTopic, C::Qos(), partition));
   return Subscriber(std::make_unique<ReaderEndpoint>(std::move(endpoint)),
                     std::make_unique<ReceiveState>(std::move(options)));
 }
@@ -94,6 +97,9 @@ StatusOr<std::vector<Msg>> Subscriber<Msg>::Take(size_t max_samples) {
   ReceiveState& state = *state_;
   const std::string& topic = endpoint_->topic_name();
   std::vector<Msg> out;
+  const WriterBinding::LookupFn writer_partitions = [this](uint64_t writer) {
+    return endpoint_->WriterPartitions(writer);
+  };
 
   auto drop = [&](std::string_view source, const Rejection& rejection) {
     state.rejects.Add(rejection.reason);
@@ -117,6 +123,11 @@ StatusOr<std::vector<Msg>> Subscriber<Msg>::Take(size_t max_samples) {
         }
         const std::string_view source = C::Source(wire);
         CheckResult rejection = C::Check(wire, &state.options.known_antennas, state.options.limits);
+        if constexpr (C::kRobotBound) {
+          if (!rejection) {
+            rejection = state.writers.Check(info.publication_handle, source, writer_partitions);
+          }
+        }
         bool backwards = false;
         if (!rejection && C::kSequenced) {
           if (state.options.pass_backwards_seq) {

@@ -17,6 +17,7 @@
 #include "transport/rate_limited_log.h"
 #include "transport/rejection.h"
 #include "transport/sequence_tracker.h"
+#include "transport/writer_binding.h"
 
 namespace tagfleet::transport {
 
@@ -28,10 +29,13 @@ struct ReceiveState {
   explicit ReceiveState(SubscriberOptions o)
       : options(std::move(o)),
         sequences(options.limits.max_tracked_sources),
+        // Two writers per robot: an agent's restart leaves its old ones matched for a while.
+        writers(options.partition, 2 * size_t{options.limits.max_tracked_sources}),
         log(options.log_interval) {}
 
   SubscriberOptions options;
   SequenceTracker sequences;
+  WriterBinding writers;  // Inquiry and odometry only.
   RejectCounters rejects;
   std::atomic<uint64_t> accepted{0};
   std::atomic<uint64_t> passed_backwards{0};  // Also in `accepted`.
@@ -41,6 +45,8 @@ struct ReceiveState {
 // Receives one message type of messages.h from its topic with the topic's QoS, and validates
 // every sample: a sample that breaks a rule of docs/wire-protocol.md is dropped, counted per
 // reason and logged at most once per reason per log_interval; it never reaches the caller.
+// Inquiries and odometry are read from every robot's partition (robot_partition.h), and a
+// sample from a writer outside the partition of the robot it names is refused (kRobotMismatch).
 // Instantiated for the same types as Publisher. Take is for one thread; rejects() and
 // accepted() may be read from any.
 template <typename Msg>

@@ -18,6 +18,13 @@ inline constexpr std::string_view kInventoryRequestTopic = "tagfleet/inventory/r
 inline constexpr std::string_view kInventoryReplyTopic = "tagfleet/inventory/reply";
 inline constexpr std::string_view kStatusTopic = "tagfleet/status";
 
+// A robot's inquiries and odometry travel in a partition of their own, named
+// `<partition>/robot/<robot id>` (robot_partition.h): DDS Security grants a robot writers only
+// in its own (deploy/security/make-credentials.sh reads this infix), and the mapper accepts a
+// sample only from a writer in the partition of the robot it names. Robot ids cannot contain
+// '/', so the part after the infix is exactly one robot's id.
+inline constexpr std::string_view kRobotPartitionInfix = "/robot/";
+
 // The QoS of each topic, used for its readers and its writers alike.
 
 // Inquiries must not be lost (the mapper acks them), so keep-all; up to 1024 unread inquiries

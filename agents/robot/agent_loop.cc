@@ -75,6 +75,7 @@ StatusOr<std::unique_ptr<AgentLoop>> AgentLoop::Create(AgentOptions options,
 
   transport::PublisherOptions pub_options;
   pub_options.partition = options.partition;
+  pub_options.robot = options.robot;
   pub_options.dictionary = dictionary.get();
   auto inquiries = transport::Publisher<transport::InquiryMsg>::Create(*participant, pub_options);
   if (!inquiries.ok()) return inquiries.status().WithContext("inquiry writer");

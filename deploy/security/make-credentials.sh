@@ -34,6 +34,8 @@ Options:
 
 Roles (publish / subscribe; anything else is denied):
   robot      inquiry, odometry, status           / ack, trajectory
+             (inquiry and odometry only in the robot's own partition, <partition>/robot/NAME:
+             NAME is the identity's name and its robot id)
   mapper     ack, trajectory, tag map, status    / inquiry, odometry
   inventory  inventory reply, status             / inventory request, tag map
   operator   inventory request                   / inventory reply, status
@@ -98,6 +100,10 @@ while read -r constant name; do
 done < <(sed -n 's/^inline constexpr std::string_view \(k[A-Za-z]*Topic\) = "\([^"]*\)";$/\1 \2/p' \
   "$topics_file")
 [ ${#topic[@]} -gt 0 ] || die "no topic names (inline constexpr std::string_view kXTopic = \"...\";) in $topics_file"
+# The infix of a robot's own partition (transport/robot_partition.h), from the same file.
+robot_infix=$(sed -n 's/^inline constexpr std::string_view kRobotPartitionInfix = "\([^"]*\)";$/\1/p' \
+  "$topics_file")
+[ -n "$robot_infix" ] || die "no kRobotPartitionInfix in $topics_file"
 if [ "$list_topics" -eq 1 ]; then
   for c in "${!topic[@]}"; do echo "$c ${topic[$c]}"; done | sort
   exit 0
@@ -109,6 +115,10 @@ declare -A publishes=(
   [mapper]="kAckTopic kTrajectoryTopic kTagMapTopic kStatusTopic"
   [inventory]="kInventoryReplyTopic kStatusTopic"
   [operator]="kInventoryRequestTopic"
+)
+# Topics a role writes only in its own robot partition (the identity's name is the robot id).
+declare -A bound=(
+  [robot]="kInquiryTopic kOdometryTopic"
 )
 declare -A subscribes=(
   [robot]="kAckTopic kTrajectoryTopic"
@@ -252,6 +262,19 @@ EOF
 ossl smime -sign -in "$out/governance.xml" -text -out "$ca/governance.p7s" \
   -signer "$ca/ca.pem" -inkey "$ca/ca.key"
 
+unbound_topics() {  # unbound_topics ROLE : what ROLE publishes in any partition
+  local c
+  for c in ${publishes[$1]}; do
+    [[ " ${bound[$1]:-} " == *" $c "* ]] || printf '%s ' "$c"
+  done
+}
+own_partition_rule() {  # own_partition_rule NAME ROLE : the publish rule for ROLE's bound topics
+  [ -n "${bound[$2]:-}" ] || return 0
+  printf '\n        <publish>\n          <topics>%s</topics>\n' "$(topic_list ${bound[$2]})"
+  printf '          <partitions><partition>*%s%s</partition></partitions>\n        </publish>' \
+    "$robot_infix" "$1"
+}
+
 topic_list() {  # topic_list CONSTANTS...
   local c
   for c in "$@"; do printf '<topic>%s</topic>' "${topic[$c]}"; done
@@ -295,9 +318,9 @@ for e in "${entries[@]}"; do
         <not_after>$(utc $perm_to)</not_after>
       </validity>
       <allow_rule>
-        $domains
+        $domains$(own_partition_rule "$name" "$role")
         <publish>
-          <topics>$(topic_list ${publishes[$role]})</topics>
+          <topics>$(topic_list $(unbound_topics "$role"))</topics>
           <partitions><partition>*</partition></partitions>
         </publish>
         <subscribe>

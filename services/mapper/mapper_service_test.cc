@@ -201,7 +201,8 @@ TEST_F(MapperServiceTest, BadSamplesAreRejectedAndCountedWhileAGoodRobotIsServed
   ASSERT_NE(client, nullptr);
   using transport::testing::RawInquiry;
   using transport::testing::RawOdometry;
-  auto raw = transport::testing::RawSampleWriter::Create(client->participant(), options_.partition);
+  auto raw =
+      transport::testing::RawSampleWriter::Create(client->participant(), options_.partition, "bad");
   ASSERT_TRUE(raw.ok()) << raw.status().ToString();
   ASSERT_TRUE((*raw)->WaitForReaders(1, kTimeout).ok());
   auto odo = [&](const char* robot, uint64_t seq, double stamp, double x) {
@@ -226,15 +227,16 @@ TEST_F(MapperServiceTest, BadSamplesAreRejectedAndCountedWhileAGoodRobotIsServed
   inq({"bad", 3, 2.0, "mast", 3, 3, {}});   // unknown antenna
   inq({"bad", 3, 2.0, "left", 3, 0, {}});   // zero count
   inq({"bad", 3, 2.0, "left", 1, 3, "3034F87DE4000000000000ZZ"});  // malformed EPC
-  odo("bad", 2, 1.0, 0.0);  // seq backwards: a resend of a stored seq
-  odo("bad", 5, 0.5, 0.0);  // stamp backwards
+  odo("bad", 2, 1.0, 0.0);                    // seq backwards: a resend of a stored seq
+  odo("bad", 5, 0.5, 0.0);                    // stamp backwards
+  odo(good.name.c_str(), 1000, 1000.0, 0.0);  // robot "bad" writing as the good robot
   for (size_t i = half; i < good.messages.size(); ++i)
     ASSERT_TRUE(client->Publish(good.messages[i]).ok());
 
   ASSERT_TRUE(client->WaitForAck(good.name, good.messages.size(), service->incarnation(), kTimeout))
       << "the good robot is served to the end";
   ASSERT_TRUE(client->WaitForAck("bad", 2, service->incarnation(), kTimeout));
-  ASSERT_TRUE(Eventually([&] { return service->Stats().rejected_total >= 9; }));
+  ASSERT_TRUE(Eventually([&] { return service->Stats().rejected_total >= 10; }));
   const MapperServiceStats s = service->Stats();
   EXPECT_EQ(Rejected(s, RejectReason::kNonFinite), 1u);
   EXPECT_EQ(Rejected(s, RejectReason::kOutOfRange), 2u);  // |x| > 1e6 m, seq 0
@@ -244,7 +246,8 @@ TEST_F(MapperServiceTest, BadSamplesAreRejectedAndCountedWhileAGoodRobotIsServed
   EXPECT_EQ(Rejected(s, RejectReason::kBadCount), 1u);
   EXPECT_EQ(Rejected(s, RejectReason::kMalformedEpc), 1u);
   EXPECT_EQ(Rejected(s, RejectReason::kStampBackwards), 1u);
-  EXPECT_EQ(s.rejected_total, 9u);
+  EXPECT_EQ(Rejected(s, RejectReason::kRobotMismatch), 1u);
+  EXPECT_EQ(s.rejected_total, 10u);
   EXPECT_EQ(s.ingest.duplicates, 1u) << "the backwards seq is a resend of a stored message";
   EXPECT_EQ(client->ack("bad")->watermark, 2u);
   EXPECT_EQ(s.core.inquiries_applied, good.inquiries + 1);

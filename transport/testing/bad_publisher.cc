@@ -14,6 +14,14 @@
 //   seq_backwards    valid odometry of --seq-robot: seqs 10, 11, ... (count of them), then
 //                    9, 8, ... going back (the mapper must hold or drop these without harm to
 //                    anyone else)
+//   valid            valid odometry and inquiries of --robot, seqs 1, 2, ... (with --bind-to:
+//                    well-formed samples that name another robot than the writer's ->
+//                    robot_mismatch)
+//
+// The writers of a robot's samples are in that robot's partition (transport/robot_partition.h),
+// as an agent's are, unless --bind-to R puts every writer in robot R's: a robot writing as
+// another one. Exit status: 0 all written, 1 a DDS failure or a refused write, 3 a writer was
+// refused by DDS Security (its permissions do not grant that robot's partition).
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
@@ -29,6 +37,7 @@
 #include "common/cli.h"
 #include "tagfleet.h"
 #include "transport/participant.h"
+#include "transport/robot_partition.h"
 #include "transport/topics.h"
 #include "transport/typed_writer.h"
 
@@ -43,11 +52,43 @@ void SetString(char (&field)[N], const std::string& text) {
   std::snprintf(field, N, "%s", text.c_str());
 }
 
-struct Sender {
+// One robot partition's writers.
+struct Writers {
   TypedWriter<tagfleet_wire_Inquiry> inquiries;
   TypedWriter<tagfleet_wire_Odometry> odometry;
+};
+
+struct Sender {
+  const Participant& participant;
+  std::string partition;
+  std::string bind_to;  // empty: each robot's own partition
+  std::chrono::milliseconds wait_readers;
+  std::map<std::string, Writers> writers;  // by robot partition
   std::map<std::string, int> sent;
   std::map<std::string, int> refused;
+  Status failure;  // the first writer that could not be created or matched
+
+  // The writers for samples of `robot`, created (and matched to a reader) on first use.
+  Writers* For(const std::string& robot) {
+    namespace tt = tagfleet::transport;
+    const std::string name = tt::RobotPartition(partition, bind_to.empty() ? robot : bind_to);
+    if (auto it = writers.find(name); it != writers.end()) return &it->second;
+    auto inquiries = TypedWriter<tagfleet_wire_Inquiry>::Create(
+        participant, tagfleet_wire_Inquiry_desc, tt::kInquiryTopic, tt::InquiryQos(), name);
+    if (!inquiries.ok()) return Fail(inquiries.status());
+    auto odometry = TypedWriter<tagfleet_wire_Odometry>::Create(
+        participant, tagfleet_wire_Odometry_desc, tt::kOdometryTopic, tt::OdometryQos(), name);
+    if (!odometry.ok()) return Fail(odometry.status());
+    if (Status s = inquiries->WaitForReaders(1, wait_readers); !s.ok()) return Fail(s);
+    if (Status s = odometry->WaitForReaders(1, wait_readers); !s.ok()) return Fail(s);
+    return &writers.emplace(name, Writers{std::move(*inquiries), std::move(*odometry)})
+                .first->second;
+  }
+  Writers* Fail(const Status& s) {
+    if (failure.ok()) failure = s;
+    spdlog::error("writers: {}", s.ToString());
+    return nullptr;
+  }
 
   void Count(const std::string& kind, const Status& s) {
     if (s.ok()) {
@@ -65,7 +106,9 @@ struct Sender {
     s.seq = seq;
     s.stamp_s = stamp;
     s.x_m = x;
-    Count(kind, odometry.Write(s));
+    Writers* w = For(robot);
+    if (w == nullptr) return;
+    Count(kind, w->odometry.Write(s));
   }
 
   // One inquiry with antennas `names`, each with `reads` (epc, count) entries.
@@ -89,7 +132,9 @@ struct Sender {
     s.stamp_s = stamp;
     const auto n = static_cast<uint32_t>(antennas.size());
     s.antennas = {n, n, antennas.data(), false};
-    Count(kind, inquiries.Write(s));
+    Writers* w = For(robot);
+    if (w == nullptr) return;
+    Count(kind, w->inquiries.Write(s));
   }
 };
 
@@ -105,9 +150,10 @@ int main(int argc, char** argv) {
   CLI::App app{"Writes malformed inquiry/odometry samples for the bad-input test."};
   const std::vector<std::string> all_kinds = {"nan_pose",        "oversized_list", "bad_robot_id",
                                               "unknown_antenna", "malformed_epc",  "bad_count",
-                                              "seq_backwards"};
-  std::vector<std::string> kinds = all_kinds;
-  std::string robot = "r1", seq_robot = "backwards1", partition;
+                                              "seq_backwards",   "valid"};
+  // "valid" only when asked for: the bad-input test sends garbage.
+  std::vector<std::string> kinds(all_kinds.begin(), all_kinds.end() - 1);
+  std::string robot = "r1", seq_robot = "backwards1", partition, bind_to;
   int count = 3, domain = -1;
   uint32_t oversized_reads = tagfleet_wire_MAX_READS_PER_ANTENNA;
   double wait_readers_s = 20.0;
@@ -126,6 +172,8 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1u, static_cast<uint32_t>(tagfleet_wire_MAX_READS_PER_ANTENNA)));
   app.add_option("--domain", domain, "DDS domain id (default: Cyclone's default)");
   app.add_option("--partition", partition, "DDS partition");
+  app.add_option("--bind-to", bind_to,
+                 "Write every sample from robot R's partition (default: each sample's robot's)");
   app.add_option("--wait-readers-s", wait_readers_s, "Wait this long for the mapper's readers")
       ->capture_default_str();
   if (const auto exit_code = tagfleet::cli::Parse(app, argc, argv)) return *exit_code;
@@ -136,22 +184,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "bad-publisher: %s\n", participant.status().ToString().c_str());
     return 1;
   }
-  namespace tt = tagfleet::transport;
-  auto inquiries = TypedWriter<tagfleet_wire_Inquiry>::Create(
-      *participant, tagfleet_wire_Inquiry_desc, tt::kInquiryTopic, tt::InquiryQos(), partition);
-  auto odometry = TypedWriter<tagfleet_wire_Odometry>::Create(
-      *participant, tagfleet_wire_Odometry_desc, tt::kOdometryTopic, tt::OdometryQos(), partition);
-  if (!inquiries.ok() || !odometry.ok()) {
-    std::fprintf(stderr, "bad-publisher: cannot create writers\n");
-    return 1;
-  }
   const auto wait = std::chrono::milliseconds(static_cast<int64_t>(wait_readers_s * 1000));
-  if (!inquiries->WaitForReaders(1, wait).ok() || !odometry->WaitForReaders(1, wait).ok()) {
-    std::fprintf(stderr, "bad-publisher: no reader of inquiries/odometry within %.0f s\n",
-                 wait_readers_s);
-    return 1;
-  }
-  Sender out{std::move(*inquiries), std::move(*odometry), {}, {}};
+  Sender out{*participant, partition, bind_to, wait, {}, {}, {}, tagfleet::Status::Ok()};
 
   // Seqs far above anything the good robot sends, so that nothing here could be mistaken for
   // one of its messages even if a check were missing.
@@ -180,6 +214,10 @@ int main(int argc, char** argv) {
         out.Inquiry(kind, robot, ++seq, stamp, {"left"}, {{"NOT-AN-EPC", 1}});
       } else if (kind == "bad_count") {
         out.Inquiry(kind, robot, ++seq, stamp, {"left"}, {{Epc(1), 0}});
+      } else if (kind == "valid") {
+        // The robot's own seqs from 1, so that a mapper that takes them applies them.
+        out.Odometry(kind, robot, static_cast<uint64_t>(2 * i + 1), stamp, 0.0);
+        out.Inquiry(kind, robot, static_cast<uint64_t>(2 * i + 2), stamp, {"left"}, {{Epc(1), 1}});
       } else {
         std::fprintf(stderr, "bad-publisher: unknown kind \"%s\"\n", kind.c_str());
         return tagfleet::cli::kExitUsage;  // Not reached: --kinds is checked while parsing.
@@ -198,6 +236,11 @@ int main(int argc, char** argv) {
   for (const auto& [kind, n] : out.refused) {
     std::fprintf(stderr, "bad-publisher: %d %s sample(s) refused by the local writer\n", n,
                  kind.c_str());
+  }
+  if (!out.failure.ok()) {
+    std::fprintf(stderr, "bad-publisher: %s\n", out.failure.ToString().c_str());
+    const bool refused = out.failure.message().find("Not Allowed By Security") != std::string::npos;
+    return refused ? 3 : 1;
   }
   return out.refused.empty() ? 0 : 1;
 }

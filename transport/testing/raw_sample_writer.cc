@@ -5,6 +5,7 @@
 
 #include "tagfleet.h"
 #include "transport/codecs.h"
+#include "transport/robot_partition.h"
 #include "transport/typed_writer.h"
 
 namespace tagfleet::transport::testing {
@@ -21,13 +22,15 @@ RawSampleWriter::RawSampleWriter(std::unique_ptr<Writers> writers) : writers_(st
 RawSampleWriter::~RawSampleWriter() = default;
 
 StatusOr<std::unique_ptr<RawSampleWriter>> RawSampleWriter::Create(const Participant& participant,
-                                                                   const std::string& partition) {
+                                                                   const std::string& partition,
+                                                                   const std::string& bound_to) {
+  const std::string robot_partition = RobotPartition(partition, bound_to);
   TAGFLEET_ASSIGN_OR_RETURN(
       auto inquiries, TypedWriter<Inq::Wire>::Create(participant, Inq::Descriptor(), Inq::kTopic,
-                                                     Inq::Qos(), partition));
+                                                     Inq::Qos(), robot_partition));
   TAGFLEET_ASSIGN_OR_RETURN(
       auto odometry, TypedWriter<Odo::Wire>::Create(participant, Odo::Descriptor(), Odo::kTopic,
-                                                    Odo::Qos(), partition));
+                                                    Odo::Qos(), robot_partition));
   return std::unique_ptr<RawSampleWriter>(new RawSampleWriter(
       std::make_unique<Writers>(Writers{std::move(inquiries), std::move(odometry)})));
 }
@@ -51,7 +54,8 @@ Status RawSampleWriter::Write(const RawOdometry& o) {
 Status RawSampleWriter::Write(const RawInquiry& q) {
   std::vector<tagfleet_wire_TagRead> reads(q.reads);
   for (size_t i = 0; i < q.reads; ++i) {
-    std::snprintf(reads[i].epc, sizeof reads[i].epc, "3034F87DE4000000%08X", static_cast<unsigned>(i));
+    std::snprintf(reads[i].epc, sizeof reads[i].epc, "3034F87DE4000000%08X",
+                  static_cast<unsigned>(i));
     if (!q.epc.empty()) std::snprintf(reads[i].epc, sizeof reads[i].epc, "%s", q.epc.c_str());
     reads[i].count = q.count;
   }

@@ -36,8 +36,10 @@ struct RawInquiry {
 
 class RawSampleWriter {
  public:
+  // The writers are in robot `bound_to`'s partition (robot_partition.h): samples naming another
+  // robot are what a robot writing as another one sends.
   [[nodiscard]] static StatusOr<std::unique_ptr<RawSampleWriter>> Create(
-      const Participant& participant, const std::string& partition);
+      const Participant& participant, const std::string& partition, const std::string& bound_to);
   ~RawSampleWriter();
 
   // Polls until both writers matched `count` readers; kUnavailable on timeout.

@@ -2,8 +2,7 @@
 
 namespace tagfleet::mapper::testing {
 
-StatusOr<std::unique_ptr<FleetClient>> FleetClient::Create(int domain,
-                                                           const std::string& partition,
+StatusOr<std::unique_ptr<FleetClient>> FleetClient::Create(int domain, const std::string& partition,
                                                            const slam::TagDictionary* tags,
                                                            std::vector<std::string> antennas) {
   std::unique_ptr<FleetClient> c(new FleetClient());
@@ -11,15 +10,8 @@ StatusOr<std::unique_ptr<FleetClient>> FleetClient::Create(int domain,
   TAGFLEET_ASSIGN_OR_RETURN(auto p,
                             transport::Participant::Create(transport::Domain::FromFlag(domain)));
   c->participant_.emplace(std::move(p));
-  transport::PublisherOptions pub;
-  pub.partition = partition;
-  TAGFLEET_ASSIGN_OR_RETURN(
-      auto odo, transport::Publisher<transport::OdometryMsg>::Create(*c->participant_, pub));
-  c->odometry_.emplace(std::move(odo));
-  pub.dictionary = tags;
-  TAGFLEET_ASSIGN_OR_RETURN(
-      auto inq, transport::Publisher<transport::InquiryMsg>::Create(*c->participant_, pub));
-  c->inquiries_.emplace(std::move(inq));
+  c->partition_ = partition;
+  c->tags_ = tags;
   transport::SubscriberOptions sub;
   sub.partition = partition;
   TAGFLEET_ASSIGN_OR_RETURN(
@@ -32,11 +24,30 @@ StatusOr<std::unique_ptr<FleetClient>> FleetClient::Create(int domain,
 }
 
 Status FleetClient::WaitForMapper(std::chrono::milliseconds timeout) {
-  TAGFLEET_RETURN_IF_ERROR(odometry_->WaitForSubscribers(1, timeout));
-  return inquiries_->WaitForSubscribers(1, timeout);
+  TAGFLEET_RETURN_IF_ERROR(acks_->WaitForPublishers(1, timeout));
+  return trajectory_->WaitForPublishers(1, timeout);
+}
+
+StatusOr<FleetClient::RobotWriters*> FleetClient::WritersOf(const std::string& robot) {
+  if (auto it = writers_.find(robot); it != writers_.end()) return &it->second;
+  transport::PublisherOptions pub;
+  pub.partition = partition_;
+  pub.robot = robot;
+  TAGFLEET_ASSIGN_OR_RETURN(
+      auto odometry, transport::Publisher<transport::OdometryMsg>::Create(*participant_, pub));
+  pub.dictionary = tags_;
+  TAGFLEET_ASSIGN_OR_RETURN(
+      auto inquiries, transport::Publisher<transport::InquiryMsg>::Create(*participant_, pub));
+  // Volatile topics: what is written before the mapper's readers match would be lost.
+  constexpr std::chrono::seconds kMatch{10};
+  TAGFLEET_RETURN_IF_ERROR(odometry.WaitForSubscribers(1, kMatch));
+  TAGFLEET_RETURN_IF_ERROR(inquiries.WaitForSubscribers(1, kMatch));
+  return &writers_.emplace(robot, RobotWriters{std::move(odometry), std::move(inquiries)})
+              .first->second;
 }
 
 Status FleetClient::Publish(const RobotMessage& m) {
+  TAGFLEET_ASSIGN_OR_RETURN(RobotWriters * w, WritersOf(m.robot()));
   for (int attempt = 0;; ++attempt) {
     Status s;
     if (m.is_inquiry()) {
@@ -44,10 +55,10 @@ Status FleetClient::Publish(const RobotMessage& m) {
       msg.seq = m.seq;
       msg.antenna_names = antennas_;
       msg.inquiry = std::get<slam::Inquiry>(m.body);
-      s = inquiries_->Write(msg);
+      s = w->inquiries.Write(msg);
     } else {
       const auto& o = std::get<slam::OdometrySample>(m.body);
-      s = odometry_->Write(transport::OdometryMsg{o.robot, m.seq, o.stamp_s, o.pose});
+      s = w->odometry.Write(transport::OdometryMsg{o.robot, m.seq, o.stamp_s, o.pose});
     }
     // A full keep-all reader (a busy mapper) pushes back; wait and retry.
     if (s.code() != StatusCode::kUnavailable || attempt >= 100) return s;

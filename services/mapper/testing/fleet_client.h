@@ -26,8 +26,10 @@ class FleetClient {
       int domain, const std::string& partition, const slam::TagDictionary* tags,
       std::vector<std::string> antennas = {"left", "right"});
 
+  // The first message of a robot creates its writers (in its own partition, as its agent would)
+  // and waits until they match the mapper's readers.
   [[nodiscard]] Status Publish(const RobotMessage& message);
-  // Waits until both topics have matched a reader (the mapper).
+  // Waits until the mapper's acks and trajectories are matched (the mapper runs).
   [[nodiscard]] Status WaitForMapper(std::chrono::milliseconds timeout);
 
   // Takes whatever acks and trajectories arrived.
@@ -52,9 +54,17 @@ class FleetClient {
 
  private:
   FleetClient() = default;
+  // One robot's writers.
+  struct RobotWriters {
+    transport::Publisher<transport::OdometryMsg> odometry;
+    transport::Publisher<transport::InquiryMsg> inquiries;
+  };
+  [[nodiscard]] StatusOr<RobotWriters*> WritersOf(const std::string& robot);
+
   std::optional<transport::Participant> participant_;
-  std::optional<transport::Publisher<transport::OdometryMsg>> odometry_;
-  std::optional<transport::Publisher<transport::InquiryMsg>> inquiries_;
+  std::string partition_;
+  const slam::TagDictionary* tags_ = nullptr;
+  std::map<std::string, RobotWriters> writers_;
   std::optional<transport::Subscriber<transport::AckMsg>> acks_;
   std::optional<transport::Subscriber<transport::TrajectoryMsg>> trajectory_;
   std::vector<std::string> antennas_;

@@ -1,0 +1,67 @@
+#include "transport/writer_binding.h"
+
+#include <gtest/gtest.h>
+
+#include <map>
+
+namespace tagfleet::transport {
+namespace {
+
+class WriterBindingTest : public ::testing::Test {
+ protected:
+  WriterBinding::LookupFn Lookup() {
+    return [this](uint64_t writer) -> StatusOr<std::vector<std::string>> {
+      ++lookups_;
+      auto it = writers_.find(writer);
+      if (it == writers_.end()) return NotFoundError("not matched");
+      return it->second;
+    };
+  }
+  std::map<uint64_t, std::vector<std::string>> writers_ = {
+      {1, {"site/robot/r1"}}, {2, {"site/robot/r2"}}, {3, {"site"}}, {4, {"site/robot/r3"}}};
+  int lookups_ = 0;
+};
+
+TEST_F(WriterBindingTest, AcceptsARobotOnlyFromItsOwnPartition) {
+  WriterBinding binding("site", 16);
+  EXPECT_EQ(binding.Check(1, "r1", Lookup()), std::nullopt);
+  EXPECT_EQ(binding.Check(2, "r2", Lookup()), std::nullopt);
+  const CheckResult forged = binding.Check(1, "r2", Lookup());
+  ASSERT_TRUE(forged.has_value());
+  EXPECT_EQ(forged->reason, RejectReason::kRobotMismatch);
+  EXPECT_NE(forged->detail.find("site/robot/r1"), std::string::npos) << forged->detail;
+  const CheckResult unbound = binding.Check(3, "r1", Lookup());
+  ASSERT_TRUE(unbound.has_value()) << "a writer in the base partition speaks for nobody";
+  EXPECT_EQ(unbound->reason, RejectReason::kRobotMismatch);
+}
+
+TEST_F(WriterBindingTest, LooksEachWriterUpOnce) {
+  WriterBinding binding("site", 16);
+  for (int i = 0; i < 5; ++i) {
+    EXPECT_EQ(binding.Check(1, "r1", Lookup()), std::nullopt);
+    EXPECT_TRUE(binding.Check(1, "r2", Lookup()).has_value());
+  }
+  EXPECT_EQ(lookups_, 1);
+}
+
+TEST_F(WriterBindingTest, AWriterThatIsGoneIsRefusedAndNotRemembered) {
+  WriterBinding binding("site", 16);
+  const CheckResult gone = binding.Check(9, "r1", Lookup());
+  ASSERT_TRUE(gone.has_value());
+  EXPECT_EQ(gone->reason, RejectReason::kRobotMismatch);
+  EXPECT_EQ(binding.remembered(), 0u);
+  writers_[9] = {"site/robot/r1"};  // a handle that matches later is looked up again
+  EXPECT_EQ(binding.Check(9, "r1", Lookup()), std::nullopt);
+}
+
+TEST_F(WriterBindingTest, MemoryIsBounded) {
+  WriterBinding binding("site", 2);
+  EXPECT_EQ(binding.Check(1, "r1", Lookup()), std::nullopt);
+  EXPECT_EQ(binding.Check(2, "r2", Lookup()), std::nullopt);
+  EXPECT_EQ(binding.Check(4, "r3", Lookup()), std::nullopt);
+  EXPECT_LE(binding.remembered(), 2u);
+  EXPECT_EQ(binding.Check(1, "r1", Lookup()), std::nullopt) << "forgotten writers are looked up";
+}
+
+}  // namespace
+}  // namespace tagfleet::transport
