@@ -16,6 +16,10 @@ rc=0
   --out "$FLEET_WORK/demo" > "$FLEET_WORK/demo.json" 2> "$FLEET_WORK/demo.log" || rc=$?
 [ "$rc" -eq 0 ] || fleet_fail "demo exited with $rc: $(tail -n 3 "$FLEET_WORK/demo.log")"
 grep -q "== summary ==" "$FLEET_WORK/demo.log" || fleet_fail "the human summary is not on stderr"
+for log in mapper agent-r1 inventory; do
+  grep -q "DDS Security on: identity" "$FLEET_WORK/demo/logs/$log.log" ||
+    fleet_fail "the demo's $log did not run secured"
+done
 python3 - "$FLEET_WORK/demo.json" <<'PY' || fleet_fail "bad JSON document"
 import json, sys
 doc = json.load(open(sys.argv[1]))  # Fails on anything but one JSON document.
@@ -23,6 +27,7 @@ for key in ("scenario", "seed", "robots", "dataset", "exactly_once", "per_robot"
             "files", "inventory", "ok"):
     assert key in doc, key
 assert doc["ok"] is True and doc["exactly_once"] is True
+assert doc["secured"] is True  # the default: every process with its own identity
 assert doc["robots"] == 2 and len(doc["per_robot"]) == 2
 assert sum(r["nodes"] for r in doc["per_robot"]) == doc["dataset"]["inquiries"]
 assert all(r["exactly_once"] and r["missing"] == 0 for r in doc["per_robot"])

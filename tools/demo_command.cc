@@ -27,10 +27,12 @@
 #include "method/trajectory_inputs.h"
 #include "sim/simulator.h"
 #include "tools/command_registry.h"
+#include "tools/demo_credentials.h"
 #include "tools/demo_inventory.h"
 #include "tools/demo_monitor.h"
 #include "tools/demo_process.h"
 #include "tools/json_output.h"
+#include "transport/security_properties.h"
 #ifdef TAGFLEET_HAVE_INVENTORY
 #include "services/inventory/inventory_client.h"
 #include "transport/participant.h"
@@ -59,6 +61,7 @@ struct DemoOptions {
   bool inventory = true;    // Map tags, run an inventory service, ask it a few questions.
   std::string http_listen;  // The mapper's --http-listen: the live map page (docs/live-map.md).
   bool json = false;        // One JSON document on stdout; the live display goes to stderr.
+  bool insecure = false;    // Without DDS Security (development only).
 
   // Where the live display and the human summary go.
   FILE* human() const { return json ? stderr : stdout; }
@@ -73,23 +76,6 @@ fs::path SelfDirectory() {
   std::error_code ec;
   const fs::path self = fs::read_symlink("/proc/self/exe", ec);
   return ec ? fs::current_path() : self.parent_path();
-}
-
-// deploy/cyclonedds/loopback.xml of this source tree (compiled in, or found from build/bin), or
-// of an installation that keeps bin/ and deploy/ side by side (/opt/tagfleet in the image).
-std::optional<fs::path> FindLoopbackConfig(const fs::path& bin) {
-  std::vector<fs::path> candidates;
-#ifdef TAGFLEET_DEMO_SOURCE_DIR
-  candidates.push_back(fs::path(TAGFLEET_DEMO_SOURCE_DIR) / "deploy/cyclonedds/loopback.xml");
-#endif
-  candidates.push_back(bin / "../../deploy/cyclonedds/loopback.xml");
-  candidates.push_back(bin / "../deploy/cyclonedds/loopback.xml");
-  candidates.push_back(fs::current_path() / "deploy/cyclonedds/loopback.xml");
-  for (const fs::path& c : candidates) {
-    std::error_code ec;
-    if (fs::exists(c, ec)) return fs::weakly_canonical(c);
-  }
-  return std::nullopt;
 }
 
 // Runs one of our own subcommands as a child and waits for it.
@@ -337,6 +323,7 @@ nlohmann::ordered_json SummaryJson(const DemoOptions& o, const method::FleetRunS
           {"robots", summary.ingestion.size()},
           {"rate", o.rate},
           {"source", o.source},
+          {"secured", !o.insecure},
           {"dataset",
            {{"inquiries", dataset.inquiries.size()},
             {"odometry", dataset.odometry.size()},
@@ -366,7 +353,7 @@ int RunDemo(const DemoOptions& o) {
     }
   }
   // Every DDS process of the demo, this one included, talks over loopback only.
-  const std::optional<fs::path> loopback = FindLoopbackConfig(bin);
+  const std::optional<fs::path> loopback = FindDeployFile(bin, "cyclonedds/loopback.xml");
   if (!loopback) return Fail("cannot find deploy/cyclonedds/loopback.xml");
   const std::string uri = "file://" + loopback->string();
   if (const char* old = std::getenv("CYCLONEDDS_URI"); old != nullptr && uri != old) {
@@ -410,6 +397,28 @@ int RunDemo(const DemoOptions& o) {
              dataset_dir.string(), simulated->summary.robots.size(), dataset.inquiries.size(),
              duration_s, o.rate > 0 ? duration_s / o.rate : 0.0, o.rate);
 
+  // DDS Security (docs/security.md): each process with an identity of its own, this one (the
+  // status monitor and the inventory questions) as the operator.
+  std::optional<fs::path> identities;
+  auto identity_env = [&](const std::string& name) {
+    return identities ? std::vector<std::string>{std::string(transport::kIdentityEnv) + "=" +
+                                                 (*identities / name).string()}
+                      : std::vector<std::string>{};
+  };
+  if (o.insecure) {
+    fmt::print(stderr,
+               "demo: --insecure: DDS Security is off, so any process that reaches loopback "
+               "could join this fleet and publish as any robot\n");
+  } else {
+    StatusOr<fs::path> made =
+        EnsureDemoCredentials(bin, out / "credentials", dataset.Robots(), logs / "credentials.log");
+    if (!made.ok()) return Fail(made.status().message());
+    identities = *made;
+    setenv(transport::kIdentityEnv, (*identities / kDemoOperatorIdentity).c_str(), 1);
+    fmt::print(human, "DDS Security: on, throwaway credentials in {}\n",
+               (out / "credentials").string());
+  }
+
   const transport::Domain domain = transport::Domain::FromFlag(o.domain);
   StatusOr<std::unique_ptr<StatusMonitor>> monitor = StatusMonitor::Create(domain);
   if (!monitor.ok()) return Fail("status monitor: " + monitor.status().ToString());
@@ -442,8 +451,8 @@ int RunDemo(const DemoOptions& o) {
     mapper_argv.insert(mapper_argv.end(),
                        {"--http-listen", o.http_listen, "--http-port-file", port_file.string()});
   }
-  StatusOr<ChildProcess> mapper =
-      ChildProcess::Spawn("mapper", mapper_argv, {}, logs / "mapper.log");
+  StatusOr<ChildProcess> mapper = ChildProcess::Spawn(
+      "mapper", mapper_argv, identity_env(kDemoMapperIdentity), logs / "mapper.log");
   if (!mapper.ok()) return Fail(mapper.status().message());
   if (!o.http_listen.empty()) {
     // The mapper writes the port once it listens (before it takes any data).
@@ -465,8 +474,8 @@ int RunDemo(const DemoOptions& o) {
   if (inventory) {
     std::vector<std::string> argv = {inventory_exe.string(), "--name", "demo-inventory"};
     if (o.domain >= 0) argv.insert(argv.end(), {"--domain", domain_arg});
-    StatusOr<ChildProcess> child =
-        ChildProcess::Spawn("inventory", argv, {}, logs / "inventory.log");
+    StatusOr<ChildProcess> child = ChildProcess::Spawn(
+        "inventory", argv, identity_env(kDemoInventoryIdentity), logs / "inventory.log");
     if (!child.ok()) return Fail(child.status().message());
     inventory_service.emplace(std::move(*child));
   }
@@ -488,8 +497,8 @@ int RunDemo(const DemoOptions& o) {
                                      "--timeout-s",
                                      fmt::format("{}", o.timeout_s)};
     if (o.domain >= 0) argv.insert(argv.end(), {"--domain", domain_arg});
-    StatusOr<ChildProcess> agent =
-        ChildProcess::Spawn("agent " + robot, argv, {}, logs / ("agent-" + robot + ".log"));
+    StatusOr<ChildProcess> agent = ChildProcess::Spawn("agent " + robot, argv, identity_env(robot),
+                                                       logs / ("agent-" + robot + ".log"));
     if (!agent.ok()) return Fail(agent.status().message());
     agents.push_back(std::move(*agent));
   }
@@ -725,6 +734,11 @@ const CommandRegistration kReg("demo", [](CLI::App& app) {
   app.add_flag("--json", o->json,
                "Print the summary as one JSON document on stdout; the live display and the "
                "human summary go to stderr");
+  app.add_flag("--insecure", o->insecure,
+               "Run without DDS Security (development only: every process warns). By default "
+               "the demo makes throwaway credentials in OUT/credentials at its first run "
+               "(deploy/security/make-credentials.sh, needs openssl) and runs every process "
+               "secured");
   app.add_option("--http-listen", o->http_listen,
                  "Let the mapper serve the live map page on HOST:PORT (port 0: any free port; the "
                  "demo prints the URL), e.g. 127.0.0.1:8080");
