@@ -12,6 +12,7 @@ FLEET_BIN=${TAGFLEET_BIN_DIR:-$FLEET_SRC/build/bin}
 export CYCLONEDDS_URI="file://$FLEET_SRC/deploy/cyclonedds/loopback.xml"
 FLEET_PIDS=()
 FLEET_CLEANUPS=()
+FLEET_SECURED_LOGS=()
 FLEET_WORK=$(mktemp -d "${TMPDIR:-/tmp}/tagfleet-$FLEET_NAME.XXXXXX")
 FLEET_T0=$(date +%s)
 
@@ -36,6 +37,15 @@ fleet_cleanup() {
   done
   local c
   for c in "${FLEET_CLEANUPS[@]}"; do eval "$c"; done
+  # A secured run (FLEET_SECURE=1) passes only if every mapper, agent and inventory it started
+  # did run with its identity.
+  if [ $rc -eq 0 ]; then
+    for c in "${FLEET_SECURED_LOGS[@]}"; do
+      grep -q "DDS Security on: identity" "$c" && continue
+      echo "[$FLEET_NAME] FAIL: $(basename "$c" .log) did not run secured" >&2
+      rc=1
+    done
+  fi
   if [ $rc -ne 0 ] && [ $rc -ne 77 ]; then  # 77: skipped (SKIP_RETURN_CODE)
     echo "[$FLEET_NAME] failed (exit $rc); logs kept in $FLEET_WORK" >&2
     local f
@@ -69,6 +79,7 @@ fleet_claim_domain() {
     if flock -n "$FLEET_DOMAIN_FD"; then
       FLEET_DOMAIN=$d
       fleet_log "DDS domain $d, CYCLONEDDS_URI=$CYCLONEDDS_URI"
+      fleet_secure_init
       return 0
     fi
     exec {FLEET_DOMAIN_FD}>&-
@@ -76,11 +87,49 @@ fleet_claim_domain() {
   fleet_fail "no free DDS domain among 201..230"
 }
 
+# FLEET_SECURE=1 runs a test's processes secured (docs/security.md): credentials for robots
+# r1..r5 and the mapper, inventory and operator identities in $FLEET_WORK/credentials, the test
+# shell itself (probes, queries) as the operator, and each spawned process with the identity its
+# command line names (fleet_identity_for). Called by fleet_claim_domain, or by the first
+# fleet_spawn of a test that claims no domain (it runs in namespaces of its own).
+fleet_secure_init() {
+  [ "${FLEET_SECURE:-0}" = 1 ] && [ -z "${FLEET_IDENTITIES:-}" ] || return 0
+  command -v openssl >/dev/null || fleet_fail "FLEET_SECURE=1 needs openssl"
+  FLEET_IDENTITIES=$FLEET_WORK/credentials/identities
+  bash "$FLEET_SRC/deploy/security/make-credentials.sh" --out "$FLEET_WORK/credentials" \
+    --robots r1,r2,r3,r4,r5 --quiet || fleet_fail "making the test's credentials failed"
+  export TAGFLEET_DDS_IDENTITY=$FLEET_IDENTITIES/operator
+  fleet_log "secured: identities in $FLEET_IDENTITIES"
+}
+
+# fleet_identity_for CMD... : the identity directory for a command line (secured runs): the
+# mapper's, the inventory's, the robot's of an agent's --robot, or the operator's.
+fleet_identity_for() {
+  local line="$*" robot
+  case $line in
+    *tagfleet-mapper*) echo "$FLEET_IDENTITIES/mapper" ;;
+    *tagfleet-inventory*) echo "$FLEET_IDENTITIES/inventory" ;;
+    *tagfleet-agent*)
+      robot=""
+      [[ $line =~ --robot[\ =]([A-Za-z0-9_.-]+) ]] && robot=${BASH_REMATCH[1]}
+      [ -d "$FLEET_IDENTITIES/$robot" ] || fleet_fail "no test identity for robot '$robot'"
+      echo "$FLEET_IDENTITIES/$robot" ;;
+    *) echo "$FLEET_IDENTITIES/operator" ;;
+  esac
+}
+
 # fleet_spawn NAME CMD... : runs CMD in the background, output to $FLEET_WORK/NAME.log; sets
-# FLEET_LAST_PID.
+# FLEET_LAST_PID. A command that sets TAGFLEET_DDS_IDENTITY itself (env ...) keeps its own.
 fleet_spawn() {
   local name=$1
   shift
+  fleet_secure_init
+  if [ -n "${FLEET_IDENTITIES:-}" ] && [[ "$*" != *TAGFLEET_DDS_IDENTITY* ]]; then
+    local identity
+    identity=$(fleet_identity_for "$@") || exit 1
+    set -- env "TAGFLEET_DDS_IDENTITY=$identity" "$@"
+    [[ $identity == */operator ]] || FLEET_SECURED_LOGS+=("$FLEET_WORK/$name.log")
+  fi
   "$@" >"$FLEET_WORK/$name.log" 2>&1 &
   FLEET_LAST_PID=$!
   FLEET_PIDS+=("$FLEET_LAST_PID")
