@@ -30,22 +30,6 @@ std::vector<std::string> HeaderFields(std::string_view text) {
 
 }  // namespace
 
-const char* TagMapStateName(TagMapState state) {
-  switch (state) {
-    case TagMapState::kPresent:
-      return "present";
-    case TagMapState::kUnplaced:
-      return "unplaced";
-  }
-  return "present";
-}
-
-std::optional<TagMapState> ParseTagMapState(std::string_view name) {
-  for (TagMapState s : {TagMapState::kPresent, TagMapState::kUnplaced})
-    if (name == TagMapStateName(s)) return s;
-  return std::nullopt;
-}
-
 StatusOr<std::vector<TagMapRow>> ParseTagMapCsv(std::string_view text, const std::string& file_name,
                                                 const TagMapCsvOptions& options) {
   TAGFLEET_RETURN_IF_ERROR(
@@ -121,10 +105,10 @@ StatusOr<std::vector<TagMapRow>> ParseTagMapCsv(std::string_view text, const std
       e.num_modes = static_cast<int>(n);
     }
     if (state != kNone) {
-      const std::optional<TagMapState> parsed = ParseTagMapState(reader.Field(state));
+      const std::optional<slam::TagState> parsed = slam::ParseTagState(reader.Field(state));
       if (!parsed) {
-        return reader.Error(state, QuoteForMessage(reader.Field(state)) +
-                                       " is not a tag state (present or unplaced)");
+        return reader.Error(state, QuoteForMessage(reader.Field(state)) + " is not a tag state (" +
+                                       slam::TagStateNames() + ")");
       }
       e.state = *parsed;
     }
@@ -149,8 +133,8 @@ std::string FormatTagMapCsv(const std::vector<TagMapRow>& rows) {
     }
     out += ',' + std::to_string(r.n_reads) + ',';
     AppendDouble(out, r.last_seen_s);
-    out += ',' + r.last_robot + ',' + std::to_string(r.num_modes) + ',' + TagMapStateName(r.state) +
-           '\n';
+    out += ',' + r.last_robot + ',' + std::to_string(r.num_modes) + ',' +
+           slam::TagStateName(r.state) + '\n';
   }
   return out;
 }

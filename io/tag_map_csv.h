@@ -10,6 +10,7 @@
 
 #include "common/status.h"
 #include "slam/core/epc.h"
+#include "slam/core/tag_state.h"
 
 // A tag map as CSV: tags_estimated.csv of `tagfleet evaluate`, `map-tags`, `export` and the
 // mapper's data directory, which the inventory service loads:
@@ -17,14 +18,12 @@
 // map frame, m and m²; n_reads ≥ 1 detections; last_seen ≥ 0 s; robot, modes and state optional
 // when read (files written before the state column read as present). Columns are found by name
 // (extra columns are ignored), '#' lines and blank lines are skipped.
+//
+// The state column holds a slam::TagState name (slam/core/tag_state.h). The mapping pass writes
+// `present` (its reads place it) or `unplaced` (too weakly observed to place,
+// slam::TagEstimate::unplaced: x, y and the covariance are still its best estimate, and every
+// statistic counts it there); the reader takes every name of the vocabulary.
 namespace tagfleet::io {
-
-// A tag's state in the map, the `state` column: `present` (its reads place it) or `unplaced`
-// (too weakly observed to place, slam::TagEstimate::unplaced: x, y and the covariance are still
-// its best estimate, and every statistic counts it there).
-enum class TagMapState { kPresent, kUnplaced };
-const char* TagMapStateName(TagMapState state);
-std::optional<TagMapState> ParseTagMapState(std::string_view name);
 
 struct TagMapRow {
   slam::Epc epc;
@@ -34,7 +33,7 @@ struct TagMapRow {
   double last_seen_s = 0.0;
   std::string last_robot;
   int num_modes = 1;  // Modes of the position posterior (> 1: the tag may be in several places).
-  TagMapState state = TagMapState::kPresent;
+  slam::TagState state = slam::TagState::kPresent;
 
   bool operator==(const TagMapRow&) const = default;
 };

@@ -60,7 +60,7 @@ TEST(TagMapCsvTest, ReadsWhatTheMapperWritesWithItsModesColumn) {
   EXPECT_EQ((*r)[0].last_robot, "r3");
   EXPECT_EQ((*r)[0].num_modes, 2);
   // A file from before the state column: every tag present; written back with the column.
-  EXPECT_EQ((*r)[0].state, TagMapState::kPresent);
+  EXPECT_EQ((*r)[0].state, slam::TagState::kPresent);
   EXPECT_EQ(FormatTagMapCsv(*r),
             "epc,x,y,cov_xx,cov_xy,cov_yy,n_reads,last_seen,robot,modes,state\n"
             "3034F87DE40000000000000C,12.25,3.5,0.0625,-0.01,0.09,41,1718.5,r3,2,present\n");
@@ -70,23 +70,24 @@ TEST(TagMapCsvTest, StateColumnRoundTripsAndRefusesUnknownStates) {
   const std::string text =
       "epc,x,y,cov_xx,cov_xy,cov_yy,n_reads,last_seen,robot,modes,state\n"
       "3034F87DE40000000000000C,1,2,0.5,0,0.5,1,10,r1,1,unplaced\n"
-      "3034F87DE40000000000000D,3,4,0.1,0,0.1,9,11,r1,1,present\n";
+      "3034F87DE40000000000000D,3,4,0.1,0,0.1,9,11,r1,1,present\n"
+      "3034F87DE40000000000000E,5,6,0.1,0,0.1,9,12,r1,1,missing\n";
   auto r = ParseTagMapCsv(text, "s.csv");
   ASSERT_TRUE(r.ok()) << r.status().ToString();
-  ASSERT_EQ(r->size(), 2u);
-  EXPECT_EQ((*r)[0].state, TagMapState::kUnplaced);
-  EXPECT_EQ((*r)[1].state, TagMapState::kPresent);
+  ASSERT_EQ(r->size(), 3u);
+  EXPECT_EQ((*r)[0].state, slam::TagState::kUnplaced);
+  EXPECT_EQ((*r)[1].state, slam::TagState::kPresent);
+  // A reserved state reads too: the column takes the whole vocabulary (slam/core/tag_state.h).
+  EXPECT_EQ((*r)[2].state, slam::TagState::kMissing);
   EXPECT_EQ(FormatTagMapCsv(*r), text);
-  EXPECT_STREQ(TagMapStateName(TagMapState::kUnplaced), "unplaced");
-  EXPECT_EQ(ParseTagMapState("present"), TagMapState::kPresent);
-  EXPECT_FALSE(ParseTagMapState("Unplaced").has_value());
   auto bad = ParseTagMapCsv(
       "epc,x,y,cov_xx,cov_xy,cov_yy,n_reads,last_seen,state\n"
       "3034F87DE40000000000000C,1,2,0.5,0,0.5,1,10,lost\n",
       "s.csv");
   ASSERT_FALSE(bad.ok());
   EXPECT_THAT(bad.status().message(), HasSubstr("s.csv:2: field \"state\""));
-  EXPECT_THAT(bad.status().message(), HasSubstr("not a tag state"));
+  EXPECT_THAT(bad.status().message(),
+              HasSubstr("not a tag state (present, moved, missing or unplaced)"));
 }
 
 TEST(TagMapCsvTest, ErrorsNameFileLineAndField) {

@@ -139,7 +139,7 @@ std::vector<io::TagMapRow> TagRows(const slam::TagMap& map, const slam::TagDicti
     row.last_seen_s = e.last_seen_s;
     row.last_robot = e.last_robot < robots.size() ? robots[e.last_robot] : "";
     row.num_modes = e.estimate.num_modes;
-    row.state = e.estimate.unplaced ? io::TagMapState::kUnplaced : io::TagMapState::kPresent;
+    row.state = slam::StateOf(e.estimate);
     rows.push_back(row);
   }
   std::sort(rows.begin(), rows.end(),
@@ -169,7 +169,7 @@ TagErrorMetrics EvaluateTags(const std::vector<io::TagMapRow>& rows, const io::D
     errors.push_back(err.norm());
     if (cov.determinant() > 0.0 && err.dot(cov.inverse() * err) <= 5.991) ++inside;
     m.multimodal += r.num_modes > 1;
-    m.unplaced += r.state == io::TagMapState::kUnplaced;
+    m.unplaced += r.state == slam::TagState::kUnplaced;
     radius_sum += slam::Radius95(cov);
   }
   m.num_compared = errors.size();

@@ -138,7 +138,7 @@ TEST(TagMappingRunTest, TrajectoryUncertaintyWidensEveryTagAndUnplacedTagsAreThe
     const io::TagMapRow& r = (*exact)[i];
     EXPECT_EQ(r.x_m, (*uncertain)[i].x_m);
     EXPECT_GT((*uncertain)[i].cov_xx_m2, r.cov_xx_m2);
-    unplaced += r.state == io::TagMapState::kUnplaced;
+    unplaced += r.state == slam::TagState::kUnplaced;
   }
   const TagErrorMetrics all = EvaluateTags(*exact, run);
   EXPECT_EQ(all.unplaced, unplaced);
@@ -147,7 +147,7 @@ TEST(TagMappingRunTest, TrajectoryUncertaintyWidensEveryTagAndUnplacedTagsAreThe
   // many tags read only from afar).
   std::vector<io::TagMapRow> placed, not_placed;
   for (const auto& r : *exact)
-    (r.state == io::TagMapState::kUnplaced ? not_placed : placed).push_back(r);
+    (r.state == slam::TagState::kUnplaced ? not_placed : placed).push_back(r);
   ASSERT_FALSE(placed.empty());
   ASSERT_FALSE(not_placed.empty());
   const TagErrorMetrics p = EvaluateTags(placed, run), q = EvaluateTags(not_placed, run);

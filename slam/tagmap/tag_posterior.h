@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "slam/core/pose2.h"
+#include "slam/core/tag_state.h"
 #include "slam/tagmap/detection_model.h"
 #include "slam/tagmap/site_plan.h"
 
@@ -114,6 +115,12 @@ struct TagEstimate {
   // mean and covariance are still the best estimate.
   bool unplaced = false;
 };
+
+// The state the mapping pass gives a tag: kUnplaced or kPresent (moved and missing need change
+// detection against an earlier map, which the pass does not do).
+inline TagState StateOf(const TagEstimate& estimate) {
+  return estimate.unplaced ? TagState::kUnplaced : TagState::kPresent;
+}
 
 // The radius of the 95 % disc that holds the ellipse of `covariance`: sqrt(chi2_2(0.95)
 // lambda_max).
