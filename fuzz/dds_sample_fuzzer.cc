@@ -149,6 +149,7 @@ void FillEntry(FuzzedDataProvider& in, tagfleet_wire_TagMapEntry& e) {
   e.last_seen_s = Number(in);
   FillText(in, e.last_robot);
   e.map_version = in.ConsumeIntegral<uint64_t>();
+  e.state = RawEnum<tagfleet_wire_TagState>(in, tagfleet_wire_TAG_UNPLACED);
 }
 
 void FuzzTagMapEntry(FuzzedDataProvider& in, const ValidationLimits& limits) {
@@ -169,6 +170,7 @@ void FuzzInventoryRequest(FuzzedDataProvider& in, const ValidationLimits& limits
     *v = Number(in);
   }
   s.limit = in.ConsumeIntegral<uint32_t>();
+  s.state_mask = in.ConsumeIntegral<uint32_t>();
   const CheckResult check = CheckInventoryRequest(s, limits);
   const StatusOr<InventoryRequestMsg> msg = FromWire(s);
   if (!check && !msg.ok()) std::abort();

@@ -19,6 +19,16 @@ else()
   message(STATUS "Cyclone DDS Security plugins not found: participants look them up by name")
 endif()
 
+# The wire types as older peers have them (testing/wire_before_tag_state.idl), for
+# wire_compatibility_test.cc.
+if(TARGET tagfleet_transport_test)
+  set(_compat_idl ${CMAKE_CURRENT_SOURCE_DIR}/testing/wire_before_tag_state.idl)
+  tagfleet_check_explicit_extensibility(${_compat_idl})
+  idlc_generate(TARGET tagfleet_wire_before_tag_state FILES ${_compat_idl})
+  target_link_libraries(tagfleet_transport_test PRIVATE tagfleet_wire_before_tag_state)
+  target_include_directories(tagfleet_transport_test SYSTEM PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
+endif()
+
 # Test-only writers of malformed wire samples, for tests of what receivers do with what a
 # well-behaved sender never sends: RawSampleWriter (library) and tagfleet-bad-publisher
 # (tests/fleet_bad_input_test.sh).

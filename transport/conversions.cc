@@ -58,6 +58,33 @@ tagfleet_wire_StampedPose2 ToWirePose(double stamp_s, const slam::Pose2& p) {
   return tagfleet_wire_StampedPose2{stamp_s, p.x_m, p.y_m, p.theta_rad};
 }
 
+// A wire enum's bits as an integer: a sample that skipped deserialization (an in-process write of
+// an unchecked struct) may hold a value outside the enumeration, and loading that as the enum
+// type is undefined behaviour in C++.
+template <typename E>
+int32_t RawEnum(const E& e) {
+  static_assert(sizeof(E) == sizeof(int32_t));
+  int32_t v = 0;
+  std::memcpy(&v, &e, sizeof(v));
+  return v;
+}
+
+// The wire's enumerators are slam::TagState's numbers (slam/core/tag_state.h).
+static_assert(tagfleet_wire_TAG_PRESENT == static_cast<int>(slam::TagState::kPresent));
+static_assert(tagfleet_wire_TAG_MOVED == static_cast<int>(slam::TagState::kMoved));
+static_assert(tagfleet_wire_TAG_MISSING == static_cast<int>(slam::TagState::kMissing));
+static_assert(tagfleet_wire_TAG_UNPLACED == static_cast<int>(slam::TagState::kUnplaced));
+static_assert(slam::kTagStates.size() == tagfleet_wire_TAG_UNPLACED + 1);
+
+tagfleet_wire_TagState TagStateToWire(slam::TagState state) {
+  return static_cast<tagfleet_wire_TagState>(static_cast<int>(state));
+}
+
+std::optional<slam::TagState> TagStateFromWire(int32_t state) {
+  if (state < 0 || static_cast<size_t>(state) >= slam::kTagStates.size()) return std::nullopt;
+  return static_cast<slam::TagState>(state);
+}
+
 Status TagMapEntryToWire(const TagMapEntryMsg& msg, tagfleet_wire_TagMapEntry* out) {
   *out = tagfleet_wire_TagMapEntry{};
   TAGFLEET_RETURN_IF_ERROR(CopyString(msg.epc.ToString(), out->epc, "epc"));
@@ -70,10 +97,13 @@ Status TagMapEntryToWire(const TagMapEntryMsg& msg, tagfleet_wire_TagMapEntry* o
   out->last_seen_s = msg.last_seen_s;
   TAGFLEET_RETURN_IF_ERROR(CopyString(msg.last_robot, out->last_robot, "last_robot"));
   out->map_version = msg.map_version;
+  out->state = TagStateToWire(msg.state);
   return Status::Ok();
 }
 
 StatusOr<TagMapEntryMsg> TagMapEntryFromWire(const tagfleet_wire_TagMapEntry& s) {
+  std::optional<slam::TagState> state = TagStateFromWire(RawEnum(s.state));
+  if (!state) return InvalidArgumentError("unknown tag state");
   TAGFLEET_ASSIGN_OR_RETURN(slam::Epc epc, ParseWireEpc(s.epc));
   TagMapEntryMsg msg;
   msg.epc = epc;
@@ -86,6 +116,7 @@ StatusOr<TagMapEntryMsg> TagMapEntryFromWire(const tagfleet_wire_TagMapEntry& s)
   msg.last_seen_s = s.last_seen_s;
   msg.last_robot = ToStdString(s.last_robot);
   msg.map_version = s.map_version;
+  msg.state = *state;
   return msg;
 }
 
@@ -99,17 +130,6 @@ tagfleet_wire_QueryKind KindToWire(QueryKind kind) {
       return tagfleet_wire_QUERY_BOX;
   }
   return tagfleet_wire_QUERY_WHERE;
-}
-
-// A wire enum's bits as an integer: a sample that skipped deserialization (an in-process write of
-// an unchecked struct) may hold a value outside the enumeration, and loading that as the enum
-// type is undefined behaviour in C++.
-template <typename E>
-int32_t RawEnum(const E& e) {
-  static_assert(sizeof(E) == sizeof(int32_t));
-  int32_t v = 0;
-  std::memcpy(&v, &e, sizeof(v));
-  return v;
 }
 
 std::optional<QueryKind> KindFromWire(int32_t kind) {
@@ -388,6 +408,7 @@ Status ToWire(const InventoryRequestMsg& msg, InventoryRequestWire* out) {
   s.x1_m = msg.x1_m;
   s.y1_m = msg.y1_m;
   s.limit = msg.limit;
+  s.state_mask = msg.state_mask;
   return Status::Ok();
 }
 
@@ -410,6 +431,7 @@ StatusOr<InventoryRequestMsg> FromWire(const tagfleet_wire_InventoryRequest& s) 
   msg.x1_m = s.x1_m;
   msg.y1_m = s.y1_m;
   msg.limit = s.limit;
+  msg.state_mask = s.state_mask;
   return msg;
 }
 

@@ -185,6 +185,41 @@ TEST(ConversionsTest, TagMapEntryRoundTrip) {
   EXPECT_EQ(*back, msg);
 }
 
+TEST(ConversionsTest, TagMapEntryStateRoundTripsForEveryState) {
+  for (slam::TagState state : slam::kTagStates) {
+    TagMapEntryMsg msg = SampleEntry(kEpcA);
+    msg.state = state;
+    TagMapEntryWire wire;
+    ASSERT_TRUE(ToWire(msg, &wire).ok());
+    EXPECT_EQ(static_cast<int>(wire.sample.state), static_cast<int>(state));
+    StatusOr<TagMapEntryMsg> back = FromWire(wire.sample);
+    ASSERT_TRUE(back.ok()) << slam::TagStateName(state);
+    EXPECT_EQ(back->state, state);
+    EXPECT_EQ(*back, msg);
+  }
+}
+
+// What a writer from before the field leaves there (wire_compatibility_test.cc checks that
+// Cyclone reads it as 0): present.
+TEST(ConversionsTest, TagMapEntryWithoutTheStateFieldIsPresent) {
+  TagMapEntryMsg msg = SampleEntry(kEpcA);
+  msg.state = slam::TagState::kUnplaced;
+  TagMapEntryWire wire;
+  ASSERT_TRUE(ToWire(msg, &wire).ok());
+  wire.sample.state = tagfleet_wire_TagState{};
+  StatusOr<TagMapEntryMsg> back = FromWire(wire.sample);
+  ASSERT_TRUE(back.ok());
+  EXPECT_EQ(back->state, slam::TagState::kPresent);
+}
+
+TEST(ConversionsTest, TagMapEntryWithAStateOutsideTheVocabularyIsRefused) {
+  TagMapEntryWire wire;
+  ASSERT_TRUE(ToWire(SampleEntry(kEpcA), &wire).ok());
+  const int32_t bogus = 4;
+  std::memcpy(&wire.sample.state, &bogus, sizeof(bogus));
+  EXPECT_EQ(FromWire(wire.sample).status().code(), StatusCode::kInvalidArgument);
+}
+
 TEST(ConversionsTest, InventoryRequestRoundTripForEveryKind) {
   InventoryRequestMsg where;
   where.client_id = "cli";
@@ -208,7 +243,10 @@ TEST(ConversionsTest, InventoryRequestRoundTripForEveryKind) {
   box.y0_m = -2;
   box.x1_m = 3;
   box.y1_m = 4;
-  for (const InventoryRequestMsg& msg : {where, near, box}) {
+  InventoryRequestMsg filtered = box;
+  filtered.state_mask =
+      slam::TagStateBit(slam::TagState::kMoved) | slam::TagStateBit(slam::TagState::kMissing);
+  for (const InventoryRequestMsg& msg : {where, near, box, filtered}) {
     InventoryRequestWire wire;
     ASSERT_TRUE(ToWire(msg, &wire).ok());
     StatusOr<InventoryRequestMsg> back = FromWire(wire.sample);
@@ -225,6 +263,7 @@ TEST(ConversionsTest, InventoryReplyRoundTrip) {
   msg.message = "no such tag";
   msg.map_version = 3;
   msg.results = {SampleEntry(kEpcA), SampleEntry(kEpcC)};
+  msg.results[1].state = slam::TagState::kUnplaced;
   InventoryReplyWire wire;
   ASSERT_TRUE(ToWire(msg, &wire).ok());
   StatusOr<InventoryReplyMsg> back = FromWire(wire.sample);

@@ -10,6 +10,7 @@
 #include "slam/core/fingerprint.h"
 #include "slam/core/odometry.h"
 #include "slam/core/pose2.h"
+#include "slam/core/tag_state.h"
 
 // The messages services and agents exchange, as plain C++ values. transport/ converts them to
 // and from the wire types; nothing outside transport/ sees a generated IDL type. Field meanings
@@ -69,6 +70,7 @@ struct TagMapEntryMsg {
   double last_seen_s = 0.0;
   std::string last_robot;
   uint64_t map_version = 0;
+  slam::TagState state = slam::TagState::kPresent;  // An older writer's entries arrive present.
   bool operator==(const TagMapEntryMsg&) const = default;
 };
 
@@ -88,6 +90,9 @@ struct InventoryRequestMsg {
   double x1_m = 0.0;
   double y1_m = 0.0;
   uint32_t limit = 100;
+  // kNear, kBox: only tags whose slam::TagStateBit is set; 0 = every state. A service older than
+  // the field ignores it, so InventoryClient::Query also filters the results it receives.
+  uint32_t state_mask = 0;
   bool operator==(const InventoryRequestMsg&) const = default;
 };
 

@@ -164,6 +164,30 @@ TEST_F(PubSubTest, TagMapEntryRoundTrip) {
   msg.last_robot = "robot-2";
   msg.map_version = 4;
   EXPECT_EQ(RoundTrip(msg), msg);
+  msg.state = slam::TagState::kUnplaced;
+  EXPECT_EQ(RoundTrip(msg), msg);
+}
+
+// Cyclone will not serialize an enum value outside the type (docs/wire-protocol.md,
+// "Validation"), so an unknown state fails at the writer; CheckTagMapEntry is the defence behind
+// it (validation_test.cc).
+TEST_F(PubSubTest, TagMapEntryWithAnUnknownStateIsRefusedBeforeTheWire) {
+  auto raw = MakeRawWriter<TagMapEntryMsg>();
+  Subscriber<TagMapEntryMsg> sub = MakeSubscriber<TagMapEntryMsg>();
+  ASSERT_TRUE(raw.WaitForReaders(1, kMatchTimeout).ok());
+  tagfleet_wire_TagMapEntry s{};
+  std::snprintf(s.epc, sizeof s.epc, "%s", kEpcA);
+  s.n_reads = 1;
+  std::snprintf(s.last_robot, sizeof s.last_robot, "%s", "r1");
+  const int32_t bogus = 7;
+  std::memcpy(&s.state, &bogus, sizeof(bogus));
+  EXPECT_EQ(raw.Write(s).code(), StatusCode::kInvalidArgument);
+  s.state = tagfleet_wire_TAG_UNPLACED;
+  ASSERT_TRUE(raw.Write(s).ok());
+  std::vector<TagMapEntryMsg> got = TakeUntilHandled(sub, 1);
+  ASSERT_EQ(got.size(), 1u);
+  EXPECT_EQ(got[0].state, slam::TagState::kUnplaced);
+  EXPECT_EQ(sub.rejects().total(), 0u);
 }
 
 TEST_F(PubSubTest, InventoryRequestRoundTrip) {
@@ -175,6 +199,8 @@ TEST_F(PubSubTest, InventoryRequestRoundTrip) {
   msg.y_m = 2;
   msg.radius_m = 3;
   msg.limit = 20;
+  EXPECT_EQ(RoundTrip(msg), msg);
+  msg.state_mask = slam::TagStateBit(slam::TagState::kUnplaced);
   EXPECT_EQ(RoundTrip(msg), msg);
 }
 

@@ -9,6 +9,7 @@
 #include <type_traits>
 
 #include "slam/core/epc.h"
+#include "slam/core/tag_state.h"
 
 namespace tagfleet::transport {
 namespace {
@@ -196,6 +197,9 @@ CheckResult CheckTagMapEntry(const tagfleet_wire_TagMapEntry& s, const Validatio
   }
   if (s.n_reads == 0) return Reject(RejectReason::kBadCount, "n_reads 0");
   if (auto r = CheckStamp(s.last_seen_s, "last_seen_s")) return r;
+  if (!EnumInRange(RawEnum(s.state), tagfleet_wire_TAG_PRESENT, tagfleet_wire_TAG_UNPLACED)) {
+    return Reject(RejectReason::kOutOfRange, "unknown tag state");
+  }
   return CheckId<IdKind::kRobot>(s.last_robot, "last_robot");
 }
 
@@ -212,6 +216,10 @@ CheckResult CheckInventoryRequest(const tagfleet_wire_InventoryRequest& s,
   }
   if (!EnumInRange(RawEnum(s.kind), tagfleet_wire_QUERY_WHERE, tagfleet_wire_QUERY_BOX)) {
     return Reject(RejectReason::kOutOfRange, "unknown query kind");
+  }
+  if ((s.state_mask & ~slam::kAllTagStatesMask) != 0) {
+    return Reject(RejectReason::kOutOfRange,
+                  fmt::format("state_mask {:#x} names an unknown tag state", s.state_mask));
   }
   switch (s.kind) {
     case tagfleet_wire_QUERY_WHERE:

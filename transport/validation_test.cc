@@ -271,6 +271,24 @@ TEST(TagMapEntryCheckTest, EpcCovarianceAndReads) {
   EXPECT_EQ(ReasonOf(CheckTagMapEntry(s, {})), RejectReason::kBadCount);
 }
 
+TEST(TagMapEntryCheckTest, EveryStateOfTheVocabularyPassesAnyOtherIsOutOfRange) {
+  for (auto state : {tagfleet_wire_TAG_PRESENT, tagfleet_wire_TAG_MOVED, tagfleet_wire_TAG_MISSING,
+                     tagfleet_wire_TAG_UNPLACED}) {
+    auto s = ValidEntry();
+    s.state = state;
+    EXPECT_EQ(CheckTagMapEntry(s, {}), std::nullopt) << state;
+  }
+  for (int32_t bogus : {4, -1, 1 << 20}) {
+    auto s = ValidEntry();
+    std::memcpy(&s.state, &bogus, sizeof(bogus));
+    const CheckResult r = CheckTagMapEntry(s, {});
+    EXPECT_EQ(ReasonOf(r), RejectReason::kOutOfRange) << bogus;
+    if (r) {
+      EXPECT_EQ(r->detail, "unknown tag state");
+    }
+  }
+}
+
 tagfleet_wire_InventoryRequest ValidRequest(tagfleet_wire_QueryKind kind) {
   tagfleet_wire_InventoryRequest s{};
   Set(s.client_id, "cli");
@@ -306,6 +324,31 @@ TEST(InventoryRequestCheckTest, PerKindRules) {
   s = ValidRequest(tagfleet_wire_QUERY_BOX);
   Set(s.client_id, "a b");
   EXPECT_EQ(ReasonOf(CheckInventoryRequest(s, {})), RejectReason::kBadId);
+}
+
+TEST(InventoryRequestCheckTest, StateMaskNamesOnlyKnownStates) {
+  auto s = ValidRequest(tagfleet_wire_QUERY_BOX);
+  s.state_mask = (1u << tagfleet_wire_TAG_UNPLACED) | (1u << tagfleet_wire_TAG_PRESENT);
+  EXPECT_EQ(CheckInventoryRequest(s, {}), std::nullopt);
+  s.state_mask = 0xf;
+  EXPECT_EQ(CheckInventoryRequest(s, {}), std::nullopt);
+  s.state_mask = 1u << 4;
+  EXPECT_EQ(ReasonOf(CheckInventoryRequest(s, {})), RejectReason::kOutOfRange);
+}
+
+TEST(InventoryReplyCheckTest, AResultWithAnUnknownStateRejectsTheReply) {
+  std::vector<tagfleet_wire_TagMapEntry> results = {ValidEntry(), ValidEntry()};
+  const int32_t bogus = 9;
+  std::memcpy(&results[1].state, &bogus, sizeof(bogus));
+  tagfleet_wire_InventoryReply s{};
+  Set(s.client_id, "cli");
+  s.status = tagfleet_wire_REPLY_OK;
+  s.results = {2, 2, results.data(), false};
+  const CheckResult r = CheckInventoryReply(s, {});
+  EXPECT_EQ(ReasonOf(r), RejectReason::kOutOfRange);
+  if (r) {
+    EXPECT_EQ(r->detail, "result 1: unknown tag state");
+  }
 }
 
 TEST(InventoryReplyCheckTest, ResultsAndMessage) {
