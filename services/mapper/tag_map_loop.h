@@ -64,7 +64,7 @@ class TagMapLoop {
   // Every tag with an estimate, sorted by EPC.
   std::vector<transport::TagMapEntryMsg> Entries() const;
   // tags_estimated.csv of the current map (epc,x,y,cov_xx,cov_xy,cov_yy,n_reads,last_seen,robot,
-  // modes), atomically.
+  // modes,state), atomically.
   [[nodiscard]] Status WriteCsv(const std::filesystem::path& path) const;
   TagMapLoopStats stats() const;
 

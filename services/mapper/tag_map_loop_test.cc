@@ -10,6 +10,7 @@
 #include <string>
 
 #include "io/calibration_file.h"
+#include "io/tag_map_csv.h"
 #include "method/tag_mapping.h"
 #include "services/mapper/data_dir.h"
 #include "services/mapper/optimizer_loop.h"
@@ -155,7 +156,42 @@ TEST_F(TagMapLoopTest, PublishesEveryMappedTagThenOnlyWhatChanged) {
   EXPECT_EQ(line, "epc,x,y,cov_xx,cov_xy,cov_yy,n_reads,last_seen,robot,modes,state");
   while (std::getline(in, line)) ++rows;
   EXPECT_EQ(rows, all.size());
+  // The published state is the one the CSV's state column holds, tag for tag.
+  auto read = io::ReadTagMapCsv(csv);
+  ASSERT_TRUE(read.ok()) << read.status().ToString();
+  for (const io::TagMapRow& r : *read) {
+    ASSERT_TRUE(published.count(r.epc)) << r.epc.ToString();
+    EXPECT_EQ(published[r.epc].state, r.state) << r.epc.ToString();
+  }
   ASSERT_TRUE(core->Close().ok());
+}
+
+// The published state is the mapping pass's (slam::StateOf): this fleet's drive places every tag
+// with the default bounds; asking for more independent places than any tag has makes each one
+// unplaced, with its estimate still published.
+TEST_F(TagMapLoopTest, PublishedEntriesCarryTheStateOfTheMappingPass) {
+  for (const bool demanding : {false, true}) {
+    SCOPED_TRACE(demanding ? "unplaced_min_places 1e6" : "default bounds");
+    std::unique_ptr<MapperCore> core = OpenCore();
+    ASSERT_NE(core, nullptr);
+    Feed(*core, 0, order_.size());
+    TagMapLoopOptions options;
+    if (demanding) options.map.posterior.unplaced_min_places = 1e6;
+    std::vector<transport::TagMapEntryMsg> published;
+    TagMapLoop loop(*core, core->setup().calibration.detection_model, options,
+                    [&](const std::vector<transport::TagMapEntryMsg>& e) {
+                      published.insert(published.end(), e.begin(), e.end());
+                    });
+    ASSERT_GT(loop.RunRound(), 0u);
+    ASSERT_FALSE(published.empty());
+    const slam::TagState want = demanding ? slam::TagState::kUnplaced : slam::TagState::kPresent;
+    for (const transport::TagMapEntryMsg& e : published) {
+      EXPECT_EQ(e.state, want) << e.epc.ToString();
+      EXPECT_TRUE(std::isfinite(e.x_m) && std::isfinite(e.y_m));
+    }
+    ASSERT_TRUE(core->Close().ok());
+    std::filesystem::remove_all(dir_.path() / "data");
+  }
 }
 
 TEST_F(TagMapLoopTest, ARobotOutsideTheMapFrameIsLeftOutUntilItJoins) {
