@@ -8,11 +8,13 @@
 #include <cstdio>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 
 #include "services/inventory/inventory_client.h"
 #include "services/inventory/query_engine.h"
 #include "services/inventory/tag_json.h"
+#include "slam/core/tag_state.h"
 #include "tools/command_registry.h"
 #include "tools/json_output.h"
 #include "transport/participant.h"
@@ -35,6 +37,7 @@ struct QueryOptions {
   double x_m = 0.0, y_m = 0.0, radius_m = 0.0;
   double x0_m = 0.0, y0_m = 0.0, x1_m = 0.0, y1_m = 0.0;
   uint32_t limit = inventory::QueryLimits{}.default_limit;
+  std::string state;  // near/box: the state filter as typed; empty = every state
   double timeout_s = 5.0;
   std::string partition;
   std::string client_id;
@@ -50,6 +53,7 @@ void PrintWhere(const TagMapEntryMsg& e, uint64_t map_version) {
       Radius95M(e), e.cov_xx_m2, e.cov_xy_m2, e.cov_yy_m2);
   fmt::print("  reads        {}\n", e.n_reads);
   fmt::print("  last seen    {:.3f} s by robot {}\n", e.last_seen_s, e.last_robot);
+  fmt::print("  state        {}\n", slam::TagStateName(e.state));
   fmt::print("  map version  {}\n", map_version);
 }
 
@@ -63,16 +67,17 @@ void PrintTable(const InventoryReplyMsg& reply, const InventoryRequestMsg& r) {
         "{} tag{} in [{:g}, {:g}] x [{:g}, {:g}], nearest its centre first (map version {})\n", n,
         n == 1 ? "" : "s", r.x0_m, r.x1_m, r.y0_m, r.y1_m, reply.map_version);
   }
+  if (r.state_mask != 0) fmt::print("state {}\n", inventory::StateFilterText(r.state_mask));
   if (!reply.message.empty()) fmt::print("{}\n", reply.message);
   if (n == 0) return;
-  fmt::print("{:<24}  {:>10}  {:>10}  {:>8}  {:>7}  {:>6}  {:>12}  {}\n", "epc", "x_m", "y_m",
-             "dist_m", "r95_m", "reads", "last_seen_s", "robot");
+  fmt::print("{:<24}  {:>10}  {:>10}  {:>8}  {:>7}  {:>6}  {:>12}  {:<8}  {}\n", "epc", "x_m",
+             "y_m", "dist_m", "r95_m", "reads", "last_seen_s", "state", "robot");
   double ox = 0.0, oy = 0.0;
   inventory::DistanceOrigin(r, &ox, &oy);
   for (const TagMapEntryMsg& e : reply.results) {
-    fmt::print("{:<24}  {:>10.3f}  {:>10.3f}  {:>8.3f}  {:>7.3f}  {:>6}  {:>12.3f}  {}\n",
+    fmt::print("{:<24}  {:>10.3f}  {:>10.3f}  {:>8.3f}  {:>7.3f}  {:>6}  {:>12.3f}  {:<8}  {}\n",
                e.epc.ToString(), e.x_m, e.y_m, std::hypot(e.x_m - ox, e.y_m - oy), Radius95M(e),
-               e.n_reads, e.last_seen_s, e.last_robot);
+               e.n_reads, e.last_seen_s, slam::TagStateName(e.state), e.last_robot);
   }
 }
 
@@ -95,7 +100,20 @@ int Run(QueryKind kind, const QueryOptions& o) {
   request.x1_m = o.x1_m;
   request.y1_m = o.y1_m;
   request.limit = kind == QueryKind::kWhere ? 1 : o.limit;
+  std::optional<Status> bad_state;
+  if (!o.state.empty()) {
+    StatusOr<uint32_t> mask = inventory::ParseStateFilter(o.state);
+    if (mask.ok()) {
+      request.state_mask = *mask;
+    } else {
+      bad_state = mask.status();
+    }
+  }
   const nlohmann::json query = inventory::QueryJson(request, o.epc);
+  if (bad_state) {
+    return Fail(o, query, "invalid_argument",
+                fmt::format("{}: {}", inventory::QueryKindName(kind), bad_state->message()), 1);
+  }
   if (kind == QueryKind::kWhere) {
     StatusOr<slam::Epc> epc = inventory::ParseEpcText(o.epc);
     if (!epc.ok()) return Fail(o, query, "invalid_argument", epc.status().message(), 1);
@@ -147,7 +165,8 @@ int Run(QueryKind kind, const QueryOptions& o) {
 std::function<int()> Setup(CLI::App& app) {
   app.description(
       "Ask the inventory service: where is a tag, which tags are near a point, which are in a "
-      "box. Results carry the position covariance and the 95 % radius sqrt(5.991 λmax).\n"
+      "box (--state lists the tags of chosen states). Results carry the position covariance, "
+      "the 95 % radius sqrt(5.991 λmax) and the tag's state.\n"
       "Exit status: 0 answered, 1 invalid query, service error or no answer within "
       "--timeout-s, 2 bad usage, 3 tag not seen.");
   auto opts = std::make_shared<QueryOptions>();
@@ -159,6 +178,9 @@ std::function<int()> Setup(CLI::App& app) {
   app.add_option("--limit", opts->limit,
                  "near/box: at most this many results, nearest first (1..10000)")
       ->capture_default_str();
+  app.add_option("--state", opts->state,
+                 "near/box: only tags in these states, comma-separated (present, moved, missing, "
+                 "unplaced)");
   app.add_option("--timeout-s", opts->timeout_s,
                  "Give up when no service answered within this long, s")
       ->capture_default_str()
@@ -172,7 +194,7 @@ std::function<int()> Setup(CLI::App& app) {
 
   CLI::App* where = app.add_subcommand("where",
                                        "Where is tag EPC: position, uncertainty, "
-                                       "reads, last seen and by which robot");
+                                       "reads, last seen and by which robot, state");
   where->add_option("EPC", opts->epc, "24 hexadecimal digits")->required();
   where->callback([kind] { *kind = QueryKind::kWhere; });
 

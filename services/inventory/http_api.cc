@@ -30,6 +30,7 @@ constexpr std::string_view kNearParam = "near";
 constexpr std::string_view kBoxParam = "box";
 constexpr std::string_view kLimitParam = "limit";
 constexpr std::string_view kPageTokenParam = "page_token";
+constexpr std::string_view kStateParam = "state";
 // Longest parameter value looked at; a longer one is a mistake or an attack.
 constexpr size_t kMaxParamChars = 256;
 
@@ -171,17 +172,20 @@ void InventoryHttpApi::GetTag(const httplib::Request& req, httplib::Response& re
 
 void InventoryHttpApi::ListTags(const httplib::Request& req, httplib::Response& res) const {
   for (const auto& [key, value] : req.params) {
-    if (key != kNearParam && key != kBoxParam && key != kLimitParam && key != kPageTokenParam) {
-      return InvalidArgument(res, fmt::format("unknown query parameter {}; GET /v1/tags takes "
-                                              "near=X,Y,R or box=X0,Y0,X1,Y1, limit, page_token",
-                                              Quoted(key)));
+    if (key != kNearParam && key != kBoxParam && key != kLimitParam && key != kPageTokenParam &&
+        key != kStateParam) {
+      return InvalidArgument(res,
+                             fmt::format("unknown query parameter {}; GET /v1/tags takes "
+                                         "near=X,Y,R or box=X0,Y0,X1,Y1, state, limit, page_token",
+                                         Quoted(key)));
     }
   }
   StatusOr<std::optional<std::string>> near = SingleParam(req, kNearParam);
   StatusOr<std::optional<std::string>> box = SingleParam(req, kBoxParam);
   StatusOr<std::optional<std::string>> limit = SingleParam(req, kLimitParam);
   StatusOr<std::optional<std::string>> page_token = SingleParam(req, kPageTokenParam);
-  for (const auto* p : {&near, &box, &limit, &page_token}) {
+  StatusOr<std::optional<std::string>> state = SingleParam(req, kStateParam);
+  for (const auto* p : {&near, &box, &limit, &page_token, &state}) {
     if (!p->ok()) return InvalidArgument(res, p->status().message());
   }
   if (near->has_value() == box->has_value()) {
@@ -214,6 +218,12 @@ void InventoryHttpApi::ListTags(const httplib::Request& req, httplib::Response& 
     request.y1_m = v[3];
   }
   const char* kind = QueryKindName(request.kind);
+  if (state->has_value()) {
+    StatusOr<uint32_t> mask = ParseStateFilter(**state);
+    if (!mask.ok())
+      return InvalidArgument(res, fmt::format("{}: {}", kind, mask.status().message()));
+    request.state_mask = *mask;
+  }
   if (limit->has_value()) {
     const std::string& text = **limit;
     uint64_t n = 0;
@@ -237,8 +247,8 @@ void InventoryHttpApi::ListTags(const httplib::Request& req, httplib::Response& 
     if (!decoded.ok()) return InvalidArgument(res, decoded.status().message());
     if (decoded->query_fingerprint != QueryFingerprint(request)) {
       return InvalidArgument(res,
-                             "page_token belongs to another query; repeat the near or box of the "
-                             "first page with it");
+                             "page_token belongs to another query; repeat the near or box (and "
+                             "state) of the first page with it");
     }
     token = *decoded;
   }

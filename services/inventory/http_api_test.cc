@@ -48,14 +48,15 @@ TagMapEntryMsg Entry(uint64_t n, double x, double y, uint64_t map_version = 3) {
   return e;
 }
 
-// The 400-tag map of tests/inventory_replicas_test.sh: 10 shelves of 40 tags every 0.5 m.
+// The 400-tag map of tests/inventory_http_test.sh: 10 shelves of 40 tags every 0.5 m, every
+// eighth tag (i % 8 == 7) unplaced.
 void Fill(SharedTagStore& tags, uint64_t map_version = 3) {
   tags.Write([&](TagStore& store) {
     for (uint64_t i = 0; i < 400; ++i) {
-      ASSERT_TRUE(store
-                      .Upsert(Entry(i, 0.5 * static_cast<double>(i % 40),
-                                    2.0 * static_cast<double>(i / 40), map_version))
-                      .ok());
+      TagMapEntryMsg e = Entry(i, 0.5 * static_cast<double>(i % 40),
+                               2.0 * static_cast<double>(i / 40), map_version);
+      if (i % 8 == 7) e.state = slam::TagState::kUnplaced;
+      ASSERT_TRUE(store.Upsert(e).ok());
     }
   });
 }
@@ -126,8 +127,10 @@ TEST_F(HttpApiTest, GetTagAnswersTheDocumentOfTagfleetQueryJson) {
   EXPECT_EQ(doc["results"][0]["x_m"], 19.5);
   EXPECT_EQ(doc["results"][0]["y_m"], 18.0);
   EXPECT_EQ(doc["results"][0]["last_robot"], "r1");
+  EXPECT_EQ(doc["results"][0]["state"], "unplaced");
   EXPECT_EQ(doc["map_version"], 3);
   EXPECT_FALSE(doc["results"][0].contains("distance_m"));
+  EXPECT_EQ(Get("/v1/tags/" + EpcText(398)).second["results"][0]["state"], "present");
   // Either case; the query echoes what was asked.
   const auto lower = Get("/v1/tags/e2801160600002000000018f");
   EXPECT_EQ(lower.first, 200);
@@ -209,6 +212,41 @@ TEST_F(HttpApiTest, NearAndBoxAnswerLikeTheEngine) {
   EXPECT_EQ(doc["count"], 0);
 }
 
+TEST_F(HttpApiTest, StateListsOnlyTagsOfTheGivenStatesAndPagesWithThem) {
+  StartServer();
+  auto [status, doc] = Get("/v1/tags?box=0,0,20,20&state=unplaced&limit=1000");
+  ASSERT_EQ(status, 200) << doc.dump();
+  EXPECT_EQ(doc["count"], 50);
+  EXPECT_EQ(doc["query"]["state"], "unplaced");
+  for (const auto& r : doc["results"]) EXPECT_EQ(r["state"], "unplaced") << r.dump();
+  InventoryRequestMsg box;
+  box.kind = QueryKind::kBox;
+  box.x1_m = 20;
+  box.y1_m = 20;
+  box.limit = 1000;
+  box.state_mask = slam::TagStateBit(slam::TagState::kUnplaced);
+  EXPECT_EQ(
+      doc, ReplyDocument(QueryJson(box, ""), Answer(tags_.writer_view(), box, QueryLimits{}), box));
+  std::tie(status, doc) = Get("/v1/tags?near=10,9,50&state=present,unplaced&limit=1");
+  ASSERT_EQ(status, 200) << doc.dump();
+  EXPECT_EQ(doc["query"]["state"], "present,unplaced");
+  EXPECT_EQ(doc["message"], "400 tags matched; the 1 nearest to the centre are returned (limit 1)");
+  // Pages of a filtered listing continue with the filter, and only with it.
+  std::tie(status, doc) = Get("/v1/tags?box=0,0,20,20&state=present&limit=200");
+  ASSERT_EQ(status, 200) << doc.dump();
+  EXPECT_EQ(doc["count"], 200);
+  const std::string token = doc["next_page_token"];
+  std::tie(status, doc) = Get("/v1/tags?box=0,0,20,20&state=present&limit=200&page_token=" + token);
+  ASSERT_EQ(status, 200) << doc.dump();
+  EXPECT_EQ(doc["count"], 150);
+  EXPECT_FALSE(doc.contains("next_page_token"));
+  ExpectError(Get("/v1/tags?box=0,0,20,20&limit=200&page_token=" + token), 400, "invalid_argument",
+              "page_token belongs to another query");
+  std::tie(status, doc) = Get("/v1/tags?box=0,0,20,20&state=moved,missing");
+  ASSERT_EQ(status, 200) << doc.dump();
+  EXPECT_EQ(doc["count"], 0);
+}
+
 TEST_F(HttpApiTest, EveryBadListingIsRefusedWithItsReason) {
   InventoryHttpOptions options;
   options.api.limits.max_radius_m = 50;
@@ -251,6 +289,10 @@ TEST_F(HttpApiTest, EveryBadListingIsRefusedWithItsReason) {
   bad("?near=" + std::string(300, '1'), "longer than 256 characters");
   bad("?near=1,1,1&page_token=zz", "malformed page_token");
   bad("?near=1,1,1&page_token=1.2", "malformed page_token");
+  bad("?near=1,1,1&state=lost", "near: state filter 'lost': 'lost' is not a tag state");
+  bad("?box=0,0,1,1&state=", "box: state filter '': an empty name is not a tag state");
+  bad("?box=0,0,1,1&state=present,,unplaced", "an empty name is not a tag state");
+  bad("?near=1,1,1&state=present&state=unplaced", "query parameter 'state' given 2 times");
 }
 
 TEST_F(HttpApiTest, PagesCoverTheListingOnceInOrderFromOneMap) {

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "common/identifier.h"
+#include "services/inventory/query_engine.h"
 
 namespace tagfleet::inventory {
 namespace {
@@ -96,7 +97,14 @@ StatusOr<InventoryReplyMsg> InventoryClient::Query(InventoryRequestMsg request,
       for (InventoryReplyMsg& r : batch) {
         // Replies to earlier requests (late duplicates from other replicas) are skipped.
         if (r.request_id != request.request_id) continue;
-        if (r.status != ReplyStatus::kUnavailable || !options_.retry_unavailable) return r;
+        if (r.status != ReplyStatus::kUnavailable || !options_.retry_unavailable) {
+          // A service older than the state filter ignores it (the field is appended), so its
+          // answer may hold tags of every state; what does not pass is dropped here.
+          std::erase_if(r.results, [&](const transport::TagMapEntryMsg& e) {
+            return !PassesStateFilter(request.state_mask, e.state);
+          });
+          return r;
+        }
         if (!unavailable) {
           unavailable = std::move(r);
           give_up_at = std::min(deadline, Clock::now() + options_.retry_pause);

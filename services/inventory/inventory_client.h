@@ -40,7 +40,8 @@ class InventoryClient {
                                                         InventoryClientOptions options = {});
 
   // Sends `request` (client id and a new request id filled in) and returns the reply, waiting
-  // at most `timeout` in all, including for a service to be discovered.
+  // at most `timeout` in all, including for a service to be discovered. Results that do not
+  // pass request.state_mask are dropped (an older service does not know the filter).
   //   reply with any status   a service answered (kUnavailable only once the retries for it
   //                           ran out of time)
   //   kUnavailable            no service found, or none answered within the timeout

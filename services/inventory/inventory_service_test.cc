@@ -207,6 +207,55 @@ TEST_F(InventoryServiceTest, LateReplicaReceivesTheWholeMapAndAnswersTheSame) {
   }
 }
 
+TEST_F(InventoryServiceTest, TagStatesFromTheMapComeBackInWhereAndFilterListings) {
+  // As the mapper publishes them: every fifth tag unplaced, the rest present.
+  std::vector<TagMapEntryMsg> map = Shelves(200);
+  for (size_t i = 0; i < map.size(); i += 5) map[i].state = slam::TagState::kUnplaced;
+  std::unique_ptr<InventoryService> service = MakeService(Options("inv-state", "-s"));
+  ASSERT_NE(service, nullptr);
+  service->Start();
+  Publisher<TagMapEntryMsg> mapper = MakeMapPublisher();
+  ASSERT_TRUE(mapper.WaitForSubscribers(1, kTimeout).ok());
+  for (const TagMapEntryMsg& e : map) ASSERT_TRUE(mapper.Write(e).ok());
+  ASSERT_TRUE(Eventually([&] { return service->stats().tags == map.size(); }, kTimeout));
+  InventoryClient client = MakeClient("-s");
+
+  for (uint64_t n : {10, 11}) {
+    StatusOr<InventoryReplyMsg> where = client.Query(Where(n), kTimeout);
+    ASSERT_TRUE(where.ok()) << where.status().ToString();
+    ASSERT_EQ(where->results.size(), 1u);
+    EXPECT_EQ(where->results[0].state,
+              n == 10 ? slam::TagState::kUnplaced : slam::TagState::kPresent);
+    EXPECT_EQ(where->results[0], map[n]);
+  }
+
+  InventoryRequestMsg unplaced = Box(-1.0, -1.0, 50.0, 10.0);
+  unplaced.limit = 1000;
+  unplaced.state_mask = slam::TagStateBit(slam::TagState::kUnplaced);
+  StatusOr<InventoryReplyMsg> listed = client.Query(unplaced, kTimeout);
+  ASSERT_TRUE(listed.ok()) << listed.status().ToString();
+  ASSERT_EQ(listed->status, ReplyStatus::kOk);
+  EXPECT_EQ(listed->results.size(), 40u);
+  for (const TagMapEntryMsg& e : listed->results) EXPECT_EQ(e.state, slam::TagState::kUnplaced);
+  InventoryRequestMsg present = Near(10.0, 2.0, 100.0, 1000);
+  present.state_mask = slam::TagStateBit(slam::TagState::kPresent);
+  StatusOr<InventoryReplyMsg> rest = client.Query(present, kTimeout);
+  ASSERT_TRUE(rest.ok()) << rest.status().ToString();
+  EXPECT_EQ(rest->results.size(), 160u);
+
+  // The mapper places the tag after all: the new state replaces the old.
+  TagMapEntryMsg placed = map[10];
+  placed.state = slam::TagState::kPresent;
+  placed.map_version = 6;
+  ASSERT_TRUE(mapper.Write(placed).ok());
+  ASSERT_TRUE(Eventually(
+      [&] {
+        StatusOr<InventoryReplyMsg> r = client.Query(Where(10), kTimeout);
+        return r.ok() && r->results.size() == 1 && r->results[0] == placed;
+      },
+      kTimeout));
+}
+
 TEST_F(InventoryServiceTest, ReplicasSharingAPartitionBothAnswerAndTheClientTakesOne) {
   // The client goes on as soon as the faster replica answers, so the slower one can fall a
   // whole run behind; with room for all of it, it answers every request rather than "busy".

@@ -56,6 +56,8 @@ uint64_t QueryFingerprint(const transport::InventoryRequestMsg& r) {
   for (double v : {r.x_m, r.y_m, r.radius_m, r.x0_m, r.y0_m, r.x1_m, r.y1_m}) {
     mix(std::bit_cast<uint64_t>(v));
   }
+  // Only when set, so that an unfiltered listing keeps the fingerprint it had before the filter.
+  if (r.state_mask != 0) mix(r.state_mask);
   return h;
 }
 

@@ -27,8 +27,8 @@ std::string EncodePageToken(const PageToken& token);
 //   kInvalidArgument  "malformed page_token ..."
 [[nodiscard]] StatusOr<PageToken> DecodePageToken(std::string_view text);
 
-// A hash of what a near or box query asks (kind, centre and radius, or corners; not the limit,
-// which may change from page to page).
+// A hash of what a near or box query asks (kind, centre and radius, or corners, state filter; not
+// the limit, which may change from page to page).
 uint64_t QueryFingerprint(const transport::InventoryRequestMsg& request);
 
 }  // namespace tagfleet::inventory

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <optional>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -62,6 +63,14 @@ Status ValidateBox(const InventoryRequestMsg& r, const QueryLimits& limits) {
                     area_m2, limits.max_box_area_m2));
   }
   return Status::Ok();
+}
+
+// At most 40 characters of `text` for a message, control characters as '?'.
+std::string Printable(std::string_view text) {
+  std::string shown;
+  for (char c : text.substr(0, 40)) shown += std::isprint(static_cast<unsigned char>(c)) ? c : '?';
+  if (text.size() > 40) shown += "...";
+  return shown;
 }
 
 // A match and the key it is ordered by.
@@ -132,11 +141,50 @@ StatusOr<slam::Epc> ParseEpcText(std::string_view text) {
   return InvalidArgumentError(fmt::format("malformed EPC '{}'", shown));
 }
 
+StatusOr<uint32_t> ParseStateFilter(std::string_view text) {
+  uint32_t mask = 0;
+  std::string_view rest = text;
+  while (true) {
+    const size_t comma = rest.find(',');
+    const std::string_view word = rest.substr(0, comma);
+    const std::optional<slam::TagState> state = slam::ParseTagState(word);
+    if (!state) {
+      return InvalidArgumentError(fmt::format(
+          "state filter '{}': {} is not a tag state; give one or more of {} separated by commas",
+          Printable(text),
+          word.empty() ? std::string("an empty name") : "'" + Printable(word) + "'",
+          slam::TagStateNames()));
+    }
+    mask |= slam::TagStateBit(*state);
+    if (comma == std::string_view::npos) break;
+    rest.remove_prefix(comma + 1);
+  }
+  return mask;
+}
+
+std::string StateFilterText(uint32_t state_mask) {
+  std::string out;
+  for (slam::TagState s : slam::kTagStates) {
+    if ((state_mask & slam::TagStateBit(s)) == 0) continue;
+    if (!out.empty()) out += ',';
+    out += slam::TagStateName(s);
+  }
+  return out;
+}
+
 Status ValidateRequest(const InventoryRequestMsg& request, const QueryLimits& limits) {
   if (request.limit == 0 || request.limit > limits.max_limit) {
     return InvalidArgumentError(fmt::format("{}: result limit {} is not in 1..{}",
                                             QueryKindName(request.kind), request.limit,
                                             limits.max_limit));
+  }
+  if ((request.state_mask & ~slam::kAllTagStatesMask) != 0) {
+    return InvalidArgumentError(fmt::format("{}: state filter {:#x} names an unknown tag state",
+                                            QueryKindName(request.kind), request.state_mask));
+  }
+  if (request.kind == QueryKind::kWhere && request.state_mask != 0) {
+    return InvalidArgumentError(
+        "where: a state filter applies to near and box queries; where returns the tag's state");
   }
   switch (request.kind) {
     case QueryKind::kWhere:
@@ -201,6 +249,7 @@ InventoryReplyMsg AnswerPage(const TagStore& store, const InventoryRequestMsg& r
     }
     case QueryKind::kNear:
       store.ForEachInDisc(request.x_m, request.y_m, request.radius_m, [&](const TagMapEntryMsg& e) {
+        if (!PassesStateFilter(request.state_mask, e.state)) return;
         matches.push_back({std::hypot(e.x_m - request.x_m, e.y_m - request.y_m), &e});
       });
       if (matched != nullptr) *matched = matches.size();
@@ -211,6 +260,7 @@ InventoryReplyMsg AnswerPage(const TagStore& store, const InventoryRequestMsg& r
       const double cy = 0.5 * (request.y0_m + request.y1_m);
       store.ForEachInBox(request.x0_m, request.y0_m, request.x1_m, request.y1_m,
                          [&](const TagMapEntryMsg& e) {
+                           if (!PassesStateFilter(request.state_mask, e.state)) return;
                            matches.push_back({std::hypot(e.x_m - cx, e.y_m - cy), &e});
                          });
       if (matched != nullptr) *matched = matches.size();

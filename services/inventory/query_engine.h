@@ -4,11 +4,13 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <string>
 #include <string_view>
 
 #include "common/status.h"
 #include "services/inventory/tag_store.h"
 #include "slam/core/epc.h"
+#include "slam/core/tag_state.h"
 #include "transport/messages.h"
 
 // The inventory's queries as pure logic: validation with messages meant for the person who asked,
@@ -55,6 +57,17 @@ inline double Radius95M(const transport::TagMapEntryMsg& e) {
 //   kInvalidArgument  "malformed EPC '…': …" saying what is wrong
 [[nodiscard]] StatusOr<slam::Epc> ParseEpcText(std::string_view text);
 
+// A state filter as a person types it: tag state names (slam/core/tag_state.h) separated by
+// commas, e.g. "unplaced" or "moved,missing"; the InventoryRequestMsg::state_mask it selects.
+//   kInvalidArgument  "state filter '…': …" naming the word that is not a state
+[[nodiscard]] StatusOr<uint32_t> ParseStateFilter(std::string_view text);
+// The names of the states in `state_mask`, in TagState order ("present,unplaced"); "" for 0.
+std::string StateFilterText(uint32_t state_mask);
+// Whether a tag in `state` passes `state_mask` (0 passes every state).
+inline bool PassesStateFilter(uint32_t state_mask, slam::TagState state) {
+  return state_mask == 0 || (state_mask & slam::TagStateBit(state)) != 0;
+}
+
 // Checks the fields of request.kind against `limits` (client id and request id are the
 // transport's business). kInvalidArgument with a message that names the field, the value and
 // the rule.
@@ -63,7 +76,8 @@ inline double Radius95M(const transport::TagMapEntryMsg& e) {
 
 // The reply to `request` from `store`: client and request id copied, map_version the store's.
 //   kOk               where: the tag; near: tags within the radius, nearest first; box: tags in
-//                     the closed box, nearest its centre first. Ties by EPC, so that every
+//                     the closed box, nearest its centre first; near and box only those that
+//                     pass request.state_mask. Ties by EPC, so that every
 //                     replica with the same map gives the same answer. At most request.limit
 //                     results; when more matched, `message` says how many.
 //   kNotFound         where: "tag … not seen"

@@ -264,6 +264,85 @@ TEST_F(AnswerTest, BoxIsClosedAndOrderedFromItsCentre) {
   EXPECT_TRUE(Answer(store_, Box(10, 10, 11, 11)).results.empty());
 }
 
+TEST_F(AnswerTest, WhereReturnsTheStateTheMapperSet) {
+  TagMapEntryMsg unplaced = Entry(1, 3.0, 4.0);
+  unplaced.state = slam::TagState::kUnplaced;
+  Add(unplaced);
+  Add(Entry(2, 5.0, 4.0));
+  const InventoryReplyMsg one = Answer(store_, Where(EpcOf(1)));
+  ASSERT_EQ(one.results.size(), 1u);
+  EXPECT_EQ(one.results[0].state, slam::TagState::kUnplaced);
+  const InventoryReplyMsg two = Answer(store_, Where(EpcOf(2)));
+  ASSERT_EQ(two.results.size(), 1u);
+  EXPECT_EQ(two.results[0].state, slam::TagState::kPresent);
+  // A later entry with a new state replaces the old one.
+  unplaced.state = slam::TagState::kPresent;
+  unplaced.n_reads = 9;
+  Add(unplaced);
+  EXPECT_EQ(Answer(store_, Where(EpcOf(1))).results.at(0).state, slam::TagState::kPresent);
+}
+
+TEST_F(AnswerTest, StateFilterKeepsOnlyTagsOfTheChosenStatesInNearAndBox) {
+  // Odd tags unplaced, every third one missing (a reserved state still filters).
+  for (uint64_t n = 1; n <= 12; ++n) {
+    TagMapEntryMsg e = Entry(n, static_cast<double>(n), 0.0);
+    e.state = n % 3 == 0   ? slam::TagState::kMissing
+              : n % 2 == 1 ? slam::TagState::kUnplaced
+                           : slam::TagState::kPresent;
+    Add(e);
+  }
+  InventoryRequestMsg near = Near(0, 0, 100);
+  near.state_mask = slam::TagStateBit(slam::TagState::kUnplaced);
+  EXPECT_EQ(Epcs(Answer(store_, near)),
+            (std::vector<slam::Epc>{EpcOf(1), EpcOf(5), EpcOf(7), EpcOf(11)}));
+  InventoryRequestMsg box = Box(0, -1, 100, 1, 2);
+  box.state_mask =
+      slam::TagStateBit(slam::TagState::kPresent) | slam::TagStateBit(slam::TagState::kMissing);
+  size_t matched = 0;
+  const InventoryReplyMsg page = AnswerPage(store_, box, {}, 0, &matched);
+  EXPECT_EQ(matched, 8u);  // 2 3 4 6 8 9 10 12
+  ASSERT_EQ(page.results.size(), 2u);
+  for (const TagMapEntryMsg& e : page.results) EXPECT_NE(e.state, slam::TagState::kUnplaced);
+  EXPECT_EQ(page.message, "8 tags matched; the 2 nearest to the box centre are returned (limit 2)");
+  near.state_mask = slam::TagStateBit(slam::TagState::kMoved);
+  const InventoryReplyMsg none = Answer(store_, near);
+  EXPECT_EQ(none.status, ReplyStatus::kOk);
+  EXPECT_TRUE(none.results.empty());
+  near.state_mask = 0;  // No filter: every state.
+  EXPECT_EQ(Answer(store_, near).results.size(), 12u);
+}
+
+TEST(StateFilterTest, ParsesNamesSeparatedByCommasAndSaysWhatIsWrong) {
+  EXPECT_EQ(ParseStateFilter("unplaced").value(), slam::TagStateBit(slam::TagState::kUnplaced));
+  EXPECT_EQ(
+      ParseStateFilter("missing,moved,missing").value(),
+      slam::TagStateBit(slam::TagState::kMissing) | slam::TagStateBit(slam::TagState::kMoved));
+  EXPECT_EQ(StateFilterText(ParseStateFilter("unplaced,present").value()), "present,unplaced");
+  EXPECT_EQ(StateFilterText(0), "");
+  for (const char* bad : {"", "gone", "present,", ",present", "Present", "present unplaced"}) {
+    StatusOr<uint32_t> mask = ParseStateFilter(bad);
+    ASSERT_FALSE(mask.ok()) << bad;
+    EXPECT_EQ(mask.status().code(), StatusCode::kInvalidArgument);
+    EXPECT_THAT(mask.status().message(), HasSubstr("present, moved, missing or unplaced")) << bad;
+  }
+  EXPECT_THAT(ParseStateFilter("present,gone").status().message(),
+              HasSubstr("'gone' is not a tag state"));
+  // Control characters never reach a message (replies carry no control characters).
+  EXPECT_THAT(ParseStateFilter("pre\nsent").status().message(),
+              HasSubstr("state filter 'pre?sent': 'pre?sent' is not"));
+}
+
+TEST(ValidateRequestTest, StateFilterIsForNearAndBoxAndNamesKnownStatesOnly) {
+  InventoryRequestMsg where = Where(EpcOf(1));
+  where.state_mask = slam::TagStateBit(slam::TagState::kPresent);
+  EXPECT_THAT(ValidateRequest(where).message(), HasSubstr("applies to near and box"));
+  InventoryRequestMsg box = Box(0, 0, 1, 1);
+  box.state_mask = slam::kAllTagStatesMask;
+  EXPECT_TRUE(ValidateRequest(box).ok());
+  box.state_mask = 1u << 7;
+  EXPECT_THAT(ValidateRequest(box).message(), HasSubstr("unknown tag state"));
+}
+
 TEST_F(AnswerTest, NearAndBoxEqualSortedBruteForceOnRandomMaps) {
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> coord(-60.0, 60.0);

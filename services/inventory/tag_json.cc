@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "services/inventory/query_engine.h"
+#include "slam/core/tag_state.h"
 
 namespace tagfleet::inventory {
 namespace {
@@ -35,6 +36,7 @@ nlohmann::json QueryJson(const InventoryRequestMsg& r, std::string_view epc_text
       q["limit"] = r.limit;
       break;
   }
+  if (r.state_mask != 0) q["state"] = StateFilterText(r.state_mask);
   return q;
 }
 
@@ -49,7 +51,8 @@ nlohmann::json ResultJson(const TagMapEntryMsg& e, const InventoryRequestMsg& r)
                       {"n_reads", e.n_reads},
                       {"last_seen_s", e.last_seen_s},
                       {"last_robot", e.last_robot},
-                      {"map_version", e.map_version}};
+                      {"map_version", e.map_version},
+                      {"state", slam::TagStateName(e.state)}};
   double ox = 0.0, oy = 0.0;
   if (DistanceOrigin(r, &ox, &oy)) j["distance_m"] = std::hypot(e.x_m - ox, e.y_m - oy);
   return j;

@@ -11,11 +11,12 @@
 namespace tagfleet::inventory {
 
 // What was asked: {"kind", and "epc" (where, as typed), or the centre, radius and limit (near),
-// or the corners and limit (box)}.
+// or the corners and limit (box), and "state" (the filter as StateFilterText) when one is set}.
 nlohmann::json QueryJson(const transport::InventoryRequestMsg& request, std::string_view epc_text);
 
 // One tag: epc, x_m, y_m, cov_xx_m2, cov_xy_m2, cov_yy_m2, radius95_m, n_reads, last_seen_s,
-// last_robot, map_version and, for near and box, distance_m from the centre or box centre.
+// last_robot, map_version, state (a slam::TagStateName) and, for near and box, distance_m from
+// the centre or box centre.
 nlohmann::json ResultJson(const transport::TagMapEntryMsg& entry,
                           const transport::InventoryRequestMsg& request);
 

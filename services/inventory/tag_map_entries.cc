@@ -15,6 +15,7 @@ transport::TagMapEntryMsg ToTagMapEntry(const io::TagMapRow& row, uint64_t map_v
   e.last_seen_s = row.last_seen_s;
   e.last_robot = row.last_robot;
   e.map_version = map_version;
+  e.state = row.state;
   return e;
 }
 
@@ -29,6 +30,7 @@ io::TagMapRow ToTagMapRow(const transport::TagMapEntryMsg& e) {
   r.n_reads = e.n_reads;
   r.last_seen_s = e.last_seen_s;
   r.last_robot = e.last_robot;
+  r.state = e.state;
   return r;
 }
 
