@@ -126,11 +126,26 @@ print("tags %d: error mean %.2f m, median %.2f m, p90 %.2f m; truth inside the 9
       % (len(errors), sum(errors) / len(errors), errors[len(errors) // 2],
          errors[int(0.9 * len(errors))], 100 * share))
 assert share >= 0.90, share
+# The mapper's state of every tag reaches the inventory.
+states = {e["state"] for e in r["results"]}
+assert states <= {"present", "unplaced"}, states
+print("states: %d present, %d unplaced" % tuple(
+    sum(e["state"] == s for e in r["results"]) for s in ("present", "unplaced")))
 # The ten best-read tags, to ask one by one.
 best = sorted(r["results"], key=lambda e: (-e["n_reads"], e["epc"]))[:10]
 open(sys.argv[5], "w").write("".join(e["epc"] + "\n" for e in best))
 PY
 fleet_log "replica A: $(python3 -c 'import json,sys; r=json.load(open(sys.argv[1])); print(r["count"], "tags, map version", r["map_version"])' "$FLEET_WORK/a-all.json")"
+# Listing by state: exactly the unplaced tags of the whole listing.
+query inv-a --json --limit 10000 --state unplaced box -200 -200 800 800 >"$FLEET_WORK/a-unplaced.json" ||
+  fleet_fail "replica A: box --state unplaced"
+python3 - "$FLEET_WORK/a-all.json" "$FLEET_WORK/a-unplaced.json" <<'PY' || fleet_fail "state listing"
+import json, sys
+everything, unplaced = (json.load(open(p)) for p in sys.argv[1:])
+want = [e for e in everything["results"] if e["state"] == "unplaced"]
+assert unplaced["results"] == want, (len(unplaced["results"]), len(want))
+assert unplaced["query"]["state"] == "unplaced", unplaced["query"]
+PY
 
 inside=0
 while read -r epc; do
@@ -138,6 +153,7 @@ while read -r epc; do
   python3 - "$FLEET_WORK/where.json" "$ds/tags.csv" <<'PY' && inside=$((inside + 1)) || true
 import csv, json, math, sys
 (e,) = json.load(open(sys.argv[1]))["results"]
+assert e["state"] in ("present", "unplaced"), e
 truth = {t["epc"]: (float(t["x"]), float(t["y"])) for t in csv.DictReader(open(sys.argv[2]))}
 tx, ty = truth[e["epc"]]
 d = math.hypot(e["x_m"] - tx, e["y_m"] - ty)

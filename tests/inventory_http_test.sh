@@ -22,16 +22,16 @@ MANIFEST="$W/responses.txt"
 : >"$MANIFEST"
 N=0
 
-# 400 tags on 10 shelves (as tests/inventory_replicas_test.sh).
+# 400 tags on 10 shelves (as tests/inventory_replicas_test.sh), every eighth one unplaced.
 /usr/bin/python3 - "$W/tags.csv" <<'PY'
 import sys
 with open(sys.argv[1], "w") as f:
-    f.write("epc,x,y,cov_xx,cov_xy,cov_yy,n_reads,last_seen,robot\n")
+    f.write("epc,x,y,cov_xx,cov_xy,cov_yy,n_reads,last_seen,robot,state\n")
     for i in range(400):
         shelf, k = divmod(i, 40)
-        f.write("E28011606000020000%06X,%.3f,%.3f,%.5f,%.5f,%.5f,%d,%.2f,r%d\n" % (
+        f.write("E28011606000020000%06X,%.3f,%.3f,%.5f,%.5f,%.5f,%d,%.2f,r%d,%s\n" % (
             i, 0.5 * k, 2.0 * shelf, 0.01 + 0.001 * k, 0.002, 0.02, 1 + i % 12,
-            1000.0 + i, 1 + i % 3))
+            1000.0 + i, 1 + i % 3, "unplaced" if i % 8 == 7 else "present"))
 PY
 
 # start_inventory NAME ARGS... : an inventory serving HTTP on a free loopback port; sets PORT.
@@ -97,8 +97,13 @@ import json, sys
 http, cli = (json.load(open(p)) for p in sys.argv[1:])
 assert http == cli, (http, cli)
 (e,) = http["results"]
-assert (e["x_m"], e["y_m"], e["n_reads"], e["last_robot"], e["map_version"]) == (19.5, 18.0, 4, "r1", 3), e
+assert (e["x_m"], e["y_m"], e["n_reads"], e["last_robot"], e["map_version"], e["state"]) == (
+    19.5, 18.0, 4, "r1", 3, "unplaced"), e
 PY
+# The text form carries the state beside last seen.
+"$FLEET_BIN/tagfleet" query --domain "$FLEET_DOMAIN" --partition "$PART" --timeout-s 10 \
+  where "$EPC" >"$W/cli-where.txt" || fleet_fail "tagfleet query where (text) failed"
+grep -q '^  state        unplaced$' "$W/cli-where.txt" || fleet_fail "no state in: $(cat "$W/cli-where.txt")"
 call /v1/tags/{epc} 404 "$A/v1/tags/E28011606000020000FFFFFF"
 expect_error not_found "tag E28011606000020000FFFFFF not seen"
 
@@ -119,6 +124,25 @@ assert "next_page_token" in box, box
 box.pop("next_page_token")
 assert box == cli_box and box["count"] == 3, (box, cli_box)
 PY
+
+# Listing by state: the unplaced tags of an area, the same over HTTP and from the CLI.
+call /v1/tags 200 "$A/v1/tags?box=0,0,20,20&state=unplaced&limit=1000"
+UNPLACED=$BODY
+"$FLEET_BIN/tagfleet" query --domain "$FLEET_DOMAIN" --partition "$PART" --timeout-s 10 --json \
+  box 0 0 20 20 --limit 1000 --state unplaced >"$W/cli-unplaced.json" ||
+  fleet_fail "tagfleet query box --state failed"
+/usr/bin/python3 - "$UNPLACED" "$W/cli-unplaced.json" <<'PY' || fleet_fail "state listings differ"
+import json, sys
+http, cli = (json.load(open(p)) for p in sys.argv[1:])
+assert http == cli, (http, cli)
+assert http["count"] == 50 and http["query"]["state"] == "unplaced", http["count"]
+assert {e["state"] for e in http["results"]} == {"unplaced"}
+assert sorted(int(e["epc"][-6:], 16) % 8 for e in http["results"]) == [7] * 50
+PY
+"$FLEET_BIN/tagfleet" query --domain "$FLEET_DOMAIN" --partition "$PART" --timeout-s 10 \
+  near 10 9 50 --state gone >/dev/null 2>"$W/cli-bad-state.txt" && fleet_fail "--state gone accepted"
+grep -qF "query: near: state filter 'gone': 'gone' is not a tag state" "$W/cli-bad-state.txt" ||
+  fleet_fail "bad --state message: $(cat "$W/cli-bad-state.txt")"
 
 # Paging: 400 tags in pages of 150, the same as one listing.
 call /v1/tags 200 "$A/v1/tags?box=0,0,20,20&limit=10000"
@@ -162,6 +186,7 @@ bad "near=1,1,1&limit=x" "is not a whole number"
 bad "near=1,1,1&sort=epc" "unknown query parameter 'sort'"
 bad "near=%ZZ,1,1" "expected X,Y,R"
 bad "near=1,1,1&page_token=garbage" "malformed page_token"
+bad "near=1,1,1&state=lost" "near: state filter 'lost': 'lost' is not a tag state"
 call /v1/tags/{epc} 400 "$A/v1/tags/XYZ"
 expect_error invalid_argument "malformed EPC 'XYZ': expected 24 hexadecimal digits, got 3 characters"
 call /v1/tags/{epc} 400 "$A/v1/tags/G2801160600002000000018F"

@@ -81,6 +81,8 @@ assert e["epc"] == "E2801160600002000000018F", e
 assert e["x_m"] == 19.5 and e["y_m"] == 18.0, e
 assert e["n_reads"] == 1 + 399 % 12 and e["last_robot"] == "r1", e
 assert e["last_seen_s"] == 1399.0, e
+# The CSV has no state column: every tag is present.
+assert e["state"] == "present", e
 xx, xy, yy = e["cov_xx_m2"], e["cov_xy_m2"], e["cov_yy_m2"]
 assert (xx, xy, yy) == (0.049, 0.002, 0.02), e
 lam = 0.5 * (xx + yy) + math.hypot(0.5 * (xx - yy), xy)
@@ -132,6 +134,7 @@ EOF
 query "$PART-b" where "$EPC_LAST" >"$WORK/human.txt" || fail "human where"
 grep -q "position     x 19.500 m, y 18.000 m" "$WORK/human.txt" || fail "human where: $(cat "$WORK/human.txt")"
 grep -q "last seen    1399.000 s by robot r1" "$WORK/human.txt" || fail "human where: last seen"
+grep -q "^  state        present$" "$WORK/human.txt" || fail "human where: state"
 query "$PART-b" near 0 0 0.6 >"$WORK/human-near.txt" || fail "human near"
 grep -q "^2 tags within 0.6 m of (0, 0), nearest first (map version 3)" "$WORK/human-near.txt" ||
   fail "human near: $(cat "$WORK/human-near.txt")"
