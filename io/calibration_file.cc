@@ -11,6 +11,7 @@
 #include "io/value_ranges.h"
 #include "proto/calibration.pb.h"
 #include "slam/similarity/antenna_mirror.h"
+#include "slam/tagmap/covariance_scale.h"
 
 namespace tagfleet::io {
 namespace {
@@ -236,6 +237,7 @@ Status WriteCalibrationFile(const CalibrationSet& set, const std::filesystem::pa
     pd->set_concentration(dm.concentration());
     pd->set_path_prior_m(dm.path_prior_m());
     pd->set_outlier_rate(dm.outlier_rate());
+    pd->set_covariance_scale(dm.covariance_scale());
     pd->set_num_inquiries(set.detection_model_inquiries);
     for (int a = 0; a < dm.num_antennas(); ++a) {
       auto* grid = pd->add_antennas();
@@ -409,6 +411,8 @@ StatusOr<CalibrationSet> ParseCalibrationBytes(std::string_view data, const std:
         check.NonNegative("detection_model.path_prior_m", pd.path_prior_m(), kMaxAbsCoordinateM));
     TAGFLEET_RETURN_IF_ERROR(
         check.NonNegative("detection_model.outlier_rate", pd.outlier_rate(), 0.5));
+    TAGFLEET_RETURN_IF_ERROR(check.NonNegative("detection_model.covariance_scale",
+                                               pd.covariance_scale(), slam::kMaxCovarianceScale));
     TAGFLEET_RETURN_IF_ERROR(check.Count("detection_model.num_inquiries", pd.num_inquiries()));
     // The rate grids of one model (pooled or one gain class).
     auto read_grids = [&](const auto& antennas, const std::string& field,
@@ -454,6 +458,7 @@ StatusOr<CalibrationSet> ParseCalibrationBytes(std::string_view data, const std:
       set.detection_model.SetGainClasses(std::move(classes), std::move(weights));
     set.detection_model.set_path_prior_m(pd.path_prior_m());
     set.detection_model.SetOutlierRate(pd.outlier_rate());
+    set.detection_model.set_covariance_scale(pd.covariance_scale());
     set.detection_model_inquiries = pd.num_inquiries();
   }
   return set;

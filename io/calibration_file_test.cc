@@ -192,12 +192,16 @@ TEST(CalibrationFileTest, DetectionModelRoundTrip) {
   EXPECT_DOUBLE_EQ(m.path_prior_m(), 1.75);
   // No outlier rate written (as in files from before the field): none read, the plain grid.
   EXPECT_EQ(m.outlier_rate(), 0.0);
+  // Nor a covariance scale: not derived, the mapper's default applies.
+  EXPECT_EQ(m.covariance_scale(), 0.0);
   EXPECT_FLOAT_EQ(m.LogLikelihood(0, {0.0, 1.0}, 3),
                   set.detection_model.LogLikelihood(0, {0.0, 1.0}, 3));
   set.detection_model.SetOutlierRate(0.02);
+  set.detection_model.set_covariance_scale(0.37);
   ASSERT_TRUE(WriteCalibrationFile(set, path).ok());
   auto mixed = ReadCalibrationFile(path);
   ASSERT_TRUE(mixed.ok()) << mixed.status().ToString();
+  EXPECT_DOUBLE_EQ(mixed->detection_model.covariance_scale(), 0.37);
   EXPECT_DOUBLE_EQ(mixed->detection_model.outlier_rate(), 0.02);
   EXPECT_DOUBLE_EQ(mixed->detection_model.gain_class(1).outlier_rate(), 0.02);
   EXPECT_FLOAT_EQ(mixed->detection_model.LogLikelihood(0, {0.0, 1.0}, 3),

@@ -4,8 +4,10 @@
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <limits>
+#include <optional>
 #include <sstream>
 
 #include "io/csv_reader.h"
@@ -13,6 +15,7 @@
 #include "io/number_format.h"
 #include "io/text_file.h"
 #include "slam/eval/rigid_alignment.h"
+#include "slam/tagmap/covariance_scale.h"
 
 namespace tagfleet::method {
 namespace {
@@ -27,21 +30,20 @@ std::vector<Eigen::Vector2d> TruthByTag(const io::Dataset& dataset) {
   return pos;
 }
 
-}  // namespace
-
-StatusOr<slam::DetectionModel> TrainDetectionModel(const io::Dataset& training,
-                                                   const slam::DetectionModelOptions& options) {
-  if (!training.has_ground_truth())
-    return InvalidArgumentError("detection model training needs ground_truth.csv");
-  if (training.tag_truth.empty())
-    return InvalidArgumentError("detection model training needs tags.csv");
-  const auto truth = TruthByTag(training);
+// The detection model from the inquiries along ground truth (those whose `segment` is not
+// `left_out`, if given: one entry per row of training.inquiries), learning from the tags whose
+// `truth` is known (NaN: unknown).
+StatusOr<slam::DetectionModel> TrainOn(const io::Dataset& training,
+                                       std::span<const Eigen::Vector2d> truth,
+                                       const slam::DetectionModelOptions& options,
+                                       std::span<const int> segment = {}, int left_out = -1) {
   slam::DetectionModelTrainer trainer(static_cast<int>(training.antenna_names.size()), options);
   for (const std::string& robot : training.Robots()) {
     const slam::Trajectory gt = training.GroundTruthOf(robot);
     if (gt.empty()) continue;
     for (const slam::Inquiry* q : training.InquiriesOf(robot)) {
       if (!gt.Covers(q->stamp_s)) continue;
+      if (!segment.empty() && segment[q - training.inquiries.data()] == left_out) continue;
       trainer.Add(gt.At(q->stamp_s), q->fingerprint, truth);
     }
   }
@@ -50,37 +52,45 @@ StatusOr<slam::DetectionModel> TrainDetectionModel(const io::Dataset& training,
   return trainer.Fit();
 }
 
-slam::ChainNoise ChainNoiseOf(const slam::MotionNoiseModel& motion) {
-  slam::ChainNoise noise;
-  noise.position_var_per_m = 0.5 * (motion.forward_var_per_m + motion.lateral_var_per_m);
-  noise.heading_var_per_m = motion.heading_var_per_m;
-  return noise;
-}
-
-StatusOr<std::vector<ClosureEnd>> ReadKeptClosureEnds(const std::filesystem::path& path) {
-  TAGFLEET_ASSIGN_OR_RETURN(const std::string text, io::ReadTextFile(path));
-  io::CsvReader reader(text, path.string());
-  enum : size_t { kQueryRobot, kQueryT, kMatchRobot, kMatchT, kStatus };
-  TAGFLEET_RETURN_IF_ERROR(
-      reader.ReadHeader({"query_robot", "query_t", "match_robot", "match_t", "status"}));
-  std::vector<ClosureEnd> ends;
-  while (true) {
-    TAGFLEET_ASSIGN_OR_RETURN(const bool more, reader.NextRow());
-    if (!more) break;
-    if (reader.Field(kStatus) != "kept") continue;
-    TAGFLEET_ASSIGN_OR_RETURN(const double query_t, reader.FiniteDouble(kQueryT));
-    TAGFLEET_ASSIGN_OR_RETURN(const double match_t, reader.FiniteDouble(kMatchT));
-    ends.push_back({reader.Field(kQueryRobot), query_t});
-    ends.push_back({reader.Field(kMatchRobot), match_t});
+// Per row of training.inquiries, its segment of about `segment_m` of path length along its
+// robot's ground truth (each robot's path cut into equal parts, numbered across robots), or -1
+// outside the ground truth; and the number of segments.
+std::pair<std::vector<int>, int> PathSegments(const io::Dataset& training, double segment_m) {
+  std::vector<int> segment(training.inquiries.size(), -1);
+  int next = 0;
+  for (const std::string& robot : training.Robots()) {
+    const slam::Trajectory gt = training.GroundTruthOf(robot);
+    if (gt.empty()) continue;
+    std::vector<const slam::Inquiry*> inquiries;
+    std::vector<double> path;
+    std::optional<Eigen::Vector2d> last;
+    for (const slam::Inquiry* q : training.InquiriesOf(robot)) {
+      if (!gt.Covers(q->stamp_s)) continue;
+      const Eigen::Vector2d p = gt.At(q->stamp_s).translation();
+      path.push_back(path.empty() ? 0.0 : path.back() + (p - *last).norm());
+      last = p;
+      inquiries.push_back(q);
+    }
+    if (inquiries.empty()) continue;
+    const int parts = std::max(1, static_cast<int>(std::lround(path.back() / segment_m)));
+    for (size_t i = 0; i < inquiries.size(); ++i) {
+      const int part =
+          std::min(parts - 1, static_cast<int>(path[i] / std::max(path.back(), 1e-9) * parts));
+      segment[inquiries[i] - training.inquiries.data()] = next + part;
+    }
+    next += parts;
   }
-  return ends;
+  return {std::move(segment), next};
 }
 
-StatusOr<std::vector<io::TagMapRow>> MapTags(
-    const io::Dataset& dataset, const std::map<std::string, slam::Trajectory>& trajectories,
-    const slam::DetectionModel& model, const slam::TagMapOptions& options,
-    const std::function<void(size_t done, size_t total)>& progress,
-    const TrajectoryUncertainty* uncertainty) {
+// The tag map of `dataset` along `trajectories`, with every inquiry's pose variance if
+// `uncertainty` is given (see MapTags).
+StatusOr<slam::TagMap> BuildTagMap(const io::Dataset& dataset,
+                                   const std::map<std::string, slam::Trajectory>& trajectories,
+                                   const slam::DetectionModel& model,
+                                   const slam::TagMapOptions& options,
+                                   const std::function<void(size_t done, size_t total)>& progress,
+                                   const TrajectoryUncertainty* uncertainty) {
   if (model.empty()) return InvalidArgumentError("no detection model (calibrate with tags.csv)");
   if (model.num_antennas() != static_cast<int>(dataset.antenna_names.size()))
     return InvalidArgumentError("detection model has " + std::to_string(model.num_antennas()) +
@@ -120,7 +130,133 @@ StatusOr<std::vector<io::TagMapRow>> MapTags(
       map.SetPoseVariance({r, i}, variances[i].position_m2, variances[i].heading_rad2);
   }
   map.Recompute(nullptr, progress);
-  return TagRows(map, dataset.tags, robots);
+  return map;
+}
+
+}  // namespace
+
+StatusOr<slam::DetectionModel> TrainDetectionModel(const io::Dataset& training,
+                                                   const slam::DetectionModelOptions& options) {
+  if (!training.has_ground_truth())
+    return InvalidArgumentError("detection model training needs ground_truth.csv");
+  if (training.tag_truth.empty())
+    return InvalidArgumentError("detection model training needs tags.csv");
+  return TrainOn(training, TruthByTag(training), options);
+}
+
+StatusOr<CovarianceScaleFit> DeriveCovarianceScale(const io::Dataset& training,
+                                                   const slam::DetectionModelOptions& options,
+                                                   const slam::TagMapOptions& map_options,
+                                                   double segment_m) {
+  if (!training.has_ground_truth())
+    return InvalidArgumentError("deriving the covariance scale needs ground_truth.csv");
+  if (training.tag_truth.empty())
+    return InvalidArgumentError("deriving the covariance scale needs tags.csv");
+  if (!(segment_m > 0.0)) return InvalidArgumentError("segment length must be positive");
+  const std::vector<Eigen::Vector2d> truth = TruthByTag(training);
+  const auto [segment, segments] = PathSegments(training, segment_m);
+  if (segments < 2)
+    return InvalidArgumentError("the training drive is shorter than two segments of " +
+                                io::FormatDouble(segment_m) + " m");
+  std::map<std::string, slam::Trajectory> trajectories;
+  for (const auto& r : training.Robots()) trajectories[r] = training.GroundTruthOf(r);
+  slam::TagMapOptions unscaled = map_options;
+  unscaled.posterior.covariance_scale = 1.0;
+  std::vector<slam::CovarianceScaleSample> samples;
+  size_t inside = 0;
+  const double chi2 = slam::ChiSquare2Quantile(0.95);
+  for (int k = 0; k < segments; ++k) {
+    TAGFLEET_ASSIGN_OR_RETURN(const slam::DetectionModel model,
+                              TrainOn(training, truth, options, segment, k));
+    // The segment alone, as a working route would read the tags.
+    io::Dataset part = training;
+    part.inquiries.clear();
+    for (size_t i = 0; i < training.inquiries.size(); ++i)
+      if (segment[i] == k) part.inquiries.push_back(training.inquiries[i]);
+    TAGFLEET_ASSIGN_OR_RETURN(const slam::TagMap map,
+                              BuildTagMap(part, trajectories, model, unscaled, nullptr, nullptr));
+    for (const auto& [tag, e] : map.entries()) {
+      if (!e.estimate.valid || tag >= truth.size() || std::isnan(truth[tag].x())) continue;
+      slam::CovarianceScaleSample sample;
+      sample.error = truth[tag] - e.estimate.mean;
+      sample.scaled = e.estimate.unscaled_spread;
+      sample.fixed = e.estimate.covariance - e.estimate.unscaled_spread;
+      const Eigen::Matrix2d& cov = e.estimate.covariance;
+      inside += cov.determinant() > 0.0 && sample.error.dot(cov.inverse() * sample.error) <= chi2;
+      samples.push_back(sample);
+    }
+  }
+  if (samples.size() < kMinCovarianceScaleTags)
+    return InvalidArgumentError("only " + std::to_string(samples.size()) +
+                                " training tags mapped, too few to derive the covariance scale");
+  CovarianceScaleFit fit;
+  fit.scale = slam::FitCovarianceScale(samples, 0.95);
+  fit.tags = samples.size();
+  fit.segments = segments;
+  fit.inside_unscaled = static_cast<double>(inside) / samples.size();
+  return fit;
+}
+
+StatusOr<slam::DetectionModel> TrainDetectionModelAndScale(
+    const io::Dataset& training, const slam::DetectionModelOptions& options,
+    CovarianceScaleFit* fit, Status* scale_status) {
+  TAGFLEET_ASSIGN_OR_RETURN(slam::DetectionModel model, TrainDetectionModel(training, options));
+  StatusOr<CovarianceScaleFit> derived = DeriveCovarianceScale(training, options);
+  if (scale_status != nullptr) *scale_status = derived.status();
+  if (derived.ok()) {
+    model.set_covariance_scale(derived->scale);
+    if (fit != nullptr) *fit = *derived;
+  }
+  return model;
+}
+
+std::string DescribeCovarianceScale(const slam::TagPosteriorOptions& options,
+                                    const slam::DetectionModel& model) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3f", slam::CovarianceScale(options, model));
+  const std::string value = buf;
+  if (options.covariance_scale >= 0.0) return value + " (set explicitly)";
+  if (model.covariance_scale() > 0.0)
+    return value + " (derived from the detection model's training drive)";
+  return value +
+         " (default: the detection model has none derived, e.g. its training drive had no "
+         "tags.csv or the calibration file predates the field)";
+}
+
+slam::ChainNoise ChainNoiseOf(const slam::MotionNoiseModel& motion) {
+  slam::ChainNoise noise;
+  noise.position_var_per_m = 0.5 * (motion.forward_var_per_m + motion.lateral_var_per_m);
+  noise.heading_var_per_m = motion.heading_var_per_m;
+  return noise;
+}
+
+StatusOr<std::vector<ClosureEnd>> ReadKeptClosureEnds(const std::filesystem::path& path) {
+  TAGFLEET_ASSIGN_OR_RETURN(const std::string text, io::ReadTextFile(path));
+  io::CsvReader reader(text, path.string());
+  enum : size_t { kQueryRobot, kQueryT, kMatchRobot, kMatchT, kStatus };
+  TAGFLEET_RETURN_IF_ERROR(
+      reader.ReadHeader({"query_robot", "query_t", "match_robot", "match_t", "status"}));
+  std::vector<ClosureEnd> ends;
+  while (true) {
+    TAGFLEET_ASSIGN_OR_RETURN(const bool more, reader.NextRow());
+    if (!more) break;
+    if (reader.Field(kStatus) != "kept") continue;
+    TAGFLEET_ASSIGN_OR_RETURN(const double query_t, reader.FiniteDouble(kQueryT));
+    TAGFLEET_ASSIGN_OR_RETURN(const double match_t, reader.FiniteDouble(kMatchT));
+    ends.push_back({reader.Field(kQueryRobot), query_t});
+    ends.push_back({reader.Field(kMatchRobot), match_t});
+  }
+  return ends;
+}
+
+StatusOr<std::vector<io::TagMapRow>> MapTags(
+    const io::Dataset& dataset, const std::map<std::string, slam::Trajectory>& trajectories,
+    const slam::DetectionModel& model, const slam::TagMapOptions& options,
+    const std::function<void(size_t done, size_t total)>& progress,
+    const TrajectoryUncertainty* uncertainty) {
+  TAGFLEET_ASSIGN_OR_RETURN(const slam::TagMap map, BuildTagMap(dataset, trajectories, model,
+                                                                options, progress, uncertainty));
+  return TagRows(map, dataset.tags, dataset.Robots());
 }
 
 std::vector<io::TagMapRow> TagRows(const slam::TagMap& map, const slam::TagDictionary& tags,

@@ -24,6 +24,44 @@ namespace tagfleet::method {
 [[nodiscard]] StatusOr<slam::DetectionModel> TrainDetectionModel(
     const io::Dataset& training, const slam::DetectionModelOptions& options = {});
 
+// The covariance scale derived from a training drive's own tags (slam::FitCovarianceScale) by
+// leave-one-segment-out: each robot's ground-truth path is cut into segments of about
+// `segment_m`; each segment's inquiries alone map the tags they detect, along ground truth
+// (`map_options`, covariance scale 1), with a detection model trained (`options`) on the other
+// segments only. A segment reads the tags as a working route does (the whole training drive passes
+// every tag closely and often), and its grid never saw its inquiries. `scale` puts 95 % of the
+// pooled mapped tags (one per tag and segment) inside their 95 % ellipse.
+struct CovarianceScaleFit {
+  double scale = 0.0;
+  size_t tags = 0;  // Mapped (tag, segment) pairs the scale was fitted to.
+  int segments = 0;
+  double inside_unscaled = 0.0;  // Their share inside the 95 % ellipse at scale 1.
+};
+
+// Fewer mapped training tags than this give no scale (DeriveCovarianceScale fails).
+inline constexpr size_t kMinCovarianceScaleTags = 20;
+// DeriveCovarianceScale's segment length: about a working route on the simulated stores (their
+// routes are drawn in 68-295 m), i.e. ten segments of the 1500 m training drive.
+inline constexpr double kCovarianceScaleSegmentM = 150.0;
+
+// Fails without ground truth, without tags.csv, with a drive shorter than two segments, or with
+// fewer than kMinCovarianceScaleTags mapped tags; the caller then keeps the model's scale unset
+// (slam::kDefaultCovarianceScale).
+[[nodiscard]] StatusOr<CovarianceScaleFit> DeriveCovarianceScale(
+    const io::Dataset& training, const slam::DetectionModelOptions& options = {},
+    const slam::TagMapOptions& map_options = {}, double segment_m = kCovarianceScaleSegmentM);
+
+// TrainDetectionModel, and the covariance scale of DeriveCovarianceScale set on the model; if it
+// cannot be derived, `scale_status` (if given) says why and the model keeps none.
+[[nodiscard]] StatusOr<slam::DetectionModel> TrainDetectionModelAndScale(
+    const io::Dataset& training, const slam::DetectionModelOptions& options,
+    CovarianceScaleFit* fit, Status* scale_status);
+
+// The covariance scale `options` map with and where it comes from, for a log line, e.g. "0.42
+// (derived from the training drive's tags)".
+std::string DescribeCovarianceScale(const slam::TagPosteriorOptions& options,
+                                    const slam::DetectionModel& model);
+
 // One end of a loop closure the solve kept: the node of `robot` at `stamp_s`.
 struct ClosureEnd {
   std::string robot;

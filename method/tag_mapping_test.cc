@@ -8,6 +8,7 @@
 #include "io/text_file.h"
 #include "method/site_plan_reader.h"
 #include "sim/simulator.h"
+#include "slam/tagmap/covariance_scale.h"
 
 namespace tagfleet::method {
 namespace {
@@ -50,6 +51,40 @@ TEST(TagMappingRunTest, TrainingNeedsGroundTruthAndTags) {
   EXPECT_EQ(TrainDetectionModel(d).status().code(), StatusCode::kInvalidArgument);
   d.ground_truth.clear();
   EXPECT_EQ(TrainDetectionModel(d).status().code(), StatusCode::kInvalidArgument);
+}
+
+TEST(TagMappingRunTest, CovarianceScaleComesFromLeftOutSegmentsOfTheTrainingDrive) {
+  const io::Dataset training = Simulate("supermarket", 5, 60.0);
+  auto fit = DeriveCovarianceScale(training, {}, {}, 20.0);
+  ASSERT_TRUE(fit.ok()) << fit.status().ToString();
+  EXPECT_EQ(fit->segments, 3);
+  EXPECT_GE(fit->tags, kMinCovarianceScaleTags);
+  EXPECT_GT(fit->scale, slam::kMinCovarianceScale);
+  EXPECT_LT(fit->scale, slam::kMaxCovarianceScale);
+  EXPECT_GE(fit->inside_unscaled, 0.0);
+  EXPECT_LE(fit->inside_unscaled, 1.0);
+}
+
+TEST(TagMappingRunTest, WithoutAScaleToDeriveTheModelKeepsNoneAndTheDefaultApplies) {
+  const io::Dataset training = Simulate("supermarket", 5, 60.0);
+  CovarianceScaleFit fit;
+  Status why;
+  // Shorter than two segments: the model is trained, its scale is not derived.
+  auto model = TrainDetectionModelAndScale(training, {}, &fit, &why);
+  ASSERT_TRUE(model.ok()) << model.status().ToString();
+  EXPECT_FALSE(why.ok());
+  EXPECT_EQ(model->covariance_scale(), 0.0);
+  EXPECT_EQ(slam::CovarianceScale({}, *model), slam::kDefaultCovarianceScale);
+  EXPECT_NE(DescribeCovarianceScale({}, *model).find("default"), std::string::npos);
+  model->set_covariance_scale(0.8);
+  EXPECT_EQ(slam::CovarianceScale({}, *model), 0.8);
+  slam::TagPosteriorOptions explicit_scale;
+  explicit_scale.covariance_scale = 1.0;
+  EXPECT_EQ(slam::CovarianceScale(explicit_scale, *model), 1.0);
+  io::Dataset no_tags = training;
+  no_tags.tag_truth.clear();
+  EXPECT_EQ(DeriveCovarianceScale(no_tags, {}, {}, 20.0).status().code(),
+            StatusCode::kInvalidArgument);
 }
 
 TEST(TagMappingRunTest, JointAlignmentUndoesARigidMotion) {

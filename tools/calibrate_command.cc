@@ -199,20 +199,34 @@ int Run(const CalibrateCommandOptions& o) {
   } else if (!tags_from.tag_truth.empty()) {
     fmt::print(stderr, "learning the RFID detection model for tag mapping from {}...\n",
                tags_from_dir);
-    StatusOr<slam::DetectionModel> detection = method::TrainDetectionModel(tags_from);
+    method::CovarianceScaleFit scale_fit;
+    Status scale_status;
+    StatusOr<slam::DetectionModel> detection =
+        method::TrainDetectionModelAndScale(tags_from, {}, &scale_fit, &scale_status);
     if (!detection.ok()) {
       fmt::print(stderr, "calibrate: {}: {}\n", tags_from_dir, detection.status().message());
       return 1;
     }
     set->detection_model = std::move(detection).value();
+    if (scale_status.ok())
+      fmt::print(
+          stderr,
+          "covariance scale {:.3f} from {} tags of {} left-out training segments ({:.1f} % inside "
+          "their 95 % ellipse unscaled)\n",
+          scale_fit.scale, scale_fit.tags, scale_fit.segments, 100.0 * scale_fit.inside_unscaled);
+    else
+      fmt::print(stderr, "calibrate: note: no covariance scale derived ({}); tag maps use {}\n",
+                 scale_status.message(), method::DescribeCovarianceScale({}, set->detection_model));
     for (const std::string& robot : tags_from.Robots()) {
       const slam::Trajectory truth = tags_from.GroundTruthOf(robot);
       for (const slam::Inquiry* q : tags_from.InquiriesOf(robot))
         set->detection_model_inquiries += !truth.empty() && truth.Covers(q->stamp_s) ? 1 : 0;
     }
     if (!o.json)
-      fmt::print("detection model from {}: {} inquiries, path prior {:.3f} m\n", tags_from_dir,
-                 set->detection_model_inquiries, set->detection_model.path_prior_m());
+      fmt::print(
+          "detection model from {}: {} inquiries, path prior {:.3f} m, covariance scale {}\n",
+          tags_from_dir, set->detection_model_inquiries, set->detection_model.path_prior_m(),
+          method::DescribeCovarianceScale({}, set->detection_model));
   } else {
     fmt::print(stderr,
                "calibrate: note: {} has no tags.csv, so the file holds no detection model for "
@@ -254,7 +268,8 @@ int Run(const CalibrateCommandOptions& o) {
          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()}};
     if (!set->detection_model.empty())
       doc["detection_model"] = {{"inquiries", set->detection_model_inquiries},
-                                {"path_prior_m", set->detection_model.path_prior_m()}};
+                                {"path_prior_m", set->detection_model.path_prior_m()},
+                                {"covariance_scale", set->detection_model.covariance_scale()}};
     PrintJson(doc);
     return 0;
   }

@@ -197,7 +197,10 @@ int Run(EvaluateCommandOptions& o) {
   slam::TagMapOptions tag_options;
   // With --start-pose the solve had its priors: the estimate, and so the tags, are in their frame.
   if (plan) tag_options.posterior.site_plan = plan;
-  if (!o.quiet) fmt::print(stderr, "mapping {} tags along the estimate...\n", dataset->tags.size());
+  if (!o.quiet)
+    fmt::print(stderr, "mapping {} tags along the estimate (covariance scale {})...\n",
+               dataset->tags.size(),
+               method::DescribeCovarianceScale(tag_options.posterior, detection));
   std::optional<method::ProgressBar> bar;
   if (!o.quiet) bar.emplace(stderr, "tags");
   // The trajectory's uncertainty between the kept loop closures goes into the tag covariances.

@@ -7,6 +7,7 @@
 
 #include "io/calibration_file.h"
 #include "io/dataset.h"
+#include "io/number_format.h"
 #include "io/pose_csv.h"
 #include "io/tag_map_csv.h"
 #include "method/evaluation_output.h"
@@ -60,7 +61,9 @@ int RunMapTags(const MapTagsOptions& o) {
     dm.fit_overdispersion = !o.binomial;
     dm.gain_classes = o.gain_classes;
     dm.fit_outlier_rate = o.fit_outlier_rate;
-    auto model = method::TrainDetectionModel(*training, dm);
+    method::CovarianceScaleFit scale_fit;
+    Status scale_status;
+    auto model = method::TrainDetectionModelAndScale(*training, dm, &scale_fit, &scale_status);
     if (!model.ok()) {
       std::fprintf(stderr, "map-tags: %s\n", model.status().message().c_str());
       return 1;
@@ -72,6 +75,15 @@ int RunMapTags(const MapTagsOptions& o) {
                  o.training.c_str(), calib->detection_model.concentration(),
                  calib->detection_model.path_prior_m(), calib->detection_model.outlier_rate(),
                  calib->detection_model.ReachM());
+    if (scale_status.ok())
+      std::fprintf(
+          stderr,
+          "covariance scale %.3f from %zu tags of %d left-out training segments (%.1f %% inside "
+          "their 95 %% ellipse unscaled)\n",
+          scale_fit.scale, scale_fit.tags, scale_fit.segments, 100.0 * scale_fit.inside_unscaled);
+    else
+      std::fprintf(stderr, "map-tags: note: no covariance scale derived from %s (%s)\n",
+                   o.training.c_str(), scale_status.message().c_str());
   }
   if (o.outlier_rate >= 0.0) calib->detection_model.SetOutlierRate(o.outlier_rate);
   if (calib->detection_model.empty()) {
@@ -152,6 +164,8 @@ int RunMapTags(const MapTagsOptions& o) {
     std::fprintf(stderr, "trajectory uncertainty between %zu kept loop closures\n",
                  uncertainty->anchors.size() / 2);
   }
+  std::fprintf(stderr, "covariance scale %s\n",
+               method::DescribeCovarianceScale(map.posterior, calib->detection_model).c_str());
   method::ProgressBar bar(stderr, "tags");
   auto rows = method::MapTags(
       *dataset, trajectories, calib->detection_model, map,
@@ -270,9 +284,10 @@ const CommandRegistration kRegistration("map-tags", [](CLI::App& app) {
                  "model's reach; 0 = never)")
       ->capture_default_str();
   app.add_option("--covariance-scale", o->map.posterior.covariance_scale,
-                 "multiply the posterior's second moment by this (1 = raw)")
-      ->check(CLI::Range(0.0, 100.0))
-      ->capture_default_str();
+                 "multiply a unimodal posterior's second moment by this (1 = raw); default: the "
+                 "detection model's, derived from its training drive's tags (" +
+                     io::FormatDouble(slam::kDefaultCovarianceScale) + " if it has none)")
+      ->check(CLI::Range(0.0, 100.0));
   app.add_option("--summary", o->summary,
                  "the position: the posterior's spatial median (the least expected distance to "
                  "the tag), its mean over the grid or over the main mode, or its peak; the "

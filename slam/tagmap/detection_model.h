@@ -93,6 +93,12 @@ class DetectionModel {
   void SetOutlierRate(double outlier_rate);
   double outlier_rate() const { return outlier_rate_; }
 
+  // The multiplier on a unimodal tag posterior's second moment that puts 95 % of tags inside
+  // their 95 % ellipse, derived from the training drive's own tags under cross-validation
+  // (method::FitCovarianceScale; TagPosteriorOptions::covariance_scale). 0 = not derived.
+  double covariance_scale() const { return covariance_scale_; }
+  void set_covariance_scale(double scale) { covariance_scale_ = scale; }
+
  private:
   int Cell(const Eigen::Vector2d& p) const;  // -1 outside
   void BuildTables();
@@ -112,6 +118,7 @@ class DetectionModel {
   std::vector<double> class_weights_;
   double path_prior_m_ = 0.0;
   double outlier_rate_ = 0.0;
+  double covariance_scale_ = 0.0;
 };
 
 // log P(k | n, q, s) of BetaBinomial(n, q s, (1 - q) s) without the binomial coefficient;

@@ -282,6 +282,11 @@ double PathPriorFloor(const TagPosteriorOptions& options) {
   return HasSitePlan(options) ? 0.5 : 0.2;
 }
 
+double CovarianceScale(const TagPosteriorOptions& options, const DetectionModel& model) {
+  if (options.covariance_scale >= 0.0) return options.covariance_scale;
+  return model.covariance_scale() > 0.0 ? model.covariance_scale() : kDefaultCovarianceScale;
+}
+
 TagEstimate EstimateTagPosition(std::span<const TagObservation> observations,
                                 const DetectionModel& model, const TagPosteriorOptions& options) {
   TagEstimate out;
@@ -357,7 +362,10 @@ TagEstimate EstimateTagPosition(std::span<const TagObservation> observations,
   out.num_modes = std::max(out.num_modes, 1);
   // The scale corrects the width of one mode; the distance between modes is ambiguity the reads
   // leave, kept whole.
-  if (out.num_modes == 1) cov *= std::max(0.0, options.covariance_scale);
+  if (out.num_modes == 1) {
+    out.unscaled_spread = cov;
+    cov *= CovarianceScale(options, model);
+  }
   // The grid's own resolution is a floor on the spread (uniform within a cell: cell²/12).
   cov += Eigen::Matrix2d::Identity() * (cell * cell / 12.0);
   // The trajectory's uncertainty: each detecting pose's error moves its evidence, and so the tag,

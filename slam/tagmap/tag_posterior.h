@@ -90,12 +90,17 @@ struct TagPosteriorOptions {
   double unplaced_radius_m = -1.0;
   // A unimodal posterior's second moment is multiplied by this before the grid's resolution and
   // the trajectory's share are added (a multimodal one keeps its spread between the modes). The
-  // per-place weights and the overdispersed counts make the grid posterior wider than the errors
-  // (along ground truth on supermarket seeds 11-20, 98.5 % of tags inside their 95 % ellipse, mean
-  // 95 % radius 3.7 x the mean error); with 0.5, 94.4 % of those tags lie inside, chosen on seeds
-  // 11-20 and reported on seeds 1-10 (docs/tag-mapping.md). 1 = the raw second moment.
-  double covariance_scale = 0.5;
+  // per-place weights and the overdispersed counts make the grid posterior wider than the errors.
+  // Negative: the detection model's (DetectionModel::covariance_scale, derived from the training
+  // drive's own tags so that 95 % lie inside their 95 % ellipse, docs/tag-mapping.md), or
+  // kDefaultCovarianceScale if the model has none. 1 = the raw second moment.
+  double covariance_scale = -1.0;
 };
+
+// The covariance scale of a detection model that has none (trained without true tag positions to
+// derive it from, or read from a calibration file written before the field): the value chosen by
+// hand on supermarket seeds 11-20 before the scale was derived (docs/tag-mapping.md).
+inline constexpr double kDefaultCovarianceScale = 0.5;
 
 struct TagEstimate {
   Eigen::Vector2d mean = Eigen::Vector2d::Zero();
@@ -113,6 +118,10 @@ struct TagEstimate {
   // Too weakly observed to place (TagPosteriorOptions::unplaced_min_places, unplaced_radius_m);
   // mean and covariance are still the best estimate.
   bool unplaced = false;
+  // The unimodal posterior's second moment before TagPosteriorOptions::covariance_scale (zero for
+  // a multimodal one, which the scale leaves alone): `covariance` is the resolved scale times
+  // this plus the rest, which is what deriving the scale from known tags needs.
+  Eigen::Matrix2d unscaled_spread = Eigen::Matrix2d::Zero();
 };
 
 // The radius of the 95 % disc that holds the ellipse of `covariance`: sqrt(chi2_2(0.95)
@@ -123,6 +132,8 @@ double Radius95(const Eigen::Matrix2d& covariance);
 bool HasSitePlan(const TagPosteriorOptions& options);
 // TagPosteriorOptions::path_prior_floor, resolved.
 double PathPriorFloor(const TagPosteriorOptions& options);
+// TagPosteriorOptions::covariance_scale, resolved against the model's.
+double CovarianceScale(const TagPosteriorOptions& options, const DetectionModel& model);
 
 // The grid posterior of a tag's position (uniform prior over the grid) given all observations
 // (log-likelihoods weighted per observation and tempered), summarised by mean and covariance over
