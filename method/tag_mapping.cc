@@ -219,8 +219,8 @@ std::string DescribeCovarianceScale(const slam::TagPosteriorOptions& options,
   if (model.covariance_scale() > 0.0)
     return value + " (derived from the detection model's training drive)";
   return value +
-         " (default: the detection model has none derived, e.g. its training drive had no "
-         "tags.csv or the calibration file predates the field)";
+         " (default: the detection model has none derived, e.g. its training drive was shorter "
+         "than two segments or the calibration file predates the field)";
 }
 
 slam::ChainNoise ChainNoiseOf(const slam::MotionNoiseModel& motion) {

@@ -13,6 +13,7 @@
 #include "io/layout_csv.h"
 #include "io/text_file.h"
 #include "method/site_plan_reader.h"
+#include "method/tag_mapping.h"
 #include "services/mapper/mapper_http.h"
 #include "services/mapper/snapshot_time.h"
 #include "services/mapper/trajectory_window.h"
@@ -168,6 +169,8 @@ Status MapperService::Init() {
     tag_loop.period = std::chrono::duration_cast<std::chrono::milliseconds>(
         std::chrono::duration<double>(options_.tag_map_period_s));
     tag_loop.map.posterior.site_plan = site_plan;
+    spdlog::info("mapper: tag map covariance scale {}",
+                 method::DescribeCovarianceScale(tag_loop.map.posterior, model));
     tag_map_ = std::make_unique<TagMapLoop>(
         *core_, model, tag_loop,
         [this](const std::vector<transport::TagMapEntryMsg>& e) { PublishTagMap(e); });

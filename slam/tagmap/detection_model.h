@@ -95,7 +95,7 @@ class DetectionModel {
 
   // The multiplier on a unimodal tag posterior's second moment that puts 95 % of tags inside
   // their 95 % ellipse, derived from the training drive's own tags under cross-validation
-  // (method::FitCovarianceScale; TagPosteriorOptions::covariance_scale). 0 = not derived.
+  // (method::DeriveCovarianceScale; TagPosteriorOptions::covariance_scale). 0 = not derived.
   double covariance_scale() const { return covariance_scale_; }
   void set_covariance_scale(double scale) { covariance_scale_ = scale; }
 
