@@ -2,10 +2,11 @@
 # The per-seed tables of docs/tag-mapping.md, "Robust posterior and honest covariances": for
 # SCENARIOS (default supermarket sparse) and SEEDS (default 1-10), the tag map along ground truth
 # and along the SLAM estimate, "before" (the previous defaults: no outlier component, no unplaced
-# state, exact poses) and "after" (today's defaults; along SLAM with the trajectory's uncertainty
-# from the solve's kept loop closures). The detection model is trained on a separate drive in the
-# store (supermarket seed 101, 1500 m) and stored with the corridor's loop-closure models in
-# calib_site.pb. Run in a work folder (datasets and outputs are made there, existing ones reused):
+# state, exact poses, covariance scale 1) and "after" (today's defaults; along SLAM with the
+# trajectory's uncertainty from the kept loop closures). The detection model and its covariance
+# scale come from a separate drive in the store (supermarket seed 101, 1500 m), stored with the
+# corridor's loop-closure models in calib_site.pb (an existing calib_site.pb is reused: delete one
+# written before the covariance scale field). Run in a work folder (existing outputs reused):
 #   bash scripts/tag_map_table.sh BUILD_BIN_DIR
 set -euo pipefail
 if [ "${1:-}" = "--help" ] || [ "${1:-}" = "-h" ]; then
