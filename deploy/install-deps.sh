@@ -35,7 +35,8 @@ test_packages=(
   # the HTTP endpoints' tests (tests/telemetry_http_test.sh, tests/inventory_http_test.sh: curl;
   # the OpenAPI check: python3-jsonschema) and the HTTP load benchmark (bench/inventory_http_load.sh)
   curl python3-jsonschema wrk
-  # the fleet's DDS Security credentials (deploy/security/make-credentials.sh) and their tests
+  # the fleet's DDS Security credentials (deploy/security/make-credentials.sh): their tests and
+  # the demo's throwaway credentials (the default install has both --build and --test)
   openssl
 )
 

@@ -210,6 +210,15 @@ StatusOr<slam::DetectionModel> TrainDetectionModelAndScale(
   return model;
 }
 
+std::string DescribeCovarianceScaleFit(const CovarianceScaleFit& fit) {
+  char buf[160];
+  std::snprintf(buf, sizeof buf,
+                "covariance scale %.3f from %zu tags of %d left-out training segments (%.1f %% "
+                "inside their 95 %% ellipse unscaled)",
+                fit.scale, fit.tags, fit.segments, 100.0 * fit.inside_unscaled);
+  return buf;
+}
+
 std::string DescribeCovarianceScale(const slam::TagPosteriorOptions& options,
                                     const slam::DetectionModel& model) {
   char buf[32];

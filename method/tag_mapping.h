@@ -57,6 +57,9 @@ inline constexpr double kCovarianceScaleSegmentM = 150.0;
     const io::Dataset& training, const slam::DetectionModelOptions& options,
     CovarianceScaleFit* fit, Status* scale_status);
 
+// "covariance scale 0.551 from 412 tags of 10 left-out training segments (...)", for a log line.
+std::string DescribeCovarianceScaleFit(const CovarianceScaleFit& fit);
+
 // The covariance scale `options` map with and where it comes from, for a log line, e.g. "0.42
 // (derived from the training drive's tags)".
 std::string DescribeCovarianceScale(const slam::TagPosteriorOptions& options,

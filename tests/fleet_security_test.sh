@@ -109,11 +109,6 @@ agent=$FLEET_LAST_PID
 probe none agent-r1 30 "acked_seq>=20" >/dev/null || fleet_fail "insecure agent r1: nothing acknowledged"
 rc=$(forge none "$FLEET_WORK/forge-insecure.log" 10)
 [ "$rc" -eq 0 ] || fleet_fail "insecure forged ack: exit $rc, $(cat "$FLEET_WORK/forge-insecure.log")"
-rc=$(impersonate none "$FLEET_WORK/impersonate-insecure.log")
-[ "$rc" -eq 0 ] || fleet_fail "insecure impersonation: exit $rc, $(cat "$FLEET_WORK/impersonate-insecure.log")"
-probe none mapper 10 "robots>=2" >"$FLEET_WORK/impersonated-status.txt" ||
-  fleet_fail "the insecure mapper did not take r2's samples from a third participant"
-fleet_log "before (insecure): a third participant wrote as r2 and the mapper took it (robots $(fleet_counter "$FLEET_WORK/impersonated-status.txt" robots))"
 rc=0
 fleet_wait "$agent" 60 || rc=$?
 probe none mapper 5 >"$FLEET_WORK/insecure-status.txt" || fleet_fail "no insecure mapper status"
@@ -122,6 +117,12 @@ stored=$(( $(fleet_counter "$FLEET_WORK/insecure-status.txt" inquiries_applied) 
 fleet_log "before (insecure): forged ack accepted; agent exit $rc: $(grep -Eo 'all [0-9]+ message\(s\) acknowledged' "$FLEET_WORK/agent-insecure.log" || true); the mapper stored $stored of $r1_total"
 [ "$rc" -eq 0 ] && [ "$stored" -lt "$r1_total" ] ||
   fleet_fail "the insecure run did not show the attack (agent exit $rc, $stored of $r1_total stored)"
+# After the agent: a third participant writing as r2 (in r2's partition) is taken for r2.
+rc=$(impersonate none "$FLEET_WORK/impersonate-insecure.log")
+[ "$rc" -eq 0 ] || fleet_fail "insecure impersonation: exit $rc, $(cat "$FLEET_WORK/impersonate-insecure.log")"
+probe none mapper 10 "robots>=2" >"$FLEET_WORK/impersonated-status.txt" ||
+  fleet_fail "the insecure mapper did not take r2's samples from a third participant"
+fleet_log "before (insecure): a third participant wrote as r2 and the mapper took it (robots $(fleet_counter "$FLEET_WORK/impersonated-status.txt" robots))"
 fleet_stop_mapper "$mapper" 60
 
 # Secured.

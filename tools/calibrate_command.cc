@@ -209,11 +209,7 @@ int Run(const CalibrateCommandOptions& o) {
     }
     set->detection_model = std::move(detection).value();
     if (scale_status.ok())
-      fmt::print(
-          stderr,
-          "covariance scale {:.3f} from {} tags of {} left-out training segments ({:.1f} % inside "
-          "their 95 % ellipse unscaled)\n",
-          scale_fit.scale, scale_fit.tags, scale_fit.segments, 100.0 * scale_fit.inside_unscaled);
+      fmt::print(stderr, "{}\n", method::DescribeCovarianceScaleFit(scale_fit));
     else
       fmt::print(stderr, "calibrate: note: no covariance scale derived ({}); tag maps use {}\n",
                  scale_status.message(), method::DescribeCovarianceScale({}, set->detection_model));

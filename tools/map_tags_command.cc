@@ -76,11 +76,7 @@ int RunMapTags(const MapTagsOptions& o) {
                  calib->detection_model.path_prior_m(), calib->detection_model.outlier_rate(),
                  calib->detection_model.ReachM());
     if (scale_status.ok())
-      std::fprintf(
-          stderr,
-          "covariance scale %.3f from %zu tags of %d left-out training segments (%.1f %% inside "
-          "their 95 %% ellipse unscaled)\n",
-          scale_fit.scale, scale_fit.tags, scale_fit.segments, 100.0 * scale_fit.inside_unscaled);
+      std::fprintf(stderr, "%s\n", method::DescribeCovarianceScaleFit(scale_fit).c_str());
     else
       std::fprintf(stderr, "map-tags: note: no covariance scale derived from %s (%s)\n",
                    o.training.c_str(), scale_status.message().c_str());

@@ -92,7 +92,8 @@ StatusOr<InventoryReplyMsg> InventoryClient::Query(InventoryRequestMsg request,
       const milliseconds wait =
           unavailable ? Remaining(give_up_at)
                       : std::min(Remaining(give_up_at), Remaining(resend_at)) + milliseconds(1);
-      TAGFLEET_ASSIGN_OR_RETURN(bool ready, replies_.WaitForData(wait));
+      // Whether data came or the wait timed out, the take below tells.
+      TAGFLEET_RETURN_IF_ERROR(replies_.WaitForData(wait).status());
       TAGFLEET_ASSIGN_OR_RETURN(std::vector<InventoryReplyMsg> batch, replies_.Take());
       for (InventoryReplyMsg& r : batch) {
         // Replies to earlier requests (late duplicates from other replicas) are skipped.
