@@ -45,6 +45,10 @@ struct SubscriberOptions {
   bool pass_backwards_seq = false;
   // At most one log line per reject reason per interval.
   std::chrono::milliseconds log_interval{1000};
+  // Subscriber::senders() names the participant that wrote each message Take returned, e.g. so
+  // that an inventory keys its fairness on the (authenticated) participant rather than on the
+  // client id a caller chooses.
+  bool record_senders = false;
 };
 
 }  // namespace tagfleet::transport

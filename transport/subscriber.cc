@@ -100,6 +100,18 @@ StatusOr<std::vector<Msg>> Subscriber<Msg>::Take(size_t max_samples) {
   const WriterBinding::LookupFn writer_partitions = [this](uint64_t writer) {
     return endpoint_->WriterPartitions(writer);
   };
+  state.senders.clear();
+  auto sender_of = [&](uint64_t writer) -> uint64_t {
+    auto it = state.writer_participants.find(writer);
+    if (it != state.writer_participants.end()) return it->second;
+    StatusOr<uint64_t> participant = endpoint_->WriterParticipant(writer);
+    if (!participant.ok()) return 0;
+    // Bounded like the robots' sequence state: past it, the memory starts afresh.
+    if (state.writer_participants.size() >= 2 * size_t{state.options.limits.max_tracked_sources})
+      state.writer_participants.clear();
+    state.writer_participants.emplace(writer, *participant);
+    return *participant;
+  };
 
   auto drop = [&](std::string_view source, const Rejection& rejection) {
     state.rejects.Add(rejection.reason);
@@ -152,6 +164,8 @@ StatusOr<std::vector<Msg>> Subscriber<Msg>::Take(size_t max_samples) {
           state.sequences.Accept(source, C::Seq(wire), C::Stamp(wire));
         }
         state.accepted.fetch_add(1, std::memory_order_relaxed);
+        if (state.options.record_senders)
+          state.senders.push_back(sender_of(info.publication_handle));
         out.push_back(std::move(*msg));
       });
   if (!taken.ok()) return taken.status();

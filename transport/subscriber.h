@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <memory>
 #include <string_view>
+#include <unordered_map>
 #include <vector>
 
 #include "common/status.h"
@@ -36,6 +37,9 @@ struct ReceiveState {
   SubscriberOptions options;
   SequenceTracker sequences;
   WriterBinding writers;  // Inquiry and odometry only.
+  // With options.record_senders: writer -> its participant, and the last Take's senders.
+  std::unordered_map<uint64_t, uint64_t> writer_participants;
+  std::vector<uint64_t> senders;
   RejectCounters rejects;
   std::atomic<uint64_t> accepted{0};
   std::atomic<uint64_t> passed_backwards{0};  // Also in `accepted`.
@@ -71,6 +75,11 @@ class Subscriber {
   void SeedSequence(std::string_view robot, uint64_t seq, double stamp_s) {
     state_->sequences.Accept(robot, seq, stamp_s);
   }
+
+  // With SubscriberOptions::record_senders: for each message the last Take returned, in order,
+  // the DDS instance handle of the participant that wrote it (0: its writer is no longer known).
+  // Empty otherwise.
+  const std::vector<uint64_t>& senders() const { return state_->senders; }
 
   const RejectCounters& rejects() const { return state_->rejects; }
   uint64_t accepted() const { return state_->accepted.load(std::memory_order_relaxed); }

@@ -91,4 +91,14 @@ StatusOr<std::vector<std::string>> ReaderEndpoint::WriterPartitions(
   return out;
 }
 
+StatusOr<uint64_t> ReaderEndpoint::WriterParticipant(dds_instance_handle_t writer) const {
+  dds_builtintopic_endpoint_t* data = dds_get_matched_publication_data(reader_.get(), writer);
+  if (data == nullptr) {
+    return NotFoundError(fmt::format("{}: writer {:x} is not matched", topic_name_, writer));
+  }
+  const uint64_t participant = data->participant_instance_handle;
+  dds_builtintopic_free_endpoint(data);
+  return participant;
+}
+
 }  // namespace tagfleet::transport

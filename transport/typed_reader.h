@@ -87,6 +87,9 @@ class ReaderEndpoint {
   // writer declared them in discovery; kNotFound once it is no longer matched.
   [[nodiscard]] StatusOr<std::vector<std::string>> WriterPartitions(
       dds_instance_handle_t writer) const;
+  // The instance handle of the participant of the matched writer `writer`; kNotFound once it is
+  // no longer matched.
+  [[nodiscard]] StatusOr<uint64_t> WriterParticipant(dds_instance_handle_t writer) const;
 
   dds_entity_t reader() const { return reader_.get(); }
   // Attach this to a WaitSet to wait on several readers at once.

@@ -38,6 +38,13 @@ double NowS() {
   return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
 
+// A client's share of the service is its DDS participant's, not its client id's: a client id is
+// the caller's to choose (and rotate), a participant is what DDS Security authenticates. A
+// request whose writer is no longer known falls back to its client id.
+std::string FairnessKey(uint64_t participant, const std::string& client_id) {
+  return participant != 0 ? fmt::format("participant {:x}", participant) : "client " + client_id;
+}
+
 }  // namespace
 
 Status InventoryServiceOptions::Validate() const {
@@ -82,6 +89,7 @@ StatusOr<std::unique_ptr<InventoryService>> InventoryService::Create(
   transport::SubscriberOptions request_options;
   request_options.partition = query_partition;
   request_options.limits.max_query_results = options.limits.max_limit;
+  request_options.record_senders = true;  // fairness per participant (FairnessKey)
   auto requests = transport::Subscriber<InventoryRequestMsg>::Create(participant, request_options);
   if (!requests.ok()) return requests.status().WithContext("request subscriber");
 
@@ -287,10 +295,13 @@ bool InventoryService::TakeRequests() {
     }
     if (batch->empty()) break;
     taken += batch->size();
-    for (InventoryRequestMsg& request : *batch) {
+    const std::vector<uint64_t>& senders = requests_.senders();
+    for (size_t i = 0; i < batch->size(); ++i) {
+      InventoryRequestMsg& request = (*batch)[i];
       CountKind(request.kind);
       Refusal refusal{request.client_id, request.request_id, OfferResult::kQueued};
-      refusal.why = queue_.Offer(refusal.client_id, std::move(request));
+      const std::string key = FairnessKey(i < senders.size() ? senders[i] : 0, request.client_id);
+      refusal.why = queue_.Offer(key, std::move(request));
       if (refusal.why == OfferResult::kQueued) continue;
       if (refused_.size() < options_.busy_replies_per_round) {
         refused_.push_back(std::move(refusal));

@@ -88,7 +88,7 @@ InventoryRequestMsg Where(uint64_t n) {
 
 class InventoryServiceTest : public ::testing::Test {
  protected:
-  InventoryServiceTest() : participant_(MakeParticipant()) {}
+  InventoryServiceTest() : participant_(MakeParticipant()), other_participant_(MakeParticipant()) {}
 
   InventoryServiceOptions Options(const std::string& name, const std::string& query_suffix) {
     InventoryServiceOptions o;
@@ -124,6 +124,8 @@ class InventoryServiceTest : public ::testing::Test {
   }
 
   Participant participant_;
+  // A second client process: the service's fairness is per participant.
+  Participant other_participant_;
 };
 
 // Everything but the ids, which differ between clients.
@@ -370,7 +372,7 @@ TEST_F(InventoryServiceTest, BacklogOfOneClientIsCappedRefusedAndShedWhileTheOth
   std::unique_ptr<InventoryService> s = MakeService(options);
   ASSERT_NE(s, nullptr);
   RawClient flood = MakeRawClient(participant_, TestPartition() + "-q", "flood");
-  RawClient quiet = MakeRawClient(participant_, TestPartition() + "-q", "quiet");
+  RawClient quiet = MakeRawClient(other_participant_, TestPartition() + "-q", "quiet");
   ASSERT_TRUE(flood.requests.WaitForSubscribers(1, kTimeout).ok());
   ASSERT_TRUE(quiet.requests.WaitForSubscribers(1, kTimeout).ok());
   ASSERT_TRUE(flood.replies.WaitForPublishers(1, kTimeout).ok());
@@ -416,6 +418,35 @@ TEST_F(InventoryServiceTest, BacklogOfOneClientIsCappedRefusedAndShedWhileTheOth
   EXPECT_EQ(stats.max_queued, 5u);  // 4 of the flood and the quiet one: nothing else was kept.
 }
 
+// Fairness is keyed on the participant that wrote a request, not on the client id it carries: a
+// client that rotates its id gets the share of one client (docs/inventory.md).
+TEST_F(InventoryServiceTest, ClientIdsRotatedFromOneParticipantShareOneQueue) {
+  Publisher<TagMapEntryMsg> mapper = MakeMapPublisher();
+  for (const TagMapEntryMsg& e : Shelves(100)) ASSERT_TRUE(mapper.Write(e).ok());
+  InventoryServiceOptions options = Options("inv-rotate", "-r");
+  options.per_client_queue = 4;
+  options.busy_replies_per_round = 100;
+  options.map_settle = milliseconds(0);
+  std::unique_ptr<InventoryService> s = MakeService(options);  // Started after the backlog.
+  ASSERT_NE(s, nullptr);
+  RawClient rotating = MakeRawClient(participant_, TestPartition() + "-r", "rot-1");
+  ASSERT_TRUE(rotating.requests.WaitForSubscribers(1, kTimeout).ok());
+  constexpr uint64_t kRequests = 40;
+  for (uint64_t id = 1; id <= kRequests; ++id) {
+    InventoryRequestMsg q = Where(id);
+    q.client_id = "rot-" + std::to_string(id);
+    q.request_id = id;
+    ASSERT_TRUE(rotating.requests.Write(q).ok());
+  }
+  s->Start();
+  ASSERT_TRUE(Eventually(
+      [&] { return s->stats().busy + s->stats().answered_ok + s->stats().not_found == kRequests; },
+      kTimeout));
+  const InventoryStats stats = s->stats();
+  EXPECT_EQ(stats.busy, kRequests - 4) << "40 client ids, one participant: one queue of 4";
+  EXPECT_EQ(stats.max_queued, 4u);
+}
+
 TEST_F(InventoryServiceTest, QuietClientIsAnsweredWithinABoundDuringAStorm) {
   Publisher<TagMapEntryMsg> mapper = MakeMapPublisher();
   const std::vector<TagMapEntryMsg> map = Shelves(1000);
@@ -457,7 +488,7 @@ TEST_F(InventoryServiceTest, QuietClientIsAnsweredWithinABoundDuringAStorm) {
   InventoryClientOptions quiet_options;
   quiet_options.partition = TestPartition() + "-s";
   quiet_options.retry_unavailable = false;  // A busy reply would be a failure here.
-  StatusOr<InventoryClient> quiet = InventoryClient::Create(participant_, quiet_options);
+  StatusOr<InventoryClient> quiet = InventoryClient::Create(other_participant_, quiet_options);
   ASSERT_TRUE(quiet.ok());
   ASSERT_TRUE(Eventually([&] { return sent.load() > 500; }, kTimeout));
   // The bound: one flood answer ahead of ours per round, plus the refusals of one intake.
