@@ -104,7 +104,9 @@ forge() {  # forge IDENTITY LOG : the forged ack; prints the exit code
 # Before: no security anywhere.
 spawn_as mapper-insecure none "${mapper_cmd[@]}" --data "$FLEET_WORK/data-insecure"
 mapper=$FLEET_LAST_PID
-spawn_as agent-insecure none "${agent_cmd[@]}" --robot r1 --timeout-s 60 --rate "${FLEET_RATE:-25}"
+# Slow enough that the forged ack lands while it still streams, also on a loaded machine (at 25x
+# it once finished first).
+spawn_as agent-insecure none "${agent_cmd[@]}" --robot r1 --timeout-s 60 --rate "${FLEET_RATE:-10}"
 agent=$FLEET_LAST_PID
 probe none agent-r1 30 "acked_seq>=20" >/dev/null || fleet_fail "insecure agent r1: nothing acknowledged"
 rc=$(forge none "$FLEET_WORK/forge-insecure.log" 10)
