@@ -97,21 +97,10 @@ StatusOr<std::vector<Msg>> Subscriber<Msg>::Take(size_t max_samples) {
   ReceiveState& state = *state_;
   const std::string& topic = endpoint_->topic_name();
   std::vector<Msg> out;
-  const WriterBinding::LookupFn writer_partitions = [this](uint64_t writer) {
-    return endpoint_->WriterPartitions(writer);
+  const WriterBinding::LookupFn matched_writer = [this](uint64_t writer) {
+    return endpoint_->FindMatchedWriter(writer);
   };
   state.senders.clear();
-  auto sender_of = [&](uint64_t writer) -> uint64_t {
-    auto it = state.writer_participants.find(writer);
-    if (it != state.writer_participants.end()) return it->second;
-    StatusOr<uint64_t> participant = endpoint_->WriterParticipant(writer);
-    if (!participant.ok()) return 0;
-    // Bounded like the robots' sequence state: past it, the memory starts afresh.
-    if (state.writer_participants.size() >= 2 * size_t{state.options.limits.max_tracked_sources})
-      state.writer_participants.clear();
-    state.writer_participants.emplace(writer, *participant);
-    return *participant;
-  };
 
   auto drop = [&](std::string_view source, const Rejection& rejection) {
     state.rejects.Add(rejection.reason);
@@ -123,51 +112,51 @@ StatusOr<std::vector<Msg>> Subscriber<Msg>::Take(size_t max_samples) {
                   RejectReasonName(rejection.reason), rejection.detail);
   };
 
-  StatusOr<size_t> taken =
-      endpoint_->TakeRaw(max_samples, [&](const void* raw, const dds_sample_info_t& info) {
-        if (!info.valid_data) return;
-        const Wire& wire = *static_cast<const Wire*>(raw);
-        if constexpr (kHasClientId<Msg>) {
-          if (!state.options.only_client_id.empty() &&
-              WireString(wire.client_id) != state.options.only_client_id) {
-            return;
-          }
-        }
-        const std::string_view source = C::Source(wire);
-        CheckResult rejection = C::Check(wire, &state.options.known_antennas, state.options.limits);
-        if constexpr (C::kRobotBound) {
-          if (!rejection) {
-            rejection = state.writers.Check(info.publication_handle, source, writer_partitions);
-          }
-        }
-        bool backwards = false;
-        if (!rejection && C::kSequenced) {
-          if (state.options.pass_backwards_seq) {
-            const std::optional<uint64_t> last = state.sequences.last_seq(source);
-            backwards = last && C::Seq(wire) <= *last;
-          }
-          if (!backwards) rejection = state.sequences.Check(source, C::Seq(wire), C::Stamp(wire));
-        }
-        if (rejection) {
-          drop(source, *rejection);
-          return;
-        }
-        StatusOr<Msg> msg = C::Decode(wire, state.options);
-        if (!msg.ok()) {
-          // Check passed, so this is a gap between validation.cc and conversions.cc.
-          drop(source, Rejection{RejectReason::kOutOfRange, msg.status().message()});
-          return;
-        }
-        if (backwards) {
-          state.passed_backwards.fetch_add(1, std::memory_order_relaxed);
-        } else if (C::kSequenced) {
-          state.sequences.Accept(source, C::Seq(wire), C::Stamp(wire));
-        }
-        state.accepted.fetch_add(1, std::memory_order_relaxed);
-        if (state.options.record_senders)
-          state.senders.push_back(sender_of(info.publication_handle));
-        out.push_back(std::move(*msg));
-      });
+  StatusOr<size_t> taken = endpoint_->TakeRaw(max_samples, [&](const void* raw,
+                                                               const dds_sample_info_t& info) {
+    if (!info.valid_data) return;
+    const Wire& wire = *static_cast<const Wire*>(raw);
+    if constexpr (kHasClientId<Msg>) {
+      if (!state.options.only_client_id.empty() &&
+          WireString(wire.client_id) != state.options.only_client_id) {
+        return;
+      }
+    }
+    const std::string_view source = C::Source(wire);
+    CheckResult rejection = C::Check(wire, &state.options.known_antennas, state.options.limits);
+    if constexpr (C::kRobotBound) {
+      if (!rejection) {
+        rejection = state.writers.Check(info.publication_handle, source, matched_writer);
+      }
+    }
+    bool backwards = false;
+    if (!rejection && C::kSequenced) {
+      if (state.options.pass_backwards_seq) {
+        const std::optional<uint64_t> last = state.sequences.last_seq(source);
+        backwards = last && C::Seq(wire) <= *last;
+      }
+      if (!backwards) rejection = state.sequences.Check(source, C::Seq(wire), C::Stamp(wire));
+    }
+    if (rejection) {
+      drop(source, *rejection);
+      return;
+    }
+    StatusOr<Msg> msg = C::Decode(wire, state.options);
+    if (!msg.ok()) {
+      // Check passed, so this is a gap between validation.cc and conversions.cc.
+      drop(source, Rejection{RejectReason::kOutOfRange, msg.status().message()});
+      return;
+    }
+    if (backwards) {
+      state.passed_backwards.fetch_add(1, std::memory_order_relaxed);
+    } else if (C::kSequenced) {
+      state.sequences.Accept(source, C::Seq(wire), C::Stamp(wire));
+    }
+    state.accepted.fetch_add(1, std::memory_order_relaxed);
+    if (state.options.record_senders)
+      state.senders.push_back(state.writers.ParticipantOf(info.publication_handle, matched_writer));
+    out.push_back(std::move(*msg));
+  });
   if (!taken.ok()) return taken.status();
   return out;
 }

@@ -7,7 +7,6 @@
 #include <cstdint>
 #include <memory>
 #include <string_view>
-#include <unordered_map>
 #include <vector>
 
 #include "common/status.h"
@@ -30,16 +29,14 @@ struct ReceiveState {
   explicit ReceiveState(SubscriberOptions o)
       : options(std::move(o)),
         sequences(options.limits.max_tracked_sources),
-        // Two writers per robot: an agent's restart leaves its old ones matched for a while.
+        // Two writers per source: an agent's restart leaves its old ones matched for a while.
         writers(options.partition, 2 * size_t{options.limits.max_tracked_sources}),
         log(options.log_interval) {}
 
   SubscriberOptions options;
   SequenceTracker sequences;
-  WriterBinding writers;  // Inquiry and odometry only.
-  // With options.record_senders: writer -> its participant, and the last Take's senders.
-  std::unordered_map<uint64_t, uint64_t> writer_participants;
-  std::vector<uint64_t> senders;
+  WriterBinding writers;          // Inquiry and odometry, and options.record_senders.
+  std::vector<uint64_t> senders;  // The last Take's, with options.record_senders.
   RejectCounters rejects;
   std::atomic<uint64_t> accepted{0};
   std::atomic<uint64_t> passed_backwards{0};  // Also in `accepted`.

@@ -71,34 +71,24 @@ Status ReaderEndpoint::WaitForWriters(uint32_t count, std::chrono::milliseconds 
   }
 }
 
-StatusOr<std::vector<std::string>> ReaderEndpoint::WriterPartitions(
-    dds_instance_handle_t writer) const {
+StatusOr<MatchedWriter> ReaderEndpoint::FindMatchedWriter(dds_instance_handle_t writer) const {
   dds_builtintopic_endpoint_t* data = dds_get_matched_publication_data(reader_.get(), writer);
   if (data == nullptr) {
     return NotFoundError(fmt::format("{}: writer {:x} is not matched", topic_name_, writer));
   }
-  std::vector<std::string> out;
+  MatchedWriter out;
+  out.participant = data->participant_instance_handle;
   uint32_t n = 0;
   char** names = nullptr;
   if (dds_qget_partition(data->qos, &n, &names)) {
     for (uint32_t i = 0; i < n; ++i) {
-      out.emplace_back(names[i]);
+      out.partitions.emplace_back(names[i]);
       dds_free(names[i]);
     }
     dds_free(names);
   }
   dds_builtintopic_free_endpoint(data);
   return out;
-}
-
-StatusOr<uint64_t> ReaderEndpoint::WriterParticipant(dds_instance_handle_t writer) const {
-  dds_builtintopic_endpoint_t* data = dds_get_matched_publication_data(reader_.get(), writer);
-  if (data == nullptr) {
-    return NotFoundError(fmt::format("{}: writer {:x} is not matched", topic_name_, writer));
-  }
-  const uint64_t participant = data->participant_instance_handle;
-  dds_builtintopic_free_endpoint(data);
-  return participant;
 }
 
 }  // namespace tagfleet::transport

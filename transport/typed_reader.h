@@ -15,6 +15,7 @@
 #include "transport/dds_entity.h"
 #include "transport/participant.h"
 #include "transport/qos_profiles.h"
+#include "transport/writer_binding.h"
 
 namespace tagfleet::transport {
 
@@ -83,13 +84,9 @@ class ReaderEndpoint {
   [[nodiscard]] StatusOr<uint32_t> MatchedWriters() const;
   // Polls until at least `count` writers matched; kUnavailable on timeout.
   [[nodiscard]] Status WaitForWriters(uint32_t count, std::chrono::milliseconds timeout) const;
-  // The partitions of the matched writer `writer` (a sample's info.publication_handle), as the
-  // writer declared them in discovery; kNotFound once it is no longer matched.
-  [[nodiscard]] StatusOr<std::vector<std::string>> WriterPartitions(
-      dds_instance_handle_t writer) const;
-  // The instance handle of the participant of the matched writer `writer`; kNotFound once it is
-  // no longer matched.
-  [[nodiscard]] StatusOr<uint64_t> WriterParticipant(dds_instance_handle_t writer) const;
+  // The matched writer `writer` (a sample's info.publication_handle) as it declared itself in
+  // discovery: its partitions and participant; kNotFound once it is no longer matched.
+  [[nodiscard]] StatusOr<MatchedWriter> FindMatchedWriter(dds_instance_handle_t writer) const;
 
   dds_entity_t reader() const { return reader_.get(); }
   // Attach this to a WaitSet to wait on several readers at once.

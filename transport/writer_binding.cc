@@ -10,22 +10,35 @@ namespace tagfleet::transport {
 WriterBinding::WriterBinding(std::string base, size_t max_writers)
     : base_(std::move(base)), max_writers_(max_writers == 0 ? 1 : max_writers) {}
 
-CheckResult WriterBinding::Check(uint64_t writer, std::string_view robot, const LookupFn& lookup) {
-  auto it = partitions_.find(writer);
-  if (it == partitions_.end()) {
-    StatusOr<std::vector<std::string>> found = lookup(writer);
-    if (!found.ok()) {
-      return Rejection{RejectReason::kRobotMismatch,
-                       fmt::format("robot '{}': its writer is no longer known ({})", robot,
-                                   found.status().message())};
-    }
-    if (partitions_.size() >= max_writers_) partitions_.clear();
-    it = partitions_.emplace(writer, std::move(*found)).first;
+const MatchedWriter* WriterBinding::Find(uint64_t writer, const LookupFn& lookup, Status* why) {
+  if (auto it = writers_.find(writer); it != writers_.end()) return &it->second;
+  StatusOr<MatchedWriter> found = lookup(writer);
+  if (!found.ok()) {
+    *why = found.status();
+    return nullptr;
   }
-  if (WriterSpeaksFor(it->second, base_, robot)) return std::nullopt;
+  if (writers_.size() >= max_writers_) writers_.clear();
+  return &writers_.emplace(writer, std::move(*found)).first->second;
+}
+
+CheckResult WriterBinding::Check(uint64_t writer, std::string_view robot, const LookupFn& lookup) {
+  Status why;
+  const MatchedWriter* w = Find(writer, lookup, &why);
+  if (w == nullptr) {
+    return Rejection{
+        RejectReason::kRobotMismatch,
+        fmt::format("robot '{}': its writer is no longer known ({})", robot, why.message())};
+  }
+  if (WriterSpeaksFor(w->partitions, base_, robot)) return std::nullopt;
   return Rejection{RejectReason::kRobotMismatch,
                    fmt::format("robot '{}' from a writer in partition(s) [{}], not in '{}'", robot,
-                               fmt::join(it->second, ", "), RobotPartition(base_, robot))};
+                               fmt::join(w->partitions, ", "), RobotPartition(base_, robot))};
+}
+
+uint64_t WriterBinding::ParticipantOf(uint64_t writer, const LookupFn& lookup) {
+  Status why;
+  const MatchedWriter* w = Find(writer, lookup, &why);
+  return w == nullptr ? 0 : w->participant;
 }
 
 }  // namespace tagfleet::transport

@@ -14,13 +14,19 @@
 
 namespace tagfleet::transport {
 
-// Checks that a robot's sample came from a writer in that robot's partition (robot_partition.h),
-// remembering each writer's partitions: discovery data is looked up once per writer, not per
-// sample. For one thread (the subscriber's Take).
+// What discovery says of a matched writer.
+struct MatchedWriter {
+  std::vector<std::string> partitions;
+  uint64_t participant = 0;  // The instance handle of the writer's participant.
+};
+
+// The matched writers of one reader, looked up once per writer rather than per sample: checks
+// that a robot's sample came from a writer in that robot's partition (robot_partition.h), and
+// names the participant a sample came from. For one thread (the subscriber's Take).
 class WriterBinding {
  public:
-  // The partitions of a matched writer by its instance handle; kNotFound once unmatched.
-  using LookupFn = std::function<StatusOr<std::vector<std::string>>(uint64_t writer)>;
+  // A matched writer by its instance handle; kNotFound once unmatched.
+  using LookupFn = std::function<StatusOr<MatchedWriter>(uint64_t writer)>;
 
   // `base`: the subscriber's partition. At most `max_writers` writers are remembered; past that
   // the memory starts afresh (the writers still matched are looked up again).
@@ -30,12 +36,18 @@ class WriterBinding {
   // writer's partitions (or says it is gone: its data cannot be attributed any more).
   CheckResult Check(uint64_t writer, std::string_view robot, const LookupFn& lookup);
 
-  size_t remembered() const { return partitions_.size(); }
+  // The participant of `writer`; 0 if it is no longer matched.
+  uint64_t ParticipantOf(uint64_t writer, const LookupFn& lookup);
+
+  size_t remembered() const { return writers_.size(); }
 
  private:
+  // The remembered or looked-up writer; nullptr (and `why`) once it is no longer matched.
+  const MatchedWriter* Find(uint64_t writer, const LookupFn& lookup, Status* why);
+
   std::string base_;
   size_t max_writers_;
-  std::unordered_map<uint64_t, std::vector<std::string>> partitions_;
+  std::unordered_map<uint64_t, MatchedWriter> writers_;
 };
 
 }  // namespace tagfleet::transport

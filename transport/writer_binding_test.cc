@@ -10,11 +10,11 @@ namespace {
 class WriterBindingTest : public ::testing::Test {
  protected:
   WriterBinding::LookupFn Lookup() {
-    return [this](uint64_t writer) -> StatusOr<std::vector<std::string>> {
+    return [this](uint64_t writer) -> StatusOr<MatchedWriter> {
       ++lookups_;
       auto it = writers_.find(writer);
       if (it == writers_.end()) return NotFoundError("not matched");
-      return it->second;
+      return MatchedWriter{it->second, 100 + writer};
     };
   }
   std::map<uint64_t, std::vector<std::string>> writers_ = {
@@ -52,6 +52,14 @@ TEST_F(WriterBindingTest, AWriterThatIsGoneIsRefusedAndNotRemembered) {
   EXPECT_EQ(binding.remembered(), 0u);
   writers_[9] = {"site/robot/r1"};  // a handle that matches later is looked up again
   EXPECT_EQ(binding.Check(9, "r1", Lookup()), std::nullopt);
+}
+
+TEST_F(WriterBindingTest, NamesTheParticipantOfAWriterFromTheSameLookup) {
+  WriterBinding binding("site", 16);
+  EXPECT_EQ(binding.ParticipantOf(2, Lookup()), 102u);
+  EXPECT_EQ(binding.Check(2, "r2", Lookup()), std::nullopt);
+  EXPECT_EQ(lookups_, 1);
+  EXPECT_EQ(binding.ParticipantOf(9, Lookup()), 0u) << "a writer that is gone";
 }
 
 TEST_F(WriterBindingTest, MemoryIsBounded) {
