@@ -406,6 +406,7 @@ int RunDemo(const DemoOptions& o) {
                       : std::vector<std::string>{};
   };
   if (o.insecure) {
+    unsetenv(transport::kIdentityEnv);  // Not even an identity inherited from the caller.
     fmt::print(stderr,
                "demo: --insecure: DDS Security is off, so any process that reaches loopback "
                "could join this fleet and publish as any robot\n");
