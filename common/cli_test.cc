@@ -2,6 +2,7 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <fstream>
 #include <string>
@@ -170,7 +171,10 @@ struct ConfigApp {
   CLI::App app{"test"};
   std::string data;
   double period_s = 1.0;
-  std::string path = ::testing::TempDir() + "cli_config_test.toml";
+  // One file per test and process: CTest runs the tests of this binary in parallel processes.
+  std::string path = ::testing::TempDir() + "cli_config_" +
+                     ::testing::UnitTest::GetInstance()->current_test_info()->name() + "_" +
+                     std::to_string(getpid()) + ".toml";
   explicit ConfigApp(const std::string& toml) {
     AddConfigFileOption(app);
     app.add_option("--data", data, "data");
