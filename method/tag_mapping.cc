@@ -284,7 +284,7 @@ std::vector<io::TagMapRow> TagRows(const slam::TagMap& map, const slam::TagDicti
     row.last_seen_s = e.last_seen_s;
     row.last_robot = e.last_robot < robots.size() ? robots[e.last_robot] : "";
     row.num_modes = e.estimate.num_modes;
-    row.state = slam::StateOf(e.estimate);
+    row.state = e.state;
     rows.push_back(row);
   }
   std::sort(rows.begin(), rows.end(),

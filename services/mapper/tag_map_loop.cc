@@ -56,7 +56,7 @@ transport::TagMapEntryMsg TagMapLoop::EntryLocked(const slam::TagMapEntry& e,
   m.last_seen_s = e.last_seen_s;
   m.last_robot = e.last_robot < robots_.size() ? robots_[e.last_robot] : std::string();
   m.map_version = map_version_;
-  m.state = slam::StateOf(e.estimate);
+  m.state = e.state;
   return m;
 }
 

@@ -180,6 +180,7 @@ std::vector<TagIndex> TagMap::Recompute(
       obs.push_back(std::move(o));
     }
     entry.estimate = EstimateTagPosition(obs, model_, options_.posterior);
+    entry.state = StateOf(entry.estimate);
     entries_[tag] = std::move(entry);
   }
   for (Node& n : nodes_) n.computed_pose = n.pose;

@@ -9,6 +9,8 @@
 
 #include "slam/core/fingerprint.h"
 #include "slam/core/pose2.h"
+#include "slam/core/tag_change.h"
+#include "slam/core/tag_state.h"
 #include "slam/graph/node_key.h"
 #include "slam/tagmap/detection_model.h"
 #include "slam/tagmap/tag_posterior.h"
@@ -21,6 +23,8 @@ struct TagMapEntry {
   int64_t num_reads = 0;  // Inquiries that detected the tag (any antenna).
   double last_seen_s = 0.0;
   uint32_t last_robot = 0;
+  // StateOf(estimate), or kMoved / kMissing as change detection last found it.
+  TagState state = TagState::kPresent;
 };
 
 struct TagMapOptions {
@@ -62,6 +66,8 @@ class TagMap {
   size_t num_pending() const { return pending_.size(); }
 
   const std::unordered_map<TagIndex, TagMapEntry>& entries() const { return entries_; }
+  // Every change detected so far, in detection order (TagChange::seq = position + 1).
+  const std::vector<TagChange>& changes() const { return changes_; }
   size_t num_inquiries() const { return nodes_.size(); }
   const DetectionModel& model() const { return model_; }
 
@@ -92,6 +98,7 @@ class TagMap {
   std::unordered_map<int64_t, std::vector<size_t>> hash_;
   std::unordered_map<TagIndex, TagMapEntry> entries_;
   std::vector<double> weight_;  // Per node, see TagMapOptions::correlation_m.
+  std::vector<TagChange> changes_;
 };
 
 }  // namespace tagfleet::slam
