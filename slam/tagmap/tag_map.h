@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <unordered_map>
 #include <unordered_set>
 #include <vector>
@@ -13,6 +14,7 @@
 #include "slam/core/tag_state.h"
 #include "slam/graph/node_key.h"
 #include "slam/tagmap/detection_model.h"
+#include "slam/tagmap/tag_passes.h"
 #include "slam/tagmap/tag_posterior.h"
 
 namespace tagfleet::slam {
@@ -23,8 +25,27 @@ struct TagMapEntry {
   int64_t num_reads = 0;  // Inquiries that detected the tag (any antenna).
   double last_seen_s = 0.0;
   uint32_t last_robot = 0;
-  // StateOf(estimate), or kMoved / kMissing as change detection last found it.
+  // kMissing while change detection holds the tag missing (the estimate is then its last place),
+  // else kUnplaced per StateOf(estimate), else kMoved once it has moved, else kPresent.
   TagState state = TagState::kPresent;
+  // The estimate uses the inquiries from this fleet time on: the time of the tag's last move
+  // (-infinity: all of them).
+  double since_s = -std::numeric_limits<double>::infinity();
+};
+
+// When the tag map calls a tag moved, missing or appeared (docs/tag-mapping.md, "Inventory
+// changes"). Passes (TagPassOptions) are the unit of evidence: a qualifying pass is one that would
+// have read the tag at its place with probability >= pass_probability.
+struct ChangeDetectionOptions {
+  bool enabled = true;
+  TagPassOptions passes;
+  double pass_probability = 0.9;
+  // Missing: this many qualifying passes since the tag's last read, none of which read it.
+  // Appeared: this many qualifying passes through its place before its first read.
+  int missed_passes = 3;
+  // Moved: re-estimated from the reads since the first read beyond the sensor's reach of its
+  // mapped place, it lies farther than this and than the sum of the two 95 % radii from it.
+  double min_move_m = 1.0;
 };
 
 struct TagMapOptions {
@@ -38,6 +59,7 @@ struct TagMapOptions {
   // number of inquiries (of any robot, itself included) within this radius of its pose. 0 weights
   // every observation 1. 0.5 m: see docs/tag-mapping.md.
   double correlation_m = 0.5;
+  ChangeDetectionOptions changes;
 };
 
 // The second mapping pass (Sect. VI: "a second pass over the sensor data"): every tag's position
@@ -84,8 +106,25 @@ class TagMap {
   uint32_t CountOf(const Node& n, size_t antenna, TagIndex tag) const;
   void BuildHash();
   void ComputeWeights();
+  // ComputeWeights' weights counting only the given nodes (in their order).
+  std::vector<double> WeightsAmong(const std::vector<size_t>& ids) const;
   template <typename F>
   void ForNodesNear(double x, double y, double radius, F&& f) const;
+  // The tag's entry from the inquiries at or after since_s near those that detected it.
+  TagMapEntry ComputeEntry(TagIndex tag, double since_s, std::vector<TagObservation>& obs,
+                           std::vector<size_t>& members);
+  // The inquiries within reach of `place`, stamped in [from_s, to_s), for SplitIntoPasses.
+  std::vector<PassInquiry> InquiriesNear(TagIndex tag, const Eigen::Vector2d& place, double from_s,
+                                         double to_s) const;
+  // The qualifying passes (ChangeDetectionOptions::pass_probability) among SplitIntoPasses.
+  std::vector<TagPass> QualifyingPasses(TagIndex tag, const Eigen::Vector2d& place, double from_s,
+                                        double to_s) const;
+  // Change detection for one recomputed tag (tag_map_changes.cc): compares the new entry with
+  // the tag's history, may re-estimate it, logs changes.
+  void DetectChanges(TagIndex tag, TagMapEntry& entry, std::vector<TagObservation>& obs,
+                     std::vector<size_t>& members);
+  void Log(TagIndex tag, TagChangeKind kind, double detected_s, double change_s,
+           const Eigen::Vector2d& old_place, const Eigen::Vector2d& new_place);
 
   DetectionModel model_;
   TagMapOptions options_;
@@ -98,7 +137,19 @@ class TagMap {
   std::unordered_map<int64_t, std::vector<size_t>> hash_;
   std::unordered_map<TagIndex, TagMapEntry> entries_;
   std::vector<double> weight_;  // Per node, see TagMapOptions::correlation_m.
+  std::vector<char> used_;      // ComputeEntry's scratch, all 0 between calls.
   std::vector<TagChange> changes_;
+  // Per tag, what change detection remembers between rounds.
+  struct History {
+    size_t node_mark = 0;  // nodes_.size() when the tag was last computed.
+    bool placed_once = false;
+    bool moved = false;
+    bool missing = false;
+    double missing_change_s = 0.0;
+    Eigen::Vector2d missing_place = Eigen::Vector2d::Zero();
+  };
+  std::unordered_map<TagIndex, History> history_;
+  std::unordered_map<int64_t, std::vector<TagIndex>> tag_hash_;  // Placed tags by reach cell.
 };
 
 }  // namespace tagfleet::slam
