@@ -85,18 +85,30 @@ std::pair<std::vector<int>, int> PathSegments(const io::Dataset& training, doubl
 
 // The tag map of `dataset` along `trajectories`, with every inquiry's pose variance if
 // `uncertainty` is given (see MapTags).
+}  // namespace
+
 StatusOr<slam::TagMap> BuildTagMap(const io::Dataset& dataset,
                                    const std::map<std::string, slam::Trajectory>& trajectories,
                                    const slam::DetectionModel& model,
                                    const slam::TagMapOptions& options,
                                    const std::function<void(size_t done, size_t total)>& progress,
-                                   const TrajectoryUncertainty* uncertainty) {
+                                   const TrajectoryUncertainty* uncertainty, double round_s) {
   if (model.empty()) return InvalidArgumentError("no detection model (calibrate with tags.csv)");
   if (model.num_antennas() != static_cast<int>(dataset.antenna_names.size()))
     return InvalidArgumentError("detection model has " + std::to_string(model.num_antennas()) +
                                 " antennas, dataset " +
                                 std::to_string(dataset.antenna_names.size()));
+  if (!(round_s >= 0.0) || !std::isfinite(round_s))
+    return InvalidArgumentError("round length must be finite and >= 0 s");
   slam::TagMap map(model, options);
+  struct Added {
+    double stamp_s;
+    slam::NodeKey key;
+    const slam::Inquiry* inquiry;
+    slam::Pose2 pose;
+    slam::PoseVariance variance;
+  };
+  std::vector<Added> added;
   const auto robots = dataset.Robots();
   for (uint32_t r = 0; r < robots.size(); ++r) {
     auto it = trajectories.find(robots[r]);
@@ -104,36 +116,56 @@ StatusOr<slam::TagMap> BuildTagMap(const io::Dataset& dataset,
     const std::vector<const slam::Inquiry*> inquiries = dataset.InquiriesOf(robots[r]);
     std::vector<slam::Pose2> poses;
     for (const slam::Inquiry* q : inquiries) poses.push_back(it->second.At(q->stamp_s));
-    for (uint32_t i = 0; i < inquiries.size(); ++i)
-      map.AddInquiry({r, i}, inquiries[i]->stamp_s, inquiries[i]->fingerprint, poses[i]);
-    if (uncertainty == nullptr || inquiries.empty()) continue;
-    // Path length along the trajectory at each inquiry, and the inquiries nearest in time to the
-    // kept closures' ends of this robot.
-    std::vector<double> path(inquiries.size(), 0.0);
-    for (size_t i = 1; i < poses.size(); ++i)
-      path[i] = path[i - 1] + (poses[i].translation() - poses[i - 1].translation()).norm();
-    std::vector<char> anchored(inquiries.size(), 0);
-    for (const ClosureEnd& end : uncertainty->anchors) {
-      if (end.robot != robots[r]) continue;
-      const auto at =
-          std::lower_bound(inquiries.begin(), inquiries.end(), end.stamp_s,
-                           [](const slam::Inquiry* q, double t) { return q->stamp_s < t; });
-      size_t k = static_cast<size_t>(at - inquiries.begin());
-      if (k == inquiries.size() ||
-          (k > 0 && end.stamp_s - inquiries[k - 1]->stamp_s < inquiries[k]->stamp_s - end.stamp_s))
-        k = k == 0 ? 0 : k - 1;
-      anchored[k] = 1;
+    std::vector<slam::PoseVariance> variances(inquiries.size());
+    if (uncertainty != nullptr && !inquiries.empty()) {
+      // Path length along the trajectory at each inquiry, and the inquiries nearest in time to
+      // the kept closures' ends of this robot.
+      std::vector<double> path(inquiries.size(), 0.0);
+      for (size_t i = 1; i < poses.size(); ++i)
+        path[i] = path[i - 1] + (poses[i].translation() - poses[i - 1].translation()).norm();
+      std::vector<char> anchored(inquiries.size(), 0);
+      for (const ClosureEnd& end : uncertainty->anchors) {
+        if (end.robot != robots[r]) continue;
+        const auto at =
+            std::lower_bound(inquiries.begin(), inquiries.end(), end.stamp_s,
+                             [](const slam::Inquiry* q, double t) { return q->stamp_s < t; });
+        size_t k = static_cast<size_t>(at - inquiries.begin());
+        if (k == inquiries.size() || (k > 0 && end.stamp_s - inquiries[k - 1]->stamp_s <
+                                                   inquiries[k]->stamp_s - end.stamp_s))
+          k = k == 0 ? 0 : k - 1;
+        anchored[k] = 1;
+      }
+      variances = slam::ChainVariances(path, anchored, uncertainty->noise);
     }
-    const std::vector<slam::PoseVariance> variances =
-        slam::ChainVariances(path, anchored, uncertainty->noise);
     for (uint32_t i = 0; i < inquiries.size(); ++i)
-      map.SetPoseVariance({r, i}, variances[i].position_m2, variances[i].heading_rad2);
+      added.push_back({inquiries[i]->stamp_s, {r, i}, inquiries[i], poses[i], variances[i]});
   }
+  auto add = [&](const Added& a) {
+    map.AddInquiry(a.key, a.stamp_s, a.inquiry->fingerprint, a.pose);
+    if (uncertainty != nullptr)
+      map.SetPoseVariance(a.key, a.variance.position_m2, a.variance.heading_rad2);
+  };
+  if (round_s > 0.0) {
+    // As the running mapper sees them: in fleet-time order, a round every round_s.
+    std::stable_sort(added.begin(), added.end(),
+                     [](const Added& a, const Added& b) { return a.stamp_s < b.stamp_s; });
+    double next_round = added.empty() ? 0.0 : added.front().stamp_s + round_s;
+    for (size_t k = 0; k < added.size(); ++k) {
+      if (added[k].stamp_s >= next_round) {
+        map.Recompute();
+        while (next_round <= added[k].stamp_s) next_round += round_s;
+      }
+      add(added[k]);
+      if (progress) progress(k, added.size());
+    }
+    map.Recompute();
+    if (progress) progress(added.size(), added.size());
+    return map;
+  }
+  for (const Added& a : added) add(a);
   map.Recompute(nullptr, progress);
   return map;
 }
-
-}  // namespace
 
 StatusOr<slam::DetectionModel> TrainDetectionModel(const io::Dataset& training,
                                                    const slam::DetectionModelOptions& options) {
@@ -266,6 +298,26 @@ StatusOr<std::vector<io::TagMapRow>> MapTags(
   TAGFLEET_ASSIGN_OR_RETURN(const slam::TagMap map, BuildTagMap(dataset, trajectories, model,
                                                                 options, progress, uncertainty));
   return TagRows(map, dataset.tags, dataset.Robots());
+}
+
+std::vector<io::TagChangeLogRow> TagChangeRows(const slam::TagMap& map,
+                                               const slam::TagDictionary& tags) {
+  std::vector<io::TagChangeLogRow> rows;
+  for (const slam::TagChange& c : map.changes()) {
+    if (c.tag < tags.size()) rows.push_back({tags.epc(c.tag), c});
+  }
+  return rows;
+}
+
+std::string CountTagChanges(const std::vector<io::TagChangeLogRow>& rows) {
+  std::map<slam::TagChangeKind, size_t> n;
+  for (const io::TagChangeLogRow& r : rows) ++n[r.change.kind];
+  std::string out = std::to_string(rows.size()) + (rows.size() == 1 ? " change" : " changes");
+  for (size_t i = 0; i < slam::kTagChangeKinds.size(); ++i) {
+    const slam::TagChangeKind k = slam::kTagChangeKinds[i];
+    out += (i == 0 ? ": " : ", ") + std::to_string(n[k]) + " " + slam::TagChangeKindName(k);
+  }
+  return out;
 }
 
 std::vector<io::TagMapRow> TagRows(const slam::TagMap& map, const slam::TagDictionary& tags,

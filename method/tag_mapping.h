@@ -10,6 +10,7 @@
 
 #include "common/status.h"
 #include "io/dataset.h"
+#include "io/tag_change_log_csv.h"
 #include "io/tag_map_csv.h"
 #include "slam/core/odometry.h"
 #include "slam/loop_closure/motion_model.h"
@@ -97,6 +98,25 @@ slam::ChainNoise ChainNoiseOf(const slam::MotionNoiseModel& motion);
     const slam::DetectionModel& model, const slam::TagMapOptions& options = {},
     const std::function<void(size_t done, size_t total)>& progress = nullptr,
     const TrajectoryUncertainty* uncertainty = nullptr);
+
+// The tag map itself, as MapTags builds it. round_s > 0 replays the inquiries in fleet-time
+// order with a Recompute every round_s of fleet time, as the running mapper does, so that change
+// detection (slam::ChangeDetectionOptions) sees the inventory as it was over time and the map's
+// change log is filled; 0 adds every inquiry before one Recompute.
+[[nodiscard]] StatusOr<slam::TagMap> BuildTagMap(
+    const io::Dataset& dataset, const std::map<std::string, slam::Trajectory>& trajectories,
+    const slam::DetectionModel& model, const slam::TagMapOptions& options = {},
+    const std::function<void(size_t done, size_t total)>& progress = nullptr,
+    const TrajectoryUncertainty* uncertainty = nullptr, double round_s = 0.0);
+
+// The detected changes' file next to the tag map (io/tag_change_log_csv.h).
+inline constexpr char kTagChangesEstimatedFile[] = "tag_changes_estimated.csv";
+
+// The map's change log as rows (EPCs from `tags`), in detection order.
+std::vector<io::TagChangeLogRow> TagChangeRows(const slam::TagMap& map,
+                                               const slam::TagDictionary& tags);
+// "3 changes: 1 moved, 0 appeared, 2 missing".
+std::string CountTagChanges(const std::vector<io::TagChangeLogRow>& rows);
 
 // Converts a tag map's entries to rows (EPCs from `tags`, robot names from `robots`).
 std::vector<io::TagMapRow> TagRows(const slam::TagMap& map, const slam::TagDictionary& tags,

@@ -1,5 +1,6 @@
 // `tagfleet map-tags`: the second mapping pass along a given trajectory.
 #include <cstdio>
+#include <filesystem>
 #include <map>
 #include <memory>
 #include <optional>
@@ -9,6 +10,7 @@
 #include "io/dataset.h"
 #include "io/number_format.h"
 #include "io/pose_csv.h"
+#include "io/tag_change_log_csv.h"
 #include "io/tag_map_csv.h"
 #include "method/evaluation_output.h"
 #include "method/progress_bar.h"
@@ -38,6 +40,8 @@ struct MapTagsOptions {
   std::string loop_closures;      // Kept closures: the trajectory's uncertainty from them.
   double outlier_rate = -1.0;     // < 0: the model's.
   bool fit_outlier_rate = false;  // With --training.
+  double round_s = 0.0;           // > 0: replay in fleet-time rounds (method::BuildTagMap).
+  std::string changes_out;        // With --round: the detected changes.
 };
 
 int RunMapTags(const MapTagsOptions& o) {
@@ -163,14 +167,31 @@ int RunMapTags(const MapTagsOptions& o) {
   std::fprintf(stderr, "covariance scale %s\n",
                method::DescribeCovarianceScale(map.posterior, calib->detection_model).c_str());
   method::ProgressBar bar(stderr, "tags");
-  auto rows = method::MapTags(
+  map.changes.enabled = o.round_s > 0.0;
+  auto built = method::BuildTagMap(
       *dataset, trajectories, calib->detection_model, map,
       [&](size_t done, size_t total) { bar.Update(done, total); },
-      uncertainty ? &*uncertainty : nullptr);
+      uncertainty ? &*uncertainty : nullptr, o.round_s);
   bar.Finish();
-  if (!rows.ok()) {
-    std::fprintf(stderr, "map-tags: %s\n", rows.status().message().c_str());
+  if (!built.ok()) {
+    std::fprintf(stderr, "map-tags: %s\n", built.status().message().c_str());
     return 1;
+  }
+  const std::optional<std::vector<io::TagMapRow>> rows =
+      method::TagRows(*built, dataset->tags, dataset->Robots());
+  if (o.round_s > 0.0) {
+    const std::vector<io::TagChangeLogRow> changes = method::TagChangeRows(*built, dataset->tags);
+    const std::string path =
+        o.changes_out.empty()
+            ? (std::filesystem::path(o.out).parent_path() / method::kTagChangesEstimatedFile)
+                  .string()
+            : o.changes_out;
+    if (const Status s = io::WriteTagChangeLogCsv(path, changes); !s.ok()) {
+      std::fprintf(stderr, "map-tags: %s\n", s.message().c_str());
+      return 1;
+    }
+    std::fprintf(stderr, "%s, written to %s\n", method::CountTagChanges(changes).c_str(),
+                 path.c_str());
   }
   if (const Status s = io::WriteTagMapCsv(o.out, *rows); !s.ok()) {
     std::fprintf(stderr, "map-tags: %s\n", s.message().c_str());
@@ -284,6 +305,15 @@ const CommandRegistration kRegistration("map-tags", [](CLI::App& app) {
                  "detection model's, derived from its training drive's tags (" +
                      io::FormatDouble(slam::kDefaultCovarianceScale) + " if it has none)")
       ->check(CLI::Range(0.0, 100.0));
+  app.add_option("--round", o->round_s,
+                 "replay the inquiries in fleet-time order with a round of the tag map every "
+                 "this many seconds, as the running mapper does, and detect moved, missing and "
+                 "appeared tags (0 = every inquiry at once, no change detection)")
+      ->check(CLI::Range(0.0, 1e9))
+      ->capture_default_str();
+  app.add_option("--changes-out", o->changes_out,
+                 std::string("with --round: where to write the detected changes (default: ") +
+                     method::kTagChangesEstimatedFile + " next to --out)");
   app.add_option("--summary", o->summary,
                  "the position: the posterior's spatial median (the least expected distance to "
                  "the tag), its mean over the grid or over the main mode, or its peak; the "
