@@ -10,6 +10,7 @@
 #include "slam/core/epc.h"
 #include "slam/core/fingerprint.h"
 #include "slam/core/odometry.h"
+#include "slam/core/tag_change.h"
 #include "slam/core/tag_dictionary.h"
 
 namespace tagfleet::io {
@@ -22,6 +23,7 @@ inline constexpr char kGroundTruthFile[] = "ground_truth.csv";
 inline constexpr char kTagsFile[] = "tags.csv";
 inline constexpr char kLayoutFile[] = "layout.csv";
 inline constexpr char kAntennasFile[] = "antennas.csv";
+inline constexpr char kTagChangesFile[] = "tag_changes.csv";
 
 // A true tag position (tags.csv).
 struct TagTruth {
@@ -29,6 +31,17 @@ struct TagTruth {
   double x_m = 0.0;
   double y_m = 0.0;
   bool operator==(const TagTruth&) const = default;
+};
+
+// A true change of the inventory (tag_changes.csv, optional): at stamp_s the tag moved to
+// (x_m, y_m), appeared at (x_m, y_m), or went missing from (x_m, y_m), where it had been.
+struct TagChangeTruth {
+  double stamp_s = 0.0;
+  slam::Epc epc;
+  slam::TagChangeKind kind = slam::TagChangeKind::kMoved;
+  double x_m = 0.0;
+  double y_m = 0.0;
+  bool operator==(const TagChangeTruth&) const = default;
 };
 
 // An axis-aligned obstacle of the environment (layout.csv, optional): racks and shelves that carry
@@ -54,15 +67,20 @@ struct Dataset {
   // Antenna names shared by every robot and inquiry, sorted; Fingerprint::antennas[i] belongs to
   // antenna_names[i].
   std::vector<std::string> antenna_names;
-  // Every EPC of rfid.jsonl and tags.csv. ReadDataset interns tags.csv first, so tag index i is
-  // tag_truth[i] for every listed tag; EPCs seen only in rfid.jsonl follow.
+  // Every EPC of rfid.jsonl, tags.csv and tag_changes.csv. ReadDataset interns tags.csv first,
+  // so tag index i is tag_truth[i] for every listed tag; EPCs that first occur in
+  // tag_changes.csv (appeared tags) follow in file order, then EPCs seen only in rfid.jsonl.
   slam::TagDictionary tags;
   // Per robot sorted by stamp; robots in order of first appearance in odometry.csv.
   std::vector<slam::StampedPose> odometry;
   std::vector<slam::Inquiry> inquiries;
   std::vector<slam::StampedPose> ground_truth;  // Empty if ground_truth.csv is absent.
-  std::vector<TagTruth> tag_truth;              // Empty if tags.csv is absent.
-  std::vector<LayoutRect> layout;               // Empty if layout.csv is absent.
+  // The tags present at time 0 (tags.csv); empty if tags.csv is absent.
+  std::vector<TagTruth> tag_truth;
+  // Every change after time 0 in time order (tag_changes.csv); empty if that file is absent.
+  // TagTruthAt (io/tag_truth_at.h) gives the positions at any time.
+  std::vector<TagChangeTruth> tag_changes;
+  std::vector<LayoutRect> layout;  // Empty if layout.csv is absent.
   // One per antenna in antenna_names order; empty if antennas.csv is absent.
   std::vector<AntennaMount> antenna_mounts;
 

@@ -90,6 +90,17 @@ std::string DatasetDifference(const Dataset& a, const Dataset& b) {
   diff = CompareInquiries(a, b, robots);
   if (!diff.empty()) return diff;
   if (a.tag_truth != b.tag_truth) return std::string(kTagsFile) + ": tag positions differ";
+  if (a.tag_changes.size() != b.tag_changes.size()) {
+    return std::string(kTagChangesFile) + ": " + std::to_string(a.tag_changes.size()) + " vs " +
+           std::to_string(b.tag_changes.size()) + " changes";
+  }
+  for (size_t i = 0; i < a.tag_changes.size(); ++i) {
+    if (a.tag_changes[i] != b.tag_changes[i]) {
+      return std::string(kTagChangesFile) + " record " + std::to_string(i) + " (t " +
+             FormatDouble(a.tag_changes[i].stamp_s) + ", EPC " + a.tag_changes[i].epc.ToString() +
+             ") differs";
+    }
+  }
   if (a.layout != b.layout) return std::string(kLayoutFile) + ": layout differs";
   if (a.antenna_mounts != b.antenna_mounts)
     return std::string(kAntennasFile) + ": antenna mounts differ";

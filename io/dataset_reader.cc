@@ -10,6 +10,7 @@
 #include "io/pose_csv.h"
 #include "io/rfid_jsonl.h"
 #include "io/robot_order.h"
+#include "io/tag_changes_csv.h"
 #include "io/tags_csv.h"
 #include "io/text_file.h"
 
@@ -81,6 +82,14 @@ StatusOr<Dataset> ReadDataset(const std::filesystem::path& dir) {
   TAGFLEET_ASSIGN_OR_RETURN(std::optional<std::string> tags_text, ReadOptionalFile(tags_file));
   if (tags_text.has_value()) {
     TAGFLEET_ASSIGN_OR_RETURN(d.tag_truth, ParseTagsCsv(*tags_text, tags_file, d.tags));
+  }
+  // Then the changes, so that appeared tags follow the tags present at the start.
+  const std::string changes_file = (dir / kTagChangesFile).string();
+  TAGFLEET_ASSIGN_OR_RETURN(std::optional<std::string> changes_text,
+                            ReadOptionalFile(changes_file));
+  if (changes_text.has_value()) {
+    TAGFLEET_ASSIGN_OR_RETURN(d.tag_changes,
+                              ParseTagChangesCsv(*changes_text, changes_file, d.tag_truth, d.tags));
   }
 
   const std::string rfid_file = (dir / kRfidFile).string();

@@ -12,6 +12,7 @@
 #include "io/antennas_csv.h"
 #include "io/number_format.h"
 #include "io/parse_error.h"
+#include "io/tag_truth_at.h"
 #include "io/value_ranges.h"
 
 namespace tagfleet::io {
@@ -150,6 +151,18 @@ Status ValidateDataset(const Dataset& d) {
     TAGFLEET_RETURN_IF_ERROR(CheckRange(where, "x", t.x_m, ValueKind::kCoordinate));
     TAGFLEET_RETURN_IF_ERROR(CheckRange(where, "y", t.y_m, ValueKind::kCoordinate));
     if (!epcs.insert(t.epc).second) return InvalidArgumentError(where + "listed twice");
+  }
+  TagChangeChecker checker(d.tag_truth);
+  for (size_t i = 0; i < d.tag_changes.size(); ++i) {
+    const TagChangeTruth& c = d.tag_changes[i];
+    const std::string where = std::string(kTagChangesFile) + ": change " + std::to_string(i) +
+                              " (EPC " + c.epc.ToString() + "): ";
+    TAGFLEET_RETURN_IF_ERROR(CheckRange(where, "stamp_s", c.stamp_s, ValueKind::kStamp));
+    TAGFLEET_RETURN_IF_ERROR(CheckRange(where, "x_m", c.x_m, ValueKind::kCoordinate));
+    TAGFLEET_RETURN_IF_ERROR(CheckRange(where, "y_m", c.y_m, ValueKind::kCoordinate));
+    if (const auto problem = checker.Apply(c)) {
+      return InvalidArgumentError(where + problem->field + ": " + problem->message);
+    }
   }
   for (size_t i = 0; i < d.layout.size(); ++i) {
     const LayoutRect& r = d.layout[i];

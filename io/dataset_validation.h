@@ -20,7 +20,7 @@ namespace tagfleet::io {
 // writes a folder that cannot be read back: identifiers, finite values, distinct stamps per robot,
 // one fingerprint list per antenna, tag indices within the dictionary, inquiries and ground truth
 // only for robots with odometry, inquiries within their robot's odometry time span, distinct
-// EPCs in tags.csv.
+// EPCs in tags.csv, tag changes in time order that fit the tags present (TagChangeChecker).
 [[nodiscard]] Status ValidateDataset(const Dataset& dataset);
 
 }  // namespace tagfleet::io

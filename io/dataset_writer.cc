@@ -7,6 +7,7 @@
 #include "io/pose_csv.h"
 #include "io/rfid_jsonl.h"
 #include "io/robot_order.h"
+#include "io/tag_changes_csv.h"
 #include "io/tags_csv.h"
 #include "io/text_file.h"
 
@@ -47,6 +48,8 @@ Status WriteDataset(const Dataset& dataset, const std::filesystem::path& dir) {
       WriteOrRemove(dir / kGroundTruthFile, !truth.empty(), FormatPoseCsv(truth)));
   TAGFLEET_RETURN_IF_ERROR(
       WriteOrRemove(dir / kTagsFile, !dataset.tag_truth.empty(), FormatTagsCsv(dataset.tag_truth)));
+  TAGFLEET_RETURN_IF_ERROR(WriteOrRemove(dir / kTagChangesFile, !dataset.tag_changes.empty(),
+                                         FormatTagChangesCsv(dataset.tag_changes)));
   TAGFLEET_RETURN_IF_ERROR(
       WriteOrRemove(dir / kLayoutFile, !dataset.layout.empty(), FormatLayoutCsv(dataset.layout)));
   TAGFLEET_RETURN_IF_ERROR(WriteOrRemove(dir / kAntennasFile, !dataset.antenna_mounts.empty(),
