@@ -112,11 +112,38 @@ void ReadStats::Add(const ReadStats& o) {
   max_range_m = std::max(max_range_m, o.max_range_m);
 }
 
+namespace {
+
+std::vector<TagVersion> StaticVersions(const std::vector<SimTag>& tags) {
+  std::vector<TagVersion> versions;
+  versions.reserve(tags.size());
+  for (size_t i = 0; i < tags.size(); ++i) {
+    versions.push_back({tags[i], static_cast<slam::TagIndex>(i)});
+  }
+  return versions;
+}
+
+std::vector<Eigen::Vector2d> HorizontalPositions(const std::vector<TagVersion>& versions) {
+  std::vector<Eigen::Vector2d> xy;
+  xy.reserve(versions.size());
+  for (const TagVersion& v : versions) xy.emplace_back(v.tag.position_m.x(), v.tag.position_m.y());
+  return xy;
+}
+
+}  // namespace
+
 RfidSensorModel::RfidSensorModel(RfidSensorParams params, const Layout& layout,
                                  const std::vector<SimTag>& tags)
-    : params_(std::move(params)), layout_(layout), tags_(tags), grid_(tags, 2.0) {
-  for (const SimTag& t : tags_) {
-    multipath_stddev_db_ = std::max(multipath_stddev_db_, t.multipath.stddev_db());
+    : RfidSensorModel(std::move(params), layout, StaticVersions(tags)) {}
+
+RfidSensorModel::RfidSensorModel(RfidSensorParams params, const Layout& layout,
+                                 std::vector<TagVersion> versions)
+    : params_(std::move(params)),
+      layout_(layout),
+      versions_(std::move(versions)),
+      grid_(HorizontalPositions(versions_), 2.0) {
+  for (const TagVersion& v : versions_) {
+    multipath_stddev_db_ = std::max(multipath_stddev_db_, v.tag.multipath.stddev_db());
   }
 }
 
@@ -135,8 +162,9 @@ LinkGeometry RfidSensorModel::Geometry(const AntennaPose& antenna, const SimTag&
   return g;
 }
 
-slam::Fingerprint RfidSensorModel::Inquire(const std::vector<slam::Pose2>& pose_per_antenna,
-                                           Rng& rng, ReadStats* stats) const {
+slam::Fingerprint RfidSensorModel::InquireAt(double stamp_s,
+                                             const std::vector<slam::Pose2>& pose_per_antenna,
+                                             Rng& rng, ReadStats* stats) const {
   const RfidSensorParams& p = params_;
   slam::Fingerprint fp;
   fp.antennas.resize(static_cast<size_t>(p.num_pairs));
@@ -161,7 +189,10 @@ slam::Fingerprint RfidSensorModel::Inquire(const std::vector<slam::Pose2>& pose_
     grid_.Query(antenna.position_m.head<2>(), p.max_read_range_m, &candidates);
     slam::SparseCounts& counts = fp.antennas[static_cast<size_t>(mount.pair)];
     for (const uint32_t i : candidates) {
-      const SimTag& tag = tags_[i];
+      // A version not valid now is no link: it draws nothing, so a static inventory's stream is
+      // what it was before tags could change.
+      if (!versions_[i].ValidAt(stamp_s)) continue;
+      const SimTag& tag = versions_[i].tag;
       const Eigen::Vector3d d = tag.position_m - antenna.position_m;
       const double range2 = d.squaredNorm();
       if (range2 > max_range2) continue;
@@ -191,7 +222,7 @@ slam::Fingerprint RfidSensorModel::Inquire(const std::vector<slam::Pose2>& pose_
       // One uniform per link and inquiry, whatever the probability: the stream stays aligned.
       const uint32_t count = SampleBinomial(p.rounds_per_antenna, p_round, Uniform01(rng));
       if (count == 0) continue;
-      counts.push_back({static_cast<slam::TagIndex>(i), count});
+      counts.push_back({versions_[i].index, count});
       if (stats != nullptr) {
         stats->reads += count;
         stats->reflection_only_reads += count * (1.0 - p_direct) * p_reflected / p_any;

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "sim/inventory_timeline.h"
 #include "sim/layout.h"
 #include "sim/random_streams.h"
 #include "sim/tag_grid.h"
@@ -98,25 +99,34 @@ struct ReadStats {
 
 class RfidSensorModel {
  public:
-  // Keeps references to layout and tags, which must outlive the model.
+  // A static inventory: tag i (index i) everywhere in time. Keeps a reference to layout, which
+  // must outlive the model.
   RfidSensorModel(RfidSensorParams params, const Layout& layout, const std::vector<SimTag>& tags);
+  // An inventory that changes: each version is read only at stamps where it is valid.
+  RfidSensorModel(RfidSensorParams params, const Layout& layout, std::vector<TagVersion> versions);
 
   const RfidSensorParams& params() const { return params_; }
 
   // Link geometry from a placed antenna to a tag, including obstacles and multipath.
   LinkGeometry Geometry(const AntennaPose& antenna, const SimTag& tag) const;
 
-  // One inquiry: antenna j runs its rounds while the robot is at pose_per_antenna[j]. Returns one
-  // count list per antenna pair: how often the pair's antennas detected each tag (tag index =
-  // index into the tag vector). Rounds are independent given the link, so the count of one
-  // antenna is binomial(rounds_per_antenna, RoundDetectionProbability).
+  // One inquiry stamped stamp_s: antenna j runs its rounds while the robot is at
+  // pose_per_antenna[j], and reads the tag versions valid at stamp_s. Returns one count list per
+  // antenna pair: how often the pair's antennas detected each tag (TagVersion::index). Rounds
+  // are independent given the link, so the count of one antenna is
+  // binomial(rounds_per_antenna, RoundDetectionProbability).
+  slam::Fingerprint InquireAt(double stamp_s, const std::vector<slam::Pose2>& pose_per_antenna,
+                              Rng& rng, ReadStats* stats) const;
+  // The same for a static inventory (every version valid at every time).
   slam::Fingerprint Inquire(const std::vector<slam::Pose2>& pose_per_antenna, Rng& rng,
-                            ReadStats* stats) const;
+                            ReadStats* stats) const {
+    return InquireAt(0.0, pose_per_antenna, rng, stats);
+  }
 
  private:
   RfidSensorParams params_;
   const Layout& layout_;
-  const std::vector<SimTag>& tags_;
+  std::vector<TagVersion> versions_;
   TagGrid grid_;
   double multipath_stddev_db_ = 0.0;  // largest over the tags
 };

@@ -6,6 +6,7 @@
 #include <set>
 #include <utility>
 
+#include "sim/inventory_timeline.h"
 #include "sim/odometry_noise.h"
 #include "sim/path_planner.h"
 #include "sim/random_streams.h"
@@ -18,6 +19,7 @@ namespace {
 
 constexpr int kMaxRobots = 100;
 constexpr double kMaxLengthM = 100000.0;
+constexpr int kMaxChangeHorizonH = 1000;
 
 std::string RobotId(int index) { return "r" + std::to_string(index + 1); }
 
@@ -51,6 +53,21 @@ Status ValidateOptions(const SimulationOptions& o) {
     return InvalidArgumentError("--same-direction-probability must lie in [0, 1], got " +
                                 std::to_string(*o.same_direction_probability));
   }
+  const InventoryChangeOptions& c = o.inventory_changes;
+  for (const auto& [flag, value] :
+       {std::pair<const char*, double>{"--moves-per-hour", c.moves_per_hour},
+        {"--removals-per-hour", c.removals_per_hour},
+        {"--additions-per-hour", c.additions_per_hour}}) {
+    if (!(std::isfinite(value) && value >= 0.0 && value <= 1.0)) {
+      return InvalidArgumentError(std::string(flag) + " must lie in [0, 1], got " +
+                                  std::to_string(value));
+    }
+  }
+  if (c.horizon_h < 1 || c.horizon_h > kMaxChangeHorizonH) {
+    return InvalidArgumentError("--change-horizon-h must be between 1 and " +
+                                std::to_string(kMaxChangeHorizonH) + ", got " +
+                                std::to_string(c.horizon_h));
+  }
   return Status::Ok();
 }
 
@@ -68,7 +85,9 @@ StatusOr<SimulationResult> SimulateScenario(const ScenarioConfig& config,
 
   Rng tag_rng = MakeStream(seed, "tags");
   const std::vector<SimTag> tags = PlaceTags(layout, config.tags, config.epc_code, tag_rng);
-  const RfidSensorModel model(config.rfid, layout, tags);
+  Rng inventory_rng = MakeStream(seed, "inventory");
+  InventoryTimeline timeline = BuildInventoryTimeline(layout, config.tags, config.epc_code, tags,
+                                                      options.inventory_changes, inventory_rng);
 
   SimulationResult result;
   io::Dataset& ds = result.dataset;
@@ -99,6 +118,18 @@ StatusOr<SimulationResult> SimulateScenario(const ScenarioConfig& config,
     ds.tags.Intern(t.epc);
     ds.tag_truth.push_back({t.epc, t.position_m.x(), t.position_m.y()});
   }
+  // Added tags after the initial ones, in the order they appear: the order ReadDataset interns
+  // them in, and the indices BuildInventoryTimeline gave them.
+  for (const io::TagChangeTruth& c : timeline.changes) {
+    if (c.kind == slam::TagChangeKind::kAppeared) ds.tags.Intern(c.epc);
+  }
+  ds.tag_changes = std::move(timeline.changes);
+  summary.changes_enabled = options.inventory_changes.any();
+  summary.change_horizon_h = options.inventory_changes.horizon_h;
+  summary.tags_moved = timeline.moves;
+  summary.tags_removed = timeline.removals;
+  summary.tags_added = timeline.additions;
+  const RfidSensorModel model(config.rfid, layout, std::move(timeline.versions));
   for (const Obstacle& o : layout.obstacles) {
     ds.layout.push_back({o.kind, o.rect.x0_m, o.rect.y0_m, o.rect.x1_m, o.rect.y1_m});
   }
@@ -168,7 +199,7 @@ StatusOr<SimulationResult> SimulateScenario(const ScenarioConfig& config,
     while (stamp + 0.5 * period <= truth.duration_s) {
       const std::vector<slam::Pose2> poses =
           AntennaSlotPoses(truth_track, stamp, period, config.rfid.antennas.size());
-      slam::Inquiry inquiry{robot, stamp, model.Inquire(poses, rfid_rng, &stats)};
+      slam::Inquiry inquiry{robot, stamp, model.InquireAt(stamp, poses, rfid_rng, &stats)};
       for (size_t a = 0; a < inquiry.fingerprint.antennas.size(); ++a) {
         const auto& counts = inquiry.fingerprint.antennas[a];
         tag_sums[a] += static_cast<double>(counts.size());
@@ -265,6 +296,12 @@ std::string FormatSummary(const SimulationSummary& s) {
                 static_cast<unsigned long long>(reads), frac(s.reads.reflection_only_reads),
                 frac(beyond5), frac(beyond8), s.reads.max_range_m);
   out += line;
+  if (s.changes_enabled) {
+    std::snprintf(line, sizeof(line),
+                  "inventory changes over the first %d h: %zu moved, %zu missing, %zu appeared\n",
+                  s.change_horizon_h, s.tags_moved, s.tags_removed, s.tags_added);
+    out += line;
+  }
   return out;
 }
 

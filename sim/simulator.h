@@ -8,6 +8,7 @@
 
 #include "common/status.h"
 #include "io/dataset.h"
+#include "sim/inventory_change_options.h"
 #include "sim/rfid_sensor_model.h"
 #include "sim/scenarios.h"
 #include "slam/core/pose2.h"
@@ -23,6 +24,9 @@ struct SimulationOptions {
   // Loop routes: probability that a loop is driven in the robot's dominant sense of rotation
   // (so that an aisle is passed in its usual direction); default: the scenario's.
   std::optional<double> same_direction_probability;
+  // Tags that move, disappear and appear during the run; none by default. Drawn from their own
+  // stream ("inventory") over a horizon that does not depend on the robots.
+  InventoryChangeOptions inventory_changes;
 };
 
 struct RobotSummary {
@@ -49,6 +53,13 @@ struct SimulationSummary {
   std::vector<uint64_t> count_histogram;
   size_t tags_ever_detected = 0;
   ReadStats reads;
+  // Inventory changes generated (dataset.tag_changes), over the first change_horizon_h hours;
+  // changes_enabled iff any rate was set.
+  bool changes_enabled = false;
+  int change_horizon_h = 0;
+  size_t tags_moved = 0;
+  size_t tags_removed = 0;
+  size_t tags_added = 0;
 };
 
 struct SimulationResult {
@@ -66,7 +77,8 @@ struct SimulationResult {
 [[nodiscard]] StatusOr<SimulationResult> SimulateScenario(const ScenarioConfig& config,
                                                           const SimulationOptions& options);
 
-// A few human-readable lines: robots, lengths, inquiries, tags, tags per inquiry per antenna.
+// A few human-readable lines: robots, lengths, inquiries, tags, tags per inquiry per antenna, and
+// the inventory changes when there are any.
 std::string FormatSummary(const SimulationSummary& summary);
 
 }  // namespace tagfleet::sim

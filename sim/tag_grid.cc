@@ -2,12 +2,26 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace tagfleet::sim {
 
-TagGrid::TagGrid(const std::vector<SimTag>& tags, double cell_size_m) : cell_size_m_(cell_size_m) {
-  xy_m_.reserve(tags.size());
-  for (const SimTag& t : tags) xy_m_.emplace_back(t.position_m.x(), t.position_m.y());
+namespace {
+
+std::vector<Eigen::Vector2d> HorizontalPositions(const std::vector<SimTag>& tags) {
+  std::vector<Eigen::Vector2d> xy;
+  xy.reserve(tags.size());
+  for (const SimTag& t : tags) xy.emplace_back(t.position_m.x(), t.position_m.y());
+  return xy;
+}
+
+}  // namespace
+
+TagGrid::TagGrid(const std::vector<SimTag>& tags, double cell_size_m)
+    : TagGrid(HorizontalPositions(tags), cell_size_m) {}
+
+TagGrid::TagGrid(std::vector<Eigen::Vector2d> xy_m, double cell_size_m)
+    : cell_size_m_(cell_size_m), xy_m_(std::move(xy_m)) {
   if (xy_m_.empty()) {
     cell_start_ = {0};
     return;

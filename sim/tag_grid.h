@@ -14,6 +14,8 @@ namespace tagfleet::sim {
 class TagGrid {
  public:
   TagGrid(const std::vector<SimTag>& tags, double cell_size_m);
+  // Over horizontal positions; item i is xy_m[i].
+  TagGrid(std::vector<Eigen::Vector2d> xy_m, double cell_size_m);
 
   // Indices of the tags within horizontal distance radius_m of center, in a fixed order (cell by
   // cell, then by index), so that callers draw random numbers reproducibly.

@@ -24,6 +24,7 @@ struct SimTag {
   // Detuning and absorption by the product the tag is attached to (liquids, metal foil).
   double mounting_loss_db = 0.0;
   MultipathField multipath;
+  size_t face = 0;  // index into Layout::faces of the face it is stuck on
 };
 
 struct TagPlacementSpec {
@@ -54,6 +55,15 @@ struct TagPlacementSpec {
 // MakeEpc(epc_scenario_code, i).
 std::vector<SimTag> PlaceTags(const Layout& layout, const TagPlacementSpec& spec,
                               uint8_t epc_scenario_code, Rng& rng);
+
+// A face of the layout drawn uniformly by length, leaving out the faces of obstacle
+// `exclude_obstacle` (-1: none; if that leaves no face, any face). The draw PlaceTags makes.
+size_t DrawFaceByLength(const Layout& layout, int exclude_obstacle, Rng& rng);
+
+// One tag on layout.faces[face], placed as PlaceTags places each of its tags (position along the
+// face, height, facing, dipole orientation, product loss, multipath).
+SimTag PlaceTagOnFace(const Layout& layout, size_t face, const TagPlacementSpec& spec,
+                      const slam::Epc& epc, Rng& rng);
 
 // A deterministic SGTIN-like EPC: fixed header and company prefix, one byte naming the scenario,
 // then the serial number. Distinct (code, serial) give distinct EPCs for serial < 2^56.
