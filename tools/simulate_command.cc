@@ -8,7 +8,9 @@
 #include "io/dataset.h"
 #include "sim/scenarios.h"
 #include "sim/simulator.h"
+#include "slam/core/tag_change.h"
 #include "tools/command_registry.h"
+#include "tools/inventory_change_flags.h"
 #include "tools/json_output.h"
 
 namespace tagfleet::tools {
@@ -22,6 +24,7 @@ struct SimulateOptions {
   double length_m = 0.0;  // 0: drawn per robot
   bool noise_free_odometry = false;
   double same_direction_probability = -1.0;  // < 0: the scenario's
+  sim::InventoryChangeOptions inventory_changes;
   bool json = false;
 };
 
@@ -48,6 +51,11 @@ nlohmann::json SummaryJson(const sim::SimulationSummary& s, const std::string& o
           {"reads", s.reads.reads},
           {"reflection_only_reads", s.reads.reflection_only_reads},
           {"max_read_range_m", s.reads.max_range_m},
+          {"inventory_changes",
+           {{"horizon_h", s.change_horizon_h},
+            {slam::TagChangeKindName(slam::TagChangeKind::kMoved), s.tags_moved},
+            {slam::TagChangeKindName(slam::TagChangeKind::kMissing), s.tags_removed},
+            {slam::TagChangeKindName(slam::TagChangeKind::kAppeared), s.tags_added}}},
           {"simulation_s", sim_s},
           {"total_s", total_s}};
 }
@@ -61,6 +69,7 @@ int RunSimulate(const SimulateOptions& o) {
   options.noise_free_odometry = o.noise_free_odometry;
   if (o.same_direction_probability >= 0.0)
     options.same_direction_probability = o.same_direction_probability;
+  options.inventory_changes = o.inventory_changes;
   if (const Status s = sim::ValidateOptions(options); !s.ok()) {
     std::fprintf(stderr, "simulate: %s\n", s.message().c_str());
     return 2;
@@ -121,6 +130,7 @@ const CommandRegistration kReg("simulate", [](CLI::App& app) {
                  "that aisles are passed in their usual direction (default: 0.8, "
                  "warehouse-both-ways 0.5; a revisit is opposite with probability 2p(1-p))")
       ->check(CLI::Range(0.0, 1.0));
+  AddInventoryChangeFlags(app, &opts->inventory_changes);
   return [opts]() -> int { return RunSimulate(*opts); };
 });
 

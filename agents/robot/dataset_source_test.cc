@@ -2,7 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <set>
+
 #include "agents/robot/source_spec.h"
+#include "io/dataset_test_util.h"
+#include "sim/simulator.h"
 
 namespace tagfleet::agent {
 namespace {
@@ -100,6 +104,53 @@ TEST(SourceSpecTest, RejectsBadSpecsWithAMessage) {
 TEST(ReplaySourceTest, MissingFolderIsNotFound) {
   auto source = OpenReplaySource("/nonexistent/tagfleet-dataset", "r1");
   EXPECT_EQ(source.status().code(), StatusCode::kNotFound) << source.status().ToString();
+}
+
+// A simulated folder whose inventory changes (tag_changes.csv) replays like any other: the
+// robot's inquiries in order, each read naming the EPC the simulator read, appeared tags too.
+TEST(ReplaySourceTest, DatasetWithTagChangesReplays) {
+  sim::SimulationOptions o;
+  o.scenario = "warehouse";
+  o.seed = 4;
+  o.robots = 2;
+  o.length_m = 60.0;
+  o.inventory_changes = {1.0, 0.5, 0.5, 1};
+  StatusOr<sim::SimulationResult> simulated = sim::Simulate(o);
+  ASSERT_TRUE(simulated.ok()) << simulated.status().ToString();
+  const io::Dataset& truth = simulated->dataset;
+  ASSERT_FALSE(truth.tag_changes.empty());
+  io::testing::ScopedTempDir dir;
+  ASSERT_TRUE(io::WriteDataset(truth, dir.path()).ok());
+  ASSERT_TRUE(std::filesystem::exists(dir.path() / io::kTagChangesFile));
+
+  auto source = OpenReplaySource(dir.path(), "r2");
+  ASSERT_TRUE(source.ok()) << source.status().ToString();
+  const std::vector<const slam::Inquiry*> expected = truth.InquiriesOf("r2");
+  EXPECT_EQ((*source)->total_inquiries(), expected.size());
+  std::set<slam::Epc> appeared;
+  for (const auto& c : truth.tag_changes) {
+    if (c.kind == slam::TagChangeKind::kAppeared) appeared.insert(c.epc);
+  }
+  size_t q = 0, appeared_reads = 0;
+  for (; const AgentEvent* e = (*source)->Peek(); (*source)->Pop()) {
+    if (!e->is_inquiry()) continue;
+    ASSERT_LT(q, expected.size());
+    const slam::Inquiry& got = std::get<InquiryEvent>(e->payload).inquiry;
+    const slam::Inquiry& want = *expected[q++];
+    EXPECT_EQ(got.stamp_s, want.stamp_s);
+    ASSERT_EQ(got.fingerprint.antennas.size(), want.fingerprint.antennas.size());
+    for (size_t a = 0; a < got.fingerprint.antennas.size(); ++a) {
+      std::set<std::pair<slam::Epc, uint32_t>> g, w;
+      for (const auto& c : got.fingerprint.antennas[a]) {
+        g.insert({(*source)->dictionary().epc(c.tag), c.count});
+        if (appeared.contains((*source)->dictionary().epc(c.tag))) ++appeared_reads;
+      }
+      for (const auto& c : want.fingerprint.antennas[a]) w.insert({truth.tags.epc(c.tag), c.count});
+      EXPECT_EQ(g, w) << "inquiry at t " << want.stamp_s;
+    }
+  }
+  EXPECT_EQ(q, expected.size());
+  EXPECT_GT(appeared_reads, 0u);
 }
 
 }  // namespace
