@@ -12,6 +12,7 @@
 #include "io/layout_csv.h"
 #include "io/pose_csv.h"
 #include "io/rfid_jsonl.h"
+#include "io/tag_changes_csv.h"
 #include "io/tags_csv.h"
 
 namespace tagfleet::io {
@@ -75,18 +76,23 @@ Dataset SmallDataset() {
     d.inquiries.push_back({"r2", 0.7 * i, slam::Fingerprint{{{}, {{0, 1}, {1, 4}}}}});
   }
   d.layout = {{"rack", 0, 0, 1, 4}};
+  const slam::Epc c = *slam::Epc::Parse("E2000000000000000000C0DE");
+  d.tags.Intern(c);
+  d.tag_changes = {{0.75, a, slam::TagChangeKind::kMoved, 4.0, 2.5},
+                   {1.0, c, slam::TagChangeKind::kAppeared, -1.0, 0.5},
+                   {1.25, b, slam::TagChangeKind::kMissing, -3.0, 0.25}};
   return d;
 }
 
 TEST(DatasetFuzzTest, MutatedFilesAreAcceptedOrRejectedWithFileAndLine) {
   ScopedTempDir original;
   ASSERT_TRUE(WriteDataset(SmallDataset(), original.path()).ok());
-  const std::vector<std::string> files = {kOdometryFile, kRfidFile, kGroundTruthFile, kTagsFile,
-                                          kLayoutFile};
+  const std::vector<std::string> files = {kOdometryFile, kRfidFile,   kGroundTruthFile,
+                                          kTagsFile,     kLayoutFile, kTagChangesFile};
   std::vector<std::string> contents;
   for (const auto& f : files) contents.push_back(ReadFile(original.path() / f));
   const std::regex located(
-      R"((odometry\.csv|rfid\.jsonl|ground_truth\.csv|tags\.csv|layout\.csv):[0-9]+: )");
+      R"((odometry\.csv|rfid\.jsonl|ground_truth\.csv|tags\.csv|layout\.csv|tag_changes\.csv):[0-9]+: )");
 
   std::mt19937 rng(20240601);
   int rejected = 0;
@@ -120,6 +126,8 @@ TEST(DatasetFuzzTest, ParsersSurviveRandomGarbage) {
     const StatusOr<std::vector<slam::StampedPose>> poses = ParsePoseCsv(text, "g.csv");
     const StatusOr<std::vector<TagTruth>> truth = ParseTagsCsv(text, "g.csv", tags);
     const StatusOr<std::vector<LayoutRect>> layout = ParseLayoutCsv(text, "g.csv");
+    const StatusOr<std::vector<TagChangeTruth>> changes =
+        ParseTagChangesCsv(text, "g.csv", truth.ok() ? *truth : std::vector<TagTruth>{}, tags);
     if (!rfid.ok()) {
       EXPECT_EQ(rfid.status().message().rfind("g.jsonl:", 0), 0u);
     }
@@ -131,6 +139,9 @@ TEST(DatasetFuzzTest, ParsersSurviveRandomGarbage) {
     }
     if (!layout.ok()) {
       EXPECT_EQ(layout.status().message().rfind("g.csv:", 0), 0u);
+    }
+    if (!changes.ok()) {
+      EXPECT_EQ(changes.status().message().rfind("g.csv:", 0), 0u);
     }
   }
 }
