@@ -52,9 +52,9 @@ class TagChangesFileTest : public ::testing::Test {
 };
 
 TEST_F(TagChangesFileTest, ReadsEveryKindAndInternsAppearedTagsAfterTagsCsv) {
-  Write(kTagChangesFile, std::string(kHeader) + "1.5," + kEpc1 + ",moved,7,8\n" +
-                             "2," + kEpc3 + ",appeared,9,1\n" + "2," + kEpc2 +
-                             ",missing,3,4\n" + "3.25," + kEpc1 + ",moved,7.5,8\n");
+  Write(kTagChangesFile, std::string(kHeader) + "1.5," + kEpc1 + ",moved,7,8\n" + "2," + kEpc3 +
+                             ",appeared,9,1\n" + "2," + kEpc2 + ",missing,3,4\n" + "3.25," + kEpc1 +
+                             ",moved,7.5,8\n");
   StatusOr<Dataset> d = ReadDataset(dir_.path());
   ASSERT_TRUE(d.ok()) << d.status().message();
   const std::vector<TagChangeTruth> expected = {
@@ -88,8 +88,9 @@ TEST_F(TagChangesFileTest, BadEpc) {
 
 TEST_F(TagChangesFileTest, TimeGoingBackwards) {
   EXPECT_EQ(ErrorWith(std::string("5,") + kEpc1 + ",moved,0,0\n4," + kEpc2 + ",moved,0,0\n"),
-            At(3) + " field \"stamp_s\": 4 is before the previous change at 5; changes must be "
-                    "in time order");
+            At(3) +
+                " field \"stamp_s\": 4 is before the previous change at 5; changes must be "
+                "in time order");
 }
 
 TEST_F(TagChangesFileTest, MovedBeforeItExists) {
@@ -109,9 +110,8 @@ TEST_F(TagChangesFileTest, AppearedWhilePresent) {
   EXPECT_EQ(ErrorWith(std::string("1,") + kEpc2 + ",appeared,0,0\n"),
             At(2) + " field \"epc\": EPC " + kEpc2 + " appeared while it is present (listed in " +
                 kTagsFile + ")");
-  EXPECT_EQ(
-      ErrorWith(std::string("1,") + kEpc3 + ",appeared,0,0\n2," + kEpc3 + ",appeared,0,0\n"),
-      At(3) + " field \"epc\": EPC " + kEpc3 + " appeared while it is present (since 1)");
+  EXPECT_EQ(ErrorWith(std::string("1,") + kEpc3 + ",appeared,0,0\n2," + kEpc3 + ",appeared,0,0\n"),
+            At(3) + " field \"epc\": EPC " + kEpc3 + " appeared while it is present (since 1)");
 }
 
 TEST_F(TagChangesFileTest, ReappearingAfterMissingIsFine) {
@@ -181,8 +181,8 @@ TEST(TagChangesValidationTest, WriterRefusesWhatTheReaderWould) {
   d = SmallDatasetWithChanges();
   d.tag_changes[0].kind = slam::TagChangeKind::kAppeared;
   EXPECT_THAT(ValidateDataset(d).message(),
-              HasSubstr("tag_changes.csv: change 0 (EPC " + std::string(kEpc1) +
-                        "): epc: EPC " + kEpc1 + " appeared while it is present"));
+              HasSubstr("tag_changes.csv: change 0 (EPC " + std::string(kEpc1) + "): epc: EPC " +
+                        kEpc1 + " appeared while it is present"));
   d = SmallDatasetWithChanges();
   d.tag_changes[2].y_m = std::numeric_limits<double>::infinity();
   EXPECT_THAT(ValidateDataset(d).message(), HasSubstr("y_m is not finite"));
