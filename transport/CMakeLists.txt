@@ -19,13 +19,15 @@ else()
   message(STATUS "Cyclone DDS Security plugins not found: participants look them up by name")
 endif()
 
-# The wire types as older peers have them (testing/wire_before_tag_state.idl), for
-# wire_compatibility_test.cc.
+# The wire types as older peers have them (testing/wire_before_tag_state.idl,
+# testing/wire_before_tag_change.idl), for wire_compatibility_test.cc.
 if(TARGET tagfleet_transport_test)
-  set(_compat_idl ${CMAKE_CURRENT_SOURCE_DIR}/testing/wire_before_tag_state.idl)
-  tagfleet_check_explicit_extensibility(${_compat_idl})
-  idlc_generate(TARGET tagfleet_wire_before_tag_state FILES ${_compat_idl})
-  target_link_libraries(tagfleet_transport_test PRIVATE tagfleet_wire_before_tag_state)
+  foreach(_layout before_tag_state before_tag_change)
+    set(_compat_idl ${CMAKE_CURRENT_SOURCE_DIR}/testing/wire_${_layout}.idl)
+    tagfleet_check_explicit_extensibility(${_compat_idl})
+    idlc_generate(TARGET tagfleet_wire_${_layout} FILES ${_compat_idl})
+    target_link_libraries(tagfleet_transport_test PRIVATE tagfleet_wire_${_layout})
+  endforeach()
   target_include_directories(tagfleet_transport_test SYSTEM PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 endif()
 

@@ -11,6 +11,7 @@
 #include "transport/conversions.h"
 #include "transport/endpoint_options.h"
 #include "transport/messages.h"
+#include "transport/tag_change_conversions.h"
 #include "transport/topics.h"
 #include "transport/validation.h"
 
@@ -131,6 +132,18 @@ struct Codec<TagMapEntryMsg>
   static CheckResult Check(const Wire& w, const std::vector<std::string>*,
                            const ValidationLimits& l) {
     return CheckTagMapEntry(w, l);
+  }
+  static std::string_view Source(const Wire& w) { return WireString(w.epc); }
+};
+
+template <>
+struct Codec<TagChangeMsg> : SimpleCodec<TagChangeMsg, tagfleet_wire_TagChange, TagChangeWire> {
+  static constexpr std::string_view kTopic = kTagChangeTopic;
+  static constexpr QosProfile Qos() { return TagChangeQos(); }
+  static const dds_topic_descriptor_t& Descriptor() { return tagfleet_wire_TagChange_desc; }
+  static CheckResult Check(const Wire& w, const std::vector<std::string>*,
+                           const ValidationLimits& l) {
+    return CheckTagChange(w, l);
   }
   static std::string_view Source(const Wire& w) { return WireString(w.epc); }
 };

@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "slam/core/fingerprint.h"
+#include "transport/tag_change_conversions.h"
 #include "transport/validation.h"
 
 namespace tagfleet::transport {
@@ -128,6 +129,8 @@ tagfleet_wire_QueryKind KindToWire(QueryKind kind) {
       return tagfleet_wire_QUERY_NEAR;
     case QueryKind::kBox:
       return tagfleet_wire_QUERY_BOX;
+    case QueryKind::kChanges:
+      return tagfleet_wire_QUERY_CHANGES;
   }
   return tagfleet_wire_QUERY_WHERE;
 }
@@ -140,6 +143,8 @@ std::optional<QueryKind> KindFromWire(int32_t kind) {
       return QueryKind::kNear;
     case tagfleet_wire_QUERY_BOX:
       return QueryKind::kBox;
+    case tagfleet_wire_QUERY_CHANGES:
+      return QueryKind::kChanges;
   }
   return std::nullopt;
 }
@@ -409,6 +414,9 @@ Status ToWire(const InventoryRequestMsg& msg, InventoryRequestWire* out) {
   s.y1_m = msg.y1_m;
   s.limit = msg.limit;
   s.state_mask = msg.state_mask;
+  s.since_s = msg.since_s;
+  s.change_kind_mask = msg.change_kind_mask;
+  s.after_seq = msg.after_seq;
   return Status::Ok();
 }
 
@@ -432,12 +440,17 @@ StatusOr<InventoryRequestMsg> FromWire(const tagfleet_wire_InventoryRequest& s) 
   msg.y1_m = s.y1_m;
   msg.limit = s.limit;
   msg.state_mask = s.state_mask;
+  msg.since_s = s.since_s;
+  msg.change_kind_mask = s.change_kind_mask;
+  msg.after_seq = s.after_seq;
   return msg;
 }
 
 Status ToWire(const InventoryReplyMsg& msg, InventoryReplyWire* out) {
   TAGFLEET_RETURN_IF_ERROR(
       CheckLength(msg.results.size(), tagfleet_wire_MAX_QUERY_RESULTS, "results"));
+  TAGFLEET_RETURN_IF_ERROR(
+      CheckLength(msg.changes.size(), tagfleet_wire_MAX_QUERY_RESULTS, "changes"));
   tagfleet_wire_InventoryReply& s = out->sample;
   s = tagfleet_wire_InventoryReply{};
   TAGFLEET_RETURN_IF_ERROR(CopyString(msg.client_id, s.client_id, "client_id"));
@@ -450,6 +463,11 @@ Status ToWire(const InventoryReplyMsg& msg, InventoryReplyWire* out) {
     TAGFLEET_RETURN_IF_ERROR(TagMapEntryToWire(msg.results[i], &out->results[i]));
   }
   PointSequence(out->results, &s.results);
+  out->changes.resize(msg.changes.size());
+  for (size_t i = 0; i < msg.changes.size(); ++i) {
+    TAGFLEET_RETURN_IF_ERROR(TagChangeToWire(msg.changes[i], &out->changes[i]));
+  }
+  PointSequence(out->changes, &s.changes);
   return Status::Ok();
 }
 
@@ -466,6 +484,11 @@ StatusOr<InventoryReplyMsg> FromWire(const tagfleet_wire_InventoryReply& s) {
   for (uint32_t i = 0; i < s.results._length; ++i) {
     TAGFLEET_ASSIGN_OR_RETURN(TagMapEntryMsg entry, TagMapEntryFromWire(s.results._buffer[i]));
     msg.results.push_back(std::move(entry));
+  }
+  msg.changes.reserve(s.changes._length);
+  for (uint32_t i = 0; i < s.changes._length; ++i) {
+    TAGFLEET_ASSIGN_OR_RETURN(TagChangeMsg change, TagChangeFromWire(s.changes._buffer[i]));
+    msg.changes.push_back(std::move(change));
   }
   return msg;
 }

@@ -34,6 +34,7 @@ struct TrajectoryWire : WireHolder<tagfleet_wire_Trajectory> {
 };
 struct InventoryReplyWire : WireHolder<tagfleet_wire_InventoryReply> {
   std::vector<tagfleet_wire_TagMapEntry> results;
+  std::vector<tagfleet_wire_TagChange> changes;
 };
 struct NodeStatusWire : WireHolder<tagfleet_wire_NodeStatus> {
   std::vector<tagfleet_wire_Counter> counters;

@@ -10,6 +10,7 @@
 #include "slam/core/fingerprint.h"
 #include "slam/core/odometry.h"
 #include "slam/core/pose2.h"
+#include "slam/core/tag_change.h"
 #include "slam/core/tag_state.h"
 
 // The messages services and agents exchange, as plain C++ values. transport/ converts them to
@@ -74,7 +75,31 @@ struct TagMapEntryMsg {
   bool operator==(const TagMapEntryMsg&) const = default;
 };
 
-enum class QueryKind { kWhere, kNear, kBox };
+// tagfleet/tag_change, and the changes of an inventory reply. Positions the kind does not carry
+// (slam::HasOldPosition, HasNewPosition) are 0.
+struct TagChangeMsg {
+  uint64_t seq = 0;  // From 1, in the mapper's detection order.
+  slam::Epc epc;
+  slam::TagChangeKind kind = slam::TagChangeKind::kMoved;
+  double detected_s = 0.0;
+  double change_s = 0.0;
+  double old_x_m = 0.0, old_y_m = 0.0;
+  double new_x_m = 0.0, new_y_m = 0.0;
+  uint64_t map_version = 0;
+  bool operator==(const TagChangeMsg&) const = default;
+};
+
+// The bit of a change kind in InventoryRequestMsg::change_kind_mask (the wire's, 1 << kind).
+constexpr uint32_t TagChangeKindBit(slam::TagChangeKind kind) {
+  return 1u << static_cast<uint32_t>(kind);
+}
+constexpr uint32_t AllTagChangeKindsMask() {
+  uint32_t mask = 0;
+  for (slam::TagChangeKind k : slam::kTagChangeKinds) mask |= TagChangeKindBit(k);
+  return mask;
+}
+
+enum class QueryKind { kWhere, kNear, kBox, kChanges };
 
 // tagfleet/inventory/request. Only the fields of `kind` are meaningful.
 struct InventoryRequestMsg {
@@ -93,6 +118,11 @@ struct InventoryRequestMsg {
   // kNear, kBox: only tags whose slam::TagStateBit is set; 0 = every state. A service older than
   // the field ignores it, so InventoryClient::Query also filters the results it receives.
   uint32_t state_mask = 0;
+  // kChanges: changes detected at or after since_s, of the kinds in change_kind_mask
+  // (TagChangeKindBit; 0 = every kind), with seq > after_seq, in seq order.
+  double since_s = 0.0;
+  uint32_t change_kind_mask = 0;
+  uint64_t after_seq = 0;
   bool operator==(const InventoryRequestMsg&) const = default;
 };
 
@@ -106,6 +136,7 @@ struct InventoryReplyMsg {
   std::string message;
   uint64_t map_version = 0;
   std::vector<TagMapEntryMsg> results;
+  std::vector<TagChangeMsg> changes;  // kChanges
   bool operator==(const InventoryReplyMsg&) const = default;
 };
 

@@ -79,6 +79,7 @@ template class Publisher<OdometryMsg>;
 template class Publisher<AckMsg>;
 template class Publisher<TrajectoryMsg>;
 template class Publisher<TagMapEntryMsg>;
+template class Publisher<TagChangeMsg>;
 template class Publisher<InventoryRequestMsg>;
 template class Publisher<InventoryReplyMsg>;
 template class Publisher<StatusMsg>;

@@ -15,7 +15,7 @@ namespace tagfleet::transport {
 class WriterEndpoint;
 
 // Publishes one message type of messages.h on its topic (topics.h) with the topic's QoS.
-// Instantiated for InquiryMsg, OdometryMsg, AckMsg, TrajectoryMsg, TagMapEntryMsg,
+// Instantiated for InquiryMsg, OdometryMsg, AckMsg, TrajectoryMsg, TagMapEntryMsg, TagChangeMsg,
 // InventoryRequestMsg, InventoryReplyMsg and StatusMsg. Not thread-safe: one writing thread.
 template <typename Msg>
 class Publisher {
@@ -51,6 +51,7 @@ extern template class Publisher<OdometryMsg>;
 extern template class Publisher<AckMsg>;
 extern template class Publisher<TrajectoryMsg>;
 extern template class Publisher<TagMapEntryMsg>;
+extern template class Publisher<TagChangeMsg>;
 extern template class Publisher<InventoryRequestMsg>;
 extern template class Publisher<InventoryReplyMsg>;
 extern template class Publisher<StatusMsg>;

@@ -42,6 +42,12 @@ constexpr QosProfile LatestValueProfile() {
       .durability = Durability::kTransientLocal, .history = History::kKeepLast, .depth = 1};
 }
 
+// The latest `depth` samples per key, kept by the writer for late joiners (tag changes).
+constexpr QosProfile RecentHistoryProfile(int32_t depth) {
+  return QosProfile{
+      .durability = Durability::kTransientLocal, .history = History::kKeepLast, .depth = depth};
+}
+
 // A stream per key where the reader may fall behind by up to `depth` samples before the oldest
 // are overwritten.
 constexpr QosProfile DeepStreamProfile(int32_t depth) {

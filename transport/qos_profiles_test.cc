@@ -86,6 +86,7 @@ TEST(QosProfilesTest, ReaderAndWriterOfEveryTopicGetTheSamePolicies) {
   ExpectSameQosOnBothSides<AckMsg>(participant);
   ExpectSameQosOnBothSides<TrajectoryMsg>(participant);
   ExpectSameQosOnBothSides<TagMapEntryMsg>(participant);
+  ExpectSameQosOnBothSides<TagChangeMsg>(participant);
   ExpectSameQosOnBothSides<InventoryRequestMsg>(participant);
   ExpectSameQosOnBothSides<InventoryReplyMsg>(participant);
   ExpectSameQosOnBothSides<StatusMsg>(participant);
@@ -101,13 +102,17 @@ TEST(QosProfilesTest, ProfilesFollowTheArchitecture) {
     EXPECT_EQ(p.history, History::kKeepLast);
     EXPECT_EQ(p.depth, 1);
   }
+  EXPECT_EQ(TagChangeQos().durability, Durability::kTransientLocal);
+  EXPECT_EQ(TagChangeQos().history, History::kKeepLast);
+  EXPECT_EQ(TagChangeQos().depth, kTagChangeHistoryDepth);
   EXPECT_EQ(InventoryRequestQos().durability, Durability::kVolatile);
   EXPECT_EQ(InventoryReplyQos().durability, Durability::kVolatile);
 }
 
 TEST(QosProfilesTest, TopicNamesAreDistinctAndNamespaced) {
   const std::vector<std::string_view> names = {
-      kInquiryTopic,          kOdometryTopic,       kAckTopic,   kTrajectoryTopic, kTagMapTopic,
+      kInquiryTopic,          kOdometryTopic,       kAckTopic,
+      kTrajectoryTopic,       kTagMapTopic,         kTagChangeTopic,
       kInventoryRequestTopic, kInventoryReplyTopic, kStatusTopic};
   for (size_t i = 0; i < names.size(); ++i) {
     EXPECT_EQ(names[i].rfind("tagfleet/", 0), 0u) << names[i];

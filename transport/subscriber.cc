@@ -166,6 +166,7 @@ template class Subscriber<OdometryMsg>;
 template class Subscriber<AckMsg>;
 template class Subscriber<TrajectoryMsg>;
 template class Subscriber<TagMapEntryMsg>;
+template class Subscriber<TagChangeMsg>;
 template class Subscriber<InventoryRequestMsg>;
 template class Subscriber<InventoryReplyMsg>;
 template class Subscriber<StatusMsg>;

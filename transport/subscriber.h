@@ -104,6 +104,7 @@ extern template class Subscriber<OdometryMsg>;
 extern template class Subscriber<AckMsg>;
 extern template class Subscriber<TrajectoryMsg>;
 extern template class Subscriber<TagMapEntryMsg>;
+extern template class Subscriber<TagChangeMsg>;
 extern template class Subscriber<InventoryRequestMsg>;
 extern template class Subscriber<InventoryReplyMsg>;
 extern template class Subscriber<StatusMsg>;

@@ -14,6 +14,7 @@ inline constexpr std::string_view kOdometryTopic = "tagfleet/odometry";
 inline constexpr std::string_view kAckTopic = "tagfleet/ack";
 inline constexpr std::string_view kTrajectoryTopic = "tagfleet/trajectory";
 inline constexpr std::string_view kTagMapTopic = "tagfleet/tag_map";
+inline constexpr std::string_view kTagChangeTopic = "tagfleet/tag_change";
 inline constexpr std::string_view kInventoryRequestTopic = "tagfleet/inventory/request";
 inline constexpr std::string_view kInventoryReplyTopic = "tagfleet/inventory/reply";
 inline constexpr std::string_view kStatusTopic = "tagfleet/status";
@@ -38,6 +39,13 @@ constexpr QosProfile AckQos() { return LatestValueProfile(); }
 constexpr QosProfile TrajectoryQos() { return LatestValueProfile(); }
 // One instance per tag; a late-joining inventory replica gets the whole map.
 constexpr QosProfile TagMapQos() { return LatestValueProfile(); }
+// How many of the latest tag changes the mapper's writer keeps for a late reader (and a reader
+// may fall behind by before the oldest are overwritten): about 400 KB of samples, hours of a
+// large site's changes, a few seconds' work for an inventory to take.
+inline constexpr int32_t kTagChangeHistoryDepth = 4096;
+// One keyless stream in detection order; a late inventory gets the latest
+// kTagChangeHistoryDepth events from the writer, the rest the mapper republishes on restart.
+constexpr QosProfile TagChangeQos() { return RecentHistoryProfile(kTagChangeHistoryDepth); }
 // Requests and replies are each their own instance (keyed by client and request id) and are
 // unregistered by their writer right after the write, so keep-last 1 loses nothing. Volatile:
 // a reply to a client that is gone is of no use.

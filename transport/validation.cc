@@ -9,7 +9,9 @@
 #include <type_traits>
 
 #include "slam/core/epc.h"
+#include "slam/core/tag_change.h"
 #include "slam/core/tag_state.h"
+#include "transport/messages.h"
 
 namespace tagfleet::transport {
 namespace {
@@ -203,6 +205,19 @@ CheckResult CheckTagMapEntry(const tagfleet_wire_TagMapEntry& s, const Validatio
   return CheckId<IdKind::kRobot>(s.last_robot, "last_robot");
 }
 
+CheckResult CheckTagChange(const tagfleet_wire_TagChange& s, const ValidationLimits& limits) {
+  if (!ParseEpc(s.epc)) return Reject(RejectReason::kMalformedEpc, "epc");
+  if (!EnumInRange(RawEnum(s.kind), tagfleet_wire_CHANGE_MOVED, tagfleet_wire_CHANGE_MISSING)) {
+    return Reject(RejectReason::kOutOfRange, "unknown tag change kind");
+  }
+  if (s.seq == 0) return Reject(RejectReason::kOutOfRange, "seq 0 (changes count from 1)");
+  if (auto r = CheckStamp(s.detected_s, "detected_s")) return r;
+  if (auto r = CheckStamp(s.change_s, "change_s")) return r;
+  // Both positions are checked, carried or not: an absent one is 0 from a well-behaved sender.
+  if (auto r = CheckPoint(s.old_x_m, s.old_y_m, limits, "old position")) return r;
+  return CheckPoint(s.new_x_m, s.new_y_m, limits, "new position");
+}
+
 CheckResult CheckInventoryRequest(const tagfleet_wire_InventoryRequest& s,
                                   const ValidationLimits& limits) {
   if (auto r = CheckId<IdKind::kClient>(s.client_id, "client_id")) return r;
@@ -214,13 +229,19 @@ CheckResult CheckInventoryRequest(const tagfleet_wire_InventoryRequest& s,
     return Reject(RejectReason::kOutOfRange,
                   fmt::format("limit {} not in 1..{}", s.limit, limits.max_query_results));
   }
-  if (!EnumInRange(RawEnum(s.kind), tagfleet_wire_QUERY_WHERE, tagfleet_wire_QUERY_BOX)) {
+  if (!EnumInRange(RawEnum(s.kind), tagfleet_wire_QUERY_WHERE, tagfleet_wire_QUERY_CHANGES)) {
     return Reject(RejectReason::kOutOfRange, "unknown query kind");
   }
   if ((s.state_mask & ~slam::kAllTagStatesMask) != 0) {
     return Reject(RejectReason::kOutOfRange,
                   fmt::format("state_mask {:#x} names an unknown tag state", s.state_mask));
   }
+  if ((s.change_kind_mask & ~AllTagChangeKindsMask()) != 0) {
+    return Reject(
+        RejectReason::kOutOfRange,
+        fmt::format("change_kind_mask {:#x} names an unknown change kind", s.change_kind_mask));
+  }
+  if (auto r = CheckFinite({s.since_s}, "since_s")) return r;
   switch (s.kind) {
     case tagfleet_wire_QUERY_WHERE:
       if (!ParseEpc(s.epc)) return Reject(RejectReason::kMalformedEpc, "epc");
@@ -238,6 +259,8 @@ CheckResult CheckInventoryRequest(const tagfleet_wire_InventoryRequest& s,
         return Reject(RejectReason::kOutOfRange, "box with x0 > x1 or y0 > y1");
       }
       return std::nullopt;
+    case tagfleet_wire_QUERY_CHANGES:
+      return CheckStamp(s.since_s, "since_s");
   }
   return Reject(RejectReason::kOutOfRange, "unknown query kind");
 }
@@ -253,6 +276,13 @@ CheckResult CheckInventoryReply(const tagfleet_wire_InventoryReply& s,
   for (uint32_t i = 0; i < s.results._length; ++i) {
     if (auto r = CheckTagMapEntry(s.results._buffer[i], limits)) {
       r->detail = fmt::format("result {}: {}", i, r->detail);
+      return r;
+    }
+  }
+  if (auto r = CheckListSize(s.changes._length, limits.max_query_results, "changes")) return r;
+  for (uint32_t i = 0; i < s.changes._length; ++i) {
+    if (auto r = CheckTagChange(s.changes._buffer[i], limits)) {
+      r->detail = fmt::format("change {}: {}", i, r->detail);
       return r;
     }
   }

@@ -33,6 +33,7 @@ CheckResult CheckOdometry(const tagfleet_wire_Odometry& s, const ValidationLimit
 CheckResult CheckAck(const tagfleet_wire_Ack& s, const ValidationLimits& limits);
 CheckResult CheckTrajectory(const tagfleet_wire_Trajectory& s, const ValidationLimits& limits);
 CheckResult CheckTagMapEntry(const tagfleet_wire_TagMapEntry& s, const ValidationLimits& limits);
+CheckResult CheckTagChange(const tagfleet_wire_TagChange& s, const ValidationLimits& limits);
 CheckResult CheckInventoryRequest(const tagfleet_wire_InventoryRequest& s,
                                   const ValidationLimits& limits);
 CheckResult CheckInventoryReply(const tagfleet_wire_InventoryReply& s,

@@ -11,6 +11,7 @@
 #include "tagfleet.h"
 #include "transport/conversions.h"
 #include "transport/validation.h"
+#include "wire_before_tag_change.h"
 #include "wire_before_tag_state.h"
 
 namespace tagfleet::transport {
@@ -20,15 +21,17 @@ constexpr uint32_t kXcdr2 = 2;  // CDR_ENC_VERSION_2 (dds/ddsi/q_protocol.h)
 constexpr const char* kEpc = "3034F87DE40000000000000A";
 
 // Serializes `in` with the type of `from` and reads the bytes into `out` with the type of `to`.
+// `out` is filled with `fill` first: 0xff, so that "left at zero" is a read, unless the reader
+// must find empty sequences (null buffers) to fill.
 template <typename In, typename Out>
 void Reserialize(const In& in, const dds_topic_descriptor_t& from, Out* out,
-                 const dds_topic_descriptor_t& to) {
+                 const dds_topic_descriptor_t& to, int fill = 0xff) {
   dds_ostream_t os;
   dds_ostream_init(&os, 0, kXcdr2);
   ASSERT_NE(dds_stream_write(&os, reinterpret_cast<const char*>(&in), from.m_ops), nullptr);
   std::vector<unsigned char> bytes(os.m_buffer, os.m_buffer + os.m_index);
   dds_ostream_fini(&os);
-  std::memset(static_cast<void*>(out), 0xff, sizeof(Out));  // So that "left at zero" is a read.
+  std::memset(static_cast<void*>(out), fill, sizeof(Out));
   dds_istream_t is;
   dds_istream_init(&is, static_cast<uint32_t>(bytes.size()), bytes.data(), kXcdr2);
   dds_stream_read(&is, reinterpret_cast<char*>(out), to.m_ops);
@@ -140,6 +143,75 @@ TEST(WireCompatibilityTest, OlderServiceReadsAFilteredRequestAsAnUnfilteredOne) 
   EXPECT_EQ(old.kind, tagfleet_before_state_wire_QUERY_NEAR);
   EXPECT_EQ(old.radius_m, 3.0);
   EXPECT_EQ(old.limit, 9u);
+}
+
+TEST(WireCompatibilityTest, RequestFromAClientBeforeTheChangesQueryHasNoChangeFields) {
+  tagfleet_before_change_wire_InventoryRequest old{};
+  Set(old.client_id, "old-cli");
+  old.request_id = 6;
+  old.kind = tagfleet_before_change_wire_QUERY_NEAR;
+  old.radius_m = 2.0;
+  old.limit = 5;
+  old.state_mask = 1;
+  tagfleet_wire_InventoryRequest now{};
+  Reserialize(old, tagfleet_before_change_wire_InventoryRequest_desc, &now,
+              tagfleet_wire_InventoryRequest_desc);
+  EXPECT_EQ(CheckInventoryRequest(now, {}), std::nullopt);
+  StatusOr<InventoryRequestMsg> msg = FromWire(now);
+  ASSERT_TRUE(msg.ok()) << msg.status().ToString();
+  EXPECT_EQ(msg->kind, QueryKind::kNear);
+  EXPECT_EQ(msg->state_mask, 1u);
+  EXPECT_EQ(msg->since_s, 0.0);
+  EXPECT_EQ(msg->change_kind_mask, 0u);
+  EXPECT_EQ(msg->after_seq, 0u);
+}
+
+TEST(WireCompatibilityTest, ReplyFromAServiceBeforeTheChangesQueryHasNoChanges) {
+  tagfleet_before_change_wire_InventoryReply old{};
+  Set(old.client_id, "cli");
+  old.request_id = 2;
+  old.status = tagfleet_before_change_wire_REPLY_OK;
+  old.map_version = 4;
+  tagfleet_wire_InventoryReply now{};
+  Reserialize(old, tagfleet_before_change_wire_InventoryReply_desc, &now,
+              tagfleet_wire_InventoryReply_desc, /*fill=*/0);
+  EXPECT_EQ(CheckInventoryReply(now, {}), std::nullopt);
+  StatusOr<InventoryReplyMsg> msg = FromWire(now);
+  ASSERT_TRUE(msg.ok()) << msg.status().ToString();
+  EXPECT_EQ(msg->map_version, 4u);
+  EXPECT_TRUE(msg->results.empty());
+  EXPECT_TRUE(msg->changes.empty());
+}
+
+TEST(WireCompatibilityTest, OlderClientReadsAReplyWithChangesAndKeepsItsResults) {
+  InventoryReplyMsg reply;
+  reply.client_id = "old-cli";
+  reply.request_id = 9;
+  reply.map_version = 3;
+  TagMapEntryMsg entry;
+  entry.epc = *slam::Epc::Parse(kEpc);
+  entry.x_m = 1.0;
+  entry.n_reads = 2;
+  entry.last_robot = "r1";
+  reply.results.push_back(entry);
+  TagChangeMsg change;
+  change.seq = 1;
+  change.epc = entry.epc;
+  change.kind = slam::TagChangeKind::kAppeared;
+  change.new_x_m = 1.0;
+  reply.changes.push_back(change);
+  InventoryReplyWire wire;
+  ASSERT_TRUE(ToWire(reply, &wire).ok());
+  tagfleet_before_change_wire_InventoryReply old{};
+  Reserialize(wire.sample, tagfleet_wire_InventoryReply_desc, &old,
+              tagfleet_before_change_wire_InventoryReply_desc, /*fill=*/0);
+  EXPECT_STREQ(old.client_id, "old-cli");
+  EXPECT_EQ(old.request_id, 9u);
+  EXPECT_EQ(old.map_version, 3u);
+  ASSERT_EQ(old.results._length, 1u);
+  EXPECT_STREQ(old.results._buffer[0].epc, kEpc);
+  EXPECT_EQ(old.results._buffer[0].x_m, 1.0);
+  dds_free(old.results._buffer);
 }
 
 }  // namespace
