@@ -115,7 +115,8 @@ int main(int argc, char** argv) {
   inventory::InventoryHttpOptions options;
   options.server.listen = *listen;
   options.server.worker_threads = threads;
-  inventory::InventoryHttpFrontEnd front_end(store, options);
+  const inventory::SharedChangeLog changes;
+  inventory::InventoryHttpFrontEnd front_end(store, changes, options);
   if (const Status s = front_end.Start(); !s.ok()) {
     std::fprintf(stderr, "inventory_http_server: %s\n", s.ToString().c_str());
     return cli::kExitFailure;

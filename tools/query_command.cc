@@ -1,4 +1,4 @@
-// `tagfleet query where|near|box`: asks the inventory service (docs/inventory.md).
+// `tagfleet query where|near|box|changes`: asks the inventory service (docs/inventory.md).
 #ifdef TAGFLEET_HAVE_INVENTORY
 #include <fmt/format.h>
 
@@ -11,12 +11,14 @@
 #include <optional>
 #include <string>
 
+#include "services/inventory/change_query.h"
 #include "services/inventory/inventory_client.h"
 #include "services/inventory/query_engine.h"
 #include "services/inventory/tag_json.h"
 #include "slam/core/tag_state.h"
 #include "tools/command_registry.h"
 #include "tools/json_output.h"
+#include "tools/query_changes.h"
 #include "transport/participant.h"
 
 namespace tagfleet::tools {
@@ -37,7 +39,12 @@ struct QueryOptions {
   double x_m = 0.0, y_m = 0.0, radius_m = 0.0;
   double x0_m = 0.0, y0_m = 0.0, x1_m = 0.0, y1_m = 0.0;
   uint32_t limit = inventory::QueryLimits{}.default_limit;
-  std::string state;  // near/box: the state filter as typed; empty = every state
+  std::string state;        // near/box: the state filter as typed; empty = every state
+  double since_s = 0.0;     // changes
+  std::string change_kind;  // changes: the kind filter as typed; empty = every kind
+  bool follow = false;
+  double for_s = 0.0;  // --follow: stop after this long; 0 = until interrupted
+  std::string map_partition;
   double timeout_s = 5.0;
   std::string partition;
   std::string client_id;
@@ -89,7 +96,9 @@ int Fail(const QueryOptions& o, const nlohmann::json& query, const char* status,
   return exit_code;
 }
 
-int Run(QueryKind kind, const QueryOptions& o) {
+// Runs the query and prints the answer; *last_seq (if given) receives the seq of the last change
+// a changes query printed.
+int Run(QueryKind kind, const QueryOptions& o, uint64_t* last_seq = nullptr) {
   InventoryRequestMsg request;
   request.kind = kind;
   request.x_m = o.x_m;
@@ -100,6 +109,7 @@ int Run(QueryKind kind, const QueryOptions& o) {
   request.x1_m = o.x1_m;
   request.y1_m = o.y1_m;
   request.limit = kind == QueryKind::kWhere ? 1 : o.limit;
+  if (kind == QueryKind::kChanges) request.since_s = o.since_s;
   std::optional<Status> bad_state;
   if (!o.state.empty()) {
     StatusOr<uint32_t> mask = inventory::ParseStateFilter(o.state);
@@ -109,7 +119,19 @@ int Run(QueryKind kind, const QueryOptions& o) {
       bad_state = mask.status();
     }
   }
+  std::optional<Status> bad_kind;
+  if (kind == QueryKind::kChanges && !o.change_kind.empty()) {
+    StatusOr<uint32_t> mask = inventory::ParseChangeKindFilter(o.change_kind);
+    if (mask.ok()) {
+      request.change_kind_mask = *mask;
+    } else {
+      bad_kind = mask.status();
+    }
+  }
   const nlohmann::json query = inventory::QueryJson(request, o.epc);
+  if (bad_kind) {
+    return Fail(o, query, "invalid_argument", fmt::format("changes: {}", bad_kind->message()), 1);
+  }
   if (bad_state) {
     return Fail(o, query, "invalid_argument",
                 fmt::format("{}: {}", inventory::QueryKindName(kind), bad_state->message()), 1);
@@ -152,8 +174,16 @@ int Run(QueryKind kind, const QueryOptions& o) {
     if (!not_seen) std::fprintf(stderr, "query: %s\n", reply->message.c_str());
     return not_seen ? kExitNotSeen : 1;
   }
-  if (o.json) {
+  if (kind == QueryKind::kChanges && last_seq != nullptr && !reply->changes.empty())
+    *last_seq = reply->changes.back().seq;
+  if (o.json && o.follow) {
+    // JSON Lines: the changes the query returned, then those --follow receives.
+    for (const transport::TagChangeMsg& c : reply->changes)
+      fmt::print("{}\n", inventory::ChangeJson(c).dump());
+  } else if (o.json) {
     PrintJson(inventory::ReplyDocument(query, *reply, request));
+  } else if (kind == QueryKind::kChanges) {
+    PrintChanges(*reply, request);
   } else if (kind == QueryKind::kWhere) {
     if (!reply->results.empty()) PrintWhere(reply->results.front(), reply->map_version);
   } else {
@@ -165,8 +195,8 @@ int Run(QueryKind kind, const QueryOptions& o) {
 std::function<int()> Setup(CLI::App& app) {
   app.description(
       "Ask the inventory service: where is a tag, which tags are near a point, which are in a "
-      "box (--state lists the tags of chosen states). Results carry the position covariance, "
-      "the 95 % radius sqrt(5.991 λmax) and the tag's state.\n"
+      "box (--state lists the tags of chosen states), which tags changed since a time. Results "
+      "carry the position covariance, the 95 % radius sqrt(5.991 λmax) and the tag's state.\n"
       "Exit status: 0 answered, 1 invalid query, service error or no answer within "
       "--timeout-s, 2 bad usage, 3 tag not seen.");
   auto opts = std::make_shared<QueryOptions>();
@@ -176,7 +206,8 @@ std::function<int()> Setup(CLI::App& app) {
   app.fallthrough();
   app.add_flag("--json", opts->json, "One JSON document on stdout");
   app.add_option("--limit", opts->limit,
-                 "near/box: at most this many results, nearest first (1..10000)")
+                 "near/box/changes: at most this many results, nearest first (changes: earliest "
+                 "seq first) (1..10000)")
       ->capture_default_str();
   app.add_option("--state", opts->state,
                  "near/box: only tags in these states, comma-separated (present, moved, missing, "
@@ -212,7 +243,44 @@ std::function<int()> Setup(CLI::App& app) {
   box->add_option("Y1", opts->y1_m, "m")->required();
   box->callback([kind] { *kind = QueryKind::kBox; });
 
-  return [opts, kind] { return Run(*kind, *opts); };
+  CLI::App* changes = app.add_subcommand(
+      "changes",
+      "Tag changes (moved, appeared, missing) the mapper detected at or after --since, in "
+      "detection order: one line each with the time, kind, EPC, old and new position");
+  changes
+      ->add_option("--since", opts->since_s,
+                   "Only changes detected at or after this fleet-clock time, s (>= 0)")
+      ->capture_default_str();
+  changes->add_option("--kind", opts->change_kind,
+                      "Only these kinds, comma-separated (" + slam::TagChangeKindNames() + ")");
+  changes->add_flag("--follow", opts->follow,
+                    "Then keep printing changes as the mapper publishes them, until interrupted "
+                    "(SIGINT/SIGTERM; exit 0) or --for; with --json one JSON object per line");
+  changes
+      ->add_option("--for", opts->for_s, "With --follow: stop after this many seconds (0: never)")
+      ->check(CLI::Range(0.0, 1.0e7))
+      ->needs("--follow");
+  changes->add_option("--map-partition", opts->map_partition,
+                      "With --follow: DDS partition of the mapper's tag changes (the service's "
+                      "--partition; default --partition)");
+  changes->callback([kind] { *kind = QueryKind::kChanges; });
+
+  return [opts, kind] {
+    if (*kind != QueryKind::kChanges || !opts->follow) return Run(*kind, *opts);
+    FollowOptions follow;
+    follow.partition = opts->map_partition.empty() ? opts->partition : opts->map_partition;
+    follow.domain = opts->domain;
+    follow.for_s = opts->for_s;
+    follow.json = opts->json;
+    InventoryRequestMsg filter;
+    filter.since_s = opts->since_s;
+    if (!opts->change_kind.empty()) {
+      StatusOr<uint32_t> mask = inventory::ParseChangeKindFilter(opts->change_kind);
+      if (mask.ok()) filter.change_kind_mask = *mask;
+    }
+    return FollowChanges(follow, filter,
+                         [&](uint64_t* last_seq) { return Run(*kind, *opts, last_seq); });
+  };
 }
 
 const CommandRegistration kReg("query", Setup);

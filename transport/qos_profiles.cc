@@ -13,6 +13,12 @@ QosPtr MakeQos(const QosProfile& profile, std::string_view partition) {
   dds_qset_durability(qos.get(), profile.durability == Durability::kTransientLocal
                                      ? DDS_DURABILITY_TRANSIENT_LOCAL
                                      : DDS_DURABILITY_VOLATILE);
+  if (profile.durability == Durability::kTransientLocal && profile.history == History::kKeepLast) {
+    // What a writer keeps for late joiners is its durability service history, not its history:
+    // Cyclone keeps durability_service.history.depth samples per instance (default 1).
+    dds_qset_durability_service(qos.get(), 0, DDS_HISTORY_KEEP_LAST, profile.depth,
+                                DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
+  }
   if (profile.history == History::kKeepAll) {
     dds_qset_history(qos.get(), DDS_HISTORY_KEEP_ALL, DDS_LENGTH_UNLIMITED);
   } else {

@@ -109,6 +109,19 @@ TEST(QosProfilesTest, ProfilesFollowTheArchitecture) {
   EXPECT_EQ(InventoryReplyQos().durability, Durability::kVolatile);
 }
 
+TEST(QosProfilesTest, ALateJoinerGetsTheWholeKeepLastHistory) {
+  // Cyclone sizes what a transient-local writer keeps for late joiners by the durability
+  // service history (default depth 1), so the profile sets it to the history's depth.
+  QosPtr qos = MakeQos(TagChangeQos());
+  dds_duration_t cleanup = 0;
+  dds_history_kind_t kind = DDS_HISTORY_KEEP_ALL;
+  int32_t depth = 0, max_samples = 0, max_instances = 0, max_per_instance = 0;
+  ASSERT_TRUE(dds_qget_durability_service(qos.get(), &cleanup, &kind, &depth, &max_samples,
+                                          &max_instances, &max_per_instance));
+  EXPECT_EQ(kind, DDS_HISTORY_KEEP_LAST);
+  EXPECT_EQ(depth, kTagChangeHistoryDepth);
+}
+
 TEST(QosProfilesTest, TopicNamesAreDistinctAndNamespaced) {
   const std::vector<std::string_view> names = {
       kInquiryTopic,          kOdometryTopic,       kAckTopic,

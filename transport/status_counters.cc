@@ -71,6 +71,7 @@ constexpr std::array kMapper = {
     kTagMapRounds,
     kTagsMapped,
     kTagEntriesPublished,
+    kTagChangesPublished,
     kTagMapInquiries,
     kTagMapVersion,
     kPendingDetections,
@@ -102,9 +103,11 @@ constexpr std::array kAgent = {
 };
 
 constexpr std::array kInventory = {
-    kTags,         kTagUpdates,  kTagMapRefused, kTagMapDropped, kRequests, kRequestsDropped,
-    kQueriesWhere, kQueriesNear, kQueriesBox,    kAnsweredOk,    kNotFound, kInvalid,
-    kUnavailable,  kBusy,        kShed,          kReplyFailures,
+    kTags,          kTagUpdates,          kTagMapRefused,      kTagMapDropped,   kRequests,
+    kRequestsDropped, kQueriesWhere,      kQueriesNear,        kQueriesBox,      kQueriesChanges,
+    kTagChanges,    kTagChangesReceived,  kTagChangeDuplicates, kTagChangesDropped, kAnsweredOk,
+    kNotFound,      kInvalid,             kUnavailable,        kBusy,            kShed,
+    kReplyFailures,
 };
 
 // Every name fits the wire and is unique within its node kind.

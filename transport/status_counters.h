@@ -93,6 +93,8 @@ inline constexpr CounterSpec kTagsMapped{
     "tags_mapped", "tags with an estimate in the running tag map", "tags", CounterKind::kGauge};
 inline constexpr CounterSpec kTagEntriesPublished{"tag_entries_published",
                                                   "tag map entries written", "samples"};
+inline constexpr CounterSpec kTagChangesPublished{
+    "tag_changes_published", "tag changes written on tagfleet/tag_change", "samples"};
 inline constexpr CounterSpec kTagMapInquiries{
     "tag_map_inquiries", "inquiries in the running tag map", "inquiries", CounterKind::kGauge};
 inline constexpr CounterSpec kTagMapVersion{
@@ -223,6 +225,16 @@ inline constexpr CounterSpec kQueriesNear{
     "queries_near", "valid near requests received (tags around a point)", "requests"};
 inline constexpr CounterSpec kQueriesBox{
     "queries_box", "valid box requests received (tags in a rectangle)", "requests"};
+inline constexpr CounterSpec kQueriesChanges{
+    "queries_changes", "valid changes requests received (tag changes since a time)", "requests"};
+inline constexpr CounterSpec kTagChanges{"tag_changes", "tag changes held", "changes",
+                                         CounterKind::kGauge};
+inline constexpr CounterSpec kTagChangesReceived{
+    "tag_changes_received", "tag change samples that added a change", "samples"};
+inline constexpr CounterSpec kTagChangeDuplicates{
+    "tag_change_duplicates", "tag change samples of a seq already held (kept once)", "samples"};
+inline constexpr CounterSpec kTagChangesDropped{
+    "tag_changes_dropped", "tag change samples the transport dropped as invalid", "samples"};
 inline constexpr CounterSpec kAnsweredOk{"answered_ok", "requests answered with results",
                                          "requests"};
 inline constexpr CounterSpec kNotFound{"not_found", "requests answered not found", "requests"};

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "http/server.h"
+#include "services/inventory/change_query.h"
 #include "services/inventory/openapi_document.h"
 #include "services/inventory/page_token.h"
 #include "services/inventory/tag_json.h"
@@ -31,6 +32,9 @@ constexpr std::string_view kBoxParam = "box";
 constexpr std::string_view kLimitParam = "limit";
 constexpr std::string_view kPageTokenParam = "page_token";
 constexpr std::string_view kStateParam = "state";
+// The query parameters of GET /v1/changes (with limit and page_token).
+constexpr std::string_view kSinceParam = "since";
+constexpr std::string_view kKindParam = "kind";
 // Longest parameter value looked at; a longer one is a mistake or an attack.
 constexpr size_t kMaxParamChars = 256;
 
@@ -109,8 +113,9 @@ std::string Quoted(std::string_view text) {
 
 }  // namespace
 
-InventoryHttpApi::InventoryHttpApi(const SharedTagStore& tags, HttpApiOptions options)
-    : tags_(tags), options_(options) {}
+InventoryHttpApi::InventoryHttpApi(const SharedTagStore& tags, const SharedChangeLog& changes,
+                                   HttpApiOptions options)
+    : tags_(tags), changes_(changes), options_(options) {}
 
 void InventoryHttpApi::Mount(httplib::Server& routes) const {
   routes.Get(kOpenApiPath, [](const httplib::Request&, httplib::Response& res) {
@@ -128,9 +133,8 @@ void InventoryHttpApi::Mount(httplib::Server& routes) const {
   routes.Post("/v1/tags:lookup", [this](const httplib::Request& req, httplib::Response& res) {
     Counted(QueryKind::kWhere, res, [&] { Lookup(req, res); });
   });
-  routes.Get("/v1/changes", [](const httplib::Request&, httplib::Response& res) {
-    http::ReplyError(res, 501, "not_implemented",
-                     "tag change detection is not implemented yet; poll GET /v1/tags instead");
+  routes.Get("/v1/changes", [this](const httplib::Request& req, httplib::Response& res) {
+    Counted(QueryKind::kChanges, res, [&] { ListChanges(req, res); });
   });
 }
 
@@ -361,6 +365,84 @@ void InventoryHttpApi::Lookup(const httplib::Request& req, httplib::Response& re
                    {"count", count},
                    {"results", std::move(results)},
                    {"not_found", std::move(not_found)}});
+}
+
+void InventoryHttpApi::ListChanges(const httplib::Request& req, httplib::Response& res) const {
+  for (const auto& [key, value] : req.params) {
+    if (key != kSinceParam && key != kKindParam && key != kLimitParam && key != kPageTokenParam) {
+      return InvalidArgument(res, fmt::format("unknown query parameter {}; GET /v1/changes takes "
+                                              "since, kind, limit, page_token",
+                                              Quoted(key)));
+    }
+  }
+  StatusOr<std::optional<std::string>> since = SingleParam(req, kSinceParam);
+  StatusOr<std::optional<std::string>> kind = SingleParam(req, kKindParam);
+  StatusOr<std::optional<std::string>> limit = SingleParam(req, kLimitParam);
+  StatusOr<std::optional<std::string>> page_token = SingleParam(req, kPageTokenParam);
+  for (const auto* p : {&since, &kind, &limit, &page_token}) {
+    if (!p->ok()) return InvalidArgument(res, p->status().message());
+  }
+  InventoryRequestMsg request;
+  request.kind = QueryKind::kChanges;
+  request.limit = options_.limits.default_limit;
+  if (since->has_value()) {
+    double v = 0.0;
+    if (!ParseNumbers(**since, 1, &v)) {
+      return InvalidArgument(
+          res,
+          fmt::format("changes: since={} is not a number (fleet-clock seconds)", Quoted(**since)));
+    }
+    request.since_s = v;
+  }
+  if (kind->has_value()) {
+    StatusOr<uint32_t> mask = ParseChangeKindFilter(**kind);
+    if (!mask.ok())
+      return InvalidArgument(res, fmt::format("changes: {}", mask.status().message()));
+    request.change_kind_mask = *mask;
+  }
+  if (limit->has_value()) {
+    const std::string& text = **limit;
+    uint64_t n = 0;
+    const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), n);
+    if (text.empty() || ec == std::errc::invalid_argument || end != text.data() + text.size()) {
+      return InvalidArgument(
+          res, fmt::format("changes: result limit {} is not a whole number", Quoted(text)));
+    }
+    if (ec == std::errc::result_out_of_range || n < 1 || n > options_.limits.max_limit) {
+      return InvalidArgument(res, fmt::format("changes: result limit {} is not in 1..{}", text,
+                                              options_.limits.max_limit));
+    }
+    request.limit = static_cast<uint32_t>(n);
+  }
+  if (const Status valid = ValidateRequest(request, options_.limits); !valid.ok()) {
+    return InvalidArgument(res, valid.message());
+  }
+  if (page_token->has_value()) {
+    StatusOr<PageToken> decoded = DecodePageToken(**page_token);
+    if (!decoded.ok()) return InvalidArgument(res, decoded.status().message());
+    if (decoded->generation != 0 || decoded->query_fingerprint != QueryFingerprint(request)) {
+      return InvalidArgument(res,
+                             "page_token belongs to another query; repeat the since and kind of "
+                             "the first page with it");
+    }
+    request.after_seq = decoded->offset;
+  }
+  if (changes_.settling()) {
+    return ReplyStatusError(res, ReplyStatus::kUnavailable, changes_.Read([](const ChangeLog& log) {
+      return fmt::format("receiving the tag changes ({} so far); retry later", log.size());
+    }));
+  }
+  size_t matched = 0;
+  const InventoryReplyMsg reply = changes_.Read(
+      [&](const ChangeLog& log) { return AnswerChanges(log, request, options_.limits, &matched); });
+  if (reply.status != ReplyStatus::kOk) return ReplyStatusError(res, reply.status, reply.message);
+  nlohmann::json doc = ReplyDocument(QueryJson(request, ""), reply, request);
+  if (matched > reply.changes.size()) {
+    doc["next_page_token"] = EncodePageToken({.generation = 0,
+                                              .offset = reply.changes.back().seq,
+                                              .query_fingerprint = QueryFingerprint(request)});
+  }
+  http::ReplyJson(res, 200, doc);
 }
 
 }  // namespace tagfleet::inventory

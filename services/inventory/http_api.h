@@ -6,6 +6,7 @@
 
 #include "http/server.h"
 #include "services/inventory/query_engine.h"
+#include "services/inventory/shared_change_log.h"
 #include "services/inventory/shared_tag_store.h"
 
 // The inventory's HTTP/JSON API (docs/http-api.md, services/inventory/openapi.json): the
@@ -27,11 +28,12 @@ inline constexpr char kApiPrefix[] = "/v1/";
 
 class InventoryHttpApi {
  public:
-  // `tags` must outlive the routes this mounts.
-  InventoryHttpApi(const SharedTagStore& tags, HttpApiOptions options);
+  // `tags` and `changes` must outlive the routes this mounts.
+  InventoryHttpApi(const SharedTagStore& tags, const SharedChangeLog& changes,
+                   HttpApiOptions options);
 
-  // GET /v1/tags/{epc}, GET /v1/tags?near=|box=, POST /v1/tags:lookup, GET /v1/changes (501)
-  // and GET /openapi.json. This object must outlive the server's use of the routes.
+  // GET /v1/tags/{epc}, GET /v1/tags?near=|box=, POST /v1/tags:lookup, GET /v1/changes and
+  // GET /openapi.json. This object must outlive the server's use of the routes.
   void Mount(httplib::Server& routes) const;
 
   const HttpApiOptions& options() const { return options_; }
@@ -43,8 +45,10 @@ class InventoryHttpApi {
   void GetTag(const httplib::Request& req, httplib::Response& res) const;
   void ListTags(const httplib::Request& req, httplib::Response& res) const;
   void Lookup(const httplib::Request& req, httplib::Response& res) const;
+  void ListChanges(const httplib::Request& req, httplib::Response& res) const;
 
   const SharedTagStore& tags_;
+  const SharedChangeLog& changes_;
   HttpApiOptions options_;
 };
 

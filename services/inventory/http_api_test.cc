@@ -67,7 +67,7 @@ class HttpApiTest : public ::testing::Test {
     options.server.listen = {"127.0.0.1", 0};
     options.server.max_body_bytes = 64 * 1024;
     options.server.worker_threads = 2;
-    front_end_ = std::make_unique<InventoryHttpFrontEnd>(tags_, std::move(options));
+    front_end_ = std::make_unique<InventoryHttpFrontEnd>(tags_, changes_, std::move(options));
     ASSERT_TRUE(front_end_->Start().ok());
     client_ = std::make_unique<httplib::Client>("127.0.0.1", front_end_->port());
   }
@@ -108,6 +108,7 @@ class HttpApiTest : public ::testing::Test {
   }
 
   SharedTagStore tags_;
+  SharedChangeLog changes_;
   std::unique_ptr<InventoryHttpFrontEnd> front_end_;
   std::unique_ptr<httplib::Client> client_;
 };
@@ -437,17 +438,12 @@ TEST_F(HttpApiTest, ReadsWhileTheStoreIsWrittenAreConsistent) {
   EXPECT_EQ(failures.load(), 0);
 }
 
-TEST_F(HttpApiTest, ChangesAreNotImplementedYet) {
-  StartServer();
-  ExpectError(Get("/v1/changes?since=0"), 501, "not_implemented",
-              "tag change detection is not implemented yet");
-}
-
 TEST(HttpApiAvailabilityTest, UnavailableUntilTheMapIsComplete) {
   SharedTagStore tags;
   InventoryHttpOptions options;
   options.server.listen = {"127.0.0.1", 0};
-  InventoryHttpFrontEnd front_end(tags, options);
+  SharedChangeLog changes;
+  InventoryHttpFrontEnd front_end(tags, changes, options);
   ASSERT_TRUE(front_end.Start().ok());
   httplib::Client client("127.0.0.1", front_end.port());
   const auto expect_503 = [&](const httplib::Result& res, const std::string& words) {

@@ -13,10 +13,11 @@ http::AccessOptions GuardingTheApi(http::AccessOptions access) {
 }  // namespace
 
 InventoryHttpFrontEnd::InventoryHttpFrontEnd(const SharedTagStore& tags,
+                                             const SharedChangeLog& changes,
                                              InventoryHttpOptions options)
     : server_(std::move(options.server)),
       policy_(GuardingTheApi(std::move(options.access))),
-      api_(tags, options.api) {
+      api_(tags, changes, options.api) {
   policy_.Install(server_.routes());
   api_.Mount(server_.routes());
 }

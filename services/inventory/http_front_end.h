@@ -23,8 +23,9 @@ struct InventoryHttpOptions {
 // Start.
 class InventoryHttpFrontEnd {
  public:
-  // `tags` must outlive this.
-  InventoryHttpFrontEnd(const SharedTagStore& tags, InventoryHttpOptions options);
+  // `tags` and `changes` must outlive this.
+  InventoryHttpFrontEnd(const SharedTagStore& tags, const SharedChangeLog& changes,
+                        InventoryHttpOptions options);
 
   httplib::Server& routes() { return server_.routes(); }
   [[nodiscard]] Status Start() { return server_.Start(); }

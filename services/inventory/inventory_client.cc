@@ -116,8 +116,13 @@ StatusOr<InventoryReplyMsg> InventoryClient::Query(InventoryRequestMsg request,
     last_unavailable = std::move(unavailable);
   }
   if (last_unavailable) return *last_unavailable;
-  return UnavailableError(fmt::format("no inventory service answered on partition '{}' within {}",
-                                      options_.partition, Seconds(timeout)));
+  // An older service's Cyclone drops a request with an enumerator it does not know, unread.
+  return UnavailableError(
+      fmt::format("no inventory service answered on partition '{}' within {}{}", options_.partition,
+                  Seconds(timeout),
+                  request.kind == transport::QueryKind::kChanges
+                      ? " (a service older than the changes query does not answer it)"
+                      : ""));
 }
 
 }  // namespace tagfleet::inventory

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "common/identifier.h"
+#include "services/inventory/change_query.h"
 #include "transport/status_counters.h"
 
 namespace tagfleet::inventory {
@@ -17,10 +18,17 @@ using transport::InventoryReplyMsg;
 using transport::InventoryRequestMsg;
 using transport::NodeState;
 using transport::ReplyStatus;
+using transport::TagChangeMsg;
 using transport::TagMapEntryMsg;
 
 // Keys of the service's rate-limited log lines.
-enum LogKey : uint64_t { kLogRefusedEntry = 1, kLogReplyFailed, kLogTakeFailed, kLogStatusFailed };
+enum LogKey : uint64_t {
+  kLogRefusedEntry = 1,
+  kLogReplyFailed,
+  kLogTakeFailed,
+  kLogStatusFailed,
+  kLogChangeTooOld
+};
 
 // DDS takes at most this many samples per call.
 constexpr size_t kTakeChunk = 256;
@@ -65,7 +73,7 @@ Status InventoryServiceOptions::Validate() const {
     return InvalidArgumentError("query limits on radius and box area must be positive");
   }
   if (per_client_queue < 1 || max_clients < 1 || intake_per_round < 1 || answers_per_round < 1 ||
-      busy_replies_per_round < 1 || tag_map_per_round < 1) {
+      busy_replies_per_round < 1 || tag_map_per_round < 1 || max_changes < 1) {
     return InvalidArgumentError("queue sizes and per-round batches must be at least 1");
   }
   if (status_period.count() < 0 || map_settle.count() < 0 || map_max_wait.count() < 0) {
@@ -84,6 +92,8 @@ StatusOr<std::unique_ptr<InventoryService>> InventoryService::Create(
   map_options.partition = options.partition;
   auto tag_map = transport::Subscriber<TagMapEntryMsg>::Create(participant, map_options);
   if (!tag_map.ok()) return tag_map.status().WithContext("tag map subscriber");
+  auto tag_changes = transport::Subscriber<TagChangeMsg>::Create(participant, map_options);
+  if (!tag_changes.ok()) return tag_changes.status().WithContext("tag change subscriber");
 
   const std::string query_partition = options.query_partition.value_or(options.partition);
   transport::SubscriberOptions request_options;
@@ -109,16 +119,18 @@ StatusOr<std::unique_ptr<InventoryService>> InventoryService::Create(
 
   TAGFLEET_ASSIGN_OR_RETURN(auto waitset, transport::WaitSet::Create(participant));
   TAGFLEET_RETURN_IF_ERROR(waitset.Attach(tag_map->read_condition()));
+  TAGFLEET_RETURN_IF_ERROR(waitset.Attach(tag_changes->read_condition()));
   TAGFLEET_RETURN_IF_ERROR(waitset.Attach(requests->read_condition()));
 
   return std::unique_ptr<InventoryService>(new InventoryService(
-      std::move(options), std::move(participant), std::move(*tag_map), std::move(*requests),
-      std::move(*replies), std::move(status), std::move(waitset)));
+      std::move(options), std::move(participant), std::move(*tag_map), std::move(*tag_changes),
+      std::move(*requests), std::move(*replies), std::move(status), std::move(waitset)));
 }
 
 InventoryService::InventoryService(InventoryServiceOptions options,
                                    transport::Participant participant,
                                    transport::Subscriber<TagMapEntryMsg> tag_map,
+                                   transport::Subscriber<TagChangeMsg> tag_changes,
                                    transport::Subscriber<InventoryRequestMsg> requests,
                                    transport::Publisher<InventoryReplyMsg> replies,
                                    std::optional<transport::Publisher<transport::StatusMsg>> status,
@@ -126,12 +138,15 @@ InventoryService::InventoryService(InventoryServiceOptions options,
     : options_(std::move(options)),
       participant_(std::move(participant)),
       tag_map_(std::move(tag_map)),
+      tag_changes_(std::move(tag_changes)),
       requests_(std::move(requests)),
       replies_(std::move(replies)),
       status_(std::move(status)),
       waitset_(std::move(waitset)),
       tags_(options_.cell_size_m),
       readiness_({.settle = options_.map_settle, .max_wait = options_.map_max_wait}),
+      changes_(options_.max_changes),
+      changes_readiness_({.settle = options_.map_settle, .max_wait = options_.map_max_wait}),
       queue_(options_.per_client_queue, options_.max_clients),
       telemetry_(options_.name, transport::NodeKind::kInventory),
       query_seconds_(telemetry_.Histogram(telemetry::histograms::kQuerySeconds)) {}
@@ -160,6 +175,9 @@ void InventoryService::CountKind(transport::QueryKind kind) {
       break;
     case transport::QueryKind::kBox:
       counters_.queries_box.fetch_add(1, std::memory_order_relaxed);
+      break;
+    case transport::QueryKind::kChanges:
+      counters_.queries_changes.fetch_add(1, std::memory_order_relaxed);
       break;
   }
 }
@@ -205,6 +223,11 @@ InventoryStats InventoryService::stats() const {
   s.queries_where = get(counters_.queries_where);
   s.queries_near = get(counters_.queries_near);
   s.queries_box = get(counters_.queries_box);
+  s.queries_changes = get(counters_.queries_changes);
+  s.tag_changes = get(counters_.tag_changes);
+  s.tag_changes_received = get(counters_.tag_changes_received);
+  s.tag_change_duplicates = get(counters_.tag_change_duplicates);
+  s.tag_changes_dropped = tag_changes_.rejects().total();
   s.answered_ok = get(counters_.answered_ok);
   s.not_found = get(counters_.not_found);
   s.invalid = get(counters_.invalid);
@@ -224,6 +247,7 @@ void InventoryService::Loop() {
   Clock::time_point next_status = Clock::now();
   while (!stop_.load(std::memory_order_relaxed)) {
     bool worked = IngestTagMap();
+    worked |= IngestChanges();
     UpdateReadiness();
     worked |= TakeRequests();
     worked |= AnswerQueued();
@@ -236,7 +260,9 @@ void InventoryService::Loop() {
     if (worked || !queue_.empty()) continue;
     // A replica still settling wakes up often enough to notice it became ready (and to say
     // so in its log and heartbeat) without a request to wake it.
-    auto wait = counters_.ready.load() || !readiness_.any_samples() ? kMaxWait : milliseconds(50);
+    const bool settling =
+        (!counters_.ready.load() && readiness_.any_samples()) || changes_.settling();
+    auto wait = settling ? milliseconds(50) : kMaxWait;
     if (status_) {
       wait = std::min(wait, std::chrono::duration_cast<std::chrono::milliseconds>(
                                 std::max(next_status - now, Clock::duration::zero())));
@@ -283,6 +309,52 @@ bool InventoryService::IngestTagMap() {
   return taken > 0;
 }
 
+bool InventoryService::IngestChanges() {
+  size_t taken = 0;
+  while (taken < options_.tag_map_per_round) {
+    StatusOr<std::vector<TagChangeMsg>> batch =
+        tag_changes_.Take(std::min(kTakeChunk, options_.tag_map_per_round - taken));
+    if (!batch.ok()) {
+      log_.Log(kLogTakeFailed, spdlog::level::err, "inventory {}: taking tag changes: {}",
+               options_.name, batch.status().ToString());
+      break;
+    }
+    if (batch->empty()) break;
+    taken += batch->size();
+    changes_.Write([&](ChangeLog& log) {
+      for (const TagChangeMsg& change : *batch) {
+        switch (log.Add(change)) {
+          case ChangeLog::AddResult::kAdded:
+            counters_.tag_changes_received.fetch_add(1, std::memory_order_relaxed);
+            break;
+          case ChangeLog::AddResult::kDuplicate:
+          case ChangeLog::AddResult::kReplaced:
+            counters_.tag_change_duplicates.fetch_add(1, std::memory_order_relaxed);
+            break;
+          case ChangeLog::AddResult::kTooOld:
+            log_.Log(kLogChangeTooOld, spdlog::level::debug,
+                     "inventory {}: tag change {} older than the {} held, not kept", options_.name,
+                     change.seq, log.size());
+            break;
+        }
+      }
+    });
+  }
+  if (taken > 0) {
+    changes_readiness_.OnSamples(MapReadiness::Clock::now());
+    counters_.tag_changes.store(changes_.writer_view().size(), std::memory_order_relaxed);
+  }
+  ChangesReady();
+  return taken > 0;
+}
+
+bool InventoryService::ChangesReady() {
+  const bool ready =
+      !changes_readiness_.any_samples() || changes_readiness_.Ready(MapReadiness::Clock::now());
+  changes_.SetSettling(!ready);
+  return ready;
+}
+
 bool InventoryService::TakeRequests() {
   size_t taken = 0;
   while (taken < options_.intake_per_round) {
@@ -325,7 +397,18 @@ bool InventoryService::AnswerQueued() {
     ++answered;
     const auto start = std::chrono::steady_clock::now();
     InventoryReplyMsg reply;
-    if (ready || store.empty()) {
+    if (request->kind == transport::QueryKind::kChanges) {
+      if (ChangesReady()) {
+        reply = AnswerChanges(changes_.writer_view(), *request, options_.limits);
+      } else {
+        reply.client_id = request->client_id;
+        reply.request_id = request->request_id;
+        reply.status = ReplyStatus::kUnavailable;
+        reply.map_version = changes_.writer_view().map_version();
+        reply.message = fmt::format("receiving the tag changes ({} so far); retry later",
+                                    changes_.writer_view().size());
+      }
+    } else if (ready || store.empty()) {
       reply = Answer(store, *request, options_.limits);
     } else {
       reply.client_id = request->client_id;
@@ -400,6 +483,11 @@ void InventoryService::PublishStatus(NodeState state) {
   AddCounter(msg, transport::counters::kQueriesWhere, s.queries_where);
   AddCounter(msg, transport::counters::kQueriesNear, s.queries_near);
   AddCounter(msg, transport::counters::kQueriesBox, s.queries_box);
+  AddCounter(msg, transport::counters::kQueriesChanges, s.queries_changes);
+  AddCounter(msg, transport::counters::kTagChanges, s.tag_changes);
+  AddCounter(msg, transport::counters::kTagChangesReceived, s.tag_changes_received);
+  AddCounter(msg, transport::counters::kTagChangeDuplicates, s.tag_change_duplicates);
+  AddCounter(msg, transport::counters::kTagChangesDropped, s.tag_changes_dropped);
   AddCounter(msg, transport::counters::kAnsweredOk, s.answered_ok);
   AddCounter(msg, transport::counters::kNotFound, s.not_found);
   AddCounter(msg, transport::counters::kInvalid, s.invalid);

@@ -15,6 +15,7 @@
 #include "services/inventory/fair_queue.h"
 #include "services/inventory/map_readiness.h"
 #include "services/inventory/query_engine.h"
+#include "services/inventory/shared_change_log.h"
 #include "services/inventory/shared_tag_store.h"
 #include "services/inventory/tag_store.h"
 #include "telemetry/node_telemetry.h"
@@ -55,8 +56,12 @@ struct InventoryServiceOptions {
   size_t intake_per_round = 4096;
   size_t answers_per_round = 64;
   size_t busy_replies_per_round = 256;
-  // Tag map samples taken per round at most, before requests get their turn.
+  // Tag map samples taken per round at most, before requests get their turn; as many tag
+  // changes again.
   size_t tag_map_per_round = 8192;
+  // Tag changes kept (the newest by seq); about 100 bytes each. 100000: the mapper's history
+  // depth (transport/topics.h, kTagChangeHistoryDepth) many times over.
+  size_t max_changes = 100000;
   // A starting replica answers "receiving the tag map, retry" until the tag map stream has been
   // quiet this long after its first sample, or for at most map_max_wait (see MapReadiness).
   // Zero settle: answer from the first sample on.
@@ -81,6 +86,11 @@ struct InventoryStats {
   uint64_t queries_where = 0;     // Valid requests by kind.
   uint64_t queries_near = 0;
   uint64_t queries_box = 0;
+  uint64_t queries_changes = 0;
+  uint64_t tag_changes = 0;            // Changes held.
+  uint64_t tag_changes_received = 0;   // Change samples that added a change.
+  uint64_t tag_change_duplicates = 0;  // Change samples of a seq already held (or replacing it).
+  uint64_t tag_changes_dropped = 0;    // Change samples the transport dropped as invalid.
   uint64_t answered_ok = 0;
   uint64_t not_found = 0;
   uint64_t invalid = 0;
@@ -91,8 +101,9 @@ struct InventoryStats {
   uint64_t max_queued = 0;  // Most requests waiting at once.
 };
 
-// The inventory service: keeps the tag map of tagfleet/tag_map in a TagStore and answers
-// tagfleet/inventory/request with tagfleet/inventory/reply.
+// The inventory service: keeps the tag map of tagfleet/tag_map in a TagStore and the changes of
+// tagfleet/tag_change in a ChangeLog, and answers tagfleet/inventory/request with
+// tagfleet/inventory/reply.
 //
 // One thread runs the loop: take tag map samples (they come first, and a starting replica
 // answers only once MapReadiness says it holds the whole map), take requests into a FairQueue
@@ -122,11 +133,14 @@ class InventoryService {
 
   // The replica's tag map, for readers on other threads (the HTTP API): SharedTagStore::Read.
   const SharedTagStore& tags() const { return tags_; }
+  // The replica's tag changes, likewise: SharedChangeLog::Read.
+  const SharedChangeLog& changes() const { return changes_; }
   const InventoryServiceOptions& options() const { return options_; }
 
  private:
   InventoryService(InventoryServiceOptions options, transport::Participant participant,
                    transport::Subscriber<transport::TagMapEntryMsg> tag_map,
+                   transport::Subscriber<transport::TagChangeMsg> tag_changes,
                    transport::Subscriber<transport::InventoryRequestMsg> requests,
                    transport::Publisher<transport::InventoryReplyMsg> replies,
                    std::optional<transport::Publisher<transport::StatusMsg>> status,
@@ -134,6 +148,9 @@ class InventoryService {
 
   void Loop();
   bool IngestTagMap();
+  bool IngestChanges();
+  // Whether changes queries are answered: no change received yet, or the stream settled.
+  bool ChangesReady();
   bool TakeRequests();
   bool AnswerQueued();
   // Latches stats().ready and logs the moment; true if ready.
@@ -147,6 +164,7 @@ class InventoryService {
   // Declared before the endpoints: they are its children and must be deleted first.
   transport::Participant participant_;
   transport::Subscriber<transport::TagMapEntryMsg> tag_map_;
+  transport::Subscriber<transport::TagChangeMsg> tag_changes_;
   transport::Subscriber<transport::InventoryRequestMsg> requests_;
   transport::Publisher<transport::InventoryReplyMsg> replies_;
   std::optional<transport::Publisher<transport::StatusMsg>> status_;
@@ -155,6 +173,10 @@ class InventoryService {
   // Written by the loop thread only; read by it without a lock and by others through Read.
   SharedTagStore tags_;
   MapReadiness readiness_;
+  SharedChangeLog changes_;
+  // A late replica receives the change history like the map, over some time: it answers
+  // changes queries "unavailable" from its first change until that stream settles.
+  MapReadiness changes_readiness_;
   FairQueue<transport::InventoryRequestMsg> queue_;
   struct Refusal {
     std::string client_id;
@@ -173,7 +195,8 @@ class InventoryService {
     std::atomic<uint64_t> tags{0}, map_version{0}, tag_updates{0}, tag_map_refused{0};
     std::atomic<uint64_t> requests{0}, answered_ok{0}, not_found{0}, invalid{0};
     std::atomic<uint64_t> unavailable{0}, busy{0}, shed{0}, reply_failures{0}, max_queued{0};
-    std::atomic<uint64_t> queries_where{0}, queries_near{0}, queries_box{0};
+    std::atomic<uint64_t> queries_where{0}, queries_near{0}, queries_box{0}, queries_changes{0};
+    std::atomic<uint64_t> tag_changes{0}, tag_changes_received{0}, tag_change_duplicates{0};
   } counters_;
   telemetry::NodeTelemetry telemetry_;
   telemetry::LatencyHistogram& query_seconds_;

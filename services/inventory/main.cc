@@ -83,9 +83,13 @@ int main(int argc, char** argv) {
   app.add_option("--max-box-area-m2", options.limits.max_box_area_m2, "Largest box area, m²")
       ->capture_default_str()
       ->check(CLI::Range(0.001, 1.0e13));
+  app.add_option("--max-changes", options.max_changes,
+                 "Tag changes kept (the newest by seq); each about 100 bytes")
+      ->capture_default_str()
+      ->check(CLI::Range(size_t{1}, size_t{100000000}));
   app.add_option("--map-settle-s", map_settle_s,
-                 "A starting replica answers only once the tag map stream was quiet this long "
-                 "(0: at once), s")
+                 "A starting replica answers only once the tag map stream (for changes "
+                 "queries: the tag change stream) was quiet this long (0: at once), s")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 60.0));
   app.add_option("--map-max-wait-s", map_max_wait_s,
@@ -214,8 +218,8 @@ int main(int argc, char** argv) {
     http_options->api.on_query = [svc = service->get()](
                                      transport::QueryKind kind, transport::ReplyStatus status,
                                      double seconds) { svc->RecordQuery(kind, status, seconds); };
-    http_front_end = std::make_unique<inventory::InventoryHttpFrontEnd>((*service)->tags(),
-                                                                        std::move(*http_options));
+    http_front_end = std::make_unique<inventory::InventoryHttpFrontEnd>(
+        (*service)->tags(), (*service)->changes(), std::move(*http_options));
     // /metrics, /healthz and /readyz beside the API, on the same port (docs/metrics.md).
     telemetry::MountTelemetryRoutes(http_front_end->routes(), (*service)->telemetry());
     if (const Status started = http_front_end->Start(); !started.ok()) {

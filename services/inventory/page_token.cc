@@ -58,6 +58,11 @@ uint64_t QueryFingerprint(const transport::InventoryRequestMsg& r) {
   }
   // Only when set, so that an unfiltered listing keeps the fingerprint it had before the filter.
   if (r.state_mask != 0) mix(r.state_mask);
+  // A changes query's filter; not after_seq, which moves from page to page.
+  if (r.kind == transport::QueryKind::kChanges) {
+    mix(std::bit_cast<uint64_t>(r.since_s));
+    mix(r.change_kind_mask);
+  }
   return h;
 }
 

@@ -10,6 +10,8 @@
 #include <tuple>
 #include <vector>
 
+#include "services/inventory/change_query.h"
+
 namespace tagfleet::inventory {
 namespace {
 
@@ -193,6 +195,8 @@ Status ValidateRequest(const InventoryRequestMsg& request, const QueryLimits& li
       return ValidateNear(request, limits);
     case QueryKind::kBox:
       return ValidateBox(request, limits);
+    case QueryKind::kChanges:
+      return ValidateChangesRequest(request);
   }
   return InvalidArgumentError("unknown query kind");
 }
@@ -267,9 +271,12 @@ InventoryReplyMsg AnswerPage(const TagStore& store, const InventoryRequestMsg& r
       FillRanked(matches, request, "to the box centre", offset, reply);
       return reply;
     }
+    case QueryKind::kChanges:
+      break;  // Answered from the change log: AnswerChanges.
   }
   reply.status = ReplyStatus::kInternal;
-  reply.message = "unknown query kind";
+  reply.message =
+      fmt::format("{} queries are not answered from the tag store", QueryKindName(request.kind));
   return reply;
 }
 
@@ -281,6 +288,8 @@ const char* QueryKindName(transport::QueryKind kind) {
       return "near";
     case QueryKind::kBox:
       return "box";
+    case QueryKind::kChanges:
+      return "changes";
   }
   return "unknown";
 }

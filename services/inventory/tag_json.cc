@@ -2,7 +2,9 @@
 
 #include <cmath>
 
+#include "services/inventory/change_query.h"
 #include "services/inventory/query_engine.h"
+#include "slam/core/tag_change.h"
 #include "slam/core/tag_state.h"
 
 namespace tagfleet::inventory {
@@ -35,6 +37,12 @@ nlohmann::json QueryJson(const InventoryRequestMsg& r, std::string_view epc_text
       q["y1_m"] = r.y1_m;
       q["limit"] = r.limit;
       break;
+    case QueryKind::kChanges:
+      q["since_s"] = r.since_s;
+      if (r.change_kind_mask != 0) q["change_kind"] = ChangeKindFilterText(r.change_kind_mask);
+      if (r.after_seq != 0) q["after_seq"] = r.after_seq;
+      q["limit"] = r.limit;
+      break;
   }
   if (r.state_mask != 0) q["state"] = StateFilterText(r.state_mask);
   return q;
@@ -58,6 +66,24 @@ nlohmann::json ResultJson(const TagMapEntryMsg& e, const InventoryRequestMsg& r)
   return j;
 }
 
+nlohmann::json ChangeJson(const transport::TagChangeMsg& c) {
+  nlohmann::json j = {{"seq", c.seq},
+                      {"epc", c.epc.ToString()},
+                      {"kind", slam::TagChangeKindName(c.kind)},
+                      {"detected_s", c.detected_s},
+                      {"change_s", c.change_s},
+                      {"map_version", c.map_version}};
+  if (slam::HasOldPosition(c.kind)) {
+    j["old_x_m"] = c.old_x_m;
+    j["old_y_m"] = c.old_y_m;
+  }
+  if (slam::HasNewPosition(c.kind)) {
+    j["new_x_m"] = c.new_x_m;
+    j["new_y_m"] = c.new_y_m;
+  }
+  return j;
+}
+
 nlohmann::json ReplyDocument(const nlohmann::json& query, const InventoryReplyMsg& reply,
                              const InventoryRequestMsg& request) {
   if (reply.status != ReplyStatus::kOk) {
@@ -68,13 +94,15 @@ nlohmann::json ReplyDocument(const nlohmann::json& query, const InventoryReplyMs
             {"results", nlohmann::json::array()}};
   }
   nlohmann::json results = nlohmann::json::array();
-  for (const TagMapEntryMsg& e : reply.results) results.push_back(ResultJson(e, request));
-  return {{"query", query},
-          {"status", "ok"},
-          {"message", reply.message},
-          {"map_version", reply.map_version},
-          {"count", reply.results.size()},
-          {"results", std::move(results)}};
+  if (request.kind == QueryKind::kChanges) {
+    for (const transport::TagChangeMsg& c : reply.changes) results.push_back(ChangeJson(c));
+  } else {
+    for (const TagMapEntryMsg& e : reply.results) results.push_back(ResultJson(e, request));
+  }
+  const size_t count = results.size();
+  return {{"query", query},           {"status", "ok"},
+          {"message", reply.message}, {"map_version", reply.map_version},
+          {"count", count},           {"results", std::move(results)}};
 }
 
 nlohmann::json FailureDocument(const nlohmann::json& query, std::string_view status,

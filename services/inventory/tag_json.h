@@ -11,7 +11,8 @@
 namespace tagfleet::inventory {
 
 // What was asked: {"kind", and "epc" (where, as typed), or the centre, radius and limit (near),
-// or the corners and limit (box), and "state" (the filter as StateFilterText) when one is set}.
+// or the corners and limit (box), and "state" (the filter as StateFilterText) when one is set;
+// changes: since_s, limit, and change_kind (ChangeKindFilterText) and after_seq when set}.
 nlohmann::json QueryJson(const transport::InventoryRequestMsg& request, std::string_view epc_text);
 
 // One tag: epc, x_m, y_m, cov_xx_m2, cov_xy_m2, cov_yy_m2, radius95_m, n_reads, last_seen_s,
@@ -20,8 +21,12 @@ nlohmann::json QueryJson(const transport::InventoryRequestMsg& request, std::str
 nlohmann::json ResultJson(const transport::TagMapEntryMsg& entry,
                           const transport::InventoryRequestMsg& request);
 
-// The whole answer: query, status, message, map_version and results; `count` only when the
-// status is ok.
+// One tag change: seq, epc, kind (a slam::TagChangeKindName), detected_s, change_s,
+// map_version, and old_x_m, old_y_m / new_x_m, new_y_m when the kind carries them.
+nlohmann::json ChangeJson(const transport::TagChangeMsg& change);
+
+// The whole answer: query, status, message, map_version and results (tags, or for a changes
+// query ChangeJson documents in seq order); `count` only when the status is ok.
 nlohmann::json ReplyDocument(const nlohmann::json& query, const transport::InventoryReplyMsg& reply,
                              const transport::InventoryRequestMsg& request);
 

@@ -165,6 +165,10 @@ Status MapperService::Init() {
         auto tag_map_pub,
         transport::Publisher<transport::TagMapEntryMsg>::Create(*participant_, pub));
     tag_map_pub_.emplace(std::move(tag_map_pub));
+    TAGFLEET_ASSIGN_OR_RETURN(
+        auto tag_change_pub,
+        transport::Publisher<transport::TagChangeMsg>::Create(*participant_, pub));
+    tag_change_pub_.emplace(std::move(tag_change_pub));
     TagMapLoopOptions tag_loop;
     tag_loop.period = std::chrono::duration_cast<std::chrono::milliseconds>(
         std::chrono::duration<double>(options_.tag_map_period_s));
@@ -173,7 +177,8 @@ Status MapperService::Init() {
                  method::DescribeCovarianceScale(tag_loop.map.posterior, model));
     tag_map_ = std::make_unique<TagMapLoop>(
         *core_, model, tag_loop,
-        [this](const std::vector<transport::TagMapEntryMsg>& e) { PublishTagMap(e); });
+        [this](const std::vector<transport::TagMapEntryMsg>& e) { PublishTagMap(e); },
+        [this](const std::vector<transport::TagChangeMsg>& c) { return PublishTagChanges(c); });
   }
   if (live_map_) live_map_->SetGraphVersion(core_->graph_version());
   http_core_.store(core_.get(), std::memory_order_release);
@@ -392,6 +397,18 @@ void MapperService::PublishTagMap(const std::vector<transport::TagMapEntryMsg>& 
   }
 }
 
+size_t MapperService::PublishTagChanges(const std::vector<transport::TagChangeMsg>& changes) {
+  for (size_t i = 0; i < changes.size(); ++i) {
+    if (const Status s = tag_change_pub_->Write(changes[i]); !s.ok()) {
+      spdlog::warn("mapper: tag change {} ({} {}): {}; retried next round", changes[i].seq,
+                   slam::TagChangeKindName(changes[i].kind), changes[i].epc.ToString(),
+                   s.ToString());
+      return i;
+    }
+  }
+  return changes.size();
+}
+
 MapperServiceStats MapperService::Stats() const {
   MapperServiceStats s;
   s.incarnation = incarnation_;
@@ -466,6 +483,7 @@ void MapperService::PublishStatus(transport::NodeState state) {
     AddCounter(msg, counters::kTagMapRounds, s.tag_map.rounds);
     AddCounter(msg, counters::kTagsMapped, s.tag_map.tags);
     AddCounter(msg, counters::kTagEntriesPublished, s.tag_map.entries_published);
+    AddCounter(msg, counters::kTagChangesPublished, s.tag_map.changes_published);
     AddCounter(msg, counters::kTagMapInquiries, s.tag_map.inquiries);
     AddCounter(msg, counters::kTagMapVersion, s.tag_map.map_version);
     AddCounter(msg, counters::kPendingDetections, s.core.pending_detections);

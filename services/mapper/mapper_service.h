@@ -107,6 +107,8 @@ class MapperService {
   void PublishPendingAcks();
   void PublishTrajectories(bool with_nodes, std::span<const std::string> only);
   void PublishTagMap(const std::vector<transport::TagMapEntryMsg>& entries);
+  // TagMapLoop::PublishChanges: writes in order, stops at the first failure.
+  size_t PublishTagChanges(const std::vector<transport::TagChangeMsg>& changes);
   void PublishStatus(transport::NodeState state);
   // --http-listen: the live map's snapshot (its layout from --site-plan) and the server with the
   // live map's and the telemetry's routes, started first thing in Init so that /healthz answers
@@ -139,6 +141,7 @@ class MapperService {
   std::unique_ptr<MapperCore> core_;
   std::unique_ptr<OptimizerLoop> optimizer_;
   std::optional<transport::Publisher<transport::TagMapEntryMsg>> tag_map_pub_;
+  std::optional<transport::Publisher<transport::TagChangeMsg>> tag_change_pub_;
   std::unique_ptr<TagMapLoop> tag_map_;  // Null with --no-tags or without a detection model.
 
   std::atomic<bool> stop_{false};

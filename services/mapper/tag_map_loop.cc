@@ -9,14 +9,16 @@
 
 #include "io/tag_map_csv.h"
 #include "method/tag_mapping.h"
+#include "services/mapper/tag_change_feed.h"
 
 namespace tagfleet::mapper {
 
 TagMapLoop::TagMapLoop(MapperCore& core, slam::DetectionModel model, TagMapLoopOptions options,
-                       Publish publish)
+                       Publish publish, PublishChanges publish_changes)
     : core_(core),
       options_(options),
       publish_(std::move(publish)),
+      publish_changes_(std::move(publish_changes)),
       map_(std::move(model), options_.map) {}
 
 void TagMapLoop::Start() {
@@ -63,7 +65,13 @@ transport::TagMapEntryMsg TagMapLoop::EntryLocked(const slam::TagMapEntry& e,
 size_t TagMapLoop::RunRound(bool cancellable) {
   const auto start = std::chrono::steady_clock::now();
   std::vector<transport::TagMapEntryMsg> changed;
+  std::vector<transport::TagChangeMsg> new_changes;
   size_t tags = 0, inquiries = 0, pending = 0;
+  uint64_t last_change_seq = 0;
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    last_change_seq = stats_.last_change_seq;
+  }
   {
     std::lock_guard<std::mutex> lock(map_mu_);
     const MapperCore::TagMapFeed feed = core_.TagMapFeedSince(known_);
@@ -99,11 +107,21 @@ size_t TagMapLoop::RunRound(bool cancellable) {
     }
     for (const auto& [tag, e] : entries) tags += e.estimate.valid ? 1 : 0;
     inquiries = map_.num_inquiries();
+    if (publish_changes_)
+      new_changes = UnpublishedChanges(map_.changes(), last_change_seq, dictionary, map_version_);
   }
   if (!changed.empty() && publish_) publish_(changed);
+  // After the entries, so that a client that reads a change finds the tag's new state.
+  size_t changes_written = 0;
+  if (!new_changes.empty()) {
+    changes_written = std::min(publish_changes_(new_changes), new_changes.size());
+    if (changes_written > 0) last_change_seq = new_changes[changes_written - 1].seq;
+  }
   std::lock_guard<std::mutex> lock(mu_);
   ++stats_.rounds;
   stats_.entries_published += changed.size();
+  stats_.changes_published += changes_written;
+  stats_.last_change_seq = last_change_seq;
   stats_.tags = tags;
   stats_.inquiries = inquiries;
   stats_.map_version = map_version_;

@@ -32,9 +32,11 @@ struct TagMapLoopOptions {
 struct TagMapLoopStats {
   uint64_t rounds = 0;
   uint64_t entries_published = 0;
-  size_t tags = 0;           // Tags with an estimate.
-  size_t inquiries = 0;      // Inquiries in the map.
-  uint64_t map_version = 0;  // Graph version of the last round's trajectories.
+  uint64_t changes_published = 0;  // Tag changes handed to PublishChanges and written.
+  uint64_t last_change_seq = 0;    // seq of the latest change published; 0: none.
+  size_t tags = 0;                 // Tags with an estimate.
+  size_t inquiries = 0;            // Inquiries in the map.
+  uint64_t map_version = 0;        // Graph version of the last round's trajectories.
   double last_round_s = 0.0;
   size_t last_changed = 0;
   size_t pending = 0;  // Tags a cut-short round left for the next.
@@ -43,12 +45,16 @@ struct TagMapLoopStats {
 // The second mapping pass while the mapper runs (docs/mapper.md, "Tag map"): each round takes
 // the inquiries stored since the last round and every map-frame robot's current estimates from
 // the core, updates the incremental slam::TagMap (new inquiries added, moved ones re-posed),
-// recomputes the tags whose evidence changed and hands exactly those entries to `publish`.
+// recomputes the tags whose evidence changed and hands exactly those entries to `publish`, then
+// the map's change log beyond the last change published to `publish_changes`.
 class TagMapLoop {
  public:
   using Publish = std::function<void(const std::vector<transport::TagMapEntryMsg>&)>;
+  // Writes the changes (in seq order) and returns how many of them, from the front, it wrote;
+  // the rest are offered again the next round.
+  using PublishChanges = std::function<size_t(const std::vector<transport::TagChangeMsg>&)>;
   TagMapLoop(MapperCore& core, slam::DetectionModel model, TagMapLoopOptions options,
-             Publish publish);
+             Publish publish, PublishChanges publish_changes = nullptr);
   ~TagMapLoop() { Stop(); }
   TagMapLoop(const TagMapLoop&) = delete;
   TagMapLoop& operator=(const TagMapLoop&) = delete;
@@ -76,6 +82,7 @@ class TagMapLoop {
   MapperCore& core_;
   const TagMapLoopOptions options_;
   Publish publish_;
+  PublishChanges publish_changes_;
 
   mutable std::mutex map_mu_;  // Guards the map state below; held for a round.
   slam::TagMap map_;

@@ -78,11 +78,17 @@ TEST_F(TagMapLoopTest, PublishesEveryMappedTagThenOnlyWhatChanged) {
   ASSERT_NE(core, nullptr);
   std::map<slam::Epc, transport::TagMapEntryMsg> published;
   size_t publish_calls = 0;
-  TagMapLoop loop(*core, core->setup().calibration.detection_model, {},
-                  [&](const std::vector<transport::TagMapEntryMsg>& entries) {
-                    ++publish_calls;
-                    for (const auto& e : entries) published[e.epc] = e;
-                  });
+  size_t change_calls = 0;
+  TagMapLoop loop(
+      *core, core->setup().calibration.detection_model, {},
+      [&](const std::vector<transport::TagMapEntryMsg>& entries) {
+        ++publish_calls;
+        for (const auto& e : entries) published[e.epc] = e;
+      },
+      [&](const std::vector<transport::TagChangeMsg>& changes) {
+        ++change_calls;
+        return changes.size();
+      });
 
   // Nothing stored yet: nothing to publish.
   EXPECT_EQ(loop.RunRound(), 0u);
@@ -110,6 +116,10 @@ TEST_F(TagMapLoopTest, PublishesEveryMappedTagThenOnlyWhatChanged) {
   EXPECT_EQ(stats.tags, all.size());
   EXPECT_EQ(stats.rounds, 4u);
   EXPECT_EQ(stats.entries_published, first + second);
+  // The map's change log stays empty without change detection: no change is offered.
+  EXPECT_EQ(change_calls, 0u);
+  EXPECT_EQ(stats.changes_published, 0u);
+  EXPECT_EQ(stats.last_change_seq, 0u);
   EXPECT_EQ(stats.inquiries, fleet_.inquiries());
 
   // What was published is the current map, entry for entry; it equals the batch pass over the
