@@ -3,14 +3,15 @@
 # --http-listen on a free port (reported through --http-port-file), fed a 400-tag map by
 # tagfleet-publish-tag-map, asked with curl. Checks: 503 before the map; each endpoint's answer,
 # the same documents as `tagfleet query --json`; paging and a token refused once the map
-# changed; every bad-input kind; bearer tokens; CORS; the rate limit of one address not
+# changed; GET /v1/changes (empty before any change, 503 while a change history streams in,
+# then the document of `tagfleet query --json changes`); every bad-input kind; bearer tokens; CORS; the rate limit of one address not
 # starving another; a slow client disconnected; /openapi.json the checked-in file; and every
 # response recorded here validated against the schema the OpenAPI document declares for it,
 # every declared response (but 500) seen at least once.
 set -euo pipefail
 FLEET_NAME=inventory-http
 source "$(dirname "$0")/fleet_lib.sh"
-fleet_require_bins tagfleet-inventory tagfleet-publish-tag-map tagfleet
+fleet_require_bins tagfleet-inventory tagfleet-publish-tag-map tagfleet-publish-tag-changes tagfleet
 command -v curl >/dev/null || fleet_fail "curl is not installed (deploy/install-deps.sh)"
 /usr/bin/python3 -c 'import jsonschema' 2>/dev/null ||
   fleet_fail "python3-jsonschema is not installed (deploy/install-deps.sh)"
@@ -207,8 +208,53 @@ head -c 2000000 /dev/zero | tr '\0' ' ' >"$W/huge.json"
 call /v1/tags:lookup 413 -H 'Content-Type: application/json' --data-binary "@$W/huge.json" "$A/v1/tags:lookup"
 expect_error payload_too_large "request body too large"
 
-call /v1/changes 501 "$A/v1/changes?since=0"
-expect_error not_implemented "tag change detection is not implemented yet"
+# Changes: none detected yet is an empty answer, not an error.
+call /v1/changes 200 "$A/v1/changes?since=0"
+[ "$(field "$BODY" 'd["count"], d["results"]')" = "0 []" ] || fleet_fail "changes: $(cat "$BODY")"
+call /v1/changes 400 "$A/v1/changes?since=-1"
+expect_error invalid_argument "changes: since -1 s is negative"
+call /v1/changes 400 "$A/v1/changes?kind=lost"
+expect_error invalid_argument "'lost' is not a change kind; give one or more of moved, appeared or missing"
+# 30 changes, one every 100 ms: the stream does not pause for inv-a's --map-settle-s 0.3 until
+# it ends, so meanwhile the replica answers 503.
+fleet_spawn changes "$FLEET_BIN/tagfleet-publish-tag-changes" --partition "$PART" \
+  --domain "$FLEET_DOMAIN" --count 30 --period-ms 100
+CHANGES=$FLEET_LAST_PID
+N=$((N + 1))
+BODY="$W/r$N.json"
+for _ in $(seq 1 50); do
+  STATUS=$(curl -sS -o "$BODY" -w '%{http_code}' "$A/v1/changes") || fleet_fail "curl failed"
+  [ "$STATUS" = 503 ] && break
+  sleep 0.05
+done
+[ "$STATUS" = 503 ] || fleet_fail "changes: no 503 while the history streamed in: $(cat "$BODY")"
+expect_error unavailable "receiving the tag changes ("
+echo "GET /v1/changes 503 $BODY" >>"$MANIFEST"
+fleet_wait_for_log "$W/changes.log" '^published 30$' 20 || fleet_fail "change publisher did not publish"
+for _ in $(seq 1 50); do
+  STATUS=$(curl -sS -o "$W/changes-poll.json" -w '%{http_code}' "$A/v1/changes?since=1100") || true
+  [ "$STATUS" = 200 ] && break
+  sleep 0.1
+done
+call /v1/changes 200 "$A/v1/changes?since=1100&kind=moved,missing&limit=5"
+"$FLEET_BIN/tagfleet" query --domain "$FLEET_DOMAIN" --partition "$PART" --timeout-s 10 --json \
+  changes --since 1100 --kind missing,moved --limit 5 >"$W/cli-changes.json" ||
+  fleet_fail "tagfleet query changes failed"
+/usr/bin/python3 - "$BODY" "$W/cli-changes.json" <<'PY' || fleet_fail "HTTP and CLI changes documents differ"
+import json, sys
+http, cli = (json.load(open(p)) for p in sys.argv[1:])
+assert http.pop("next_page_token"), http
+# seq s is detected at 1000 + 10 s, of kind moved, appeared, missing in turn from seq 1.
+assert [c["seq"] for c in http["results"]] == [10, 12, 13, 15, 16], http
+assert http["message"].startswith("14 changes matched"), http["message"]
+assert http == cli, (http, cli)
+PY
+TOKEN=$(/usr/bin/python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["next_page_token"])' "$BODY")
+call /v1/changes 200 "$A/v1/changes?since=1100&kind=moved,missing&limit=5&page_token=$TOKEN"
+[ "$(field "$BODY" '[c["seq"] for c in d["results"]]')" = "[18, 19, 21, 22, 24]" ] ||
+  fleet_fail "changes page 2: $(cat "$BODY")"
+kill -TERM "$CHANGES"
+wait "$CHANGES" 2>/dev/null || true
 
 # The served document is the checked-in file, byte for byte.
 call /openapi.json 200 "$A/openapi.json"
