@@ -12,6 +12,7 @@
 
 #include "slam/core/tag_dictionary.h"
 #include "transport/conversions.h"
+#include "transport/tag_change_conversions.h"
 #include "transport/validation.h"
 
 namespace {
@@ -164,13 +165,16 @@ void FuzzInventoryRequest(FuzzedDataProvider& in, const ValidationLimits& limits
   tagfleet_wire_InventoryRequest s{};
   FillText(in, s.client_id);
   s.request_id = in.ConsumeIntegral<uint64_t>();
-  s.kind = RawEnum<tagfleet_wire_QueryKind>(in, tagfleet_wire_QUERY_BOX);
+  s.kind = RawEnum<tagfleet_wire_QueryKind>(in, tagfleet_wire_QUERY_CHANGES);
   FillText(in, s.epc);
   for (double* v : {&s.x_m, &s.y_m, &s.radius_m, &s.x0_m, &s.y0_m, &s.x1_m, &s.y1_m}) {
     *v = Number(in);
   }
   s.limit = in.ConsumeIntegral<uint32_t>();
   s.state_mask = in.ConsumeIntegral<uint32_t>();
+  s.since_s = Number(in);
+  s.change_kind_mask = in.ConsumeIntegral<uint32_t>();
+  s.after_seq = in.ConsumeIntegral<uint64_t>();
   const CheckResult check = CheckInventoryRequest(s, limits);
   const StatusOr<InventoryRequestMsg> msg = FromWire(s);
   if (!check && !msg.ok()) std::abort();
@@ -187,6 +191,19 @@ void FuzzInventoryReply(FuzzedDataProvider& in, const ValidationLimits& limits) 
       in.ConsumeIntegralInRange<uint32_t>(0, kMaxElements));
   for (auto& e : results) FillEntry(in, e);
   Attach(results, s.results);
+  // The changes of a changes reply: the same checks and conversion as tagfleet/tag_change's.
+  std::vector<tagfleet_wire_TagChange> changes(
+      in.ConsumeIntegralInRange<uint32_t>(0, kMaxElements));
+  for (auto& c : changes) {
+    FillText(in, c.epc);
+    c.kind = RawEnum<tagfleet_wire_TagChangeKind>(in, tagfleet_wire_CHANGE_MISSING);
+    c.seq = in.ConsumeIntegral<uint64_t>();
+    for (double* v : {&c.detected_s, &c.change_s, &c.old_x_m, &c.old_y_m, &c.new_x_m, &c.new_y_m})
+      *v = Number(in);
+    c.map_version = in.ConsumeIntegral<uint64_t>();
+    if (!CheckTagChange(c, limits) && !TagChangeFromWire(c).ok()) std::abort();
+  }
+  Attach(changes, s.changes);
   const CheckResult check = CheckInventoryReply(s, limits);
   const StatusOr<InventoryReplyMsg> msg = FromWire(s);
   if (!check && !msg.ok()) std::abort();

@@ -30,7 +30,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string epc_text = in.ConsumeRandomLengthString(40);
   StatusOr<slam::Epc> epc = inventory::ParseEpcText(epc_text);
   if (epc.ok()) request.epc = *epc;
-  request.kind = static_cast<transport::QueryKind>(in.ConsumeIntegralInRange<int>(0, 3));
+  request.kind = static_cast<transport::QueryKind>(in.ConsumeIntegralInRange<int>(0, 4));
   request.x_m = Number(in);
   request.y_m = Number(in);
   request.radius_m = Number(in);
@@ -39,6 +39,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   request.x1_m = Number(in);
   request.y1_m = Number(in);
   request.limit = in.ConsumeIntegralInRange<uint32_t>(0, 20000);
+  request.since_s = Number(in);
+  request.change_kind_mask = in.ConsumeIntegralInRange<uint32_t>(0, 15);
   const bool transport_limits = in.ConsumeBool();
   const inventory::QueryLimits limits =
       transport_limits ? inventory::TransportQueryLimits() : inventory::QueryLimits{};
