@@ -79,11 +79,13 @@ expect_grants() {  # expect_grants NAME "PUBLISH..." "SUBSCRIBE..."
 # A robot writes its data only in its own partition (transport/robot_partition.h).
 expect_grants r1 "tagfleet/inquiry@*/robot/r1 tagfleet/odometry@*/robot/r1 tagfleet/status" \
   "tagfleet/ack tagfleet/trajectory"
-expect_grants mapper "tagfleet/ack tagfleet/status tagfleet/tag_map tagfleet/trajectory" \
+expect_grants mapper \
+  "tagfleet/ack tagfleet/status tagfleet/tag_change tagfleet/tag_map tagfleet/trajectory" \
   "tagfleet/inquiry tagfleet/odometry"
 expect_grants inventory "tagfleet/inventory/reply tagfleet/status" \
-  "tagfleet/inventory/request tagfleet/tag_map"
-expect_grants operator "tagfleet/inventory/request" "tagfleet/inventory/reply tagfleet/status"
+  "tagfleet/inventory/request tagfleet/tag_change tagfleet/tag_map"
+expect_grants operator "tagfleet/inventory/request" \
+  "tagfleet/inventory/reply tagfleet/status tagfleet/tag_change"
 
 # Revocation: the list in every identity directory names the revoked certificate, and is in the
 # properties.

@@ -112,7 +112,7 @@ fi
 # Role templates, by the topic constants of transport/topics.h.
 declare -A publishes=(
   [robot]="kInquiryTopic kOdometryTopic kStatusTopic"
-  [mapper]="kAckTopic kTrajectoryTopic kTagMapTopic kStatusTopic"
+  [mapper]="kAckTopic kTrajectoryTopic kTagMapTopic kTagChangeTopic kStatusTopic"
   [inventory]="kInventoryReplyTopic kStatusTopic"
   [operator]="kInventoryRequestTopic"
 )
@@ -123,8 +123,8 @@ declare -A bound=(
 declare -A subscribes=(
   [robot]="kAckTopic kTrajectoryTopic"
   [mapper]="kInquiryTopic kOdometryTopic"
-  [inventory]="kInventoryRequestTopic kTagMapTopic"
-  [operator]="kInventoryReplyTopic kStatusTopic"
+  [inventory]="kInventoryRequestTopic kTagMapTopic kTagChangeTopic"
+  [operator]="kInventoryReplyTopic kStatusTopic kTagChangeTopic"
 )
 # Every topic has a role that writes it and one that reads it, and every role names real topics:
 # a topic added to topics.h without a role here, or renamed there, stops this script.
