@@ -103,10 +103,26 @@ constexpr std::array kAgent = {
 };
 
 constexpr std::array kInventory = {
-    kTags,          kTagUpdates,          kTagMapRefused,      kTagMapDropped,   kRequests,
-    kRequestsDropped, kQueriesWhere,      kQueriesNear,        kQueriesBox,      kQueriesChanges,
-    kTagChanges,    kTagChangesReceived,  kTagChangeDuplicates, kTagChangesDropped, kAnsweredOk,
-    kNotFound,      kInvalid,             kUnavailable,        kBusy,            kShed,
+    kTags,
+    kTagUpdates,
+    kTagMapRefused,
+    kTagMapDropped,
+    kRequests,
+    kRequestsDropped,
+    kQueriesWhere,
+    kQueriesNear,
+    kQueriesBox,
+    kQueriesChanges,
+    kTagChanges,
+    kTagChangesReceived,
+    kTagChangeDuplicates,
+    kTagChangesDropped,
+    kAnsweredOk,
+    kNotFound,
+    kInvalid,
+    kUnavailable,
+    kBusy,
+    kShed,
     kReplyFailures,
 };
 
