@@ -40,8 +40,8 @@ constexpr QosProfile TrajectoryQos() { return LatestValueProfile(); }
 // One instance per tag; a late-joining inventory replica gets the whole map.
 constexpr QosProfile TagMapQos() { return LatestValueProfile(); }
 // How many of the latest tag changes the mapper's writer keeps for a late reader (and a reader
-// may fall behind by before the oldest are overwritten): about 400 KB of samples, hours of a
-// large site's changes, a few seconds' work for an inventory to take.
+// may fall behind by before the oldest are overwritten): samples of about 110 bytes in XCDR2,
+// so about 450 KB in the writer and in each reader.
 inline constexpr int32_t kTagChangeHistoryDepth = 4096;
 // One keyless stream in detection order; a late inventory gets the latest
 // kTagChangeHistoryDepth events from the writer, the rest the mapper republishes on restart.

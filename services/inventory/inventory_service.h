@@ -59,8 +59,8 @@ struct InventoryServiceOptions {
   // Tag map samples taken per round at most, before requests get their turn; as many tag
   // changes again.
   size_t tag_map_per_round = 8192;
-  // Tag changes kept (the newest by seq); about 100 bytes each. 100000: the mapper's history
-  // depth (transport/topics.h, kTagChangeHistoryDepth) many times over.
+  // Tag changes kept (the newest by seq); about 120 bytes each in memory. 100000: the mapper's
+  // history depth (transport/topics.h, kTagChangeHistoryDepth) many times over.
   size_t max_changes = 100000;
   // A starting replica answers "receiving the tag map, retry" until the tag map stream has been
   // quiet this long after its first sample, or for at most map_max_wait (see MapReadiness).

@@ -84,7 +84,7 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::Range(0.001, 1.0e13));
   app.add_option("--max-changes", options.max_changes,
-                 "Tag changes kept (the newest by seq); each about 100 bytes")
+                 "Tag changes kept (the newest by seq); each about 120 bytes of memory")
       ->capture_default_str()
       ->check(CLI::Range(size_t{1}, size_t{100000000}));
   app.add_option("--map-settle-s", map_settle_s,
