@@ -151,16 +151,32 @@ std::vector<PassInquiry> TagMap::InquiriesNear(TagIndex tag, const Eigen::Vector
   return out;
 }
 
+double TagMap::VisitWindowStart(TagIndex tag, double since_s) const {
+  const double none = -std::numeric_limits<double>::infinity();
+  if (options_.max_visits <= 0) return none;
+  std::vector<double> stamps;
+  for (size_t d : detections_.at(tag))
+    if (nodes_[d].stamp_s >= since_s) stamps.push_back(nodes_[d].stamp_s);
+  std::sort(stamps.begin(), stamps.end(), std::greater<>());
+  int visits = stamps.empty() ? 0 : 1;
+  for (size_t i = 1; i < stamps.size(); ++i) {
+    if (stamps[i - 1] - stamps[i] <= options_.changes.passes.gap_s) continue;
+    if (++visits > options_.max_visits) return stamps[i - 1] - options_.changes.passes.gap_s;
+  }
+  return none;
+}
+
 TagMapEntry TagMap::ComputeEntry(TagIndex tag, double since_s, std::vector<TagObservation>& obs,
                                  std::vector<size_t>& members) {
   std::vector<char>& used = used_;
   used.resize(nodes_.size(), 0);
   obs.clear();
   members.clear();
+  const double from_s = std::max(since_s, VisitWindowStart(tag, since_s));
   for (size_t d : detections_[tag]) {
-    if (nodes_[d].stamp_s < since_s) continue;
+    if (nodes_[d].stamp_s < from_s) continue;
     ForNodesNear(nodes_[d].pose.x_m, nodes_[d].pose.y_m, reach_m_, [&](size_t id) {
-      if (!used[id] && nodes_[id].stamp_s >= since_s) {
+      if (!used[id] && nodes_[id].stamp_s >= from_s) {
         used[id] = 1;
         members.push_back(id);
       }

@@ -60,6 +60,11 @@ struct TagMapOptions {
   // every observation 1. 0.5 m: see docs/tag-mapping.md.
   double correlation_m = 0.5;
   ChangeDetectionOptions changes;
+  // A tag's estimate uses the inquiries of its latest max_visits visits (a visit: reads of it,
+  // by any robot, without a gap longer than changes.passes.gap_s) and the robots' approach to the
+  // first of them, so that a round's cost over a whole shift is bounded by the place, not by the
+  // hours; and an estimate follows what the latest visits see. 0 = every inquiry.
+  int max_visits = 8;
 };
 
 // The second mapping pass (Sect. VI: "a second pass over the sensor data"): every tag's position
@@ -113,6 +118,9 @@ class TagMap {
   // The tag's entry from the inquiries at or after since_s near those that detected it.
   TagMapEntry ComputeEntry(TagIndex tag, double since_s, std::vector<TagObservation>& obs,
                            std::vector<size_t>& members);
+  // Where the tag's latest TagMapOptions::max_visits visits since since_s begin (minus the gap,
+  // for the approach); -infinity when it has no more visits than that.
+  double VisitWindowStart(TagIndex tag, double since_s) const;
   // The inquiries within reach of `place`, stamped in [from_s, to_s), for SplitIntoPasses.
   std::vector<PassInquiry> InquiriesNear(TagIndex tag, const Eigen::Vector2d& place, double from_s,
                                          double to_s) const;

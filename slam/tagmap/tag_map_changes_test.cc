@@ -298,3 +298,38 @@ TEST(TagMapChangesTest, SwitchedOffItLogsNothing) {
 
 }  // namespace
 }  // namespace tagfleet::slam
+
+namespace tagfleet::slam {
+namespace {
+
+TEST(TagMapVisitsTest, AnEstimateUsesTheLatestVisitsOnly) {
+  std::vector<Tag> tags = TwoAisles();
+  DetectionModel model = TrainModel();
+  TagMapOptions all_options;
+  all_options.max_visits = 0;
+  TagMapOptions latest_options;
+  latest_options.max_visits = 4;
+  TagMap all(model, all_options), latest(model, latest_options);
+  std::mt19937 rng(5);
+  uint32_t index = 0;
+  double stamp = 0.0;
+  for (int p = 0; p < 10; ++p) {
+    stamp += 30.0;
+    for (double s = 0.0; s <= 30.0; s += 0.3, stamp += 0.3, ++index) {
+      const Pose2 pose(s, 0.0, 0.0);
+      const Fingerprint f = Read(pose, tags, rng);
+      all.AddInquiry({0, index}, stamp, f, pose);
+      latest.AddInquiry({0, index}, stamp, f, pose);
+    }
+  }
+  all.Recompute();
+  latest.Recompute();
+  const TagMapEntry& a = all.entries().at(10);
+  const TagMapEntry& l = latest.entries().at(10);
+  EXPECT_GT(a.num_reads, 2 * l.num_reads);
+  EXPECT_GT(l.num_reads, 0);
+  EXPECT_LT((l.estimate.mean - tags[10].place).norm(), 0.6);
+}
+
+}  // namespace
+}  // namespace tagfleet::slam
