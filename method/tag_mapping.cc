@@ -13,6 +13,7 @@
 #include "io/csv_reader.h"
 #include "io/layout_csv.h"
 #include "io/number_format.h"
+#include "io/tag_truth_at.h"
 #include "io/text_file.h"
 #include "slam/eval/rigid_alignment.h"
 #include "slam/tagmap/covariance_scale.h"
@@ -348,9 +349,14 @@ TagErrorMetrics EvaluateTags(const std::vector<io::TagMapRow>& rows, const io::D
                              const slam::Pose2& map_to_truth) {
   TagErrorMetrics m;
   m.num_estimated = rows.size();
-  m.num_true_tags = dataset.tag_truth.size();
+  // With inventory changes, the map is compared with where the tags are at the end.
+  double end_s = 0.0;
+  for (const slam::Inquiry& q : dataset.inquiries) end_s = std::max(end_s, q.stamp_s);
+  const std::vector<io::TagTruth> tags =
+      dataset.tag_changes.empty() ? dataset.tag_truth : io::TagTruthAt(dataset, end_s);
+  m.num_true_tags = tags.size();
   std::map<slam::Epc, Eigen::Vector2d> truth;
-  for (const auto& t : dataset.tag_truth) truth[t.epc] = {t.x_m, t.y_m};
+  for (const auto& t : tags) truth[t.epc] = {t.x_m, t.y_m};
   const Eigen::Matrix2d rot = map_to_truth.rotation();
   std::vector<double> errors;
   size_t inside = 0;

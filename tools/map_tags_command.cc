@@ -12,6 +12,7 @@
 #include "io/pose_csv.h"
 #include "io/tag_change_log_csv.h"
 #include "io/tag_map_csv.h"
+#include "method/change_evaluation.h"
 #include "method/evaluation_output.h"
 #include "method/progress_bar.h"
 #include "method/site_plan_reader.h"
@@ -177,6 +178,7 @@ int RunMapTags(const MapTagsOptions& o) {
     std::fprintf(stderr, "map-tags: %s\n", built.status().message().c_str());
     return 1;
   }
+  std::optional<method::ChangeEvaluation> change_evaluation;
   const std::optional<std::vector<io::TagMapRow>> rows =
       method::TagRows(*built, dataset->tags, dataset->Robots());
   if (o.round_s > 0.0) {
@@ -192,6 +194,14 @@ int RunMapTags(const MapTagsOptions& o) {
     }
     std::fprintf(stderr, "%s, written to %s\n", method::CountTagChanges(changes).c_str(),
                  path.c_str());
+    if (!dataset->tag_changes.empty() && dataset->has_ground_truth()) {
+      std::vector<slam::Epc> estimated;
+      for (const io::TagMapRow& r : *rows) estimated.push_back(r.epc);
+      const std::optional<slam::Pose2> joint =
+          o.ground_truth ? std::nullopt : method::JointAlignment(*dataset, trajectories);
+      change_evaluation = method::EvaluateChanges(
+          *dataset, changes, estimated, calib->detection_model, joint.value_or(slam::Pose2()));
+    }
   }
   if (const Status s = io::WriteTagMapCsv(o.out, *rows); !s.ok()) {
     std::fprintf(stderr, "map-tags: %s\n", s.message().c_str());
@@ -204,7 +214,9 @@ int RunMapTags(const MapTagsOptions& o) {
   const method::TagErrorMetrics m = method::EvaluateTags(*rows, *dataset, align);
   if (o.json) {
     // The same keys as the "tags" object of evaluate's metrics.json.
-    PrintJson(method::TagErrorJson(m, aligned));
+    nlohmann::json j = method::TagErrorJson(m, aligned);
+    if (change_evaluation) j["changes"] = method::ChangeEvaluationJson(*change_evaluation);
+    PrintJson(j);
   } else {
     std::printf("tags estimated %zu (of %zu in tags.csv), written to %s\n", m.num_estimated,
                 m.num_true_tags, o.out.c_str());
@@ -215,6 +227,8 @@ int RunMapTags(const MapTagsOptions& o) {
           m.mean_m, m.median_m, m.p90_m, m.max_m, 100.0 * m.inside_95, m.multimodal, m.unplaced,
           m.mean_radius95_m, m.radius_to_error);
     }
+    if (change_evaluation)
+      std::printf("%s", method::FormatChangeEvaluation(*change_evaluation).c_str());
   }
   return 0;
 }
