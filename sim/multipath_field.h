@@ -27,7 +27,8 @@ class MultipathField {
  public:
   static constexpr int kWaves = 6;
 
-  MultipathField() = default;
+  // No fading (Eigen leaves a default-constructed vector uninitialised, so zero it explicitly).
+  MultipathField() { wave_vectors_rad_per_m_.fill(Eigen::Vector3d::Zero()); }
   static MultipathField Random(const MultipathSpec& spec, Rng& rng);
 
   // Fading gain in dB at antenna position p (map frame, metres); zero-mean, stddev_db.

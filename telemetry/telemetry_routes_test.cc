@@ -115,6 +115,8 @@ TEST_F(TelemetryRoutesTest, HealthIsOkInEveryStateReadinessOnlyWhileRunning) {
 }
 
 TEST_F(TelemetryRoutesTest, HeartbeatsPublishedWhileScrapingAreNeverTorn) {
+  // One heartbeat before the first scrape, whenever the publisher thread gets to run.
+  telemetry_.Publish(Heartbeat(transport::NodeState::kRunning, 0));
   std::atomic<bool> stop{false};
   std::thread publisher([&] {
     // Thousands of heartbeats per scrape; the pause keeps a loaded machine's scheduler from

@@ -21,16 +21,7 @@ ds=$W/supermarket
   fleet_fail "simulate: $(tail -n 5 "$W/simulate.log")"
 fleet_log "dataset: $(grep -E 'inquiries|inventory changes' "$W/simulate.log" | tr '\n' ' ')"
 total_inquiries=$(grep -c '"robot"' "$ds/rfid.jsonl")
-mapfile -t start_poses < <(python3 - "$ds/ground_truth.csv" <<'PY'
-import csv, sys
-first = {}
-for r in csv.DictReader(open(sys.argv[1])):
-    first.setdefault(r["robot"], r)
-for robot, r in first.items():
-    print("--start-pose")
-    print(f"{robot}={r['x']},{r['y']},{r['theta']}")
-PY
-)
+mapfile -t start_poses < <(fleet_start_poses "$ds")
 
 query() {
   "$FLEET_BIN/tagfleet" query --domain "$FLEET_DOMAIN" --partition inv --timeout-s 20 "$@"
@@ -93,12 +84,6 @@ print("changes: %s; moved or missing %d, of which %d changed before they were re
       % (", ".join("%d %s" % (n, k) for k, n in sorted(kinds.items())), flagged, true_flags))
 assert flagged == 0 or true_flags >= 0.5 * flagged, (flagged, true_flags)
 PY
-fleet_log "$(python3 - "$W/changes.json" "$ds/tag_changes.csv" "$published" 2>&1 <<'PY'
-import json, sys
-r = json.load(open(sys.argv[1]))
-print("reported kinds:", sorted({c["kind"] for c in r["results"]}))
-PY
-)"
 # Nothing after the last change; the missing tags are listed by state too.
 last=$(python3 -c "import json,sys; print(max(c['detected_s'] for c in json.load(open(sys.argv[1]))['results']) + 1)" "$W/changes.json")
 query changes --since "$last" >"$W/none.txt" || fleet_fail "query changes --since"

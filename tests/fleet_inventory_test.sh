@@ -22,17 +22,7 @@ fleet_calibration
 ds=$FLEET_WORK/supermarket
 fleet_dataset "$ds" 1 "${FLEET_LENGTH_M:-80}" supermarket
 total_inquiries=$(grep -c '"robot"' "$ds/rfid.jsonl")
-# Docking stations: each robot's true pose at its first odometry sample.
-mapfile -t start_poses < <(python3 - "$ds/ground_truth.csv" <<'PY'
-import csv, sys
-first = {}
-for r in csv.DictReader(open(sys.argv[1])):
-    first.setdefault(r["robot"], r)
-for robot, r in first.items():
-    print("--start-pose")
-    print(f"{robot}={r['x']},{r['y']},{r['theta']}")
-PY
-)
+mapfile -t start_poses < <(fleet_start_poses "$ds")
 
 query() {  # query REPLICA ARGS...
   local replica=$1

@@ -187,6 +187,21 @@ fleet_dataset() {
   fleet_log "dataset $1: $(grep -Eo '[0-9]+ inquiries' "$FLEET_WORK/simulate.log" | head -n 1)"
 }
 
+# fleet_start_poses DATASET : "--start-pose ROBOT=x,y,theta" (one word per line) for every robot
+# of the dataset: its docking station, the true pose at its first ground-truth sample, so that
+# the map frame is the simulator's.
+fleet_start_poses() {
+  python3 - "$1/ground_truth.csv" <<'PY'
+import csv, sys
+first = {}
+for r in csv.DictReader(open(sys.argv[1])):
+    first.setdefault(r["robot"], r)
+for robot, r in first.items():
+    print("--start-pose")
+    print(f"{robot}={r['x']},{r['y']},{r['theta']}")
+PY
+}
+
 # fleet_simulate OUT SCENARIO SEED LENGTH_M : one robot's simulated dataset.
 fleet_simulate() {
   "$FLEET_BIN/tagfleet" simulate --scenario "$2" --seed "$3" --length "$4" --out "$1" \

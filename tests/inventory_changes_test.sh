@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # Tag changes end to end, multi-process (docs/inventory.md, "Tag changes"):
 #  - a real mapper (its tag map running, so it has its tagfleet/tag_change writer) and an
-#    inventory: `tagfleet query changes` answers an empty list with exit 0, --follow --for ends
-#    cleanly, and the mapper's heartbeat counts tag_changes_published 0 (change detection does
-#    not fill the tag map's change log yet);
+#    inventory, no robot: `tagfleet query changes` answers an empty list with exit 0, --follow
+#    --for ends cleanly, and the mapper's heartbeat counts tag_changes_published 0 (changes
+#    detected from robots' reads: fleet_changes_test.sh);
 #  - tagfleet-publish-tag-changes standing in for detection: the CLI's lines, --json, --kind,
 #    --since, --limit; bad values with their messages and exit codes; --follow printing changes
 #    that arrive later (a second writer, as after a mapper restart, re-sending seqs already

@@ -28,16 +28,7 @@ fleet_calibration
 ds=$FLEET_WORK/supermarket
 fleet_dataset "$ds" 3 "${FLEET_LENGTH_M:-40}" supermarket
 total_inquiries=$(grep -c '"robot"' "$ds/rfid.jsonl")
-mapfile -t start_poses < <(python3 - "$ds/ground_truth.csv" <<'PY'
-import csv, sys
-first = {}
-for r in csv.DictReader(open(sys.argv[1])):
-    first.setdefault(r["robot"], r)
-for robot, r in first.items():
-    print("--start-pose")
-    print(f"{robot}={r['x']},{r['y']},{r['theta']}")
-PY
-)
+mapfile -t start_poses < <(fleet_start_poses "$ds")
 
 fleet_spawn inventory "$FLEET_BIN/tagfleet-inventory" --domain "$FLEET_DOMAIN" --name live-inv \
   --query-partition live-inv
