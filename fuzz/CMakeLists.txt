@@ -25,7 +25,8 @@ tagfleet_fuzzer(dds_sample_fuzzer tagfleet_transport tagfleet_idl)
 # The inventory's query logic and tag-map CSV, without its DDS service loop.
 set(_inv ${PROJECT_SOURCE_DIR}/services/inventory)
 add_library(tagfleet_fuzz_inventory STATIC ${_inv}/query_engine.cc ${_inv}/tag_store.cc
-  ${_inv}/spatial_index.cc ${_inv}/tag_map_entries.cc)
+  ${_inv}/spatial_index.cc ${_inv}/tag_map_entries.cc ${_inv}/change_query.cc
+  ${_inv}/change_log.cc)
 target_include_directories(tagfleet_fuzz_inventory PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
 target_link_libraries(tagfleet_fuzz_inventory PUBLIC tagfleet_io tagfleet_slam_core fmt::fmt)
 tagfleet_fuzzer(inventory_query_fuzzer tagfleet_fuzz_inventory)
