@@ -45,6 +45,8 @@ Status MapperOptions::Validate() const {
   if (optimize_iterations <= 0) return InvalidArgumentError("--optimize-iterations must be > 0");
   if (!(tag_map_period_s >= 0.05) || !std::isfinite(tag_map_period_s))
     return InvalidArgumentError("--tag-map-period-s must be >= 0.05");
+  if (tag_change_passes < 0 || tag_change_passes > 100)
+    return InvalidArgumentError("--tag-change-passes must be in 0..100");
   if (!(final_budget_s >= 0.0) || !std::isfinite(final_budget_s))
     return InvalidArgumentError("--final-budget-s must be >= 0");
   if (!(status_period_s > 0.0) || !std::isfinite(status_period_s))
@@ -128,6 +130,12 @@ void AddMapperOptions(CLI::App& app, MapperOptions* o, MapperCli* cli) {
                  "Pause between rounds of the running tag map (tags near new or moved "
                  "inquiries are recomputed and published)")
       ->check(CLI::Range(0.05, 3600.0))
+      ->capture_default_str();
+  app.add_option("--tag-change-passes", o->tag_change_passes,
+                 "Running tag map: a tag is reported missing after this many passes that would "
+                 "have read it (probability >= 0.9) did not, and appeared after as many before "
+                 "its first read; moves are detected too; 0 = no change detection")
+      ->check(CLI::Range(0, 100))
       ->capture_default_str();
   app.add_option("--site-plan", o->site_plan,
                  "The site's storage plan for the tag map (layout.csv: kind,x0,y0,x1,y1; every "

@@ -9,6 +9,7 @@
 #include "common/status.h"
 #include "method/config_schema.h"
 #include "services/mapper/mapper_config.h"
+#include "slam/tagmap/tag_map.h"
 #include "transport/domain.h"
 #include "transport/rejection.h"
 
@@ -58,6 +59,10 @@ struct MapperOptions {
   // Pause between rounds of the running tag map (published on tagfleet/tag_map); without
   // --no-tags and with a detection model in the calibration.
   double tag_map_period_s = 5.0;
+  // Change detection in the running tag map (docs/tag-mapping.md, "Inventory changes"): a tag is
+  // missing after this many qualifying passes without a read, and appeared after as many before
+  // its first; 0 turns change detection off.
+  int tag_change_passes = slam::ChangeDetectionOptions{}.missed_passes;
   // The site's storage plan (layout.csv) for the tag map, in the map frame: needs a start pose
   // of at least one robot (docs/tag-mapping.md, "Site plan"). Read at every start.
   std::string site_plan;
