@@ -169,6 +169,7 @@ int RunMapTags(const MapTagsOptions& o) {
                method::DescribeCovarianceScale(map.posterior, calib->detection_model).c_str());
   method::ProgressBar bar(stderr, "tags");
   map.changes.enabled = o.round_s > 0.0;
+  if (o.round_s > 0.0) map.max_visits = slam::kLifelongMaxVisits;
   auto built = method::BuildTagMap(
       *dataset, trajectories, calib->detection_model, map,
       [&](size_t done, size_t total) { bar.Update(done, total); },

@@ -173,6 +173,7 @@ Status MapperService::Init() {
     tag_loop.period = std::chrono::duration_cast<std::chrono::milliseconds>(
         std::chrono::duration<double>(options_.tag_map_period_s));
     tag_loop.map.posterior.site_plan = site_plan;
+    tag_loop.map.max_visits = slam::kLifelongMaxVisits;
     tag_loop.map.changes.enabled = options_.tag_change_passes > 0;
     if (tag_loop.map.changes.enabled)
       tag_loop.map.changes.missed_passes = options_.tag_change_passes;

@@ -37,7 +37,9 @@ struct TagMapEntry {
 // changes"). Passes (TagPassOptions) are the unit of evidence: a qualifying pass is one that would
 // have read the tag at its place with probability >= pass_probability.
 struct ChangeDetectionOptions {
-  bool enabled = true;
+  // Off by default: a map built once from all inquiries (map-tags, evaluate, calibration) has no
+  // earlier state to compare with; the running mapper and `map-tags --round` turn it on.
+  bool enabled = false;
   TagPassOptions passes;
   double pass_probability = 0.9;
   // Missing: this many qualifying passes since the tag's last read, none of which read it.
@@ -47,6 +49,9 @@ struct ChangeDetectionOptions {
   // mapped place, it lies farther than this and than the sum of the two 95 % radii from it.
   double min_move_m = 1.0;
 };
+
+// TagMapOptions::max_visits of a map that runs for hours.
+inline constexpr int kLifelongMaxVisits = 8;
 
 struct TagMapOptions {
   TagPosteriorOptions posterior;
@@ -63,8 +68,9 @@ struct TagMapOptions {
   // A tag's estimate uses the inquiries of its latest max_visits visits (a visit: reads of it,
   // by any robot, without a gap longer than changes.passes.gap_s) and the robots' approach to the
   // first of them, so that a round's cost over a whole shift is bounded by the place, not by the
-  // hours; and an estimate follows what the latest visits see. 0 = every inquiry.
-  int max_visits = 8;
+  // hours; and an estimate follows what the latest visits see. 0 = every inquiry (the default
+  // for a map built once; the running mapper and `map-tags --round` use kLifelongMaxVisits).
+  int max_visits = 0;
 };
 
 // The second mapping pass (Sect. VI: "a second pass over the sensor data"): every tag's position

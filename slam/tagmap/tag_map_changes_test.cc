@@ -71,7 +71,14 @@ DetectionModel TrainModel() {
 class World {
  public:
   explicit World(std::vector<Tag> tags)
-      : tags_(std::move(tags)), model_(TrainModel()), map_(model_, TagMapOptions{}) {}
+      : tags_(std::move(tags)), model_(TrainModel()), map_(model_, Options()) {}
+
+  static TagMapOptions Options() {
+    TagMapOptions options;
+    options.changes.enabled = true;
+    options.max_visits = kLifelongMaxVisits;
+    return options;
+  }
 
   // One pass along the aisle at `aisle_y` (alternating direction), 30 s after the last.
   void Pass(double aisle_y) {
