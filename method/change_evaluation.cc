@@ -51,15 +51,17 @@ ChangeEvaluation EvaluateChanges(const io::Dataset& dataset,
   if (inquiries.end_s > inquiries.start_s) e.hours = (inquiries.end_s - inquiries.start_s) / 3600.0;
   std::map<slam::Epc, std::vector<const io::TagChangeLogRow*>> by_tag;
   for (const io::TagChangeLogRow& r : detected) by_tag[r.epc].push_back(&r);
+  // Changes after the data end (the simulator's horizon may be longer) neither count as missed
+  // nor make a tag a changed one.
   std::map<slam::Epc, std::vector<const io::TagChangeTruth*>> truth_by_tag;
-  for (const io::TagChangeTruth& t : dataset.tag_changes) truth_by_tag[t.epc].push_back(&t);
+  for (const io::TagChangeTruth& t : dataset.tag_changes)
+    if (t.stamp_s <= inquiries.end_s) truth_by_tag[t.epc].push_back(&t);
   const double reach = std::max(0.5, model.ReachM());
 
   std::vector<double> delays[3];
   for (const auto& [epc, truths] : truth_by_tag) {
     for (size_t i = 0; i < truths.size(); ++i) {
       const io::TagChangeTruth& t = *truths[i];
-      if (t.stamp_s > inquiries.end_s) continue;
       const double next = i + 1 < truths.size() ? truths[i + 1]->stamp_s : kInf;
       ChangeKindScore& score = t.kind == slam::TagChangeKind::kMoved     ? e.moved
                                : t.kind == slam::TagChangeKind::kMissing ? e.missing

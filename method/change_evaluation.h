@@ -38,7 +38,7 @@ struct ChangeEvaluation {
   // the ones reported as moved within close_m by the end of the second pass.
   size_t moved_passed_twice = 0;
   size_t moved_within_two_passes = 0;
-  // Tags of tags.csv that never change and that the map estimated, and of those the ones it
+  // Tags that the map estimated and that do not change within the data, and of those the ones it
   // called moved or missing at some time.
   size_t unchanged_tags = 0;
   size_t unchanged_flagged = 0;

@@ -180,8 +180,7 @@ int RunMapTags(const MapTagsOptions& o) {
     return 1;
   }
   std::optional<method::ChangeEvaluation> change_evaluation;
-  const std::optional<std::vector<io::TagMapRow>> rows =
-      method::TagRows(*built, dataset->tags, dataset->Robots());
+  const std::vector<io::TagMapRow> rows = method::TagRows(*built, dataset->tags, dataset->Robots());
   if (o.round_s > 0.0) {
     const std::vector<io::TagChangeLogRow> changes = method::TagChangeRows(*built, dataset->tags);
     const std::string path =
@@ -197,14 +196,14 @@ int RunMapTags(const MapTagsOptions& o) {
                  path.c_str());
     if (!dataset->tag_changes.empty() && dataset->has_ground_truth()) {
       std::vector<slam::Epc> estimated;
-      for (const io::TagMapRow& r : *rows) estimated.push_back(r.epc);
+      for (const io::TagMapRow& r : rows) estimated.push_back(r.epc);
       const std::optional<slam::Pose2> joint =
           o.ground_truth ? std::nullopt : method::JointAlignment(*dataset, trajectories);
       change_evaluation = method::EvaluateChanges(
           *dataset, changes, estimated, calib->detection_model, joint.value_or(slam::Pose2()));
     }
   }
-  if (const Status s = io::WriteTagMapCsv(o.out, *rows); !s.ok()) {
+  if (const Status s = io::WriteTagMapCsv(o.out, rows); !s.ok()) {
     std::fprintf(stderr, "map-tags: %s\n", s.message().c_str());
     return 1;
   }
@@ -212,7 +211,7 @@ int RunMapTags(const MapTagsOptions& o) {
       o.ground_truth ? std::nullopt : method::JointAlignment(*dataset, trajectories);
   const bool aligned = joint.has_value();
   const slam::Pose2 align = joint.value_or(slam::Pose2());
-  const method::TagErrorMetrics m = method::EvaluateTags(*rows, *dataset, align);
+  const method::TagErrorMetrics m = method::EvaluateTags(rows, *dataset, align);
   if (o.json) {
     // The same keys as the "tags" object of evaluate's metrics.json.
     nlohmann::json j = method::TagErrorJson(m, aligned);

@@ -113,9 +113,7 @@ void TagMap::DetectChanges(TagIndex tag, TagMapEntry& entry, std::vector<TagObse
       if (Distance(nodes_[id].pose, old) > kFarReaches * reach_m_)
         first_far = std::min(first_far, nodes_[id].stamp_s);
     if (first_far < kInf) {
-      std::vector<TagObservation> moved_obs;
-      std::vector<size_t> moved_members;
-      TagMapEntry moved = ComputeEntry(tag, first_far, moved_obs, moved_members);
+      TagMapEntry moved = ComputeEntry(tag, first_far, obs, members);
       const std::vector<size_t> reads = reads_since(first_far, 0);
       bool contradicted = false;
       for (size_t id : reads) {
@@ -128,8 +126,6 @@ void TagMap::DetectChanges(TagIndex tag, TagMapEntry& entry, std::vector<TagObse
         Log(tag, TagChangeKind::kMoved, newest(reads), first_far, old, moved.estimate.mean);
         h.moved = true;
         entry = std::move(moved);
-        obs.swap(moved_obs);
-        members.swap(moved_members);
       }
     }
   }
