@@ -17,25 +17,16 @@ bool RateLimiter::Allow(std::string_view key, Clock::time_point now, double* ret
       by_key_.erase(lru_.back().key);
       lru_.pop_back();
     }
-    lru_.push_front({std::string(key), options_.burst, now});
+    lru_.push_front({std::string(key), TokenBucket(options_.burst, now)});
     it = by_key_.emplace(lru_.front().key, lru_.begin()).first;
   } else if (it->second != lru_.begin()) {
     lru_.splice(lru_.begin(), lru_, it->second);
   }
-  Bucket& b = *it->second;
-  const double elapsed_s = std::chrono::duration<double>(now - b.last).count();
-  if (elapsed_s > 0.0) {
-    b.tokens = std::min(options_.burst, b.tokens + elapsed_s * options_.rate_per_s);
-    b.last = now;
-  }
-  if (b.tokens >= 1.0) {
-    b.tokens -= 1.0;
-    return true;
-  }
+  TokenBucket& bucket = it->second->tokens;
+  if (bucket.Take(1.0, options_.rate_per_s, options_.burst, now)) return true;
   ++refused_;
-  if (retry_after_s != nullptr) {
-    *retry_after_s = options_.rate_per_s > 0.0 ? (1.0 - b.tokens) / options_.rate_per_s : 1.0;
-  }
+  if (retry_after_s != nullptr)
+    *retry_after_s = bucket.WaitS(1.0, options_.rate_per_s, options_.burst);
   return false;
 }
 

@@ -10,6 +10,8 @@
 #include <string_view>
 #include <unordered_map>
 
+#include "common/token_bucket.h"
+
 namespace tagfleet::http {
 
 struct RateLimitOptions {
@@ -40,8 +42,7 @@ class RateLimiter {
  private:
   struct Bucket {
     std::string key;
-    double tokens;
-    Clock::time_point last;
+    TokenBucket tokens;
   };
   using Lru = std::list<Bucket>;  // Most recently seen first.
 

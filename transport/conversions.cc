@@ -315,6 +315,20 @@ StatusOr<InquiryMsg> FromWire(const tagfleet_wire_Inquiry& s,
   return msg;
 }
 
+size_t CountNewTags(const tagfleet_wire_Inquiry& s, const slam::TagDictionary& dictionary) {
+  // An EPC is once per antenna at most (validation), but may be on several antennas.
+  std::vector<slam::Epc> fresh;
+  for (uint32_t a = 0; a < s.antennas._length; ++a) {
+    const tagfleet_wire_AntennaReads& antenna = s.antennas._buffer[a];
+    for (uint32_t i = 0; i < antenna.reads._length; ++i) {
+      StatusOr<slam::Epc> epc = ParseWireEpc(antenna.reads._buffer[i].epc);
+      if (epc.ok() && !dictionary.Find(*epc)) fresh.push_back(*epc);
+    }
+  }
+  std::sort(fresh.begin(), fresh.end());
+  return static_cast<size_t>(std::unique(fresh.begin(), fresh.end()) - fresh.begin());
+}
+
 Status ToWire(const OdometryMsg& msg, OdometryWire* out) {
   out->sample = tagfleet_wire_Odometry{};
   TAGFLEET_RETURN_IF_ERROR(CopyString(msg.robot, out->sample.robot, "robot"));

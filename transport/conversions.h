@@ -60,6 +60,8 @@ using InventoryRequestWire = WireHolder<tagfleet_wire_InventoryRequest>;
 [[nodiscard]] StatusOr<InquiryMsg> FromWire(const tagfleet_wire_Inquiry& s,
                                             const std::vector<std::string>& known_antennas,
                                             slam::TagDictionary& dictionary);
+// The EPCs of a valid inquiry (validation.h) that `dictionary` does not hold, each counted once.
+size_t CountNewTags(const tagfleet_wire_Inquiry& s, const slam::TagDictionary& dictionary);
 [[nodiscard]] StatusOr<OdometryMsg> FromWire(const tagfleet_wire_Odometry& s);
 [[nodiscard]] StatusOr<AckMsg> FromWire(const tagfleet_wire_Ack& s);
 [[nodiscard]] StatusOr<TrajectoryMsg> FromWire(const tagfleet_wire_Trajectory& s);

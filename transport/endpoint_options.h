@@ -2,7 +2,10 @@
 #define TAGFLEET_TRANSPORT_ENDPOINT_OPTIONS_H_
 
 #include <chrono>
+#include <cstddef>
+#include <functional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "slam/core/tag_dictionary.h"
@@ -33,6 +36,11 @@ struct SubscriberOptions {
   // InquiryMsg only (required there): received EPCs are interned here. Must outlive the
   // subscriber; written during Take.
   slam::TagDictionary* dictionary = nullptr;
+  // InquiryMsg only, optional: asked for every inquiry that passed every other check, before its
+  // EPCs are interned, with the number of them `dictionary` does not hold yet. A rejection drops
+  // the sample (counted under its reason) and interns nothing, so a robot over its budget
+  // cannot grow the dictionary. Called on the thread that takes.
+  std::function<CheckResult(std::string_view robot, size_t new_tags)> admit_inquiry;
   // Inventory requests and replies only: when set, samples of other clients are skipped
   // (neither returned nor counted as rejects), e.g. replies meant for other clients.
   std::string only_client_id;

@@ -28,6 +28,8 @@ const char* RejectReasonName(RejectReason reason) {
       return "stamp_backwards";
     case RejectReason::kRobotMismatch:
       return "robot_mismatch";
+    case RejectReason::kOverLimit:
+      return "over_limit";
   }
   return "unknown";
 }

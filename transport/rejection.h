@@ -24,8 +24,9 @@ enum class RejectReason : uint8_t {
   kStaleSeq,        // seq not above the last accepted one of that robot: a resend, not an error
   kStampBackwards,  // stamp before the last accepted one of that robot, or unordered nodes
   kRobotMismatch,   // a robot's sample from a writer outside that robot's partition
+  kOverLimit,       // a valid sample beyond one of the receiver's per-robot budgets
 };
-inline constexpr size_t kNumRejectReasons = 12;
+inline constexpr size_t kNumRejectReasons = 13;
 
 // Short snake_case name, stable for logs and status counters ("stale_seq").
 const char* RejectReasonName(RejectReason reason);

@@ -26,6 +26,8 @@ constexpr std::array<CounterSpec, kNumRejectReasons> kRejected = {{
     {"rejected_stamp_backwards", "samples refused: a stamp before the last accepted", "samples"},
     {"rejected_robot_mismatch",
      "samples refused: a robot's data from a writer outside that robot's partition", "samples"},
+    {"rejected_over_limit", "samples refused: the robot is over one of its budgets (--max-*)",
+     "samples"},
 }};
 
 constexpr std::array kMapper = {
@@ -39,6 +41,9 @@ constexpr std::array kMapper = {
     kHeldNow,
     kDroppedBufferFull,
     kDroppedRobotLimit,
+    kDroppedHeldBytes,
+    kLimitedNewTags,
+    kLimitedInquiryRate,
     kPassedBackwards,
     kRejected[0],
     kRejected[1],
@@ -52,6 +57,7 @@ constexpr std::array kMapper = {
     kRejected[9],
     kRejected[10],
     kRejected[11],
+    kRejected[12],
     kRejectedTotal,
     kStoreErrors,
     kStoreDegraded,
@@ -85,7 +91,7 @@ constexpr std::array kMapper = {
     kSnapshots,
     kSnapshotAgeS,
 };
-static_assert(kNumRejectReasons == 12, "one rejected_<reason> counter per RejectReason");
+static_assert(kNumRejectReasons == 13, "one rejected_<reason> counter per RejectReason");
 
 constexpr std::array kAgent = {
     kTotalMessages,      kTotalInquiries,   kGeneratedOdometry,

@@ -50,6 +50,13 @@ inline constexpr CounterSpec kDroppedBufferFull{
     "messages"};
 inline constexpr CounterSpec kDroppedRobotLimit{
     "dropped_robot_limit", "messages of robots beyond --max-robots", "messages"};
+inline constexpr CounterSpec kDroppedHeldBytes{
+    "dropped_held_bytes", "messages dropped because a robot's held messages reached --max-held-mib",
+    "messages"};
+inline constexpr CounterSpec kLimitedNewTags{
+    "limited_new_tags", "inquiries refused: their robot's budget of new EPCs was spent", "samples"};
+inline constexpr CounterSpec kLimitedInquiryRate{
+    "limited_inquiry_rate", "inquiries refused: their robot was over its inquiry rate", "samples"};
 inline constexpr CounterSpec kPassedBackwards{
     "passed_backwards", "received samples whose seq is not above their topic's last (resends)",
     "samples"};

@@ -6,8 +6,10 @@
 #include <algorithm>
 #include <optional>
 #include <string>
+#include <type_traits>
 
 #include "transport/codecs.h"
+#include "transport/conversions.h"
 #include "transport/robot_partition.h"
 #include "transport/typed_reader.h"
 
@@ -136,6 +138,12 @@ StatusOr<std::vector<Msg>> Subscriber<Msg>::Take(size_t max_samples) {
         backwards = last && C::Seq(wire) <= *last;
       }
       if (!backwards) rejection = state.sequences.Check(source, C::Seq(wire), C::Stamp(wire));
+    }
+    if constexpr (std::is_same_v<Msg, InquiryMsg>) {
+      if (!rejection && state.options.admit_inquiry) {
+        rejection =
+            state.options.admit_inquiry(source, CountNewTags(wire, *state.options.dictionary));
+      }
     }
     if (rejection) {
       drop(source, *rejection);

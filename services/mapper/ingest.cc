@@ -4,15 +4,30 @@
 
 namespace tagfleet::mapper {
 
+size_t ApproxBytes(const RobotMessage& message) {
+  size_t bytes = sizeof(RobotMessage) + message.robot().capacity();
+  if (message.is_inquiry()) {
+    for (const slam::SparseCounts& counts :
+         std::get<slam::Inquiry>(message.body).fingerprint.antennas)
+      bytes += sizeof(counts) + counts.capacity() * sizeof(slam::TagCount);
+  }
+  return bytes;
+}
+
+void IngestSequencer::Erase(Robot& r, std::map<uint64_t, RobotMessage>::iterator it) {
+  r.bytes -= ApproxBytes(it->second);
+  auto h = std::lower_bound(r.was_held.begin(), r.was_held.end(), it->first);
+  if (h != r.was_held.end() && *h == it->first) {
+    r.was_held.erase(h);
+    --total_held_;
+  }
+  r.waiting.erase(it);
+}
+
 void IngestSequencer::Seed(const std::string& robot, uint64_t last_applied) {
   Robot& r = robots_[robot];
   r.next = std::max(r.next, last_applied + 1);
-  while (!r.waiting.empty() && r.waiting.begin()->first < r.next)
-    r.waiting.erase(r.waiting.begin());
-  while (!r.was_held.empty() && r.was_held.front() < r.next) {
-    r.was_held.erase(r.was_held.begin());
-    --total_held_;
-  }
+  while (!r.waiting.empty() && r.waiting.begin()->first < r.next) Erase(r, r.waiting.begin());
 }
 
 OfferOutcome IngestSequencer::Offer(RobotMessage message) {
@@ -31,24 +46,26 @@ OfferOutcome IngestSequencer::Offer(RobotMessage message) {
     ++counters_.duplicates;
     return OfferOutcome::kDuplicate;
   }
+  const size_t bytes = ApproxBytes(message);
   if (seq == r.next) {
     r.waiting.emplace(seq, std::move(message));
+    r.bytes += bytes;
     return OfferOutcome::kReady;
   }
-  // Ahead of a gap. Held messages are those with key > next.
-  const size_t held_now = r.waiting.size() - (r.waiting.count(r.next) != 0 ? 1 : 0);
-  if (held_now >= options_.max_held_per_robot) {
-    // Drop the newest: the arriving message or the highest one held, whichever is later, so that
-    // what stays is what fills the gap soonest.
+  // Ahead of a gap. Held messages are those with key > next. While the buffer is over a bound,
+  // drop the newest: the arriving message or the highest one held, whichever is later, so that
+  // what stays is what fills the gap soonest.
+  for (;;) {
+    const size_t held_now = r.waiting.size() - (r.waiting.count(r.next) != 0 ? 1 : 0);
+    const bool full = held_now >= options_.max_held_per_robot;
+    if (!full && r.bytes + bytes <= options_.max_held_bytes_per_robot) break;
+    ++(full ? counters_.dropped_full : counters_.dropped_held_bytes);
     auto last = std::prev(r.waiting.end());
-    ++counters_.dropped_full;
-    if (last->first < seq) return OfferOutcome::kDroppedFull;
-    auto h = std::lower_bound(r.was_held.begin(), r.was_held.end(), last->first);
-    if (h != r.was_held.end() && *h == last->first) r.was_held.erase(h);
-    r.waiting.erase(last);
-    --total_held_;
+    if (last->first < seq || last->first == r.next) return OfferOutcome::kDroppedFull;
+    Erase(r, last);
   }
   r.waiting.emplace(seq, std::move(message));
+  r.bytes += bytes;
   r.was_held.insert(std::upper_bound(r.was_held.begin(), r.was_held.end(), seq), seq);
   ++total_held_;
   ++counters_.held;
@@ -68,12 +85,8 @@ void IngestSequencer::Advance(std::string_view robot) {
   Robot& r = it->second;
   auto m = r.waiting.find(r.next);
   if (m == r.waiting.end()) return;
-  r.waiting.erase(m);
-  if (!r.was_held.empty() && r.was_held.front() == r.next) {
-    r.was_held.erase(r.was_held.begin());
-    ++counters_.reordered;
-    --total_held_;
-  }
+  if (!r.was_held.empty() && r.was_held.front() == r.next) ++counters_.reordered;
+  Erase(r, m);
   ++r.next;
   ++counters_.applied;
 }
@@ -87,6 +100,11 @@ size_t IngestSequencer::held(std::string_view robot) const {
   auto it = robots_.find(robot);
   if (it == robots_.end()) return 0;
   return it->second.was_held.size();
+}
+
+size_t IngestSequencer::held_bytes(std::string_view robot) const {
+  auto it = robots_.find(robot);
+  return it == robots_.end() ? 0 : it->second.bytes;
 }
 
 size_t IngestSequencer::total_held() const { return total_held_; }

@@ -42,8 +42,8 @@ enum class OfferOutcome {
   kReady,        // seq is the robot's next expected one: Next() returns it.
   kHeld,         // seq lies ahead: held until the gap before it fills.
   kDuplicate,    // seq was applied already, or is held already: ignored.
-  kDroppedFull,  // The robot's reorder buffer was full and this was its newest message: dropped
-                 // (the agent resends it, since it is not acknowledged).
+  kDroppedFull,  // The robot's reorder buffer was full (messages or bytes) and this was its
+                 // newest message: dropped (the agent resends it, since it is not acknowledged).
   kRobotLimit,   // A new robot beyond max_robots: dropped.
 };
 
@@ -51,11 +51,15 @@ struct IngestCounters {
   uint64_t offered = 0;
   uint64_t applied = 0;
   uint64_t duplicates = 0;
-  uint64_t held = 0;       // Offers that had to wait for a gap.
-  uint64_t reordered = 0;  // Applied messages that had been held.
-  uint64_t dropped_full = 0;
+  uint64_t held = 0;                // Offers that had to wait for a gap.
+  uint64_t reordered = 0;           // Applied messages that had been held.
+  uint64_t dropped_full = 0;        // Held messages at max_held_per_robot.
+  uint64_t dropped_held_bytes = 0;  // Held bytes at max_held_bytes_per_robot.
   uint64_t robot_limit = 0;
 };
+
+// The memory a message takes while it waits, roughly: its reads dominate.
+size_t ApproxBytes(const RobotMessage& message);
 
 class IngestSequencer {
  public:
@@ -63,6 +67,9 @@ class IngestSequencer {
     // Messages held ahead of a gap, per robot. The two topics of one robot may be delivered
     // skewed by up to a DDS reader history; beyond this the newest held message is dropped.
     size_t max_held_per_robot = 2048;
+    // The bytes (ApproxBytes) a robot's waiting messages may take: an inquiry can carry up to
+    // 16 x 4096 reads, so the message bound alone would let one robot hold a gigabyte.
+    size_t max_held_bytes_per_robot = size_t{32} << 20;
     size_t max_robots = 4096;
   };
 
@@ -81,7 +88,8 @@ class IngestSequencer {
 
   // The seq the robot's next applied message must have (1 for a robot never seen).
   uint64_t next_expected(std::string_view robot) const;
-  size_t held(std::string_view robot) const;  // Held ahead of the next expected seq.
+  size_t held(std::string_view robot) const;        // Held ahead of the next expected seq.
+  size_t held_bytes(std::string_view robot) const;  // Of every message waiting, ready or held.
   size_t total_held() const;
   size_t num_robots() const { return robots_.size(); }
   std::vector<std::string> robots() const;
@@ -93,7 +101,10 @@ class IngestSequencer {
     uint64_t next = 1;
     std::map<uint64_t, RobotMessage> waiting;  // Keys >= next.
     std::vector<uint64_t> was_held;            // Seqs (sorted) that waited for a gap.
+    size_t bytes = 0;                          // ApproxBytes of `waiting`.
   };
+  // Removes `it` from r.waiting, and from r.was_held if it waited for a gap.
+  void Erase(Robot& r, std::map<uint64_t, RobotMessage>::iterator it);
   Options options_;
   std::map<std::string, Robot, std::less<>> robots_;
   IngestCounters counters_;

@@ -89,6 +89,42 @@ TEST(IngestSequencerTest, FullBufferDropsTheNewest) {
   EXPECT_EQ(s.Offer(Inq("r1", 5)), OfferOutcome::kReady);
 }
 
+RobotMessage BigInq(const std::string& robot, uint64_t seq, size_t reads) {
+  RobotMessage m = Inq(robot, seq);
+  auto& q = std::get<slam::Inquiry>(m.body);
+  q.fingerprint.antennas.resize(1);
+  for (size_t i = 0; i < reads; ++i)
+    q.fingerprint.antennas[0].push_back(
+        slam::TagCount{static_cast<slam::TagIndex>(i), static_cast<uint32_t>(1)});
+  q.fingerprint.antennas[0].shrink_to_fit();
+  return m;
+}
+
+TEST(IngestSequencerTest, HeldBytesAreBoundedPerRobotAndDropTheNewest) {
+  const size_t one = ApproxBytes(BigInq("r1", 2, 1000));
+  ASSERT_GT(one, 1000 * sizeof(slam::TagCount));
+  // Room for three such inquiries of r1 (and the bound is per robot).
+  IngestSequencer s(IngestSequencer::Options{
+      .max_held_per_robot = 100, .max_held_bytes_per_robot = 3 * one + one / 2, .max_robots = 10});
+  EXPECT_EQ(s.Offer(BigInq("r1", 3, 1000)), OfferOutcome::kHeld);
+  EXPECT_EQ(s.Offer(BigInq("r1", 5, 1000)), OfferOutcome::kHeld);
+  EXPECT_EQ(s.Offer(BigInq("r1", 7, 1000)), OfferOutcome::kHeld);
+  EXPECT_EQ(s.held_bytes("r1"), 3 * one);
+  EXPECT_EQ(s.Offer(BigInq("r1", 9, 1000)), OfferOutcome::kDroppedFull);  // The newest.
+  EXPECT_EQ(s.Offer(BigInq("r1", 4, 1000)), OfferOutcome::kHeld);         // Evicts 7.
+  EXPECT_EQ(s.counters().dropped_held_bytes, 2u);
+  EXPECT_EQ(s.counters().dropped_full, 0u);
+  // 2 fills the gap sooner than 5, which makes room for it.
+  EXPECT_EQ(s.Offer(BigInq("r2", 3, 1000)), OfferOutcome::kHeld) << "another robot's own room";
+  EXPECT_EQ(s.Offer(BigInq("r1", 2, 1000)), OfferOutcome::kHeld);
+  EXPECT_EQ(s.counters().dropped_held_bytes, 3u);
+  EXPECT_EQ(s.Offer(Odo("r1", 1)), OfferOutcome::kReady);  // The next seq is always taken.
+  EXPECT_EQ(Drain(s, "r1"), (std::vector<uint64_t>{1, 2, 3, 4}));
+  EXPECT_EQ(s.held_bytes("r1"), 0u);
+  EXPECT_EQ(s.held("r1"), 0u);
+  EXPECT_EQ(s.total_held(), 1u);  // r2's.
+}
+
 TEST(IngestSequencerTest, RobotsAreIndependent) {
   IngestSequencer s;
   EXPECT_EQ(s.Offer(Inq("bad", 5)), OfferOutcome::kHeld);    // A robot stuck at a gap ...

@@ -36,6 +36,9 @@ Status MapperOptions::Validate() const {
   if (reorder_buffer == 0) return InvalidArgumentError("--reorder-buffer must be > 0");
   if (max_robots == 0 || max_robots > 4096)
     return InvalidArgumentError("--max-robots must lie in 1..4096");
+  if (max_held_mib == 0 || max_held_mib > 65536)
+    return InvalidArgumentError("--max-held-mib must lie in 1..65536");
+  TAGFLEET_RETURN_IF_ERROR(robot_limits.Validate());
   if (!(sync_interval_s > 0.0) || !std::isfinite(sync_interval_s))
     return InvalidArgumentError("--sync-interval-ms must be > 0 ms");
   if (!(optimize_period_s >= 0.0) || !std::isfinite(optimize_period_s))
@@ -93,7 +96,24 @@ void AddMapperOptions(CLI::App& app, MapperOptions* o, MapperCli* cli) {
   app.add_option("--reorder-buffer", o->reorder_buffer,
                  "Messages held per robot ahead of a seq gap")
       ->capture_default_str();
+  app.add_option("--max-held-mib", o->max_held_mib,
+                 "MiB the messages held per robot ahead of a seq gap may take")
+      ->capture_default_str();
   app.add_option("--max-robots", o->max_robots, "Robots served at most")->capture_default_str();
+  app.add_option("--max-new-tags-per-s", o->robot_limits.new_tags_per_s,
+                 "EPCs never received before that one robot may add per second, sustained; an "
+                 "inquiry beyond is refused until the budget refills (0: no limit)")
+      ->capture_default_str();
+  app.add_option("--new-tags-burst", o->robot_limits.new_tags_burst,
+                 "New EPCs one robot may add at once")
+      ->capture_default_str();
+  app.add_option("--max-inquiries-per-s", o->robot_limits.inquiries_per_s,
+                 "Inquiries one robot may send per second, resends included, sustained (0: no "
+                 "limit)")
+      ->capture_default_str();
+  app.add_option("--inquiry-burst", o->robot_limits.inquiry_burst,
+                 "Inquiries one robot may send at once")
+      ->capture_default_str();
   // The options hold seconds; these flags take milliseconds (FinishMapperOptions converts).
   cli->sync_interval_ms = SecondsToMs(o->sync_interval_s);
   cli->optimize_period_ms = SecondsToMs(o->optimize_period_s);

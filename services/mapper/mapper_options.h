@@ -9,6 +9,7 @@
 #include "common/status.h"
 #include "method/config_schema.h"
 #include "services/mapper/mapper_config.h"
+#include "services/mapper/robot_limits.h"
 #include "slam/tagmap/tag_map.h"
 #include "transport/domain.h"
 #include "transport/rejection.h"
@@ -36,7 +37,10 @@ struct MapperOptions {
 
   // Ingest
   size_t reorder_buffer = 2048;  // Messages held ahead of a gap, per robot.
+  size_t max_held_mib = 32;      // Their bytes, per robot (IngestSequencer::Options).
   size_t max_robots = 1024;
+  // Budgets of new EPCs and inquiries per robot (robot_limits.h); max_robots is taken from above.
+  RobotLimitOptions robot_limits;
   double sync_interval_s = 0.010;  // Group commit of the store; acks follow each sync.
 
   // Background optimisation

@@ -84,6 +84,7 @@ Status MapperService::Init() {
                setup.first_start ? " (new)" : "", incarnation_, setup.config.Describe());
   CoreOptions core_options;
   core_options.ingest.max_held_per_robot = options_.reorder_buffer;
+  core_options.ingest.max_held_bytes_per_robot = options_.max_held_mib << 20;
   core_options.ingest.max_robots = options_.max_robots;
   core_options.sync_interval_s = options_.sync_interval_s;
   // A single detection can take tens of milliseconds of CPU and a batch's hundreds; every robot
@@ -107,6 +108,12 @@ Status MapperService::Init() {
   sub.partition = options_.partition;
   sub.known_antennas = core_->setup().config.antennas;
   sub.dictionary = &received_tags_;
+  RobotLimitOptions limits = options_.robot_limits;
+  limits.max_robots = options_.max_robots;
+  robot_limits_ = std::make_unique<RobotLimits>(limits);
+  sub.admit_inquiry = [limits = robot_limits_.get()](std::string_view robot, size_t new_tags) {
+    return limits->AdmitInquiry(robot, new_tags, RobotLimits::Clock::now());
+  };
   // The mapper orders and deduplicates by seq itself (ingest.h): a resend below the topic's
   // last seq may be exactly what fills a gap.
   sub.pass_backwards_seq = true;
@@ -116,6 +123,7 @@ Status MapperService::Init() {
       auto inquiry_sub, transport::Subscriber<transport::InquiryMsg>::Create(*participant_, sub));
   inquiry_sub_.emplace(std::move(inquiry_sub));
   sub.dictionary = nullptr;
+  sub.admit_inquiry = nullptr;
   sub.known_antennas.clear();
   TAGFLEET_ASSIGN_OR_RETURN(
       auto odometry_sub, transport::Subscriber<transport::OdometryMsg>::Create(*participant_, sub));
@@ -430,6 +438,7 @@ MapperServiceStats MapperService::Stats() const {
   {
     std::lock_guard<std::mutex> lock(stats_mu_);
     s.ingest = ingest_snapshot_;
+    if (robot_limits_) s.limits = robot_limits_->counters();
     s.held_now = held_snapshot_;
   }
   s.core = core_->Stats();
@@ -465,6 +474,9 @@ void MapperService::PublishStatus(transport::NodeState state) {
     AddCounter(msg, counters::kHeldNow, s.held_now);
     AddCounter(msg, counters::kDroppedBufferFull, s.ingest.dropped_full);
     AddCounter(msg, counters::kDroppedRobotLimit, s.ingest.robot_limit);
+    AddCounter(msg, counters::kDroppedHeldBytes, s.ingest.dropped_held_bytes);
+    AddCounter(msg, counters::kLimitedNewTags, s.limits.limited_new_tags);
+    AddCounter(msg, counters::kLimitedInquiryRate, s.limits.limited_inquiry_rate);
     AddCounter(msg, counters::kPassedBackwards, s.passed_backwards);
     for (size_t r = 0; r < kNumRejectReasons; ++r)
       msg.counters.emplace_back(RejectedCounterName(static_cast<RejectReason>(r)), s.rejected[r]);

@@ -18,6 +18,7 @@
 #include "services/mapper/mapper_core.h"
 #include "services/mapper/mapper_options.h"
 #include "services/mapper/optimizer_loop.h"
+#include "services/mapper/robot_limits.h"
 #include "services/mapper/tag_map_loop.h"
 #include "slam/core/tag_dictionary.h"
 #include "telemetry/node_telemetry.h"
@@ -41,6 +42,7 @@ struct MapperServiceStats {
   std::array<uint64_t, transport::kNumRejectReasons> rejected{};  // Both topics, per reason.
   uint64_t rejected_total = 0;
   IngestCounters ingest;
+  RobotLimitCounters limits;
   size_t held_now = 0;
   CoreStats core;
   db::StoreStats store;
@@ -134,7 +136,8 @@ class MapperService {
   std::optional<transport::Publisher<transport::AckMsg>> ack_pub_;
   std::mutex trajectory_mu_;  // One writer at a time: the ingest and the optimiser thread.
   std::optional<transport::Publisher<transport::TrajectoryMsg>> trajectory_pub_;
-  slam::TagDictionary received_tags_;  // The inquiry subscriber's; outlives it.
+  slam::TagDictionary received_tags_;          // The inquiry subscriber's; outlives it.
+  std::unique_ptr<RobotLimits> robot_limits_;  // Its admission; outlives it.
   std::optional<transport::Subscriber<transport::InquiryMsg>> inquiry_sub_;
   std::optional<transport::Subscriber<transport::OdometryMsg>> odometry_sub_;
 

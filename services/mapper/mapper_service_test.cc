@@ -255,6 +255,76 @@ TEST_F(MapperServiceTest, BadSamplesAreRejectedAndCountedWhileAGoodRobotIsServed
   ASSERT_TRUE(service->Stop(false).ok());
 }
 
+// The per-robot budgets (robot_limits.h): a robot flooding new EPCs or inquiries is refused
+// and counted; the robot next to it is served to the end.
+TEST_F(MapperServiceTest, ARobotOverItsBudgetsIsRefusedAndAnotherIsServed) {
+  const auto& good = robot(0);
+  options_.robot_limits.new_tags_per_s = 1e-6;  // No refill within the test.
+  options_.robot_limits.new_tags_burst = static_cast<double>(fleet_.tags.size()) + 100.0;
+  options_.robot_limits.inquiries_per_s = 1e-6;
+  options_.robot_limits.inquiry_burst = static_cast<double>(good.inquiries) + 20.0;
+  auto service = StartService();
+  ASSERT_NE(service, nullptr);
+  auto client = Client();
+  ASSERT_NE(client, nullptr);
+  auto tags_flood = transport::testing::RawSampleWriter::Create(client->participant(),
+                                                                options_.partition, "tags");
+  ASSERT_TRUE(tags_flood.ok()) << tags_flood.status().ToString();
+  auto rate_flood = transport::testing::RawSampleWriter::Create(client->participant(),
+                                                                options_.partition, "chatty");
+  ASSERT_TRUE(rate_flood.ok()) << rate_flood.status().ToString();
+  ASSERT_TRUE((*tags_flood)->WaitForReaders(1, kTimeout).ok());
+  ASSERT_TRUE((*rate_flood)->WaitForReaders(1, kTimeout).ok());
+
+  const size_t half = good.messages.size() / 2;
+  for (size_t i = 0; i < half; ++i) ASSERT_TRUE(client->Publish(good.messages[i]).ok());
+  // 60 fresh EPCs each: the burst takes (tags + 100) / 60 inquiries at most, then every later
+  // one is refused. EPC numbers from 1e6 on are not among the synthetic fleet's tags.
+  const size_t burst_inquiries = static_cast<size_t>(options_.robot_limits.new_tags_burst) / 60 + 1;
+  const size_t tag_inquiries = burst_inquiries + 10;
+  for (size_t k = 0; k < tag_inquiries; ++k) {
+    transport::testing::RawInquiry q{"tags", k + 1, static_cast<double>(k), "left", 60, 3, {}};
+    q.first_epc = 1000000 + static_cast<uint32_t>(60 * k);
+    ASSERT_TRUE((*tags_flood)->Write(q).ok());
+  }
+  // One known EPC each, more inquiries than the burst.
+  const size_t chatty_inquiries = good.inquiries + 40;
+  for (size_t k = 0; k < chatty_inquiries; ++k) {
+    ASSERT_TRUE((*rate_flood)
+                    ->Write(transport::testing::RawInquiry{
+                        "chatty", k + 1, static_cast<double>(k), "left", 1, 3, {}})
+                    .ok());
+  }
+  for (size_t i = half; i < good.messages.size(); ++i)
+    ASSERT_TRUE(client->Publish(good.messages[i]).ok());
+
+  ASSERT_TRUE(client->WaitForAck(good.name, good.messages.size(), service->incarnation(), kTimeout))
+      << "the robot within its budgets is served to the end";
+  ASSERT_TRUE(Eventually([&] {
+    const MapperServiceStats s = service->Stats();
+    return s.limits.limited_inquiry_rate >= chatty_inquiries - good.inquiries - 20 &&
+           s.limits.limited_new_tags >= tag_inquiries - burst_inquiries;
+  })) << service->Stats().limits.limited_new_tags
+      << " " << service->Stats().limits.limited_inquiry_rate;
+  const MapperServiceStats s = service->Stats();
+  EXPECT_EQ(s.limits.limited_inquiry_rate, chatty_inquiries - good.inquiries - 20);
+  EXPECT_GE(s.limits.limited_new_tags, tag_inquiries - burst_inquiries);
+  EXPECT_EQ(Rejected(s, RejectReason::kOverLimit),
+            s.limits.limited_inquiry_rate + s.limits.limited_new_tags);
+  // What the budgets let through was applied in seq order; the refused seqs leave a gap that an
+  // agent would fill by resending.
+  ASSERT_TRUE(client->WaitForAck("chatty", good.inquiries + 20, service->incarnation(), kTimeout));
+  EXPECT_EQ(client->ack("chatty")->watermark, good.inquiries + 20);
+  ASSERT_TRUE(client->ack("tags").has_value());
+  EXPECT_LE(client->ack("tags")->watermark, burst_inquiries);
+  EXPECT_GE(client->ack("tags")->watermark, burst_inquiries - 1);
+  // The fleet's own tags, the EPCs of the admitted flood inquiries and chatty's one: none of the
+  // refused inquiries' EPCs reached the store's dictionary.
+  EXPECT_LE(service->Stats().store.tags,
+            fleet_.tags.size() + 60 * client->ack("tags")->watermark + 1);
+  ASSERT_TRUE(service->Stop(false).ok());
+}
+
 TEST_F(MapperServiceTest, RestartKeepsEverythingAckedAndContinues) {
   const auto& r = robot(0);
   const size_t half = r.messages.size() / 2;

@@ -55,7 +55,7 @@ Status RawSampleWriter::Write(const RawInquiry& q) {
   std::vector<tagfleet_wire_TagRead> reads(q.reads);
   for (size_t i = 0; i < q.reads; ++i) {
     std::snprintf(reads[i].epc, sizeof reads[i].epc, "3034F87DE4000000%08X",
-                  static_cast<unsigned>(i));
+                  static_cast<unsigned>(q.first_epc + i));
     if (!q.epc.empty()) std::snprintf(reads[i].epc, sizeof reads[i].epc, "%s", q.epc.c_str());
     reads[i].count = q.count;
   }

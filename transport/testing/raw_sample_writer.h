@@ -31,7 +31,8 @@ struct RawInquiry {
   std::string antenna;
   size_t reads = 0;
   uint32_t count = 3;
-  std::string epc;
+  std::string epc;  // Every read's EPC; empty: the i-th read is EPC number first_epc + i.
+  uint32_t first_epc = 0;
 };
 
 class RawSampleWriter {
