@@ -82,6 +82,7 @@ constexpr std::array kMapper = {
     kTagMapVersion,
     kPendingDetections,
     kIndexDocuments,
+    kStoreTags,
     kStoreInquiries,
     kStoreOdometry,
     kStoreCombined,

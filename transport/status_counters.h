@@ -114,6 +114,8 @@ inline constexpr CounterSpec kPendingDetections{
 inline constexpr CounterSpec kIndexDocuments{
     "index_documents", "fingerprints that loop-closure queries are scored against", "documents",
     CounterKind::kGauge};
+inline constexpr CounterSpec kStoreTags{"store_tags", "EPCs in the store's dictionary", "tags",
+                                        CounterKind::kGauge};
 inline constexpr CounterSpec kStoreInquiries{"store_inquiries", "inquiries in the store",
                                              "inquiries", CounterKind::kGauge};
 inline constexpr CounterSpec kStoreOdometry{"store_odometry", "odometry samples in the store",

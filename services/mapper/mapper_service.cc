@@ -504,6 +504,7 @@ void MapperService::PublishStatus(transport::NodeState state) {
     AddCounter(msg, counters::kTagMapVersion, s.tag_map.map_version);
     AddCounter(msg, counters::kPendingDetections, s.core.pending_detections);
     AddCounter(msg, counters::kIndexDocuments, s.core.index_documents);
+    AddCounter(msg, counters::kStoreTags, s.store.tags);
     AddCounter(msg, counters::kStoreInquiries, s.store.inquiries);
     AddCounter(msg, counters::kStoreOdometry, s.store.odometry);
     AddCounter(msg, counters::kStoreCombined, s.store.combined);

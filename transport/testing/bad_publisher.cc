@@ -17,6 +17,9 @@
 //   valid            valid odometry and inquiries of --robot, seqs 1, 2, ... (with --bind-to:
 //                    well-formed samples that name another robot than the writer's ->
 //                    robot_mismatch)
+//   fresh_epcs       valid inquiries of --robot, seqs 1, 2, ..., each with --fresh-epcs EPCs
+//                    no sample has carried before (a flood of new tags -> over_limit beyond
+//                    the mapper's --new-tags-burst)
 //
 // The writers of a robot's samples are in that robot's partition (transport/robot_partition.h),
 // as an agent's are, unless --bind-to R puts every writer in robot R's: a robot writing as
@@ -150,12 +153,13 @@ int main(int argc, char** argv) {
   CLI::App app{"Writes malformed inquiry/odometry samples for the bad-input test."};
   const std::vector<std::string> all_kinds = {"nan_pose",        "oversized_list", "bad_robot_id",
                                               "unknown_antenna", "malformed_epc",  "bad_count",
-                                              "seq_backwards",   "valid"};
-  // "valid" only when asked for: the bad-input test sends garbage.
-  std::vector<std::string> kinds(all_kinds.begin(), all_kinds.end() - 1);
+                                              "seq_backwards",   "valid",          "fresh_epcs"};
+  // "valid" and "fresh_epcs" only when asked for: the bad-input test sends garbage.
+  std::vector<std::string> kinds(all_kinds.begin(), all_kinds.end() - 2);
   std::string robot = "r1", seq_robot = "backwards1", partition, bind_to;
   int count = 3, domain = -1;
   uint32_t oversized_reads = tagfleet_wire_MAX_READS_PER_ANTENNA;
+  uint32_t fresh_epcs = 100;
   double wait_readers_s = 20.0;
   // Checked while parsing, so that an unknown kind is a usage error before any DDS entity exists.
   app.add_option("--kinds", kinds, "Comma-separated kinds")
@@ -168,6 +172,9 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--count", count, "Samples per kind")->capture_default_str();
   app.add_option("--oversized-reads", oversized_reads, "Reads in the oversized_list inquiry")
+      ->capture_default_str()
+      ->check(CLI::Range(1u, static_cast<uint32_t>(tagfleet_wire_MAX_READS_PER_ANTENNA)));
+  app.add_option("--fresh-epcs", fresh_epcs, "New EPCs in each fresh_epcs inquiry")
       ->capture_default_str()
       ->check(CLI::Range(1u, static_cast<uint32_t>(tagfleet_wire_MAX_READS_PER_ANTENNA)));
   app.add_option("--domain", domain, "DDS domain id (default: Cyclone's default)");
@@ -218,6 +225,12 @@ int main(int argc, char** argv) {
         // The robot's own seqs from 1, so that a mapper that takes them applies them.
         out.Odometry(kind, robot, static_cast<uint64_t>(2 * i + 1), stamp, 0.0);
         out.Inquiry(kind, robot, static_cast<uint64_t>(2 * i + 2), stamp, {"left"}, {{Epc(1), 1}});
+      } else if (kind == "fresh_epcs") {
+        // Numbers from 2^28 on: above any the other kinds use.
+        std::vector<std::pair<std::string, uint32_t>> reads;
+        for (uint32_t r = 0; r < fresh_epcs; ++r)
+          reads.push_back({Epc((1u << 28) + static_cast<uint32_t>(i) * fresh_epcs + r), 1});
+        out.Inquiry(kind, robot, static_cast<uint64_t>(i + 1), stamp, {"left"}, reads);
       } else {
         std::fprintf(stderr, "bad-publisher: unknown kind \"%s\"\n", kind.c_str());
         return tagfleet::cli::kExitUsage;  // Not reached: --kinds is checked while parsing.
