@@ -34,7 +34,11 @@ COPY deploy/install-deps.sh /opt/tagfleet/deploy/install-deps.sh
 RUN bash /opt/tagfleet/deploy/install-deps.sh --runtime && rm -rf /var/lib/apt/lists/*
 COPY --from=build /opt/tagfleet/bin /opt/tagfleet/bin
 COPY deploy/cyclonedds /opt/tagfleet/deploy/cyclonedds
-COPY deploy/docker/agent-entrypoint.sh deploy/docker/healthcheck.sh /opt/tagfleet/deploy/docker/
+COPY deploy/docker /opt/tagfleet/deploy/docker
+# The compose file's credentials service runs make-credentials.sh, which reads the topic names
+# from transport/topics.h next to it (docs/security.md).
+COPY deploy/security/make-credentials.sh /opt/tagfleet/deploy/security/make-credentials.sh
+COPY transport/topics.h /opt/tagfleet/transport/topics.h
 COPY docs /opt/tagfleet/docs
 ENV PATH=/opt/tagfleet/bin:$PATH \
     CYCLONEDDS_URI=file:///opt/tagfleet/deploy/cyclonedds/lan.xml \
@@ -43,6 +47,9 @@ ENV PATH=/opt/tagfleet/bin:$PATH \
 RUN useradd --system --home /var/lib/tagfleet --create-home tagfleet \
  && install -d -o tagfleet -g tagfleet /var/lib/tagfleet/claims \
       /var/lib/tagfleet/robots
+# The services run as tagfleet. The compose file's credentials service and the agent entrypoint
+# start as root (user: root): the first to give each robot id's key to that robot's own uid, the
+# second to claim an id and drop to its uid (deploy/docker/credentials-lib.sh).
 USER tagfleet
 WORKDIR /var/lib/tagfleet
 VOLUME ["/var/lib/tagfleet"]

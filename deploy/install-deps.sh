@@ -47,6 +47,9 @@ runtime_packages=(
   libcholmod3 libcxsparse3 libamd2 libcamd2 libccolamd2 libcolamd2 libsuitesparseconfig5
   libmetis5 libatlas3-base libgomp1 libcpp-httplib0.11 libssl3 libunwind8
   ca-certificates
+  # the compose file's credentials service (deploy/security/make-credentials.sh) and the
+  # entrypoints' check of a certificate's name (deploy/docker/credentials-lib.sh)
+  openssl
 )
 
 packages=()

@@ -11,12 +11,18 @@
 # lowest id no container owns, or, when every id has an owner, the lowest one no agent holds.
 # TAGFLEET_ROBOT set explicitly skips the claim.
 #
-# Per-robot state (the agent's spool, later its credentials) lives under
-# $TAGFLEET_ROBOTS_DIR/<id>/, keyed by the robot id, not by the container.
+# Per-robot state (the agent's spool) lives under $TAGFLEET_ROBOTS_DIR/<id>/, keyed by the robot
+# id, not by the container. So do its DDS Security credentials (credentials-lib.sh): the agent
+# runs with TAGFLEET_DDS_IDENTITY set to the identity of the id it claimed, and no other. Started
+# as root (the compose file), the entrypoint claims, then drops to that robot's own uid, which
+# owns its identity directory (0700) and key (0600): the agent cannot read another robot's key.
+# Without that identity it refuses to start; TAGFLEET_INSECURE=1 runs without security, loudly.
 set -euo pipefail
+# shellcheck source=credentials-lib.sh
+source "$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)/credentials-lib.sh"
 
 claims=${TAGFLEET_CLAIMS_DIR:-/var/lib/tagfleet/claims}
-max=${TAGFLEET_MAX_ROBOTS:-64}
+max=$TF_MAX_ROBOTS
 agent=${TAGFLEET_AGENT_BIN:-tagfleet-agent}
 me=${TAGFLEET_CONTAINER_ID:-${HOSTNAME:-$(hostname)}}
 
@@ -52,6 +58,25 @@ fi
 log "robot id $robot"
 state=${TAGFLEET_ROBOTS_DIR:-/var/lib/tagfleet/robots}/$robot
 mkdir -p "$state"
+run_as=()
+if [ "$(id -u)" = 0 ]; then
+  uid=$(tf_robot_uid "$robot") ||
+    { log "robot id $robot has no uid of its own (only r1..r$max do): not running it as root"; exit 2; }
+  [ "$(stat -c %u "$state")" = "$uid" ] || chown -R "$uid:$uid" "$state"
+  run_as=(setpriv "--reuid=$uid" "--regid=$uid" --clear-groups --no-new-privs --inh-caps=-all)
+else
+  uid=$(id -u)
+fi
+if [ "$TF_INSECURE" = 1 ]; then
+  tf_insecure_warning agent-entrypoint
+  unset TAGFLEET_DDS_IDENTITY
+else
+  identity=$(tf_robot_identity_dir "$robot")
+  why=$(tf_check_identity "$identity" "$robot" "$uid") ||
+    { log "robot $robot: $why; not running insecure (TAGFLEET_INSECURE=1 does, for development)"; exit 2; }
+  export TAGFLEET_DDS_IDENTITY=$identity
+  log "robot $robot: DDS identity $identity, uid $uid"
+fi
 export TAGFLEET_ROBOT=$robot TAGFLEET_ROBOT_STATE_DIR=$state
 # exec keeps fd 9, so the claim lasts as long as the agent runs.
-exec "$agent" --robot "$robot" "$@"
+exec "${run_as[@]}" "$agent" --robot "$robot" "$@"
