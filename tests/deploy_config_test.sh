@@ -205,7 +205,7 @@ command -v openssl >/dev/null || fleet_fail "openssl is needed for the credentia
 # The container paths, under $root; the robots' uids must be able to reach what they run.
 root=$FLEET_WORK/root
 chmod 0711 "$FLEET_WORK"
-mkdir -p -m 0755 "$root/srv/tagfleet"  # in the image, the volumes' mount points
+mkdir -m 0755 "$root" "$root/srv" "$root/srv/tagfleet"  # in the image: the mount points
 mkdir -m 1777 "$FLEET_WORK/out"
 uid_base=20000
 service_uid=20100  # the image's tagfleet user stands in for the services' user
@@ -262,6 +262,7 @@ readable=""
 for d in "$TAGFLEET_CREDENTIALS_DIR"/robots/*/; do
   cat "$d/key.pem" >/dev/null 2>&1 && readable+="$(basename "$d"),"
 done
+[ "$XDG_STATE_HOME" = "$TAGFLEET_ROBOT_STATE_DIR" ] && touch "$XDG_STATE_HOME/written" || exit 3
 echo "$(id -u) $TAGFLEET_ROBOT $TAGFLEET_ROBOT_STATE_DIR ${TAGFLEET_DDS_IDENTITY:--} ${readable:--} $*" >"$STUB_OUT"
 exec sleep 30
 SH
@@ -286,8 +287,8 @@ read -r uid_b id_b _ ident_b keys_b _ <"$FLEET_WORK/out/b.out"
   fleet_fail "TAGFLEET_DDS_IDENTITY of r1 is $ident_a, of r2 $ident_b"
 [ "$keys_a" = "r1," ] && [ "$keys_b" = "r2," ] ||
   fleet_fail "keys readable by r1's agent: $keys_a, by r2's: $keys_b (each its own only)"
-[ "$state_a" = "$FLEET_WORK/robots/r1" ] && [ "$(mode_of "$state_a" | cut -d' ' -f1)" = $((uid_base + 1)) ] ||
-  fleet_fail "r1's state folder is $state_a ($(mode_of "$state_a"))"
+[ "$state_a" = "$FLEET_WORK/robots/r1" ] && [ "$(mode_of "$state_a/written" | cut -d' ' -f1)" = $((uid_base + 1)) ] ||
+  fleet_fail "r1's state folder (its XDG_STATE_HOME) is $state_a, not written by r1's uid"
 [[ $args_a == "--robot r1 --source sim:warehouse:1" ]] || fleet_fail "agent arguments: $args_a"
 grep -q "robot r1: DDS identity $creds/robots/r1, uid $((uid_base + 1))" "$FLEET_WORK/a.log" ||
   fleet_fail "r1's entrypoint did not log its identity: $(cat "$FLEET_WORK/a.log")"

@@ -11,14 +11,14 @@
 # lowest id no container owns, or, when every id has an owner, the lowest one no agent holds.
 # TAGFLEET_ROBOT set explicitly skips the claim.
 #
-# Per-robot state (the agent's spool) lives under $TAGFLEET_ROBOTS_DIR/<id>/, keyed by the robot
+# Per-robot state (the agent's spool: XDG_STATE_HOME) lives under $TAGFLEET_ROBOTS_DIR/<id>/, keyed by the robot
 # id, not by the container. So do its DDS Security credentials (credentials-lib.sh): the agent
 # runs with TAGFLEET_DDS_IDENTITY set to the identity of the id it claimed, and no other. Started
 # as root (the compose file), the entrypoint claims, then drops to that robot's own uid, which
 # owns its identity directory (0700) and key (0600): the agent cannot read another robot's key.
 # Without that identity it refuses to start; TAGFLEET_INSECURE=1 runs without security, loudly.
 set -euo pipefail
-# shellcheck source=credentials-lib.sh
+# shellcheck source-path=SCRIPTDIR
 source "$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)/credentials-lib.sh"
 
 claims=${TAGFLEET_CLAIMS_DIR:-/var/lib/tagfleet/claims}
@@ -77,6 +77,8 @@ else
   export TAGFLEET_DDS_IDENTITY=$identity
   log "robot $robot: DDS identity $identity, uid $uid"
 fi
-export TAGFLEET_ROBOT=$robot TAGFLEET_ROBOT_STATE_DIR=$state
+# The agent's default spool ($XDG_STATE_HOME/tagfleet/spool-ID) and anything else it keeps go
+# to the robot's state folder, which its uid owns, not to root's or the container's home.
+export TAGFLEET_ROBOT=$robot TAGFLEET_ROBOT_STATE_DIR=$state HOME=$state XDG_STATE_HOME=$state
 # exec keeps fd 9, so the claim lasts as long as the agent runs.
 exec "${run_as[@]}" "$agent" --robot "$robot" "$@"

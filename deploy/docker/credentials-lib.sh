@@ -1,3 +1,4 @@
+# shellcheck shell=bash
 # DDS Security credentials of the container deployment (docs/deploy.md, "Credentials"): where
 # they live and who owns them. Sourced by provision-credentials.sh (which issues them) and by the
 # two entrypoints (which use them), so that the paths and owners are defined here only.
@@ -13,6 +14,7 @@ TF_CREDENTIALS_DIR=${TAGFLEET_CREDENTIALS_DIR:-/srv/tagfleet/credentials}
 TF_MAX_ROBOTS=${TAGFLEET_MAX_ROBOTS:-64}
 TF_ROBOT_UID_BASE=${TAGFLEET_ROBOT_UID_BASE:-20000}
 # TAGFLEET_INSECURE=1 (deploy/docker-compose.insecure.yml): no credentials, no DDS Security.
+# shellcheck disable=SC2034  # used by the scripts that source this file
 TF_INSECURE=${TAGFLEET_INSECURE:-0}
 
 tf_robot_identity_dir() { echo "$TF_CREDENTIALS_DIR/robots/$1"; }
@@ -44,8 +46,10 @@ tf_check_identity() {
   done
   local owner mode
   read -r owner mode < <(stat -c '%u %a' "$dir/key.pem")
-  [ "$owner" = "$uid" ] && [ "$mode" = 600 ] ||
-    { echo "$dir/key.pem is uid $owner mode $mode, not uid $uid mode 600"; return 1; }
+  if [ "$owner" != "$uid" ] || [ "$mode" != 600 ]; then
+    echo "$dir/key.pem is uid $owner mode $mode, not uid $uid mode 600"
+    return 1
+  fi
   command -v openssl >/dev/null || return 0
   local subject part
   subject=$(openssl x509 -in "$dir/cert.pem" -noout -subject -nameopt RFC2253 2>/dev/null) ||

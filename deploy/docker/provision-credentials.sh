@@ -4,7 +4,7 @@
 # Security credentials issued and installed. See --help.
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
-# shellcheck source=credentials-lib.sh
+# shellcheck source-path=SCRIPTDIR
 source "$here/credentials-lib.sh"
 
 usage() {

@@ -6,7 +6,7 @@
 # user's alone. Without it the service refuses to start rather than run insecure;
 # TAGFLEET_INSECURE=1 runs without security, loudly.
 set -euo pipefail
-# shellcheck source=credentials-lib.sh
+# shellcheck source-path=SCRIPTDIR
 source "$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)/credentials-lib.sh"
 
 log() { echo "service-entrypoint: $*" >&2; }
