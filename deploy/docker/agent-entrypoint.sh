@@ -11,12 +11,13 @@
 # lowest id no container owns, or, when every id has an owner, the lowest one no agent holds.
 # TAGFLEET_ROBOT set explicitly skips the claim.
 #
-# Per-robot state (the agent's spool: XDG_STATE_HOME) lives under $TAGFLEET_ROBOTS_DIR/<id>/, keyed by the robot
-# id, not by the container. So do its DDS Security credentials (credentials-lib.sh): the agent
-# runs with TAGFLEET_DDS_IDENTITY set to the identity of the id it claimed, and no other. Started
-# as root (the compose file), the entrypoint claims, then drops to that robot's own uid, which
-# owns its identity directory (0700) and key (0600): the agent cannot read another robot's key.
-# Without that identity it refuses to start; TAGFLEET_INSECURE=1 runs without security, loudly.
+# Per-robot state (the agent's spool, in XDG_STATE_HOME) lives under $TAGFLEET_ROBOTS_DIR/<id>/,
+# keyed by the robot id, not by the container. So do its DDS Security credentials
+# (credentials-lib.sh): the agent runs with TAGFLEET_DDS_IDENTITY set to the identity of the id
+# it claimed, and no other. Started as root (the compose file), the entrypoint claims, then drops
+# to that robot's own uid, which owns its identity directory (0700) and key (0600): the agent
+# cannot read another robot's key. Without that identity it refuses to start;
+# TAGFLEET_INSECURE=1 runs without security, loudly.
 set -euo pipefail
 # shellcheck source-path=SCRIPTDIR
 source "$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)/credentials-lib.sh"
@@ -60,8 +61,10 @@ state=${TAGFLEET_ROBOTS_DIR:-/var/lib/tagfleet/robots}/$robot
 mkdir -p "$state"
 run_as=()
 if [ "$(id -u)" = 0 ]; then
-  uid=$(tf_robot_uid "$robot") ||
-    { log "robot id $robot has no uid of its own (only r1..r$max do): not running it as root"; exit 2; }
+  if ! uid=$(tf_robot_uid "$robot"); then
+    log "robot id $robot has no uid of its own (only r1..r$max do): not running it as root"
+    exit 2
+  fi
   [ "$(stat -c %u "$state")" = "$uid" ] || chown -R "$uid:$uid" "$state"
   run_as=(setpriv "--reuid=$uid" "--regid=$uid" --clear-groups --no-new-privs --inh-caps=-all)
 else
@@ -72,8 +75,10 @@ if [ "$TF_INSECURE" = 1 ]; then
   unset TAGFLEET_DDS_IDENTITY
 else
   identity=$(tf_robot_identity_dir "$robot")
-  why=$(tf_check_identity "$identity" "$robot" "$uid") ||
-    { log "robot $robot: $why; not running insecure (TAGFLEET_INSECURE=1 does, for development)"; exit 2; }
+  if ! why=$(tf_check_identity "$identity" "$robot" "$uid"); then
+    log "robot $robot: $why; not running insecure (TAGFLEET_INSECURE=1 does, for development)"
+    exit 2
+  fi
   export TAGFLEET_DDS_IDENTITY=$identity
   log "robot $robot: DDS identity $identity, uid $uid"
 fi

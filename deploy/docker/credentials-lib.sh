@@ -42,7 +42,10 @@ tf_check_identity() {
   local dir=$1 name=$2 uid=$3 f
   for f in dds-security.properties cert.pem key.pem identity_ca.pem permissions.p7s \
     governance.p7s; do
-    [ -r "$dir/$f" ] || { echo "no readable $dir/$f (the credentials service provisions it)"; return 1; }
+    if [ ! -r "$dir/$f" ]; then
+      echo "no readable $dir/$f (the credentials service provisions it)"
+      return 1
+    fi
   done
   local owner mode
   read -r owner mode < <(stat -c '%u %a' "$dir/key.pem")

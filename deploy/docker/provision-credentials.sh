@@ -64,7 +64,10 @@ if [ "$TF_INSECURE" = 1 ]; then
   exit 0
 fi
 umask 077
-[ "$(id -u)" = 0 ] || { log "must run as root: it gives each robot's key to that robot's uid"; exit 1; }
+if [ "$(id -u)" != 0 ]; then
+  log "must run as root: it gives each robot's key to that robot's uid"
+  exit 1
+fi
 [[ $TF_MAX_ROBOTS =~ ^[1-9][0-9]*$ ]] || usage_error "TAGFLEET_MAX_ROBOTS is not a positive integer"
 
 robots=()
@@ -74,7 +77,8 @@ IFS=, read -r -a list <<<"$services"
 for e in "${list[@]}"; do [ -z "$e" ] || service_entry[${e%%:*}]=$e; done
 known() { [ -n "${service_entry[$1]:-}" ] || tf_robot_uid "$1" >/dev/null; }
 for name in "${rotate[@]}" "${revoke[@]}"; do
-  [ "$name" = all ] || known "$name" || usage_error "'$name' is neither a service (${!service_entry[*]}) nor a robot id r1..r$TF_MAX_ROBOTS"
+  [ "$name" = all ] || known "$name" ||
+    usage_error "'$name' is neither a service (${!service_entry[*]}) nor a robot id r1..r$TF_MAX_ROBOTS"
 done
 
 # A revoked name is a slot that the next agent or service claims again: it gets a new key. The
@@ -98,7 +102,8 @@ for s in "${!service_entry[@]}"; do wanted "$s" && new_services+=("${service_ent
 if [ ${#new_robots[@]} -gt 0 ] || [ ${#new_services[@]} -gt 0 ]; then
   bash "$make_credentials" --out "$pki" --quiet \
     --robots "$(IFS=,; echo "${new_robots[*]}")" --services "$(IFS=,; echo "${new_services[*]}")"
-  log "issued ${#new_robots[@]} robot and ${#new_services[@]} service identities: ${new_robots[*]} ${new_services[*]%%:*}"
+  log "issued ${#new_robots[@]} robot and ${#new_services[@]} service identities:" \
+    "${new_robots[*]} ${new_services[*]%%:*}"
 else
   log "every identity already issued"
 fi
@@ -134,4 +139,6 @@ for r in "${robots[@]}"; do
   uid=$(tf_robot_uid "$r")
   install_identity "$r" "$(tf_robot_identity_dir "$r")" "$uid" "$uid"
 done
-log "installed ${!service_entry[*]} in $TF_CREDENTIALS_DIR (owner $service_owner) and r1..r$TF_MAX_ROBOTS in $TF_CREDENTIALS_DIR/robots (uid $((TF_ROBOT_UID_BASE + 1))..$((TF_ROBOT_UID_BASE + TF_MAX_ROBOTS)))"
+log "installed ${!service_entry[*]} in $TF_CREDENTIALS_DIR (owner $service_owner)" \
+  "and r1..r$TF_MAX_ROBOTS in $TF_CREDENTIALS_DIR/robots" \
+  "(uids $((TF_ROBOT_UID_BASE + 1))..$((TF_ROBOT_UID_BASE + TF_MAX_ROBOTS)))"

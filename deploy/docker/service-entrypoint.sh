@@ -17,11 +17,13 @@ if [ "$TF_INSECURE" = 1 ]; then
   unset TAGFLEET_DDS_IDENTITY
   exec "$@"
 fi
+refuse() {
+  log "$1; not running insecure (TAGFLEET_INSECURE=1 does, for development)"
+  exit 2
+}
 identity=${TAGFLEET_DDS_IDENTITY:-}
-[ -n "$identity" ] ||
-  { log "$1: TAGFLEET_DDS_IDENTITY is not set; not running insecure (TAGFLEET_INSECURE=1 does, for development)"; exit 2; }
+[ -n "$identity" ] || refuse "$1: TAGFLEET_DDS_IDENTITY is not set"
 name=${TAGFLEET_DDS_IDENTITY_NAME:-$(basename "$identity")}
-why=$(tf_check_identity "$identity" "$name" "$(id -u)") ||
-  { log "$1: $why; not running insecure (TAGFLEET_INSECURE=1 does, for development)"; exit 2; }
+why=$(tf_check_identity "$identity" "$name" "$(id -u)") || refuse "$1: $why"
 log "$1: DDS identity $identity ($name)"
 exec "$@"
