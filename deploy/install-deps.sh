@@ -24,9 +24,10 @@ build_packages=(
 
 test_packages=(
   iproute2
-  # the multi-process tests' checks (tests/*.sh); systemd-analyze and a YAML parser for the
-  # deployment files (tests/deploy_config_test.sh)
-  python3 python3-yaml systemd
+  # the multi-process tests' checks (tests/*.sh); systemd-analyze, a YAML parser and
+  # docker-compose's schema check (`config`, no daemon) for the deployment files
+  # (tests/deploy_config_test.sh)
+  python3 python3-yaml systemd docker-compose
   # clang and libFuzzer (libclang-rt-14-dev) for the fuzz targets, scripts/fuzz.sh
   clang libclang-rt-14-dev
   # headless Chromium and its WebDriver for the live map's real-browser test

@@ -196,6 +196,27 @@ while IFS=$'\t' read -r service prog rest; do
 done <"$FLEET_WORK/compose-commands.txt"
 fleet_log "compose: $(cut -f1 "$FLEET_WORK/compose-commands.txt" | tr '\n' ' ')parse, every option exists; credential volumes: the CA only in the credentials service, each identity volume only in its service, robots' read-only in the agents; the insecure override covers every DDS service"
 
+# Compose's own schema check of both files and their merge (no daemon needed): docker-compose
+# 1.29 (Debian's package, deploy/install-deps.sh --test) or the compose plugin.
+if command -v docker-compose >/dev/null; then
+  compose=(docker-compose)
+elif docker compose version >/dev/null 2>&1; then
+  compose=(docker compose)
+else
+  compose=()
+fi
+if [ ${#compose[@]} -gt 0 ]; then
+  for files in "-f $src/deploy/docker-compose.yml" \
+    "-f $src/deploy/docker-compose.yml -f $src/deploy/docker-compose.insecure.yml"; do
+    # shellcheck disable=SC2086  # word splitting of $files wanted
+    "${compose[@]}" $files config -q >"$FLEET_WORK/compose-config.log" 2>&1 ||
+      fleet_fail "${compose[*]} $files config: $(cat "$FLEET_WORK/compose-config.log")"
+  done
+  fleet_log "${compose[*]} config: the compose file and the insecure override are valid"
+else
+  fleet_log "no docker-compose or compose plugin: compose's own schema check not run"
+fi
+
 # The container scripts on the host. They give keys to per-robot uids and drop to them: root only.
 if [ "$(id -u)" != 0 ]; then
   echo "not root: skipping the credentials and entrypoint runs (they chown and setpriv)" >&2
