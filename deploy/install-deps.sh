@@ -24,9 +24,10 @@ build_packages=(
 
 test_packages=(
   iproute2
-  # the multi-process tests' checks (tests/*.sh); systemd-analyze and a YAML parser for the
-  # deployment files (tests/deploy_config_test.sh)
-  python3 python3-yaml systemd
+  # the multi-process tests' checks (tests/*.sh); systemd-analyze, a YAML parser and
+  # docker-compose's schema check (`config`, no daemon) for the deployment files
+  # (tests/deploy_config_test.sh)
+  python3 python3-yaml systemd docker-compose
   # clang and libFuzzer (libclang-rt-14-dev) for the fuzz targets, scripts/fuzz.sh
   clang libclang-rt-14-dev
   # headless Chromium and its WebDriver for the live map's real-browser test
@@ -47,6 +48,9 @@ runtime_packages=(
   libcholmod3 libcxsparse3 libamd2 libcamd2 libccolamd2 libcolamd2 libsuitesparseconfig5
   libmetis5 libatlas3-base libgomp1 libcpp-httplib0.11 libssl3 libunwind8
   ca-certificates
+  # the compose file's credentials service (deploy/security/make-credentials.sh) and the
+  # entrypoints' check of a certificate's name (deploy/docker/credentials-lib.sh)
+  openssl
 )
 
 packages=()
