@@ -55,7 +55,8 @@ struct SubscriberOptions {
   std::chrono::milliseconds log_interval{1000};
   // Subscriber::senders() names the participant that wrote each message Take returned, e.g. so
   // that an inventory keys its fairness on the (authenticated) participant rather than on the
-  // client id a caller chooses.
+  // client id a caller chooses. Also counts each sender's open instances
+  // (Subscriber::open_instances).
   bool record_senders = false;
 };
 

@@ -130,6 +130,7 @@ constexpr std::array kInventory = {
     kUnavailable,
     kBusy,
     kShed,
+    kUnclosed,
     kReplyFailures,
 };
 

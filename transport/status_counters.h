@@ -254,6 +254,9 @@ inline constexpr CounterSpec kBusy{"busy", "requests the fair queue refused, tol
                                    "requests"};
 inline constexpr CounterSpec kShed{
     "shed", "requests refused beyond the round's busy replies, unanswered", "requests"};
+inline constexpr CounterSpec kUnclosed{
+    "unclosed", "requests of a participant holding more than --max-open-requests open, unanswered",
+    "requests"};
 inline constexpr CounterSpec kReplyFailures{"reply_failures", "replies DDS refused", "replies"};
 
 }  // namespace counters

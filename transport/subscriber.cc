@@ -114,57 +114,71 @@ StatusOr<std::vector<Msg>> Subscriber<Msg>::Take(size_t max_samples) {
                   RejectReasonName(rejection.reason), rejection.detail);
   };
 
-  StatusOr<size_t> taken = endpoint_->TakeRaw(max_samples, [&](const void* raw,
-                                                               const dds_sample_info_t& info) {
-    if (!info.valid_data) return;
-    const Wire& wire = *static_cast<const Wire*>(raw);
-    if constexpr (kHasClientId<Msg>) {
-      if (!state.options.only_client_id.empty() &&
-          WireString(wire.client_id) != state.options.only_client_id) {
-        return;
-      }
-    }
-    const std::string_view source = C::Source(wire);
-    CheckResult rejection = C::Check(wire, &state.options.known_antennas, state.options.limits);
-    if constexpr (C::kRobotBound) {
-      if (!rejection) {
-        rejection = state.writers.Check(info.publication_handle, source, matched_writer);
-      }
-    }
-    bool backwards = false;
-    if (!rejection && C::kSequenced) {
-      if (state.options.pass_backwards_seq) {
-        const std::optional<uint64_t> last = state.sequences.last_seq(source);
-        backwards = last && C::Seq(wire) <= *last;
-      }
-      if (!backwards) rejection = state.sequences.Check(source, C::Seq(wire), C::Stamp(wire));
-    }
-    if constexpr (std::is_same_v<Msg, InquiryMsg>) {
-      if (!rejection && state.options.admit_inquiry) {
-        rejection =
-            state.options.admit_inquiry(source, CountNewTags(wire, *state.options.dictionary));
-      }
-    }
-    if (rejection) {
-      drop(source, *rejection);
-      return;
-    }
-    StatusOr<Msg> msg = C::Decode(wire, state.options);
-    if (!msg.ok()) {
-      // Check passed, so this is a gap between validation.cc and conversions.cc.
-      drop(source, Rejection{RejectReason::kOutOfRange, msg.status().message()});
-      return;
-    }
-    if (backwards) {
-      state.passed_backwards.fetch_add(1, std::memory_order_relaxed);
-    } else if (C::kSequenced) {
-      state.sequences.Accept(source, C::Seq(wire), C::Stamp(wire));
-    }
-    state.accepted.fetch_add(1, std::memory_order_relaxed);
-    if (state.options.record_senders)
-      state.senders.push_back(state.writers.ParticipantOf(info.publication_handle, matched_writer));
-    out.push_back(std::move(*msg));
-  });
+  StatusOr<size_t> taken =
+      endpoint_->TakeRaw(max_samples, [&](const void* raw, const dds_sample_info_t& info) {
+        if (!info.valid_data) {
+          if (state.options.record_senders && info.instance_state != DDS_IST_ALIVE)
+            state.instances.Closed(info.instance_handle);
+          return;
+        }
+        const Wire& wire = *static_cast<const Wire*>(raw);
+        uint64_t sender = 0;
+        if (state.options.record_senders) {
+          sender = state.writers.ParticipantOf(info.publication_handle, matched_writer);
+          // Whatever the sample holds, its instance is open in the reader. One unregistered before
+          // this take arrives with its data, not on its own.
+          if (info.instance_state == DDS_IST_ALIVE) {
+            state.instances.Opened(info.instance_handle, sender);
+          } else {
+            state.instances.Closed(info.instance_handle);
+          }
+        }
+        if constexpr (kHasClientId<Msg>) {
+          if (!state.options.only_client_id.empty() &&
+              WireString(wire.client_id) != state.options.only_client_id) {
+            return;
+          }
+        }
+        const std::string_view source = C::Source(wire);
+        CheckResult rejection = C::Check(wire, &state.options.known_antennas, state.options.limits);
+        if constexpr (C::kRobotBound) {
+          if (!rejection) {
+            rejection = state.writers.Check(info.publication_handle, source, matched_writer);
+          }
+        }
+        bool backwards = false;
+        if (!rejection && C::kSequenced) {
+          if (state.options.pass_backwards_seq) {
+            const std::optional<uint64_t> last = state.sequences.last_seq(source);
+            backwards = last && C::Seq(wire) <= *last;
+          }
+          if (!backwards) rejection = state.sequences.Check(source, C::Seq(wire), C::Stamp(wire));
+        }
+        if constexpr (std::is_same_v<Msg, InquiryMsg>) {
+          if (!rejection && state.options.admit_inquiry) {
+            rejection =
+                state.options.admit_inquiry(source, CountNewTags(wire, *state.options.dictionary));
+          }
+        }
+        if (rejection) {
+          drop(source, *rejection);
+          return;
+        }
+        StatusOr<Msg> msg = C::Decode(wire, state.options);
+        if (!msg.ok()) {
+          // Check passed, so this is a gap between validation.cc and conversions.cc.
+          drop(source, Rejection{RejectReason::kOutOfRange, msg.status().message()});
+          return;
+        }
+        if (backwards) {
+          state.passed_backwards.fetch_add(1, std::memory_order_relaxed);
+        } else if (C::kSequenced) {
+          state.sequences.Accept(source, C::Seq(wire), C::Stamp(wire));
+        }
+        state.accepted.fetch_add(1, std::memory_order_relaxed);
+        if (state.options.record_senders) state.senders.push_back(sender);
+        out.push_back(std::move(*msg));
+      });
   if (!taken.ok()) return taken.status();
   return out;
 }

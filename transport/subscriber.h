@@ -12,6 +12,7 @@
 #include "common/status.h"
 #include "transport/endpoint_options.h"
 #include "transport/entity_handle.h"
+#include "transport/instance_tracker.h"
 #include "transport/messages.h"
 #include "transport/participant.h"
 #include "transport/rate_limited_log.h"
@@ -31,12 +32,16 @@ struct ReceiveState {
         sequences(options.limits.max_tracked_sources),
         // Two writers per source: an agent's restart leaves its old ones matched for a while.
         writers(options.partition, 2 * size_t{options.limits.max_tracked_sources}),
+        instances(kMaxTrackedInstances),
         log(options.log_interval) {}
 
   SubscriberOptions options;
   SequenceTracker sequences;
   WriterBinding writers;          // Inquiry and odometry, and options.record_senders.
   std::vector<uint64_t> senders;  // The last Take's, with options.record_senders.
+  // With options.record_senders: the open instances of each sender (instance_tracker.h).
+  static constexpr size_t kMaxTrackedInstances = 1 << 20;
+  InstanceTracker instances;
   RejectCounters rejects;
   std::atomic<uint64_t> accepted{0};
   std::atomic<uint64_t> passed_backwards{0};  // Also in `accepted`.
@@ -77,6 +82,9 @@ class Subscriber {
   // the DDS instance handle of the participant that wrote it (0: its writer is no longer known).
   // Empty otherwise.
   const std::vector<uint64_t>& senders() const { return state_->senders; }
+  // With SubscriberOptions::record_senders: the instances `participant` (as in senders()) holds
+  // open in this reader, as of the last Take. For one thread, as Take.
+  size_t open_instances(uint64_t participant) const { return state_->instances.open(participant); }
 
   const RejectCounters& rejects() const { return state_->rejects; }
   uint64_t accepted() const { return state_->accepted.load(std::memory_order_relaxed); }

@@ -27,7 +27,8 @@ target_link_libraries(tagfleet-inventory PRIVATE tagfleet_inventory CLI11::CLI11
 
 if(_tests)
   add_executable(tagfleet_inventory_test ${_tests})
-  target_link_libraries(tagfleet_inventory_test PRIVATE tagfleet_inventory GTest::gmock
+  target_link_libraries(tagfleet_inventory_test PRIVATE tagfleet_inventory
+    tagfleet_transport_testing GTest::gmock
     GTest::gtest_main)
   gtest_discover_tests(tagfleet_inventory_test DISCOVERY_TIMEOUT 60
     PROPERTIES ENVIRONMENT "TAGFLEET_SOURCE_DIR=${PROJECT_SOURCE_DIR};TAGFLEET_BIN_DIR=${CMAKE_BINARY_DIR}/bin;CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds/loopback.xml")

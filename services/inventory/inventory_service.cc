@@ -27,7 +27,8 @@ enum LogKey : uint64_t {
   kLogReplyFailed,
   kLogTakeFailed,
   kLogStatusFailed,
-  kLogChangeTooOld
+  kLogChangeTooOld,
+  kLogUnclosed
 };
 
 // DDS takes at most this many samples per call.
@@ -72,8 +73,9 @@ Status InventoryServiceOptions::Validate() const {
   if (!(limits.max_radius_m > 0.0) || !(limits.max_box_area_m2 > 0.0)) {
     return InvalidArgumentError("query limits on radius and box area must be positive");
   }
-  if (per_client_queue < 1 || max_clients < 1 || intake_per_round < 1 || answers_per_round < 1 ||
-      busy_replies_per_round < 1 || tag_map_per_round < 1 || max_changes < 1) {
+  if (per_client_queue < 1 || max_clients < 1 || max_open_requests < 1 || intake_per_round < 1 ||
+      answers_per_round < 1 || busy_replies_per_round < 1 || tag_map_per_round < 1 ||
+      max_changes < 1) {
     return InvalidArgumentError("queue sizes and per-round batches must be at least 1");
   }
   if (status_period.count() < 0 || map_settle.count() < 0 || map_max_wait.count() < 0) {
@@ -234,6 +236,7 @@ InventoryStats InventoryService::stats() const {
   s.unavailable = get(counters_.unavailable);
   s.busy = get(counters_.busy);
   s.shed = get(counters_.shed);
+  s.unclosed = get(counters_.unclosed);
   s.reply_failures = get(counters_.reply_failures);
   s.max_queued = get(counters_.max_queued);
   return s;
@@ -370,9 +373,19 @@ bool InventoryService::TakeRequests() {
     const std::vector<uint64_t>& senders = requests_.senders();
     for (size_t i = 0; i < batch->size(); ++i) {
       InventoryRequestMsg& request = (*batch)[i];
+      const uint64_t sender = i < senders.size() ? senders[i] : 0;
+      if (sender != 0 && requests_.open_instances(sender) > options_.max_open_requests) {
+        counters_.unclosed.fetch_add(1, std::memory_order_relaxed);
+        log_.Log(kLogUnclosed, spdlog::level::warn,
+                 "inventory {}: dropped a request of client '{}': its participant holds {} "
+                 "requests open (never unregistered), more than --max-open-requests {}",
+                 options_.name, request.client_id, requests_.open_instances(sender),
+                 options_.max_open_requests);
+        continue;
+      }
       CountKind(request.kind);
       Refusal refusal{request.client_id, request.request_id, OfferResult::kQueued};
-      const std::string key = FairnessKey(i < senders.size() ? senders[i] : 0, request.client_id);
+      const std::string key = FairnessKey(sender, request.client_id);
       refusal.why = queue_.Offer(key, std::move(request));
       if (refusal.why == OfferResult::kQueued) continue;
       if (refused_.size() < options_.busy_replies_per_round) {
@@ -494,6 +507,7 @@ void InventoryService::PublishStatus(NodeState state) {
   AddCounter(msg, transport::counters::kUnavailable, s.unavailable);
   AddCounter(msg, transport::counters::kBusy, s.busy);
   AddCounter(msg, transport::counters::kShed, s.shed);
+  AddCounter(msg, transport::counters::kUnclosed, s.unclosed);
   AddCounter(msg, transport::counters::kReplyFailures, s.reply_failures);
   telemetry_.Publish(msg);
   if (!status_) return;

@@ -46,6 +46,11 @@ struct InventoryServiceOptions {
   size_t per_client_queue = 16;
   // Clients with waiting requests; a request of one more is answered "busy, retry".
   size_t max_clients = 1024;
+  // Request instances one participant may hold open in this service's reader. A client's
+  // publisher unregisters each request right after writing it, so an honest one holds a few
+  // at most; one that never does makes DDS keep every request it sent. Its requests beyond
+  // this are dropped unanswered (counted as unclosed).
+  size_t max_open_requests = 256;
   // Requests taken off DDS, requests answered, and refusals sent, per round of the service
   // loop, in that order. Taking is cheap and answering and refusing cost a write each, so the
   // loop takes far more than it writes: it reaches a quiet client's request behind a flooder's
@@ -97,6 +102,7 @@ struct InventoryStats {
   uint64_t unavailable = 0;  // No tag map yet, or still receiving it.
   uint64_t busy = 0;         // Refused by the fair queue and told so.
   uint64_t shed = 0;         // Refused by the fair queue, beyond the round's refusals: no reply.
+  uint64_t unclosed = 0;     // From a participant over max_open_requests: no reply.
   uint64_t reply_failures = 0;
   uint64_t max_queued = 0;  // Most requests waiting at once.
 };
@@ -194,7 +200,8 @@ class InventoryService {
     std::atomic<bool> ready{false};
     std::atomic<uint64_t> tags{0}, map_version{0}, tag_updates{0}, tag_map_refused{0};
     std::atomic<uint64_t> requests{0}, answered_ok{0}, not_found{0}, invalid{0};
-    std::atomic<uint64_t> unavailable{0}, busy{0}, shed{0}, reply_failures{0}, max_queued{0};
+    std::atomic<uint64_t> unavailable{0}, busy{0}, shed{0}, unclosed{0}, reply_failures{0},
+        max_queued{0};
     std::atomic<uint64_t> queries_where{0}, queries_near{0}, queries_box{0}, queries_changes{0};
     std::atomic<uint64_t> tag_changes{0}, tag_changes_received{0}, tag_change_duplicates{0};
   } counters_;

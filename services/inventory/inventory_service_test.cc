@@ -15,6 +15,7 @@
 
 #include "services/inventory/inventory_client.h"
 #include "transport/test_support.h"
+#include "transport/testing/raw_sample_writer.h"
 
 namespace tagfleet::inventory {
 namespace {
@@ -358,6 +359,57 @@ RawClient MakeRawClient(const Participant& p, const std::string& partition, cons
   auto sub = Subscriber<InventoryReplyMsg>::Create(p, so);
   EXPECT_TRUE(pub.ok() && sub.ok());
   return RawClient{std::move(*pub), std::move(*sub)};
+}
+
+// A client that never unregisters its requests makes DDS keep every one of them in the
+// service's reader; past max_open_requests its participant gets no answers, and others do.
+TEST_F(InventoryServiceTest, AParticipantHoldingRequestsOpenIsCutOffAndOthersAreServed) {
+  Publisher<TagMapEntryMsg> mapper = MakeMapPublisher();
+  for (const TagMapEntryMsg& e : Shelves(10)) ASSERT_TRUE(mapper.Write(e).ok());
+  InventoryServiceOptions options = Options("inv-open", "-o");
+  options.max_open_requests = 8;
+  options.per_client_queue = 1000;
+  options.map_settle = milliseconds(0);
+  std::unique_ptr<InventoryService> s = MakeService(options);
+  ASSERT_NE(s, nullptr);
+  s->Start();
+  auto hoarder = transport::testing::RawRequestWriter::Create(participant_, TestPartition() + "-o");
+  ASSERT_TRUE(hoarder.ok()) << hoarder.status().ToString();
+  RawClient quiet = MakeRawClient(other_participant_, TestPartition() + "-o", "quiet");
+  ASSERT_TRUE((*hoarder)->WaitForReaders(1, kTimeout).ok());
+  ASSERT_TRUE(quiet.requests.WaitForSubscribers(1, kTimeout).ok());
+  ASSERT_TRUE(quiet.replies.WaitForPublishers(1, kTimeout).ok());
+  // Each with its own client id as well: rotating ids buys nothing.
+  constexpr uint64_t kHoarded = 40;
+  auto hoard = [&](uint64_t id) {
+    InventoryRequestMsg q = Where(42);
+    q.client_id = "hoard" + std::to_string(id);
+    q.request_id = id;
+    ASSERT_TRUE((*hoarder)->Write(q).ok());
+  };
+  // Up to the limit, answered; the limit is checked against what the participant holds when the
+  // service takes a request, so the rest follow once the first are in.
+  for (uint64_t id = 1; id <= 8; ++id) hoard(id);
+  ASSERT_TRUE(Eventually([&] {
+    const InventoryStats st = s->stats();
+    return st.answered_ok + st.not_found == 8;
+  }));
+  for (uint64_t id = 9; id <= kHoarded; ++id) hoard(id);
+  ASSERT_TRUE(Eventually([&] { return s->stats().unclosed == kHoarded - 8; }, kTimeout))
+      << s->stats().unclosed;
+  // A client whose publisher unregisters each request holds none open, however many it sends.
+  for (uint64_t id = 1; id <= 20; ++id) {
+    InventoryRequestMsg mine = Where(42);
+    mine.client_id = "quiet";
+    mine.request_id = id;
+    ASSERT_TRUE(quiet.requests.Write(mine).ok());
+  }
+  const std::vector<InventoryReplyMsg> replies =
+      transport::testing::TakeAtLeast(quiet.replies, 20, kTimeout);
+  EXPECT_EQ(replies.size(), 20u);
+  const InventoryStats stats = s->stats();
+  EXPECT_EQ(stats.unclosed, kHoarded - 8);
+  EXPECT_EQ(stats.answered_ok + stats.not_found, 8u + 20u);
 }
 
 TEST_F(InventoryServiceTest, BacklogOfOneClientIsCappedRefusedAndShedWhileTheOtherIsServed) {

@@ -73,6 +73,11 @@ int main(int argc, char** argv) {
                  "Clients with waiting requests at most; more are answered 'busy, retry'")
       ->capture_default_str()
       ->check(CLI::Range(1, 1000000));
+  app.add_option("--max-open-requests", options.max_open_requests,
+                 "Requests one participant may hold open (written, never unregistered); its "
+                 "requests beyond are dropped unanswered")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000000));
   app.add_option("--busy-replies-per-round", options.busy_replies_per_round,
                  "'Busy' replies sent per round of the loop; more refused requests are dropped")
       ->capture_default_str()

@@ -5,6 +5,7 @@
 
 #include "tagfleet.h"
 #include "transport/codecs.h"
+#include "transport/conversions.h"
 #include "transport/robot_partition.h"
 #include "transport/typed_writer.h"
 
@@ -69,6 +70,34 @@ Status RawSampleWriter::Write(const RawInquiry& q) {
   s.stamp_s = q.stamp_s;
   s.antennas = {1, 1, &antenna, false};
   return writers_->inquiries.Write(s);
+}
+
+using Req = Codec<InventoryRequestMsg>;
+
+struct RawRequestWriter::Writer {
+  TypedWriter<Req::Wire> requests;
+};
+
+RawRequestWriter::RawRequestWriter(std::unique_ptr<Writer> writer) : writer_(std::move(writer)) {}
+RawRequestWriter::~RawRequestWriter() = default;
+
+StatusOr<std::unique_ptr<RawRequestWriter>> RawRequestWriter::Create(const Participant& participant,
+                                                                     const std::string& partition) {
+  TAGFLEET_ASSIGN_OR_RETURN(
+      auto requests, TypedWriter<Req::Wire>::Create(participant, Req::Descriptor(), Req::kTopic,
+                                                    Req::Qos(), partition));
+  return std::unique_ptr<RawRequestWriter>(
+      new RawRequestWriter(std::make_unique<Writer>(Writer{std::move(requests)})));
+}
+
+Status RawRequestWriter::WaitForReaders(uint32_t count, std::chrono::milliseconds timeout) const {
+  return writer_->requests.WaitForReaders(count, timeout);
+}
+
+Status RawRequestWriter::Write(const InventoryRequestMsg& request) {
+  InventoryRequestWire holder;
+  TAGFLEET_RETURN_IF_ERROR(ToWire(request, &holder));
+  return writer_->requests.Write(holder.sample);
 }
 
 }  // namespace tagfleet::transport::testing

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "common/status.h"
+#include "transport/messages.h"
 #include "transport/participant.h"
 
 // Test-only: writes inquiry and odometry samples straight onto the wire, past the checks
@@ -52,6 +53,23 @@ class RawSampleWriter {
   struct Writers;
   explicit RawSampleWriter(std::unique_ptr<Writers> writers);
   std::unique_ptr<Writers> writers_;
+};
+
+// Writes inventory requests and, unlike Publisher, never unregisters them: what a client that
+// means to fill the inventory's reader with request instances sends.
+class RawRequestWriter {
+ public:
+  [[nodiscard]] static StatusOr<std::unique_ptr<RawRequestWriter>> Create(
+      const Participant& participant, const std::string& partition);
+  ~RawRequestWriter();
+
+  [[nodiscard]] Status WaitForReaders(uint32_t count, std::chrono::milliseconds timeout) const;
+  [[nodiscard]] Status Write(const InventoryRequestMsg& request);
+
+ private:
+  struct Writer;
+  explicit RawRequestWriter(std::unique_ptr<Writer> writer);
+  std::unique_ptr<Writer> writer_;
 };
 
 }  // namespace tagfleet::transport::testing
