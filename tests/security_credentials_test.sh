@@ -76,8 +76,9 @@ expect_grants() {  # expect_grants NAME "PUBLISH..." "SUBSCRIBE..."
   [ "$(grants "$ids/$1/permissions.xml")" = "$want" ] ||
     fail "$1 grants $(grants "$ids/$1/permissions.xml"), want $want"
 }
-# A robot writes its data only in its own partition (transport/robot_partition.h).
-expect_grants r1 "tagfleet/inquiry@*/robot/r1 tagfleet/odometry@*/robot/r1 tagfleet/status" \
+# A robot writes its data and its agent's heartbeats only in its own partition
+# (transport/robot_partition.h), and no topic anywhere else.
+expect_grants r1 "tagfleet/inquiry@*/robot/r1 tagfleet/odometry@*/robot/r1 tagfleet/status@*/robot/r1" \
   "tagfleet/ack tagfleet/trajectory"
 expect_grants mapper \
   "tagfleet/ack tagfleet/status tagfleet/tag_change tagfleet/tag_map tagfleet/trajectory" \

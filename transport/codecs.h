@@ -18,15 +18,17 @@
 // Codec<Msg> ties a message of messages.h to its wire type, topic, QoS, conversions and
 // checks; Publisher<Msg> and Subscriber<Msg> are written once against it.
 //
-//   Wire, Holder                      generated type, and the holder ToWire fills
-//   kTopic, Qos()                     topic name and profile
-//   Descriptor()                      generated topic descriptor
-//   kSequenced                        seq/stamp order is checked per source
-//   kRobotBound                       one robot's data, written in its partition
-//   (robot_partition.h) kUnregisterAfterWrite             each sample is its own instance
-//   (request/reply) Encode(msg, options, holder)      ToWire Check(wire, options, limits) stateless
-//   checks (validation.h) Decode(wire, options)             FromWire Source(wire) robot / client /
-//   node / EPC, for order checks and logs
+//   Wire, Holder              generated type, and the holder ToWire fills
+//   kTopic, Qos()             topic name and profile
+//   Descriptor()              generated topic descriptor
+//   kSequenced                seq/stamp order is checked per source
+//   kRobotBound               one robot's data, written in its partition (robot_partition.h)
+//   kNodeBound                heartbeats: an agent's in its robot's partition, others outside
+//   kUnregisterAfterWrite     each sample is its own instance (request/reply)
+//   Encode(msg, options, h)   ToWire
+//   Check(wire, options, l)   stateless checks (validation.h)
+//   Decode(wire, options)     FromWire
+//   Source(wire)              robot / client / node / EPC, for order checks and logs
 namespace tagfleet::transport {
 
 template <typename Msg>
@@ -41,6 +43,7 @@ struct Codec<InquiryMsg> {
   static const dds_topic_descriptor_t& Descriptor() { return tagfleet_wire_Inquiry_desc; }
   static constexpr bool kSequenced = true;
   static constexpr bool kRobotBound = true;
+  static constexpr bool kNodeBound = false;
   static constexpr bool kUnregisterAfterWrite = false;
   static Status Encode(const InquiryMsg& m, const PublisherOptions& o, Holder* h) {
     if (o.dictionary == nullptr) {
@@ -69,6 +72,7 @@ struct Codec<OdometryMsg> {
   static const dds_topic_descriptor_t& Descriptor() { return tagfleet_wire_Odometry_desc; }
   static constexpr bool kSequenced = true;
   static constexpr bool kRobotBound = true;
+  static constexpr bool kNodeBound = false;
   static constexpr bool kUnregisterAfterWrite = false;
   static Status Encode(const OdometryMsg& m, const PublisherOptions&, Holder* h) {
     return ToWire(m, h);
@@ -92,6 +96,7 @@ struct SimpleCodec {
   using Holder = HolderT;
   static constexpr bool kSequenced = false;
   static constexpr bool kRobotBound = false;
+  static constexpr bool kNodeBound = false;
   static constexpr bool kUnregisterAfterWrite = false;
   static Status Encode(const MsgT& m, const PublisherOptions&, Holder* h) { return ToWire(m, h); }
   static StatusOr<MsgT> Decode(const Wire& w, const SubscriberOptions&) { return FromWire(w); }
@@ -181,6 +186,10 @@ struct Codec<StatusMsg> : SimpleCodec<StatusMsg, tagfleet_wire_NodeStatus, NodeS
   static constexpr std::string_view kTopic = kStatusTopic;
   static constexpr QosProfile Qos() { return StatusQos(); }
   static const dds_topic_descriptor_t& Descriptor() { return tagfleet_wire_NodeStatus_desc; }
+  // An agent's heartbeats are written in its robot's partition, every other node's in the
+  // plain one; readers take both and check each against its writer (robot_partition.h).
+  static constexpr bool kNodeBound = true;
+  static bool IsAgent(const Wire& w) { return w.kind == tagfleet_wire_NODE_AGENT; }
   static CheckResult Check(const Wire& w, const std::vector<std::string>*,
                            const ValidationLimits& l) {
     return CheckNodeStatus(w, l);

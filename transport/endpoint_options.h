@@ -16,6 +16,9 @@ struct PublisherOptions {
   // InquiryMsg and OdometryMsg only (required there): the robot this publisher speaks for. Its
   // writer is in that robot's partition, RobotPartition(partition, robot) (robot_partition.h),
   // and Write refuses another robot's message.
+  // StatusMsg: set for an agent (its robot's partition; Write takes only the heartbeat of
+  // AgentNodeName(robot), kind agent), empty for every other node (the plain partition; Write
+  // refuses an agent's heartbeat).
   std::string robot;
   // InquiryMsg only (required there): turns tag indices into EPCs. Must outlive the publisher;
   // read during Write.
@@ -25,7 +28,10 @@ struct PublisherOptions {
 struct SubscriberOptions {
   // For InquiryMsg and OdometryMsg the reader takes every robot's partition under this one
   // (RobotPartitionPattern) and refuses, as kRobotMismatch, a sample whose writer is not in the
-  // partition of the robot the sample names.
+  // partition of the robot the sample names. For StatusMsg it takes this one and every robot's,
+  // and refuses, as kRobotMismatch, a heartbeat its writer may not publish
+  // (WriterMayPublishHeartbeat: an agent's only from its robot's partition, any other node's
+  // only from outside every robot's).
   std::string partition;
   // InquiryMsg only (required there): the antennas this receiver accepts, in the order of the
   // received fingerprints' count lists; any other antenna name is rejected.

@@ -25,6 +25,14 @@ StatusOr<Publisher<Msg>> Publisher<Msg>::Create(const Participant& participant,
             .WithContext(fmt::format("{} publisher: PublisherOptions::robot", C::kTopic)));
     partition = RobotPartition(options.partition, options.robot);
   }
+  if constexpr (C::kNodeBound) {
+    if (!options.robot.empty()) {
+      TAGFLEET_RETURN_IF_ERROR(
+          CheckId(options.robot, IdKind::kRobot)
+              .WithContext(fmt::format("{} publisher: PublisherOptions::robot", C::kTopic)));
+      partition = RobotPartition(options.partition, options.robot);
+    }
+  }
   TAGFLEET_ASSIGN_OR_RETURN(
       WriterEndpoint endpoint,
       WriterEndpoint::Create(participant, C::Descriptor(), C::kTopic, C::Qos(), partition));
@@ -60,6 +68,22 @@ Status Publisher<Msg>::Write(const Msg& msg) {
       return InvalidArgumentError(fmt::format("{}: a publisher of robot '{}' cannot write as '{}'",
                                               endpoint_->topic_name(), options_.robot,
                                               C::Source(holder.sample)));
+    }
+  }
+  if constexpr (C::kNodeBound) {
+    // What every reader's WriterMayPublishHeartbeat would drop.
+    const bool agent = C::IsAgent(holder.sample);
+    if (agent != !options_.robot.empty() ||
+        (agent && C::Source(holder.sample) != AgentNodeName(options_.robot))) {
+      return InvalidArgumentError(
+          options_.robot.empty()
+              ? fmt::format("{}: an agent's heartbeat needs a publisher of its robot "
+                            "(PublisherOptions::robot)",
+                            endpoint_->topic_name())
+              : fmt::format("{}: a publisher of robot '{}' writes the heartbeat of agent '{}' "
+                            "only, not of {} '{}'",
+                            endpoint_->topic_name(), options_.robot, AgentNodeName(options_.robot),
+                            agent ? "agent" : "node", C::Source(holder.sample)));
     }
   }
   if (CheckResult rejection = C::Check(holder.sample, nullptr, ValidationLimits{})) {

@@ -55,10 +55,16 @@ class PubSubTest : public ::testing::Test {
   template <typename Msg>
   Publisher<Msg> MakePublisher(PublisherOptions options = {}) {
     options.partition = TestPartition();
-    if (options.robot.empty()) options.robot = "robot-1";
+    if (Codec<Msg>::kRobotBound && options.robot.empty()) options.robot = "robot-1";
     StatusOr<Publisher<Msg>> p = Publisher<Msg>::Create(pub_participant_, std::move(options));
     EXPECT_TRUE(p.ok()) << p.status().ToString();
     return std::move(*p);
+  }
+
+  template <typename Msg>
+  Status MakePublisherStatus(PublisherOptions options) {
+    options.partition = TestPartition();
+    return Publisher<Msg>::Create(pub_participant_, std::move(options)).status();
   }
 
   template <typename Msg>
@@ -356,6 +362,112 @@ TEST_F(PubSubTest, ASampleFromAnotherRobotsPartitionIsRefusedAndCounted) {
   EXPECT_EQ(*unbound->MatchedReaders(), 0u);
 }
 
+StatusMsg Heartbeat(const std::string& node, NodeKind kind) {
+  StatusMsg msg;
+  msg.node = node;
+  msg.kind = kind;
+  msg.state = NodeState::kRunning;
+  msg.stamp_s = 1;
+  return msg;
+}
+
+// An agent's heartbeats are bound to its robot as its data are (docs/security.md, "Identity and
+// robot id"): its publisher writes in the robot's partition, a service's in the plain one, and
+// one status reader takes both.
+TEST_F(PubSubTest, AnAgentsHeartbeatTravelsInItsRobotsPartition) {
+  PublisherOptions agent_options;
+  agent_options.robot = "r1";
+  Publisher<StatusMsg> agent = MakePublisher<StatusMsg>(agent_options);
+  Publisher<StatusMsg> mapper = MakePublisher<StatusMsg>();
+  Subscriber<StatusMsg> sub = MakeSubscriber<StatusMsg>();
+  ASSERT_TRUE(agent.WaitForSubscribers(1, kMatchTimeout).ok());
+  ASSERT_TRUE(mapper.WaitForSubscribers(1, kMatchTimeout).ok());
+  ASSERT_EQ(AgentNodeName("r1"), "agent-r1");
+  ASSERT_TRUE(agent.Write(Heartbeat("agent-r1", NodeKind::kAgent)).ok());
+  ASSERT_TRUE(mapper.Write(Heartbeat("mapper", NodeKind::kMapper)).ok());
+  std::vector<StatusMsg> got = TakeAtLeast(sub, 2);
+  ASSERT_EQ(got.size(), 2u);
+  std::sort(got.begin(), got.end(),
+            [](const StatusMsg& x, const StatusMsg& y) { return x.node < y.node; });
+  EXPECT_EQ(got[0].node, "agent-r1");
+  EXPECT_EQ(got[1].node, "mapper");
+  EXPECT_EQ(sub.rejects().total(), 0u);
+
+  // What every reader would drop is refused before it is sent.
+  EXPECT_EQ(agent.Write(Heartbeat("agent-r2", NodeKind::kAgent)).code(),
+            StatusCode::kInvalidArgument);
+  EXPECT_EQ(agent.Write(Heartbeat("agent-r1", NodeKind::kMapper)).code(),
+            StatusCode::kInvalidArgument);
+  EXPECT_EQ(mapper.Write(Heartbeat("agent-r1", NodeKind::kAgent)).code(),
+            StatusCode::kInvalidArgument);
+  agent_options.robot = "robot 1";
+  EXPECT_EQ(MakePublisherStatus<StatusMsg>(agent_options).code(), StatusCode::kInvalidArgument);
+}
+
+// What a robot's credentials can still do (DDS Security grants it its own partition): write any
+// heartbeat from there. Only its own agent's is taken.
+TEST_F(PubSubTest, AHeartbeatItsWriterMayNotPublishIsRefusedAndCounted) {
+  using C = Codec<StatusMsg>;
+  auto from_r1 = TypedWriter<C::Wire>::Create(pub_participant_, C::Descriptor(), C::kTopic,
+                                              C::Qos(), RobotPartition(TestPartition(), "r1"));
+  auto plain = TypedWriter<C::Wire>::Create(pub_participant_, C::Descriptor(), C::kTopic, C::Qos(),
+                                            TestPartition());
+  ASSERT_TRUE(from_r1.ok() && plain.ok());
+  Subscriber<StatusMsg> sub = MakeSubscriber<StatusMsg>();
+  ASSERT_TRUE(from_r1->WaitForReaders(1, kMatchTimeout).ok());
+  ASSERT_TRUE(plain->WaitForReaders(1, kMatchTimeout).ok());
+  auto sample = [](const char* node, tagfleet_wire_NodeKind kind) {
+    tagfleet_wire_NodeStatus s{};
+    std::snprintf(s.node, sizeof s.node, "%s", node);
+    s.kind = kind;
+    s.state = tagfleet_wire_STATE_RUNNING;
+    return s;
+  };
+  // One instance (node) each: keep-last 1 would let one replace another before the take.
+  ASSERT_TRUE(from_r1->Write(sample("agent-r1", tagfleet_wire_NODE_AGENT)).ok());  // taken
+  ASSERT_TRUE(from_r1->Write(sample("agent-r2", tagfleet_wire_NODE_AGENT)).ok());  // r1 as r2
+  ASSERT_TRUE(from_r1->Write(sample("mapper", tagfleet_wire_NODE_MAPPER)).ok());   // as a service
+  ASSERT_TRUE(plain->Write(sample("agent-r3", tagfleet_wire_NODE_AGENT)).ok());    // no robot's
+  ASSERT_TRUE(plain->Write(sample("inv", tagfleet_wire_NODE_INVENTORY)).ok());     // taken
+  std::vector<StatusMsg> got = TakeUntilHandled(sub, 5);
+  ASSERT_EQ(got.size(), 2u);
+  std::sort(got.begin(), got.end(),
+            [](const StatusMsg& x, const StatusMsg& y) { return x.node < y.node; });
+  EXPECT_EQ(got[0].node, "agent-r1");
+  EXPECT_EQ(got[1].node, "inv");
+  EXPECT_EQ(sub.rejects().count(RejectReason::kRobotMismatch), 3u);
+  EXPECT_EQ(sub.rejects().total(), 3u);
+}
+
+// Without a partition (as the fleet tests and a default deployment run), the plain partition is
+// Cyclone's default one, and the reader's empty name in its list must still match its writers.
+TEST_F(PubSubTest, HeartbeatsOfTheDefaultPartitionAndOfRobotsArriveTogether) {
+  const std::string robot = "p" + std::to_string(getpid());
+  PublisherOptions agent_options;
+  agent_options.robot = robot;
+  auto agent = Publisher<StatusMsg>::Create(pub_participant_, agent_options);
+  auto mapper = Publisher<StatusMsg>::Create(pub_participant_, PublisherOptions{});
+  auto sub = Subscriber<StatusMsg>::Create(sub_participant_, SubscriberOptions{});
+  ASSERT_TRUE(agent.ok() && mapper.ok() && sub.ok());
+  ASSERT_TRUE(agent->WaitForSubscribers(1, kMatchTimeout).ok());
+  ASSERT_TRUE(mapper->WaitForSubscribers(1, kMatchTimeout).ok());
+  const std::string mapper_node = "mapper-" + robot;
+  ASSERT_TRUE(agent->Write(Heartbeat(AgentNodeName(robot), NodeKind::kAgent)).ok());
+  ASSERT_TRUE(mapper->Write(Heartbeat(mapper_node, NodeKind::kMapper)).ok());
+  bool agent_seen = false, mapper_seen = false;
+  EXPECT_TRUE(Eventually([&] {
+    StatusOr<std::vector<StatusMsg>> batch = sub->Take();
+    if (batch.ok()) {
+      for (const StatusMsg& m : *batch) {
+        agent_seen = agent_seen || m.node == AgentNodeName(robot);
+        mapper_seen = mapper_seen || m.node == mapper_node;
+      }
+    }
+    return agent_seen && mapper_seen;
+  })) << "agent "
+      << agent_seen << ", mapper " << mapper_seen;
+}
+
 TEST_F(PubSubTest, SeededSequenceMakesResendsStale) {
   Publisher<OdometryMsg> pub = MakePublisher<OdometryMsg>();
   Subscriber<OdometryMsg> sub = MakeSubscriber<OdometryMsg>();
@@ -478,7 +590,8 @@ TEST_F(PubSubTest, WaitSetWakesOnDataAndOnWake) {
   EXPECT_TRUE(*woke);
 
   StatusMsg msg;
-  msg.node = "agent-1";
+  msg.node = "mapper-1";
+  msg.kind = NodeKind::kMapper;
   ASSERT_TRUE(pub.WaitForSubscribers(1, kMatchTimeout).ok());
   ASSERT_TRUE(pub.Write(msg).ok());
   woke = waitset->Wait(milliseconds(5000));
@@ -513,7 +626,8 @@ TEST_F(PubSubTest, EnumValueOutsideTheTypeNeverReachesTheReader) {
   Subscriber<StatusMsg> sub = MakeSubscriber<StatusMsg>();
   ASSERT_TRUE(raw.WaitForReaders(1, kMatchTimeout).ok());
   tagfleet_wire_NodeStatus s{};
-  std::snprintf(s.node, sizeof s.node, "%s", "agent-1");
+  s.kind = tagfleet_wire_NODE_MAPPER;  // a raw writer in the plain partition is not an agent's
+  std::snprintf(s.node, sizeof s.node, "%s", "node-1");
   const int raw_state = 17;  // planted bytewise: a static_cast would be undefined behaviour
   std::memcpy(&s.state, &raw_state, sizeof raw_state);
   {
@@ -522,11 +636,11 @@ TEST_F(PubSubTest, EnumValueOutsideTheTypeNeverReachesTheReader) {
     EXPECT_EQ(raw.Write(s).code(), StatusCode::kInvalidArgument);
   }
   s.state = tagfleet_wire_STATE_RUNNING;
-  std::snprintf(s.node, sizeof s.node, "%s", "agent-2");
+  std::snprintf(s.node, sizeof s.node, "%s", "node-2");
   ASSERT_TRUE(raw.Write(s).ok());
   std::vector<StatusMsg> got = TakeAtLeast(sub, 1);
   ASSERT_EQ(got.size(), 1u);
-  EXPECT_EQ(got[0].node, "agent-2");
+  EXPECT_EQ(got[0].node, "node-2");
 }
 
 TEST_F(PubSubTest, SequenceBeyondItsWireBoundIsRefusedByCyclone) {

@@ -2,10 +2,15 @@
 
 #include <cmath>
 #include <string>
+#include <vector>
 
 namespace tagfleet::transport {
 
 QosPtr MakeQos(const QosProfile& profile, std::string_view partition) {
+  return MakeQos(profile, std::vector<std::string>{std::string(partition)});
+}
+
+QosPtr MakeQos(const QosProfile& profile, const std::vector<std::string>& partitions) {
   QosPtr qos(dds_create_qos());
   dds_qset_reliability(
       qos.get(), DDS_RELIABILITY_RELIABLE,
@@ -29,9 +34,10 @@ QosPtr MakeQos(const QosProfile& profile, std::string_view partition) {
   // Stated although it is Cyclone's default: request/reply writers unregister each key after
   // writing it, and the implied dispose lets readers free the instance once it is taken.
   dds_qset_writer_data_lifecycle(qos.get(), true);
-  if (!partition.empty()) {
-    const std::string name(partition);
-    dds_qset_partition1(qos.get(), name.c_str());
+  if (partitions.size() > 1 || (partitions.size() == 1 && !partitions[0].empty())) {
+    std::vector<const char*> names;
+    for (const std::string& p : partitions) names.push_back(p.c_str());
+    dds_qset_partition(qos.get(), static_cast<uint32_t>(names.size()), names.data());
   }
   return qos;
 }

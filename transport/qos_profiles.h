@@ -5,7 +5,9 @@
 
 #include <cstdint>
 #include <memory>
+#include <string>
 #include <string_view>
+#include <vector>
 
 namespace tagfleet::transport {
 
@@ -70,6 +72,10 @@ constexpr QosProfile LosslessStreamProfile(int32_t max_samples_per_instance, int
 // Builds the Cyclone QoS for `profile`. A non-empty `partition` confines the endpoint to that
 // DDS partition (e.g. one site, or one test), which Cyclone honours on readers and writers.
 QosPtr MakeQos(const QosProfile& profile, std::string_view partition = {});
+// The same in several partitions at once (a reader of heartbeats: the plain one and every
+// robot's). An empty name is the default partition, which Cyclone matches with a writer that
+// has none; no name, or the empty name alone, leaves the default.
+QosPtr MakeQos(const QosProfile& profile, const std::vector<std::string>& partitions);
 
 }  // namespace tagfleet::transport
 

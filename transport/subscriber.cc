@@ -53,11 +53,17 @@ StatusOr<Subscriber<Msg>> Subscriber<Msg>::Create(const Participant& participant
   if constexpr (std::is_same_v<Msg, InquiryMsg>) {
     TAGFLEET_RETURN_IF_ERROR(CheckInquiryOptions(options));
   }
-  const std::string partition =
-      C::kRobotBound ? RobotPartitionPattern(options.partition) : options.partition;
+  std::vector<std::string> partitions;
+  if constexpr (C::kRobotBound) {
+    partitions = {RobotPartitionPattern(options.partition)};
+  } else if constexpr (C::kNodeBound) {
+    partitions = {options.partition, RobotPartitionPattern(options.partition)};
+  } else {
+    partitions = {options.partition};
+  }
   TAGFLEET_ASSIGN_OR_RETURN(
       ReaderEndpoint endpoint,
-      ReaderEndpoint::Create(participant, C::Descriptor(), C::kTopic, C::Qos(), partition));
+      ReaderEndpoint::Create(participant, C::Descriptor(), C::kTopic, C::Qos(), partitions));
   return Subscriber(std::make_unique<ReaderEndpoint>(std::move(endpoint)),
                     std::make_unique<ReceiveState>(std::move(options)));
 }
@@ -127,6 +133,11 @@ StatusOr<std::vector<Msg>> Subscriber<Msg>::Take(size_t max_samples) {
     if constexpr (C::kRobotBound) {
       if (!rejection) {
         rejection = state.writers.Check(info.publication_handle, source, matched_writer);
+      }
+    } else if constexpr (C::kNodeBound) {
+      if (!rejection) {
+        rejection = state.writers.CheckHeartbeat(info.publication_handle, source, C::IsAgent(wire),
+                                                 matched_writer);
       }
     }
     bool backwards = false;

@@ -10,10 +10,18 @@ StatusOr<ReaderEndpoint> ReaderEndpoint::Create(const Participant& participant,
                                                 const dds_topic_descriptor_t& descriptor,
                                                 std::string_view topic, const QosProfile& qos,
                                                 std::string_view partition) {
+  return Create(participant, descriptor, topic, qos,
+                std::vector<std::string>{std::string(partition)});
+}
+
+StatusOr<ReaderEndpoint> ReaderEndpoint::Create(const Participant& participant,
+                                                const dds_topic_descriptor_t& descriptor,
+                                                std::string_view topic, const QosProfile& qos,
+                                                const std::vector<std::string>& partitions) {
   ReaderEndpoint endpoint;
   endpoint.topic_name_ = std::string(topic);
   const std::string& name = endpoint.topic_name_;
-  QosPtr dds_qos = MakeQos(qos, partition);
+  QosPtr dds_qos = MakeQos(qos, partitions);
 
   TAGFLEET_ASSIGN_OR_RETURN(
       DdsEntity topic_entity,

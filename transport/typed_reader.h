@@ -46,6 +46,12 @@ class ReaderEndpoint {
                                                        std::string_view topic,
                                                        const QosProfile& qos,
                                                        std::string_view partition = {});
+  // The same, reading from every one of `partitions` (MakeQos).
+  [[nodiscard]] static StatusOr<ReaderEndpoint> Create(const Participant& participant,
+                                                       const dds_topic_descriptor_t& descriptor,
+                                                       std::string_view topic,
+                                                       const QosProfile& qos,
+                                                       const std::vector<std::string>& partitions);
 
   ReaderEndpoint(ReaderEndpoint&&) noexcept = default;
   // Children go before their parents: waitset and condition, then reader, then topic.

@@ -35,6 +35,25 @@ CheckResult WriterBinding::Check(uint64_t writer, std::string_view robot, const 
                                fmt::join(w->partitions, ", "), RobotPartition(base_, robot))};
 }
 
+CheckResult WriterBinding::CheckHeartbeat(uint64_t writer, std::string_view node, bool agent,
+                                          const LookupFn& lookup) {
+  Status why;
+  const MatchedWriter* w = Find(writer, lookup, &why);
+  if (w == nullptr) {
+    return Rejection{
+        RejectReason::kRobotMismatch,
+        fmt::format("node '{}': its writer is no longer known ({})", node, why.message())};
+  }
+  if (WriterMayPublishHeartbeat(w->partitions, base_, node, agent)) return std::nullopt;
+  return Rejection{
+      RejectReason::kRobotMismatch,
+      agent ? fmt::format("agent '{}' from a writer in partition(s) [{}], not in the partition of "
+                          "the robot it is the agent of",
+                          node, fmt::join(w->partitions, ", "))
+            : fmt::format("node '{}' (not an agent) from a writer in a robot's partition [{}]",
+                          node, fmt::join(w->partitions, ", "))};
+}
+
 uint64_t WriterBinding::ParticipantOf(uint64_t writer, const LookupFn& lookup) {
   Status why;
   const MatchedWriter* w = Find(writer, lookup, &why);

@@ -21,8 +21,9 @@ struct MatchedWriter {
 };
 
 // The matched writers of one reader, looked up once per writer rather than per sample: checks
-// that a robot's sample came from a writer in that robot's partition (robot_partition.h), and
-// names the participant a sample came from. For one thread (the subscriber's Take).
+// that a robot's sample or an agent's heartbeat came from a writer in that robot's partition
+// and a service's heartbeat from outside every robot's (robot_partition.h), and names the
+// participant a sample came from. For one thread (the subscriber's Take).
 class WriterBinding {
  public:
   // A matched writer by its instance handle; kNotFound once unmatched.
@@ -35,6 +36,11 @@ class WriterBinding {
   // nullopt if `writer` speaks for `robot`, else a kRobotMismatch rejection that names the
   // writer's partitions (or says it is gone: its data cannot be attributed any more).
   CheckResult Check(uint64_t writer, std::string_view robot, const LookupFn& lookup);
+
+  // nullopt if `writer` may publish the heartbeat of `node` (an agent's if `agent`):
+  // WriterMayPublishHeartbeat (robot_partition.h); else a kRobotMismatch rejection.
+  CheckResult CheckHeartbeat(uint64_t writer, std::string_view node, bool agent,
+                             const LookupFn& lookup);
 
   // The participant of `writer`; 0 if it is no longer matched.
   uint64_t ParticipantOf(uint64_t writer, const LookupFn& lookup);

@@ -35,6 +35,25 @@ TEST_F(WriterBindingTest, AcceptsARobotOnlyFromItsOwnPartition) {
   EXPECT_EQ(unbound->reason, RejectReason::kRobotMismatch);
 }
 
+TEST_F(WriterBindingTest, BindsHeartbeatsToTheirWritersPartitions) {
+  WriterBinding binding("site", 16);
+  EXPECT_EQ(binding.CheckHeartbeat(1, "agent-r1", true, Lookup()), std::nullopt);
+  EXPECT_EQ(binding.CheckHeartbeat(3, "mapper", false, Lookup()), std::nullopt);
+  const CheckResult as_r2 = binding.CheckHeartbeat(1, "agent-r2", true, Lookup());
+  ASSERT_TRUE(as_r2.has_value());
+  EXPECT_EQ(as_r2->reason, RejectReason::kRobotMismatch);
+  EXPECT_NE(as_r2->detail.find("site/robot/r1"), std::string::npos) << as_r2->detail;
+  const CheckResult unbound = binding.CheckHeartbeat(3, "agent-r1", true, Lookup());
+  ASSERT_TRUE(unbound.has_value()) << "an agent's heartbeat from the plain partition";
+  EXPECT_EQ(unbound->reason, RejectReason::kRobotMismatch);
+  const CheckResult service = binding.CheckHeartbeat(1, "mapper", false, Lookup());
+  ASSERT_TRUE(service.has_value()) << "a service's heartbeat from a robot's partition";
+  EXPECT_EQ(service->reason, RejectReason::kRobotMismatch);
+  const CheckResult gone = binding.CheckHeartbeat(9, "mapper", false, Lookup());
+  ASSERT_TRUE(gone.has_value()) << "a writer that is gone cannot be attributed";
+  EXPECT_EQ(lookups_, 3) << "writers 1 and 3 looked up once each, 9 every time";
+}
+
 TEST_F(WriterBindingTest, LooksEachWriterUpOnce) {
   WriterBinding binding("site", 16);
   for (int i = 0; i < 5; ++i) {

@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "common/identifier.h"
+#include "transport/robot_partition.h"
 #include "transport/status_counters.h"
 #include "transport/wire_limits.h"
 
@@ -45,8 +46,7 @@ double WallClockSeconds() {
 }  // namespace
 
 std::string AgentLoop::NodeName(const std::string& robot) {
-  std::string name = "agent-" + robot;
-  return name.size() <= kMaxNodeIdLength ? name : robot;
+  return transport::AgentNodeName(robot);
 }
 
 StatusOr<std::unique_ptr<AgentLoop>> AgentLoop::Create(AgentOptions options,
@@ -81,6 +81,8 @@ StatusOr<std::unique_ptr<AgentLoop>> AgentLoop::Create(AgentOptions options,
   if (!inquiries.ok()) return inquiries.status().WithContext("inquiry writer");
   auto odometry = transport::Publisher<transport::OdometryMsg>::Create(*participant, pub_options);
   if (!odometry.ok()) return odometry.status().WithContext("odometry writer");
+  // In the robot's partition too (pub_options.robot): readers take an agent's heartbeat only
+  // from there (transport/robot_partition.h).
   auto status = transport::Publisher<transport::StatusMsg>::Create(*participant, pub_options);
   if (!status.ok()) return status.status().WithContext("status writer");
 

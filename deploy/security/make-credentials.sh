@@ -34,8 +34,8 @@ Options:
 
 Roles (publish / subscribe; anything else is denied):
   robot      inquiry, odometry, status           / ack, trajectory
-             (inquiry and odometry only in the robot's own partition, <partition>/robot/NAME:
-             NAME is the identity's name and its robot id)
+             (all three only in the robot's own partition, <partition>/robot/NAME: NAME is
+             the identity's name and its robot id)
   mapper     ack, trajectory, tag map, status    / inquiry, odometry
   inventory  inventory reply, status             / inventory request, tag map
   operator   inventory request                   / inventory reply, status
@@ -118,7 +118,7 @@ declare -A publishes=(
 )
 # Topics a role writes only in its own robot partition (the identity's name is the robot id).
 declare -A bound=(
-  [robot]="kInquiryTopic kOdometryTopic"
+  [robot]="kInquiryTopic kOdometryTopic kStatusTopic"
 )
 declare -A subscribes=(
   [robot]="kAckTopic kTrajectoryTopic"
@@ -268,6 +268,14 @@ unbound_topics() {  # unbound_topics ROLE : what ROLE publishes in any partition
     [[ " ${bound[$1]:-} " == *" $c "* ]] || printf '%s ' "$c"
   done
 }
+any_partition_rule() {  # any_partition_rule ROLE : the publish rule for ROLE's other topics
+  local unbound
+  unbound=$(unbound_topics "$1")
+  [ -n "$unbound" ] || return 0
+  # shellcheck disable=SC2086
+  printf '\n        <publish>\n          <topics>%s</topics>\n' "$(topic_list $unbound)"
+  printf '          <partitions><partition>*</partition></partitions>\n        </publish>'
+}
 own_partition_rule() {  # own_partition_rule NAME ROLE : the publish rule for ROLE's bound topics
   [ -n "${bound[$2]:-}" ] || return 0
   printf '\n        <publish>\n          <topics>%s</topics>\n' "$(topic_list ${bound[$2]})"
@@ -318,11 +326,7 @@ for e in "${entries[@]}"; do
         <not_after>$(utc $perm_to)</not_after>
       </validity>
       <allow_rule>
-        $domains$(own_partition_rule "$name" "$role")
-        <publish>
-          <topics>$(topic_list $(unbound_topics "$role"))</topics>
-          <partitions><partition>*</partition></partitions>
-        </publish>
+        $domains$(own_partition_rule "$name" "$role")$(any_partition_rule "$role")
         <subscribe>
           <topics>$(topic_list ${subscribes[$role]})</topics>
           <partitions><partition>*</partition></partitions>
