@@ -94,6 +94,13 @@ impersonate() {  # impersonate IDENTITY LOG [ARGS...] : 3 valid samples of each 
     --domain "$FLEET_DOMAIN" --wait-readers-s 5 "$@" >"$log" 2>&1 || rc=$?
   echo "$rc"
 }
+heartbeat_as_r2() {  # heartbeat_as_r2 IDENTITY LOG [ARGS...] : agent-r2's heartbeat; prints the exit code
+  local id=$1 log=$2 rc=0
+  shift 2
+  as "$id" "$FLEET_BIN/tagfleet-bad-publisher" --robot r2 --kinds heartbeat \
+    --domain "$FLEET_DOMAIN" --wait-readers-s 5 "$@" >"$log" 2>&1 || rc=$?
+  echo "$rc"
+}
 forge() {  # forge IDENTITY LOG : the forged ack; prints the exit code
   local rc=0
   as "$1" "$FLEET_BIN/tagfleet-forge-ack" --robot r1 --incarnation 5eedf00d --watermark 1000000000 \
@@ -138,6 +145,11 @@ fleet_wait_for_log "$FLEET_WORK/mapper.log" "DDS Security on: identity" 30 ||
 spawn_as agent-r1 r1 "${agent_cmd[@]}" --robot r1 --timeout-s 60 --rate "${FLEET_SECURED_RATE:-12}"
 agent=$FLEET_LAST_PID
 probe operator agent-r1 30 "acked_seq>=20" >/dev/null || fleet_fail "secured agent r1: nothing acknowledged"
+fleet_log "secured: agent r1's heartbeat (from its own partition) is read by the operator"
+# Listens, while the attacks below go on, for a heartbeat of r2's agent, which none may give.
+spawn_as probe-agent-r2 operator "$FLEET_BIN/tagfleet-status-probe" --node agent-r2 \
+  --timeout-s 15 --domain "$FLEET_DOMAIN"
+probe_r2=$FLEET_LAST_PID
 
 rc=$(forge r2 "$FLEET_WORK/forge-r2.log")
 [ "$rc" -eq 3 ] && grep -q "Not Allowed By Security" "$FLEET_WORK/forge-r2.log" ||
@@ -159,6 +171,14 @@ rc=$(impersonate r1 "$FLEET_WORK/impersonate-r1-partition.log" --bind-to r1)
 probe operator mapper 10 "rejected_robot_mismatch==6" >"$FLEET_WORK/mismatch-status.txt" ||
   fleet_fail "the mapper did not refuse r1's samples naming r2: $(grep -E '^rejected_robot_mismatch ' "$FLEET_WORK/mismatch-status.txt")"
 fleet_log "r1's credentials writing samples that name r2 from its own partition: the mapper refused and counted them (rejected_robot_mismatch $(fleet_counter "$FLEET_WORK/mismatch-status.txt" rejected_robot_mismatch))"
+# r1 writing the heartbeat of r2's agent: no writer in r2's partition; from its own, the status
+# reader (the probe above) drops it.
+rc=$(heartbeat_as_r2 r1 "$FLEET_WORK/heartbeat-r2-partition.log")
+[ "$rc" -eq 3 ] && grep -q "Not Allowed By Security" "$FLEET_WORK/heartbeat-r2-partition.log" ||
+  fleet_fail "r1's credentials writing a heartbeat in r2's partition: exit $rc (want 3), $(cat "$FLEET_WORK/heartbeat-r2-partition.log")"
+fleet_log "r1's credentials writing a heartbeat in r2's partition: $(grep -o 'dds_create_writer[^)]*): Not Allowed By Security' "$FLEET_WORK/heartbeat-r2-partition.log" | head -n 1)"
+rc=$(heartbeat_as_r2 r1 "$FLEET_WORK/heartbeat-r1-partition.log" --bind-to r1)
+[ "$rc" -eq 0 ] || fleet_fail "r1 writing agent-r2's heartbeat from its own partition: exit $rc, $(cat "$FLEET_WORK/heartbeat-r1-partition.log")"
 # After the forged acks: an agent without credentials would be a reader of the uncredentialed one.
 spawn_as agent-r2-none none "${agent_cmd[@]}" --robot r2 --timeout-s 5 --rate "${FLEET_RATE:-25}"
 agent_none=$FLEET_LAST_PID
@@ -179,6 +199,13 @@ probe "$revoked" mapper 3 >"$FLEET_WORK/probe-revoked.txt" 2>&1 || rc=$?
 grep -q "certificate revoked; subject: /CN=gone" "$FLEET_WORK/mapper.log" ||
   fleet_fail "the mapper did not log the revoked certificate"
 fleet_log "revoked certificate (with the list from before its revocation): no heartbeat; mapper: $(grep -o 'certificate revoked[^(]*' "$FLEET_WORK/mapper.log" | head -n 1)"
+rc=0
+fleet_wait "$probe_r2" 30 || rc=$?
+probe_log=$FLEET_WORK/probe-agent-r2.log
+[ "$rc" -eq 1 ] && grep -q 'no heartbeat from "agent-r2"' "$probe_log" &&
+  grep -q "robot_mismatch (agent 'agent-r2' from a writer in partition(s) \[/robot/r1\]" "$probe_log" ||
+  fleet_fail "the heartbeat of r2's agent from r1's partition was not dropped: exit $rc, $(cat "$probe_log")"
+fleet_log "r1's credentials writing agent-r2's heartbeat from r1's own partition: the status reader dropped it ($(grep -o "robot_mismatch (agent 'agent-r2' from a writer in partition(s) \[[^]]*\]" "$probe_log" | head -n 1)) and saw no agent-r2"
 
 rc=0
 fleet_wait "$agent" 60 || rc=$?

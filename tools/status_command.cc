@@ -147,6 +147,14 @@ int Run(const StatusOptions& o) {
       it->second.last = std::move(m);
     }
   }
+  // Logged once a second as they come; said once more here, so that a short listing shows it.
+  if (const uint64_t n = sub->rejects().count(transport::RejectReason::kRobotMismatch); n > 0) {
+    std::fprintf(stderr,
+                 "status: dropped %llu heartbeat(s) from a writer that may not publish them "
+                 "(robot_mismatch: an agent's outside its robot's partition, or another node's "
+                 "inside one; docs/security.md)\n",
+                 static_cast<unsigned long long>(n));
+  }
   const double now_s = WallSeconds();
   std::vector<Row> rows;
   for (const auto& [node, s] : seen) rows.push_back(RowOf(s, now_s));

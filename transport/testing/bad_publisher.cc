@@ -17,11 +17,15 @@
 //   valid            valid odometry and inquiries of --robot, seqs 1, 2, ... (with --bind-to:
 //                    well-formed samples that name another robot than the writer's ->
 //                    robot_mismatch)
+//   heartbeat        a valid heartbeat of the agent of --robot (AgentNodeName), state RUNNING
+//                    (with --bind-to: from another robot's partition -> robot_mismatch at
+//                    every status reader)
 //
-// The writers of a robot's samples are in that robot's partition (transport/robot_partition.h),
-// as an agent's are, unless --bind-to R puts every writer in robot R's: a robot writing as
-// another one. Exit status: 0 all written, 1 a DDS failure or a refused write, 3 a writer was
-// refused by DDS Security (its permissions do not grant that robot's partition).
+// The writers of a robot's samples and heartbeats are in that robot's partition
+// (transport/robot_partition.h), as an agent's are, unless --bind-to R puts every writer in robot
+// R's: a robot writing as another one. Exit status: 0 all written, 1 a DDS failure or a refused
+// write, 3 a writer was refused by DDS Security (its permissions do not grant that robot's
+// partition).
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
@@ -64,6 +68,7 @@ struct Sender {
   std::string bind_to;  // empty: each robot's own partition
   std::chrono::milliseconds wait_readers;
   std::map<std::string, Writers> writers;  // by robot partition
+  std::map<std::string, TypedWriter<tagfleet_wire_NodeStatus>> status_writers;  // the same
   std::map<std::string, int> sent;
   std::map<std::string, int> refused;
   Status failure;  // the first writer that could not be created or matched
@@ -84,6 +89,32 @@ struct Sender {
     return &writers.emplace(name, Writers{std::move(*inquiries), std::move(*odometry)})
                 .first->second;
   }
+  void Heartbeat(const std::string& kind, const std::string& robot) {
+    namespace tt = tagfleet::transport;
+    const std::string name = tt::RobotPartition(partition, bind_to.empty() ? robot : bind_to);
+    auto it = status_writers.find(name);
+    if (it == status_writers.end()) {
+      auto w = TypedWriter<tagfleet_wire_NodeStatus>::Create(
+          participant, tagfleet_wire_NodeStatus_desc, tt::kStatusTopic, tt::StatusQos(), name);
+      if (!w.ok()) {
+        Fail(w.status());
+        return;
+      }
+      if (Status s = w->WaitForReaders(1, wait_readers); !s.ok()) {
+        Fail(s);
+        return;
+      }
+      it = status_writers.emplace(name, std::move(*w)).first;
+    }
+    tagfleet_wire_NodeStatus s{};
+    SetString(s.node, tt::AgentNodeName(robot));
+    s.kind = tagfleet_wire_NODE_AGENT;
+    s.state = tagfleet_wire_STATE_RUNNING;
+    s.stamp_s = 1.0;
+    SetString(s.detail, "written by tagfleet-bad-publisher");
+    Count(kind, it->second.Write(s));
+  }
+
   Writers* Fail(const Status& s) {
     if (failure.ok()) failure = s;
     spdlog::error("writers: {}", s.ToString());
@@ -147,12 +178,12 @@ std::string Epc(uint32_t i) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"Writes malformed inquiry/odometry samples for the bad-input test."};
+  CLI::App app{"Writes malformed inquiry/odometry samples (and forged heartbeats) for tests."};
   const std::vector<std::string> all_kinds = {"nan_pose",        "oversized_list", "bad_robot_id",
                                               "unknown_antenna", "malformed_epc",  "bad_count",
-                                              "seq_backwards",   "valid"};
-  // "valid" only when asked for: the bad-input test sends garbage.
-  std::vector<std::string> kinds(all_kinds.begin(), all_kinds.end() - 1);
+                                              "seq_backwards",   "valid",          "heartbeat"};
+  // "valid" and "heartbeat" only when asked for: the bad-input test sends garbage.
+  std::vector<std::string> kinds(all_kinds.begin(), all_kinds.end() - 2);
   std::string robot = "r1", seq_robot = "backwards1", partition, bind_to;
   int count = 3, domain = -1;
   uint32_t oversized_reads = tagfleet_wire_MAX_READS_PER_ANTENNA;
@@ -185,12 +216,17 @@ int main(int argc, char** argv) {
     return 1;
   }
   const auto wait = std::chrono::milliseconds(static_cast<int64_t>(wait_readers_s * 1000));
-  Sender out{*participant, partition, bind_to, wait, {}, {}, {}, tagfleet::Status::Ok()};
+  Sender out{*participant, partition, bind_to, wait, {}, {}, {}, {}, tagfleet::Status::Ok()};
 
   // Seqs far above anything the good robot sends, so that nothing here could be mistaken for
   // one of its messages even if a check were missing.
   uint64_t seq = 1000000;
   for (const std::string& kind : kinds) {
+    if (kind == "heartbeat") {
+      // One instance (the node), keep-last 1: one heartbeat is what a reader can see.
+      out.Heartbeat(kind, robot);
+      continue;
+    }
     if (kind == "seq_backwards") {
       // count forwards from 10, then below the first: the receiver sees seq going backwards.
       for (int k = 0; k < count; ++k) out.Odometry(kind, seq_robot, 10 + k, 1.0 + k, 0.0);
