@@ -146,10 +146,6 @@ spawn_as agent-r1 r1 "${agent_cmd[@]}" --robot r1 --timeout-s 60 --rate "${FLEET
 agent=$FLEET_LAST_PID
 probe operator agent-r1 30 "acked_seq>=20" >/dev/null || fleet_fail "secured agent r1: nothing acknowledged"
 fleet_log "secured: agent r1's heartbeat (from its own partition) is read by the operator"
-# Listens, while the attacks below go on, for a heartbeat of r2's agent, which none may give.
-spawn_as probe-agent-r2 operator "$FLEET_BIN/tagfleet-status-probe" --node agent-r2 \
-  --timeout-s 15 --domain "$FLEET_DOMAIN"
-probe_r2=$FLEET_LAST_PID
 
 rc=$(forge r2 "$FLEET_WORK/forge-r2.log")
 [ "$rc" -eq 3 ] && grep -q "Not Allowed By Security" "$FLEET_WORK/forge-r2.log" ||
@@ -171,14 +167,24 @@ rc=$(impersonate r1 "$FLEET_WORK/impersonate-r1-partition.log" --bind-to r1)
 probe operator mapper 10 "rejected_robot_mismatch==6" >"$FLEET_WORK/mismatch-status.txt" ||
   fleet_fail "the mapper did not refuse r1's samples naming r2: $(grep -E '^rejected_robot_mismatch ' "$FLEET_WORK/mismatch-status.txt")"
 fleet_log "r1's credentials writing samples that name r2 from its own partition: the mapper refused and counted them (rejected_robot_mismatch $(fleet_counter "$FLEET_WORK/mismatch-status.txt" rejected_robot_mismatch))"
-# r1 writing the heartbeat of r2's agent: no writer in r2's partition; from its own, the status
-# reader (the probe above) drops it.
+# r1 writing the heartbeat of r2's agent: no writer in r2's partition; from its own, a status
+# reader drops it. The probe would exit at the first heartbeat of agent-r2 it takes, so once it
+# has logged the drop and still runs, it took none.
+spawn_as probe-agent-r2 operator "$FLEET_BIN/tagfleet-status-probe" --node agent-r2 \
+  --timeout-s 60 --domain "$FLEET_DOMAIN"
+probe_r2=$FLEET_LAST_PID
+probe_log=$FLEET_WORK/probe-agent-r2.log
 rc=$(heartbeat_as_r2 r1 "$FLEET_WORK/heartbeat-r2-partition.log")
 [ "$rc" -eq 3 ] && grep -q "Not Allowed By Security" "$FLEET_WORK/heartbeat-r2-partition.log" ||
   fleet_fail "r1's credentials writing a heartbeat in r2's partition: exit $rc (want 3), $(cat "$FLEET_WORK/heartbeat-r2-partition.log")"
 fleet_log "r1's credentials writing a heartbeat in r2's partition: $(grep -o 'dds_create_writer[^)]*): Not Allowed By Security' "$FLEET_WORK/heartbeat-r2-partition.log" | head -n 1)"
 rc=$(heartbeat_as_r2 r1 "$FLEET_WORK/heartbeat-r1-partition.log" --bind-to r1)
 [ "$rc" -eq 0 ] || fleet_fail "r1 writing agent-r2's heartbeat from its own partition: exit $rc, $(cat "$FLEET_WORK/heartbeat-r1-partition.log")"
+drop="robot_mismatch \(agent 'agent-r2' from a writer in partition\(s\) \[/robot/r1\]"
+fleet_wait_for_log "$probe_log" "$drop" 10 && kill -0 "$probe_r2" 2>/dev/null ||
+  fleet_fail "the heartbeat of r2's agent from r1's partition was not dropped: $(cat "$probe_log")"
+{ kill "$probe_r2" && wait "$probe_r2"; } 2>/dev/null || true
+fleet_log "r1's credentials writing agent-r2's heartbeat from r1's own partition: no agent-r2 seen; the status reader logged $(grep -o "robot_mismatch (agent 'agent-r2' from a writer in partition(s) \[[^]]*\]" "$probe_log" | head -n 1)"
 # After the forged acks: an agent without credentials would be a reader of the uncredentialed one.
 spawn_as agent-r2-none none "${agent_cmd[@]}" --robot r2 --timeout-s 5 --rate "${FLEET_RATE:-25}"
 agent_none=$FLEET_LAST_PID
@@ -199,13 +205,6 @@ probe "$revoked" mapper 3 >"$FLEET_WORK/probe-revoked.txt" 2>&1 || rc=$?
 grep -q "certificate revoked; subject: /CN=gone" "$FLEET_WORK/mapper.log" ||
   fleet_fail "the mapper did not log the revoked certificate"
 fleet_log "revoked certificate (with the list from before its revocation): no heartbeat; mapper: $(grep -o 'certificate revoked[^(]*' "$FLEET_WORK/mapper.log" | head -n 1)"
-rc=0
-fleet_wait "$probe_r2" 30 || rc=$?
-probe_log=$FLEET_WORK/probe-agent-r2.log
-[ "$rc" -eq 1 ] && grep -q 'no heartbeat from "agent-r2"' "$probe_log" &&
-  grep -q "robot_mismatch (agent 'agent-r2' from a writer in partition(s) \[/robot/r1\]" "$probe_log" ||
-  fleet_fail "the heartbeat of r2's agent from r1's partition was not dropped: exit $rc, $(cat "$probe_log")"
-fleet_log "r1's credentials writing agent-r2's heartbeat from r1's own partition: the status reader dropped it ($(grep -o "robot_mismatch (agent 'agent-r2' from a writer in partition(s) \[[^]]*\]" "$probe_log" | head -n 1)) and saw no agent-r2"
 
 rc=0
 fleet_wait "$agent" 60 || rc=$?
