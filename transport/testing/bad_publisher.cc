@@ -110,7 +110,8 @@ struct Sender {
     SetString(s.node, tt::AgentNodeName(robot));
     s.kind = tagfleet_wire_NODE_AGENT;
     s.state = tagfleet_wire_STATE_RUNNING;
-    s.stamp_s = 1.0;
+    s.stamp_s =
+        std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
     SetString(s.detail, "written by tagfleet-bad-publisher");
     Count(kind, it->second.Write(s));
   }
