@@ -162,12 +162,13 @@ for (const i of order) {
     if (j !== i && Math.abs(px[j][0] - x) < 8 * dpr && Math.abs(px[j][1] - y) < 8 * dpr) near = true;
   for (const [rx, ry] of robots)
     if (Math.abs(rx - x) < 70 * dpr && Math.abs(ry - y) < 20 * dpr) near = true;
-  if (near) continue;
-  const list = byState.get(m.tags[i].state) || [];
+  // A missing or unplaced tag is an outline: its centre pixel is the background.
+  if (near || m.tags[i].state === 'missing' || m.tags[i].state === 'unplaced') continue;
+  const list = byState.get(m.tags[i].precision) || [];
   list.push(i);
-  byState.set(m.tags[i].state, list);
+  byState.set(m.tags[i].precision, list);
 }
-// The best-read isolated tags of every state in turn.
+// The best-read isolated tags of every precision class in turn.
 const picks = [], lists = [...byState.values()];
 for (let k = 0; picks.length < arguments[0] && lists.some((l) => k < l.length); k++)
   for (const l of lists) if (k < l.length && picks.length < arguments[0]) picks.push(l[k]);
@@ -175,8 +176,8 @@ return picks.map((i) => {
   const [x, y] = px[i].map(Math.round);
   const d = m.canvas.getContext('2d').getImageData(x, y, 1, 1).data;
   const t = m.tags[i];
-  return {epc: t.epc, state: t.state, x_m: t.x_m, y_m: t.y_m, px: [x, y],
-          rgb: [d[0], d[1], d[2]], colour: m.colours[t.state]};
+  return {epc: t.epc, precision: t.precision, x_m: t.x_m, y_m: t.y_m, px: [x, y],
+          rgb: [d[0], d[1], d[2]], colour: m.colours[t.precision]};
 });
 """
 
@@ -237,10 +238,10 @@ def check_live_page(args):
         check(len(samples) >= 3, f"only {len(samples)} isolated tags to sample")
         for s in samples:
             log(f"pixel at {s['epc']} ({s['x_m']:.2f}, {s['y_m']:.2f}) m -> canvas {s['px']}: "
-                f"rgb {s['rgb']}, {s['state']} is {s['colour']}")
+                f"rgb {s['rgb']}, {s['precision']} is {s['colour']}")
             check(s["rgb"] == hex_rgb(s["colour"]), f"{s['epc']}: pixel {s['rgb']} is not {s['colour']}")
         check(len({tuple(hex_rgb(c)) for c in browser.js(MODEL + "return Object.values(m.colours);")})
-              == 3, "state colours are not distinct")
+              == 3, "precision colours are not distinct")
 
         # Search by EPC (typed into the page's field): centred and ringed.
         target = samples[0]

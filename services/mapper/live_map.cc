@@ -37,7 +37,8 @@ std::string TagJson(const transport::TagMapEntryMsg& e) {
        {{"major_m", Mm(el.major_m)},
         {"minor_m", Mm(el.minor_m)},
         {"angle_rad", std::round(el.angle_rad * 1e4) / 1e4}}},
-      {"state", TagStateOf(el)},
+      {"precision", TagStateOf(el)},
+      {"state", slam::TagStateName(e.state)},
       {"n_reads", e.n_reads},
       {"last_seen_s", Mm(e.last_seen_s)},
       {"last_robot", e.last_robot},
@@ -255,7 +256,7 @@ LiveTagsReply LiveMap::Tags(std::optional<uint64_t> since_version, std::string_v
   }
   const bool full = !delta || *since_version > version;
   std::string body = fmt::format(
-      R"({{"epoch":"{}","version":{},"map_version":{},"count":{},"full":{},"states":{},"tags":[)",
+      R"({{"epoch":"{}","version":{},"map_version":{},"count":{},"full":{},"precisions":{},"tags":[)",
       epoch_, version, map_version, count, full ? "true" : "false", StateClassesJson().dump());
   body.reserve(body.size() + entries.size() * 260);
   for (size_t i = 0; i < entries.size(); ++i) {

@@ -206,11 +206,12 @@ TEST_F(LiveMapRoutesTest, TagsAreSentWholeThenAsDeltasAndNotAgainWhenUnchanged) 
   json t = GetJson("/v1/live/tags");
   EXPECT_EQ(t["count"], 0);
   EXPECT_EQ(t["full"], true);
-  EXPECT_EQ(t["states"].size(), kTagStateClasses.size());
+  EXPECT_EQ(t["precisions"].size(), kTagStateClasses.size());
 
-  const std::vector<transport::TagMapEntryMsg> round1 = {
-      Tag("E20000000000000000000001", 1, 2, 0.01), Tag("E20000000000000000000002", 3, 4, 0.1),
-      Tag("E20000000000000000000003", 5, 6, 1.0)};
+  std::vector<transport::TagMapEntryMsg> round1 = {Tag("E20000000000000000000001", 1, 2, 0.01),
+                                                   Tag("E20000000000000000000002", 3, 4, 0.1),
+                                                   Tag("E20000000000000000000003", 5, 6, 1.0)};
+  round1[2].state = slam::TagState::kMissing;
   live_.UpdateTags(round1);
   t = GetJson("/v1/live/tags");
   EXPECT_EQ(t["count"], 3);
@@ -220,9 +221,11 @@ TEST_F(LiveMapRoutesTest, TagsAreSentWholeThenAsDeltasAndNotAgainWhenUnchanged) 
   EXPECT_DOUBLE_EQ(first["x_m"].get<double>(), 1.0);
   EXPECT_NEAR(first["ellipse95"]["major_m"].get<double>(), std::sqrt(5.991464547107979 * 0.01),
               1e-3);
-  EXPECT_EQ(first["state"], "tight");
-  EXPECT_EQ(t["tags"][1]["state"], "medium");
-  EXPECT_EQ(t["tags"][2]["state"], "loose");
+  EXPECT_EQ(first["precision"], "tight");
+  EXPECT_EQ(t["tags"][1]["precision"], "medium");
+  EXPECT_EQ(t["tags"][2]["precision"], "loose");
+  EXPECT_EQ(first["state"], "present");
+  EXPECT_EQ(t["tags"][2]["state"], "missing") << "the inventory's state, beside the precision";
   const uint64_t v1 = t["version"];
   const std::string epoch = t["epoch"];
 

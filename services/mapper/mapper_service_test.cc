@@ -315,7 +315,7 @@ TEST_F(MapperServiceTest, ARobotOverItsBudgetsIsRefusedAndAnotherIsServed) {
   // agent would fill by resending.
   ASSERT_TRUE(client->WaitForAck("chatty", good.inquiries + 20, service->incarnation(), kTimeout));
   EXPECT_EQ(client->ack("chatty")->watermark, good.inquiries + 20);
-  ASSERT_TRUE(client->ack("tags").has_value());
+  ASSERT_TRUE(client->WaitForAck("tags", burst_inquiries - 1, service->incarnation(), kTimeout));
   EXPECT_LE(client->ack("tags")->watermark, burst_inquiries);
   EXPECT_GE(client->ack("tags")->watermark, burst_inquiries - 1);
   // The fleet's own tags, the EPCs of the admitted flood inquiries and chatty's one: none of the

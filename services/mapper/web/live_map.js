@@ -35,7 +35,7 @@
     tagsVersion: null,
     tagsCount: 0,  // What the last reply's "count" says the map holds.
     mapVersion: 0,
-    states: [],
+    precisions: [],
     robots: [],
     loopClosures: [],
     loopClosuresTotal: 0,
@@ -109,6 +109,8 @@
     model.view.scale = 0.9 * Math.min(cw / w, ch / h);
   }
 
+  // Tag states (the inventory's, slam/core/tag_state.h) drawn as an outline only.
+  const HOLLOW_STATES = new Set(['missing', 'unplaced']);
   function stateColour(state) { return STATE_COLOURS[state] || UNKNOWN_STATE_COLOUR; }
   function robotColour(i) { return `hsl(${(i * 137.508) % 360}, 75%, 38%)`; }
 
@@ -179,8 +181,8 @@
     // of thousands of shapes costs more than its parts.
     const byState = new Map();
     for (const t of model.tags) {
-      let list = byState.get(t.state);
-      if (!list) byState.set(t.state, (list = []));
+      let list = byState.get(t.precision);
+      if (!list) byState.set(t.precision, (list = []));
       list.push(t);
     }
     const ox = W / 2 - model.view.cx * k, oy = H / 2 + model.view.cy * k;
@@ -210,18 +212,27 @@
       ctx.stroke();
     }
     ctx.globalAlpha = 1;
+    // Present and moved tags (a moved one is where it was read last) are filled; a missing or
+    // unplaced one is only an outline, since nobody should go and pick it there.
     for (const [state, list] of byState) {
       ctx.fillStyle = stateColour(state);
-      ctx.beginPath();
-      let n = 0;
-      for (const t of list) {
-        const x = t.x_m * k + ox, y = oy - t.y_m * k;
-        if (!visible(x, y, dot)) continue;
-        ctx.rect(Math.round(x - half), Math.round(y - half), dot, dot);
-        if (++n % BATCH === 0) { ctx.fill(); ctx.beginPath(); }
+      ctx.strokeStyle = stateColour(state);
+      ctx.lineWidth = 1.5 * dpr;
+      for (const filled of [true, false]) {
+        ctx.beginPath();
+        let n = 0;
+        const flush = () => { if (filled) ctx.fill(); else ctx.stroke(); };
+        for (const t of list) {
+          if (HOLLOW_STATES.has(t.state) === filled) continue;
+          const x = t.x_m * k + ox, y = oy - t.y_m * k;
+          if (!visible(x, y, dot)) continue;
+          ctx.rect(Math.round(x - half), Math.round(y - half), dot, dot);
+          if (++n % BATCH === 0) { flush(); ctx.beginPath(); }
+        }
+        flush();
       }
-      ctx.fill();
     }
+    ctx.lineWidth = dpr;
 
     // Robots' current poses: a triangle pointing along the heading, and the name.
     const size = 9 * dpr;
@@ -347,8 +358,8 @@
     model.tagsVersion = reply.version;
     model.tagsCount = reply.count;
     model.mapVersion = reply.map_version;
-    if (model.states.length === 0 && reply.states) {
-      model.states = reply.states;
+    if (model.precisions.length === 0 && reply.precisions) {
+      model.precisions = reply.precisions;
       drawLegend();
     }
   }
@@ -376,11 +387,11 @@
   }
 
   function drawLegend() {
-    const parts = model.states.map((s) => {
+    const parts = model.precisions.map((s) => {
       const bound = s.max_major_m !== undefined ? ` ≤ ${s.max_major_m} m` : '';
       return `<span class="swatch" style="background:${stateColour(s.name)}"></span>${s.name}${bound}`;
     });
-    legendEl.innerHTML = `tags by 95 % semi-axis: ${parts.join('')}<br>` +
+    legendEl.innerHTML = `tags by 95 % semi-axis: ${parts.join('')}; outlined: missing or unplaced<br>` +
       `loop closures: <span class="line" style="border-color:${SAME_ROBOT_COLOUR};border-top-width:1px"></span>one robot` +
       `<span class="line" style="border-color:${CROSS_ROBOT_COLOUR}"></span>cross-robot`;
   }
@@ -404,7 +415,7 @@
     centreOn(t.x_m, t.y_m, Math.max(model.view.scale, SEARCH_SCALE));
     foundEl.textContent =
       `${t.epc}\n(${t.x_m.toFixed(2)}, ${t.y_m.toFixed(2)}) m, 95 % ±${t.ellipse95.major_m.toFixed(2)} m, ` +
-      `${t.state}, ${t.n_reads} reads, last by ${t.last_robot}`;
+      `${t.state}, ${t.precision}, ${t.n_reads} reads, last by ${t.last_robot}`;
     return true;
   }
 
