@@ -187,6 +187,12 @@ fleet_dataset() {
   fleet_log "dataset $1: $(grep -Eo '[0-9]+ inquiries' "$FLEET_WORK/simulate.log" | head -n 1)"
 }
 
+# fleet_robot_messages DATASET ROBOT : "INQUIRIES ODOMETRY", the robot's message counts in a
+# dataset, e.g. `read -r inq odo < <(fleet_robot_messages "$ds" r1)`.
+fleet_robot_messages() {
+  echo "$(grep -c "\"robot\":\"$2\"" "$1/rfid.jsonl") $(grep -c "^$2," "$1/odometry.csv")"
+}
+
 # fleet_start_poses DATASET : "--start-pose ROBOT=x,y,theta" (one word per line) for every robot
 # of the dataset: its docking station, the true pose at its first ground-truth sample, so that
 # the map frame is the simulator's.

@@ -31,8 +31,7 @@ fleet_calibration
 
 ds=$FLEET_WORK/drive
 fleet_dataset "$ds" 5 "${FLEET_LENGTH_M:-40}"
-r1_inquiries=$(grep -c '"robot":"r1"' "$ds/rfid.jsonl")
-r1_odometry=$(grep -c '^r1,' "$ds/odometry.csv")
+read -r r1_inquiries r1_odometry < <(fleet_robot_messages "$ds" r1)
 r1_total=$((r1_inquiries + r1_odometry))
 fleet_log "robot r1: $r1_inquiries inquiries, $r1_odometry odometry samples"
 
