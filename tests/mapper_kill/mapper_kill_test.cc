@@ -128,7 +128,9 @@ TEST(MapperKillTest, AcknowledgedDataSurviveSigkill) {
 
   // Restart on the same directory (the calibration comes from DATA now).
   mapper = std::make_unique<MapperProcess>(common);
-  const auto deadline = std::chrono::steady_clock::now() + kTimeout;
+  // The restart replays the store and rebuilds the graph before it acknowledges: on a machine
+  // busy with other tests that has taken more than kTimeout.
+  const auto deadline = std::chrono::steady_clock::now() + 3 * kTimeout;
   for (size_t r = 0; r < fleet.robots.size(); ++r) {
     const std::string& name = fleet.robots[r].name;
     while (true) {

@@ -116,13 +116,25 @@ struct Sender {
     s.stamp_s =
         std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
     SetString(s.detail, "written by tagfleet-bad-publisher");
-    Count(kind, it->second.Write(s));
+    Count(kind, Retried([&] { return it->second.Write(s); }));
   }
 
   Writers* Fail(const Status& s) {
     if (failure.ok()) failure = s;
     spdlog::error("writers: {}", s.ToString());
     return nullptr;
+  }
+
+  // A reliable writer blocks while a reader's history is full and gives up after its blocking
+  // time: flow control, not a refusal, when the reader is only slow (a loaded machine).
+  template <typename WriteFn>
+  static Status Retried(const WriteFn& write) {
+    Status s = write();
+    for (int i = 0; i < 100 && s.code() == tagfleet::StatusCode::kUnavailable; ++i) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      s = write();
+    }
+    return s;
   }
 
   void Count(const std::string& kind, const Status& s) {
@@ -143,7 +155,7 @@ struct Sender {
     s.x_m = x;
     Writers* w = For(robot);
     if (w == nullptr) return;
-    Count(kind, w->odometry.Write(s));
+    Count(kind, Retried([&] { return w->odometry.Write(s); }));
   }
 
   // One inquiry with antennas `names`, each with `reads` (epc, count) entries.
@@ -169,7 +181,7 @@ struct Sender {
     s.antennas = {n, n, antennas.data(), false};
     Writers* w = For(robot);
     if (w == nullptr) return;
-    Count(kind, w->inquiries.Write(s));
+    Count(kind, Retried([&] { return w->inquiries.Write(s); }));
   }
 };
 
