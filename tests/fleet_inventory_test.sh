@@ -44,11 +44,7 @@ for r in r1 r2 r3; do
   fleet_agent "$r" "replay:$ds" "${FLEET_RATE:-40}" 150
   agents+=("$FLEET_LAST_PID")
 done
-for pid in "${agents[@]}"; do
-  rc=0
-  fleet_wait "$pid" 170 || rc=$?
-  [ $rc -eq 0 ] || fleet_fail "agent (pid $pid) exited with $rc"
-done
+fleet_wait_agents 170 "${agents[@]}"
 fleet_log "agents done: $total_inquiries inquiries acknowledged"
 
 # The tag map is complete once a round has taken every inquiry along the final graph version,

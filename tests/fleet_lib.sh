@@ -149,6 +149,18 @@ fleet_wait() {
   return $rc
 }
 
+# fleet_wait_agents TIMEOUT_S PID... : waits for each agent; fails the test on the first that
+# does not exit 0 within the timeout (counted per agent, from when its wait begins).
+fleet_wait_agents() {
+  local timeout=$1 pid rc
+  shift
+  for pid in "$@"; do
+    rc=0
+    fleet_wait "$pid" "$timeout" || rc=$?
+    [ $rc -eq 0 ] || fleet_fail "agent (pid $pid) exited with $rc"
+  done
+}
+
 # fleet_wait_for_log FILE REGEX TIMEOUT_S
 fleet_wait_for_log() {
   local file=$1 re=$2 timeout=$3 end

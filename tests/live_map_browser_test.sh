@@ -61,11 +61,7 @@ for r in r1 r2 r3; do
   fleet_agent "$r" "replay:$ds" "${FLEET_RATE:-8}" 120
   agents+=("$FLEET_LAST_PID")
 done
-for pid in "${agents[@]}"; do
-  rc=0
-  fleet_wait "$pid" 130 || rc=$?
-  [ $rc -eq 0 ] || fleet_fail "agent (pid $pid) exited with $rc"
-done
+fleet_wait_agents 130 "${agents[@]}"
 fleet_log "agents done: $total_inquiries inquiries acknowledged"
 kill -0 "$browser" 2>/dev/null || { cat "$FLEET_WORK/browser.log"; fleet_fail "the browser check ended early"; }
 
